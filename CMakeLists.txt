@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(pgff VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Particle-Guided Feature Fusion LiDAR-inertial mapping")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  # A default, not a forced type: -DCMAKE_BUILD_TYPE=... always wins.
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(PGFF_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PGFF_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(PGFF_WERROR "Treat warnings as errors" OFF)
+set(PGFF_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder with the real recordings and golden values (tests skip when absent)")
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/cmake")
+include(PgffModule)
+
+# Debian packages only (scripts/install_deps.sh installs them).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(src)
+add_subdirectory(src/cli ${CMAKE_BINARY_DIR}/cli)
+
+if(PGFF_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(PGFF_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmarks)
+endif()

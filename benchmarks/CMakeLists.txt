@@ -1,0 +1,1 @@
+# Google Benchmark binaries (speed is measured here, never asserted in tests).

@@ -1,0 +1,18 @@
+# Writes OUTPUT, a C++ source holding the text of each preset YAML, so presets work wherever pgff runs.
+# Called at build time: cmake -DOUTPUT=... -DPRESETS="a.yaml|b.yaml" -P EmbedPresets.cmake
+string(REPLACE "|" ";" PRESETS "${PRESETS}")
+set(content "// Generated from examples/config/*.yaml by cmake/EmbedPresets.cmake. Do not edit.\n")
+string(APPEND content "#include <string_view>\n#include <utility>\nnamespace pgff::presets {\n")
+string(APPEND content "extern const std::pair<std::string_view, std::string_view> kPresets[];\n")
+string(APPEND content "extern const int kNumPresets;\n")
+string(APPEND content "const std::pair<std::string_view, std::string_view> kPresets[] = {\n")
+set(count 0)
+foreach(file ${PRESETS})
+  get_filename_component(name ${file} NAME_WE)
+  file(READ ${file} text)
+  string(APPEND content "  {\"${name}\", R\"pgffyaml(${text})pgffyaml\"},\n")
+  math(EXPR count "${count} + 1")
+endforeach()
+string(APPEND content "};\nconst int kNumPresets = ${count};\n}  // namespace pgff::presets\n")
+file(WRITE ${OUTPUT}.tmp "${content}")
+execute_process(COMMAND ${CMAKE_COMMAND} -E copy_if_different ${OUTPUT}.tmp ${OUTPUT})

@@ -1,0 +1,97 @@
+// The whole resolved configuration of a run: one section per module (DESIGN.md 1.2). Layering:
+// built-in defaults <- sensor preset (--preset) <- config file (--config) <- command-line flags.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "pgff/common/params.h"
+#include "pgff/common/sensor_params.h"
+#include "pgff/features/params.h"
+#include "pgff/graph/params.h"
+#include "pgff/imu/params.h"
+#include "pgff/loop/params.h"
+#include "pgff/map/params.h"
+#include "pgff/mapping/params.h"
+#include "pgff/odometry/params.h"
+
+namespace pgff {
+
+/// Run-level choices that are not a module's.
+struct RunParams {
+  std::string method = "pgff";       ///< pgff | uniform | gnc | pgff-gnc
+  int seed = 1;                      ///< the one seed of the run (DESIGN.md 1.4)
+  int threads = 1;                   ///< worker threads; results do not depend on it
+
+  ValidationErrors Validate() const;
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v("method", method, "", "pgff|uniform|gnc|pgff-gnc");
+    v("seed", seed, "", "random seed");
+    v("threads", threads, "", "worker threads (outputs do not depend on it)");
+  }
+};
+
+struct PgffConfig {
+  RunParams run;
+  SensorParams sensor;
+  ImuParams imu;
+  PreprocessParams preprocess;
+  LocalMapParams local_map;
+  IekfParams iekf;
+  GncParams gnc;
+  SurpriseParams surprise;
+  ConsensusParams consensus;
+  ScanContextParams scan_context;
+  LoopVerificationParams loop_verification;
+  HypothesisParams hypotheses;
+  KeyframeParams keyframes;
+  PoseGraphParams pose_graph;
+  GlobalMapParams global_map;
+
+  /// Calls v(section_name, section_struct) for every section, in dump order.
+  template <class V>
+  void VisitSections(V&& v) {
+    v("run", run);
+    v("sensor", sensor);
+    v("imu", imu);
+    v("preprocess", preprocess);
+    v("local_map", local_map);
+    v("iekf", iekf);
+    v("gnc", gnc);
+    v("surprise", surprise);
+    v("consensus", consensus);
+    v("scan_context", scan_context);
+    v("loop_verification", loop_verification);
+    v("hypotheses", hypotheses);
+    v("keyframes", keyframes);
+    v("pose_graph", pose_graph);
+    v("global_map", global_map);
+  }
+
+  /// Every problem of every section as "section.field: what is wrong".
+  ValidationErrors Validate() const;
+};
+
+/// Names of the built-in sensor presets (examples/config/*.yaml, embedded at build time).
+std::vector<std::string> PresetNames();
+
+/// Applies the preset's keys onto config. Throws InputError for an unknown preset name.
+void ApplyPreset(const std::string& name, PgffConfig& config);
+
+/// Applies the keys of a YAML file onto config. Throws InputError naming the file and line for unknown
+/// sections or keys, wrong value types, and YAML syntax errors.
+void ApplyConfigFile(const std::filesystem::path& path, PgffConfig& config);
+
+/// Applies YAML text (source_name is used in messages in place of a file name).
+void ApplyConfigText(const std::string& yaml_text, const std::string& source_name, PgffConfig& config);
+
+/// The configuration as commented YAML that ApplyConfigText reads back to the same values.
+std::string DumpConfigYaml(const PgffConfig& config);
+
+/// Throws InputError listing every validation problem, if any.
+void ValidateOrThrow(const PgffConfig& config, const std::string& source_description);
+
+}  // namespace pgff

@@ -1,0 +1,64 @@
+// PGFF feature weighting parameters: paper Table 1 values where it gives them. Values the paper leaves
+// open (DESIGN.md section 6) carry a provisional default here and are decided, with the reason written
+// next to the code that uses them, in the PGFF weighting module.
+#pragma once
+
+#include "pgff/common/params.h"
+
+namespace pgff {
+
+/// Geometric surprise prior, section 3.2 (eqs 3-10).
+struct SurpriseParams {
+  int k = 20;                        ///< Table 1: neighbourhood size for the covariance (eq 3)
+  double voxel_size_m = 0.5;         ///< Table 1: delta_v, voxel resolution of the statistics (eq 8)
+  int region_radius_voxels = 3;      ///< Table 1: r_v, regional radius (eq 9)
+  double alpha_s = 2.0;              ///< Table 1: alpha_S, surprise influence (eq 10)
+  double sigma_r_voxels = 1.5;       ///< eq 9 smoothing (open in the paper; provisional: r_v / 2)
+  double epsilon = 1e-6;             ///< stability constant of eqs 4-7
+
+  ValidationErrors Validate() const;
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v("k", k, "points", "k-NN size of the local covariance (eq 3)");
+    v("voxel_size_m", voxel_size_m, "m", "delta_v: voxel size of the descriptor statistics (eq 8)");
+    v("region_radius_voxels", region_radius_voxels, "voxels", "r_v: regional radius (eq 9)");
+    v("alpha_s", alpha_s, "", "alpha_S: surprise influence, w_S = 1 + alpha_S S (eq 10)");
+    v("sigma_r_voxels", sigma_r_voxels, "voxels", "sigma_r: Gaussian smoothing of eq 9");
+    v("epsilon", epsilon, "", "stability constant of eqs 4-7");
+  }
+};
+
+/// Particle consensus, section 3.3 (eqs 11-17) and 3.6.2 (lazy evaluation, adaptive M).
+struct ConsensusParams {
+  int num_particles = 50;            ///< Table 1: M (base particle count)
+  double tau_c_m = 0.3;              ///< Table 1: tau_c, correspondence threshold (eq 12)
+  double beta = 2.0;                 ///< Table 1: consensus sharpness, w_C = C^beta (eq 15)
+  double gamma = 0.5;                ///< Table 1: resample when N_eff < gamma M (eq 16)
+  double sigma_d_m = 0.1;            ///< eq 14 likelihood scale (open; provisional)
+  double s_min = 0.05;               ///< lazy evaluation threshold on S_i (open; provisional)
+  double eta = 0.1;                  ///< jitter scale of eq 17 (open; provisional)
+  int m_min = 50;                    ///< adaptive M = m_min + floor(kappa tr(Sigma)) (open; provisional)
+  int m_max = 100;                   ///< upper bound of adaptive M (open; provisional)
+  double kappa = 1000.0;             ///< particles per unit trace of the pose covariance (open; provisional)
+  bool adaptive_count = true;        ///< false fixes M = num_particles (ablation w/o coupling)
+
+  ValidationErrors Validate() const;
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v("num_particles", num_particles, "", "M: base particle count");
+    v("tau_c_m", tau_c_m, "m", "tau_c: correspondence threshold (eq 12)");
+    v("beta", beta, "", "beta: consensus sharpness (eq 15)");
+    v("gamma", gamma, "", "gamma: resampling threshold on N_eff / M (eq 16)");
+    v("sigma_d_m", sigma_d_m, "m", "sigma_d: particle likelihood scale (eq 14)");
+    v("s_min", s_min, "", "S_min: lazy evaluation threshold on the surprise");
+    v("eta", eta, "", "eta: jitter scale of the resampled particles (eq 17)");
+    v("m_min", m_min, "", "M_min of the adaptive particle count");
+    v("m_max", m_max, "", "M_max of the adaptive particle count");
+    v("kappa", kappa, "1/(m^2 or rad^2)", "kappa of the adaptive particle count");
+    v("adaptive_count", adaptive_count, "", "scale M with tr(Sigma) (false: fixed M)");
+  }
+};
+
+}  // namespace pgff

@@ -1,0 +1,27 @@
+// Incremental local map (voxel hash with per-voxel plane statistics), FAST-LIO2-like bounds.
+#pragma once
+
+#include "pgff/common/params.h"
+
+namespace pgff {
+
+struct LocalMapParams {
+  double voxel_size_m = 0.5;           ///< map insertion resolution (FAST-LIO2 filter_size_map)
+  int max_points_per_voxel = 20;       ///< density bound
+  double extent_m = 100.0;             ///< points farther than this from the sensor are removed
+  int knn = 5;                         ///< neighbours for the plane fit (FAST-LIO2 NUM_MATCH_POINTS)
+  double max_neighbour_distance_m = 2.24;  ///< farthest neighbour accepted for a plane (sqrt(5 m^2))
+
+  ValidationErrors Validate() const;
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v("voxel_size_m", voxel_size_m, "m", "map voxel size");
+    v("max_points_per_voxel", max_points_per_voxel, "points", "points kept per voxel");
+    v("extent_m", extent_m, "m", "local map radius around the sensor");
+    v("knn", knn, "points", "neighbours for the point-to-plane fit");
+    v("max_neighbour_distance_m", max_neighbour_distance_m, "m", "farthest neighbour accepted");
+  }
+};
+
+}  // namespace pgff

@@ -1,0 +1,63 @@
+// Preprocessing, the iterated EKF update (eqs 25/26) and GNC reweighting (Yang et al. 2020).
+#pragma once
+
+#include <string>
+
+#include "pgff/common/params.h"
+
+namespace pgff {
+
+struct PreprocessParams {
+  double voxel_size_m = 0.5;      ///< registration downsampling (FAST-LIO2 filter_size_surf)
+  int point_stride = 1;           ///< keep every n-th point before downsampling (FAST-LIO2 point_filter_num)
+  std::string deskew = "auto";    ///< auto | imu | none; auto = imu when per-point time exists
+  std::string missing_time = "azimuth";  ///< azimuth | none: per-point time for scans without it
+
+  ValidationErrors Validate() const;
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v("voxel_size_m", voxel_size_m, "m", "voxel size of the registration downsampling");
+    v("point_stride", point_stride, "", "keep every n-th raw point");
+    v("deskew", deskew, "", "auto|imu|none");
+    v("missing_time", missing_time, "", "azimuth|none: what to do for scans without per-point time");
+  }
+};
+
+struct IekfParams {
+  int max_iterations = 4;             ///< maximum measurement updates per frame
+  double convergence_eps = 1e-3;      ///< stop when every error-state component changes less than this
+  double plane_threshold_m = 0.1;     ///< plane fit rejected if a neighbour is farther than this from it
+  double point_noise_std_m = 0.0316;  ///< sqrt(LASER_POINT_COV = 0.001 m^2): Omega_i = 1 / sigma^2
+  double max_residual_range_factor = 9.0;  ///< accept |r| < sqrt(range)/factor (FAST-LIO2's test)
+
+  ValidationErrors Validate() const;
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v("max_iterations", max_iterations, "", "maximum IEKF iterations per frame");
+    v("convergence_eps", convergence_eps, "", "state-change convergence threshold");
+    v("plane_threshold_m", plane_threshold_m, "m", "plane validity threshold");
+    v("point_noise_std_m", point_noise_std_m, "m", "point-to-plane measurement noise (Omega_i = 1/sigma^2)");
+    v("max_residual_range_factor", max_residual_range_factor, "", "residual gate |r| < sqrt(range)/factor");
+  }
+};
+
+struct GncParams {
+  std::string loss = "tls";           ///< tls | geman-mcclure
+  double noise_bound_m = 0.1;         ///< c-bar: inlier residual bound
+  double mu_step = 1.4;               ///< factor by which mu moves towards the non-convex loss per iteration
+  int max_steps = 10;                 ///< GNC steps (each one IEKF iteration)
+
+  ValidationErrors Validate() const;
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v("loss", loss, "", "tls|geman-mcclure");
+    v("noise_bound_m", noise_bound_m, "m", "inlier residual bound c-bar");
+    v("mu_step", mu_step, "", "GNC continuation factor");
+    v("max_steps", max_steps, "", "maximum GNC steps");
+  }
+};
+
+}  // namespace pgff

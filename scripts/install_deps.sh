@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Installs every Debian package pgff needs to build, test and run (Debian 12 "bookworm").
+# Idempotent and quiet: packages already present are skipped by apt; output goes to a log unless it fails.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libopen3d-dev            # geometry, KD-tree, ICP/GICP, PLY/PCD I/O
+  libeigen3-dev
+  libfmt-dev
+  libcli11-dev
+  libosmesa6-dev           # headless OpenGL (Mesa llvmpipe)
+  libembree-dev            # Embree 3 ray casting (simulator)
+  libtbb-dev
+  libyaml-cpp-dev
+  libceres-dev             # pose graph
+  libcairo2-dev            # 2D figure composition
+  fonts-dejavu-core
+  libpcap-dev
+  nlohmann-json3-dev
+  libgtest-dev libgmock-dev
+  libbenchmark-dev
+)
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+log=$(mktemp -t pgff-install-XXXXXX.log)
+echo "pgff: installing ${#missing[@]} Debian packages (log: $log)"
+export DEBIAN_FRONTEND=noninteractive
+if ! { $SUDO apt-get update -q && $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"; } >"$log" 2>&1; then
+  echo "pgff: package installation failed; last lines of $log:" >&2
+  tail -n 30 "$log" >&2
+  exit 1
+fi

@@ -1,0 +1,37 @@
+configure_file(common/version.cc.in ${CMAKE_CURRENT_BINARY_DIR}/common/version.cc @ONLY)
+
+pgff_add_module(NAME common
+  SOURCES common/error.cc common/rng.cc common/scan.cc common/sensor_params.cc common/time.cc
+          common/trajectory.cc ${CMAKE_CURRENT_BINARY_DIR}/common/version.cc
+  DEPS Eigen3::Eigen fmt::fmt)
+
+# Modules whose algorithms come with later issues; today they hold their parameter structs.
+pgff_add_module(NAME imu SOURCES imu/params.cc DEPS pgff::common)
+pgff_add_module(NAME map SOURCES map/params.cc DEPS pgff::common)
+pgff_add_module(NAME features SOURCES features/params.cc DEPS pgff::common)
+pgff_add_module(NAME odometry SOURCES odometry/params.cc DEPS pgff::common)
+pgff_add_module(NAME loop SOURCES loop/params.cc DEPS pgff::common)
+pgff_add_module(NAME graph SOURCES graph/params.cc DEPS pgff::common)
+pgff_add_module(NAME mapping SOURCES mapping/params.cc DEPS pgff::common)
+
+# App layer (DESIGN.md 1.1): config loading with the embedded sensor presets, progress reporting.
+set(PGFF_PRESET_FILES
+  ${PROJECT_SOURCE_DIR}/examples/config/hdl32.yaml
+  ${PROJECT_SOURCE_DIR}/examples/config/hdl64.yaml
+  ${PROJECT_SOURCE_DIR}/examples/config/vlp16.yaml
+  ${PROJECT_SOURCE_DIR}/examples/config/os1-64.yaml)
+set(PGFF_PRESETS_CC ${CMAKE_CURRENT_BINARY_DIR}/app/presets_embedded.cc)
+string(REPLACE ";" "|" PGFF_PRESET_ARG "${PGFF_PRESET_FILES}")
+add_custom_command(OUTPUT ${PGFF_PRESETS_CC}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${PGFF_PRESETS_CC} "-DPRESETS=${PGFF_PRESET_ARG}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedPresets.cmake
+  DEPENDS ${PGFF_PRESET_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedPresets.cmake
+  COMMENT "Embedding sensor presets" VERBATIM)
+pgff_add_module(NAME app
+  SOURCES app/config.cc app/config_yaml.cc app/presets.cc app/progress.cc ${PGFF_PRESETS_CC}
+  DEPS pgff::common pgff::imu pgff::map pgff::features pgff::odometry pgff::loop pgff::graph
+       pgff::mapping
+  PRIVATE_DEPS yaml-cpp)
+
+# --- lie module (appended by its author) ---
+# --- eval module (appended by its author) ---

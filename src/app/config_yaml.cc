@@ -1,0 +1,127 @@
+// YAML -> PgffConfig. Strict keys (cartographer style): an unknown section or key is an error naming the
+// file, the line and the keys that are allowed there.
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pgff/app/config.h"
+#include "pgff/common/error.h"
+
+namespace pgff {
+
+namespace {
+
+struct Source {
+  const std::string& name;
+  std::string Where(const YAML::Node& node) const {
+    return fmt::format("{}:{}", name, node.Mark().line + 1);  // yaml-cpp lines are 0-based
+  }
+};
+
+template <typename T>
+const char* TypeName() {
+  if constexpr (std::is_same_v<T, bool>) return "true or false";
+  if constexpr (std::is_same_v<T, int>) return "an integer";
+  if constexpr (std::is_same_v<T, double>) return "a number";
+  if constexpr (std::is_same_v<T, std::string>) return "a string";
+  return "a value";
+}
+
+template <typename T>
+void ReadScalar(const YAML::Node& node, T& value, const std::string& key, const Source& src) {
+  if (!node.IsScalar()) {
+    throw InputError(fmt::format("{}: {}: expected {}, found a {}", src.Where(node), key, TypeName<T>(),
+                                 node.IsSequence() ? "list" : "map"));
+  }
+  try {
+    value = node.as<T>();
+  } catch (const YAML::Exception&) {
+    throw InputError(fmt::format("{}: {}: expected {}, found '{}'", src.Where(node), key, TypeName<T>(),
+                                 node.Scalar()));
+  }
+}
+
+void ReadValue(const YAML::Node& node, bool& value, const std::string& key, const Source& src) {
+  ReadScalar(node, value, key, src);
+}
+void ReadValue(const YAML::Node& node, int& value, const std::string& key, const Source& src) {
+  ReadScalar(node, value, key, src);
+}
+void ReadValue(const YAML::Node& node, double& value, const std::string& key, const Source& src) {
+  ReadScalar(node, value, key, src);
+}
+void ReadValue(const YAML::Node& node, std::string& value, const std::string& key, const Source& src) {
+  ReadScalar(node, value, key, src);
+}
+void ReadValue(const YAML::Node& node, Eigen::Vector3d& value, const std::string& key, const Source& src) {
+  if (!node.IsSequence() || node.size() != 3) {
+    throw InputError(fmt::format("{}: {}: expected a list of 3 numbers [x, y, z]", src.Where(node), key));
+  }
+  for (int i = 0; i < 3; ++i) ReadScalar(node[i], value[i], fmt::format("{}[{}]", key, i), src);
+}
+
+template <typename Section>
+void ApplySection(const YAML::Node& map, const char* section_name, Section& section, const Source& src) {
+  if (!map.IsMap()) {
+    throw InputError(fmt::format("{}: section '{}' must be a map of key: value", src.Where(map), section_name));
+  }
+  for (const auto& entry : map) {
+    const std::string key = entry.first.as<std::string>();
+    bool found = false;
+    std::vector<std::string> known;
+    section.VisitFields([&](const char* name, auto& value, const char*, const char*) {
+      known.emplace_back(name);
+      if (key != name) return;
+      found = true;
+      ReadValue(entry.second, value, fmt::format("{}.{}", section_name, key), src);
+    });
+    if (!found) {
+      throw InputError(fmt::format("{}: unknown key '{}.{}' (keys of '{}': {})", src.Where(entry.first),
+                                   section_name, key, section_name, fmt::join(known, ", ")));
+    }
+  }
+}
+
+}  // namespace
+
+void ApplyConfigText(const std::string& yaml_text, const std::string& source_name, PgffConfig& config) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(fmt::format("{}:{}: YAML syntax error: {}", source_name, e.mark.line + 1, e.msg));
+  }
+  if (root.IsNull()) return;  // empty file: nothing to change
+  const Source src{source_name};
+  if (!root.IsMap()) throw InputError(fmt::format("{}: the top level must be a map of sections", src.Where(root)));
+  for (const auto& entry : root) {
+    const std::string name = entry.first.as<std::string>();
+    bool found = false;
+    std::vector<std::string> known;
+    config.VisitSections([&](const char* section_name, auto& section) {
+      known.emplace_back(section_name);
+      if (name != section_name) return;
+      found = true;
+      ApplySection(entry.second, section_name, section, src);
+    });
+    if (!found) {
+      throw InputError(fmt::format("{}: unknown section '{}' (sections: {})", src.Where(entry.first), name,
+                                   fmt::join(known, ", ")));
+    }
+  }
+}
+
+void ApplyConfigFile(const std::filesystem::path& path, PgffConfig& config) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot open the config file", path.string()));
+  std::stringstream text;
+  text << in.rdbuf();
+  ApplyConfigText(text.str(), path.string(), config);
+}
+
+}  // namespace pgff

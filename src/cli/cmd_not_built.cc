@@ -1,0 +1,51 @@
+// Subcommands of DESIGN.md section 4 whose stages are not built yet. Each says so in one line and exits 2;
+// none produces output it did not compute. They accept their future arguments so scripts fail clearly.
+#include <fmt/format.h>
+
+#include "commands.h"
+
+namespace pgff::cli {
+
+void ReportNotBuilt(Context& ctx, const std::string& name, const std::string& what) {
+  fmt::print(stderr, "pgff {}: not built yet ({})\n", name, what);
+  ctx.exit_code = 2;
+}
+
+namespace {
+
+void AddNotBuilt(CLI::App& app, Context& ctx, const std::string& name, const std::string& description,
+                 const std::string& what) {
+  CLI::App* sub = app.add_subcommand(name, description + " [not built yet]");
+  sub->allow_extras();
+  sub->callback([&ctx, name, what] { ReportNotBuilt(ctx, name, what); });
+}
+
+}  // namespace
+
+void AddRunCommand(CLI::App& app, Context& ctx) {
+  AddNotBuilt(app, ctx, "run", "map a recorded sequence into a results folder",
+              "needs LIO odometry, PGFF weighting and loop closure: issues 4, 5, 6");
+}
+
+void AddSimulateCommand(CLI::App& app, Context& ctx) {
+  AddNotBuilt(app, ctx, "simulate", "generate a simulated LiDAR-inertial sequence with ground truth",
+              "the Embree simulator is issue 3");
+}
+
+void AddInspectCommand(CLI::App& app, Context& ctx) {
+  AddNotBuilt(app, ctx, "inspect", "show what a loader sees in an input", "the data loaders are issue 7");
+}
+
+void AddRenderCommand(CLI::App& app, Context& ctx) {
+  AddNotBuilt(app, ctx, "render", "render one figure of a results folder", "headless rendering is issue 8");
+}
+
+void AddReportCommand(CLI::App& app, Context& ctx) {
+  AddNotBuilt(app, ctx, "report", "render every figure and report.html", "headless rendering is issue 8");
+}
+
+void AddBenchCommand(CLI::App& app, Context& ctx) {
+  AddNotBuilt(app, ctx, "bench", "the experiment suite of the paper's tables", "the experiment suite is issue 9");
+}
+
+}  // namespace pgff::cli

@@ -1,0 +1,30 @@
+// Subcommand registration for the `pgff` binary. Each Add*Command registers one CLI11 subcommand whose
+// callback stores its exit code in the shared context. Callbacks throw pgff::InputError for bad input
+// (main prints it as one line, exit 2) and std::exception for runtime failures (exit 1).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace pgff::cli {
+
+struct Context {
+  bool quiet = false;
+  bool verbose = false;
+  int exit_code = 0;
+};
+
+void AddRunCommand(CLI::App& app, Context& ctx);
+void AddSimulateCommand(CLI::App& app, Context& ctx);
+void AddEvalCommand(CLI::App& app, Context& ctx);
+void AddInspectCommand(CLI::App& app, Context& ctx);
+void AddRenderCommand(CLI::App& app, Context& ctx);
+void AddReportCommand(CLI::App& app, Context& ctx);
+void AddBenchCommand(CLI::App& app, Context& ctx);
+void AddDemoCommand(CLI::App& app, Context& ctx);
+void AddConfigCommand(CLI::App& app, Context& ctx);
+
+/// Prints "pgff NAME: not built yet (WHAT)" and sets exit code 2: no fake output for missing stages.
+void ReportNotBuilt(Context& ctx, const std::string& name, const std::string& what);
+
+}  // namespace pgff::cli

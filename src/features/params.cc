@@ -1,0 +1,31 @@
+#include "pgff/features/params.h"
+
+namespace pgff {
+
+ValidationErrors SurpriseParams::Validate() const {
+  ValidationErrors e;
+  RequireInRange(e, k, 3, 200, "k");
+  RequireInRange(e, voxel_size_m, 0.01, 10.0, "voxel_size_m");
+  RequireInRange(e, region_radius_voxels, 0, 20, "region_radius_voxels");
+  Require(e, alpha_s >= 0.0, "alpha_s", fmt::format("must be >= 0 (got {})", alpha_s));
+  RequirePositive(e, sigma_r_voxels, "sigma_r_voxels");
+  RequireInRange(e, epsilon, 1e-15, 1e-1, "epsilon");
+  return e;
+}
+
+ValidationErrors ConsensusParams::Validate() const {
+  ValidationErrors e;
+  RequireInRange(e, num_particles, 1, 10000, "num_particles");
+  RequirePositive(e, tau_c_m, "tau_c_m");
+  RequirePositive(e, beta, "beta");
+  RequireInRange(e, gamma, 0.0, 1.0, "gamma");
+  RequirePositive(e, sigma_d_m, "sigma_d_m");
+  Require(e, s_min >= 0.0, "s_min", fmt::format("must be >= 0 (got {})", s_min));
+  Require(e, eta >= 0.0, "eta", fmt::format("must be >= 0 (got {})", eta));
+  RequireInRange(e, m_min, 1, 10000, "m_min");
+  Require(e, m_max >= m_min, "m_max", fmt::format("must be >= m_min = {} (got {})", m_min, m_max));
+  Require(e, kappa >= 0.0, "kappa", fmt::format("must be >= 0 (got {})", kappa));
+  return e;
+}
+
+}  // namespace pgff

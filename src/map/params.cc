@@ -1,0 +1,15 @@
+#include "pgff/map/params.h"
+
+namespace pgff {
+
+ValidationErrors LocalMapParams::Validate() const {
+  ValidationErrors e;
+  RequireInRange(e, voxel_size_m, 0.01, 10.0, "voxel_size_m");
+  RequireInRange(e, max_points_per_voxel, 1, 1000, "max_points_per_voxel");
+  Require(e, extent_m > voxel_size_m, "extent_m", fmt::format("must exceed voxel_size_m (got {})", extent_m));
+  RequireInRange(e, knn, 3, 50, "knn");
+  RequirePositive(e, max_neighbour_distance_m, "max_neighbour_distance_m");
+  return e;
+}
+
+}  // namespace pgff

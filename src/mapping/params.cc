@@ -1,0 +1,12 @@
+#include "pgff/mapping/params.h"
+
+namespace pgff {
+
+ValidationErrors GlobalMapParams::Validate() const {
+  ValidationErrors e;
+  RequireInRange(e, voxel_size_m, 0.0, 10.0, "voxel_size_m");
+  RequireInRange(e, max_points, 1000, 2000000000, "max_points");
+  return e;
+}
+
+}  // namespace pgff

@@ -1,0 +1,13 @@
+add_library(pgff_test_support STATIC support/shared_data.cc)
+target_include_directories(pgff_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(pgff_test_support PUBLIC GTest::gtest)
+
+pgff_add_test(NAME test_common
+  SOURCES common/time_test.cc common/rng_test.cc common/scan_test.cc
+  DEPS pgff::common)
+
+# Module test executables are added below, one per module (tests/<module>/).
+
+pgff_add_test(NAME test_app
+  SOURCES app/config_test.cc app/progress_test.cc
+  DEPS pgff::app)

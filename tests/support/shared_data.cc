@@ -1,0 +1,25 @@
+#include "shared_data.h"
+
+#include <cstdlib>
+#include <random>
+
+namespace pgff::test {
+
+std::optional<std::filesystem::path> SharedDataDir() {
+  const char* env = std::getenv("PGFF_SHARED_DATA_DIR");
+  std::filesystem::path dir = env != nullptr ? std::filesystem::path(env) : std::filesystem::path("../shared/data");
+  if (!std::filesystem::is_directory(dir)) return std::nullopt;
+  return dir;
+}
+
+std::filesystem::path MakeTempDir(const std::string& name) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string leaf = "pgff_test_" + name;
+  if (info != nullptr) leaf += std::string("_") + info->test_suite_name() + "_" + info->name();
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / leaf;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace pgff::test
