@@ -11,3 +11,9 @@ pgff_add_test(NAME test_common
 pgff_add_test(NAME test_app
   SOURCES app/config_test.cc app/progress_test.cc
   DEPS pgff::app)
+
+pgff_add_test(NAME test_lie SOURCES lie/so3_test.cc lie/se3_test.cc DEPS pgff::lie)
+
+if(TARGET pgff)
+  add_subdirectory(cli)
+endif()

@@ -1,0 +1,42 @@
+# End-to-end checks of the `pgff` binary: exit codes and printed values.
+set(PGFF_CHECK_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/check_command.cmake)
+set(PGFF_DATA ${PGFF_SHARED_DATA_DIR})
+
+# pgff_cli_test(NAME <name> COMMAND <args...> CODE <n> [REGEX <re>...] [NEEDS <shared data path>])
+function(pgff_cli_test)
+  cmake_parse_arguments(ARG "" "NAME;CODE;NEEDS" "COMMAND;REGEX" ${ARGN})
+  set(command "$<TARGET_FILE:pgff>")
+  foreach(arg ${ARG_COMMAND})
+    string(APPEND command "|${arg}")
+  endforeach()
+  set(defs -DCOMMAND=${command} -DEXPECT_CODE=${ARG_CODE} -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR})
+  set(i 0)
+  foreach(re ${ARG_REGEX})
+    math(EXPR i "${i} + 1")
+    list(APPEND defs "-DEXPECT_REGEX${i}=${re}")
+  endforeach()
+  add_test(NAME cli.${ARG_NAME} COMMAND ${CMAKE_COMMAND} ${defs} -P ${PGFF_CHECK_SCRIPT})
+  set_tests_properties(cli.${ARG_NAME} PROPERTIES LABELS "e2e")
+  if(ARG_NEEDS AND NOT EXISTS ${PGFF_DATA}/${ARG_NEEDS})
+    # Registered but skipped, with the reason in the test output.
+    set_tests_properties(cli.${ARG_NAME} PROPERTIES DISABLED TRUE)
+    message(STATUS "cli.${ARG_NAME}: skipped, shared data absent: ${PGFF_DATA}/${ARG_NEEDS}")
+  endif()
+endfunction()
+
+pgff_cli_test(NAME version COMMAND --version CODE 0 REGEX "pgff 0\\.1\\.0")
+pgff_cli_test(NAME help_lists_subcommands COMMAND --help CODE 0
+  REGEX "run" "simulate" "eval")
+pgff_cli_test(NAME no_subcommand_is_an_error CODE 2 REGEX "subcommand")
+pgff_cli_test(NAME run_not_built COMMAND run input.bag CODE 2 REGEX "pgff run: not built yet")
+pgff_cli_test(NAME config_dump_preset COMMAND config dump --preset hdl64 CODE 0
+  REGEX "lidar_model: \"hdl64\"" "num_rings: 64")
+pgff_cli_test(NAME config_dump_unknown_preset COMMAND config dump --preset nope CODE 2
+  REGEX "unknown preset 'nope'")
+pgff_cli_test(NAME eval_ate_kitti00
+  COMMAND eval ate ${PGFF_DATA}/trajectories/evo/KITTI_00_gt.txt ${PGFF_DATA}/trajectories/evo/KITTI_00_ORB.txt
+          --format kitti --align se3 --json
+  CODE 0 REGEX "\"rmse\": *1\\.30344971" "\"n\": *4541"
+  NEEDS trajectories/evo/KITTI_00_gt.txt)
+pgff_cli_test(NAME eval_missing_file COMMAND eval ate /nonexistent/gt.txt /nonexistent/est.txt CODE 2
+  REGEX "gt.txt")
