@@ -27,8 +27,11 @@ find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
 
 add_subdirectory(src)
+add_subdirectory(data_loaders)
 add_subdirectory(src/cli ${CMAKE_BINARY_DIR}/cli)
 
 if(PGFF_BUILD_TESTS)

@@ -1,1 +1,7 @@
 # Google Benchmark binaries (speed is measured here, never asserted in tests).
+
+# --- eval module ---
+add_executable(bench_eval bench_eval.cc)
+target_link_libraries(bench_eval PRIVATE pgff::eval benchmark::benchmark)
+target_compile_definitions(bench_eval PRIVATE PGFF_SHARED_DATA_DIR="${PGFF_SHARED_DATA_DIR}")
+pgff_set_warnings(bench_eval)

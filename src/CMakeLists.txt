@@ -34,4 +34,9 @@ pgff_add_module(NAME app
   PRIVATE_DEPS yaml-cpp)
 
 # --- lie module (appended by its author) ---
+pgff_add_module(NAME lie SOURCES lie/so3.cc lie/se3.cc DEPS pgff::common)
 # --- eval module (appended by its author) ---
+pgff_add_module(NAME eval
+  SOURCES eval/align.cc eval/association.cc eval/kitti.cc eval/kitti_io.cc eval/metrics.cc eval/pairs.cc
+          eval/text_lines.cc eval/trajectory_io.cc eval/tum_io.cc
+  DEPS pgff::common)

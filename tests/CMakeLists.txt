@@ -17,3 +17,10 @@ pgff_add_test(NAME test_lie SOURCES lie/so3_test.cc lie/se3_test.cc DEPS pgff::l
 if(TARGET pgff)
   add_subdirectory(cli)
 endif()
+
+pgff_add_test(NAME test_eval
+  SOURCES eval/align_test.cc eval/association_test.cc eval/golden_evo_test.cc eval/golden_kitti_test.cc
+          eval/kitti_test.cc eval/metrics_test.cc eval/trajectory_io_test.cc
+  DEPS pgff::eval)
+
+pgff_add_test(NAME test_loaders SOURCES loaders/sim_format_test.cc DEPS pgff::loaders)

@@ -7,9 +7,9 @@
 namespace pgff::cli {
 
 void AddConfigCommand(CLI::App& app, Context& ctx) {
-  CLI::App* config = app.add_subcommand("config", "configuration tools");
-  config->require_subcommand(1);
-  CLI::App* dump = config->add_subcommand("dump", "print the resolved configuration as YAML");
+  CLI::App* config_cmd = app.add_subcommand("config", "configuration tools");
+  config_cmd->require_subcommand(1);
+  CLI::App* dump = config_cmd->add_subcommand("dump", "print the resolved configuration as YAML");
   auto preset = std::make_shared<std::string>();
   auto file = std::make_shared<std::string>();
   dump->add_option("--preset", *preset, "sensor preset: " + fmt::format("{}", fmt::join(PresetNames(), "|")));

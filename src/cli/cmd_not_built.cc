@@ -2,6 +2,10 @@
 // none produces output it did not compute. They accept their future arguments so scripts fail clearly.
 #include <fmt/format.h>
 
+#include <memory>
+#include <string>
+#include <vector>
+
 #include "commands.h"
 
 namespace pgff::cli {
@@ -16,8 +20,12 @@ namespace {
 void AddNotBuilt(CLI::App& app, Context& ctx, const std::string& name, const std::string& description,
                  const std::string& what) {
   CLI::App* sub = app.add_subcommand(name, description + " [not built yet]");
+  // Accept any arguments so that scripts get the "not built" line rather than a parse error.
+  auto args = std::make_shared<std::vector<std::string>>();
+  sub->add_option("args", *args, "arguments of the future command");
   sub->allow_extras();
-  sub->callback([&ctx, name, what] { ReportNotBuilt(ctx, name, what); });
+  sub->fallthrough(false);
+  sub->callback([&ctx, name, what, args] { ReportNotBuilt(ctx, name, what); });
 }
 
 }  // namespace
