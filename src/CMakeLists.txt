@@ -40,3 +40,20 @@ pgff_add_module(NAME eval
   SOURCES eval/align.cc eval/association.cc eval/kitti.cc eval/kitti_io.cc eval/metrics.cc eval/pairs.cc
           eval/text_lines.cc eval/trajectory_io.cc eval/tum_io.cc
   DEPS pgff::common)
+# --- sim: LiDAR models, Embree ray casting, scan simulation ---
+pgff_add_module(NAME sim
+  SOURCES sim/lidar_model.cc sim/raycaster.cc sim/lidar_sim.cc sim/revisits.cc sim/sequence.cc
+  DEPS pgff::common pgff::lie pgff_sim_worlds pgff_sim_motion
+  PRIVATE_DEPS embree TBB::tbb)
+# --- sim_motion: C2 trajectories (route, poses) and IMU synthesis (appended by its author) ---
+pgff_add_module(NAME sim_motion
+  SOURCES sim/cubic_bspline.cc sim/imu_synth.cc sim/kitti_trajectory.cc sim/route_params.cc sim/route_path.cc
+          sim/route_profile.cc sim/route_trajectory.cc sim/spline_trajectory.cc
+  DEPS pgff::common pgff::lie
+  PRIVATE_DEPS pgff::eval)
+# --- sim_worlds module (appended by its author) ---
+pgff_add_module(NAME sim_worlds
+  SOURCES sim/world.cc sim/mesh_builder.cc sim/mesh_ground.cc sim/worlds_common.cc sim/worlds_route.cc
+          sim/worlds_clearance.cc sim/worlds_outdoor.cc sim/worlds_streets.cc sim/worlds_corridor.cc
+          sim/worlds_open.cc sim/worlds_mixed.cc sim/worlds_campus.cc sim/worlds_dynamic.cc
+  DEPS pgff::common)

@@ -23,4 +23,16 @@ pgff_add_test(NAME test_eval
           eval/kitti_test.cc eval/metrics_test.cc eval/trajectory_io_test.cc
   DEPS pgff::eval)
 
-pgff_add_test(NAME test_loaders SOURCES loaders/sim_format_test.cc DEPS pgff::loaders)
+pgff_add_test(NAME test_sim_lidar SOURCES sim/lidar_sim_test.cc sim/sequence_test.cc
+  DEPS pgff::sim nlohmann_json::nlohmann_json)
+
+pgff_add_test(NAME test_loaders SOURCES loaders/sim_format_test.cc loaders/sim_roundtrip_test.cc
+  DEPS pgff::loaders)
+
+pgff_add_test(NAME test_sim_motion
+  SOURCES sim/motion_test.cc sim/imu_synth_test.cc sim/kitti_motion_test.cc
+  DEPS pgff::sim_motion pgff::lie)
+
+pgff_add_test(NAME test_sim_worlds
+  SOURCES sim/worlds_test.cc sim/worlds_kinds_test.cc sim/mesh_builder_test.cc
+  DEPS pgff::sim_worlds)

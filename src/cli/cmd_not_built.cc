@@ -35,11 +35,6 @@ void AddRunCommand(CLI::App& app, Context& ctx) {
               "needs LIO odometry, PGFF weighting and loop closure: issues 4, 5, 6");
 }
 
-void AddSimulateCommand(CLI::App& app, Context& ctx) {
-  AddNotBuilt(app, ctx, "simulate", "generate a simulated LiDAR-inertial sequence with ground truth",
-              "the Embree simulator is issue 3");
-}
-
 void AddInspectCommand(CLI::App& app, Context& ctx) {
   AddNotBuilt(app, ctx, "inspect", "show what a loader sees in an input", "the data loaders are issue 7");
 }

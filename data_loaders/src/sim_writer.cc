@@ -1,0 +1,93 @@
+#include "pgff/loaders/sim_writer.h"
+
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "pgff/eval/trajectory_io.h"
+#include "pgff/loaders/kitti_export.h"
+#include "pgff/loaders/sim_format.h"
+#include "pgff/sim/mesh_builder.h"
+
+namespace pgff::loaders {
+
+namespace {
+
+nlohmann::json MakeManifest(const sim::SequenceSimulator& simulator, const SimWriteOptions& options,
+                            std::size_t total_points) {
+  const sim::SimulationParams& p = simulator.params();
+  nlohmann::json m;
+  m["generator"] = options.generator;
+  m["world"] = p.world;
+  m["lidar_model"] = p.sensor;
+  m["scan_rate_hz"] = simulator.lidar_model().scan_rate_hz;
+  m["range_noise_std_m"] = p.noise ? simulator.lidar_model().range_noise_std_m : 0.0;
+  const sim::ImuPreset& imu = simulator.imu_preset();
+  m["imu"] = {{"preset", p.imu_preset},
+              {"rate_hz", p.imu_rate_hz},
+              {"gyro_noise_density", imu.gyro_noise_density},
+              {"accel_noise_density", imu.accel_noise_density},
+              {"gyro_bias_random_walk", imu.gyro_bias_random_walk},
+              {"accel_bias_random_walk", imu.accel_bias_random_walk},
+              {"gravity_mps2", 9.81}};
+  m["seed"] = p.seed;
+  m["noise"] = p.noise;
+  m["motion"] = p.motion;
+  m["dynamic_objects"] = simulator.world().dynamic_objects.size();
+  m["start_stamp_ns"] = p.start_stamp_ns;
+  m["total_points"] = total_points;
+  const Eigen::Matrix4d T = p.T_imu_lidar().matrix();
+  std::vector<double> rows;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) rows.push_back(T(r, c));
+  }
+  m["T_imu_lidar"] = rows;
+  nlohmann::json segments = nlohmann::json::array();
+  for (const auto& s : simulator.SegmentsAsFrames()) {
+    segments.push_back({{"label", s.label}, {"first_frame", s.first}, {"last_frame", s.last}});
+  }
+  m["segments"] = segments;
+  return m;
+}
+
+std::vector<Eigen::Matrix<double, 6, 1>> StackBiases(const sim::SynthesizedImu& imu) {
+  std::vector<Eigen::Matrix<double, 6, 1>> biases(imu.samples.size());
+  for (std::size_t k = 0; k < imu.samples.size(); ++k) biases[k] << imu.gyro_bias_rad_s[k], imu.accel_bias_mps2[k];
+  return biases;
+}
+
+}  // namespace
+
+SimWriteSummary WriteSimulation(sim::SequenceSimulator& simulator, const std::filesystem::path& dir,
+                                const SimWriteOptions& options, const std::function<void(std::size_t)>& on_frame) {
+  SimFormatWriter writer(dir);
+  std::unique_ptr<KittiExportWriter> kitti;
+  if (options.export_kitti) {
+    kitti = std::make_unique<KittiExportWriter>(dir / "kitti", simulator.params().T_imu_lidar());
+  }
+  sim::WriteMeshPly((dir / "world.ply").string(), simulator.world().mesh);
+  const Trajectory gt = simulator.GroundTruthAtScanEnds();
+  eval::WriteTum(dir / "gt_scan_end_tum.txt", gt);
+  eval::WriteTum(dir / "gt_imu_rate_tum.txt", simulator.GroundTruthAtImuRate());
+  writer.WriteImu(simulator.imu().samples, StackBiases(simulator.imu()));
+  writer.WriteLoops(simulator.TrueRevisits());
+  SimWriteSummary summary;
+  for (std::size_t i = 0; i < simulator.NumFrames(); ++i) {
+    sim::ScanTruth truth;
+    const Scan scan = simulator.SimulateFrame(i, &truth);
+    writer.WriteFrame(i, scan, truth.dynamic);
+    if (kitti) kitti->WriteFrame(i, scan, gt.poses[i]);
+    summary.points += scan.Size();
+    if (on_frame) on_frame(i + 1);
+  }
+  if (kitti) {
+    kitti->WriteImu(simulator.imu().samples);
+    kitti->Finish();
+  }
+  writer.Finish(MakeManifest(simulator, options, summary.points));
+  summary.frames = simulator.NumFrames();
+  summary.path_length_m = gt.PathLengthM();
+  return summary;
+}
+
+}  // namespace pgff::loaders

@@ -1,0 +1,48 @@
+// Ray casting against a World with Embree 3: the static mesh in one scene (built once), moving objects as
+// instances in a second scene whose transforms are set for a given time. Embree stays behind this
+// interface (pimpl) so callers need no Embree headers.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "pgff/sim/world.h"
+
+namespace pgff::sim {
+
+struct RayHit {
+  bool hit = false;
+  float range_m = 0.f;                         ///< distance along the unit direction
+  Eigen::Vector3f normal_world = Eigen::Vector3f::Zero();  ///< unit geometric normal, facing the ray
+  int material = -1;                           ///< index into World::materials
+  bool dynamic = false;                        ///< hit a moving object
+};
+
+class RayCaster {
+ public:
+  explicit RayCaster(const World& world);
+  ~RayCaster();
+  RayCaster(const RayCaster&) = delete;
+  RayCaster& operator=(const RayCaster&) = delete;
+
+  /// Places every dynamic object at its pose at time t (s). Not thread-safe; call between batches.
+  void SetTime(double t_s);
+
+  /// Casts rays (unit directions) from origins; fills hits[i]. Thread-safe for concurrent calls
+  /// (between SetTime calls). Rays shorter than min_range_m or longer than max_range_m report no hit.
+  void Cast(const std::vector<Eigen::Vector3f>& origins_world, const std::vector<Eigen::Vector3f>& dirs_world,
+            float min_range_m, float max_range_m, std::vector<RayHit>& hits) const;
+
+  const World& world() const;
+
+  /// One ray.
+  RayHit CastOne(const Eigen::Vector3f& origin_world, const Eigen::Vector3f& dir_world, float min_range_m,
+                 float max_range_m) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pgff::sim

@@ -1,0 +1,107 @@
+// Procedural, seeded worlds of the simulator (issue 3): corridor, open, mixed and campus. Each is a static
+// triangle mesh with materials, a route through free space with speeds, stops and labelled segments, and
+// optional moving objects. The same seed and parameters give bit-identical worlds.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pgff/common/params.h"
+#include "pgff/common/rng.h"
+#include "pgff/sim/world.h"
+
+namespace pgff::sim {
+
+/// Indices into StandardMaterials(): the material table every world uses.
+enum MaterialId : int {
+  kMatConcrete = 0,
+  kMatPlaster,
+  kMatBrick,
+  kMatGlass,
+  kMatAsphalt,
+  kMatGrass,
+  kMatFoliage,
+  kMatBark,
+  kMatMetal,
+  kMatCarPaint,
+  kMatRubber,
+  kMatWood,
+  kMatFloorTile,
+  kMatCeilingTile,
+  kMatClothing,
+  kNumMaterials
+};
+
+/// Diffuse reflectance at 850-905 nm (near infrared, where rotating LiDARs work).
+std::vector<Material> StandardMaterials();
+
+struct WorldParams {
+  double route_length_m = 0.0;     ///< minimum route length; 0 = the kind's default (see DefaultRouteLength)
+  double walking_speed_mps = 1.4;  ///< indoors (corridors)
+  double outdoor_speed_mps = 1.5;  ///< outdoors when not in vehicle mode
+  bool vehicle_mode = false;       ///< open and campus are driven at vehicle_speed_mps
+  double vehicle_speed_mps = 8.0;
+  int num_stops = 2;  ///< stops inside the route, besides the rests at its ends
+  double stop_duration_s = 3.0;
+  double rest_at_ends_s = 2.0;  ///< stationary time at the start (IMU initialisation) and the end
+  double waypoint_spacing_m = 1.0;
+  double ground_roughness_m = 0.15;   ///< amplitude of the smooth ground noise outdoors
+  double ground_max_slope = 0.02;     ///< largest overall grade of the outdoor ground (rise over run)
+  double corridor_width_min_m = 2.5;  ///< each corridor's width is drawn in [min, max]
+  double corridor_width_max_m = 4.0;
+  double corridor_height_m = 3.0;     ///< nominal; each corridor is drawn within -0.2 / +0.3 m of it
+  double degenerate_length_m = 55.0;  ///< minimum length of the featureless corridor stretch
+  int campus_num_landmarks = 3;       ///< unique objects that make true revisits distinguishable
+  bool random_yaw = true;             ///< rotate each world by a random yaw so walls are not axis-aligned
+  int num_dynamic = 0;                ///< moving objects (the CLI's --dynamic N)
+  double dynamic_speed_min_mps = 0.8;
+  double dynamic_speed_max_mps = 2.0;
+
+  ValidationErrors Validate() const;
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v("route_length_m", route_length_m, "m", "minimum route length (0: the world's default)");
+    v("walking_speed_mps", walking_speed_mps, "m/s", "speed in corridors");
+    v("outdoor_speed_mps", outdoor_speed_mps, "m/s", "speed outdoors when walking");
+    v("vehicle_mode", vehicle_mode, "", "drive the open and campus worlds at vehicle speed");
+    v("vehicle_speed_mps", vehicle_speed_mps, "m/s", "speed in vehicle mode");
+    v("num_stops", num_stops, "", "stops along the route besides the rests at its ends");
+    v("stop_duration_s", stop_duration_s, "s", "duration of each stop");
+    v("rest_at_ends_s", rest_at_ends_s, "s", "stationary time at the start and the end of the route");
+    v("waypoint_spacing_m", waypoint_spacing_m, "m", "distance between route waypoints");
+    v("ground_roughness_m", ground_roughness_m, "m", "amplitude of the outdoor ground noise");
+    v("ground_max_slope", ground_max_slope, "", "largest overall grade of the outdoor ground");
+    v("corridor_width_min_m", corridor_width_min_m, "m", "narrowest corridor");
+    v("corridor_width_max_m", corridor_width_max_m, "m", "widest corridor");
+    v("corridor_height_m", corridor_height_m, "m", "nominal corridor height");
+    v("degenerate_length_m", degenerate_length_m, "m", "minimum length of the featureless corridor stretch");
+    v("campus_num_landmarks", campus_num_landmarks, "", "unique landmarks in the campus world");
+    v("random_yaw", random_yaw, "", "rotate the world by a random yaw");
+    v("num_dynamic", num_dynamic, "", "number of moving objects");
+    v("dynamic_speed_min_mps", dynamic_speed_min_mps, "m/s", "slowest moving object");
+    v("dynamic_speed_max_mps", dynamic_speed_max_mps, "m/s", "fastest moving object");
+  }
+};
+
+/// "corridor", "open", "mixed", "campus".
+const std::vector<std::string>& WorldKinds();
+
+/// Route length used when WorldParams::route_length_m is 0: corridor 150, open 300, mixed 300, campus 450.
+double DefaultRouteLength(const std::string& kind);
+
+/// Builds the world of the given kind. Throws pgff::InputError for an unknown kind or invalid parameters.
+/// Layout, stops and moving objects come from separate streams split off rng, so --dynamic N does not
+/// change the static world; rng itself is not advanced.
+World BuildWorld(const std::string& kind, const WorldParams& params, Rng& rng);
+
+/// Builders of the individual kinds (parameters must be valid).
+World BuildCorridorWorld(const WorldParams& params, Rng& rng);
+World BuildOpenWorld(const WorldParams& params, Rng& rng);
+World BuildMixedWorld(const WorldParams& params, Rng& rng);
+World BuildCampusWorld(const WorldParams& params, Rng& rng);
+
+/// Length (m) of the route polyline.
+double RouteLength(const std::vector<RouteWaypoint>& route);
+
+}  // namespace pgff::sim

@@ -1,0 +1,76 @@
+// `pgff simulate`: writes a simulated sequence in the sim format (data_loaders/.../sim_format.h) and,
+// with --export kitti, also in the KITTI odometry layout (kitti_export.h).
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <memory>
+
+#include "commands.h"
+#include "pgff/app/progress.h"
+#include "pgff/common/error.h"
+#include "pgff/common/version.h"
+#include "pgff/loaders/sim_writer.h"
+#include "pgff/sim/sequence.h"
+
+namespace pgff::cli {
+
+namespace {
+
+struct SimulateOptions {
+  sim::SimulationParams params;
+  std::string out;
+  std::string export_format;
+  std::string trajectory = "auto";
+  bool no_noise = false;
+};
+
+void RunSimulate(const SimulateOptions& options, Context& ctx) {
+  sim::SimulationParams params = options.params;
+  params.noise = !options.no_noise;
+  params.motion = options.trajectory;
+  if (options.export_format == "nclt") {
+    throw InputError("--export nclt is not built yet (it comes with the NCLT loader, issue 7); use --export kitti");
+  }
+  const std::filesystem::path dir(options.out);
+  sim::SequenceSimulator simulator(params);
+  ProgressOptions progress_options;
+  progress_options.enabled = !ctx.quiet;
+  ProgressReporter progress("simulate", simulator.NumFrames(), progress_options);
+  loaders::SimWriteOptions write_options;
+  write_options.export_kitti = options.export_format == "kitti";
+  write_options.generator = fmt::format("pgff {}", VersionString());
+  const loaders::SimWriteSummary summary =
+      loaders::WriteSimulation(simulator, dir, write_options, [&progress](std::size_t done) { progress.Update(done); });
+  progress.Finish();
+  fmt::print("pgff simulate: {} frames ({:.1f} s, {} points, {:.0f} m path) of world '{}' written to {}\n",
+             summary.frames, summary.frames / simulator.lidar_model().scan_rate_hz, summary.points,
+             summary.path_length_m, params.world, dir.string());
+  ctx.exit_code = 0;
+}
+
+}  // namespace
+
+void AddSimulateCommand(CLI::App& app, Context& ctx) {
+  auto options = std::make_shared<SimulateOptions>();
+  sim::SimulationParams& p = options->params;
+  CLI::App* sub = app.add_subcommand("simulate", "generate a simulated LiDAR-inertial sequence with ground truth");
+  sub->add_option("--world", p.world, "corridor|open|mixed|campus")->capture_default_str();
+  sub->add_option("--sensor", p.sensor, "hdl32|hdl64|vlp16|os1-64")->capture_default_str();
+  sub->add_option("--imu", p.imu_preset, "IMU preset: 3dm-gx3-25|automotive-ins|bmi088")->capture_default_str();
+  sub->add_option("--trajectory", options->trajectory, "auto|walking|vehicle")->capture_default_str();
+  sub->add_flag("--vehicle", p.world_params.vehicle_mode, "drive the open and campus worlds at vehicle speed");
+  sub->add_option("--duration", p.duration_s, "seconds to simulate (0: the whole route)")->capture_default_str();
+  sub->add_option("--dynamic", p.world_params.num_dynamic, "number of moving objects")->capture_default_str();
+  sub->add_option("--seed", p.seed, "random seed")->capture_default_str();
+  sub->add_option("--imu-rate", p.imu_rate_hz, "IMU rate, Hz")->capture_default_str();
+  sub->add_option("--route-length", p.world_params.route_length_m, "minimum route length, m (0: the world's default)");
+  sub->add_option("--threads", p.lidar.threads, "ray casting threads (output does not depend on it)")
+      ->capture_default_str();
+  sub->add_flag("--no-noise", options->no_noise, "exact LiDAR ranges and a perfect IMU");
+  sub->add_option("--export", options->export_format, "also write the KITTI layout (kitti) in OUT/kitti")
+      ->check(CLI::IsMember({"kitti", "nclt"}));
+  sub->add_option("--out", options->out, "output folder")->required();
+  sub->callback([options, &ctx] { RunSimulate(*options, ctx); });
+}
+
+}  // namespace pgff::cli
