@@ -29,6 +29,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
+find_package(Open3D REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(data_loaders)

@@ -5,3 +5,8 @@ add_executable(bench_eval bench_eval.cc)
 target_link_libraries(bench_eval PRIVATE pgff::eval benchmark::benchmark)
 target_compile_definitions(bench_eval PRIVATE PGFF_SHARED_DATA_DIR="${PGFF_SHARED_DATA_DIR}")
 pgff_set_warnings(bench_eval)
+
+# --- map module (Open3D only here, as the KD-tree the local map is measured against) ---
+add_executable(bench_map bench_map.cc)
+target_link_libraries(bench_map PRIVATE pgff::map benchmark::benchmark Open3D::Open3D)
+pgff_set_warnings(bench_map)

@@ -6,10 +6,16 @@ pgff_add_module(NAME common
   DEPS Eigen3::Eigen fmt::fmt)
 
 # Modules whose algorithms come with later issues; today they hold their parameter structs.
-pgff_add_module(NAME imu SOURCES imu/params.cc DEPS pgff::common)
-pgff_add_module(NAME map SOURCES map/params.cc DEPS pgff::common)
+pgff_add_module(NAME imu
+  SOURCES imu/params.cc imu/state_layout.cc imu/propagation_step.cc imu/propagation.cc imu/deskew.cc
+          imu/initializer.cc
+  DEPS pgff::common pgff::lie)
+pgff_add_module(NAME map SOURCES map/params.cc map/voxel_hash_index.cc map/local_map.cc map/local_map_search.cc
+  DEPS pgff::common PRIVATE_DEPS TBB::tbb)
 pgff_add_module(NAME features SOURCES features/params.cc DEPS pgff::common)
-pgff_add_module(NAME odometry SOURCES odometry/params.cc DEPS pgff::common)
+pgff_add_module(NAME odometry
+  SOURCES odometry/params.cc odometry/gnc.cc odometry/iekf.cc odometry/lio.cc odometry/preprocess.cc
+  DEPS pgff::common pgff::lie pgff::imu pgff::map)
 pgff_add_module(NAME loop SOURCES loop/params.cc DEPS pgff::common)
 pgff_add_module(NAME graph SOURCES graph/params.cc DEPS pgff::common)
 pgff_add_module(NAME mapping SOURCES mapping/params.cc DEPS pgff::common)
@@ -28,9 +34,10 @@ add_custom_command(OUTPUT ${PGFF_PRESETS_CC}
   DEPENDS ${PGFF_PRESET_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedPresets.cmake
   COMMENT "Embedding sensor presets" VERBATIM)
 pgff_add_module(NAME app
-  SOURCES app/config.cc app/config_yaml.cc app/presets.cc app/progress.cc ${PGFF_PRESETS_CC}
+  SOURCES app/config.cc app/config_yaml.cc app/presets.cc app/progress.cc app/results_writer.cc
+          ${PGFF_PRESETS_CC}
   DEPS pgff::common pgff::imu pgff::map pgff::features pgff::odometry pgff::loop pgff::graph
-       pgff::mapping
+       pgff::mapping pgff::eval nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp)
 
 # --- lie module (appended by its author) ---

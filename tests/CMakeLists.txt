@@ -36,3 +36,16 @@ pgff_add_test(NAME test_sim_motion
 pgff_add_test(NAME test_sim_worlds
   SOURCES sim/worlds_test.cc sim/worlds_kinds_test.cc sim/mesh_builder_test.cc
   DEPS pgff::sim_worlds)
+
+pgff_add_test(NAME test_map
+  SOURCES map/knn_test.cc map/local_map_test.cc map/plane_test.cc map/voxel_hash_index_test.cc
+  DEPS pgff::map TBB::tbb)
+
+pgff_add_test(NAME test_imu
+  SOURCES imu/state_layout_test.cc imu/propagation_step_test.cc imu/propagation_test.cc
+          imu/covariance_monte_carlo_test.cc imu/initializer_test.cc imu/deskew_test.cc
+  DEPS pgff::imu pgff::sim pgff::sim_motion)
+
+pgff_add_test(NAME test_odometry SOURCES odometry/iekf_test.cc DEPS pgff::odometry)
+pgff_add_test(NAME test_odometry_e2e SOURCES odometry/lio_test.cc DEPS pgff::odometry pgff::sim pgff::eval
+  LABELS e2e)

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <cctype>
 #include <cmath>
+#include <limits>
 #include <cstdlib>
 
 #include "pgff/common/error.h"
@@ -27,9 +29,10 @@ std::vector<std::string> Split(const std::string& line) {
 
 }  // namespace
 
-CsvReader::CsvReader(const std::filesystem::path& path, std::vector<std::string> expected_header)
+CsvReader::CsvReader(const std::filesystem::path& path, std::vector<std::string> expected_header, CsvHeader header)
     : path_(path), in_(path), header_(std::move(expected_header)) {
   if (!in_) throw InputError(fmt::format("{}: cannot open", path_.string()));
+  if (header == CsvHeader::kNone) return;
   std::string line;
   if (!std::getline(in_, line)) throw InputError(fmt::format("{}:1: empty file, expected a header", path_.string()));
   line_ = 1;
@@ -46,8 +49,8 @@ bool CsvReader::NextRow() {
     if (line.empty() || line == "\r") continue;
     fields_ = Split(line);
     if (fields_.size() != header_.size()) {
-      throw InputError(fmt::format("{}:{}: expected {} comma-separated fields, found {}", path_.string(), line_,
-                                   header_.size(), fields_.size()));
+      throw InputError(fmt::format("{}:{}: expected {} comma-separated fields ({}), found {}", path_.string(), line_,
+                                   header_.size(), fmt::join(header_, ","), fields_.size()));
     }
     return true;
   }
@@ -65,6 +68,13 @@ double CsvReader::Double(std::size_t column) const {
   const double value = std::strtod(text.c_str(), &end);
   if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value)) Fail(column, "a finite number");
   return value;
+}
+
+double CsvReader::DoubleOrNan(std::size_t column) const {
+  std::string text = fields_[column];
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (text == "nan" || text == "-nan") return std::numeric_limits<double>::quiet_NaN();
+  return Double(column);
 }
 
 std::int64_t CsvReader::Int64(std::size_t column) const {

@@ -63,6 +63,7 @@ class SimSource : public SequenceSource {
     info_.has_point_time = true;
     info_.lidar_model = manifest.value("lidar_model", "");
     info_.T_imu_lidar = ReadTransform(manifest, dir);
+    info_.extrinsic_known = manifest.contains("T_imu_lidar");
     if (fs::exists(dir / "imu.csv")) {
       imu_.emplace(dir / "imu.csv",
                    std::vector<std::string>{"stamp_ns", "gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z"});

@@ -6,6 +6,7 @@
 
 #include "pgff/eval/trajectory_io.h"
 #include "pgff/loaders/kitti_export.h"
+#include "pgff/loaders/nclt_export.h"
 #include "pgff/loaders/sim_format.h"
 #include "pgff/sim/mesh_builder.h"
 
@@ -65,6 +66,8 @@ SimWriteSummary WriteSimulation(sim::SequenceSimulator& simulator, const std::fi
   if (options.export_kitti) {
     kitti = std::make_unique<KittiExportWriter>(dir / "kitti", simulator.params().T_imu_lidar());
   }
+  std::unique_ptr<NcltExportWriter> nclt;
+  if (options.export_nclt) nclt = std::make_unique<NcltExportWriter>(dir / "nclt", simulator.params().T_imu_lidar());
   sim::WriteMeshPly((dir / "world.ply").string(), simulator.world().mesh);
   const Trajectory gt = simulator.GroundTruthAtScanEnds();
   eval::WriteTum(dir / "gt_scan_end_tum.txt", gt);
@@ -77,12 +80,18 @@ SimWriteSummary WriteSimulation(sim::SequenceSimulator& simulator, const std::fi
     const Scan scan = simulator.SimulateFrame(i, &truth);
     writer.WriteFrame(i, scan, truth.dynamic);
     if (kitti) kitti->WriteFrame(i, scan, gt.poses[i]);
+    if (nclt) nclt->WriteFrame(scan);
     summary.points += scan.Size();
     if (on_frame) on_frame(i + 1);
   }
   if (kitti) {
     kitti->WriteImu(simulator.imu().samples);
     kitti->Finish();
+  }
+  if (nclt) {
+    nclt->WriteImu(simulator.imu().samples);
+    nclt->WriteGroundTruth(simulator.GroundTruthAtImuRate());
+    summary.nclt_dropped_points = nclt->dropped_points();
   }
   writer.Finish(MakeManifest(simulator, options, summary.points));
   summary.frames = simulator.NumFrames();

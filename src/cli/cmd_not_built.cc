@@ -30,15 +30,6 @@ void AddNotBuilt(CLI::App& app, Context& ctx, const std::string& name, const std
 
 }  // namespace
 
-void AddRunCommand(CLI::App& app, Context& ctx) {
-  AddNotBuilt(app, ctx, "run", "map a recorded sequence into a results folder",
-              "needs LIO odometry, PGFF weighting and loop closure: issues 4, 5, 6");
-}
-
-void AddInspectCommand(CLI::App& app, Context& ctx) {
-  AddNotBuilt(app, ctx, "inspect", "show what a loader sees in an input", "the data loaders are issue 7");
-}
-
 void AddRenderCommand(CLI::App& app, Context& ctx) {
   AddNotBuilt(app, ctx, "render", "render one figure of a results folder", "headless rendering is issue 8");
 }

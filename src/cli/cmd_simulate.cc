@@ -1,5 +1,6 @@
 // `pgff simulate`: writes a simulated sequence in the sim format (data_loaders/.../sim_format.h) and,
-// with --export kitti, also in the KITTI odometry layout (kitti_export.h).
+// with --export kitti|nclt, also in the KITTI odometry layout (kitti_export.h) or the NCLT one
+// (nclt_export.h; the rig then gets NCLT's IMU-LiDAR extrinsic, since NCLT files carry none).
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -9,6 +10,8 @@
 #include "pgff/app/progress.h"
 #include "pgff/common/error.h"
 #include "pgff/common/version.h"
+#include "pgff/lie/so3.h"
+#include "pgff/loaders/nclt.h"
 #include "pgff/loaders/sim_writer.h"
 #include "pgff/sim/sequence.h"
 
@@ -29,7 +32,10 @@ void RunSimulate(const SimulateOptions& options, Context& ctx) {
   params.noise = !options.no_noise;
   params.motion = options.trajectory;
   if (options.export_format == "nclt") {
-    throw InputError("--export nclt is not built yet (it comes with the NCLT loader, issue 7); use --export kitti");
+    const Eigen::Isometry3d T = loaders::NcltImuLidar();
+    params.t_imu_lidar_m = T.translation();
+    params.rpy_imu_lidar_deg = lie::RollPitchYawFromRotation(T.linear()) * 180.0 / M_PI;
+    if (!ctx.quiet) fmt::print(stderr, "pgff simulate: --export nclt uses NCLT's IMU-LiDAR extrinsic\n");
   }
   const std::filesystem::path dir(options.out);
   sim::SequenceSimulator simulator(params);
@@ -38,10 +44,15 @@ void RunSimulate(const SimulateOptions& options, Context& ctx) {
   ProgressReporter progress("simulate", simulator.NumFrames(), progress_options);
   loaders::SimWriteOptions write_options;
   write_options.export_kitti = options.export_format == "kitti";
+  write_options.export_nclt = options.export_format == "nclt";
   write_options.generator = fmt::format("pgff {}", VersionString());
   const loaders::SimWriteSummary summary =
       loaders::WriteSimulation(simulator, dir, write_options, [&progress](std::size_t done) { progress.Update(done); });
   progress.Finish();
+  if (summary.nclt_dropped_points > 0) {
+    fmt::print(stderr, "pgff simulate: {} points outside NCLT's encodable range [-100, 227.675] m were left out of "
+                       "the NCLT export\n", summary.nclt_dropped_points);
+  }
   fmt::print("pgff simulate: {} frames ({:.1f} s, {} points, {:.0f} m path) of world '{}' written to {}\n",
              summary.frames, summary.frames / simulator.lidar_model().scan_rate_hz, summary.points,
              summary.path_length_m, params.world, dir.string());
@@ -67,7 +78,7 @@ void AddSimulateCommand(CLI::App& app, Context& ctx) {
   sub->add_option("--threads", p.lidar.threads, "ray casting threads (output does not depend on it)")
       ->capture_default_str();
   sub->add_flag("--no-noise", options->no_noise, "exact LiDAR ranges and a perfect IMU");
-  sub->add_option("--export", options->export_format, "also write the KITTI layout (kitti) in OUT/kitti")
+  sub->add_option("--export", options->export_format, "also write the KITTI layout in OUT/kitti or the NCLT one in OUT/nclt")
       ->check(CLI::IsMember({"kitti", "nclt"}));
   sub->add_option("--out", options->out, "output folder")->required();
   sub->callback([options, &ctx] { RunSimulate(*options, ctx); });

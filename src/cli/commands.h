@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 namespace pgff::cli {
 
@@ -12,6 +13,7 @@ struct Context {
   bool quiet = false;
   bool verbose = false;
   int exit_code = 0;
+  std::vector<std::string> argv;  ///< the command line, for run manifests
 };
 
 void AddRunCommand(CLI::App& app, Context& ctx);

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   CLI::App app{"pgff: offline LiDAR-inertial mapping with Particle-Guided Feature Fusion", "pgff"};
   app.set_version_flag("--version", fmt::format("pgff {}", pgff::VersionString()));
   pgff::cli::Context ctx;
+  ctx.argv.assign(argv, argv + argc);
   app.add_flag("-q,--quiet", ctx.quiet, "no progress output");
   app.add_flag("-v,--verbose", ctx.verbose, "more log output");
   app.require_subcommand(1);

@@ -24,7 +24,8 @@ ValidationErrors LidarSimParams::Validate() const {
 
 Eigen::Vector3f BeamDirectionLidar(const LidarModel& model, int ring, int firing) {
   const double offset_deg = model.azimuth_offset_deg.empty() ? 0.0 : model.azimuth_offset_deg[ring];
-  const double azimuth = M_PI - 2.0 * M_PI * firing / model.firings_per_revolution + offset_deg * M_PI / 180.0;
+  const double azimuth =
+      M_PI - 2.0 * M_PI * firing / model.firings_per_revolution + offset_deg * M_PI / 180.0;
   const double elevation = model.elevation_deg[ring] * M_PI / 180.0;
   return Eigen::Vector3f(static_cast<float>(std::cos(elevation) * std::cos(azimuth)),
                          static_cast<float>(std::cos(elevation) * std::sin(azimuth)),
@@ -52,8 +53,8 @@ double DetectionProbability(const LidarModel& model, const LidarSimParams& param
 
 // Casts all rings of one firing from the LiDAR pose at the firing time.
 void SimulateFiring(const RayCaster& caster, const World& world, const LidarModel& model,
-                    const LidarSimParams& params, const Eigen::Isometry3f& T_world_lidar, int firing, Rng& rng,
-                    Return* out) {
+                    const LidarSimParams& params, const Eigen::Isometry3f& T_world_lidar, int firing,
+                    Rng& rng, Return* out) {
   const Eigen::Vector3f origin = T_world_lidar.translation();
   for (int ring = 0; ring < model.NumRings(); ++ring) {
     const Eigen::Vector3f dir_lidar = BeamDirectionLidar(model, ring, firing);
@@ -124,7 +125,8 @@ Scan SimulateScan(RayCaster& caster, const ContinuousTrajectory& trajectory, con
     arena.execute([&] {
       tbb::parallel_for(begin, end, [&](int k) {
         const double t = request.start_time_s + firing_period_s * k;
-        const Eigen::Isometry3f T_world_lidar = (trajectory.Evaluate(t).T_world_body() * T_imu_lidar).cast<float>();
+        const Eigen::Isometry3f T_world_lidar =
+            (trajectory.Evaluate(t).T_world_body() * T_imu_lidar).cast<float>();
         Rng rng = base.Split(static_cast<std::uint64_t>(k));
         SimulateFiring(caster, caster.world(), model, params, T_world_lidar, k, rng,
                        &returns[static_cast<std::size_t>(k) * rings]);

@@ -18,15 +18,13 @@ void ThrowOnDeviceError(void*, RTCError code, const char* message) {
 
 RTCGeometry MakeTriangleGeometry(RTCDevice device, const TriangleMesh& mesh) {
   RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                               RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                               mesh.vertices.size()));
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     std::memcpy(vertices + 3 * i, mesh.vertices[i].data(), 3 * sizeof(float));
   }
-  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0,
-                                                                 RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-                                                                 mesh.triangles.size()));
+  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
     for (int k = 0; k < 3; ++k) indices[3 * i + k] = static_cast<unsigned>(mesh.triangles[i][k]);
   }
@@ -40,7 +38,7 @@ struct RayCaster::Impl {
   const World& world;
   RTCDevice device = nullptr;
   RTCScene static_scene = nullptr;
-  RTCScene dynamic_scene = nullptr;           ///< instances of the object scenes
+  RTCScene dynamic_scene = nullptr;  ///< instances of the object scenes
   std::vector<RTCScene> object_scenes;
   std::vector<RTCGeometry> instances;
   std::vector<Eigen::Matrix3f> R_world_object;  ///< current rotation of each instance (normals)
@@ -83,11 +81,15 @@ struct RayCaster::Impl {
   }
 };
 
-RayCaster::RayCaster(const World& world) : impl_(std::make_unique<Impl>(world)) { SetTime(0.0); }
+RayCaster::RayCaster(const World& world) : impl_(std::make_unique<Impl>(world)) {
+  SetTime(0.0);
+}
 
 RayCaster::~RayCaster() = default;
 
-const World& RayCaster::world() const { return impl_->world; }
+const World& RayCaster::world() const {
+  return impl_->world;
+}
 
 void RayCaster::SetTime(double t_s) {
   if (impl_->instances.empty()) return;

@@ -64,7 +64,8 @@ SequenceSimulator::SequenceSimulator(const SimulationParams& params) : params_(p
       SplineTrajectory::FromRoute(world_.route, MotionParams(params_), motion_rng, &timing_));
   double end_s = trajectory_->EndTime();
   if (params_.duration_s > 0.0) end_s = std::min(end_s, trajectory_->StartTime() + params_.duration_s);
-  num_frames_ = static_cast<std::size_t>(std::floor((end_s - trajectory_->StartTime()) * model_.scan_rate_hz + 1e-9));
+  num_frames_ =
+      static_cast<std::size_t>(std::floor((end_s - trajectory_->StartTime()) * model_.scan_rate_hz + 1e-9));
   Rng imu_rng = root.Split(kImuStream);
   imu_ = SynthesizeImu(*trajectory_, imu_preset_, params_.imu_rate_hz, trajectory_->StartTime(),
                        ScanStartTime(num_frames_), params_.start_stamp_ns, imu_rng);
@@ -121,7 +122,8 @@ std::vector<SequenceSimulator::FrameSegment> SequenceSimulator::SegmentsAsFrames
   // Along-route distance of each waypoint, then its time, then the frame that contains that time.
   std::vector<double> distance_m(world_.route.size(), 0.0);
   for (std::size_t k = 1; k < world_.route.size(); ++k) {
-    distance_m[k] = distance_m[k - 1] + (world_.route[k].position_world - world_.route[k - 1].position_world).norm();
+    distance_m[k] =
+        distance_m[k - 1] + (world_.route[k].position_world - world_.route[k - 1].position_world).norm();
   }
   auto frame_at_distance = [&](double d) {
     const auto it = std::lower_bound(distance_m.begin(), distance_m.end(), d);

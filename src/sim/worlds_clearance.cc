@@ -32,6 +32,12 @@ bool Footprint::Overlaps(const Footprint& other, double gap_m) const {
          (other.min_xy.array() - gap_m < max_xy.array()).all();
 }
 
+namespace {
+
+constexpr double kRouteCellM = 5.0;
+
+}  // namespace
+
 RouteXy::RouteXy(const std::vector<RouteWaypoint>& route, double step_m) : step_m_(step_m) {
   PGFF_CHECK(!route.empty() && step_m > 0.0, "RouteXy needs a route");
   samples_.push_back(route.front().position_world.head<2>());
@@ -40,20 +46,40 @@ RouteXy::RouteXy(const std::vector<RouteWaypoint>& route, double step_m) : step_
     const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step_m)));
     for (int j = 1; j <= steps; ++j) samples_.push_back(a + (b - a) * (double(j) / steps));
   }
+  extent_ = {samples_.front(), samples_.front()};
+  for (const Eigen::Vector2d& p : samples_)
+    extent_ = {extent_.min_xy.cwiseMin(p), extent_.max_xy.cwiseMax(p)};
+  num_x_ = static_cast<int>(extent_.Size().x() / kRouteCellM) + 1;
+  num_y_ = static_cast<int>(extent_.Size().y() / kRouteCellM) + 1;
+  cells_.resize(static_cast<std::size_t>(num_x_) * num_y_);
+  for (std::size_t k = 0; k < samples_.size(); ++k) {
+    const Eigen::Vector2d g = (samples_[k] - extent_.min_xy) / kRouteCellM;
+    cells_[static_cast<std::size_t>(g.y()) * num_x_ + static_cast<std::size_t>(g.x())].push_back(
+        static_cast<int>(k));
+  }
 }
 
 // Samples are at most step_m apart, so the true polyline distance is at most step_m / 2 smaller; the
 // result is reduced by that to stay conservative.
-double RouteXy::DistanceTo(const Footprint& f) const {
-  double best = std::numeric_limits<double>::infinity();
-  for (const Eigen::Vector2d& p : samples_) best = std::min(best, f.DistanceTo(p));
-  return std::max(0.0, best - 0.5 * step_m_);
-}
-
-double RouteXy::DistanceTo(const Eigen::Vector2d& p) const {
-  double best = std::numeric_limits<double>::infinity();
-  for (const Eigen::Vector2d& q : samples_) best = std::min(best, (q - p).norm());
-  return std::max(0.0, best - 0.5 * step_m_);
+double RouteXy::DistanceTo(const Footprint& f, double max_m) const {
+  const double reach = max_m + step_m_;
+  const Footprint query = f.Grown(reach);
+  if (!query.Overlaps(extent_, 0.0)) return max_m;
+  const auto cell = [&](double v, double lo, int n) {
+    return std::clamp(static_cast<int>(std::floor((v - lo) / kRouteCellM)), 0, n - 1);
+  };
+  const int i0 = cell(query.min_xy.x(), extent_.min_xy.x(), num_x_),
+            i1 = cell(query.max_xy.x(), extent_.min_xy.x(), num_x_);
+  const int j0 = cell(query.min_xy.y(), extent_.min_xy.y(), num_y_),
+            j1 = cell(query.max_xy.y(), extent_.min_xy.y(), num_y_);
+  double best = reach;
+  for (int j = j0; j <= j1; ++j) {
+    for (int i = i0; i <= i1; ++i) {
+      for (int k : cells_[static_cast<std::size_t>(j) * num_x_ + i])
+        best = std::min(best, f.DistanceTo(samples_[k]));
+    }
+  }
+  return std::min(max_m, std::max(0.0, best - 0.5 * step_m_));
 }
 
 MeshClearance::MeshClearance(const TriangleMesh& mesh, double cell_m) : mesh_(mesh), cell_m_(cell_m) {

@@ -39,7 +39,9 @@ std::vector<double> DrawLegLengths(const WorldParams& params, const CorridorRequ
   const double degenerate = params.degenerate_length_m * rng.Uniform(1.0, 1.2) + 2.0 * half_width_m + 1.0;
   std::vector<double> lengths;
   double total = degenerate;
-  while (total < request.min_centerline_m || lengths.size() < 2 ||
+  // Each rounded 90-degree turn (radius = half width) is (2 - pi / 2) r shorter than its two straight halves.
+  const auto route_length = [&] { return total - 0.43 * half_width_m * static_cast<double>(lengths.size()); };
+  while (route_length() < request.min_centerline_m || lengths.size() < 2 ||
          (request.monotone_x && lengths.size() % 2 != 0)) {
     lengths.push_back(rng.Uniform(kMinFeaturedLegM, kMaxFeaturedLegM));
     total += lengths.back();
@@ -96,11 +98,13 @@ CorridorLayout MakeCorridorLayout(const WorldParams& params, const CorridorReque
   DrawFeatures(c, rng);
   std::size_t degenerate = 0;
   const std::vector<double> lengths = DrawLegLengths(params, request, c.HalfWidth(), rng, &degenerate);
-  // Walls of non-adjacent legs stay at least 1.5 m apart.
-  for (int attempt = 0; attempt < 200 && c.centerline_xy.empty(); ++attempt) {
+  // Walls of non-adjacent legs stay at least 1.5 m apart. Free turns can coil into themselves on long
+  // corridors; the monotone layout (which still has L, S and U shapes) never does, so it is the fallback.
+  for (int attempt = 0; attempt < 100 && c.centerline_xy.empty(); ++attempt) {
     c.centerline_xy = TryLayOut(lengths, request.monotone_x, c.width_m + 1.5, rng);
   }
-  PGFF_CHECK(!c.centerline_xy.empty(), "no self-avoiding corridor layout found for {} legs", lengths.size());
+  if (c.centerline_xy.empty()) c.centerline_xy = TryLayOut(lengths, true, c.width_m + 1.5, rng);
+  PGFF_CHECK(!c.centerline_xy.empty(), "monotone corridor layout of {} legs overlaps itself", lengths.size());
   for (std::size_t i = 0; i < lengths.size(); ++i) {
     CorridorLegStyle style;
     if (i != degenerate) {
@@ -236,8 +240,7 @@ World BuildCorridorWorld(const WorldParams& params, Rng& rng) {
       params.route_length_m > 0.0 ? params.route_length_m : DefaultRouteLength("corridor");
   constexpr double kEndInsetM = 2.0;  // route ends this far from the end walls
   internal::CorridorRequest request;
-  // Rounded turns shorten the route by under 1 m each; the margin covers them.
-  request.min_centerline_m = length_m + 2.0 * kEndInsetM + 12.0;
+  request.min_centerline_m = length_m + 2.0 * kEndInsetM + 1.0;
   const internal::CorridorLayout layout = internal::MakeCorridorLayout(params, request, streams.layout);
 
   World world;

@@ -100,16 +100,22 @@ struct Footprint {
   bool Overlaps(const Footprint& other, double gap_m) const;
 };
 
-/// Horizontal distance to a route, from its polyline sampled every step_m.
+/// Horizontal distance to a route, from its polyline sampled every step_m and bucketed on a grid.
 class RouteXy {
  public:
   RouteXy(const std::vector<RouteWaypoint>& route, double step_m);
-  double DistanceTo(const Footprint& f) const;
-  double DistanceTo(const Eigen::Vector2d& p) const;
+  /// Distance to the route (0 where it crosses f), or max_m if the route is farther.
+  double DistanceTo(const Footprint& f, double max_m) const;
+  double DistanceTo(const Eigen::Vector2d& p, double max_m) const {
+    return DistanceTo(Footprint{p, p}, max_m);
+  }
 
  private:
   std::vector<Eigen::Vector2d> samples_;
   double step_m_;
+  Footprint extent_;
+  int num_x_ = 0, num_y_ = 0;
+  std::vector<std::vector<int>> cells_;  // sample indices per cell
 };
 
 /// Distance from a point to a mesh, with the triangles bucketed on a ground-plane grid.
@@ -261,7 +267,7 @@ struct CorridorLayout {
 };
 
 struct CorridorRequest {
-  double min_centerline_m = 150.0;  ///< total centre-line length at least this
+  double min_centerline_m = 150.0;  ///< centre line at least this long once its turns are rounded
   bool monotone_x = false;          ///< every leg goes +x or +-y, first and last +x (enter west, leave east)
 };
 

@@ -14,13 +14,18 @@ constexpr double kRouteClearanceM = 1.5;
 constexpr double kFloorZ = 0.0;
 constexpr double kGroundBelowFloorM = 0.02;  // a threshold step, so floor and ground never coincide
 
+constexpr double kOpenCornerRadiusM = 3.0;
+
 // A polyline from `from` that goes first_m along main_dir, then alternates perpendicular and main_dir legs
-// until it is length_m long. Monotone along main_dir, so it never crosses itself.
+// until, with its turns rounded, it is length_m long. Monotone along main_dir, so it never crosses itself.
 std::vector<Eigen::Vector2d> Staircase(const Eigen::Vector2d& from, const Eigen::Vector2d& main_dir,
                                        double first_m, double length_m, Rng& rng) {
   std::vector<Eigen::Vector2d> pts = {from, from + main_dir * first_m};
   double total = first_m;
-  for (bool along = false; total < length_m; along = !along) {
+  const auto rounded = [&] {
+    return total - 0.43 * kOpenCornerRadiusM * static_cast<double>(pts.size() - 1);
+  };
+  for (bool along = false; rounded() < length_m; along = !along) {
     const Eigen::Vector2d side =
         Eigen::Vector2d(-main_dir.y(), main_dir.x()) * (rng.Uniform() < 0.5 ? 1.0 : -1.0);
     const double leg = along ? rng.Uniform(15.0, 30.0) : rng.Uniform(12.0, 30.0);
@@ -96,9 +101,9 @@ void FurnishOpenGround(const Footprint& area, const Footprint& building, Outdoor
 RoutePlan MixedRoutePlan(const CorridorLayout& corridor, const WorldParams& params, double length_m,
                          Rng& rng) {
   // Open stretches on both sides make up the rest of the length (rounded corners cost a little).
-  double centerline_m = 0.0;
-  for (std::size_t i = 0; i < corridor.legs.size(); ++i) centerline_m += corridor.LegLength(i);
-  const double open_m = std::max(50.0, 0.5 * (length_m - centerline_m) + 10.0);
+  double corridor_m = -0.43 * corridor.HalfWidth() * static_cast<double>(corridor.legs.size() - 1);
+  for (std::size_t i = 0; i < corridor.legs.size(); ++i) corridor_m += corridor.LegLength(i);
+  const double open_m = std::max(50.0, 0.5 * (length_m - corridor_m) + 5.0);
   std::vector<Eigen::Vector2d> west = Staircase(corridor.centerline_xy.front(), -Eigen::Vector2d::UnitX(),
                                                 rng.Uniform(12.0, 20.0), open_m, rng);
   std::reverse(west.begin(), west.end());
@@ -106,9 +111,9 @@ RoutePlan MixedRoutePlan(const CorridorLayout& corridor, const WorldParams& para
                                                       rng.Uniform(12.0, 20.0), open_m, rng);
   const double open_speed = params.outdoor_speed_mps;  // mixed is walked: a vehicle cannot use the corridor
   RoutePlan plan(west.front());
-  for (std::size_t k = 1; k < west.size(); ++k) plan.LineTo(west[k], open_speed, "open", 3.0);
+  for (std::size_t k = 1; k < west.size(); ++k) plan.LineTo(west[k], open_speed, "open", kOpenCornerRadiusM);
   AppendCorridorRoute(corridor, params.walking_speed_mps, 0.0, plan);
-  for (std::size_t k = 1; k < east.size(); ++k) plan.LineTo(east[k], open_speed, "open", 3.0);
+  for (std::size_t k = 1; k < east.size(); ++k) plan.LineTo(east[k], open_speed, "open", kOpenCornerRadiusM);
   return plan;
 }
 
@@ -134,7 +139,7 @@ void AddMixedGround(const HeightGrid& ground, const Footprint& building, const s
         for (const Footprint& f : paved) {
           if (f.Contains(xy)) return kMatAsphalt;
         }
-        return path.DistanceTo(xy) < 2.0 ? kMatConcrete : kMatGrass;  // paved footpaths along the route
+        return path.DistanceTo(xy, 2.0) < 2.0 ? kMatConcrete : kMatGrass;  // paved footpaths along the route
       },
       [&](const Eigen::Vector2d& xy) { return inside.Contains(xy); });
 }

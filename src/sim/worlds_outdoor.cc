@@ -169,7 +169,7 @@ bool OutdoorPlacer::Fits(const Footprint& f, Layer layer, double gap_m) const {
     const bool both_crowns = layer == Layer::kCanopy && o.layer == Layer::kCanopy;
     if (!passes_over && !both_crowns && f.Overlaps(o.footprint, gap_m)) return false;
   }
-  return route_.DistanceTo(f) >= route_clearance_m_;
+  return route_.DistanceTo(f, route_clearance_m_) >= route_clearance_m_;
 }
 
 void OutdoorPlacer::Append(const TriangleMesh& part, const Eigen::Vector2d& xy) {

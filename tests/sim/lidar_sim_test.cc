@@ -1,11 +1,11 @@
 #include "pgff/sim/lidar_sim.h"
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <regex>
 
 #include "pgff/sim/raycaster.h"
@@ -20,7 +20,8 @@ void AddRoom(TriangleMesh& mesh, const Eigen::Vector3f& lo, const Eigen::Vector3
   for (int i = 0; i < 8; ++i) {
     mesh.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
   }
-  const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+  const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
+                           {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
   for (const auto& f : faces) {
     mesh.triangles.emplace_back(base + f[0], base + f[1], base + f[2]);
     mesh.triangles.emplace_back(base + f[0], base + f[2], base + f[3]);
@@ -76,12 +77,14 @@ std::vector<double> ReadVeloviewElevations(const std::filesystem::path& xml, int
 
 TEST(LidarModelTest, VelodyneBeamTablesMatchTheCalibrationFiles) {
   PGFF_REQUIRE_SHARED_DATA(dir, "pcap/velodyne");
-  for (const auto& [name, file, lasers] : {std::tuple{"hdl32", "HDL-32.xml", 32}, {"vlp16", "VLP-16.xml", 16}}) {
+  for (const auto& [name, file, lasers] :
+       {std::tuple{"hdl32", "HDL-32.xml", 32}, {"vlp16", "VLP-16.xml", 16}}) {
     const LidarModel model = LidarModelByName(name);
     const std::vector<double> expected = ReadVeloviewElevations(dir / file, lasers);
     ASSERT_EQ(model.NumRings(), lasers);
     ASSERT_EQ(expected.size(), static_cast<std::size_t>(lasers));
-    for (int i = 0; i < lasers; ++i) EXPECT_NEAR(model.elevation_deg[i], expected[i], 0.01) << name << " ring " << i;
+    for (int i = 0; i < lasers; ++i)
+      EXPECT_NEAR(model.elevation_deg[i], expected[i], 0.01) << name << " ring " << i;
   }
 }
 
@@ -112,7 +115,8 @@ TEST(LidarModelTest, PointsPerRevolutionMatchDatasheetRates) {
   const LidarModel hdl64 = LidarModelByName("hdl64");
   EXPECT_NEAR(hdl64.elevation_deg.front(), -24.33, 1e-9);
   EXPECT_NEAR(hdl64.elevation_deg.back(), 2.0, 1e-9);
-  for (const std::string& name : LidarModelNames()) EXPECT_TRUE(LidarModelByName(name).Validate().empty()) << name;
+  for (const std::string& name : LidarModelNames())
+    EXPECT_TRUE(LidarModelByName(name).Validate().empty()) << name;
 }
 
 TEST(RayCasterTest, HitsTheWallAtTheExactRangeWithANormalFacingTheRay) {
@@ -142,7 +146,7 @@ TEST(RayCasterTest, MovingObjectsAreCastAtTheirPoseAtTheGivenTime) {
   EXPECT_NEAR(hit.range_m, 4.75f, 1e-3);  // the object's face is 0.25 m before its centre
   EXPECT_EQ(hit.material, 1);
   EXPECT_NEAR(std::abs(hit.normal_world.x()), 1.0f, 1e-4);
-  caster.SetTime(3.0);                    // 3 m further along y: the ray now reaches the wall
+  caster.SetTime(3.0);  // 3 m further along y: the ray now reaches the wall
   hit = caster.CastOne(origin, dir, 0.1f, 100.f);
   EXPECT_FALSE(hit.dynamic);
   EXPECT_NEAR(hit.range_m, 10.0f, 1e-3);
@@ -160,7 +164,8 @@ TEST(LidarSimTest, NoiseFreePointsLieOnTheMeshAtTheirCapturePose) {
   request.T_imu_lidar.translation() = Eigen::Vector3d(0.1, 0, 0.2);
   const Scan scan = SimulateScan(caster, trajectory, model, params, request);
   ASSERT_EQ(scan.CheckConsistent(), "");
-  EXPECT_EQ(scan.Size(), static_cast<std::size_t>(model.PointsPerRevolution()));  // closed room: every ray hits
+  EXPECT_EQ(scan.Size(),
+            static_cast<std::size_t>(model.PointsPerRevolution()));  // closed room: every ray hits
   float worst = 0.f;
   for (std::size_t i = 0; i < scan.Size(); ++i) {
     const double t = request.start_time_s + scan.time_offset_s[i];
@@ -204,7 +209,8 @@ TEST(LidarSimTest, DarkFarAndGrazingSurfacesDropOut) {
   const Scan a = SimulateScan(bright_caster, still, model, LidarSimParams{}, ScanRequest{});
   const Scan b = SimulateScan(dark_caster, still, model, LidarSimParams{}, ScanRequest{});
   auto count_far = [](const Scan& s) {
-    return std::count_if(s.points_lidar.begin(), s.points_lidar.end(), [](const auto& p) { return p.norm() > 70.f; });
+    return std::count_if(s.points_lidar.begin(), s.points_lidar.end(),
+                         [](const auto& p) { return p.norm() > 70.f; });
   };
   // The far wall subtends ~6.7 x 2 deg: ~2 rings x 40 firings. Bright (q = 2.3 at 85 m): most detected;
   // dark (q = 0.2): p ~ 1e-3.
@@ -246,7 +252,8 @@ TEST(LidarSimTest, DeterministicForASeedWhateverTheThreadCount) {
   EXPECT_TRUE(std::equal(a.points_lidar.begin(), a.points_lidar.end(), b.points_lidar.begin()));
   EXPECT_EQ(a.intensity, b.intensity);
   EXPECT_EQ(a.ring, b.ring);
-  EXPECT_FALSE(a.Size() == c.Size() && std::equal(a.points_lidar.begin(), a.points_lidar.end(), c.points_lidar.begin()));
+  EXPECT_FALSE(a.Size() == c.Size() &&
+               std::equal(a.points_lidar.begin(), a.points_lidar.end(), c.points_lidar.begin()));
 }
 
 }  // namespace

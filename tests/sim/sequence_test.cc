@@ -27,8 +27,10 @@ TEST(SequenceTest, NoiseFreePointsLieOnTheWorldMeshAtTheirCapturePose) {
     double worst = 0.0;
     for (std::size_t k = 0; k < scan.Size(); k += 7) {
       const double t = simulator.ScanStartTime(i) + scan.time_offset_s[k];
-      const Eigen::Isometry3d T_world_lidar = simulator.trajectory().Evaluate(t).T_world_body() * p.T_imu_lidar();
-      const Eigen::Vector3f dir_world = (T_world_lidar.linear() * scan.points_lidar[k].cast<double>().normalized()).cast<float>();
+      const Eigen::Isometry3d T_world_lidar =
+          simulator.trajectory().Evaluate(t).T_world_body() * p.T_imu_lidar();
+      const Eigen::Vector3f dir_world =
+          (T_world_lidar.linear() * scan.points_lidar[k].cast<double>().normalized()).cast<float>();
       const RayHit hit = oracle.CastOne(T_world_lidar.translation().cast<float>(), dir_world, 0.1f, 200.f);
       ASSERT_TRUE(hit.hit);
       worst = std::max(worst, std::abs(static_cast<double>(hit.range_m) - scan.points_lidar[k].norm()));

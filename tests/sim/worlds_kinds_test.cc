@@ -233,11 +233,23 @@ std::vector<std::optional<double>> Ring(const test::Built& b, const Eigen::Vecto
   return r;
 }
 
+// Share of the rays that hit something in either scan on which both scans agree within 0.3 m.
+double Agreement(const std::vector<std::optional<double>>& a, const std::vector<std::optional<double>>& b) {
+  int agree = 0, seen = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (!a[k] && !b[k]) continue;
+    ++seen;
+    agree += a[k] && b[k] && std::abs(*a[k] - *b[k]) < 0.3;
+  }
+  return seen > 0 ? static_cast<double>(agree) / seen : 0.0;
+}
+
 TEST_P(CampusTest, DistinctIntersectionsLookAlike) {
   const test::Built& b = GetWorld("campus", GetParam());
   const std::vector<Corner> corners = FindCorners(b.world.route);
   ASSERT_GE(corners.size(), 6u);
-  double best = 0.0;
+  constexpr int kRays = 72;
+  double best = 0.0, shifted = 1.0;
   int pairs = 0;
   for (std::size_t a = 0; a < corners.size(); ++a) {
     for (std::size_t c = a + 1; c < corners.size(); ++c) {
@@ -248,25 +260,33 @@ TEST_P(CampusTest, DistinctIntersectionsLookAlike) {
         continue;
       }
       ++pairs;
-      const auto rx = Ring(b, x.apex, 72, 60.0), ry = Ring(b, y.apex, 72, 60.0);
-      int agree = 0;
-      for (int k = 0; k < 72; ++k)
-        agree += (!rx[k] && !ry[k]) || (rx[k] && ry[k] && std::abs(*rx[k] - *ry[k]) < 0.3);
-      best = std::max(best, agree / 72.0);
+      const auto rx = Ring(b, x.apex, kRays, 60.0), ry = Ring(b, y.apex, kRays, 60.0);
+      ASSERT_GE(std::count_if(rx.begin(), rx.end(), [](const auto& r) { return r.has_value(); }), kRays / 3);
+      if (Agreement(rx, ry) > best) {
+        best = Agreement(rx, ry);
+        // Control: the same place seen from 6 m further along its incoming street looks different.
+        const Eigen::Vector3d along(std::cos(x.heading_in), std::sin(x.heading_in), 0.0);
+        shifted = Agreement(rx, Ring(b, x.apex - 6.0 * along, kRays, 60.0));
+      }
     }
   }
   ASSERT_GE(pairs, 1);
   // The same turn at two intersections 40 m apart: the horizontal scans nearly coincide.
   EXPECT_GE(best, 0.8);
+  EXPECT_LT(shifted, 0.5);
+  RecordProperty("aliased_agreement", std::to_string(best));
+  RecordProperty("shifted_agreement", std::to_string(shifted));
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, CampusTest, ::testing::Values(std::uint64_t{1}, std::uint64_t{2}));
 
-TEST(OpenWorldTest, VehicleModeDrivesFasterAndSlowsForTurns) {
+class VehicleModeTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(VehicleModeTest, DrivesFasterSlowsForTurnsAndKeepsClear) {
   WorldParams params;
   params.vehicle_mode = true;
   Rng rng(3);
-  const World w = BuildWorld("open", params, rng);
+  const World w = BuildWorld(GetParam(), params, rng);
   double max_speed = 0.0;
   for (const RouteWaypoint& p : w.route) max_speed = std::max(max_speed, p.speed_mps);
   EXPECT_NEAR(max_speed, params.vehicle_speed_mps, 1e-9);
@@ -277,11 +297,16 @@ TEST(OpenWorldTest, VehicleModeDrivesFasterAndSlowsForTurns) {
     }
     EXPECT_LT(apex_speed, 0.6 * params.vehicle_speed_mps);
   }
+  // Wider corners than on foot, and a roof-mounted sensor: clear of everything at 1.8 m, of anything tall
+  // by 1.5 m.
   const test::BruteMesh brute(w.mesh);
   for (const auto& [p, s] : SampleRoute(w.route, 1.0)) {
+    ASSERT_GE(brute.Distance(p + Eigen::Vector3d(0, 0, 1.8), 0.8), 0.8) << "obstacle near " << s << " m";
     ASSERT_GE(brute.Distance(p + Eigen::Vector3d(0, 0, 2.5), 1.5), 1.5) << "tall obstacle near " << s << " m";
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Outdoor, VehicleModeTest, ::testing::Values("open", "campus"));
 
 TEST(DynamicObjectTest, FollowsItsClosedPathAtSpeedFacingTheWayItGoes) {
   DynamicObject o;

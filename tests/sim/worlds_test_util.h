@@ -84,7 +84,8 @@ class BruteMesh {
 
   /// Nearest hit along a unit direction within max_range, or nullopt. Only triangles whose z-range
   /// contains the origin can be hit by a horizontal ray.
-  std::optional<double> Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double max_range) const {
+  std::optional<double> Cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                             double max_range) const {
     std::optional<double> best;
     const bool horizontal = std::abs(dir.z()) < 1e-12;
     for (const Tri& t : tris_) {

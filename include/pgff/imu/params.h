@@ -14,6 +14,14 @@ struct ImuParams {
   double init_duration_s = 0.5;               ///< static initialisation window (gravity, gyro bias)
   double max_gap_s = 0.05;                    ///< gaps longer than this are reported and counted
   double accel_scale = 1.0;                   ///< multiplies accelerometer samples (9.80665 for IMUs in g)
+  /// FAST-LIO2's habit: also scale the accelerometer by gravity_mps2 / |mean accel| of the static window.
+  bool accel_scale_from_gravity = false;
+  double init_max_accel_std_mps2 = 0.3;       ///< per-axis accel std above this: moving during init
+  double init_max_gyro_std_rad_s = 0.03;      ///< per-axis gyro std above this: moving during init
+  double init_accel_bias_std_mps2 = 0.05;     ///< prior std of b_a (unobservable at rest; sets the tilt std)
+  double init_yaw_std_rad = 1e-3;             ///< yaw is the world's gauge (yaw 0 at init); small, not 0
+  double init_position_std_m = 1e-3;          ///< position is the world's gauge (origin at init)
+  double init_velocity_std_mps = 0.01;        ///< the platform is checked to be static
 
   ValidationErrors Validate() const;
 
@@ -27,6 +35,16 @@ struct ImuParams {
     v("init_duration_s", init_duration_s, "s", "static initialisation window");
     v("max_gap_s", max_gap_s, "s", "IMU gaps longer than this are warned about and counted");
     v("accel_scale", accel_scale, "", "accelerometer scale (9.80665 if the IMU reports g)");
+    v("accel_scale_from_gravity", accel_scale_from_gravity, "",
+      "also scale accel by gravity / |mean accel| of the static window (FAST-LIO2)");
+    v("init_max_accel_std_mps2", init_max_accel_std_mps2, "m/s^2",
+      "largest per-axis accel std of a static initialisation window");
+    v("init_max_gyro_std_rad_s", init_max_gyro_std_rad_s, "rad/s",
+      "largest per-axis gyro std of a static initialisation window");
+    v("init_accel_bias_std_mps2", init_accel_bias_std_mps2, "m/s^2", "initial std of the accel bias");
+    v("init_yaw_std_rad", init_yaw_std_rad, "rad", "initial yaw std (gauge)");
+    v("init_position_std_m", init_position_std_m, "m", "initial position std (gauge)");
+    v("init_velocity_std_mps", init_velocity_std_mps, "m/s", "initial velocity std");
   }
 };
 

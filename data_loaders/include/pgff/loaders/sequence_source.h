@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "pgff/common/imu.h"
 #include "pgff/common/scan.h"
@@ -29,6 +30,14 @@ struct SequenceInfo {
   bool has_ground_truth = false;
   std::string lidar_model;                        ///< when the source says
   Eigen::Isometry3d T_imu_lidar = Eigen::Isometry3d::Identity();
+  bool extrinsic_known = false;                   ///< T_imu_lidar comes from the source (else the config's)
+  /// Where the per-point time came from and in which unit it was found ("float seconds relative to the
+  /// scan start, field 'time'", "synthesized from azimuth", ...); empty when there is none.
+  std::string point_time_note;
+  /// What the ground truth is and in which frames ("T_world_lidar from poses/00.txt, Tr^-1 T Tr").
+  std::string ground_truth_note;
+  /// Things the loader assumed or repaired that a user must know before mapping (fallback stamps, ...).
+  std::vector<std::string> warnings;
 };
 
 class SequenceSource {

@@ -1,0 +1,36 @@
+// Reading fixed-size binary records (KITTI .bin, NCLT velodyne_sync): the whole file at once, because a
+// scan is small (< 3 MB) and one read is the fastest way to get it; a size that is not a whole number of
+// records is an error naming the file and the truncated record.
+#pragma once
+
+#include <bit>
+#include <cstddef>
+#include <cstring>
+#include <filesystem>
+#include <string_view>
+#include <vector>
+
+namespace pgff::loaders {
+
+static_assert(std::endian::native == std::endian::little, "the binary formats read here are little-endian");
+
+/// The bytes of `path`; throws InputError naming the file when it cannot be read.
+std::vector<char> ReadFileBytes(const std::filesystem::path& path);
+
+/// Throws InputError "<file>: N bytes is not a multiple of the R-byte record (<layout>): record K is
+/// truncated" when `size` is not a multiple of `record_bytes`.
+void CheckWholeRecords(const std::filesystem::path& path, std::size_t size, std::size_t record_bytes,
+                       std::string_view layout);
+
+/// Writes `size` bytes to `path` (replacing it); throws RuntimeError naming the file on failure.
+void WriteFileBytes(const std::filesystem::path& path, const char* data, std::size_t size);
+
+/// A little-endian value at `p` (unaligned access is fine with memcpy).
+template <typename T>
+T LoadLittleEndian(const char* p) {
+  T value;
+  std::memcpy(&value, p, sizeof value);
+  return value;
+}
+
+}  // namespace pgff::loaders

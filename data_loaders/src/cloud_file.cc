@@ -1,0 +1,62 @@
+#include "cloud_file.h"
+
+#include <fmt/format.h>
+#include <open3d/t/geometry/PointCloud.h>
+#include <open3d/t/io/PointCloudIO.h>
+
+#include "pgff/common/error.h"
+
+namespace pgff::loaders {
+
+namespace {
+
+namespace core = open3d::core;
+
+// The usual names of each attribute, in order of preference (ecosystem.md 4.5, the per-point time zoo).
+const std::vector<std::string> kTimeNames = {"time", "t", "timestamp", "time_stamp"};
+const std::vector<std::string> kIntensityNames = {"intensity", "reflectance", "remission"};
+const std::vector<std::string> kRingNames = {"ring", "channel", "laser_id"};
+
+const core::Tensor* FindAttr(const open3d::t::geometry::PointCloud& cloud, const std::vector<std::string>& names,
+                             std::string* found = nullptr) {
+  for (const std::string& name : names) {
+    if (cloud.HasPointAttr(name)) {
+      if (found != nullptr) *found = name;
+      return &cloud.GetPointAttr(name);
+    }
+  }
+  return nullptr;
+}
+
+template <typename T>
+std::vector<T> Column(const core::Tensor& tensor, const core::Dtype& dtype) {
+  const core::Tensor flat = tensor.To(dtype).Contiguous();
+  const T* data = flat.GetDataPtr<T>();
+  return std::vector<T>(data, data + flat.GetShape(0));
+}
+
+}  // namespace
+
+CloudFile ReadCloudFile(const std::filesystem::path& path) {
+  open3d::t::geometry::PointCloud cloud;
+  open3d::io::ReadPointCloudOption option;  // keeps NaN and inf points: `pgff inspect` counts them
+  if (!open3d::t::io::ReadPointCloud(path.string(), cloud, option)) {
+    throw InputError(fmt::format("{}: Open3D could not read it as a point cloud", path.string()));
+  }
+  if (!cloud.HasPointPositions() || cloud.GetPointPositions().GetShape().size() != 2 ||
+      cloud.GetPointPositions().GetShape(1) != 3) {
+    throw InputError(fmt::format("{}: expected x y z per point, found none", path.string()));
+  }
+  CloudFile out;
+  const core::Tensor xyz = cloud.GetPointPositions().To(core::Float32).Contiguous();
+  const float* p = xyz.GetDataPtr<float>();
+  const auto n = static_cast<std::size_t>(xyz.GetShape(0));
+  out.scan.points_lidar.resize(n);
+  for (std::size_t i = 0; i < n; ++i) out.scan.points_lidar[i] = Eigen::Vector3f(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+  if (const core::Tensor* t = FindAttr(cloud, kIntensityNames)) out.scan.intensity = Column<float>(*t, core::Float32);
+  if (const core::Tensor* t = FindAttr(cloud, kRingNames)) out.scan.ring = Column<std::uint16_t>(*t, core::UInt16);
+  if (const core::Tensor* t = FindAttr(cloud, kTimeNames, &out.time_field)) out.times = Column<double>(*t, core::Float64);
+  return out;
+}
+
+}  // namespace pgff::loaders

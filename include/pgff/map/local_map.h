@@ -1,0 +1,151 @@
+// The incremental local map of the odometry (issue 4, "Local map"): a voxel hash in the style of KISS-ICP
+// with FAST-LIO2's plane fit on top, and per-voxel plane statistics for the PGFF modules (issue 5).
+//
+// Storage: voxels of voxel_size_m keyed by floor(p / voxel_size_m) in an open-addressing hash; each voxel
+// holds at most max_points_per_voxel points as float offsets from its centre (so precision does not
+// degrade far from the origin: ~1e-8 m inside a 0.5 m voxel), plus count, sum and sum of outer products of
+// those offsets, from which its mean, covariance and plane are kept up to date on every Insert.
+//
+// Determinism: the layout depends only on the sequence of Insert / RemoveFar calls (slots are reused in a
+// fixed order, the hash has no pointer keys), so queries, Points() and statistics are identical run to run.
+// Const members may be called concurrently; Insert / RemoveFar need exclusive access.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "pgff/map/params.h"
+#include "pgff/map/voxel_hash_index.h"
+
+namespace pgff {
+
+/// A plane fitted to a query's map neighbours (FAST-LIO2's esti_plane): n . p + offset = 0, |n| = 1.
+struct PlaneFit {
+  bool valid = false;
+  Eigen::Vector3d normal_world = Eigen::Vector3d::Zero();
+  double offset = 0.0;              ///< m
+  double max_abs_residual_m = 0.0;  ///< largest |n . q + offset| over the neighbours q used
+  int num_points = 0;               ///< neighbours found (the fit needs knn of them)
+};
+
+/// The plane statistics of one voxel, from the covariance of its points (eigenvalues l1 >= l2 >= l3).
+struct VoxelPlane {
+  Eigen::Vector3d mean_world = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal_world = Eigen::Vector3d::UnitZ();  ///< eigenvector of l3; sign: largest |component| > 0
+  double planarity = 0.0;    ///< (l2 - l3) / l1, in [0, 1]
+  double thickness_m = 0.0;  ///< sqrt(l3): RMS distance of the voxel's points to the plane
+  int num_points = 0;
+
+  /// Signed distance of p to the plane through mean_world (m).
+  double SignedDistance(const Eigen::Vector3d& p_world) const { return normal_world.dot(p_world - mean_world); }
+};
+
+/// The raw statistics behind a VoxelPlane: mean and (population, 1/n) covariance of the voxel's points.
+struct VoxelStatistics {
+  int num_points = 0;
+  Eigen::Vector3d mean_world = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  ///< m^2
+};
+
+class LocalMap {
+ public:
+  /// params must be valid (LocalMapParams::Validate() empty); checked.
+  explicit LocalMap(const LocalMapParams& params);
+
+  const LocalMapParams& Params() const { return params_; }
+
+  /// Inserts points (world frame) in order. A point is dropped when its voxel already holds
+  /// max_points_per_voxel points, when it is closer than min_point_spacing_m to a point of its voxel, or
+  /// when it is not finite or beyond the +-2^20-voxel coordinate range. Returns the number inserted.
+  std::size_t Insert(const std::vector<Eigen::Vector3d>& points_world);
+
+  /// Removes every voxel whose centre is farther than extent_m from the sensor (call once per frame).
+  /// Returns the number of points removed.
+  std::size_t RemoveFar(const Eigen::Vector3d& sensor_world);
+
+  /// The (up to) k nearest map points within max_distance_m of the query (inclusive), sorted by distance;
+  /// exact: voxels are visited in Chebyshev rings around the query's voxel until no unvisited voxel can
+  /// hold a closer point (27 voxels when the k-th neighbour is nearer than the query's voxel border plus one
+  /// voxel; more rings up to max_distance_m otherwise). Distances are ranked in float relative to each
+  /// voxel's centre and returned in double. Returns the count; out (and squared_distances) are replaced.
+  int KNearest(const Eigen::Vector3d& query_world, int k, double max_distance_m, std::vector<Eigen::Vector3d>& out,
+               std::vector<double>* squared_distances = nullptr) const;
+
+  /// FAST-LIO2's plane (esti_plane) from the params' knn nearest neighbours: least squares A n' = -1 over
+  /// the neighbours, n = n' / |n'|, offset = 1 / |n'|. Valid when knn neighbours lie within
+  /// max_neighbour_distance_m and every one is within plane_threshold_m of the plane. Like FAST-LIO2 it is
+  /// solved in world coordinates, so a plane through the world origin (offset ~ 0) cannot be fitted.
+  PlaneFit FitPlane(const Eigen::Vector3d& query_world, double plane_threshold_m) const;
+
+  /// FitPlane for every query, in parallel (TBB); out[i] equals FitPlane(queries[i]) whatever the threads.
+  std::vector<PlaneFit> FitPlanes(const std::vector<Eigen::Vector3d>& queries_world, double plane_threshold_m) const;
+
+  /// O(1): the plane of the voxel containing p, or nullopt when that voxel is empty or has < 3 points.
+  /// Planarity is not checked: the caller decides what is planar enough.
+  std::optional<VoxelPlane> PlaneAt(const Eigen::Vector3d& p_world) const;
+
+  /// O(1): mean and covariance of the voxel containing p, or nullopt when it is empty.
+  std::optional<VoxelStatistics> StatisticsAt(const Eigen::Vector3d& p_world) const;
+
+  /// floor(p / voxel_size_m): the voxel p falls in (p finite).
+  Eigen::Vector3i VoxelIndexOf(const Eigen::Vector3d& p_world) const;
+  Eigen::Vector3d VoxelCentre(const Eigen::Vector3i& voxel) const {
+    return (voxel.cast<double>().array() + 0.5).matrix() * params_.voxel_size_m;
+  }
+
+  std::size_t NumPoints() const { return num_points_; }
+  std::size_t NumVoxels() const { return index_.Size(); }
+  bool Empty() const { return num_points_ == 0; }
+
+  /// All points, voxel by voxel in slot order, each voxel's points in insertion order (export, tests).
+  std::vector<Eigen::Vector3d> Points() const;
+
+  void Clear();
+
+ private:
+  struct Voxel {
+    Eigen::Vector3i index = Eigen::Vector3i::Zero();
+    int num_points = 0;  // 0: the slot is free
+    bool plane_dirty = false;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();          // of the stored offsets from the centre
+    Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();    // of offset * offset^T
+    VoxelPlane plane;                                       // valid when num_points >= 3
+  };
+  struct Neighbour {
+    float squared_distance;
+    std::uint32_t slot;
+    std::uint32_t point;
+  };
+  class Neighbours;  // bounded sorted list of the best candidates (local_map_search.cc)
+
+  std::uint32_t FindSlot(const Eigen::Vector3i& voxel) const;
+  std::uint32_t NewSlot(const Eigen::Vector3i& voxel);
+  bool TryInsertPoint(const Eigen::Vector3d& p_world, std::vector<std::uint32_t>& touched);
+  void UpdatePlane(Voxel& voxel) const;
+  const float* Offsets(std::uint32_t slot) const { return offsets_.data() + std::size_t{slot} * block_floats_; }
+  float* Offsets(std::uint32_t slot) { return offsets_.data() + std::size_t{slot} * block_floats_; }
+  Eigen::Vector3d PointOf(std::uint32_t slot, std::uint32_t point) const;
+
+  /// k-NN into best (capacity k); returns the count. Defined in local_map_search.cc.
+  int Search(const Eigen::Vector3d& query_world, double max_distance_m, Neighbours& best) const;
+  void ScanVoxel(std::uint32_t slot, const Eigen::Vector3d& query_world, Neighbours& best) const;
+  void ScanShell(int ring, const Eigen::Vector3i& centre, const Eigen::Vector3d& query_world,
+                 const Eigen::Vector3d& local, Neighbours& best) const;
+  void ScanAllVoxels(const Eigen::Vector3d& query_world, Neighbours& best) const;
+  int SortedResult(const Eigen::Vector3d& query_world, double max_distance_m, const Neighbours& best,
+                   std::vector<Eigen::Vector3d>& out, std::vector<double>* squared_distances) const;
+
+  LocalMapParams params_;
+  double inv_voxel_size_ = 0.0;
+  std::size_t block_floats_ = 0;  // per voxel: x[cap], y[cap], z[cap]
+  VoxelHashIndex index_;
+  std::vector<Voxel> voxels_;
+  std::vector<float> offsets_;
+  std::vector<std::uint32_t> free_slots_;
+  std::size_t num_points_ = 0;
+};
+
+}  // namespace pgff

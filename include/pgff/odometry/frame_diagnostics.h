@@ -1,0 +1,47 @@
+// What the estimator did on one frame (DESIGN.md 1.5): one row of frames.csv.
+#pragma once
+
+#include <cstddef>
+#include <limits>
+
+#include "pgff/common/time.h"
+
+namespace pgff {
+
+struct ModuleTimesMs {
+  double imu = 0.0;         ///< propagation + deskew
+  double preprocess = 0.0;  ///< range filter + downsampling
+  double weights = 0.0;     ///< PGFF surprise + consensus (0 for uniform / gnc)
+  double update = 0.0;      ///< IEKF iterations
+  double map = 0.0;         ///< map insertion + removal
+  double total = 0.0;
+};
+
+struct FrameDiagnostics {
+  static constexpr double kNotApplicable = std::numeric_limits<double>::quiet_NaN();
+
+  std::size_t index = 0;
+  TimeNs stamp_ns = 0;              ///< scan end: the pose's stamp
+  std::size_t points_in = 0;        ///< raw points of the scan
+  std::size_t points_used = 0;      ///< points given to the update (after filtering and downsampling)
+  int correspondences = 0;          ///< points with a plane in the last iteration
+  int iterations = 0;
+  bool converged = false;
+  double condition_number = kNotApplicable;
+  bool degenerate = false;          ///< update skipped or badly conditioned
+  bool deskewed = false;
+  // PGFF (NaN when the method has no particles / surprise).
+  double n_eff = kNotApplicable;
+  double max_particle_weight = kNotApplicable;
+  bool resampled = false;
+  int num_particles = 0;
+  double share_evaluated = kNotApplicable;
+  double mean_surprise = kNotApplicable;
+  double mean_consensus = kNotApplicable;
+  double mean_weight = kNotApplicable;
+  ModuleTimesMs ms;
+  /// Why a frame produced no update (e.g. "imu initialisation"), empty otherwise.
+  const char* note = "";
+};
+
+}  // namespace pgff

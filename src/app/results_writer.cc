@@ -1,0 +1,60 @@
+#include "pgff/app/results_writer.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "pgff/common/error.h"
+#include "pgff/eval/trajectory_io.h"
+
+namespace pgff {
+
+namespace fs = std::filesystem;
+
+const char* FramesCsvHeader() {
+  return "index,stamp_ns,points_in,points_used,correspondences,iterations,converged,condition_number,"
+         "degenerate,deskewed,n_eff,max_particle_weight,resampled,num_particles,share_evaluated,mean_surprise,"
+         "mean_consensus,mean_weight,ms_imu,ms_preprocess,ms_weights,ms_update,ms_map,ms_total,note";
+}
+
+namespace {
+
+std::string Number(double v) { return std::isnan(v) ? std::string() : fmt::format("{:.6g}", v); }
+
+std::ofstream OpenText(const fs::path& path) {
+  std::ofstream out(path);
+  if (!out) throw RuntimeError(fmt::format("{}: cannot open for writing", path.string()));
+  return out;
+}
+
+}  // namespace
+
+ResultsWriter::ResultsWriter(const fs::path& dir, const PgffConfig& config) : dir_(dir) {
+  fs::create_directories(dir_);
+  OpenText(dir_ / "config_resolved.yaml") << DumpConfigYaml(config);
+  frames_csv_ = OpenText(dir_ / "frames.csv");
+  frames_csv_ << FramesCsvHeader() << '\n';
+}
+
+void ResultsWriter::WriteFrame(const FrameDiagnostics& f) {
+  frames_csv_ << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{}\n",
+                             f.index, f.stamp_ns, f.points_in, f.points_used, f.correspondences, f.iterations,
+                             f.converged ? 1 : 0, Number(f.condition_number), f.degenerate ? 1 : 0,
+                             f.deskewed ? 1 : 0, Number(f.n_eff), Number(f.max_particle_weight),
+                             f.resampled ? 1 : 0, f.num_particles, Number(f.share_evaluated),
+                             Number(f.mean_surprise), Number(f.mean_consensus), Number(f.mean_weight), f.ms.imu,
+                             f.ms.preprocess, f.ms.weights, f.ms.update, f.ms.map, f.ms.total, f.note);
+  frames_csv_.flush();
+}
+
+void ResultsWriter::WriteTrajectories(const Trajectory& final_poses, const Trajectory& odometry_poses) {
+  eval::WriteTum(dir_ / "trajectory_tum.txt", final_poses);
+  eval::WriteKitti(dir_ / "trajectory_kitti.txt", final_poses);
+  eval::WriteTum(dir_ / "odometry_tum.txt", odometry_poses);
+}
+
+void ResultsWriter::WriteRunJson(const nlohmann::json& manifest) {
+  OpenText(dir_ / "run.json") << manifest.dump(2) << '\n';
+}
+
+}  // namespace pgff

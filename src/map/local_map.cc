@@ -1,0 +1,213 @@
+// LocalMap storage: insertion with the density bound, removal of far voxels, per-voxel statistics.
+#include "pgff/map/local_map.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "pgff/common/error.h"
+
+namespace pgff {
+
+namespace {
+
+// Below this many touched voxels the plane refresh runs inline (TBB overhead would dominate).
+constexpr std::size_t kParallelPlaneUpdateMin = 512;
+
+// Sign convention for eigenvector normals, so a plane does not flip with the eigen solver's whim.
+Eigen::Vector3d CanonicalSign(const Eigen::Vector3d& n) {
+  Eigen::Index i = 0;
+  n.cwiseAbs().maxCoeff(&i);
+  return n[i] < 0.0 ? Eigen::Vector3d(-n) : n;
+}
+
+}  // namespace
+
+LocalMap::LocalMap(const LocalMapParams& params) : params_(params) {
+  const ValidationErrors errors = params_.Validate();
+  PGFF_CHECK(errors.empty(), "invalid LocalMapParams: {}", fmt::join(errors, "; "));
+  inv_voxel_size_ = 1.0 / params_.voxel_size_m;
+  block_floats_ = 3 * static_cast<std::size_t>(params_.max_points_per_voxel);
+}
+
+void LocalMap::Clear() {
+  index_.Clear();
+  voxels_.clear();
+  offsets_.clear();
+  free_slots_.clear();
+  num_points_ = 0;
+}
+
+Eigen::Vector3i LocalMap::VoxelIndexOf(const Eigen::Vector3d& p_world) const {
+  // Clamped before the cast so a far (e.g. diverged) point gives an out-of-range index, not UB.
+  const auto axis = [this](double x) {
+    return static_cast<int>(std::clamp(std::floor(x * inv_voxel_size_), -2.0e9, 2.0e9));
+  };
+  return {axis(p_world.x()), axis(p_world.y()), axis(p_world.z())};
+}
+
+std::uint32_t LocalMap::FindSlot(const Eigen::Vector3i& voxel) const {
+  if (!VoxelHashIndex::InRange(voxel)) return VoxelHashIndex::kNotFound;
+  return index_.Find(VoxelHashIndex::Key(voxel));
+}
+
+std::uint32_t LocalMap::NewSlot(const Eigen::Vector3i& voxel) {
+  std::uint32_t slot;
+  if (!free_slots_.empty()) {
+    slot = free_slots_.back();
+    free_slots_.pop_back();
+  } else {
+    PGFF_CHECK(voxels_.size() < VoxelHashIndex::kNotFound, "local map slot count overflow");
+    slot = static_cast<std::uint32_t>(voxels_.size());
+    voxels_.emplace_back();
+    offsets_.resize(offsets_.size() + block_floats_);
+  }
+  voxels_[slot] = Voxel{};
+  voxels_[slot].index = voxel;
+  index_.Insert(VoxelHashIndex::Key(voxel), slot);
+  return slot;
+}
+
+Eigen::Vector3d LocalMap::PointOf(std::uint32_t slot, std::uint32_t point) const {
+  const float* block = Offsets(slot);
+  const std::size_t cap = block_floats_ / 3;
+  return VoxelCentre(voxels_[slot].index) +
+         Eigen::Vector3d(block[point], block[cap + point], block[2 * cap + point]);
+}
+
+bool LocalMap::TryInsertPoint(const Eigen::Vector3d& p_world, std::vector<std::uint32_t>& touched) {
+  if (!p_world.allFinite()) return false;
+  const Eigen::Vector3i voxel_index = VoxelIndexOf(p_world);
+  if (!VoxelHashIndex::InRange(voxel_index)) return false;
+  std::uint32_t slot = index_.Find(VoxelHashIndex::Key(voxel_index));
+  if (slot == VoxelHashIndex::kNotFound) slot = NewSlot(voxel_index);
+
+  Voxel& voxel = voxels_[slot];
+  const std::size_t cap = block_floats_ / 3;
+  if (voxel.num_points >= params_.max_points_per_voxel) return false;
+  const Eigen::Vector3d centre = VoxelCentre(voxel_index);
+  Eigen::Vector3f offset = (p_world - centre).cast<float>();
+  // Rounding to float may land a point just below the upper face on it; pull it back inside, so every
+  // stored point lies in its own voxel (VoxelIndexOf(Points()[i]) is the voxel holding it).
+  for (int a = 0; a < 3; ++a) {
+    while (VoxelIndexOf(centre + offset.cast<double>())[a] != voxel_index[a]) {
+      offset[a] = std::nextafter(offset[a], 0.0f);
+    }
+  }
+  float* xs = Offsets(slot);
+  float* ys = xs + cap;
+  float* zs = ys + cap;
+  const float min_spacing2 = static_cast<float>(params_.min_point_spacing_m * params_.min_point_spacing_m);
+  for (int j = 0; j < voxel.num_points; ++j) {
+    const float dx = xs[j] - offset.x(), dy = ys[j] - offset.y(), dz = zs[j] - offset.z();
+    if (dx * dx + dy * dy + dz * dz < min_spacing2) return false;
+  }
+  const int j = voxel.num_points++;
+  xs[j] = offset.x();
+  ys[j] = offset.y();
+  zs[j] = offset.z();
+  // Statistics of the stored (float) offsets, so they equal a recomputation from Points().
+  const Eigen::Vector3d stored = offset.cast<double>();
+  voxel.sum += stored;
+  voxel.sum_outer += stored * stored.transpose();
+  if (!voxel.plane_dirty) {
+    voxel.plane_dirty = true;
+    touched.push_back(slot);
+  }
+  return true;
+}
+
+std::size_t LocalMap::Insert(const std::vector<Eigen::Vector3d>& points_world) {
+  std::vector<std::uint32_t> touched;
+  std::size_t inserted = 0;
+  for (const Eigen::Vector3d& p : points_world) inserted += TryInsertPoint(p, touched) ? 1 : 0;
+  num_points_ += inserted;
+
+  // Each touched voxel's plane is refreshed once per call; voxels are independent, so the parallel loop
+  // gives the same result for any thread count.
+  const auto update = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      Voxel& voxel = voxels_[touched[i]];
+      UpdatePlane(voxel);
+      voxel.plane_dirty = false;
+    }
+  };
+  if (touched.size() < kParallelPlaneUpdateMin) {
+    update(0, touched.size());
+  } else {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, touched.size(), 128),
+                      [&](const tbb::blocked_range<std::size_t>& r) { update(r.begin(), r.end()); });
+  }
+  return inserted;
+}
+
+void LocalMap::UpdatePlane(Voxel& voxel) const {
+  VoxelPlane& plane = voxel.plane;
+  const double n = voxel.num_points;
+  const Eigen::Vector3d mean_offset = voxel.sum / n;
+  plane.num_points = voxel.num_points;
+  plane.mean_world = VoxelCentre(voxel.index) + mean_offset;
+  if (voxel.num_points < 3) return;
+  const Eigen::Matrix3d covariance = voxel.sum_outer / n - mean_offset * mean_offset.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+  solver.computeDirect(covariance);
+  const Eigen::Vector3d& l = solver.eigenvalues();  // ascending: l3, l2, l1
+  const double l3 = std::max(l[0], 0.0);
+  plane.planarity = l[2] > 0.0 ? std::clamp((l[1] - l3) / l[2], 0.0, 1.0) : 0.0;
+  plane.thickness_m = std::sqrt(l3);
+  plane.normal_world = CanonicalSign(solver.eigenvectors().col(0).normalized());
+}
+
+std::size_t LocalMap::RemoveFar(const Eigen::Vector3d& sensor_world) {
+  const double extent2 = params_.extent_m * params_.extent_m;
+  std::size_t removed = 0;
+  for (std::size_t slot = 0; slot < voxels_.size(); ++slot) {
+    Voxel& voxel = voxels_[slot];
+    if (voxel.num_points == 0) continue;
+    if ((VoxelCentre(voxel.index) - sensor_world).squaredNorm() <= extent2) continue;
+    const bool erased = index_.Erase(VoxelHashIndex::Key(voxel.index));
+    PGFF_CHECK(erased, "voxel ({}, {}, {}) missing from the hash", voxel.index.x(), voxel.index.y(),
+               voxel.index.z());
+    removed += static_cast<std::size_t>(voxel.num_points);
+    voxel.num_points = 0;
+    free_slots_.push_back(static_cast<std::uint32_t>(slot));
+  }
+  num_points_ -= removed;
+  return removed;
+}
+
+std::optional<VoxelPlane> LocalMap::PlaneAt(const Eigen::Vector3d& p_world) const {
+  if (!p_world.allFinite()) return std::nullopt;
+  const std::uint32_t slot = FindSlot(VoxelIndexOf(p_world));
+  if (slot == VoxelHashIndex::kNotFound || voxels_[slot].num_points < 3) return std::nullopt;
+  return voxels_[slot].plane;
+}
+
+std::optional<VoxelStatistics> LocalMap::StatisticsAt(const Eigen::Vector3d& p_world) const {
+  if (!p_world.allFinite()) return std::nullopt;
+  const std::uint32_t slot = FindSlot(VoxelIndexOf(p_world));
+  if (slot == VoxelHashIndex::kNotFound) return std::nullopt;
+  const Voxel& voxel = voxels_[slot];
+  const Eigen::Vector3d mean_offset = voxel.sum / voxel.num_points;
+  VoxelStatistics s;
+  s.num_points = voxel.num_points;
+  s.mean_world = VoxelCentre(voxel.index) + mean_offset;
+  s.covariance = voxel.sum_outer / voxel.num_points - mean_offset * mean_offset.transpose();
+  return s;
+}
+
+std::vector<Eigen::Vector3d> LocalMap::Points() const {
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(num_points_);
+  for (std::size_t slot = 0; slot < voxels_.size(); ++slot) {
+    for (int j = 0; j < voxels_[slot].num_points; ++j) {
+      points.push_back(PointOf(static_cast<std::uint32_t>(slot), static_cast<std::uint32_t>(j)));
+    }
+  }
+  return points;
+}
+
+}  // namespace pgff

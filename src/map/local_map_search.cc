@@ -1,0 +1,248 @@
+// LocalMap queries: exact k-NN by Chebyshev rings of voxels, FAST-LIO2's plane fit.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdlib>
+
+#include "pgff/map/local_map.h"
+
+namespace pgff {
+
+/// The best candidates so far, sorted by squared distance (insertion sort: k is small, 5 for planes).
+/// Until k are held a candidate needs d^2 <= max^2 (inclusive radius); afterwards d^2 < the worst held, so
+/// ties keep the candidate seen first and the result depends only on the visiting order.
+class LocalMap::Neighbours {
+ public:
+  Neighbours(int k, double max_distance_m) : k_(std::max(k, 0)) {
+    // Slightly generous in float; callers apply the exact radius in double to the few survivors.
+    max_squared_ = static_cast<float>(max_distance_m * max_distance_m * (1.0 + 1e-5) + 1e-6);
+    if (k_ <= kInline) {
+      data_ = inline_.data();
+    } else {
+      heap_.resize(static_cast<std::size_t>(k_));
+      data_ = heap_.data();
+    }
+  }
+  Neighbours(const Neighbours&) = delete;
+  Neighbours& operator=(const Neighbours&) = delete;
+
+  int Capacity() const { return k_; }
+  int Size() const { return n_; }
+  bool Full() const { return n_ == k_; }
+  const Neighbour& operator[](int i) const { return data_[i]; }
+  void Reset() { n_ = 0; }
+
+  bool Accepts(float squared_distance) const {
+    return Full() ? squared_distance < data_[k_ - 1].squared_distance : squared_distance <= max_squared_;
+  }
+  /// Whether a voxel whose nearest face is sqrt(lower_bound2) away can hold an acceptable candidate.
+  bool MayContain(double lower_bound2) const {
+    return Full() ? lower_bound2 < data_[k_ - 1].squared_distance : lower_bound2 <= max_squared_;
+  }
+  void Offer(const Neighbour& c) {
+    int i = Full() ? k_ - 1 : n_++;
+    while (i > 0 && data_[i - 1].squared_distance > c.squared_distance) {
+      data_[i] = data_[i - 1];
+      --i;
+    }
+    data_[i] = c;
+  }
+
+ private:
+  static constexpr int kInline = 64;
+  std::array<Neighbour, kInline> inline_;
+  std::vector<Neighbour> heap_;
+  Neighbour* data_ = nullptr;
+  int k_ = 0;
+  int n_ = 0;
+  float max_squared_ = 0.0f;
+};
+
+namespace {
+
+// Ring 1 in the order faces, edges, corners: roughly nearest first, so the k-th distance shrinks early
+// and more of the later voxels are pruned without a hash lookup.
+constexpr std::array<std::array<int, 3>, 26> MakeRing1Order() {
+  std::array<std::array<int, 3>, 26> order{};
+  int n = 0;
+  for (int nonzero = 1; nonzero <= 3; ++nonzero) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          if ((dx != 0) + (dy != 0) + (dz != 0) == nonzero) order[n++] = {dx, dy, dz};
+        }
+      }
+    }
+  }
+  return order;
+}
+constexpr std::array<std::array<int, 3>, 26> kRing1Order = MakeRing1Order();
+
+// Distance along one axis from the query (at `local` in [0, v) inside its voxel) to the voxel `offset`
+// voxels away on that axis.
+double AxisGap(int offset, double local, double voxel_size) {
+  if (offset > 0) return std::max(0.0, offset * voxel_size - local);
+  if (offset < 0) return std::max(0.0, local + (-offset - 1) * voxel_size);
+  return 0.0;
+}
+
+}  // namespace
+
+void LocalMap::ScanVoxel(std::uint32_t slot, const Eigen::Vector3d& query_world, Neighbours& best) const {
+  const Voxel& voxel = voxels_[slot];
+  const Eigen::Vector3f q = (query_world - VoxelCentre(voxel.index)).cast<float>();
+  const std::size_t cap = block_floats_ / 3;
+  const float* xs = Offsets(slot);
+  const float* ys = xs + cap;
+  const float* zs = ys + cap;
+  for (int j = 0; j < voxel.num_points; ++j) {
+    const float dx = xs[j] - q.x(), dy = ys[j] - q.y(), dz = zs[j] - q.z();
+    const float d2 = dx * dx + dy * dy + dz * dz;
+    if (best.Accepts(d2)) best.Offer({d2, slot, static_cast<std::uint32_t>(j)});
+  }
+}
+
+void LocalMap::ScanShell(int ring, const Eigen::Vector3i& centre, const Eigen::Vector3d& query_world,
+                         const Eigen::Vector3d& local, Neighbours& best) const {
+  const double v = params_.voxel_size_m;
+  const auto visit = [&](int dx, int dy, int dz) {
+    const double gx = AxisGap(dx, local.x(), v), gy = AxisGap(dy, local.y(), v), gz = AxisGap(dz, local.z(), v);
+    if (!best.MayContain(gx * gx + gy * gy + gz * gz)) return;
+    const std::uint32_t slot = FindSlot(centre + Eigen::Vector3i(dx, dy, dz));
+    if (slot != VoxelHashIndex::kNotFound) ScanVoxel(slot, query_world, best);
+  };
+  if (ring == 0) {
+    visit(0, 0, 0);
+  } else if (ring == 1) {
+    for (const auto& o : kRing1Order) visit(o[0], o[1], o[2]);
+  } else {
+    for (int dx = -ring; dx <= ring; ++dx) {
+      for (int dy = -ring; dy <= ring; ++dy) {
+        // Inside the shell's x-y square only the two z caps belong to this ring.
+        const int step_z = (std::abs(dx) == ring || std::abs(dy) == ring) ? 1 : 2 * ring;
+        for (int dz = -ring; dz <= ring; dz += step_z) visit(dx, dy, dz);
+      }
+    }
+  }
+}
+
+void LocalMap::ScanAllVoxels(const Eigen::Vector3d& query_world, Neighbours& best) const {
+  const double v = params_.voxel_size_m;
+  for (std::size_t slot = 0; slot < voxels_.size(); ++slot) {
+    const Voxel& voxel = voxels_[slot];
+    if (voxel.num_points == 0) continue;
+    const Eigen::Vector3d lo = voxel.index.cast<double>() * v;
+    const Eigen::Vector3d gap =
+        (lo - query_world).cwiseMax(query_world - lo - Eigen::Vector3d::Constant(v)).cwiseMax(0.0);
+    if (best.MayContain(gap.squaredNorm())) ScanVoxel(static_cast<std::uint32_t>(slot), query_world, best);
+  }
+}
+
+int LocalMap::Search(const Eigen::Vector3d& query_world, double max_distance_m, Neighbours& best) const {
+  if (best.Capacity() == 0 || num_points_ == 0 || !query_world.allFinite() || !(max_distance_m >= 0.0)) return 0;
+  const double v = params_.voxel_size_m;
+  const Eigen::Vector3i centre = VoxelIndexOf(query_world);
+  const Eigen::Vector3d local = query_world - centre.cast<double>() * v;
+  // Distance from the query to its own voxel's nearest face: after ring r every unvisited point is at
+  // least r * v + border away.
+  const double border = std::max(0.0, std::min(local.minCoeff(), v - local.maxCoeff()));
+  for (int ring = 0;; ++ring) {
+    const double cube = std::pow(2.0 * ring + 1.0, 3);
+    if (ring >= 2 && cube > 2.0 * static_cast<double>(NumVoxels())) {
+      // The rings would visit more voxels than the map has: one pass over all of them is cheaper.
+      best.Reset();
+      ScanAllVoxels(query_world, best);
+      break;
+    }
+    ScanShell(ring, centre, query_world, local, best);
+    const double covered = ring * v + border;
+    if (covered > max_distance_m) break;
+    if (best.Full() && best[best.Size() - 1].squared_distance <= covered * covered) break;
+  }
+  return best.Size();
+}
+
+int LocalMap::SortedResult(const Eigen::Vector3d& query_world, double max_distance_m, const Neighbours& best,
+                           std::vector<Eigen::Vector3d>& out, std::vector<double>* squared_distances) const {
+  // Re-measured in double; the float ranking can differ from it only for near-ties (~1e-7 m^2).
+  std::array<std::pair<double, Eigen::Vector3d>, 64> inline_items;
+  std::vector<std::pair<double, Eigen::Vector3d>> heap_items;
+  std::pair<double, Eigen::Vector3d>* items = inline_items.data();
+  if (best.Size() > static_cast<int>(inline_items.size())) {
+    heap_items.resize(static_cast<std::size_t>(best.Size()));
+    items = heap_items.data();
+  }
+  const double max2 = max_distance_m * max_distance_m;
+  int n = 0;
+  for (int i = 0; i < best.Size(); ++i) {
+    const Eigen::Vector3d p = PointOf(best[i].slot, best[i].point);
+    const double d2 = (p - query_world).squaredNorm();
+    if (d2 <= max2) items[n++] = {d2, p};
+  }
+  std::stable_sort(items, items + n, [](const auto& a, const auto& b) { return a.first < b.first; });
+  out.resize(static_cast<std::size_t>(n));
+  if (squared_distances != nullptr) squared_distances->resize(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    out[static_cast<std::size_t>(i)] = items[i].second;
+    if (squared_distances != nullptr) (*squared_distances)[static_cast<std::size_t>(i)] = items[i].first;
+  }
+  return n;
+}
+
+int LocalMap::KNearest(const Eigen::Vector3d& query_world, int k, double max_distance_m,
+                       std::vector<Eigen::Vector3d>& out, std::vector<double>* squared_distances) const {
+  Neighbours best(k, max_distance_m);
+  Search(query_world, max_distance_m, best);
+  return SortedResult(query_world, max_distance_m, best, out, squared_distances);
+}
+
+PlaneFit LocalMap::FitPlane(const Eigen::Vector3d& query_world, double plane_threshold_m) const {
+  PlaneFit fit;
+  Neighbours best(params_.knn, params_.max_neighbour_distance_m);
+  Search(query_world, params_.max_neighbour_distance_m, best);
+  std::array<Eigen::Vector3d, 64> points;
+  const double max2 = params_.max_neighbour_distance_m * params_.max_neighbour_distance_m;
+  for (int i = 0; i < best.Size(); ++i) {
+    const Eigen::Vector3d p = PointOf(best[i].slot, best[i].point);
+    if ((p - query_world).squaredNorm() <= max2) points[static_cast<std::size_t>(fit.num_points++)] = p;
+  }
+  if (fit.num_points < params_.knn) return fit;
+
+  // FAST-LIO2 esti_plane: min |A n' + 1|^2 over the neighbours (rows of A), via the normal equations.
+  Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d Atb = Eigen::Vector3d::Zero();
+  for (int i = 0; i < fit.num_points; ++i) {
+    const Eigen::Vector3d& p = points[static_cast<std::size_t>(i)];
+    AtA.noalias() += p * p.transpose();
+    Atb -= p;
+  }
+  const Eigen::Vector3d n_scaled = AtA.ldlt().solve(Atb);
+  const double norm = n_scaled.norm();
+  if (!std::isfinite(norm) || norm <= 0.0) return fit;
+  fit.normal_world = n_scaled / norm;
+  fit.offset = 1.0 / norm;
+  for (int i = 0; i < fit.num_points; ++i) {
+    const double r = std::abs(fit.normal_world.dot(points[static_cast<std::size_t>(i)]) + fit.offset);
+    fit.max_abs_residual_m = std::max(fit.max_abs_residual_m, r);
+  }
+  fit.valid = fit.max_abs_residual_m <= plane_threshold_m;
+  return fit;
+}
+
+std::vector<PlaneFit> LocalMap::FitPlanes(const std::vector<Eigen::Vector3d>& queries_world,
+                                          double plane_threshold_m) const {
+  std::vector<PlaneFit> fits(queries_world.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, queries_world.size(), 256),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                        fits[i] = FitPlane(queries_world[i], plane_threshold_m);
+                      }
+                    });
+  return fits;
+}
+
+}  // namespace pgff

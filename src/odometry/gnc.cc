@@ -1,0 +1,52 @@
+#include "pgff/odometry/gnc.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pgff {
+
+namespace {
+constexpr double kTlsMuConverged = 1e4;  // TLS surrogate is within 1e-4 of the TLS loss
+}
+
+double GncReweighting::TlsWeight(double r, double c, double mu) {
+  const double r2 = r * r, c2 = c * c;
+  if (r2 >= (mu + 1.0) / mu * c2) return 0.0;
+  if (r2 <= mu / (mu + 1.0) * c2) return 1.0;
+  return c / std::abs(r) * std::sqrt(mu * (mu + 1.0)) - mu;
+}
+
+double GncReweighting::GemanMcClureWeight(double r, double c, double mu) {
+  const double mc2 = mu * c * c;
+  const double w = mc2 / (r * r + mc2);
+  return w * w;
+}
+
+void GncReweighting::Reset(const std::vector<double>& residuals_m) {
+  double r_max = 0.0;
+  for (double r : residuals_m) r_max = std::max(r_max, std::abs(r));
+  const double c = params_.noise_bound_m;
+  if (params_.loss == "tls") {
+    const double denominator = 2.0 * r_max * r_max - c * c;
+    mu_ = denominator > 0 ? std::max(1e-3, c * c / denominator) : kTlsMuConverged;
+  } else {
+    mu_ = std::max(1.0, 2.0 * r_max * r_max / (c * c));
+  }
+}
+
+std::vector<double> GncReweighting::WeightsAndStep(const std::vector<double>& residuals_m) {
+  std::vector<double> weights(residuals_m.size());
+  const double c = params_.noise_bound_m;
+  const bool tls = params_.loss == "tls";
+  for (std::size_t i = 0; i < residuals_m.size(); ++i) {
+    weights[i] = tls ? TlsWeight(residuals_m[i], c, mu_) : GemanMcClureWeight(residuals_m[i], c, mu_);
+  }
+  mu_ = tls ? std::min(kTlsMuConverged, mu_ * params_.mu_step) : std::max(1.0, mu_ / params_.mu_step);
+  return weights;
+}
+
+bool GncReweighting::Converged() const {
+  return params_.loss == "tls" ? mu_ >= kTlsMuConverged : mu_ <= 1.0;
+}
+
+}  // namespace pgff

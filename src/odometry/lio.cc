@@ -1,0 +1,130 @@
+#include "pgff/odometry/lio.h"
+
+#include <chrono>
+
+#include "pgff/common/error.h"
+#include "pgff/imu/deskew.h"
+#include "pgff/imu/propagation.h"
+#include "pgff/odometry/preprocess.h"
+
+namespace pgff {
+
+namespace {
+
+class Stopwatch {
+ public:
+  double LapMs() {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
+    last_ = now;
+    return ms;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+LioOdometry::LioOdometry(const LioParams& params, const Eigen::Isometry3d& T_imu_lidar,
+                         std::unique_ptr<PointWeighting> weighting)
+    : params_(params),
+      T_imu_lidar_(T_imu_lidar),
+      weighting_(std::move(weighting)),
+      initializer_(params.imu),
+      map_(params.map),
+      iekf_(params.iekf, params.gnc, params.use_gnc) {}
+
+bool LioOdometry::Initialise(const ImuSamples& imu, LioFrameOutput& out) {
+  out.diagnostics.note = "imu initialisation";
+  for (const ImuSample& sample : imu) initializer_.Add(sample);
+  if (!initializer_.WindowComplete()) return false;
+  const StaticInitResult init = initializer_.Initialize();
+  if (!init.ok) {
+    // Moving during the window: start a new one (FAST-LIO2 would initialise anyway, biased).
+    init_failure_ = init.report.failure;
+    initializer_.Reset();
+    return false;
+  }
+  state_ = init.state;
+  P_ = init.P;
+  params_.imu = WithInitialisedAccelScale(params_.imu, init.report);
+  initialized_ = true;
+  out.diagnostics.note = "";
+  return true;
+}
+
+void LioOdometry::Preprocess(const Scan& scan, const std::vector<ImuPoseSample>& poses, LioFrameOutput& out) const {
+  out.deskewed_scan = scan;
+  Scan& s = out.deskewed_scan;
+  KeepEveryNth(s, params_.preprocess.point_stride);
+  FilterRange(s, params_.blind_m, params_.max_range_m);
+  const bool deskew = params_.preprocess.deskew != "none" && s.HasTime();
+  if (deskew) out.diagnostics.deskewed = DeskewToScanEnd(s, poses, T_imu_lidar_, scan.EndStampNs()).deskewed;
+  out.registration_indices = VoxelDownsampleIndices(s.points_lidar, params_.preprocess.voxel_size_m);
+  out.diagnostics.points_used = out.registration_indices.size();
+}
+
+std::vector<Eigen::Vector3d> LioOdometry::RegistrationPointsImu(const LioFrameOutput& out) const {
+  std::vector<Eigen::Vector3d> points_imu;
+  points_imu.reserve(out.registration_indices.size());
+  for (std::size_t i : out.registration_indices) {
+    points_imu.push_back(T_imu_lidar_ * out.deskewed_scan.points_lidar[i].cast<double>());
+  }
+  return points_imu;
+}
+
+void LioOdometry::InsertIntoMap(const std::vector<Eigen::Vector3d>& points_imu, const NavState& state) {
+  std::vector<Eigen::Vector3d> points_world;
+  points_world.reserve(points_imu.size());
+  for (const Eigen::Vector3d& p : points_imu) points_world.push_back(state.R_world_imu * p + state.p_world_imu);
+  map_.Insert(points_world);
+  map_.RemoveFar(state.T_world_imu() * T_imu_lidar_.translation());
+}
+
+LioFrameOutput LioOdometry::ProcessFrame(const Scan& scan, const ImuSamples& imu, std::size_t index) {
+  Stopwatch watch;
+  LioFrameOutput out;
+  FrameDiagnostics& d = out.diagnostics;
+  d.index = index;
+  d.stamp_ns = scan.EndStampNs();
+  d.points_in = scan.Size();
+  ImuSamples window;
+  if (last_imu_) window.push_back(*last_imu_);
+  window.insert(window.end(), imu.begin(), imu.end());
+  if (!imu.empty()) last_imu_ = imu.back();
+  if (!initialized_ && !Initialise(imu, out)) return out;
+  if (window.empty()) throw InputError(fmt::format("frame {}: no IMU samples to propagate with", index));
+  const PropagationResult prop = Propagate(state_, P_, window, d.stamp_ns, params_.imu);
+  d.ms.imu = watch.LapMs();
+  Preprocess(scan, prop.poses, out);
+  const std::vector<Eigen::Vector3d> points_imu = RegistrationPointsImu(out);
+  d.ms.preprocess = watch.LapMs();
+  if (map_.Empty()) {
+    state_ = prop.state;
+    P_ = prop.P;
+    d.note = "first map";
+  } else {
+    std::vector<double> weights;
+    if (weighting_) weights = weighting_->Compute(points_imu, prop.state, prop.P, map_, d);
+    d.ms.weights = watch.LapMs();
+    const IekfResult result = iekf_.Update(prop.state, prop.P, points_imu, weights, map_);
+    d.ms.update = watch.LapMs();
+    state_ = result.state;
+    P_ = result.covariance;
+    d.iterations = result.iterations;
+    d.converged = result.converged;
+    d.correspondences = result.num_correspondences;
+    d.condition_number = result.condition_number;
+    d.degenerate = result.degenerate;
+  }
+  InsertIntoMap(points_imu, state_);
+  d.ms.map = watch.LapMs();
+  d.ms.total = d.ms.imu + d.ms.preprocess + d.ms.weights + d.ms.update + d.ms.map;
+  out.has_pose = true;
+  out.state = state_;
+  out.covariance = P_;
+  return out;
+}
+
+}  // namespace pgff

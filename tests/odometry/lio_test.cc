@@ -1,0 +1,70 @@
+// End to end on the simulator: the LIO pipeline tracks a simulated sequence and is deterministic.
+#include "pgff/odometry/lio.h"
+
+#include <gtest/gtest.h>
+
+#include "pgff/eval/metrics.h"
+#include "pgff/sim/sequence.h"
+
+namespace pgff {
+namespace {
+
+struct RunResult {
+  Trajectory estimate, truth;
+  int frames_with_pose = 0;
+  double mean_iterations = 0;
+};
+
+RunResult RunSimulated(const std::string& world, double duration_s, bool deskew, std::uint64_t seed) {
+  sim::SimulationParams sp;
+  sp.world = world;
+  sp.sensor = "vlp16";
+  sp.duration_s = duration_s;
+  sp.seed = seed;
+  sim::SequenceSimulator simulator(sp);
+  LioParams lp;
+  lp.preprocess.deskew = deskew ? "auto" : "none";
+  lp.blind_m = 0.5;
+  LioOdometry lio(lp, sp.T_imu_lidar());
+  const Trajectory gt = simulator.GroundTruthAtScanEnds();
+  const auto& imu = simulator.imu().samples;
+  std::size_t next_imu = 0;
+  RunResult r;
+  int iterations = 0;
+  for (std::size_t i = 0; i < simulator.NumFrames(); ++i) {
+    const Scan scan = simulator.SimulateFrame(i);
+    ImuSamples window;
+    while (next_imu < imu.size() && imu[next_imu].stamp_ns <= scan.EndStampNs()) window.push_back(imu[next_imu++]);
+    const LioFrameOutput out = lio.ProcessFrame(scan, window, i);
+    if (!out.has_pose) continue;
+    r.estimate.Add(out.diagnostics.stamp_ns, out.state.T_world_imu());
+    r.truth.Add(gt.stamps_ns[i], gt.poses[i]);
+    ++r.frames_with_pose;
+    iterations += out.diagnostics.iterations;
+  }
+  r.mean_iterations = static_cast<double>(iterations) / std::max(1, r.frames_with_pose);
+  return r;
+}
+
+TEST(LioTest, TracksASimulatedOpenSequence) {
+  const RunResult r = RunSimulated("open", 12.0, true, 3);
+  ASSERT_GT(r.frames_with_pose, 100);
+  const eval::AteResult ate = eval::ComputeAte(r.truth, r.estimate, eval::Alignment::kSe3);
+  ASSERT_TRUE(ate.failure.empty()) << ate.failure;
+  std::cout << "open 12 s: ATE rmse " << ate.statistics.rmse << " m over " << r.truth.PathLengthM()
+            << " m, mean iterations " << r.mean_iterations << "\n";
+  EXPECT_LT(ate.statistics.rmse, 0.15);
+  EXPECT_LT(r.mean_iterations, 4.5);
+}
+
+TEST(LioTest, TwoRunsGiveIdenticalTrajectories) {
+  const RunResult a = RunSimulated("corridor", 6.0, true, 4);
+  const RunResult b = RunSimulated("corridor", 6.0, true, 4);
+  ASSERT_EQ(a.estimate.Size(), b.estimate.Size());
+  for (std::size_t i = 0; i < a.estimate.Size(); ++i) {
+    ASSERT_EQ(a.estimate.poses[i].matrix(), b.estimate.poses[i].matrix()) << "pose " << i;
+  }
+}
+
+}  // namespace
+}  // namespace pgff
