@@ -10,3 +10,12 @@ pgff_set_warnings(bench_eval)
 add_executable(bench_map bench_map.cc)
 target_link_libraries(bench_map PRIVATE pgff::map benchmark::benchmark Open3D::Open3D)
 pgff_set_warnings(bench_map)
+
+# --- sim module (Open3D only here, as the RaycastingScene our Embree ray casting is measured against) ---
+add_executable(bench_sim bench_sim.cc)
+target_link_libraries(bench_sim PRIVATE pgff::sim TBB::tbb benchmark::benchmark Open3D::Open3D)
+pgff_set_warnings(bench_sim)
+
+add_executable(bench_imu bench_imu.cc)
+target_link_libraries(bench_imu PRIVATE pgff::imu benchmark::benchmark)
+pgff_set_warnings(bench_imu)

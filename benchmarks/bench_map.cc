@@ -221,15 +221,16 @@ void BM_LocalMapBuildFromFrames(benchmark::State& state, const Data* d) {
 }
 
 void BM_LocalMapInsertFrame(benchmark::State& state, const Data* d) {
-  // One frame (Insert + RemoveFar) into the ~500k-point map; a fresh copy of the map each iteration.
-  std::size_t f = d->build_frames;
+  // The drive goes on from the ~400k-point map: one frame (Insert + RemoveFar) per iteration. The first
+  // extra frame is inserted untimed, so the copy's exactly-sized vectors grow once outside the timing.
+  LocalMap map = *d->map;
+  map.Insert(d->frames[d->build_frames]);
+  map.RemoveFar(d->origins[d->build_frames]);
+  std::size_t f = d->build_frames + 1;
   for (auto _ : state) {
-    state.PauseTiming();
-    LocalMap map = *d->map;
-    state.ResumeTiming();
     benchmark::DoNotOptimize(map.Insert(d->frames[f]));
     benchmark::DoNotOptimize(map.RemoveFar(d->origins[f]));
-    if (++f == d->frames.size()) f = d->build_frames;
+    ++f;
   }
   state.counters["frame_points"] = static_cast<double>(d->frames[d->build_frames].size());
   SetCounters(state, *d);
@@ -307,21 +308,22 @@ void BM_LocalMapPlaneAt(benchmark::State& state, const Data* d) {
 
 }  // namespace
 
+constexpr int kInsertFrames = 30;  // frames driven on from the built map per repetition
+
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
-  const std::unique_ptr<Data> data = MakeData(400000, 20);
+  const std::unique_ptr<Data> data = MakeData(400000, kInsertFrames + 1);
   std::printf("bench_map: %zu frames to a %zu-point map (%zu voxels); %zu points per frame; %zu queries\n",
               data->build_frames, data->map_points.size(), data->map->NumVoxels(),
               data->frames[data->build_frames].size(), data->queries.size());
   const auto add = [&](const char* name, void (*fn)(benchmark::State&, const Data*)) {
-    benchmark::RegisterBenchmark(name, fn, data.get())
+    return benchmark::RegisterBenchmark(name, fn, data.get())
         ->Unit(benchmark::kMillisecond)
         ->Repetitions(5)
-        ->ReportAggregatesOnly(true)
-        ->UseRealTime();
+        ->ReportAggregatesOnly(true);
   };
   add("LocalMap/BuildFromFrames", BM_LocalMapBuildFromFrames);
-  add("LocalMap/InsertFrame", BM_LocalMapInsertFrame);
+  add("LocalMap/InsertFrame", BM_LocalMapInsertFrame)->Iterations(kInsertFrames);
   add("LocalMap/Insert500k", BM_LocalMapInsertPoints);
   add("Open3D/KdTreeBuild500k", BM_Open3DKdTreeBuild);
   add("LocalMap/Knn5", BM_LocalMapKnn5);

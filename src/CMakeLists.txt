@@ -12,10 +12,12 @@ pgff_add_module(NAME imu
   DEPS pgff::common pgff::lie)
 pgff_add_module(NAME map SOURCES map/params.cc map/voxel_hash_index.cc map/local_map.cc map/local_map_search.cc
   DEPS pgff::common PRIVATE_DEPS TBB::tbb)
-pgff_add_module(NAME features SOURCES features/params.cc DEPS pgff::common)
+pgff_add_module(NAME features
+  SOURCES features/params.cc features/surprise.cc features/consensus.cc features/pgff_weighting.cc
+  DEPS pgff::common pgff::lie pgff::imu pgff::map)
 pgff_add_module(NAME odometry
   SOURCES odometry/params.cc odometry/gnc.cc odometry/iekf.cc odometry/lio.cc odometry/preprocess.cc
-  DEPS pgff::common pgff::lie pgff::imu pgff::map)
+  DEPS pgff::common pgff::lie pgff::imu pgff::map pgff::features)
 pgff_add_module(NAME loop SOURCES loop/params.cc DEPS pgff::common)
 pgff_add_module(NAME graph SOURCES graph/params.cc DEPS pgff::common)
 pgff_add_module(NAME mapping SOURCES mapping/params.cc DEPS pgff::common)
@@ -51,7 +53,7 @@ pgff_add_module(NAME eval
 pgff_add_module(NAME sim
   SOURCES sim/lidar_model.cc sim/raycaster.cc sim/lidar_sim.cc sim/revisits.cc sim/sequence.cc
   DEPS pgff::common pgff::lie pgff_sim_worlds pgff_sim_motion
-  PRIVATE_DEPS embree TBB::tbb)
+  PRIVATE_DEPS embree TBB::tbb pgff::eval)
 # --- sim_motion: C2 trajectories (route, poses) and IMU synthesis (appended by its author) ---
 pgff_add_module(NAME sim_motion
   SOURCES sim/cubic_bspline.cc sim/imu_synth.cc sim/kitti_trajectory.cc sim/route_params.cc sim/route_path.cc
@@ -63,4 +65,5 @@ pgff_add_module(NAME sim_worlds
   SOURCES sim/world.cc sim/mesh_builder.cc sim/mesh_ground.cc sim/worlds_common.cc sim/worlds_route.cc
           sim/worlds_clearance.cc sim/worlds_outdoor.cc sim/worlds_streets.cc sim/worlds_corridor.cc
           sim/worlds_open.cc sim/worlds_mixed.cc sim/worlds_campus.cc sim/worlds_dynamic.cc
+          sim/worlds_path.cc sim/worlds_path_index.cc sim/worlds_path_street.cc sim/worlds_path_walls.cc
   DEPS pgff::common)

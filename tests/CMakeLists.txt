@@ -23,8 +23,8 @@ pgff_add_test(NAME test_eval
           eval/kitti_test.cc eval/metrics_test.cc eval/trajectory_io_test.cc
   DEPS pgff::eval)
 
-pgff_add_test(NAME test_sim_lidar SOURCES sim/lidar_sim_test.cc sim/sequence_test.cc
-  DEPS pgff::sim nlohmann_json::nlohmann_json)
+pgff_add_test(NAME test_sim_lidar SOURCES sim/lidar_sim_test.cc sim/sequence_test.cc sim/sequence_path_test.cc
+  DEPS pgff::sim pgff::eval nlohmann_json::nlohmann_json)
 
 pgff_add_test(NAME test_loaders SOURCES loaders/sim_format_test.cc loaders/sim_roundtrip_test.cc
   DEPS pgff::loaders)
@@ -34,7 +34,7 @@ pgff_add_test(NAME test_sim_motion
   DEPS pgff::sim_motion pgff::lie)
 
 pgff_add_test(NAME test_sim_worlds
-  SOURCES sim/worlds_test.cc sim/worlds_kinds_test.cc sim/mesh_builder_test.cc
+  SOURCES sim/worlds_test.cc sim/worlds_kinds_test.cc sim/mesh_builder_test.cc sim/worlds_path_test.cc
   DEPS pgff::sim_worlds)
 
 pgff_add_test(NAME test_map
@@ -49,3 +49,5 @@ pgff_add_test(NAME test_imu
 pgff_add_test(NAME test_odometry SOURCES odometry/iekf_test.cc DEPS pgff::odometry)
 pgff_add_test(NAME test_odometry_e2e SOURCES odometry/lio_test.cc DEPS pgff::odometry pgff::sim pgff::eval
   LABELS e2e)
+
+pgff_add_test(NAME test_features SOURCES features/pgff_weighting_test.cc DEPS pgff::features)

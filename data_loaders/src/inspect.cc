@@ -14,6 +14,7 @@ namespace {
 
 constexpr double kFrameGapFactor = 1.5, kImuGapFactor = 2.0;
 constexpr double kBigImuGapS = 0.1, kBigImuGapFactor = 10.0;
+constexpr double kShortSweepS = 0.02, kLongSweepS = 0.5;  // 50 Hz .. 2 Hz spinning sensors
 
 template <typename T>
 T Median(std::vector<T> values) {
@@ -92,6 +93,10 @@ void AddWarnings(InspectReport& r) {
   w.insert(w.end(), r.info.warnings.begin(), r.info.warnings.end());
   if (!r.info.has_point_time) w.push_back("no per-point time: deskew will be approximate");
   if (r.info.point_time_note.rfind("synthesized", 0) == 0) w.push_back("per-point time is synthesized from azimuth, not measured");
+  if (r.frames_with_point_time > 0 && (r.sweep_max_s > kLongSweepS || r.sweep_max_s < kShortSweepS)) {
+    w.push_back(fmt::format("per-point time spans {:.4g} .. {:.4g} s per sweep, unusual for a spinning LiDAR: check "
+                            "its unit (--point-time-unit) and origin", r.sweep_min_s, r.sweep_max_s));
+  }
   if (!r.info.has_imu) w.push_back("no IMU: LiDAR-only mode (constant-velocity motion model)");
   const double imu_dt = r.imu_rate_hz > 0.0 ? 1.0 / r.imu_rate_hz : 0.0;
   if (r.imu_samples > 0 && r.imu_longest_gap_s > std::max(kBigImuGapS, kBigImuGapFactor * imu_dt)) {

@@ -28,7 +28,8 @@ std::string FormatInspectText(const InspectReport& r) {
   line("format:", i.lidar_model.empty() ? i.format : fmt::format("{} ({})", i.format, i.lidar_model));
   line("frames:", fmt::format("{}{}", r.frames, r.stopped.empty() ? "" : " (stopped early, see below)"));
   line("duration:", fmt::format("{:.3f} s", r.duration_s));
-  line("scan rate:", fmt::format("{:.2f} Hz ({} gaps)", r.scan_rate_hz, r.frame_gaps));
+  line("scan rate:", r.frames < 2 ? std::string("n/a (one frame)")
+                                   : fmt::format("{:.2f} Hz ({} gaps)", r.scan_rate_hz, r.frame_gaps));
   line("points/scan:", fmt::format("min {} / median {} / max {} ({} in total)", r.points_min, r.points_median,
                                    r.points_max, r.points_total));
   line("NaN/inf points:", fmt::format("{} in {} frames", r.non_finite_points, r.frames_with_non_finite));

@@ -100,7 +100,7 @@ class PointCloudFolderSource : public SkippableSource {
   void SetUpPointTime(const LoaderOptions& options) {
     if (!bin_) {
       const CloudFile first = ReadCloudFile(files_.front());
-      convention_ = DetectPointTimeConvention(first.times, first.time_field);
+      convention_ = DetectPointTimeConvention(first.times, first.time_field, ParseTimeUnit(options.point_time_unit));
     }
     synthesize_ = bin_ && options.synthesize_point_time;
     info_.has_point_time = convention_.has_value() || synthesize_;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pgff/common/error.h"
 #include "pgff/loaders/point_cloud_folder.h"
 
 namespace pgff::loaders {
@@ -39,11 +40,22 @@ double PointTimeConvention::SecondsPerUnit() const {
 }
 
 std::string PointTimeConvention::Describe() const {
-  return fmt::format("field '{}': {}, {} (spread {:.4g} s on the first scan)", field, UnitName(unit),
-                     absolute ? "absolute (UNIX time)" : "relative to the scan", spread_s);
+  return fmt::format("field '{}': {} ({}), {} (spread {:.4g} s on the first scan)", field, UnitName(unit),
+                     forced ? "as given" : "detected", absolute ? "absolute (UNIX time)" : "relative to the scan",
+                     spread_s);
 }
 
-std::optional<PointTimeConvention> DetectPointTimeConvention(const std::vector<double>& values, const std::string& field) {
+std::optional<TimeUnit> ParseTimeUnit(const std::string& name) {
+  if (name == "auto") return std::nullopt;
+  if (name == "s") return TimeUnit::kSeconds;
+  if (name == "ms") return TimeUnit::kMilliseconds;
+  if (name == "us") return TimeUnit::kMicroseconds;
+  if (name == "ns") return TimeUnit::kNanoseconds;
+  throw InputError(fmt::format("point time unit: expected auto, s, ms, us or ns, found '{}'", name));
+}
+
+std::optional<PointTimeConvention> DetectPointTimeConvention(const std::vector<double>& values, const std::string& field,
+                                                             std::optional<TimeUnit> forced) {
   if (values.empty()) return std::nullopt;
   const auto [min_it, max_it] = std::minmax_element(values.begin(), values.end());
   const double spread = *max_it - *min_it;
@@ -65,7 +77,8 @@ std::optional<PointTimeConvention> DetectPointTimeConvention(const std::vector<d
     }
     if (score < best) best = score, chosen = unit;
   }
-  c.unit = chosen;
+  c.unit = forced.value_or(chosen);
+  c.forced = forced.has_value();
   c.spread_s = spread * c.SecondsPerUnit();
   c.absolute = std::abs(*min_it) * c.SecondsPerUnit() > kAbsoluteAfterS;
   return c;

@@ -34,6 +34,8 @@ nlohmann::json MakeManifest(const sim::SequenceSimulator& simulator, const SimWr
   m["seed"] = p.seed;
   m["noise"] = p.noise;
   m["motion"] = p.motion;
+  if (!p.trajectory_file.empty()) m["trajectory_file"] = p.trajectory_file;
+  m["vehicle_scale"] = simulator.vehicle();
   m["dynamic_objects"] = simulator.world().dynamic_objects.size();
   m["start_stamp_ns"] = p.start_stamp_ns;
   m["total_points"] = total_points;

@@ -23,12 +23,14 @@ struct InspectArgs {
   bool json = false;
   bool synthesize_time = false;
   std::string kitti_raw_imu = "xyz";
+  std::string point_time_unit = "auto";
 };
 
 void RunInspect(const InspectArgs& args, Context& ctx) {
   loaders::LoaderOptions options;
   options.synthesize_point_time = args.synthesize_time;
   options.kitti_raw_imu_axes = args.kitti_raw_imu;
+  options.point_time_unit = args.point_time_unit;
   auto source = loaders::OpenSequence(args.input, args.format, loaders::FrameRange::Parse(args.frames), options);
   ProgressOptions progress_options;
   progress_options.enabled = !ctx.quiet;
@@ -60,6 +62,9 @@ void AddInspectCommand(CLI::App& app, Context& ctx) {
                 "KITTI / bin-dir: per-point time from the azimuth (clockwise spin)");
   sub->add_option("--kitti-raw-imu", args->kitti_raw_imu, "KITTI raw IMU axes: xyz (body) or flu")
       ->check(CLI::IsMember({"xyz", "flu"}))
+      ->capture_default_str();
+  sub->add_option("--point-time-unit", args->point_time_unit, "PLY/PCD per-point time unit: auto|s|ms|us|ns")
+      ->check(CLI::IsMember({"auto", "s", "ms", "us", "ns"}))
       ->capture_default_str();
   sub->callback([args, &ctx] { RunInspect(*args, ctx); });
 }

@@ -1,6 +1,6 @@
 // `pgff run INPUT`: odometry over a recorded or simulated sequence into the results folder (DESIGN.md
-// section 5). Methods uniform and gnc run today; pgff and pgff-gnc need the PGFF weighting (issue 5) and
-// loop closure needs issue 6: those say so and exit 2 rather than run something else under their name.
+// section 5), with the methods uniform (FAST-LIO2-equivalent), gnc, pgff and pgff-gnc. Loop closure
+// (issue 6) is not built yet: the run says so and maps with odometry only.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -12,6 +12,8 @@
 #include "pgff/app/progress.h"
 #include "pgff/app/results_writer.h"
 #include "pgff/common/error.h"
+#include "pgff/common/rng.h"
+#include "pgff/features/pgff_weighting.h"
 #include "pgff/common/version.h"
 #include "pgff/lie/so3.h"
 #include "pgff/loaders/open_sequence.h"
@@ -73,12 +75,11 @@ Eigen::Isometry3d ConfigExtrinsic(const SensorParams& s) {
   return T;
 }
 
-void CheckBuilt(const PgffConfig& config) {
-  if (config.run.method == "pgff" || config.run.method == "pgff-gnc") {
-    throw InputError(fmt::format("--method {}: the PGFF weighting is not built yet (issue 5); run --method uniform "
-                                 "or --method gnc",
-                                 config.run.method));
-  }
+std::unique_ptr<PointWeighting> MakeWeighting(const PgffConfig& config) {
+  if (config.run.method != "pgff" && config.run.method != "pgff-gnc") return nullptr;
+  // The particles' random stream: derived from the run seed, independent of any other stream.
+  const std::uint64_t seed = Rng(static_cast<std::uint64_t>(config.run.seed)).Split(0x9FF).NextU64();
+  return std::make_unique<PgffWeighting>(config.surprise, config.consensus, seed);
 }
 
 void RunCommand(const RunOptions& o, Context& ctx) {
@@ -86,14 +87,13 @@ void RunCommand(const RunOptions& o, Context& ctx) {
   auto source = loaders::OpenSequence(o.input, o.format, loaders::FrameRange::Parse(o.frames));
   const loaders::SequenceInfo& info = source->Info();
   const PgffConfig config = ResolveConfig(o, info);
-  CheckBuilt(config);
   if (!info.has_imu) throw InputError(fmt::format("{}: no IMU stream; LiDAR-only mode is issue 10", o.input));
   if (config.hypotheses.mode != "off" && !ctx.quiet) {
     fmt::print(stderr, "pgff run: loop closure is not built yet (issue 6): running odometry only (--loop off)\n");
   }
   for (const std::string& w : info.warnings) fmt::print(stderr, "pgff run: warning: {}\n", w);
   const Eigen::Isometry3d T_imu_lidar = info.extrinsic_known ? info.T_imu_lidar : ConfigExtrinsic(config.sensor);
-  LioOdometry odometry(MakeLioParams(config), T_imu_lidar);
+  LioOdometry odometry(MakeLioParams(config), T_imu_lidar, MakeWeighting(config));
   ResultsWriter writer(o.out, config);
   ProgressOptions progress_options;
   progress_options.enabled = !ctx.quiet;
@@ -126,6 +126,7 @@ void RunCommand(const RunOptions& o, Context& ctx) {
   manifest["command_line"] = ctx.argv;
   manifest["input"] = {{"path", o.input}, {"format", info.format}, {"frames_total", info.num_frames.value_or(0)}};
   manifest["method"] = config.run.method;
+  manifest["ablation"] = config.consensus.ablation;
   manifest["loop"] = "off (loop closure not built yet)";
   manifest["seed"] = config.run.seed;
   manifest["threads"] = config.run.threads;

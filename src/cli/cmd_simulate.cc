@@ -1,10 +1,12 @@
 // `pgff simulate`: writes a simulated sequence in the sim format (data_loaders/.../sim_format.h) and,
 // with --export kitti|nclt, also in the KITTI odometry layout (kitti_export.h) or the NCLT one
 // (nclt_export.h; the rig then gets NCLT's IMU-LiDAR extrinsic, since NCLT files carry none).
+// --trajectory FILE follows a KITTI ground-truth or TUM poses file with --world's scenery built along it.
 #include <fmt/format.h>
 
 #include <filesystem>
 #include <memory>
+#include <string>
 
 #include "commands.h"
 #include "pgff/app/progress.h"
@@ -27,10 +29,24 @@ struct SimulateOptions {
   bool no_noise = false;
 };
 
+// --trajectory: a procedural motion (auto|walking|vehicle) or a poses file to follow.
+void SetTrajectory(const std::string& trajectory, sim::SimulationParams& params) {
+  if (trajectory == "auto" || trajectory == "walking" || trajectory == "vehicle") {
+    params.motion = trajectory;
+    return;
+  }
+  if (!std::filesystem::is_regular_file(trajectory)) {
+    throw InputError(fmt::format(
+        "--trajectory: '{}' is neither auto|walking|vehicle nor an existing poses file", trajectory));
+  }
+  params.trajectory_file = trajectory;
+  params.motion = "auto";
+}
+
 void RunSimulate(const SimulateOptions& options, Context& ctx) {
   sim::SimulationParams params = options.params;
   params.noise = !options.no_noise;
-  params.motion = options.trajectory;
+  SetTrajectory(options.trajectory, params);
   if (options.export_format == "nclt") {
     const Eigen::Isometry3d T = loaders::NcltImuLidar();
     params.t_imu_lidar_m = T.translation();
@@ -50,12 +66,19 @@ void RunSimulate(const SimulateOptions& options, Context& ctx) {
       loaders::WriteSimulation(simulator, dir, write_options, [&progress](std::size_t done) { progress.Update(done); });
   progress.Finish();
   if (summary.nclt_dropped_points > 0) {
-    fmt::print(stderr, "pgff simulate: {} points outside NCLT's encodable range [-100, 227.675] m were left out of "
-                       "the NCLT export\n", summary.nclt_dropped_points);
+    fmt::print(stderr,
+               "pgff simulate: {} points outside NCLT's encodable range [-100, 227.675] m were left out of "
+               "the NCLT export\n",
+               summary.nclt_dropped_points);
   }
-  fmt::print("pgff simulate: {} frames ({:.1f} s, {} points, {:.0f} m path) of world '{}' written to {}\n",
+  const std::string along =
+      params.trajectory_file.empty()
+          ? std::string()
+          : fmt::format(" ({} scale, along {})", simulator.vehicle() ? "vehicle" : "walking",
+                        params.trajectory_file);
+  fmt::print("pgff simulate: {} frames ({:.1f} s, {} points, {:.0f} m path) of world '{}'{} written to {}\n",
              summary.frames, summary.frames / simulator.lidar_model().scan_rate_hz, summary.points,
-             summary.path_length_m, params.world, dir.string());
+             summary.path_length_m, params.world, along, dir.string());
   ctx.exit_code = 0;
 }
 
@@ -68,9 +91,13 @@ void AddSimulateCommand(CLI::App& app, Context& ctx) {
   sub->add_option("--world", p.world, "corridor|open|mixed|campus")->capture_default_str();
   sub->add_option("--sensor", p.sensor, "hdl32|hdl64|vlp16|os1-64")->capture_default_str();
   sub->add_option("--imu", p.imu_preset, "IMU preset: 3dm-gx3-25|automotive-ins|bmi088")->capture_default_str();
-  sub->add_option("--trajectory", options->trajectory, "auto|walking|vehicle")->capture_default_str();
+  sub->add_option("--trajectory", options->trajectory,
+                  "auto|walking|vehicle, or a poses file (KITTI ground truth or TUM) to follow; --world then "
+                  "says what scenery lines it")
+      ->capture_default_str();
   sub->add_flag("--vehicle", p.world_params.vehicle_mode, "drive the open and campus worlds at vehicle speed");
-  sub->add_option("--duration", p.duration_s, "seconds to simulate (0: the whole route)")->capture_default_str();
+  sub->add_option("--duration", p.duration_s, "seconds to simulate (0: the whole route or poses file)")
+      ->capture_default_str();
   sub->add_option("--dynamic", p.world_params.num_dynamic, "number of moving objects")->capture_default_str();
   sub->add_option("--seed", p.seed, "random seed")->capture_default_str();
   sub->add_option("--imu-rate", p.imu_rate_hz, "IMU rate, Hz")->capture_default_str();

@@ -10,6 +10,7 @@ ValidationErrors SurpriseParams::Validate() const {
   Require(e, alpha_s >= 0.0, "alpha_s", fmt::format("must be >= 0 (got {})", alpha_s));
   RequirePositive(e, sigma_r_voxels, "sigma_r_voxels");
   RequireInRange(e, epsilon, 1e-15, 1e-1, "epsilon");
+  RequirePositive(e, neighbour_radius_m, "neighbour_radius_m");
   return e;
 }
 
@@ -25,6 +26,11 @@ ValidationErrors ConsensusParams::Validate() const {
   RequireInRange(e, m_min, 1, 10000, "m_min");
   Require(e, m_max >= m_min, "m_max", fmt::format("must be >= m_min = {} (got {})", m_min, m_max));
   Require(e, kappa >= 0.0, "kappa", fmt::format("must be >= 0 (got {})", kappa));
+  RequireInRange(e, lazy_fraction, 0.0, 1.0, "lazy_fraction");
+  RequireOneOf(e, skipped_consensus, {"mean", "one"}, "skipped_consensus");
+  RequireOneOf(e, ablation, {"none", "no-surprise", "no-particles", "no-coupling"}, "ablation");
+  RequirePositive(e, fixed_jitter_rot_rad, "fixed_jitter_rot_rad");
+  RequirePositive(e, fixed_jitter_pos_m, "fixed_jitter_pos_m");
   return e;
 }
 

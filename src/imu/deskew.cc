@@ -38,18 +38,27 @@ DeskewStats DeskewToScanEnd(Scan& scan, const std::vector<ImuPoseSample>& poses,
   PGFF_CHECK(!poses.empty(), "deskew without IMU poses");
   PGFF_CHECK(scan.time_offset_s.size() == scan.Size(), "{} times for {} points", scan.time_offset_s.size(),
              scan.Size());
-  // p_end = T_end_i p_i with T_end_i = (T_world_imu(t_end) T_imu_lidar)^-1 T_world_imu(t_i) T_imu_lidar.
+  // p_end = T_end_i p_i with T_end_i = (T_world_imu(t_end) T_imu_lidar)^-1 T_world_imu(t_i) T_imu_lidar,
+  // computed once per distinct point time (a Velodyne firing shares one time over all its lasers).
   const Eigen::Isometry3d T_lidarend_world = (InterpolatePose(poses, scan_end_ns) * T_imu_lidar).inverse();
+  Eigen::Isometry3d T_lidarend_lidar = Eigen::Isometry3d::Identity();
+  TimeNs cached_t_ns = 0;
+  bool cached_outside = false, have_cache = false;
   double sum_correction_m = 0.0;
   for (std::size_t i = 0; i < scan.Size(); ++i) {
     const TimeNs t_ns = scan.start_stamp_ns + SecondsToNs(scan.time_offset_s[i]);
-    const Eigen::Isometry3d T_world_imu = InterpolatePose(poses, t_ns);
+    if (!have_cache || t_ns != cached_t_ns) {
+      T_lidarend_lidar = T_lidarend_world * InterpolatePose(poses, t_ns) * T_imu_lidar;
+      cached_t_ns = t_ns;
+      cached_outside = Outside(poses, t_ns);
+      have_cache = true;
+    }
     const Eigen::Vector3d p_raw = scan.points_lidar[i].cast<double>();
-    const Eigen::Vector3d p_end = T_lidarend_world * (T_world_imu * (T_imu_lidar * p_raw));
+    const Eigen::Vector3d p_end = T_lidarend_lidar * p_raw;
     const double correction_m = (p_end - p_raw).norm();
     stats.max_correction_m = std::max(stats.max_correction_m, correction_m);
     sum_correction_m += correction_m;
-    if (Outside(poses, t_ns)) ++stats.points_extrapolated;
+    if (cached_outside) ++stats.points_extrapolated;
     scan.points_lidar[i] = p_end.cast<float>();
   }
   stats.deskewed = true;

@@ -50,9 +50,8 @@ state::Cov InitialCovariance(const Eigen::Matrix3d& R_world_imu, const WindowSta
                              std::size_t n, const ImuParams& p) {
   using namespace state;
   const double N = static_cast<double>(n);
-  const double var_tilt =
-      (p.init_accel_bias_std_mps2 * p.init_accel_bias_std_mps2 + s.var_accel.mean() / N) /
-      (p.gravity_mps2 * p.gravity_mps2);
+  const double var_tilt = (p.init_accel_bias_std_mps2 * p.init_accel_bias_std_mps2 + s.var_accel.mean() / N) /
+                          (p.gravity_mps2 * p.gravity_mps2);
   const Eigen::Vector3d var_rot_world(var_tilt, var_tilt, p.init_yaw_std_rad * p.init_yaw_std_rad);
   Cov P = Cov::Zero();
   // R Exp(d_body) = Exp(R d_body) R: the world-frame covariance maps to R^T Sigma R in the body frame.
@@ -61,7 +60,8 @@ state::Cov InitialCovariance(const Eigen::Matrix3d& R_world_imu, const WindowSta
   P.block<3, 3>(kPos, kPos).diagonal().setConstant(p.init_position_std_m * p.init_position_std_m);
   P.block<3, 3>(kVel, kVel).diagonal().setConstant(p.init_velocity_std_mps * p.init_velocity_std_mps);
   P.block<3, 3>(kBg, kBg).diagonal() =
-      s.var_gyro / N + Eigen::Vector3d::Constant(p.gyro_bias_random_walk * p.gyro_bias_random_walk * window_s);
+      s.var_gyro / N +
+      Eigen::Vector3d::Constant(p.gyro_bias_random_walk * p.gyro_bias_random_walk * window_s);
   P.block<3, 3>(kBa, kBa).diagonal().setConstant(p.init_accel_bias_std_mps2 * p.init_accel_bias_std_mps2);
   return P;
 }
@@ -92,7 +92,8 @@ StaticInitResult StaticInitializer::Initialize() const {
   r.mean_accel_norm_mps2 = s.mean_accel.norm();
   r.accel_std_mps2 = s.var_accel.cwiseSqrt();
   r.gyro_std_rad_s = s.var_gyro.cwiseSqrt();
-  r.gyro_noise_density_seen = r.gyro_std_rad_s * std::sqrt(r.window_s / static_cast<double>(r.samples_used - 1));
+  r.gyro_noise_density_seen =
+      r.gyro_std_rad_s * std::sqrt(r.window_s / static_cast<double>(r.samples_used - 1));
   r.accel_scale = params_.accel_scale;
   if (params_.accel_scale_from_gravity && r.mean_accel_norm_mps2 > 0.0) {
     r.accel_scale *= params_.gravity_mps2 / r.mean_accel_norm_mps2;  // FAST-LIO2: 9.81 / |mean_acc|
@@ -100,8 +101,9 @@ StaticInitResult StaticInitializer::Initialize() const {
   r.failure = StaticCheck(r, params_);
   if (r.failure.empty() && std::abs(r.mean_accel_norm_mps2 * r.accel_scale / params_.accel_scale -
                                     params_.gravity_mps2) > 0.5 * params_.gravity_mps2) {
-    r.failure = fmt::format("accelerometer reads |a| = {:.4g} m/s^2 at rest, not gravity (units? accel_scale)",
-                            r.mean_accel_norm_mps2);
+    r.failure =
+        fmt::format("accelerometer reads |a| = {:.4g} m/s^2 at rest, not gravity (units? accel_scale)",
+                    r.mean_accel_norm_mps2);
   }
   NavState& x = result.state;
   x.stamp_ns = samples_.back().stamp_ns;

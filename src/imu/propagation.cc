@@ -23,7 +23,9 @@ void CheckOrdered(const ImuSamples& samples) {
   }
 }
 
-ImuInput InputOf(const ImuSample& s, double accel_scale) { return {s.gyro_rad_s, accel_scale * s.accel_mps2}; }
+ImuInput InputOf(const ImuSample& s, double accel_scale) {
+  return {s.gyro_rad_s, accel_scale * s.accel_mps2};
+}
 
 /// Linear interpolation of the input between samples a and b at t, held constant outside [a, b].
 ImuInput Interpolate(const ImuSample& a, const ImuSample& b, TimeNs t_ns, double accel_scale) {
@@ -55,7 +57,9 @@ std::vector<Knot> BuildKnots(const ImuSamples& samples, std::size_t first, std::
     if (k > first) RecordGap(NsToSeconds(s.stamp_ns - samples[k - 1].stamp_ns), params, out);
     if (s.stamp_ns > t0 && s.stamp_ns < t1) knots.push_back({s.stamp_ns, InputOf(s, scale)});
   }
-  if (t1 > t0) knots.push_back({t1, Interpolate(samples[std::max(last, first + 1) - 1], samples[last], t1, scale)});
+  if (t1 > t0) {
+    knots.push_back({t1, Interpolate(samples[std::max(last, first + 1) - 1], samples[last], t1, scale)});
+  }
   // No sample brackets an end: the nearest sample is held there.
   const double head_s = NsToSeconds(std::max<TimeNs>(0, std::min(samples[first].stamp_ns, t1) - t0));
   const double tail_s = NsToSeconds(std::max<TimeNs>(0, t1 - std::max(samples[last].stamp_ns, t0)));
@@ -67,7 +71,11 @@ std::vector<Knot> BuildKnots(const ImuSamples& samples, std::size_t first, std::
 }
 
 ImuPoseSample PoseSampleOf(const NavState& x, const ImuInput& u, double dt_s) {
-  return {x.stamp_ns, x.R_world_imu, x.p_world_imu, x.v_world_imu, StepWorldAcceleration(x, u, dt_s),
+  return {x.stamp_ns,
+          x.R_world_imu,
+          x.p_world_imu,
+          x.v_world_imu,
+          StepWorldAcceleration(x, u, dt_s),
           u.gyro_rad_s - x.gyro_bias};
 }
 

@@ -35,6 +35,8 @@ LocalMap::LocalMap(const LocalMapParams& params) : params_(params) {
 
 void LocalMap::Clear() {
   index_.Clear();
+  counts_.clear();
+  voxel_of_slot_.clear();
   voxels_.clear();
   offsets_.clear();
   free_slots_.clear();
@@ -63,19 +65,19 @@ std::uint32_t LocalMap::NewSlot(const Eigen::Vector3i& voxel) {
     PGFF_CHECK(voxels_.size() < VoxelHashIndex::kNotFound, "local map slot count overflow");
     slot = static_cast<std::uint32_t>(voxels_.size());
     voxels_.emplace_back();
+    counts_.push_back(0);
+    voxel_of_slot_.emplace_back();
     offsets_.resize(offsets_.size() + block_floats_);
   }
   voxels_[slot] = Voxel{};
-  voxels_[slot].index = voxel;
+  voxel_of_slot_[slot] = voxel;
   index_.Insert(VoxelHashIndex::Key(voxel), slot);
   return slot;
 }
 
 Eigen::Vector3d LocalMap::PointOf(std::uint32_t slot, std::uint32_t point) const {
-  const float* block = Offsets(slot);
-  const std::size_t cap = block_floats_ / 3;
-  return VoxelCentre(voxels_[slot].index) +
-         Eigen::Vector3d(block[point], block[cap + point], block[2 * cap + point]);
+  const float* p = Offsets(slot) + 3 * std::size_t{point};
+  return VoxelCentre(voxel_of_slot_[slot]) + Eigen::Vector3d(p[0], p[1], p[2]);
 }
 
 bool LocalMap::TryInsertPoint(const Eigen::Vector3d& p_world, std::vector<std::uint32_t>& touched) {
@@ -85,9 +87,8 @@ bool LocalMap::TryInsertPoint(const Eigen::Vector3d& p_world, std::vector<std::u
   std::uint32_t slot = index_.Find(VoxelHashIndex::Key(voxel_index));
   if (slot == VoxelHashIndex::kNotFound) slot = NewSlot(voxel_index);
 
-  Voxel& voxel = voxels_[slot];
-  const std::size_t cap = block_floats_ / 3;
-  if (voxel.num_points >= params_.max_points_per_voxel) return false;
+  const int count = counts_[slot];
+  if (count >= params_.max_points_per_voxel) return false;
   const Eigen::Vector3d centre = VoxelCentre(voxel_index);
   Eigen::Vector3f offset = (p_world - centre).cast<float>();
   // Rounding to float may land a point just below the upper face on it; pull it back inside, so every
@@ -97,18 +98,19 @@ bool LocalMap::TryInsertPoint(const Eigen::Vector3d& p_world, std::vector<std::u
       offset[a] = std::nextafter(offset[a], 0.0f);
     }
   }
-  float* xs = Offsets(slot);
-  float* ys = xs + cap;
-  float* zs = ys + cap;
+  float* block = Offsets(slot);
   const float min_spacing2 = static_cast<float>(params_.min_point_spacing_m * params_.min_point_spacing_m);
-  for (int j = 0; j < voxel.num_points; ++j) {
-    const float dx = xs[j] - offset.x(), dy = ys[j] - offset.y(), dz = zs[j] - offset.z();
+  for (int j = 0; j < count; ++j) {
+    const float* q = block + 3 * j;
+    const float dx = q[0] - offset.x(), dy = q[1] - offset.y(), dz = q[2] - offset.z();
     if (dx * dx + dy * dy + dz * dz < min_spacing2) return false;
   }
-  const int j = voxel.num_points++;
-  xs[j] = offset.x();
-  ys[j] = offset.y();
-  zs[j] = offset.z();
+  float* stored_at = block + 3 * count;
+  stored_at[0] = offset.x();
+  stored_at[1] = offset.y();
+  stored_at[2] = offset.z();
+  counts_[slot] = static_cast<std::uint16_t>(count + 1);
+  Voxel& voxel = voxels_[slot];
   // Statistics of the stored (float) offsets, so they equal a recomputation from Points().
   const Eigen::Vector3d stored = offset.cast<double>();
   voxel.sum += stored;
@@ -129,11 +131,7 @@ std::size_t LocalMap::Insert(const std::vector<Eigen::Vector3d>& points_world) {
   // Each touched voxel's plane is refreshed once per call; voxels are independent, so the parallel loop
   // gives the same result for any thread count.
   const auto update = [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      Voxel& voxel = voxels_[touched[i]];
-      UpdatePlane(voxel);
-      voxel.plane_dirty = false;
-    }
+    for (std::size_t i = begin; i < end; ++i) UpdatePlane(touched[i]);
   };
   if (touched.size() < kParallelPlaneUpdateMin) {
     update(0, touched.size());
@@ -144,13 +142,16 @@ std::size_t LocalMap::Insert(const std::vector<Eigen::Vector3d>& points_world) {
   return inserted;
 }
 
-void LocalMap::UpdatePlane(Voxel& voxel) const {
+void LocalMap::UpdatePlane(std::uint32_t slot) {
+  Voxel& voxel = voxels_[slot];
+  voxel.plane_dirty = false;
   VoxelPlane& plane = voxel.plane;
-  const double n = voxel.num_points;
+  const int count = counts_[slot];
+  const double n = count;
   const Eigen::Vector3d mean_offset = voxel.sum / n;
-  plane.num_points = voxel.num_points;
-  plane.mean_world = VoxelCentre(voxel.index) + mean_offset;
-  if (voxel.num_points < 3) return;
+  plane.num_points = count;
+  plane.mean_world = VoxelCentre(voxel_of_slot_[slot]) + mean_offset;
+  if (count < 3) return;
   const Eigen::Matrix3d covariance = voxel.sum_outer / n - mean_offset * mean_offset.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
   solver.computeDirect(covariance);
@@ -165,14 +166,13 @@ std::size_t LocalMap::RemoveFar(const Eigen::Vector3d& sensor_world) {
   const double extent2 = params_.extent_m * params_.extent_m;
   std::size_t removed = 0;
   for (std::size_t slot = 0; slot < voxels_.size(); ++slot) {
-    Voxel& voxel = voxels_[slot];
-    if (voxel.num_points == 0) continue;
-    if ((VoxelCentre(voxel.index) - sensor_world).squaredNorm() <= extent2) continue;
-    const bool erased = index_.Erase(VoxelHashIndex::Key(voxel.index));
-    PGFF_CHECK(erased, "voxel ({}, {}, {}) missing from the hash", voxel.index.x(), voxel.index.y(),
-               voxel.index.z());
-    removed += static_cast<std::size_t>(voxel.num_points);
-    voxel.num_points = 0;
+    if (counts_[slot] == 0) continue;
+    const Eigen::Vector3i& voxel = voxel_of_slot_[slot];
+    if ((VoxelCentre(voxel) - sensor_world).squaredNorm() <= extent2) continue;
+    const bool erased = index_.Erase(VoxelHashIndex::Key(voxel));
+    PGFF_CHECK(erased, "voxel ({}, {}, {}) missing from the hash", voxel.x(), voxel.y(), voxel.z());
+    removed += counts_[slot];
+    counts_[slot] = 0;
     free_slots_.push_back(static_cast<std::uint32_t>(slot));
   }
   num_points_ -= removed;
@@ -182,7 +182,7 @@ std::size_t LocalMap::RemoveFar(const Eigen::Vector3d& sensor_world) {
 std::optional<VoxelPlane> LocalMap::PlaneAt(const Eigen::Vector3d& p_world) const {
   if (!p_world.allFinite()) return std::nullopt;
   const std::uint32_t slot = FindSlot(VoxelIndexOf(p_world));
-  if (slot == VoxelHashIndex::kNotFound || voxels_[slot].num_points < 3) return std::nullopt;
+  if (slot == VoxelHashIndex::kNotFound || counts_[slot] < 3) return std::nullopt;
   return voxels_[slot].plane;
 }
 
@@ -191,11 +191,12 @@ std::optional<VoxelStatistics> LocalMap::StatisticsAt(const Eigen::Vector3d& p_w
   const std::uint32_t slot = FindSlot(VoxelIndexOf(p_world));
   if (slot == VoxelHashIndex::kNotFound) return std::nullopt;
   const Voxel& voxel = voxels_[slot];
-  const Eigen::Vector3d mean_offset = voxel.sum / voxel.num_points;
+  const double n = counts_[slot];
+  const Eigen::Vector3d mean_offset = voxel.sum / n;
   VoxelStatistics s;
-  s.num_points = voxel.num_points;
-  s.mean_world = VoxelCentre(voxel.index) + mean_offset;
-  s.covariance = voxel.sum_outer / voxel.num_points - mean_offset * mean_offset.transpose();
+  s.num_points = counts_[slot];
+  s.mean_world = VoxelCentre(voxel_of_slot_[slot]) + mean_offset;
+  s.covariance = voxel.sum_outer / n - mean_offset * mean_offset.transpose();
   return s;
 }
 
@@ -203,7 +204,7 @@ std::vector<Eigen::Vector3d> LocalMap::Points() const {
   std::vector<Eigen::Vector3d> points;
   points.reserve(num_points_);
   for (std::size_t slot = 0; slot < voxels_.size(); ++slot) {
-    for (int j = 0; j < voxels_[slot].num_points; ++j) {
+    for (int j = 0; j < counts_[slot]; ++j) {
       points.push_back(PointOf(static_cast<std::uint32_t>(slot), static_cast<std::uint32_t>(j)));
     }
   }

@@ -92,15 +92,13 @@ double AxisGap(int offset, double local, double voxel_size) {
 
 }  // namespace
 
-void LocalMap::ScanVoxel(std::uint32_t slot, const Eigen::Vector3d& query_world, Neighbours& best) const {
-  const Voxel& voxel = voxels_[slot];
-  const Eigen::Vector3f q = (query_world - VoxelCentre(voxel.index)).cast<float>();
-  const std::size_t cap = block_floats_ / 3;
-  const float* xs = Offsets(slot);
-  const float* ys = xs + cap;
-  const float* zs = ys + cap;
-  for (int j = 0; j < voxel.num_points; ++j) {
-    const float dx = xs[j] - q.x(), dy = ys[j] - q.y(), dz = zs[j] - q.z();
+void LocalMap::ScanVoxel(std::uint32_t slot, const Eigen::Vector3i& voxel, const Eigen::Vector3d& query_world,
+                         Neighbours& best) const {
+  const Eigen::Vector3f q = (query_world - VoxelCentre(voxel)).cast<float>();
+  const float* p = Offsets(slot);
+  const int count = counts_[slot];
+  for (int j = 0; j < count; ++j, p += 3) {
+    const float dx = p[0] - q.x(), dy = p[1] - q.y(), dz = p[2] - q.z();
     const float d2 = dx * dx + dy * dy + dz * dz;
     if (best.Accepts(d2)) best.Offer({d2, slot, static_cast<std::uint32_t>(j)});
   }
@@ -112,13 +110,19 @@ void LocalMap::ScanShell(int ring, const Eigen::Vector3i& centre, const Eigen::V
   const auto visit = [&](int dx, int dy, int dz) {
     const double gx = AxisGap(dx, local.x(), v), gy = AxisGap(dy, local.y(), v), gz = AxisGap(dz, local.z(), v);
     if (!best.MayContain(gx * gx + gy * gy + gz * gz)) return;
-    const std::uint32_t slot = FindSlot(centre + Eigen::Vector3i(dx, dy, dz));
-    if (slot != VoxelHashIndex::kNotFound) ScanVoxel(slot, query_world, best);
+    const Eigen::Vector3i voxel = centre + Eigen::Vector3i(dx, dy, dz);
+    const std::uint32_t slot = FindSlot(voxel);
+    if (slot != VoxelHashIndex::kNotFound) ScanVoxel(slot, voxel, query_world, best);
   };
   if (ring == 0) {
+    // Ring 1 is almost always needed next: start its hash lookups now so their misses overlap.
+    if (VoxelHashIndex::InRange(centre + Eigen::Vector3i::Ones()) &&
+        VoxelHashIndex::InRange(centre - Eigen::Vector3i::Ones())) {
+      for (const auto& o : kRing1Order) index_.Prefetch(VoxelHashIndex::Key(centre + Eigen::Vector3i(o[0], o[1], o[2])));
+    }
     visit(0, 0, 0);
   } else if (ring == 1) {
-    for (const auto& o : kRing1Order) visit(o[0], o[1], o[2]);
+    ScanRing1(centre, query_world, local, best);
   } else {
     for (int dx = -ring; dx <= ring; ++dx) {
       for (int dy = -ring; dy <= ring; ++dy) {
@@ -130,15 +134,47 @@ void LocalMap::ScanShell(int ring, const Eigen::Vector3i& centre, const Eigen::V
   }
 }
 
+void LocalMap::ScanRing1(const Eigen::Vector3i& centre, const Eigen::Vector3d& query_world,
+                         const Eigen::Vector3d& local, Neighbours& best) const {
+  // Two passes so the memory accesses overlap: look up every voxel that may hold a closer point and
+  // prefetch its points, then scan them nearest-first, stopping at the first one the k-th distance rules out.
+  struct Candidate {
+    double lower_bound2;
+    std::uint32_t slot;
+    Eigen::Vector3i voxel;
+  };
+  const double v = params_.voxel_size_m;
+  std::array<Candidate, 26> candidates;
+  int n = 0;
+  for (const auto& o : kRing1Order) {
+    const double gx = AxisGap(o[0], local.x(), v), gy = AxisGap(o[1], local.y(), v), gz = AxisGap(o[2], local.z(), v);
+    const double lower_bound2 = gx * gx + gy * gy + gz * gz;
+    if (!best.MayContain(lower_bound2)) continue;
+    const Eigen::Vector3i voxel = centre + Eigen::Vector3i(o[0], o[1], o[2]);
+    const std::uint32_t slot = FindSlot(voxel);
+    if (slot == VoxelHashIndex::kNotFound) continue;
+    __builtin_prefetch(Offsets(slot));
+    candidates[static_cast<std::size_t>(n++)] = {lower_bound2, slot, voxel};
+  }
+  std::sort(candidates.begin(), candidates.begin() + n, [](const Candidate& a, const Candidate& b) {
+    return a.lower_bound2 < b.lower_bound2 || (a.lower_bound2 == b.lower_bound2 && a.slot < b.slot);
+  });
+  for (int i = 0; i < n; ++i) {
+    const Candidate& c = candidates[static_cast<std::size_t>(i)];
+    if (!best.MayContain(c.lower_bound2)) break;
+    ScanVoxel(c.slot, c.voxel, query_world, best);
+  }
+}
+
 void LocalMap::ScanAllVoxels(const Eigen::Vector3d& query_world, Neighbours& best) const {
   const double v = params_.voxel_size_m;
   for (std::size_t slot = 0; slot < voxels_.size(); ++slot) {
-    const Voxel& voxel = voxels_[slot];
-    if (voxel.num_points == 0) continue;
-    const Eigen::Vector3d lo = voxel.index.cast<double>() * v;
+    if (counts_[slot] == 0) continue;
+    const Eigen::Vector3i& voxel = voxel_of_slot_[slot];
+    const Eigen::Vector3d lo = voxel.cast<double>() * v;
     const Eigen::Vector3d gap =
         (lo - query_world).cwiseMax(query_world - lo - Eigen::Vector3d::Constant(v)).cwiseMax(0.0);
-    if (best.MayContain(gap.squaredNorm())) ScanVoxel(static_cast<std::uint32_t>(slot), query_world, best);
+    if (best.MayContain(gap.squaredNorm())) ScanVoxel(static_cast<std::uint32_t>(slot), voxel, query_world, best);
   }
 }
 
@@ -151,8 +187,8 @@ int LocalMap::Search(const Eigen::Vector3d& query_world, double max_distance_m, 
   // least r * v + border away.
   const double border = std::max(0.0, std::min(local.minCoeff(), v - local.maxCoeff()));
   for (int ring = 0;; ++ring) {
-    const double cube = std::pow(2.0 * ring + 1.0, 3);
-    if (ring >= 2 && cube > 2.0 * static_cast<double>(NumVoxels())) {
+    const std::size_t side = 2 * static_cast<std::size_t>(ring) + 1;
+    if (ring >= 2 && side * side * side > 2 * NumVoxels()) {
       // The rings would visit more voxels than the map has: one pass over all of them is cheaper.
       best.Reset();
       ScanAllVoxels(query_world, best);
@@ -169,9 +205,13 @@ int LocalMap::Search(const Eigen::Vector3d& query_world, double max_distance_m, 
 int LocalMap::SortedResult(const Eigen::Vector3d& query_world, double max_distance_m, const Neighbours& best,
                            std::vector<Eigen::Vector3d>& out, std::vector<double>* squared_distances) const {
   // Re-measured in double; the float ranking can differ from it only for near-ties (~1e-7 m^2).
-  std::array<std::pair<double, Eigen::Vector3d>, 64> inline_items;
-  std::vector<std::pair<double, Eigen::Vector3d>> heap_items;
-  std::pair<double, Eigen::Vector3d>* items = inline_items.data();
+  struct Item {
+    double squared_distance;
+    Eigen::Vector3d point;
+  };
+  std::array<Item, 64> inline_items;  // left uninitialised: only the first n are written and read
+  std::vector<Item> heap_items;
+  Item* items = inline_items.data();
   if (best.Size() > static_cast<int>(inline_items.size())) {
     heap_items.resize(static_cast<std::size_t>(best.Size()));
     items = heap_items.data();
@@ -183,12 +223,13 @@ int LocalMap::SortedResult(const Eigen::Vector3d& query_world, double max_distan
     const double d2 = (p - query_world).squaredNorm();
     if (d2 <= max2) items[n++] = {d2, p};
   }
-  std::stable_sort(items, items + n, [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(items, items + n,
+                   [](const Item& a, const Item& b) { return a.squared_distance < b.squared_distance; });
   out.resize(static_cast<std::size_t>(n));
   if (squared_distances != nullptr) squared_distances->resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    out[static_cast<std::size_t>(i)] = items[i].second;
-    if (squared_distances != nullptr) (*squared_distances)[static_cast<std::size_t>(i)] = items[i].first;
+    out[static_cast<std::size_t>(i)] = items[i].point;
+    if (squared_distances != nullptr) (*squared_distances)[static_cast<std::size_t>(i)] = items[i].squared_distance;
   }
   return n;
 }

@@ -106,7 +106,10 @@ LioFrameOutput LioOdometry::ProcessFrame(const Scan& scan, const ImuSamples& imu
     d.note = "first map";
   } else {
     std::vector<double> weights;
-    if (weighting_) weights = weighting_->Compute(points_imu, prop.state, prop.P, map_, d);
+    if (weighting_) {
+      weights = weighting_->Compute(points_imu, prop.state, prop.P, map_, d);
+      out.weights = weighting_->LastWeights();
+    }
     d.ms.weights = watch.LapMs();
     const IekfResult result = iekf_.Update(prop.state, prop.P, points_imu, weights, map_);
     d.ms.update = watch.LapMs();

@@ -4,10 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "pgff/common/error.h"
 #include "pgff/common/rng.h"
+#include "pgff/eval/trajectory_io.h"
 #include "pgff/lie/so3.h"
+#include "pgff/sim/kitti_trajectory.h"
 #include "pgff/sim/revisits.h"
 
 namespace pgff::sim {
@@ -20,6 +23,68 @@ enum Stream : std::uint64_t { kWorldStream = 1, kMotionStream = 2, kImuStream = 
 RouteTrajectoryParams MotionParams(const SimulationParams& p) {
   const bool vehicle = p.motion == "vehicle" || (p.motion == "auto" && p.world_params.vehicle_mode);
   return vehicle ? RouteTrajectoryParams::Vehicle() : RouteTrajectoryParams::Walking();
+}
+
+constexpr double kFitMarginS = 2.0;   // poses kept beyond duration_s, so the fit's end effects fall outside
+constexpr double kTrackStepS = 0.02;  // the ground track is sampled this finely before thinning
+constexpr double kVehicleSpeedMps = 3.0;  // a faster 90th-percentile speed is a vehicle's (motion "auto")
+
+struct BodyPoses {
+  Trajectory poses;  ///< T_world_body, stamped
+  bool kitti = false;
+};
+
+// The poses file as body poses (sequence.h says how each format's frames become the body's).
+BodyPoses ReadBodyPoses(const std::string& file, const Eigen::Isometry3d& T_imu_lidar) {
+  const std::filesystem::path path(file);
+  if (!std::filesystem::is_regular_file(path))
+    throw InputError(fmt::format("{}: trajectory file not found", file));
+  BodyPoses out;
+  if (eval::GuessFormat(path) == eval::TrajectoryFormat::kKitti) {
+    KittiGroundTruthOptions options;
+    options.T_velo_body = T_imu_lidar.inverse();
+    out.poses = ReadKittiGroundTruth(path, options);
+    out.kitti = true;
+  } else {
+    out.poses = eval::ReadTum(path);
+  }
+  return out;
+}
+
+// The poses up to duration_s + kFitMarginS after the first (all of them for duration_s = 0).
+Trajectory FirstSeconds(const Trajectory& poses, double duration_s) {
+  if (duration_s <= 0.0 || poses.Empty()) return poses;
+  Trajectory out;
+  for (std::size_t k = 0; k < poses.Size(); ++k) {
+    if (NsToSeconds(poses.stamps_ns[k] - poses.stamps_ns.front()) > duration_s + kFitMarginS) break;
+    out.Add(poses.stamps_ns[k], poses.poses[k]);
+  }
+  return out;
+}
+
+double SpeedPercentile(const ContinuousTrajectory& trajectory, double t0_s, double t1_s, double q) {
+  std::vector<double> speeds;
+  for (double t = t0_s; t <= t1_s; t += 0.1) speeds.push_back(trajectory.Evaluate(t).v_world_body.norm());
+  std::sort(speeds.begin(), speeds.end());
+  return speeds.empty() ? 0.0 : speeds[static_cast<std::size_t>(q * static_cast<double>(speeds.size() - 1))];
+}
+
+// Points on the ground lidar_height_m under the LiDAR, one every spacing_m of horizontal travel (plus the
+// end), with their trajectory times.
+void GroundTrack(const ContinuousTrajectory& trajectory, const Eigen::Isometry3d& T_imu_lidar, double t0_s,
+                 double t1_s, double lidar_height_m, double spacing_m, std::vector<Eigen::Vector3d>* track,
+                 std::vector<double>* times_s) {
+  const int steps = std::max(1, static_cast<int>(std::ceil((t1_s - t0_s) / kTrackStepS)));
+  for (int k = 0; k <= steps; ++k) {
+    const double t = t0_s + (t1_s - t0_s) * k / steps;
+    const Eigen::Vector3d p = (trajectory.Evaluate(t).T_world_body() * T_imu_lidar).translation() -
+                              lidar_height_m * Eigen::Vector3d::UnitZ();
+    const double moved = track->empty() ? 0.0 : (p - track->back()).head<2>().norm();
+    if (track->empty() || moved >= spacing_m || (k == steps && moved > 1e-2)) {
+      track->push_back(p);
+      times_s->push_back(t);
+    }
+  }
 }
 
 }  // namespace
@@ -37,6 +102,8 @@ ValidationErrors SimulationParams::Validate() const {
   RequireInRange(e, imu_rate_hz, 50.0, 2000.0, "imu_rate_hz");
   RequirePositive(e, loop_radius_m, "loop_radius_m");
   Require(e, loop_min_gap_s >= 0.0, "loop_min_gap_s", "must be >= 0");
+  RequireInRange(e, trajectory_lidar_height_m, 0.0, 5.0, "trajectory_lidar_height_m");
+  AppendWithPrefix(e, trajectory_fit.Validate(), "trajectory_fit");
   AppendWithPrefix(e, world_params.Validate(), "world_params");
   AppendWithPrefix(e, lidar.Validate(), "lidar");
   return e;
@@ -54,18 +121,19 @@ SequenceSimulator::SequenceSimulator(const SimulationParams& params) : params_(p
   const ValidationErrors errors = params_.Validate();
   if (!errors.empty()) throw InputError(fmt::format("invalid simulation: {}", fmt::join(errors, "; ")));
   const Rng root(params_.seed);
-  Rng world_rng = root.Split(kWorldStream);
-  world_ = BuildWorld(params_.world, params_.world_params, world_rng);
   model_ = LidarModelByName(params_.sensor);
   imu_preset_ = ImuPresetByName(params_.imu_preset);
   if (!params_.noise) imu_preset_ = NoiseFree(imu_preset_);
-  Rng motion_rng = root.Split(kMotionStream);
-  trajectory_ = std::make_unique<SplineTrajectory>(
-      SplineTrajectory::FromRoute(world_.route, MotionParams(params_), motion_rng, &timing_));
+  if (params_.trajectory_file.empty()) {
+    SetUpFromRoute(root);
+  } else {
+    SetUpFromPosesFile(root);
+  }
   double end_s = trajectory_->EndTime();
   if (params_.duration_s > 0.0) end_s = std::min(end_s, trajectory_->StartTime() + params_.duration_s);
   num_frames_ =
       static_cast<std::size_t>(std::floor((end_s - trajectory_->StartTime()) * model_.scan_rate_hz + 1e-9));
+  if (num_frames_ == 0) throw InputError("the trajectory is shorter than one sweep");
   Rng imu_rng = root.Split(kImuStream);
   imu_ = SynthesizeImu(*trajectory_, imu_preset_, params_.imu_rate_hz, trajectory_->StartTime(),
                        ScanStartTime(num_frames_), params_.start_stamp_ns, imu_rng);
@@ -73,6 +141,44 @@ SequenceSimulator::SequenceSimulator(const SimulationParams& params) : params_(p
 }
 
 SequenceSimulator::~SequenceSimulator() = default;
+
+void SequenceSimulator::SetUpFromRoute(const Rng& root) {
+  Rng world_rng = root.Split(kWorldStream);
+  world_ = BuildWorld(params_.world, params_.world_params, world_rng);
+  vehicle_ = params_.world_params.vehicle_mode;
+  Rng motion_rng = root.Split(kMotionStream);
+  trajectory_ = std::make_unique<SplineTrajectory>(
+      SplineTrajectory::FromRoute(world_.route, MotionParams(params_), motion_rng, &timing_));
+}
+
+void SequenceSimulator::SetUpFromPosesFile(const Rng& root) {
+  const BodyPoses body = ReadBodyPoses(params_.trajectory_file, params_.T_imu_lidar());
+  const Trajectory used = FirstSeconds(body.poses, params_.duration_s);
+  if (used.Size() < 4) {
+    throw InputError(fmt::format("{}: {} poses in the simulated time: too few for a trajectory",
+                                 params_.trajectory_file, used.Size()));
+  }
+  trajectory_ = std::make_unique<SplineTrajectory>(SplineTrajectory::FromPoses(used, params_.trajectory_fit));
+  const double t0 = trajectory_->StartTime();
+  const double t1 = params_.duration_s > 0.0 ? std::min(trajectory_->EndTime(), t0 + params_.duration_s)
+                                             : trajectory_->EndTime();
+  vehicle_ = params_.motion == "vehicle" ||
+             (params_.motion == "auto" && (params_.world_params.vehicle_mode || body.kitti ||
+                                           SpeedPercentile(*trajectory_, t0, t1, 0.9) > kVehicleSpeedMps));
+  const double lidar_height = params_.trajectory_lidar_height_m > 0.0 ? params_.trajectory_lidar_height_m
+                              : vehicle_                              ? 1.73
+                                                                      : 1.2;
+  std::vector<Eigen::Vector3d> track;
+  GroundTrack(*trajectory_, params_.T_imu_lidar(), t0, t1, lidar_height,
+              params_.world_params.waypoint_spacing_m, &track, &timing_.waypoint_time_s);
+  WorldParams world_params = params_.world_params;
+  world_params.vehicle_mode = vehicle_;
+  Rng world_rng = root.Split(kWorldStream);
+  world_ = BuildWorldAlongPath(params_.world, track, world_params, world_rng);
+  for (std::size_t k = 0; k < world_.route.size(); ++k) {
+    world_.route[k].speed_mps = trajectory_->Evaluate(timing_.waypoint_time_s[k]).v_world_body.norm();
+  }
+}
 
 TimeNs SequenceSimulator::ScanStartStamp(std::size_t i) const {
   // Exact integer arithmetic: 10 Hz gives stamps exactly 100 ms apart.

@@ -74,7 +74,8 @@ BlockTemplate MakeBlockTemplate(double block_m, Rng& rng) {
   return t;
 }
 
-// Unique landmark number `kind` in the object frame; half_extent gives its footprint.
+}  // namespace
+
 TriangleMesh MakeLandmark(int kind, Rng& rng, double* half_extent_m) {
   TriangleMesh m;
   if (kind == 0) {  // a tower or chimney
@@ -97,6 +98,8 @@ TriangleMesh MakeLandmark(int kind, Rng& rng, double* half_extent_m) {
   }
   return m;
 }
+
+namespace {
 
 void AddBlock(const BlockTemplate& t, const Eigen::Vector2d& center, const HeightGrid& ground,
               TriangleMesh& mesh) {

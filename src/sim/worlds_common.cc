@@ -148,6 +148,13 @@ void FinishWorld(World& world, const WorldParams& params, const HeightFunction& 
   ComputeBounds(world);
 }
 
+void FinishWorldInPlace(World& world, const WorldParams& params, const HeightFunction& ground_z,
+                        Rng& dynamic_rng) {
+  world.materials = StandardMaterials();
+  AddDynamicObjects(world, params, ground_z, dynamic_rng);
+  ComputeBounds(world);
+}
+
 }  // namespace internal
 
 }  // namespace pgff::sim

@@ -31,6 +31,10 @@ struct WorldStreams {
 void FinishWorld(World& world, const WorldParams& params, const HeightFunction& ground_z,
                  WorldStreams& streams);
 
+/// FinishWorld for a world that must stay where it is (built along a given path): no random yaw.
+void FinishWorldInPlace(World& world, const WorldParams& params, const HeightFunction& ground_z,
+                        Rng& dynamic_rng);
+
 /// Speed outdoors for this parameter set (vehicle or walking).
 double OutdoorSpeed(const WorldParams& params);
 
@@ -166,6 +170,9 @@ TriangleMesh MakeTree(Rng& rng, double* crown_radius_m);
 TriangleMesh MakePole(Rng& rng, const Eigen::Vector2d& arm_dir);
 TriangleMesh MakeCar(Rng& rng, double yaw_rad, Eigen::Vector2d* half_extent_xy);
 TriangleMesh MakeBench(double yaw_rad);
+/// Unique landmark number `kind` (0-3: tower, sculpture, glass pavilion, kiosk) in the object frame;
+/// half_extent_m gives its footprint (worlds_campus.cc).
+TriangleMesh MakeLandmark(int kind, Rng& rng, double* half_extent_m);
 
 /// Appends `part` shifted by offset.
 void AppendTranslated(TriangleMesh& mesh, const TriangleMesh& part, const Eigen::Vector3d& offset);

@@ -65,9 +65,11 @@ MonteCarloStats RunMonteCarlo(const sim::ImuPreset& preset, const state::Cov& P0
     Rng imu_rng = rng.Split(static_cast<std::uint64_t>(run));
     const sim::SynthesizedImu imu =
         sim::SynthesizeImu(trajectory, preset, 200.0, 0.0, kDuration_s, test::kEpochNs, imu_rng);
-    const NavState truth0 = TruthAt(trajectory, 0.0, imu.gyro_bias_rad_s.front(), imu.accel_bias_mps2.front());
+    const NavState truth0 =
+        TruthAt(trajectory, 0.0, imu.gyro_bias_rad_s.front(), imu.accel_bias_mps2.front());
     const state::Vec error0 = P0.isZero() ? state::Vec::Zero() : state::Vec(rng.MultivariateGaussian(P0));
-    const PropagationResult r = Propagate(Perturb(truth0, error0), P0, imu.samples, StampAt(kDuration_s), params);
+    const PropagationResult r =
+        Propagate(Perturb(truth0, error0), P0, imu.samples, StampAt(kDuration_s), params);
     const NavState truth1 =
         TruthAt(trajectory, kDuration_s, imu.gyro_bias_rad_s.back(), imu.accel_bias_mps2.back());
     const state::Vec e = Boxminus(truth1, r.state);
@@ -77,25 +79,32 @@ MonteCarloStats RunMonteCarlo(const sim::ImuPreset& preset, const state::Cov& P0
   }
   // P is linear in P0: the share of P0 in P_end is what a propagation from P0 = 0 lacks.
   const state::Cov P_noise =
-      Propagate(TruthAt(trajectory, 0.0), state::Cov::Zero(), sim::SynthesizeImu(trajectory, preset, 200.0, 0.0,
-                kDuration_s, test::kEpochNs, rng).samples, StampAt(kDuration_s), params).P;
-  std::printf("[ measure ] %s, %d runs of %.1f s: mean NEES %.3f\n", label, kRuns, kDuration_s, stats.mean_nees);
+      Propagate(TruthAt(trajectory, 0.0), state::Cov::Zero(),
+                sim::SynthesizeImu(trajectory, preset, 200.0, 0.0, kDuration_s, test::kEpochNs, rng).samples,
+                StampAt(kDuration_s), params)
+          .P;
+  std::printf("[ measure ] %s, %d runs of %.1f s: mean NEES %.3f\n", label, kRuns, kDuration_s,
+              stats.mean_nees);
   for (int b = 0; b < 5; ++b) {
     const auto block = [b](const state::Cov& M) { return M.block<3, 3>(3 * b, 3 * b).trace(); };
     stats.trace_ratio[b] = block(sampled) / block(P_end);
-    std::printf("[ measure ]   %-3s sampled / propagated trace %.3f (propagated rms std %.3g, %.0f %% from P0)\n",
-                kBlockNames[b], stats.trace_ratio[b], std::sqrt(block(P_end) / 3.0),
-                std::max(0.0, 100.0 * (1.0 - block(P_noise) / block(P_end))));
+    std::printf(
+        "[ measure ]   %-3s sampled / propagated trace %.3f (propagated rms std %.3g, %.0f %% from P0)\n",
+        kBlockNames[b], stats.trace_ratio[b], std::sqrt(block(P_end) / 3.0),
+        std::max(0.0, 100.0 * (1.0 - block(P_noise) / block(P_end))));
   }
   return stats;
 }
 
 /// kRuns * mean NEES ~ chi^2(15 kRuns) for a consistent filter: the 99.9 % interval of the mean.
-double NeesHalfWidth() { return 3.29 * std::sqrt(2.0 * state::kDim / kRuns); }
+double NeesHalfWidth() {
+  return 3.29 * std::sqrt(2.0 * state::kDim / kRuns);
+}
 
 TEST(CovarianceMonteCarloTest, ProcessNoiseCovarianceMatchesSampledErrors) {
   sim::ImuPreset preset = sim::ImuPresetByName("bmi088");
-  const MonteCarloStats stats = RunMonteCarlo(preset, state::Cov::Zero(), "process noise only (bmi088, P0 = 0)");
+  const MonteCarloStats stats =
+      RunMonteCarlo(preset, state::Cov::Zero(), "process noise only (bmi088, P0 = 0)");
   EXPECT_NEAR(stats.mean_nees, 15.0, NeesHalfWidth());
   for (int b = 0; b < 5; ++b) EXPECT_NEAR(stats.trace_ratio[b], 1.0, 0.2) << kBlockNames[b];
 }

@@ -74,8 +74,8 @@ TEST(DeskewTest, DeskewMovesPointsOfARotatingScanToTheScanEnd) {
   const RotatingScan s = MakeRotatingScan();
   ASSERT_GT(s.scan.Size(), 10000u);
   const TimeNs t_end = StampAt(kScanStart_s + kSweep_s);
-  const PropagationResult r = Propagate(test::TruthAt(*s.trajectory, kScanStart_s), state::Cov::Zero(), s.imu,
-                                        t_end, ImuParams{});
+  const PropagationResult r =
+      Propagate(test::TruthAt(*s.trajectory, kScanStart_s), state::Cov::Zero(), s.imu, t_end, ImuParams{});
   Scan deskewed = s.scan;
   const DeskewStats stats = DeskewToScanEnd(deskewed, r.poses, s.T_imu_lidar, t_end);
   ASSERT_TRUE(stats.deskewed) << stats.reason;
@@ -83,10 +83,11 @@ TEST(DeskewTest, DeskewMovesPointsOfARotatingScanToTheScanEnd) {
   EXPECT_EQ(stats.points_extrapolated, 0u);
   const auto [raw_max, raw_median] = WorldErrors(s, s.scan);
   const auto [max_err, median_err] = WorldErrors(s, deskewed);
-  std::printf("[ measure ] deskew, yaw 1 rad/s + 1.5 m/s, %zu points: raw error median %.3g m max %.3g m; "
-              "deskewed median %.3g m max %.3g m; correction mean %.3g m max %.3g m\n",
-              s.scan.Size(), raw_median, raw_max, median_err, max_err, stats.mean_correction_m,
-              stats.max_correction_m);
+  std::printf(
+      "[ measure ] deskew, yaw 1 rad/s + 1.5 m/s, %zu points: raw error median %.3g m max %.3g m; "
+      "deskewed median %.3g m max %.3g m; correction mean %.3g m max %.3g m\n",
+      s.scan.Size(), raw_median, raw_max, median_err, max_err, stats.mean_correction_m,
+      stats.max_correction_m);
   EXPECT_GT(raw_median, 0.05);
   EXPECT_LT(max_err, 3e-3);
   EXPECT_EQ(deskewed.time_offset_s, s.scan.time_offset_s);
@@ -104,8 +105,8 @@ TEST(DeskewTest, PointAtTheScanEndStaysPut) {
   const DeskewStats stats = DeskewToScanEnd(scan, {pose}, Eigen::Isometry3d::Identity(), StampAt(0.1));
   EXPECT_LT((scan.points_lidar[0] - Eigen::Vector3f(10.f, 0.f, 0.f)).norm(), 1e-5);
   // The point taken at t = 0 seen from the end pose (turned 0.2 rad, moved 0.1 m along x).
-  const Eigen::Vector3d expected =
-      lie::ExpSO3(Eigen::Vector3d(0, 0, 0.2)).transpose() * (Eigen::Vector3d(10.0, 0, 0) - Eigen::Vector3d(0.1, 0, 0));
+  const Eigen::Vector3d expected = lie::ExpSO3(Eigen::Vector3d(0, 0, 0.2)).transpose() *
+                                   (Eigen::Vector3d(10.0, 0, 0) - Eigen::Vector3d(0.1, 0, 0));
   EXPECT_LT((scan.points_lidar[1].cast<double>() - expected).norm(), 1e-5);
   EXPECT_EQ(stats.points_extrapolated, 1u);  // the single entry covers nothing after its stamp
 }
@@ -135,9 +136,11 @@ TEST(DeskewTest, AzimuthTimesMatchTheFiringTimesOfASimulatedSweep) {
   for (std::size_t i = 0; i < scan.Size(); ++i) {
     float& t0 = first_time[scan.ring[i]];
     if (t0 < 0.f) t0 = s.scan.time_offset_s[i];
-    worst_s = std::max(worst_s, std::abs(static_cast<double>(scan.time_offset_s[i]) - (s.scan.time_offset_s[i] - t0)));
+    worst_s = std::max(worst_s,
+                       std::abs(static_cast<double>(scan.time_offset_s[i]) - (s.scan.time_offset_s[i] - t0)));
   }
-  std::printf("[ measure ] azimuth-synthesised times: worst error %.3g s over %zu points\n", worst_s, scan.Size());
+  std::printf("[ measure ] azimuth-synthesised times: worst error %.3g s over %zu points\n", worst_s,
+              scan.Size());
   EXPECT_LT(worst_s, 1e-5);
 }
 

@@ -18,8 +18,12 @@ namespace pgff::test {
 /// Stamp of trajectory time 0 in every imu test.
 inline constexpr TimeNs kEpochNs = 1'600'000'000'000'000'000;
 
-inline TimeNs StampAt(double t_s) { return kEpochNs + SecondsToNs(t_s); }
-inline double TimeOf(TimeNs stamp_ns) { return NsToSeconds(stamp_ns - kEpochNs); }
+inline TimeNs StampAt(double t_s) {
+  return kEpochNs + SecondsToNs(t_s);
+}
+inline double TimeOf(TimeNs stamp_ns) {
+  return NsToSeconds(stamp_ns - kEpochNs);
+}
 
 /// R(t) = R0 Exp(omega_body t), p(t) = p0 + v0 t + 1/2 a t^2: constant body rate, constant world
 /// acceleration (so the specific force is constant in the body only when omega_body = 0).

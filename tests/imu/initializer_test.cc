@@ -23,7 +23,8 @@ sim::ImuPreset TestPreset() {
 StaticInitResult InitialiseFrom(const sim::ContinuousTrajectory& trajectory, const sim::ImuPreset& preset,
                                 const ImuParams& params, sim::SynthesizedImu* imu_out = nullptr) {
   Rng rng(17);
-  const sim::SynthesizedImu imu = sim::SynthesizeImu(trajectory, preset, 200.0, 0.0, 1.0, test::kEpochNs, rng);
+  const sim::SynthesizedImu imu =
+      sim::SynthesizeImu(trajectory, preset, 200.0, 0.0, 1.0, test::kEpochNs, rng);
   StaticInitializer init(params);
   for (const ImuSample& s : imu.samples) {
     init.Add(s);
@@ -50,10 +51,11 @@ TEST(StaticInitializerTest, RecoversRollPitchAndGyroBiasOfATiltedStaticImu) {
   const double white_gyro = TestPreset().gyro_noise_density * std::sqrt(200.0);
   const double tilt_tol = 4.0 * white_accel / std::sqrt(n) / 9.81, bias_tol = 4.0 * white_gyro / std::sqrt(n);
   const double bias_err = (r.state.gyro_bias - imu.gyro_bias_rad_s.front()).cwiseAbs().maxCoeff();
-  std::printf("[ measure ] init: roll err %.2g, pitch err %.2g rad (tol %.2g); gyro bias err %.2g rad/s "
-              "(tol %.2g, true |b| %.2g); %zu samples\n",
-              rpy.x() - 0.25, rpy.y() + 0.4, tilt_tol, bias_err, bias_tol, imu.gyro_bias_rad_s.front().norm(),
-              r.report.samples_used);
+  std::printf(
+      "[ measure ] init: roll err %.2g, pitch err %.2g rad (tol %.2g); gyro bias err %.2g rad/s "
+      "(tol %.2g, true |b| %.2g); %zu samples\n",
+      rpy.x() - 0.25, rpy.y() + 0.4, tilt_tol, bias_err, bias_tol, imu.gyro_bias_rad_s.front().norm(),
+      r.report.samples_used);
   EXPECT_NEAR(rpy.x(), 0.25, tilt_tol);
   EXPECT_NEAR(rpy.y(), -0.4, tilt_tol);
   EXPECT_NEAR(rpy.z(), 0.0, 1e-12);  // yaw is the gauge
@@ -80,7 +82,8 @@ TEST(StaticInitializerTest, InitialCovarianceHasTheDocumentedValues) {
   const double tilt = params.init_accel_bias_std_mps2 / 9.81;
   // World-frame diag(tilt^2, tilt^2, yaw^2) seen in the body: R^T Sigma R.
   const Eigen::Matrix3d R = r.state.R_world_imu;
-  const Eigen::Vector3d var_world(tilt * tilt, tilt * tilt, params.init_yaw_std_rad * params.init_yaw_std_rad);
+  const Eigen::Vector3d var_world(tilt * tilt, tilt * tilt,
+                                  params.init_yaw_std_rad * params.init_yaw_std_rad);
   EXPECT_LT((r.P.block<3, 3>(kRot, kRot) - R.transpose() * var_world.asDiagonal() * R).norm(), 1e-15);
   EXPECT_NEAR(r.P(kRot + 2, kRot + 2), std::pow(std::sin(0.5) * tilt, 2) + std::pow(std::cos(0.5) * 1e-3, 2),
               1e-12);

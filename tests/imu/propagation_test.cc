@@ -17,7 +17,9 @@ using test::RotationErrorRad;
 using test::StampAt;
 using test::TruthAt;
 
-ImuParams Params() { return ImuParams{}; }
+ImuParams Params() {
+  return ImuParams{};
+}
 
 TEST(PropagationTest, ConstantRotationRateGivesTheExactAttitude) {
   ConstantTwistTrajectory::Motion m;
@@ -64,7 +66,8 @@ TEST(PropagationTest, PoseListCoversTheWindowAndReproducesTheStates) {
   const ConstantTwistTrajectory trajectory(m, -1.0, 2.0);
   const ImuSamples samples = NoiseFreeImu(trajectory, 200.0, 0.0, 1.0);
   const TimeNs t0 = StampAt(0.1013), t1 = StampAt(0.2013);
-  const PropagationResult r = Propagate(TruthAt(trajectory, 0.1013), state::Cov::Zero(), samples, t1, Params());
+  const PropagationResult r =
+      Propagate(TruthAt(trajectory, 0.1013), state::Cov::Zero(), samples, t1, Params());
   ASSERT_EQ(r.poses.size(), 22u);  // start, the 20 samples at 0.105 ... 0.200, end
   EXPECT_EQ(r.poses.front().stamp_ns, t0);
   EXPECT_EQ(r.poses.back().stamp_ns, t1);
@@ -115,14 +118,16 @@ TEST(PropagationTest, NoiseFreeSimulatorImuFollowsGroundTruthFor10s) {
     worst_pos = std::max(worst_pos, (x.p_world_imu - gt.poses[i].translation()).norm());
     worst_rot = std::max(worst_rot, RotationErrorRad(x.R_world_imu, gt.poses[i].linear()));
   }
-  std::printf("[ measure ] noise-free 10 s (%.1f m path, max rate %.2f rad/s): worst position error %.3g m, "
-              "attitude %.3g rad\n",
-              path_m, max_rate, worst_pos, worst_rot);
+  std::printf(
+      "[ measure ] noise-free 10 s (%.1f m path, max rate %.2f rad/s): worst position error %.3g m, "
+      "attitude %.3g rad\n",
+      path_m, max_rate, worst_pos, worst_rot);
   EXPECT_GT(path_m, 10.0);
   EXPECT_LT(worst_pos, 0.01);
   EXPECT_LT(worst_rot, 1e-4);
   // Chunked propagation equals one call (the scan ends fall on sample stamps).
-  const PropagationResult once = Propagate(start, state::Cov::Zero(), samples, gt.stamps_ns.back(), ImuParams{});
+  const PropagationResult once =
+      Propagate(start, state::Cov::Zero(), samples, gt.stamps_ns.back(), ImuParams{});
   EXPECT_LT((once.state.p_world_imu - x.p_world_imu).norm(), 1e-9);
   EXPECT_LT((once.P - P).norm(), 1e-9 * P.norm());
 }
@@ -147,9 +152,9 @@ TEST(PropagationTest, GapsAreCountedWithTheLongest) {
   m.a_world_mps2 = Eigen::Vector3d(0.4, 0.1, 0.0);
   const ConstantTwistTrajectory trajectory(m, -1.0, 2.0);
   ImuSamples samples = NoiseFreeImu(trajectory, 100.0, 0.0, 1.0);
-  samples.erase(samples.begin() + 30, samples.begin() + 42);   // 0.30 .. 0.41 missing: 0.13 s gap
-  samples.erase(samples.begin() + 60, samples.begin() + 63);   // 0.72 .. 0.74 missing: 0.04 s, not > max
-  samples.erase(samples.begin() + 70, samples.begin() + 76);   // 0.85 .. 0.90 missing: 0.07 s gap
+  samples.erase(samples.begin() + 30, samples.begin() + 42);  // 0.30 .. 0.41 missing: 0.13 s gap
+  samples.erase(samples.begin() + 60, samples.begin() + 63);  // 0.72 .. 0.74 missing: 0.04 s, not > max
+  samples.erase(samples.begin() + 70, samples.begin() + 76);  // 0.85 .. 0.90 missing: 0.07 s gap
   ImuParams params;
   params.max_gap_s = 0.05;
   const PropagationResult r =

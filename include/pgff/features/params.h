@@ -3,6 +3,8 @@
 // next to the code that uses them, in the PGFF weighting module.
 #pragma once
 
+#include <string>
+
 #include "pgff/common/params.h"
 
 namespace pgff {
@@ -15,6 +17,7 @@ struct SurpriseParams {
   double alpha_s = 2.0;              ///< Table 1: alpha_S, surprise influence (eq 10)
   double sigma_r_voxels = 1.5;       ///< eq 9 smoothing (open in the paper; provisional: r_v / 2)
   double epsilon = 1e-6;             ///< stability constant of eqs 4-7
+  double neighbour_radius_m = 2.0;   ///< k-NN search radius (fewer than 3 neighbours: S = 0)
 
   ValidationErrors Validate() const;
 
@@ -26,6 +29,7 @@ struct SurpriseParams {
     v("alpha_s", alpha_s, "", "alpha_S: surprise influence, w_S = 1 + alpha_S S (eq 10)");
     v("sigma_r_voxels", sigma_r_voxels, "voxels", "sigma_r: Gaussian smoothing of eq 9");
     v("epsilon", epsilon, "", "stability constant of eqs 4-7");
+    v("neighbour_radius_m", neighbour_radius_m, "m", "k-NN search radius of the covariance");
   }
 };
 
@@ -42,6 +46,11 @@ struct ConsensusParams {
   int m_max = 100;                   ///< upper bound of adaptive M (open; provisional)
   double kappa = 1000.0;             ///< particles per unit trace of the pose covariance (open; provisional)
   bool adaptive_count = true;        ///< false fixes M = num_particles (ablation w/o coupling)
+  double lazy_fraction = 0.3;        ///< share of points (highest S) evaluated by the particles (sec 3.6.2)
+  std::string skipped_consensus = "mean";  ///< mean | one: C of points lazy evaluation skips
+  std::string ablation = "none";     ///< none | no-surprise | no-particles | no-coupling (Table 7)
+  double fixed_jitter_rot_rad = 0.005;  ///< no-coupling ablation: jitter std that ignores Sigma
+  double fixed_jitter_pos_m = 0.02;
 
   ValidationErrors Validate() const;
 
@@ -58,6 +67,11 @@ struct ConsensusParams {
     v("m_max", m_max, "", "M_max of the adaptive particle count");
     v("kappa", kappa, "1/(m^2 or rad^2)", "kappa of the adaptive particle count");
     v("adaptive_count", adaptive_count, "", "scale M with tr(Sigma) (false: fixed M)");
+    v("lazy_fraction", lazy_fraction, "", "share of points (highest surprise) the particles evaluate");
+    v("skipped_consensus", skipped_consensus, "", "mean|one: consensus of points lazy evaluation skips");
+    v("ablation", ablation, "", "none|no-surprise|no-particles|no-coupling (paper Table 7)");
+    v("fixed_jitter_rot_rad", fixed_jitter_rot_rad, "rad", "jitter std of the no-coupling ablation (rotation)");
+    v("fixed_jitter_pos_m", fixed_jitter_pos_m, "m", "jitter std of the no-coupling ablation (position)");
   }
 };
 

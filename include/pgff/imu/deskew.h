@@ -14,10 +14,10 @@ namespace pgff {
 
 struct DeskewStats {
   bool deskewed = false;
-  std::string reason;                  ///< why not, when deskewed is false
-  std::size_t points = 0;              ///< points moved
-  std::size_t points_extrapolated = 0; ///< points outside the poses' time span (motion of the nearest entry)
-  double max_correction_m = 0.0;       ///< largest |p_end - p_raw| in the LiDAR frame
+  std::string reason;                   ///< why not, when deskewed is false
+  std::size_t points = 0;               ///< points moved
+  std::size_t points_extrapolated = 0;  ///< points outside the poses' time span (motion of the nearest entry)
+  double max_correction_m = 0.0;        ///< largest |p_end - p_raw| in the LiDAR frame
   double mean_correction_m = 0.0;
 };
 

@@ -16,20 +16,20 @@ namespace pgff {
 
 struct StaticInitReport {
   std::size_t samples_used = 0;
-  double window_s = 0.0;                   ///< last stamp - first stamp
-  double mean_accel_norm_mps2 = 0.0;       ///< |mean accel| after params.accel_scale, before the gravity scale
+  double window_s = 0.0;              ///< last stamp - first stamp
+  double mean_accel_norm_mps2 = 0.0;  ///< |mean accel| after params.accel_scale, before the gravity scale
   Eigen::Vector3d accel_std_mps2 = Eigen::Vector3d::Zero();  ///< per-axis sample std
   Eigen::Vector3d gyro_std_rad_s = Eigen::Vector3d::Zero();  ///< per-axis sample std (the gyro noise seen)
   /// gyro_std * sqrt(mean sample period): the white-noise density seen, rad/s/sqrt(Hz), to compare with
   /// params.gyro_noise_density.
   Eigen::Vector3d gyro_noise_density_seen = Eigen::Vector3d::Zero();
-  double accel_scale = 1.0;                ///< scale to apply to raw accel samples from now on
-  std::string failure;                     ///< empty on success
+  double accel_scale = 1.0;  ///< scale to apply to raw accel samples from now on
+  std::string failure;       ///< empty on success
 };
 
 struct StaticInitResult {
   bool ok = false;
-  NavState state;                      ///< at the last sample's stamp
+  NavState state;  ///< at the last sample's stamp
   state::Cov P = state::Cov::Identity();
   StaticInitReport report;
 };

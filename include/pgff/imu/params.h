@@ -6,22 +6,22 @@
 namespace pgff {
 
 struct ImuParams {
-  double gyro_noise_density = 1.7e-4;         ///< rad/s/sqrt(Hz) (white noise on the gyroscope)
-  double accel_noise_density = 2.0e-3;        ///< m/s^2/sqrt(Hz) (white noise on the accelerometer)
-  double gyro_bias_random_walk = 2.0e-5;      ///< rad/s^2/sqrt(Hz)
-  double accel_bias_random_walk = 3.0e-4;     ///< m/s^3/sqrt(Hz)
-  double gravity_mps2 = 9.81;                 ///< magnitude of gravity
-  double init_duration_s = 0.5;               ///< static initialisation window (gravity, gyro bias)
-  double max_gap_s = 0.05;                    ///< gaps longer than this are reported and counted
-  double accel_scale = 1.0;                   ///< multiplies accelerometer samples (9.80665 for IMUs in g)
+  double gyro_noise_density = 1.7e-4;      ///< rad/s/sqrt(Hz) (white noise on the gyroscope)
+  double accel_noise_density = 2.0e-3;     ///< m/s^2/sqrt(Hz) (white noise on the accelerometer)
+  double gyro_bias_random_walk = 2.0e-5;   ///< rad/s^2/sqrt(Hz)
+  double accel_bias_random_walk = 3.0e-4;  ///< m/s^3/sqrt(Hz)
+  double gravity_mps2 = 9.81;              ///< magnitude of gravity
+  double init_duration_s = 0.5;            ///< static initialisation window (gravity, gyro bias)
+  double max_gap_s = 0.05;                 ///< gaps longer than this are reported and counted
+  double accel_scale = 1.0;                ///< multiplies accelerometer samples (9.80665 for IMUs in g)
   /// FAST-LIO2's habit: also scale the accelerometer by gravity_mps2 / |mean accel| of the static window.
   bool accel_scale_from_gravity = false;
-  double init_max_accel_std_mps2 = 0.3;       ///< per-axis accel std above this: moving during init
-  double init_max_gyro_std_rad_s = 0.03;      ///< per-axis gyro std above this: moving during init
-  double init_accel_bias_std_mps2 = 0.05;     ///< prior std of b_a (unobservable at rest; sets the tilt std)
-  double init_yaw_std_rad = 1e-3;             ///< yaw is the world's gauge (yaw 0 at init); small, not 0
-  double init_position_std_m = 1e-3;          ///< position is the world's gauge (origin at init)
-  double init_velocity_std_mps = 0.01;        ///< the platform is checked to be static
+  double init_max_accel_std_mps2 = 0.3;    ///< per-axis accel std above this: moving during init
+  double init_max_gyro_std_rad_s = 0.03;   ///< per-axis gyro std above this: moving during init
+  double init_accel_bias_std_mps2 = 0.05;  ///< prior std of b_a (unobservable at rest; sets the tilt std)
+  double init_yaw_std_rad = 1e-3;          ///< yaw is the world's gauge (yaw 0 at init); small, not 0
+  double init_position_std_m = 1e-3;       ///< position is the world's gauge (origin at init)
+  double init_velocity_std_mps = 0.01;     ///< the platform is checked to be static
 
   ValidationErrors Validate() const;
 

@@ -36,15 +36,15 @@ struct PropagationResult {
   /// One entry at the start stamp, one at every sample stamp strictly inside (start, t_end), one at t_end
   /// (carrying the last step's motion, used to extrapolate past t_end).
   std::vector<ImuPoseSample> poses;
-  int samples_used = 0;           ///< distinct samples read (including the bracketing ones)
-  int duplicates_skipped = 0;     ///< samples with the stamp of the sample before them
-  int gaps = 0;                   ///< intervals without samples longer than params.max_gap_s
-  double longest_gap_s = 0.0;     ///< longest interval without samples (whether counted or not)
-  double extrapolated_s = 0.0;    ///< time of [start, t_end] before the first or after the last sample
+  int samples_used = 0;         ///< distinct samples read (including the bracketing ones)
+  int duplicates_skipped = 0;   ///< samples with the stamp of the sample before them
+  int gaps = 0;                 ///< intervals without samples longer than params.max_gap_s
+  double longest_gap_s = 0.0;   ///< longest interval without samples (whether counted or not)
+  double extrapolated_s = 0.0;  ///< time of [start, t_end] before the first or after the last sample
 };
 
-/// Integrates start (at start.stamp_ns) and P to t_end_ns >= start.stamp_ns with the model of
-/// propagation_step.h.
+/// Integrates start (at start.stamp_ns) and P to t_end_ns with the model of propagation_step.h.
+/// t_end_ns >= start.stamp_ns is checked (aborts): the caller rejects scans stamped before the previous one.
 ///
 /// samples: ordered by stamp (an older stamp than its predecessor throws pgff::InputError naming both
 /// indices and stamps; the whole vector is checked, so pass a window, not the whole log). The samples read

@@ -106,13 +106,12 @@ class LocalMap {
   void Clear();
 
  private:
+  // Per slot, statistics only: the search touches voxel_of_slot_, counts_ and the point block.
   struct Voxel {
-    Eigen::Vector3i index = Eigen::Vector3i::Zero();
-    int num_points = 0;  // 0: the slot is free
     bool plane_dirty = false;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();          // of the stored offsets from the centre
     Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();    // of offset * offset^T
-    VoxelPlane plane;                                       // valid when num_points >= 3
+    VoxelPlane plane;                                       // valid when the count is >= 3
   };
   struct Neighbour {
     float squared_distance;
@@ -124,14 +123,18 @@ class LocalMap {
   std::uint32_t FindSlot(const Eigen::Vector3i& voxel) const;
   std::uint32_t NewSlot(const Eigen::Vector3i& voxel);
   bool TryInsertPoint(const Eigen::Vector3d& p_world, std::vector<std::uint32_t>& touched);
-  void UpdatePlane(Voxel& voxel) const;
+  void UpdatePlane(std::uint32_t slot);
+  /// The slot's points as x, y, z float offsets from its voxel centre, point after point.
   const float* Offsets(std::uint32_t slot) const { return offsets_.data() + std::size_t{slot} * block_floats_; }
   float* Offsets(std::uint32_t slot) { return offsets_.data() + std::size_t{slot} * block_floats_; }
   Eigen::Vector3d PointOf(std::uint32_t slot, std::uint32_t point) const;
 
   /// k-NN into best (capacity k); returns the count. Defined in local_map_search.cc.
   int Search(const Eigen::Vector3d& query_world, double max_distance_m, Neighbours& best) const;
-  void ScanVoxel(std::uint32_t slot, const Eigen::Vector3d& query_world, Neighbours& best) const;
+  void ScanVoxel(std::uint32_t slot, const Eigen::Vector3i& voxel, const Eigen::Vector3d& query_world,
+                 Neighbours& best) const;
+  void ScanRing1(const Eigen::Vector3i& centre, const Eigen::Vector3d& query_world, const Eigen::Vector3d& local,
+                 Neighbours& best) const;
   void ScanShell(int ring, const Eigen::Vector3i& centre, const Eigen::Vector3d& query_world,
                  const Eigen::Vector3d& local, Neighbours& best) const;
   void ScanAllVoxels(const Eigen::Vector3d& query_world, Neighbours& best) const;
@@ -140,8 +143,10 @@ class LocalMap {
 
   LocalMapParams params_;
   double inv_voxel_size_ = 0.0;
-  std::size_t block_floats_ = 0;  // per voxel: x[cap], y[cap], z[cap]
+  std::size_t block_floats_ = 0;  // 3 * max_points_per_voxel
   VoxelHashIndex index_;
+  std::vector<Eigen::Vector3i> voxel_of_slot_;
+  std::vector<std::uint16_t> counts_;  // points per slot; 0: the slot is free
   std::vector<Voxel> voxels_;
   std::vector<float> offsets_;
   std::vector<std::uint32_t> free_slots_;

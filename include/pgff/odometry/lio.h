@@ -12,6 +12,7 @@
 
 #include "pgff/common/imu.h"
 #include "pgff/common/scan.h"
+#include "pgff/features/point_weighting.h"
 #include "pgff/imu/initializer.h"
 #include "pgff/imu/propagation.h"
 #include "pgff/imu/params.h"
@@ -35,15 +36,6 @@ struct LioParams {
   double max_range_m = 100.0;
 };
 
-/// Per-point weights w_i >= 0 for the update (eq 26), computed from the prior before the update (the
-/// paper's causality: the prior, not the posterior). Fills its diagnostics fields.
-class PointWeighting {
- public:
-  virtual ~PointWeighting() = default;
-  virtual std::vector<double> Compute(const std::vector<Eigen::Vector3d>& points_imu, const NavState& prior,
-                                      const state::Cov& P_prior, const LocalMap& map, FrameDiagnostics& diag) = 0;
-};
-
 struct LioFrameOutput {
   bool has_pose = false;               ///< false while the IMU initialises
   NavState state;                      ///< posterior at the scan end
@@ -53,6 +45,8 @@ struct LioFrameOutput {
   /// used for registration.
   Scan deskewed_scan;
   std::vector<std::size_t> registration_indices;
+  /// S, C, w of the registration points (empty for uniform / gnc).
+  PointWeights weights;
 };
 
 class LioOdometry {

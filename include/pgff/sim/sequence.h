@@ -1,5 +1,26 @@
 // A whole simulated sequence (issue 3): world, continuous trajectory, IMU stream and LiDAR sweeps, with
-// exact ground truth. Core code: no I/O; `pgff simulate` streams the frames to disk.
+// exact ground truth. Core code: no I/O but reading a poses file; `pgff simulate` streams the frames to disk.
+//
+// Two sources of motion:
+//  - procedural (trajectory_file empty): BuildWorld makes the world and its route, FromRoute the motion;
+//  - a poses file (trajectory_file): the trajectory is fitted to the file (FromPoses) and the world is built
+//    along it (BuildWorldAlongPath). Everything after that (IMU, LiDAR, ground truth, revisits) is the same.
+//
+// Frames of a poses file. The simulated trajectory is always T_world_body of the IMU (body) frame, and the
+// LiDAR is at T_imu_lidar() on it.
+//  - KITTI ground truth (12 numbers a line; GuessFormat): poses of the left camera, T_cam0(0)_cam0(k). They
+//    become T_world_body(k) = [R_level R_zup_cam, t0] T_k Tr T_velo_body (kitti_trajectory.h) with Tr the
+//    velo->cam0 calibration of sequences 00-02 (used for every sequence: calib.txt is not in kitti_gt/) and
+//    T_velo_body = T_imu_lidar()^-1. So the simulated LiDAR, T_world_body T_imu_lidar, moves exactly as
+//    KITTI's Velodyne (Tr^-1 T_k Tr, the data README's LiDAR pose) in a z-up world, up to the spline fit, and
+//    the IMU sits where the extrinsic says. R_level is computed from the whole file, so the world frame does
+//    not depend on duration_s; t0 puts the first body position at the origin. Frame k is at k / 10 s
+//    (KITTI's nominal 10 Hz; kitti_gt has no times.txt).
+//  - TUM ("t x y z qx qy qz qw"): taken as T_world_body of the body itself (x forward, z up) in a z-up,
+//    gravity-aligned world, as pgff writes its ground truth; stamps relative to the first one. A camera
+//    trajectory (z forward) fails the fit's pitch check rather than being silently misread.
+// The ground lies trajectory_lidar_height_m under the LiDAR. The file's poses after duration_s (plus 2 s for
+// the fit's end) are not used, and the world only lines the simulated stretch.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -25,8 +46,17 @@ struct SimulationParams {
   std::string world = "corridor";        ///< corridor | open | mixed | campus
   std::string sensor = "hdl32";          ///< hdl32 | hdl64 | vlp16 | os1-64
   std::string imu_preset = "3dm-gx3-25"; ///< see ImuPresets()
-  std::string motion = "auto";           ///< auto | walking | vehicle (auto: vehicle if world_params.vehicle_mode)
-  double duration_s = 0.0;               ///< 0: the whole route
+  /// auto | walking | vehicle. Procedural: auto = vehicle if world_params.vehicle_mode. Poses file: the scale
+  /// of the scenery; auto = vehicle if world_params.vehicle_mode, for KITTI files, or when the path's 90th
+  /// percentile speed exceeds 3 m/s.
+  std::string motion = "auto";
+  /// KITTI ground truth or TUM poses the trajectory follows (see the top of this file); empty: procedural.
+  std::string trajectory_file;
+  /// LiDAR height above the ground along a poses file, m; 0: 1.73 (vehicle: KITTI's mount) or 1.2 (walking).
+  double trajectory_lidar_height_m = 0.0;
+  /// C2 fit of the poses file.
+  PoseSplineParams trajectory_fit;
+  double duration_s = 0.0;               ///< 0: the whole route or poses file
   double imu_rate_hz = 200.0;
   std::uint64_t seed = 1;
   TimeNs start_stamp_ns = 1'600'000'000'000'000'000;  ///< 2020-09-13T12:26:40Z, fixed for determinism
@@ -74,8 +104,14 @@ class SequenceSimulator {
   const ImuPreset& imu_preset() const { return imu_preset_; }
   const SynthesizedImu& imu() const { return imu_; }
   const SplineTrajectory& trajectory() const { return *trajectory_; }
+  /// Whether the scenery is at vehicle scale (world_params.vehicle_mode, or what `motion` resolved to for a
+  /// poses file).
+  bool vehicle() const { return vehicle_; }
 
  private:
+  void SetUpFromRoute(const Rng& root);
+  void SetUpFromPosesFile(const Rng& root);
+
   SimulationParams params_;
   World world_;
   LidarModel model_;
@@ -85,6 +121,7 @@ class SequenceSimulator {
   std::unique_ptr<RayCaster> caster_;
   SynthesizedImu imu_;
   std::size_t num_frames_ = 0;
+  bool vehicle_ = false;
 };
 
 }  // namespace pgff::sim

@@ -3,6 +3,7 @@
 // optional moving objects. The same seed and parameters give bit-identical worlds.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
@@ -100,6 +101,28 @@ World BuildCorridorWorld(const WorldParams& params, Rng& rng);
 World BuildOpenWorld(const WorldParams& params, Rng& rng);
 World BuildMixedWorld(const WorldParams& params, Rng& rng);
 World BuildCampusWorld(const WorldParams& params, Rng& rng);
+
+/// Scenery of the given kind lining a given path, for trajectories taken from a poses file (the world is
+/// built around the motion instead of the motion through the world). path_world is the ground track: points
+/// on the ground under the sensor platform in the order travelled, consecutive points at least 1 mm apart
+/// horizontally, world frame z up; it becomes the world's route, one waypoint per point (speeds are left
+/// 0: the trajectory, not the route, sets the motion). The world is not rotated. params.vehicle_mode says
+/// the scale: a car on a street, or a person on foot.
+///   open      a street centred on the path: road (asphalt, vehicle: 10-14 m wide), sidewalks, buildings set
+///             back from the road, street trees, lamp poles, parked cars (vehicle) or benches (walking).
+///   campus    the same with one building, tree and pole template repeated at a fixed pitch, so distinct
+///             places along the path look alike, plus params.campus_num_landmarks unique landmarks.
+///   corridor  walking: walls at the corridor width either side of the path, floor, ceiling, repeating door
+///             recesses (and pillars in corridors of 3 m and more); vehicle: an urban canyon of facades at
+///             street width. A stretch of params.degenerate_length_m is featureless ("degenerate").
+///   mixed     the path cut into alternating "open" and "corridor" stretches of the two above.
+/// The ground follows the path's height (a local plane fit, exact on a straight slope), flat across the
+/// road and rough beyond it. Everything keeps clear of the whole path (all its passes, so walls open where
+/// the path crosses itself): 1.5 m horizontally walking, 2.5 m for a vehicle, corridor walls at their half
+/// width less 0.15 m. Throws pgff::InputError for an unknown kind, invalid parameters or a path of fewer
+/// than 2 points or shorter than 5 m.
+World BuildWorldAlongPath(const std::string& kind, const std::vector<Eigen::Vector3d>& path_world,
+                          const WorldParams& params, Rng& rng);
 
 /// Length (m) of the route polyline.
 double RouteLength(const std::vector<RouteWaypoint>& route);

@@ -44,6 +44,9 @@ struct LoaderOptions {
   /// of the OXTS unit, i.e. the frame whose pose the GT is) or "flu" (af al au / wf wl wu, axes kept
   /// parallel to the earth surface). See kitti_raw.h.
   std::string kitti_raw_imu_axes = "xyz";
+  /// PLY / PCD folders: unit of the per-point time field, "auto" (detected, point_cloud_folder.h) or
+  /// "s", "ms", "us", "ns".
+  std::string point_time_unit = "auto";
 };
 
 /// The format names OpenSequence accepts ("auto" first).

@@ -5,7 +5,8 @@
 //   bin-dir  *.bin in the KITTI layout (float32 x y z reflectance) without times.txt/velodyne/
 // Per-point time: the unit (s, ms, us, ns) is decided once, on the first scan, from the spread of the
 // values (a sweep lasts 10 ms .. 1.5 s: the unit that puts the spread there; else the one closest to
-// 0.1 s) and the values are absolute when they exceed 1e8 s (UNIX time), relative otherwise;
+// 0.1 s; LoaderOptions::point_time_unit overrides it) and the values are absolute when they exceed 1e8 s
+// (UNIX time), relative otherwise;
 // SequenceInfo::point_time_note says what was found. Offsets are made relative to each scan's earliest
 // point, which also sets the scan start (absolute) or shifts it from the frame stamp (relative, e.g. times
 // relative to the sweep end, which are negative).
@@ -38,14 +39,21 @@ struct PointTimeConvention {
   TimeUnit unit = TimeUnit::kSeconds;
   bool absolute = false;    ///< UNIX time rather than an offset within the scan
   double spread_s = 0.0;    ///< max - min of the first scan, in seconds
+  bool forced = false;      ///< the unit was given, not detected
 
   double SecondsPerUnit() const;
   /// e.g. "field 'time_stamp': nanoseconds, relative to the scan (spread 0.0999 s on the first scan)".
   std::string Describe() const;
 };
 
-/// Unit and origin of per-point time values (see above); nullopt for an empty list.
-std::optional<PointTimeConvention> DetectPointTimeConvention(const std::vector<double>& values, const std::string& field);
+/// Unit and origin of per-point time values (see above), or with the unit given (`forced`, the
+/// --point-time-unit option: a detector cannot tell ns within a packet from us within a sweep); nullopt for
+/// an empty list.
+std::optional<PointTimeConvention> DetectPointTimeConvention(const std::vector<double>& values, const std::string& field,
+                                                             std::optional<TimeUnit> forced = std::nullopt);
+
+/// "s", "ms", "us", "ns" -> the unit; "auto" -> nullopt; throws InputError otherwise.
+std::optional<TimeUnit> ParseTimeUnit(const std::string& name);
 
 /// Opens a ply-dir, pcd-dir or bin-dir folder (`format` says which).
 std::unique_ptr<SequenceSource> OpenPointCloudFolder(const std::filesystem::path& dir, const std::string& format,

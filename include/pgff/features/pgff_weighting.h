@@ -1,0 +1,39 @@
+// PGFF feature weighting (Algorithm 1): geometric surprise S_i (eqs 3-10), particle consensus C_i over
+// the points lazy evaluation selects (eqs 11-17), combined w_i = (1 + alpha_S S_i) C_i^beta (eq 19).
+//
+// Lazy evaluation (sec 3.6.2: "approximately 30% of points"): the particles evaluate the lazy_fraction of
+// points with the highest S that also have S > s_min. Points it skips get C = the mean C of the evaluated
+// points (skipped_consensus = mean; they are the redundant planar points, neither trusted more nor less
+// than the frame's typical point) or C = 1 (skipped_consensus = one).
+// Ablations (Table 7): no-surprise: S = 0 for every point, the particles evaluate an evenly strided subset of
+// the same size; no-particles: C = 1; no-coupling: fixed M and a fixed jitter covariance.
+#pragma once
+
+#include <memory>
+
+#include "pgff/features/consensus.h"
+#include "pgff/features/params.h"
+#include "pgff/features/point_weighting.h"
+#include "pgff/features/surprise.h"
+
+namespace pgff {
+
+class PgffWeighting : public PointWeighting {
+ public:
+  PgffWeighting(const SurpriseParams& surprise, const ConsensusParams& consensus, std::uint64_t seed);
+
+  std::vector<double> Compute(const std::vector<Eigen::Vector3d>& points_imu, const NavState& prior,
+                              const state::Cov& P_prior, const LocalMap& map, FrameDiagnostics& diag) override;
+  const PointWeights& LastWeights() const override { return last_; }
+
+  /// The lazy-evaluation mask for surprise values S (see the header comment).
+  std::vector<bool> LazyMask(const std::vector<double>& surprise) const;
+
+ private:
+  SurpriseParams surprise_params_;
+  ConsensusParams consensus_params_;
+  ParticleConsensus consensus_;
+  PointWeights last_;
+};
+
+}  // namespace pgff

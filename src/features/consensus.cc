@@ -1,0 +1,159 @@
+#include "pgff/features/consensus.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "pgff/lie/so3.h"
+
+namespace pgff {
+
+namespace {
+
+struct Particle {
+  Eigen::Matrix<double, 6, 1> delta;  ///< [dtheta, dp] from the prior
+  Eigen::Matrix3d R_world_imu;
+  Eigen::Vector3d p_world_imu;
+};
+
+Particle MakeParticle(const NavState& prior, const Eigen::Matrix<double, 6, 1>& delta) {
+  return {delta, prior.R_world_imu * lie::ExpSO3(delta.head<3>()), prior.p_world_imu + delta.tail<3>()};
+}
+
+// Indicators (eq 12) and the tempered truncated log-likelihood (eq 14, see the header) of one particle.
+double Vote(const Particle& particle, const std::vector<Eigen::Vector3d>& points, const std::vector<std::size_t>& idx,
+            const LocalMap& map, double tau_c, std::vector<std::uint8_t>& votes) {
+  double cost = 0.0;
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const Eigen::Vector3d p_world = particle.R_world_imu * points[idx[k]] + particle.p_world_imu;
+    const double d = ParticleConsensus::DistanceToMap(p_world, map, tau_c);
+    votes[k] = d < tau_c ? 1 : 0;
+    const double truncated = std::min(d, tau_c);
+    cost += truncated * truncated;
+  }
+  return -cost / std::max<std::size_t>(1, idx.size());
+}
+
+std::vector<double> NormalisedWeights(const std::vector<double>& log_likelihood, double sigma_d) {
+  const double max_ll = *std::max_element(log_likelihood.begin(), log_likelihood.end());
+  std::vector<double> w(log_likelihood.size());
+  double sum = 0.0;
+  for (std::size_t m = 0; m < w.size(); ++m) {
+    w[m] = std::exp((log_likelihood[m] - max_ll) / (2.0 * sigma_d * sigma_d));
+    sum += w[m];
+  }
+  for (double& x : w) x /= sum;  // Algorithm 1 line 17
+  return w;
+}
+
+double EffectiveSampleSize(const std::vector<double>& w) {  // eq 16
+  double s = 0.0;
+  for (double x : w) s += x * x;
+  return 1.0 / s;
+}
+
+// Systematic resampling (one uniform offset, M evenly spaced pointers).
+std::vector<std::size_t> SystematicResample(const std::vector<double>& w, Rng& rng) {
+  const std::size_t M = w.size();
+  std::vector<std::size_t> out(M);
+  const double step = 1.0 / static_cast<double>(M);
+  double u = rng.Uniform() * step, cumulative = w[0];
+  std::size_t j = 0;
+  for (std::size_t m = 0; m < M; ++m) {
+    while (u > cumulative && j + 1 < M) cumulative += w[++j];
+    out[m] = j;
+    u += step;
+  }
+  return out;
+}
+
+struct SetEvaluation {
+  std::vector<double> weights;
+  std::vector<std::vector<std::uint8_t>> votes;  ///< [particle][evaluated point]
+};
+
+SetEvaluation EvaluateSet(const std::vector<Particle>& particles, const std::vector<Eigen::Vector3d>& points,
+                          const std::vector<std::size_t>& idx, const LocalMap& map, const ConsensusParams& p) {
+  SetEvaluation e;
+  std::vector<double> ll(particles.size());
+  e.votes.assign(particles.size(), std::vector<std::uint8_t>(idx.size()));
+  for (std::size_t m = 0; m < particles.size(); ++m) ll[m] = Vote(particles[m], points, idx, map, p.tau_c_m, e.votes[m]);
+  e.weights = NormalisedWeights(ll, p.sigma_d_m);
+  return e;
+}
+
+}  // namespace
+
+ParticleConsensus::ParticleConsensus(const ConsensusParams& params, std::uint64_t seed) : params_(params), rng_(seed) {}
+
+int ParticleConsensus::ParticleCount(const PoseCovariance& Sigma_pose) const {
+  if (!params_.adaptive_count || params_.ablation == "no-coupling") return params_.num_particles;
+  const double extra = std::floor(params_.kappa * Sigma_pose.trace());
+  return static_cast<int>(std::min<double>(params_.m_max, params_.m_min + std::max(0.0, extra)));
+}
+
+double ParticleConsensus::DistanceToMap(const Eigen::Vector3d& p_world, const LocalMap& map, double max_m) {
+  if (const std::optional<VoxelPlane> plane = map.PlaneAt(p_world)) return std::abs(plane->SignedDistance(p_world));
+  // A point on a surface can fall just across a voxel face: try the face neighbours, nearest face first,
+  // as long as the face is nearer than max_m (farther, the point cannot be within max_m of a plane there).
+  const double v = map.Params().voxel_size_m;
+  const Eigen::Vector3d f = p_world / v - (p_world / v).array().floor().matrix();  // in [0, 1)^3
+  std::array<std::pair<double, int>, 6> faces;  // (distance to the face in m, 2 * axis + side)
+  for (int a = 0; a < 3; ++a) {
+    faces[2 * a] = {f[a] * v, 2 * a};
+    faces[2 * a + 1] = {(1.0 - f[a]) * v, 2 * a + 1};
+  }
+  std::sort(faces.begin(), faces.end());
+  for (const auto& [distance_m, face] : faces) {
+    if (distance_m >= max_m) break;
+    Eigen::Vector3d neighbour = p_world;
+    neighbour[face / 2] += (face % 2 == 0 ? -1.0 : 1.0) * (distance_m + 0.5 * v);
+    if (const std::optional<VoxelPlane> plane = map.PlaneAt(neighbour)) return std::abs(plane->SignedDistance(p_world));
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+ConsensusResult ParticleConsensus::Evaluate(const std::vector<Eigen::Vector3d>& points_imu,
+                                            const std::vector<bool>& evaluate, const NavState& prior,
+                                            const PoseCovariance& Sigma_pose, const LocalMap& map) {
+  ConsensusResult r;
+  std::vector<std::size_t> idx;
+  for (std::size_t i = 0; i < points_imu.size(); ++i) {
+    if (evaluate[i]) idx.push_back(i);
+  }
+  r.evaluated = idx.size();
+  r.consensus.assign(points_imu.size(), std::numeric_limits<double>::quiet_NaN());
+  r.num_particles = ParticleCount(Sigma_pose);
+  std::vector<Particle> particles;
+  for (int m = 0; m < r.num_particles; ++m) {  // eq 11
+    particles.push_back(MakeParticle(prior, rng_.MultivariateGaussian(Sigma_pose)));
+  }
+  SetEvaluation set = EvaluateSet(particles, points_imu, idx, map, params_);
+  r.n_eff = r.n_eff_after = EffectiveSampleSize(set.weights);
+  if (r.n_eff < params_.gamma * r.num_particles) {  // eqs 16-17
+    PoseCovariance jitter = params_.eta * Sigma_pose;
+    if (params_.ablation == "no-coupling") {
+      jitter.setZero();
+      jitter.diagonal() << Eigen::Vector3d::Constant(params_.fixed_jitter_rot_rad * params_.fixed_jitter_rot_rad),
+          Eigen::Vector3d::Constant(params_.fixed_jitter_pos_m * params_.fixed_jitter_pos_m);
+    }
+    std::vector<Particle> resampled;
+    for (std::size_t j : SystematicResample(set.weights, rng_)) {
+      resampled.push_back(MakeParticle(prior, particles[j].delta + rng_.MultivariateGaussian(jitter)));
+    }
+    particles = std::move(resampled);
+    set = EvaluateSet(particles, points_imu, idx, map, params_);
+    r.n_eff_after = EffectiveSampleSize(set.weights);
+    r.resampled = true;
+  }
+  r.max_weight = *std::max_element(set.weights.begin(), set.weights.end());
+  for (std::size_t k = 0; k < idx.size(); ++k) {  // Algorithm 1 line 19
+    double c = 0.0;
+    for (std::size_t m = 0; m < particles.size(); ++m) c += set.weights[m] * set.votes[m][k];
+    r.consensus[idx[k]] = c;
+  }
+  return r;
+}
+
+}  // namespace pgff

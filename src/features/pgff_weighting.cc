@@ -1,0 +1,76 @@
+#include "pgff/features/pgff_weighting.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace pgff {
+
+PgffWeighting::PgffWeighting(const SurpriseParams& surprise, const ConsensusParams& consensus, std::uint64_t seed)
+    : surprise_params_(surprise), consensus_params_(consensus), consensus_(consensus, seed) {}
+
+std::vector<bool> PgffWeighting::LazyMask(const std::vector<double>& surprise) const {
+  const std::size_t n = surprise.size();
+  const auto count = static_cast<std::size_t>(std::llround(consensus_params_.lazy_fraction * n));
+  std::vector<bool> mask(n, false);
+  if (consensus_params_.ablation == "no-surprise") {
+    for (std::size_t k = 0; k < count; ++k) mask[k * n / count] = true;  // evenly strided, same share
+    return mask;
+  }
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  // Highest S first, ties by index: deterministic.
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return surprise[a] > surprise[b]; });
+  for (std::size_t k = 0; k < count && k < n; ++k) {
+    if (surprise[order[k]] > consensus_params_.s_min) mask[order[k]] = true;
+  }
+  return mask;
+}
+
+std::vector<double> PgffWeighting::Compute(const std::vector<Eigen::Vector3d>& points_imu, const NavState& prior,
+                                           const state::Cov& P_prior, const LocalMap& map, FrameDiagnostics& diag) {
+  const std::size_t n = points_imu.size();
+  const std::string& ablation = consensus_params_.ablation;
+  std::vector<double> S(n, 0.0), w_S(n, 1.0);
+  if (ablation != "no-surprise") {
+    SurpriseResult surprise = ComputeSurprise(points_imu, surprise_params_);
+    S = std::move(surprise.surprise);
+    w_S = std::move(surprise.weight);
+  }
+  std::vector<double> C(n, 1.0);
+  std::vector<bool> evaluated(n, false);
+  if (ablation != "no-particles") {
+    evaluated = LazyMask(S);
+    const PoseCovariance Sigma_pose = P_prior.topLeftCorner<6, 6>();  // the prior: causality (eq 2)
+    const ConsensusResult cr = consensus_.Evaluate(points_imu, evaluated, prior, Sigma_pose, map);
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) sum += evaluated[i] ? cr.consensus[i] : 0.0;
+    const double mean_evaluated = cr.evaluated > 0 ? sum / cr.evaluated : 1.0;
+    const double skipped = consensus_params_.skipped_consensus == "one" ? 1.0 : mean_evaluated;
+    for (std::size_t i = 0; i < n; ++i) C[i] = evaluated[i] ? cr.consensus[i] : skipped;
+    diag.n_eff = cr.n_eff;
+    diag.max_particle_weight = cr.max_weight;
+    diag.resampled = cr.resampled;
+    diag.num_particles = cr.num_particles;
+    diag.share_evaluated = n > 0 ? static_cast<double>(cr.evaluated) / n : 0.0;
+  }
+  std::vector<double> w(n);
+  last_ = PointWeights{};
+  double sum_s = 0, sum_c = 0, sum_w = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    w[i] = w_S[i] * std::pow(C[i], consensus_params_.beta);  // eq 19
+    last_.surprise.push_back(static_cast<float>(S[i]));
+    last_.consensus.push_back(static_cast<float>(C[i]));
+    last_.weight.push_back(static_cast<float>(w[i]));
+    last_.evaluated.push_back(evaluated[i]);
+    sum_s += S[i], sum_c += C[i], sum_w += w[i];
+  }
+  if (n > 0) {
+    diag.mean_surprise = sum_s / n;
+    diag.mean_consensus = sum_c / n;
+    diag.mean_weight = sum_w / n;
+  }
+  return w;
+}
+
+}  // namespace pgff

@@ -1,0 +1,185 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "pgff/features/consensus.h"
+#include "pgff/features/pgff_weighting.h"
+#include "pgff/features/surprise.h"
+
+namespace pgff {
+namespace {
+
+double Mean(const std::vector<double>& v, const std::vector<std::size_t>& idx) {
+  double s = 0.0;
+  for (std::size_t i : idx) s += v[i];
+  return s / idx.size();
+}
+
+// A 20 x 20 m floor sampled every 0.25 m and a short post (0.1 m steps from 0.3 to 0.9 m) at the origin:
+// a small linear feature inside a planar region (the paper's "corner in a planar wall region").
+std::vector<Eigen::Vector3d> FloorWithPole(std::vector<std::size_t>& pole, std::vector<std::size_t>& far_floor) {
+  std::vector<Eigen::Vector3d> pts;
+  for (double x = -10; x <= 10; x += 0.25) {
+    for (double y = -10; y <= 10; y += 0.25) {
+      if (std::hypot(x, y) > 6.0) far_floor.push_back(pts.size());
+      pts.emplace_back(x, y, 0.0);
+    }
+  }
+  for (double z = 0.3; z <= 0.9; z += 0.1) {
+    pole.push_back(pts.size());
+    pts.emplace_back(0.02, 0.03, z);
+  }
+  return pts;
+}
+
+TEST(SurpriseTest, APoleInAPlanarRegionIsMoreSurprisingThanTheFloor) {
+  std::vector<std::size_t> pole, far_floor;
+  const auto pts = FloorWithPole(pole, far_floor);
+  const SurpriseResult r = ComputeSurprise(pts, SurpriseParams{});
+  const double pole_s = Mean(r.surprise, pole), floor_s = Mean(r.surprise, far_floor);
+  std::cout << "S: pole " << pole_s << ", floor " << floor_s << "\n";
+  // The floor's points all look alike (S ~ 0); the pole is linear amid planar voxels.
+  EXPECT_GT(pole_s, 0.25);
+  EXPECT_LT(floor_s, 0.03);
+  EXPECT_GT(pole_s, 10 * floor_s);
+  for (double s : r.surprise) EXPECT_GE(s, 0.0);
+  // Flat neighbourhoods have no scatter (l3 = 0); 20 neighbours on a square grid are not isotropic in the
+  // plane, so their share of planarity vs linearity varies with the cut.
+  for (std::size_t i : far_floor) EXPECT_LT(r.descriptors[i][2], 1e-6);
+  for (std::size_t i : pole) EXPECT_GT(r.descriptors[i][0] + r.descriptors[i][2], 0.5);  // not planar
+  for (std::size_t i : pole) {
+    EXPECT_NEAR(r.descriptors[i].sum(), 1.0, 1e-4);  // l1 / (l1 + eps) with l1 ~ 0.03 m^2
+    EXPECT_DOUBLE_EQ(r.weight[i], 1.0 + 2.0 * r.surprise[i]);  // eq 10, alpha_S = 2
+  }
+}
+
+TEST(SurpriseTest, KlIsZeroAtTheRegionalMeanAndPositiveAway) {
+  const Descriptor a(0.2, 0.7, 0.1);
+  EXPECT_EQ(KlSurprise(a, a, 1e-6), 0.0);
+  EXPECT_GT(KlSurprise(Descriptor(0.9, 0.05, 0.05), a, 1e-6), 0.5);
+  const Descriptor d = DescriptorFromEigenvalues(3.0, 2.0, 1.0, 0.0);
+  EXPECT_DOUBLE_EQ(d.sum(), 1.0);
+  EXPECT_DOUBLE_EQ(d[0], 1.0 / 3.0);
+}
+
+// A map with a floor, one long wall (y = 3) and a row of identical pillars (x = 0, 2, 4, ..., y = -2).
+struct ConsensusScene {
+  LocalMap map{LocalMapParams{}};
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::size_t> wall, pillars, ghost;
+};
+
+void AddPillar(std::vector<Eigen::Vector3d>& pts, double cx, double cy, double step) {
+  for (double z = 0.2; z < 2.5; z += step) {
+    for (int a = 0; a < 24; ++a) pts.emplace_back(cx + 0.15 * std::cos(a * M_PI / 12), cy + 0.15 * std::sin(a * M_PI / 12), z);
+  }
+}
+
+ConsensusScene MakeConsensusScene() {
+  ConsensusScene s;
+  std::vector<Eigen::Vector3d> map_points;
+  for (double x = -12; x <= 22; x += 0.1) {
+    for (double z = 0; z < 3; z += 0.1) map_points.emplace_back(x, 3.0, z);
+  }
+  for (double x = 0; x <= 20; x += 2.0) AddPillar(map_points, x, -2.0, 0.05);
+  s.map.Insert(map_points);
+  for (double x = 1; x <= 15; x += 0.5) {
+    for (double z = 0.5; z < 2.5; z += 0.5) {
+      s.wall.push_back(s.points.size());
+      s.points.emplace_back(x, 3.0, z);
+    }
+  }
+  for (double x = 4; x <= 12; x += 2.0) {
+    for (double z = 0.5; z < 2.5; z += 0.5) {
+      s.pillars.push_back(s.points.size());
+      s.points.emplace_back(x, -2.15, z);  // the pillars' faces towards the sensor
+    }
+  }
+  for (double z = 0.5; z < 1.8; z += 0.1) {  // a pedestrian the map does not have
+    s.ghost.push_back(s.points.size());
+    s.points.emplace_back(6.0, 0.5, z);
+  }
+  return s;
+}
+
+PoseCovariance AlongRowUncertainty() {
+  PoseCovariance S = PoseCovariance::Zero();
+  S.diagonal() << 1e-6, 1e-6, 4e-6, 0.8 * 0.8, 0.03 * 0.03, 0.02 * 0.02;  // uncertain along the row (x)
+  return S;
+}
+
+TEST(ConsensusTest, UniquePlanesAgreeAliasedPillarsAndMovingObjectsDoNot) {
+  const ConsensusScene s = MakeConsensusScene();
+  ParticleConsensus consensus(ConsensusParams{}, 9);
+  const std::vector<bool> all(s.points.size(), true);
+  const ConsensusResult r = consensus.Evaluate(s.points, all, NavState{}, AlongRowUncertainty(), s.map);
+  const double wall = Mean(r.consensus, s.wall), pillars = Mean(r.consensus, s.pillars), ghost = Mean(r.consensus, s.ghost);
+  std::cout << "C: wall " << wall << ", pillars " << pillars << ", moving object " << ghost << ", N_eff " << r.n_eff
+            << " -> " << r.n_eff_after << "\n";
+  EXPECT_GT(wall, 0.95);
+  EXPECT_LT(pillars, wall - 0.3);
+  EXPECT_LT(ghost, 0.05);
+  for (double c : r.consensus) {
+    EXPECT_GE(c, 0.0);
+    EXPECT_LE(c, 1.0 + 1e-12);
+  }
+}
+
+TEST(ConsensusTest, ResamplingTriggersWhenWeightsCollapseAndNeffRecovers) {
+  const ConsensusScene s = MakeConsensusScene();
+  ConsensusParams params;
+  params.adaptive_count = false;
+  ParticleConsensus consensus(params, 3);
+  const std::vector<bool> all(s.points.size(), true);
+  PoseCovariance wide = PoseCovariance::Zero();
+  wide.diagonal() << 1e-4, 1e-4, 1e-4, 0.25, 0.25, 0.04;  // 0.5 m: most particles lose the wall
+  const ConsensusResult r = consensus.Evaluate(s.points, all, NavState{}, wide, s.map);
+  EXPECT_TRUE(r.resampled);
+  EXPECT_LT(r.n_eff, params.gamma * params.num_particles);
+  EXPECT_GT(r.n_eff_after, r.n_eff);
+  PoseCovariance tight = PoseCovariance::Identity() * 1e-8;
+  const ConsensusResult calm = consensus.Evaluate(s.points, all, NavState{}, tight, s.map);
+  EXPECT_FALSE(calm.resampled);
+  EXPECT_GT(calm.n_eff, 0.95 * params.num_particles);
+}
+
+TEST(ConsensusTest, AdaptiveParticleCountFollowsTheTrace) {
+  ConsensusParams params;
+  ParticleConsensus consensus(params, 1);
+  PoseCovariance S = PoseCovariance::Identity() * 0.005;  // trace 0.03 -> 50 + 30
+  EXPECT_EQ(consensus.ParticleCount(S), 80);
+  EXPECT_EQ(consensus.ParticleCount(PoseCovariance::Identity()), params.m_max);
+  params.ablation = "no-coupling";
+  EXPECT_EQ(ParticleConsensus(params, 1).ParticleCount(S), params.num_particles);
+}
+
+TEST(PgffWeightingTest, SameSeedSameWeightsAndLazyShare) {
+  const ConsensusScene s = MakeConsensusScene();
+  state::Cov P = state::Cov::Identity() * 1e-4;
+  P.topLeftCorner<6, 6>() = AlongRowUncertainty();
+  ConsensusParams no_floor;
+  no_floor.s_min = 0.0;  // then exactly lazy_fraction of the points are evaluated
+  PgffWeighting a(SurpriseParams{}, no_floor, 5), b(SurpriseParams{}, no_floor, 5);
+  FrameDiagnostics da, db;
+  const std::vector<double> wa = a.Compute(s.points, NavState{}, P, s.map, da);
+  const std::vector<double> wb = b.Compute(s.points, NavState{}, P, s.map, db);
+  EXPECT_EQ(wa, wb);
+  EXPECT_NEAR(da.share_evaluated, 0.3, 0.01);
+  FrameDiagnostics dc;
+  PgffWeighting(SurpriseParams{}, ConsensusParams{}, 5).Compute(s.points, NavState{}, P, s.map, dc);
+  EXPECT_LT(dc.share_evaluated, da.share_evaluated);  // S_min = 0.05 leaves out the unsurprising wall
+  for (double w : wa) EXPECT_GE(w, 0.0);
+  const std::vector<double> w_only_surprise = [&] {
+    ConsensusParams p;
+    p.ablation = "no-particles";
+    FrameDiagnostics d;
+    return PgffWeighting(SurpriseParams{}, p, 5).Compute(s.points, NavState{}, P, s.map, d);
+  }();
+  EXPECT_NE(wa, w_only_surprise);
+  for (double w : w_only_surprise) EXPECT_GE(w, 1.0);  // w = w_S >= 1 without particles
+}
+
+}  // namespace
+}  // namespace pgff
