@@ -11,11 +11,18 @@ add_executable(bench_map bench_map.cc)
 target_link_libraries(bench_map PRIVATE pgff::map benchmark::benchmark Open3D::Open3D)
 pgff_set_warnings(bench_map)
 
-# --- sim module (Open3D only here, as the RaycastingScene our Embree ray casting is measured against) ---
+# --- sim module (Open3D only here, as the RaycastingScene our Embree ray casting is measured against; Embree
+# directly for the stream and packet variants of the same casts) ---
 add_executable(bench_sim bench_sim.cc)
-target_link_libraries(bench_sim PRIVATE pgff::sim TBB::tbb benchmark::benchmark Open3D::Open3D)
+target_link_libraries(bench_sim PRIVATE pgff::sim embree TBB::tbb benchmark::benchmark Open3D::Open3D)
 pgff_set_warnings(bench_sim)
 
 add_executable(bench_imu bench_imu.cc)
 target_link_libraries(bench_imu PRIVATE pgff::imu benchmark::benchmark)
 pgff_set_warnings(bench_imu)
+
+# --- loaders ---
+add_executable(bench_loaders bench_loaders.cc)
+target_link_libraries(bench_loaders PRIVATE pgff::loaders benchmark::benchmark fmt::fmt)
+target_compile_definitions(bench_loaders PRIVATE PGFF_SHARED_DATA_DIR="${PGFF_SHARED_DATA_DIR}")
+pgff_set_warnings(bench_loaders)

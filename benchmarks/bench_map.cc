@@ -8,7 +8,8 @@
 // under a 5 cm / 0.3 deg pose error, as the IEKF's first correspondence search sees them.
 //
 // Open3D 0.16's KDTreeFlann (nanoflann) is static: a map built on it must be rebuilt to take new points,
-// so its "insert" is a build over the whole map. Run with the default 5 repetitions and read the medians.
+// so its "insert" is a build over the whole map. Run with the default 5 repetitions and read the medians
+// (and the minima, which are steadier on a shared machine).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
@@ -269,7 +270,8 @@ void BM_LocalMapKnn5(benchmark::State& state, const Data* d) {
 }
 
 void BM_Open3DKnn5(benchmark::State& state, const Data* d) {
-  const open3d::geometry::KDTreeFlann tree(AsMatrix(d->map_points));
+  const Eigen::MatrixXd matrix = AsMatrix(d->map_points);  // kept alive: the tree may reference it
+  const open3d::geometry::KDTreeFlann tree(matrix);
   std::vector<int> indices;
   std::vector<double> d2;
   for (auto _ : state) {
@@ -320,6 +322,7 @@ int main(int argc, char** argv) {
     return benchmark::RegisterBenchmark(name, fn, data.get())
         ->Unit(benchmark::kMillisecond)
         ->Repetitions(5)
+        ->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); })
         ->ReportAggregatesOnly(true);
   };
   add("LocalMap/BuildFromFrames", BM_LocalMapBuildFromFrames);

@@ -10,7 +10,7 @@ pgff_add_module(NAME imu
   SOURCES imu/params.cc imu/state_layout.cc imu/propagation_step.cc imu/propagation.cc imu/deskew.cc
           imu/initializer.cc
   DEPS pgff::common pgff::lie)
-pgff_add_module(NAME map SOURCES map/params.cc map/voxel_hash_index.cc map/local_map.cc map/local_map_search.cc
+pgff_add_module(NAME map SOURCES map/params.cc map/voxel_hash_index.cc map/voxel_block_index.cc map/local_map.cc map/local_map_search.cc
   DEPS pgff::common PRIVATE_DEPS TBB::tbb)
 pgff_add_module(NAME features
   SOURCES features/params.cc features/surprise.cc features/consensus.cc features/pgff_weighting.cc

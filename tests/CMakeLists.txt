@@ -26,8 +26,11 @@ pgff_add_test(NAME test_eval
 pgff_add_test(NAME test_sim_lidar SOURCES sim/lidar_sim_test.cc sim/sequence_test.cc sim/sequence_path_test.cc
   DEPS pgff::sim pgff::eval nlohmann_json::nlohmann_json)
 
-pgff_add_test(NAME test_loaders SOURCES loaders/sim_format_test.cc loaders/sim_roundtrip_test.cc
-  DEPS pgff::loaders)
+pgff_add_test(NAME test_loaders
+  SOURCES loaders/sim_format_test.cc loaders/sim_roundtrip_test.cc loaders/loader_fixtures.cc
+          loaders/export_roundtrip_test.cc loaders/inspect_test.cc loaders/kitti_raw_test.cc loaders/kitti_test.cc
+          loaders/nclt_test.cc loaders/point_cloud_folder_test.cc loaders/real_data_test.cc
+  DEPS pgff::loaders pgff::lie)
 
 pgff_add_test(NAME test_sim_motion
   SOURCES sim/motion_test.cc sim/imu_synth_test.cc sim/kitti_motion_test.cc

@@ -14,15 +14,17 @@ std::vector<char> ReadFileBytes(const std::filesystem::path& path) {
   const std::streamsize size = in.tellg();
   std::vector<char> bytes(static_cast<std::size_t>(size));
   in.seekg(0);
-  if (size > 0 && !in.read(bytes.data(), size)) throw InputError(fmt::format("{}: read failed", path.string()));
+  if (size > 0 && !in.read(bytes.data(), size))
+    throw InputError(fmt::format("{}: read failed", path.string()));
   return bytes;
 }
 
 void CheckWholeRecords(const std::filesystem::path& path, std::size_t size, std::size_t record_bytes,
                        std::string_view layout) {
   if (size % record_bytes == 0) return;
-  throw InputError(fmt::format("{}: {} bytes is not a multiple of the {}-byte record ({}): record {} is truncated",
-                               path.string(), size, record_bytes, layout, size / record_bytes));
+  throw InputError(
+      fmt::format("{}: {} bytes is not a multiple of the {}-byte record ({}): record {} is truncated",
+                  path.string(), size, record_bytes, layout, size / record_bytes));
 }
 
 void WriteFileBytes(const std::filesystem::path& path, const char* data, std::size_t size) {

@@ -17,8 +17,8 @@ const std::vector<std::string> kTimeNames = {"time", "t", "timestamp", "time_sta
 const std::vector<std::string> kIntensityNames = {"intensity", "reflectance", "remission"};
 const std::vector<std::string> kRingNames = {"ring", "channel", "laser_id"};
 
-const core::Tensor* FindAttr(const open3d::t::geometry::PointCloud& cloud, const std::vector<std::string>& names,
-                             std::string* found = nullptr) {
+const core::Tensor* FindAttr(const open3d::t::geometry::PointCloud& cloud,
+                             const std::vector<std::string>& names, std::string* found = nullptr) {
   for (const std::string& name : names) {
     if (cloud.HasPointAttr(name)) {
       if (found != nullptr) *found = name;
@@ -52,10 +52,14 @@ CloudFile ReadCloudFile(const std::filesystem::path& path) {
   const float* p = xyz.GetDataPtr<float>();
   const auto n = static_cast<std::size_t>(xyz.GetShape(0));
   out.scan.points_lidar.resize(n);
-  for (std::size_t i = 0; i < n; ++i) out.scan.points_lidar[i] = Eigen::Vector3f(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
-  if (const core::Tensor* t = FindAttr(cloud, kIntensityNames)) out.scan.intensity = Column<float>(*t, core::Float32);
-  if (const core::Tensor* t = FindAttr(cloud, kRingNames)) out.scan.ring = Column<std::uint16_t>(*t, core::UInt16);
-  if (const core::Tensor* t = FindAttr(cloud, kTimeNames, &out.time_field)) out.times = Column<double>(*t, core::Float64);
+  for (std::size_t i = 0; i < n; ++i)
+    out.scan.points_lidar[i] = Eigen::Vector3f(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+  if (const core::Tensor* t = FindAttr(cloud, kIntensityNames))
+    out.scan.intensity = Column<float>(*t, core::Float32);
+  if (const core::Tensor* t = FindAttr(cloud, kRingNames))
+    out.scan.ring = Column<std::uint16_t>(*t, core::UInt16);
+  if (const core::Tensor* t = FindAttr(cloud, kTimeNames, &out.time_field))
+    out.times = Column<double>(*t, core::Float64);
   return out;
 }
 

@@ -2,11 +2,11 @@
 
 #include <fmt/format.h>
 
-#include <charconv>
 #include <cctype>
+#include <charconv>
 #include <cmath>
-#include <limits>
 #include <cstdlib>
+#include <limits>
 
 #include "pgff/common/error.h"
 
@@ -29,12 +29,14 @@ std::vector<std::string> Split(const std::string& line) {
 
 }  // namespace
 
-CsvReader::CsvReader(const std::filesystem::path& path, std::vector<std::string> expected_header, CsvHeader header)
+CsvReader::CsvReader(const std::filesystem::path& path, std::vector<std::string> expected_header,
+                     CsvHeader header)
     : path_(path), in_(path), header_(std::move(expected_header)) {
   if (!in_) throw InputError(fmt::format("{}: cannot open", path_.string()));
   if (header == CsvHeader::kNone) return;
   std::string line;
-  if (!std::getline(in_, line)) throw InputError(fmt::format("{}:1: empty file, expected a header", path_.string()));
+  if (!std::getline(in_, line))
+    throw InputError(fmt::format("{}:1: empty file, expected a header", path_.string()));
   line_ = 1;
   if (Split(line) != header_) {
     throw InputError(fmt::format("{}:1: expected the header '{}', found '{}'", path_.string(),
@@ -49,8 +51,8 @@ bool CsvReader::NextRow() {
     if (line.empty() || line == "\r") continue;
     fields_ = Split(line);
     if (fields_.size() != header_.size()) {
-      throw InputError(fmt::format("{}:{}: expected {} comma-separated fields ({}), found {}", path_.string(), line_,
-                                   header_.size(), fmt::join(header_, ","), fields_.size()));
+      throw InputError(fmt::format("{}:{}: expected {} comma-separated fields ({}), found {}", path_.string(),
+                                   line_, header_.size(), fmt::join(header_, ","), fields_.size()));
     }
     return true;
   }
@@ -66,7 +68,8 @@ double CsvReader::Double(std::size_t column) const {
   const std::string& text = fields_[column];
   char* end = nullptr;
   const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value)) Fail(column, "a finite number");
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value))
+    Fail(column, "a finite number");
   return value;
 }
 

@@ -29,7 +29,8 @@ std::vector<fs::path> ListFiles(const fs::path& dir, const std::string& extensio
   std::vector<fs::path> files;
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-    if (it->is_regular_file() && Lower(it->path().extension().string()) == extension) files.push_back(it->path());
+    if (it->is_regular_file() && Lower(it->path().extension().string()) == extension)
+      files.push_back(it->path());
   }
   if (ec) throw InputError(fmt::format("{}: cannot list the folder: {}", dir.string(), ec.message()));
   std::sort(files.begin(), files.end());
@@ -57,11 +58,16 @@ std::optional<TimeNs> StampFromFileName(const fs::path& path) {
   const auto [ptr, ec] = std::from_chars(stem.data(), stem.data() + stem.size(), value);
   if (ec != std::errc()) return std::nullopt;
   switch (stem.size()) {
-    case 10: return value * 1'000'000'000;
-    case 13: return value * 1'000'000;
-    case 16: return value * 1'000;
-    case 19: return value;
-    default: return std::nullopt;
+    case 10:
+      return value * 1'000'000'000;
+    case 13:
+      return value * 1'000'000;
+    case 16:
+      return value * 1'000;
+    case 19:
+      return value;
+    default:
+      return std::nullopt;
   }
 }
 

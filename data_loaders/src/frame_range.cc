@@ -15,8 +15,10 @@ std::optional<std::size_t> ParseIndex(std::string_view text, std::string_view wh
   std::size_t value = 0;
   const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (ec != std::errc() || ptr != text.data() + text.size()) {
-    throw InputError(fmt::format("--frames '{}': expected A:B with non-negative integers (either may be left out), "
-                                 "found '{}'", whole, text));
+    throw InputError(
+        fmt::format("--frames '{}': expected A:B with non-negative integers (either may be left out), "
+                    "found '{}'",
+                    whole, text));
   }
   return value;
 }
@@ -28,13 +30,14 @@ FrameRange FrameRange::Parse(std::string_view text) {
   if (text.empty()) return range;
   const std::size_t colon = text.find(':');
   if (colon == std::string_view::npos) {
-    throw InputError(fmt::format("--frames '{}': expected A:B (half-open, e.g. 100:200, 100: or :200)", text));
+    throw InputError(
+        fmt::format("--frames '{}': expected A:B (half-open, e.g. 100:200, 100: or :200)", text));
   }
   range.first = ParseIndex(text.substr(0, colon), text).value_or(0);
   range.end = ParseIndex(text.substr(colon + 1), text);
   if (range.end && *range.end <= range.first) {
-    throw InputError(fmt::format("--frames '{}': the end {} must be after the first frame {}", text, *range.end,
-                                 range.first));
+    throw InputError(fmt::format("--frames '{}': the end {} must be after the first frame {}", text,
+                                 *range.end, range.first));
   }
   return range;
 }

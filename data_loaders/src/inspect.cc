@@ -19,7 +19,8 @@ constexpr double kShortSweepS = 0.02, kLongSweepS = 0.5;  // 50 Hz .. 2 Hz spinn
 template <typename T>
 T Median(std::vector<T> values) {
   if (values.empty()) return T{};
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2), values.end());
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2),
+                   values.end());
   return values[values.size() / 2];
 }
 
@@ -28,7 +29,8 @@ struct Accumulator {
   std::vector<std::size_t> points;
   std::vector<TimeNs> starts;
   std::vector<double> imu_dt_s;
-  bool have_imu = false, have_gt = false;  // plain flags: GCC 12 misreads std::optional here (-Wmaybe-uninitialized)
+  bool have_imu = false,
+       have_gt = false;  // plain flags: GCC 12 misreads std::optional here (-Wmaybe-uninitialized)
   TimeNs last_imu = 0, first_imu = 0;
   Eigen::Vector3d accel_sum = Eigen::Vector3d::Zero();
   std::size_t accel_count = 0;
@@ -78,7 +80,8 @@ void Summarise(const Accumulator& acc, InspectReport& r) {
   for (std::size_t i = 1; i < acc.starts.size(); ++i) spacing.push_back(acc.starts[i] - acc.starts[i - 1]);
   const TimeNs period = Median(spacing);
   if (period > 0) r.scan_rate_hz = 1.0 / NsToSeconds(period);
-  for (TimeNs s : spacing) r.frame_gaps += static_cast<double>(s) > kFrameGapFactor * static_cast<double>(period) ? 1 : 0;
+  for (TimeNs s : spacing)
+    r.frame_gaps += static_cast<double>(s) > kFrameGapFactor * static_cast<double>(period) ? 1 : 0;
   const double imu_dt = Median(acc.imu_dt_s);
   if (imu_dt > 0.0) r.imu_rate_hz = 1.0 / imu_dt;
   for (double dt : acc.imu_dt_s) {
@@ -92,16 +95,19 @@ void AddWarnings(InspectReport& r) {
   std::vector<std::string>& w = r.warnings;
   w.insert(w.end(), r.info.warnings.begin(), r.info.warnings.end());
   if (!r.info.has_point_time) w.push_back("no per-point time: deskew will be approximate");
-  if (r.info.point_time_note.rfind("synthesized", 0) == 0) w.push_back("per-point time is synthesized from azimuth, not measured");
+  if (r.info.point_time_note.rfind("synthesized", 0) == 0)
+    w.push_back("per-point time is synthesized from azimuth, not measured");
   if (r.frames_with_point_time > 0 && (r.sweep_max_s > kLongSweepS || r.sweep_max_s < kShortSweepS)) {
-    w.push_back(fmt::format("per-point time spans {:.4g} .. {:.4g} s per sweep, unusual for a spinning LiDAR: check "
-                            "its unit (--point-time-unit) and origin", r.sweep_min_s, r.sweep_max_s));
+    w.push_back(
+        fmt::format("per-point time spans {:.4g} .. {:.4g} s per sweep, unusual for a spinning LiDAR: check "
+                    "its unit (--point-time-unit) and origin",
+                    r.sweep_min_s, r.sweep_max_s));
   }
   if (!r.info.has_imu) w.push_back("no IMU: LiDAR-only mode (constant-velocity motion model)");
   const double imu_dt = r.imu_rate_hz > 0.0 ? 1.0 / r.imu_rate_hz : 0.0;
   if (r.imu_samples > 0 && r.imu_longest_gap_s > std::max(kBigImuGapS, kBigImuGapFactor * imu_dt)) {
-    w.push_back(fmt::format("big IMU gaps: {} gaps, the longest {:.3f} s (median spacing {:.4f} s)", r.imu_gaps,
-                            r.imu_longest_gap_s, imu_dt));
+    w.push_back(fmt::format("big IMU gaps: {} gaps, the longest {:.3f} s (median spacing {:.4f} s)",
+                            r.imu_gaps, r.imu_longest_gap_s, imu_dt));
   }
   if (r.frames_without_imu > 0) w.push_back(fmt::format("{} frames got no IMU sample", r.frames_without_imu));
   if (r.non_finite_points > 0) {
@@ -111,7 +117,8 @@ void AddWarnings(InspectReport& r) {
     w.push_back(fmt::format("ground truth covers {} of {} frames", r.frames_with_ground_truth, r.frames));
   }
   if (r.frame_gaps > 0) w.push_back(fmt::format("{} gaps between sweeps (missing frames)", r.frame_gaps));
-  if (!r.stopped.empty()) w.push_back(fmt::format("reading stopped after {} frames: {}", r.frames, r.stopped));
+  if (!r.stopped.empty())
+    w.push_back(fmt::format("reading stopped after {} frames: {}", r.frames, r.stopped));
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "binary_io.h"
 #include "pgff/common/error.h"
@@ -13,18 +14,23 @@ namespace pgff::loaders {
 namespace fs = std::filesystem;
 
 Scan ReadKittiBin(const fs::path& path) {
-  const std::vector<char> bytes = ReadFileBytes(path);
-  CheckWholeRecords(path, bytes.size(), kKittiPointBytes, "float32 x y z reflectance");
-  const std::size_t n = bytes.size() / kKittiPointBytes;
+  // Read straight into floats (one 2 MB buffer less per HDL-64E scan than going through bytes).
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
+  const auto size = static_cast<std::size_t>(in.tellg());
+  CheckWholeRecords(path, size, kKittiPointBytes, "float32 x y z reflectance");
+  const std::size_t n = size / kKittiPointBytes;
+  std::vector<float> xyzr(4 * n);
+  in.seekg(0);
+  if (n > 0 && !in.read(reinterpret_cast<char*>(xyzr.data()), static_cast<std::streamsize>(size))) {
+    throw InputError(fmt::format("{}: read failed", path.string()));
+  }
   Scan scan;
   scan.points_lidar.resize(n);
   scan.intensity.resize(n);
-  const char* p = bytes.data();
-  for (std::size_t i = 0; i < n; ++i, p += kKittiPointBytes) {
-    float xyzr[4];
-    std::memcpy(xyzr, p, sizeof xyzr);
-    scan.points_lidar[i] = Eigen::Vector3f(xyzr[0], xyzr[1], xyzr[2]);
-    scan.intensity[i] = xyzr[3];
+  for (std::size_t i = 0; i < n; ++i) {
+    scan.points_lidar[i] = Eigen::Vector3f(xyzr[4 * i], xyzr[4 * i + 1], xyzr[4 * i + 2]);
+    scan.intensity[i] = xyzr[4 * i + 3];
   }
   return scan;
 }
@@ -40,8 +46,10 @@ std::vector<float> AzimuthTimeOffsets(const std::vector<Eigen::Vector3f>& points
 
 Eigen::Isometry3d ReadKittiCalibTr(const fs::path& path) {
   if (!fs::exists(path)) {
-    throw InputError(fmt::format("{}: missing: the ground truth of KITTI odometry is in the camera frame and needs "
-                                 "Tr (velodyne to camera 0) from calib.txt", path.string()));
+    throw InputError(
+        fmt::format("{}: missing: the ground truth of KITTI odometry is in the camera frame and needs "
+                    "Tr (velodyne to camera 0) from calib.txt",
+                    path.string()));
   }
   const auto table = ReadKeyedNumbers(path);
   const auto& v = RequireKey(table, "Tr", 12, path);
@@ -61,11 +69,13 @@ Eigen::Isometry3d ReadMatrix4(const fs::path& path) {
     for (int c = 0; c < 4; ++c) M(row, c) = table.Number(static_cast<std::size_t>(c));
     ++row;
   }
-  if (row != 4) throw InputError(fmt::format("{}: expected 4 rows of a 4x4 matrix, found {}", path.string(), row));
+  if (row != 4)
+    throw InputError(fmt::format("{}: expected 4 rows of a 4x4 matrix, found {}", path.string(), row));
   const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
   if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6 ||
       (M.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9) {
-    throw InputError(fmt::format("{}: expected a rigid transform (orthonormal rotation, last row 0 0 0 1)", path.string()));
+    throw InputError(fmt::format("{}: expected a rigid transform (orthonormal rotation, last row 0 0 0 1)",
+                                 path.string()));
   }
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.matrix() = M;

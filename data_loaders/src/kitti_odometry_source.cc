@@ -29,11 +29,13 @@ fs::path ResolveSequenceDir(const fs::path& path) {
   }
   if (found.size() == 1) return found.front();
   if (found.empty()) {
-    throw InputError(fmt::format("{}: not a KITTI odometry sequence: expected velodyne/*.bin + times.txt here or "
-                                 "in sequences/NN/", path.string()));
+    throw InputError(
+        fmt::format("{}: not a KITTI odometry sequence: expected velodyne/*.bin + times.txt here or "
+                    "in sequences/NN/",
+                    path.string()));
   }
-  throw InputError(fmt::format("{}: {} sequences in sequences/: pass one of them, e.g. {}", path.string(), found.size(),
-                               found.front().string()));
+  throw InputError(fmt::format("{}: {} sequences in sequences/: pass one of them, e.g. {}", path.string(),
+                               found.size(), found.front().string()));
 }
 
 std::optional<ImuSample> ReadImuLine(TextTable& table, std::optional<TimeNs>& last) {
@@ -73,7 +75,8 @@ class KittiOdometrySource : public SkippableSource {
     frame.scan = ReadKittiBin(scans_[k]);
     SetTiming(k, frame.scan);
     if (read_times_) frame.scan.time_offset_s = ReadPointTimes(k, frame.scan.Size());
-    if (synthesize_) frame.scan.time_offset_s = AzimuthTimeOffsets(frame.scan.points_lidar, frame.scan.duration_s);
+    if (synthesize_)
+      frame.scan.time_offset_s = AzimuthTimeOffsets(frame.scan.points_lidar, frame.scan.duration_s);
     if (imu_) frame.imu = imu_->TakeUntil(frame.scan.EndStampNs());
     if (poses_) frame.T_world_body_gt = GroundTruth(k, frame.scan.EndStampNs());
     ++cursor_;
@@ -94,8 +97,9 @@ class KittiOdometrySource : public SkippableSource {
   void ReadTimes() {
     const fs::path times_path = dir_ / "times.txt";
     if (!fs::exists(times_path)) {
-      throw InputError(fmt::format("{}: missing: KITTI odometry needs one stamp in seconds per scan (line k = scan k)",
-                                   times_path.string()));
+      throw InputError(
+          fmt::format("{}: missing: KITTI odometry needs one stamp in seconds per scan (line k = scan k)",
+                      times_path.string()));
     }
     times_ = ReadPartially(times_path, [](const fs::path& p) { return eval::ReadTimes(p); });
     period_ns_ = MedianPeriod(times_.value).value_or(kDefaultPeriodNs);
@@ -105,10 +109,13 @@ class KittiOdometrySource : public SkippableSource {
     read_times_ = fs::is_directory(dir_ / "velodyne_times");
     synthesize_ = !read_times_ && options.synthesize_point_time;
     info_.has_point_time = read_times_ || synthesize_;
-    if (read_times_) info_.point_time_note = "float32 s from the sweep start, velodyne_times/*.bin (simulator export)";
+    if (read_times_)
+      info_.point_time_note = "float32 s from the sweep start, velodyne_times/*.bin (simulator export)";
     if (synthesize_) {
-      info_.point_time_note = fmt::format("synthesized from azimuth, clockwise spin, sweep {:.4f} s centred on the "
-                                          "times.txt stamp", NsToSeconds(period_ns_));
+      info_.point_time_note = fmt::format(
+          "synthesized from azimuth, clockwise spin, sweep {:.4f} s centred on the "
+          "times.txt stamp",
+          NsToSeconds(period_ns_));
     }
   }
 
@@ -127,29 +134,34 @@ class KittiOdometrySource : public SkippableSource {
 
   void SetUpGroundTruth() {
     const std::string name = dir_.filename().string();
-    const auto path = FirstExisting({dir_ / "poses.txt", dir_.parent_path().parent_path() / "poses" / (name + ".txt")});
+    const auto path =
+        FirstExisting({dir_ / "poses.txt", dir_.parent_path().parent_path() / "poses" / (name + ".txt")});
     if (!path) return;
     poses_ = ReadPartially(*path, [](const fs::path& p) { return eval::ReadKitti(p); });
     if (!sim_export_) Tr_ = ReadKittiCalibTr(dir_ / "calib.txt");
     info_.has_ground_truth = true;
     info_.ground_truth_note =
-        sim_export_ ? fmt::format("{}: LiDAR poses at the sweep end (simulator export){}", path->string(),
-                                  info_.has_imu ? ", delivered as T_world_imu" : "")
-                    : fmt::format("{}: camera poses turned into T_lidar0_lidar = Tr^-1 T Tr (Tr from calib.txt)",
-                                  path->string());
+        sim_export_
+            ? fmt::format("{}: LiDAR poses at the sweep end (simulator export){}", path->string(),
+                          info_.has_imu ? ", delivered as T_world_imu" : "")
+            : fmt::format("{}: camera poses turned into T_lidar0_lidar = Tr^-1 T Tr (Tr from calib.txt)",
+                          path->string());
   }
 
   TimeNs StampOf(std::size_t k) const {
     const std::size_t line = static_cast<std::size_t>(FileNumber(k));
     if (line < times_.value.size()) return times_.value[line];
     if (!times_.error.empty()) throw InputError(times_.error);
-    throw InputError(fmt::format("{}: has {} stamps, expected one for {} (line {})", (dir_ / "times.txt").string(),
-                                 times_.value.size(), scans_[k].string(), line + 1));
+    throw InputError(fmt::format("{}: has {} stamps, expected one for {} (line {})",
+                                 (dir_ / "times.txt").string(), times_.value.size(), scans_[k].string(),
+                                 line + 1));
   }
 
   std::int64_t FileNumber(std::size_t k) const {
     const std::optional<std::int64_t> number = NumericStem(scans_[k]);
-    if (!number) throw InputError(fmt::format("{}: expected a numeric name NNNNNN.bin (the frame number)", scans_[k].string()));
+    if (!number)
+      throw InputError(
+          fmt::format("{}: expected a numeric name NNNNNN.bin (the frame number)", scans_[k].string()));
     return *number;
   }
 
@@ -177,8 +189,8 @@ class KittiOdometrySource : public SkippableSource {
   Eigen::Isometry3d PoseAt(std::size_t line, const fs::path& scan) const {
     if (line >= poses_->value.Size()) {
       if (!poses_->error.empty()) throw InputError(poses_->error);
-      throw InputError(fmt::format("ground truth: {} poses, expected one for {} (line {})", poses_->value.Size(),
-                                   scan.string(), line + 1));
+      throw InputError(fmt::format("ground truth: {} poses, expected one for {} (line {})",
+                                   poses_->value.Size(), scan.string(), line + 1));
     }
     const Eigen::Isometry3d& T = poses_->value.poses[line];
     if (sim_export_) return info_.has_imu ? T * info_.T_imu_lidar.inverse() : T;

@@ -1,4 +1,6 @@
 // KITTI raw text formats (kitti_raw.h): date stamps, OXTS packets, the devkit's OXTS pose.
+#include "pgff/loaders/kitti_raw.h"
+
 #include <fmt/format.h>
 
 #include <charconv>
@@ -6,7 +8,6 @@
 
 #include "pgff/common/error.h"
 #include "pgff/lie/so3.h"
-#include "pgff/loaders/kitti_raw.h"
 #include "text_table.h"
 
 namespace pgff::loaders {
@@ -40,7 +41,8 @@ std::optional<int> Digits(std::string_view text, std::size_t pos, std::size_t di
 
 std::optional<TimeNs> ParseKittiRawStamp(std::string_view text) {
   // YYYY-MM-DD HH:MM:SS  (19 characters), then optionally '.' and 1..9 digits
-  if (text.size() < 19 || text[4] != '-' || text[7] != '-' || text[10] != ' ' || text[13] != ':' || text[16] != ':') {
+  if (text.size() < 19 || text[4] != '-' || text[7] != '-' || text[10] != ' ' || text[13] != ':' ||
+      text[16] != ':') {
     return std::nullopt;
   }
   const auto y = Digits(text, 0, 4), mo = Digits(text, 5, 2), d = Digits(text, 8, 2);
@@ -64,9 +66,11 @@ std::optional<TimeNs> ParseKittiRawStamp(std::string_view text) {
 }
 
 OxtsPacket ReadOxtsFile(const fs::path& path) {
-  TextTable table(path, kOxtsFields, "30 OXTS numbers: lat lon alt roll pitch yaw vn ve vf vl vu ax ay az af al au "
-                                     "wx wy wz wf wl wu pos_accuracy vel_accuracy navstat numsats posmode velmode orimode");
-  if (!table.Next()) throw InputError(fmt::format("{}: empty, expected one line of 30 OXTS numbers", path.string()));
+  TextTable table(path, kOxtsFields,
+                  "30 OXTS numbers: lat lon alt roll pitch yaw vn ve vf vl vu ax ay az af al au "
+                  "wx wy wz wf wl wu pos_accuracy vel_accuracy navstat numsats posmode velmode orimode");
+  if (!table.Next())
+    throw InputError(fmt::format("{}: empty, expected one line of 30 OXTS numbers", path.string()));
   OxtsPacket p;
   p.lat_deg = table.Number(0);
   p.lon_deg = table.Number(1);
@@ -81,7 +85,9 @@ OxtsPacket ReadOxtsFile(const fs::path& path) {
   return p;
 }
 
-double MercatorScale(double lat0_deg) { return std::cos(lat0_deg * M_PI / 180.0); }
+double MercatorScale(double lat0_deg) {
+  return std::cos(lat0_deg * M_PI / 180.0);
+}
 
 Eigen::Isometry3d OxtsPoseMercator(const OxtsPacket& packet, double scale) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -102,7 +108,8 @@ Eigen::Isometry3d ReadKittiRigidCalib(const fs::path& path) {
     T.matrix()(r, 3) = t[static_cast<std::size_t>(r)];
   }
   if ((T.linear().transpose() * T.linear() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-4) {
-    throw InputError(fmt::format("{}: R is not a rotation (R^T R deviates from I by more than 1e-4)", path.string()));
+    throw InputError(
+        fmt::format("{}: R is not a rotation (R^T R deviates from I by more than 1e-4)", path.string()));
   }
   // The file prints 6 to 9 digits: make the rotation exactly orthonormal so that inverse() is exact.
   T.linear() = Eigen::Quaterniond(T.linear()).normalized().toRotationMatrix();

@@ -36,18 +36,20 @@ PartialRead<std::vector<TimeNs>> ReadStamps(const fs::path& path) {
   return out;
 }
 
-TimeNs StampAt(const PartialRead<std::vector<TimeNs>>& stamps, std::size_t k, const fs::path& file, const fs::path& of) {
+TimeNs StampAt(const PartialRead<std::vector<TimeNs>>& stamps, std::size_t k, const fs::path& file,
+               const fs::path& of) {
   if (k < stamps.value.size()) return stamps.value[k];
   if (!stamps.error.empty()) throw InputError(stamps.error);
-  throw InputError(fmt::format("{}: has {} stamps, expected one for {} (line {})", file.string(), stamps.value.size(),
-                               of.string(), k + 1));
+  throw InputError(fmt::format("{}: has {} stamps, expected one for {} (line {})", file.string(),
+                               stamps.value.size(), of.string(), k + 1));
 }
 
 class KittiRawSource : public SkippableSource {
  public:
   KittiRawSource(const fs::path& dir, const LoaderOptions& options) : dir_(dir) {
     if (options.kitti_raw_imu_axes != "xyz" && options.kitti_raw_imu_axes != "flu") {
-      throw InputError(fmt::format("kitti_raw_imu_axes: expected xyz or flu, found '{}'", options.kitti_raw_imu_axes));
+      throw InputError(
+          fmt::format("kitti_raw_imu_axes: expected xyz or flu, found '{}'", options.kitti_raw_imu_axes));
     }
     use_flu_ = options.kitti_raw_imu_axes == "flu";
     synthesize_ = options.synthesize_point_time;
@@ -69,7 +71,8 @@ class KittiRawSource : public SkippableSource {
     frame.index = cursor_;
     frame.scan = ReadKittiBin(scans_[cursor_]);
     SetTiming(cursor_, frame.scan);
-    if (synthesize_) frame.scan.time_offset_s = AzimuthTimeOffsets(frame.scan.points_lidar, frame.scan.duration_s);
+    if (synthesize_)
+      frame.scan.time_offset_s = AzimuthTimeOffsets(frame.scan.points_lidar, frame.scan.duration_s);
     frame.imu = imu_->TakeUntil(frame.scan.EndStampNs());
     frame.T_world_body_gt = gt_->At(frame.scan.EndStampNs());
     ++cursor_;
@@ -88,7 +91,8 @@ class KittiRawSource : public SkippableSource {
 
  private:
   static fs::path RequireFile(const fs::path& path, const char* what) {
-    if (!fs::exists(path)) throw InputError(fmt::format("{}: missing: KITTI raw needs the {} here", path.string(), what));
+    if (!fs::exists(path))
+      throw InputError(fmt::format("{}: missing: KITTI raw needs the {} here", path.string(), what));
     return path;
   }
 
@@ -100,9 +104,11 @@ class KittiRawSource : public SkippableSource {
     info_.has_imu = true;
     info_.has_ground_truth = true;
     info_.has_point_time = synthesize_;
-    if (synthesize_) info_.point_time_note = "synthesized from azimuth (clockwise spin) over timestamps_start..end";
-    info_.ground_truth_note = "T_world_imu from OXTS GPS/INS (devkit Mercator projection, relative to the first "
-                              "packet), interpolated to the sweep end";
+    if (synthesize_)
+      info_.point_time_note = "synthesized from azimuth (clockwise spin) over timestamps_start..end";
+    info_.ground_truth_note =
+        "T_world_imu from OXTS GPS/INS (devkit Mercator projection, relative to the first "
+        "packet), interpolated to the sweep end";
     const fs::path calib = dir_.parent_path() / "calib_imu_to_velo.txt";
     if (fs::exists(calib)) {
       info_.T_imu_lidar = ReadKittiRigidCalib(calib).inverse();
@@ -112,7 +118,8 @@ class KittiRawSource : public SkippableSource {
   }
 
   void SetUpOxts() {
-    if (oxts_files_.empty()) throw InputError(fmt::format("{}: no OXTS packets (*.txt)", (dir_ / "oxts" / "data").string()));
+    if (oxts_files_.empty())
+      throw InputError(fmt::format("{}: no OXTS packets (*.txt)", (dir_ / "oxts" / "data").string()));
     const OxtsPacket first = ReadOxtsFile(oxts_files_.front());
     scale_ = MercatorScale(first.lat_deg);
     T_first_inv_ = OxtsPoseMercator(first, scale_).inverse();
@@ -139,8 +146,8 @@ class KittiRawSource : public SkippableSource {
     const TimeNs start = StampAt(start_, k, velo / "timestamps_start.txt", scans_[k]);
     const TimeNs end = StampAt(end_, k, velo / "timestamps_end.txt", scans_[k]);
     if (end < start) {
-      throw InputError(fmt::format("{}:{}: sweep end before its start ({})", (velo / "timestamps_end.txt").string(),
-                                   k + 1, scans_[k].string()));
+      throw InputError(fmt::format("{}:{}: sweep end before its start ({})",
+                                   (velo / "timestamps_end.txt").string(), k + 1, scans_[k].string()));
     }
     scan.start_stamp_ns = start;
     scan.duration_s = NsToSeconds(end - start);

@@ -30,7 +30,8 @@ void DecodeHit(const char* p, Eigen::Vector3f& point, std::uint8_t& intensity, s
 std::uint16_t NcltEncode(double metres) {
   const double raw = std::round((metres - kNcltOffsetM) / kNcltScaleM);
   if (!(raw >= 0.0 && raw <= 65535.0)) {
-    throw InputError(fmt::format("NCLT coordinate {} m is outside the encodable range [-100, 227.675] m", metres));
+    throw InputError(
+        fmt::format("NCLT coordinate {} m is outside the encodable range [-100, 227.675] m", metres));
   }
   return static_cast<std::uint16_t>(raw);
 }
@@ -52,7 +53,9 @@ Scan ReadNcltSyncScan(const fs::path& path) {
   return scan;
 }
 
-Eigen::Matrix3d NcltFlip() { return Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal(); }
+Eigen::Matrix3d NcltFlip() {
+  return Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
+}
 
 Eigen::Isometry3d NcltToPgff(const Eigen::Isometry3d& T_nclt) {
   Eigen::Isometry3d F = Eigen::Isometry3d::Identity();
@@ -71,9 +74,13 @@ Eigen::Isometry3d NcltBodyVelodyne() {
   return SscToIsometry(0.002, -0.004, -0.957, 0.807 * kDegToRad, 0.166 * kDegToRad, -90.703 * kDegToRad);
 }
 
-Eigen::Isometry3d NcltBodyMs25() { return SscToIsometry(-0.11, -0.18, -0.71, 0.0, 0.0, 0.0); }
+Eigen::Isometry3d NcltBodyMs25() {
+  return SscToIsometry(-0.11, -0.18, -0.71, 0.0, 0.0, 0.0);
+}
 
-Eigen::Isometry3d NcltImuLidar() { return NcltToPgff(NcltBodyMs25().inverse() * NcltBodyVelodyne()); }
+Eigen::Isometry3d NcltImuLidar() {
+  return NcltToPgff(NcltBodyMs25().inverse() * NcltBodyVelodyne());
+}
 
 NcltHitsReader::NcltHitsReader(const fs::path& path) : path_(path), in_(path, std::ios::binary) {
   if (!in_) throw InputError(fmt::format("{}: cannot open", path_.string()));
@@ -86,9 +93,11 @@ bool NcltHitsReader::Next(NcltHitsPacket& packet) {
   const auto fail = [&](const std::string& what) {
     throw InputError(fmt::format("{}: packet {} at byte {}: {}", path_.string(), packets_, offset_, what));
   };
-  if (in_.gcount() != static_cast<std::streamsize>(sizeof header)) fail("truncated header (expected 24 bytes)");
+  if (in_.gcount() != static_cast<std::streamsize>(sizeof header))
+    fail("truncated header (expected 24 bytes)");
   for (int i = 0; i < 4; ++i) {
-    if (LoadLittleEndian<std::uint16_t>(header + 2 * i) != kNcltHitsMagic) fail("expected the magic 4 x uint16 44444");
+    if (LoadLittleEndian<std::uint16_t>(header + 2 * i) != kNcltHitsMagic)
+      fail("expected the magic 4 x uint16 44444");
   }
   const auto num_hits = LoadLittleEndian<std::uint32_t>(header + 8);
   packet.utime_us = LoadLittleEndian<std::uint64_t>(header + 12);

@@ -17,7 +17,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::int64_t Utime(TimeNs stamp_ns) { return static_cast<std::int64_t>(std::llround(static_cast<double>(stamp_ns) / 1000.0)); }
+std::int64_t Utime(TimeNs stamp_ns) {
+  return static_cast<std::int64_t>(std::llround(static_cast<double>(stamp_ns) / 1000.0));
+}
 
 bool Encodable(float v) {
   return std::isfinite(v) && v >= kNcltOffsetM && v <= kNcltOffsetM + 65535 * kNcltScaleM;
@@ -41,8 +43,9 @@ std::ofstream OpenText(const fs::path& path) {
 
 NcltExportWriter::NcltExportWriter(const fs::path& dir, const Eigen::Isometry3d& T_imu_lidar) : dir_(dir) {
   if ((T_imu_lidar.matrix() - NcltImuLidar().matrix()).cwiseAbs().maxCoeff() > 1e-6) {
-    throw InputError("the NCLT export needs the NCLT rig: T_imu_lidar must be NCLT's ms25-to-velodyne extrinsic "
-                     "(NcltImuLidar()), because NCLT files carry no extrinsic and the reader applies that one");
+    throw InputError(
+        "the NCLT export needs the NCLT rig: T_imu_lidar must be NCLT's ms25-to-velodyne extrinsic "
+        "(NcltImuLidar()), because NCLT files carry no extrinsic and the reader applies that one");
   }
   fs::create_directories(dir_ / "velodyne_sync");
 }
@@ -68,7 +71,8 @@ void NcltExportWriter::WriteImu(const ImuSamples& samples) {
   const Eigen::Matrix3d F = NcltFlip();
   for (const ImuSample& s : samples) {
     const Eigen::Vector3d a = F * s.accel_mps2, w = F * s.gyro_rad_s;
-    out << fmt::format("{},0,0,0,{},{},{},{},{},{}\n", Utime(s.stamp_ns), a.x(), a.y(), a.z(), w.x(), w.y(), w.z());
+    out << fmt::format("{},0,0,0,{},{},{},{},{},{}\n", Utime(s.stamp_ns), a.x(), a.y(), a.z(), w.x(), w.y(),
+                       w.z());
   }
 }
 
@@ -81,8 +85,8 @@ void NcltExportWriter::WriteGroundTruth(const Trajectory& T_world_imu) {
     const Eigen::Isometry3d T_world_body = NcltToPgff(T_world_imu.poses[k]) * T_ms25_body;
     const Eigen::Vector3d t = T_world_body.translation();
     const Eigen::Vector3d rpy = lie::RollPitchYawFromRotation(T_world_body.linear());
-    out << fmt::format("{},{},{},{},{},{},{}\n", Utime(T_world_imu.stamps_ns[k]), t.x(), t.y(), t.z(), rpy.x(), rpy.y(),
-                       rpy.z());
+    out << fmt::format("{},{},{},{},{},{},{}\n", Utime(T_world_imu.stamps_ns[k]), t.x(), t.y(), t.z(),
+                       rpy.x(), rpy.y(), rpy.z());
   }
 }
 

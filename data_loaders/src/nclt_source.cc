@@ -36,7 +36,9 @@ class NcltSyncSource : public SkippableSource {
     files_ = ListFiles(dir / "velodyne_sync", ".bin");
     for (const fs::path& f : files_) {
       const std::optional<std::int64_t> utime = NumericStem(f);
-      if (!utime) throw InputError(fmt::format("{}: expected a name <utime>.bin (UNIX time in microseconds)", f.string()));
+      if (!utime)
+        throw InputError(
+            fmt::format("{}: expected a name <utime>.bin (UNIX time in microseconds)", f.string()));
       stamps_.push_back(*utime * 1000);
     }
     if (!std::is_sorted(stamps_.begin(), stamps_.end())) {
@@ -87,7 +89,8 @@ class NcltHitsSource : public SequenceSource {
     FillCommonInfo(info_, dir);
     info_.format = "nclt-hits";
     info_.has_point_time = true;
-    info_.point_time_note = "per-packet utime of velodyne_hits.bin (us), relative to the sweep's first packet";
+    info_.point_time_note =
+        "per-packet utime of velodyne_hits.bin (us), relative to the sweep's first packet";
     streams_ = std::make_unique<NcltStreams>(dir, info_);
   }
 
@@ -123,7 +126,8 @@ class NcltHitsSource : public SequenceSource {
     if (!reader_.Next(packet)) return false;
     if (packet.utime_us < last_utime_us_) {
       throw InputError(fmt::format("{}: packet {}: utime {} us before the previous packet's {} us",
-                                   info_.path + "/velodyne_hits.bin", packets_, packet.utime_us, last_utime_us_));
+                                   info_.path + "/velodyne_hits.bin", packets_, packet.utime_us,
+                                   last_utime_us_));
     }
     last_utime_us_ = packet.utime_us;
     ++packets_;
@@ -134,7 +138,8 @@ class NcltHitsSource : public SequenceSource {
   // The azimuth of the packet's first hit away from the sensor, or `fallback` when it has none.
   static double Azimuth(const NcltHitsPacket& packet, double fallback) {
     for (const Eigen::Vector3f& p : packet.points) {
-      if (p.head<2>().squaredNorm() > 0.01f) return std::atan2(static_cast<double>(p.y()), static_cast<double>(p.x()));
+      if (p.head<2>().squaredNorm() > 0.01f)
+        return std::atan2(static_cast<double>(p.y()), static_cast<double>(p.x()));
     }
     return fallback;
   }
@@ -162,13 +167,15 @@ class NcltHitsSource : public SequenceSource {
 std::unique_ptr<SequenceSource> OpenNclt(const fs::path& dir, bool use_hits) {
   if (use_hits) {
     if (!fs::exists(dir / "velodyne_hits.bin")) {
-      throw InputError(fmt::format("{}: missing (nclt-hits reads the packet stream)", (dir / "velodyne_hits.bin").string()));
+      throw InputError(fmt::format("{}: missing (nclt-hits reads the packet stream)",
+                                   (dir / "velodyne_hits.bin").string()));
     }
     return std::make_unique<NcltHitsSource>(dir);
   }
   if (!fs::is_directory(dir / "velodyne_sync")) {
     if (fs::exists(dir / "velodyne_hits.bin")) return std::make_unique<NcltHitsSource>(dir);
-    throw InputError(fmt::format("{}: not an NCLT folder: expected velodyne_sync/ or velodyne_hits.bin", dir.string()));
+    throw InputError(
+        fmt::format("{}: not an NCLT folder: expected velodyne_sync/ or velodyne_hits.bin", dir.string()));
   }
   return std::make_unique<NcltSyncSource>(dir);
 }

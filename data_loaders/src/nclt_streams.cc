@@ -32,10 +32,11 @@ NcltStreams::NcltStreams(const fs::path& dir, SequenceInfo& info) : info_(info) 
   const fs::path up = dir.parent_path();
   if (const auto ms25 = FirstExisting({dir / "ms25.csv", up / "sensor_data" / date / "ms25.csv",
                                        up.parent_path() / "sensor_data" / date / "ms25.csv"})) {
-    imu_csv_ = std::make_unique<CsvReader>(
-        *ms25, std::vector<std::string>{"utime", "mag_x", "mag_y", "mag_z", "accel_x", "accel_y", "accel_z", "rot_r",
-                                        "rot_p", "rot_h"},
-        CsvHeader::kNone);
+    imu_csv_ =
+        std::make_unique<CsvReader>(*ms25,
+                                    std::vector<std::string>{"utime", "mag_x", "mag_y", "mag_z", "accel_x",
+                                                             "accel_y", "accel_z", "rot_r", "rot_p", "rot_h"},
+                                    CsvHeader::kNone);
     imu_.emplace([this] { return NextImu(); });
     info_.has_imu = true;
     info_.T_imu_lidar = NcltImuLidar();
@@ -46,15 +47,23 @@ NcltStreams::NcltStreams(const fs::path& dir, SequenceInfo& info) : info_(info) 
         *gt, std::vector<std::string>{"utime", "x", "y", "z", "roll", "pitch", "heading"}, CsvHeader::kNone);
     gt_.emplace([this] { return NextPose(); });
     info_.has_ground_truth = true;
-    info_.ground_truth_note = fmt::format("{}: NCLT body poses, delivered as F T_world_body T_body_{} F (z up), "
-                                          "interpolated to the sweep end", gt->string(), info_.has_imu ? "ms25" : "velodyne");
+    info_.ground_truth_note = fmt::format(
+        "{}: NCLT body poses, delivered as F T_world_body T_body_{} F (z up), "
+        "interpolated to the sweep end",
+        gt->string(), info_.has_imu ? "ms25" : "velodyne");
   }
 }
 
-ImuSamples NcltStreams::ImuUntil(TimeNs end_ns) { return imu_ ? imu_->TakeUntil(end_ns) : ImuSamples{}; }
+ImuSamples NcltStreams::ImuUntil(TimeNs end_ns) {
+  return imu_ ? imu_->TakeUntil(end_ns) : ImuSamples{};
+}
 
+// The body trajectory is interpolated first and the extrinsic applied after: interpolating the sensor's
+// poses directly would bend the lever arm between rows.
 std::optional<Eigen::Isometry3d> NcltStreams::GroundTruthAt(TimeNs t_ns) {
-  return gt_ ? gt_->At(t_ns) : std::nullopt;
+  const std::optional<Eigen::Isometry3d> T_world_body = gt_ ? gt_->At(t_ns) : std::nullopt;
+  if (!T_world_body) return std::nullopt;
+  return NcltToPgff(*T_world_body * T_body_sensor_);
 }
 
 std::optional<ImuSample> NcltStreams::NextImu() {
@@ -82,14 +91,16 @@ std::optional<StampedPose> NcltStreams::NextPose() {
         nan_first_line_ = gt_csv_->line();
         info_.warnings.emplace_back();
       }
-      info_.warnings[nan_warning_] = fmt::format("{}: {} ground-truth rows with NaN skipped (first at line {})",
-                                                 gt_csv_->path().string(), nan_rows_, nan_first_line_);
+      info_.warnings[nan_warning_] =
+          fmt::format("{}: {} ground-truth rows with NaN skipped (first at line {})",
+                      gt_csv_->path().string(), nan_rows_, nan_first_line_);
       continue;
     }
     StampedPose pose;
     pose.stamp_ns = gt_csv_->Int64(0) * 1000;
-    RequireIncreasing(last_gt_, pose.stamp_ns, fmt::format("{}:{}", gt_csv_->path().string(), gt_csv_->line()));
-    pose.pose = NcltToPgff(SscToIsometry(v[0], v[1], v[2], v[3], v[4], v[5]) * T_body_sensor_);
+    RequireIncreasing(last_gt_, pose.stamp_ns,
+                      fmt::format("{}:{}", gt_csv_->path().string(), gt_csv_->line()));
+    pose.pose = SscToIsometry(v[0], v[1], v[2], v[3], v[4], v[5]);
     return pose;
   }
   return std::nullopt;

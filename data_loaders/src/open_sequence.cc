@@ -93,13 +93,16 @@ class RangeSource : public SequenceSource {
   std::size_t delivered_ = 0;
 };
 
-std::unique_ptr<SequenceSource> OpenFormat(const fs::path& path, const std::string& format, const LoaderOptions& options) {
+std::unique_ptr<SequenceSource> OpenFormat(const fs::path& path, const std::string& format,
+                                           const LoaderOptions& options) {
   if (format == "sim") return OpenSimSequence(path);
   if (format == "kitti") return OpenKittiOdometry(path, options);
   if (format == "kitti-raw") return OpenKittiRaw(path, options);
   if (format == "nclt" || format == "nclt-hits") return OpenNclt(path, format == "nclt-hits");
-  if (format == "ply-dir" || format == "pcd-dir" || format == "bin-dir") return OpenPointCloudFolder(path, format, options);
-  throw InputError(fmt::format("--format '{}': unknown; expected one of {}", format, fmt::join(SequenceFormats(), ", ")));
+  if (format == "ply-dir" || format == "pcd-dir" || format == "bin-dir")
+    return OpenPointCloudFolder(path, format, options);
+  throw InputError(
+      fmt::format("--format '{}': unknown; expected one of {}", format, fmt::join(SequenceFormats(), ", ")));
 }
 
 }  // namespace
@@ -125,8 +128,8 @@ std::string DetectFormat(const fs::path& path) {
   throw InputError(fmt::format("{}: no known layout; looked for: {}", path.string(), kLayouts));
 }
 
-std::unique_ptr<SequenceSource> OpenSequence(const fs::path& path, const std::string& format, const FrameRange& range,
-                                             const LoaderOptions& options) {
+std::unique_ptr<SequenceSource> OpenSequence(const fs::path& path, const std::string& format,
+                                             const FrameRange& range, const LoaderOptions& options) {
   const std::string resolved = format == "auto" ? DetectFormat(path) : format;
   std::unique_ptr<SequenceSource> source = OpenFormat(path, resolved, options);
   if (range.All()) return source;

@@ -33,7 +33,8 @@ class PointCloudFolderSource : public SkippableSource {
   PointCloudFolderSource(const fs::path& dir, const std::string& format, const LoaderOptions& options)
       : dir_(dir), bin_(format == "bin-dir") {
     files_ = ListFiles(dir, Extension(format));
-    if (files_.empty()) throw InputError(fmt::format("{}: no {} files ({})", dir.string(), Extension(format), format));
+    if (files_.empty())
+      throw InputError(fmt::format("{}: no {} files ({})", dir.string(), Extension(format), format));
     info_.format = format;
     info_.path = dir.string();
     info_.num_frames = files_.size();
@@ -88,7 +89,8 @@ class PointCloudFolderSource : public SkippableSource {
       name_stamps_.push_back(*stamp);
     }
     if (!name_stamps_.empty() && !std::is_sorted(name_stamps_.begin(), name_stamps_.end())) {
-      throw InputError(fmt::format("{}: the stamps in the file names do not increase in name order", dir_.string()));
+      throw InputError(
+          fmt::format("{}: the stamps in the file names do not increase in name order", dir_.string()));
     }
     if (name_stamps_.empty() && fs::exists(dir_ / "times.txt")) {
       times_ = ReadPartially(dir_ / "times.txt", [](const fs::path& p) { return eval::ReadTimes(p); });
@@ -100,15 +102,18 @@ class PointCloudFolderSource : public SkippableSource {
   void SetUpPointTime(const LoaderOptions& options) {
     if (!bin_) {
       const CloudFile first = ReadCloudFile(files_.front());
-      convention_ = DetectPointTimeConvention(first.times, first.time_field, ParseTimeUnit(options.point_time_unit));
+      convention_ =
+          DetectPointTimeConvention(first.times, first.time_field, ParseTimeUnit(options.point_time_unit));
     }
     synthesize_ = bin_ && options.synthesize_point_time;
     info_.has_point_time = convention_.has_value() || synthesize_;
     if (convention_) info_.point_time_note = convention_->Describe();
-    if (synthesize_) info_.point_time_note = "synthesized from azimuth (clockwise spin), one period from the stamp";
+    if (synthesize_)
+      info_.point_time_note = "synthesized from azimuth (clockwise spin), one period from the stamp";
     const bool stamps_from_points = convention_ && convention_->absolute;
     if (name_stamps_.empty() && !times_ && !stamps_from_points) {
-      info_.warnings.push_back("no stamps in the file names and no times.txt: frames are assumed 10 Hz from t = 0");
+      info_.warnings.push_back(
+          "no stamps in the file names and no times.txt: frames are assumed 10 Hz from t = 0");
     }
   }
 
@@ -121,7 +126,8 @@ class PointCloudFolderSource : public SkippableSource {
       if (!imu_csv_->NextRow()) return std::nullopt;
       ImuSample s;
       s.stamp_ns = imu_csv_->Int64(0);
-      RequireIncreasing(last_imu_, s.stamp_ns, fmt::format("{}:{}", imu_csv_->path().string(), imu_csv_->line()));
+      RequireIncreasing(last_imu_, s.stamp_ns,
+                        fmt::format("{}:{}", imu_csv_->path().string(), imu_csv_->line()));
       s.gyro_rad_s = {imu_csv_->Double(1), imu_csv_->Double(2), imu_csv_->Double(3)};
       s.accel_mps2 = {imu_csv_->Double(4), imu_csv_->Double(5), imu_csv_->Double(6)};
       return s;
@@ -144,8 +150,9 @@ class PointCloudFolderSource : public SkippableSource {
       });
     }
     info_.has_ground_truth = true;
-    info_.ground_truth_note = fmt::format("{}: T_world_body as given ({})", path->string(),
-                                          tum_ ? "TUM, interpolated to the sweep end" : "KITTI, line k = scan k");
+    info_.ground_truth_note =
+        fmt::format("{}: T_world_body as given ({})", path->string(),
+                    tum_ ? "TUM, interpolated to the sweep end" : "KITTI, line k = scan k");
   }
 
   TimeNs StampOf(std::size_t k) const {
@@ -153,8 +160,9 @@ class PointCloudFolderSource : public SkippableSource {
     if (!times_) return static_cast<TimeNs>(k) * kFallbackPeriodNs;
     if (k < times_->value.size()) return times_->value[k];
     if (!times_->error.empty()) throw InputError(times_->error);
-    throw InputError(fmt::format("{}: has {} stamps, expected one for {} (line {})", (dir_ / "times.txt").string(),
-                                 times_->value.size(), files_[k].string(), k + 1));
+    throw InputError(fmt::format("{}: has {} stamps, expected one for {} (line {})",
+                                 (dir_ / "times.txt").string(), times_->value.size(), files_[k].string(),
+                                 k + 1));
   }
 
   void SetTiming(std::size_t k, const CloudFile& cloud, Scan& scan) const {
@@ -167,7 +175,8 @@ class PointCloudFolderSource : public SkippableSource {
     const double f = convention_->SecondsPerUnit();
     const auto [min_it, max_it] = std::minmax_element(cloud.times.begin(), cloud.times.end());
     const double min_s = *min_it * f;
-    scan.start_stamp_ns = convention_->absolute ? SecondsToNs(min_s) : scan.start_stamp_ns + SecondsToNs(min_s);
+    scan.start_stamp_ns =
+        convention_->absolute ? SecondsToNs(min_s) : scan.start_stamp_ns + SecondsToNs(min_s);
     scan.duration_s = *max_it * f - min_s;
     scan.time_offset_s.resize(cloud.times.size());
     for (std::size_t i = 0; i < cloud.times.size(); ++i) {
@@ -179,8 +188,8 @@ class PointCloudFolderSource : public SkippableSource {
     if (!info_.has_ground_truth) return std::nullopt;
     if (tum_) return track_->At(end_ns);
     if (k >= gt_.Size()) {
-      throw InputError(fmt::format("{}: {} poses, expected one for {} (line {})", gt_path_.string(), gt_.Size(),
-                                   files_[k].string(), k + 1));
+      throw InputError(fmt::format("{}: {} poses, expected one for {} (line {})", gt_path_.string(),
+                                   gt_.Size(), files_[k].string(), k + 1));
     }
     return gt_.poses[k];
   }

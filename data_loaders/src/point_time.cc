@@ -19,10 +19,14 @@ constexpr double kTypicalUnixTimeS = 1.6e9;
 
 const char* UnitName(TimeUnit unit) {
   switch (unit) {
-    case TimeUnit::kSeconds: return "seconds";
-    case TimeUnit::kMilliseconds: return "milliseconds";
-    case TimeUnit::kMicroseconds: return "microseconds";
-    case TimeUnit::kNanoseconds: return "nanoseconds";
+    case TimeUnit::kSeconds:
+      return "seconds";
+    case TimeUnit::kMilliseconds:
+      return "milliseconds";
+    case TimeUnit::kMicroseconds:
+      return "microseconds";
+    case TimeUnit::kNanoseconds:
+      return "nanoseconds";
   }
   return "?";
 }
@@ -31,18 +35,22 @@ const char* UnitName(TimeUnit unit) {
 
 double PointTimeConvention::SecondsPerUnit() const {
   switch (unit) {
-    case TimeUnit::kSeconds: return 1.0;
-    case TimeUnit::kMilliseconds: return 1e-3;
-    case TimeUnit::kMicroseconds: return 1e-6;
-    case TimeUnit::kNanoseconds: return 1e-9;
+    case TimeUnit::kSeconds:
+      return 1.0;
+    case TimeUnit::kMilliseconds:
+      return 1e-3;
+    case TimeUnit::kMicroseconds:
+      return 1e-6;
+    case TimeUnit::kNanoseconds:
+      return 1e-9;
   }
   return 1.0;
 }
 
 std::string PointTimeConvention::Describe() const {
   return fmt::format("field '{}': {} ({}), {} (spread {:.4g} s on the first scan)", field, UnitName(unit),
-                     forced ? "as given" : "detected", absolute ? "absolute (UNIX time)" : "relative to the scan",
-                     spread_s);
+                     forced ? "as given" : "detected",
+                     absolute ? "absolute (UNIX time)" : "relative to the scan", spread_s);
 }
 
 std::optional<TimeUnit> ParseTimeUnit(const std::string& name) {
@@ -54,7 +62,8 @@ std::optional<TimeUnit> ParseTimeUnit(const std::string& name) {
   throw InputError(fmt::format("point time unit: expected auto, s, ms, us or ns, found '{}'", name));
 }
 
-std::optional<PointTimeConvention> DetectPointTimeConvention(const std::vector<double>& values, const std::string& field,
+std::optional<PointTimeConvention> DetectPointTimeConvention(const std::vector<double>& values,
+                                                             const std::string& field,
                                                              std::optional<TimeUnit> forced) {
   if (values.empty()) return std::nullopt;
   const auto [min_it, max_it] = std::minmax_element(values.begin(), values.end());
@@ -71,7 +80,9 @@ std::optional<PointTimeConvention> DetectPointTimeConvention(const std::vector<d
     const double f = c.SecondsPerUnit();
     double score = INFINITY;
     if (spread > 0.0) {
-      score = spread * f >= kMinSweepS && spread * f <= kMaxSweepS ? -1.0 : std::abs(std::log(spread * f / kTypicalSweepS));
+      score = spread * f >= kMinSweepS && spread * f <= kMaxSweepS
+                  ? -1.0
+                  : std::abs(std::log(spread * f / kTypicalSweepS));
     } else if (magnitude * f > kAbsoluteAfterS) {
       score = std::abs(std::log(magnitude * f / kTypicalUnixTimeS));
     }

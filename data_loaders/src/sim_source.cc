@@ -19,8 +19,8 @@ nlohmann::json ReadManifest(const fs::path& dir) {
   const fs::path path = dir / "manifest.json";
   std::ifstream in(path);
   if (!in) {
-    throw InputError(fmt::format("{}: missing: not a finished pgff-sim folder (was the simulation interrupted?)",
-                                 path.string()));
+    throw InputError(fmt::format(
+        "{}: missing: not a finished pgff-sim folder (was the simulation interrupted?)", path.string()));
   }
   nlohmann::json manifest;
   try {
@@ -43,7 +43,8 @@ Eigen::Isometry3d ReadTransform(const nlohmann::json& manifest, const fs::path& 
   const auto it = manifest.find("T_imu_lidar");
   if (it == manifest.end()) return T;
   if (!it->is_array() || it->size() != 16) {
-    throw InputError(fmt::format("{}: T_imu_lidar must be 16 numbers (row-major 4x4)", (dir / "manifest.json").string()));
+    throw InputError(
+        fmt::format("{}: T_imu_lidar must be 16 numbers (row-major 4x4)", (dir / "manifest.json").string()));
   }
   for (int r = 0; r < 4; ++r) {
     for (int c = 0; c < 4; ++c) T.matrix()(r, c) = (*it)[4 * r + c].get<double>();
@@ -54,24 +55,25 @@ Eigen::Isometry3d ReadTransform(const nlohmann::json& manifest, const fs::path& 
 class SimSource : public SequenceSource {
  public:
   explicit SimSource(const fs::path& dir)
-      : dir_(dir),
-        frames_(dir / "frames.csv", {"index", "start_stamp_ns", "end_stamp_ns", "num_points"}) {
+      : dir_(dir), frames_(dir / "frames.csv", {"index", "start_stamp_ns", "end_stamp_ns", "num_points"}) {
     const nlohmann::json manifest = ReadManifest(dir);
     info_.format = "sim";
     info_.path = dir.string();
     info_.num_frames = manifest.at("num_frames").get<std::size_t>();
     info_.has_point_time = true;
+    info_.point_time_note = "float32 s from the sweep start (sim format)";
     info_.lidar_model = manifest.value("lidar_model", "");
     info_.T_imu_lidar = ReadTransform(manifest, dir);
     info_.extrinsic_known = manifest.contains("T_imu_lidar");
     if (fs::exists(dir / "imu.csv")) {
-      imu_.emplace(dir / "imu.csv",
-                   std::vector<std::string>{"stamp_ns", "gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z"});
+      imu_.emplace(dir / "imu.csv", std::vector<std::string>{"stamp_ns", "gyro_x", "gyro_y", "gyro_z",
+                                                             "accel_x", "accel_y", "accel_z"});
       info_.has_imu = true;
     }
     if (fs::exists(dir / "gt_scan_end_tum.txt")) {
       gt_ = eval::ReadTum(dir / "gt_scan_end_tum.txt");
       info_.has_ground_truth = true;
+      info_.ground_truth_note = "gt_scan_end_tum.txt: true T_world_imu at each sweep end";
     }
   }
 
@@ -86,8 +88,8 @@ class SimSource : public SequenceSource {
     const fs::path scan_path = dir_ / "scans" / fmt::format("{:06d}.bin", frame.index);
     frame.scan = ReadSimScan(scan_path);
     if (frame.scan.Size() != expected_points) {
-      throw InputError(fmt::format("{}: {} points, frames.csv line {} says {}", scan_path.string(), frame.scan.Size(),
-                                   frames_.line(), expected_points));
+      throw InputError(fmt::format("{}: {} points, frames.csv line {} says {}", scan_path.string(),
+                                   frame.scan.Size(), frames_.line(), expected_points));
     }
     frame.scan.start_stamp_ns = start;
     frame.scan.duration_s = NsToSeconds(end - start);
@@ -141,6 +143,8 @@ class SimSource : public SequenceSource {
 
 }  // namespace
 
-std::unique_ptr<SequenceSource> OpenSimSequence(const fs::path& dir) { return std::make_unique<SimSource>(dir); }
+std::unique_ptr<SequenceSource> OpenSimSequence(const fs::path& dir) {
+  return std::make_unique<SimSource>(dir);
+}
 
 }  // namespace pgff::loaders

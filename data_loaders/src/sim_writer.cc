@@ -55,21 +55,24 @@ nlohmann::json MakeManifest(const sim::SequenceSimulator& simulator, const SimWr
 
 std::vector<Eigen::Matrix<double, 6, 1>> StackBiases(const sim::SynthesizedImu& imu) {
   std::vector<Eigen::Matrix<double, 6, 1>> biases(imu.samples.size());
-  for (std::size_t k = 0; k < imu.samples.size(); ++k) biases[k] << imu.gyro_bias_rad_s[k], imu.accel_bias_mps2[k];
+  for (std::size_t k = 0; k < imu.samples.size(); ++k)
+    biases[k] << imu.gyro_bias_rad_s[k], imu.accel_bias_mps2[k];
   return biases;
 }
 
 }  // namespace
 
 SimWriteSummary WriteSimulation(sim::SequenceSimulator& simulator, const std::filesystem::path& dir,
-                                const SimWriteOptions& options, const std::function<void(std::size_t)>& on_frame) {
+                                const SimWriteOptions& options,
+                                const std::function<void(std::size_t)>& on_frame) {
   SimFormatWriter writer(dir);
   std::unique_ptr<KittiExportWriter> kitti;
   if (options.export_kitti) {
     kitti = std::make_unique<KittiExportWriter>(dir / "kitti", simulator.params().T_imu_lidar());
   }
   std::unique_ptr<NcltExportWriter> nclt;
-  if (options.export_nclt) nclt = std::make_unique<NcltExportWriter>(dir / "nclt", simulator.params().T_imu_lidar());
+  if (options.export_nclt)
+    nclt = std::make_unique<NcltExportWriter>(dir / "nclt", simulator.params().T_imu_lidar());
   sim::WriteMeshPly((dir / "world.ply").string(), simulator.world().mesh);
   const Trajectory gt = simulator.GroundTruthAtScanEnds();
   eval::WriteTum(dir / "gt_scan_end_tum.txt", gt);

@@ -9,17 +9,27 @@ namespace pgff::loaders {
 
 void RequireIncreasing(std::optional<TimeNs>& last, TimeNs stamp_ns, const std::string& where) {
   if (last && stamp_ns <= *last) {
-    throw InputError(fmt::format("{}: stamp {:.6f} s does not increase (previous {:.6f} s): expected stamps in time order",
-                                 where, NsToSeconds(stamp_ns), NsToSeconds(*last)));
+    throw InputError(
+        fmt::format("{}: stamp {:.6f} s does not increase (previous {:.6f} s): expected stamps in time order",
+                    where, NsToSeconds(stamp_ns), NsToSeconds(*last)));
   }
   last = stamp_ns;
 }
 
 ImuSamples ImuStream::TakeUntil(TimeNs end_ns) {
+  if (error_) std::rethrow_exception(error_);
   ImuSamples out;
   while (true) {
     if (!pending_ && !done_) {
-      pending_ = next_();
+      try {
+        pending_ = next_();
+      } catch (const InputError&) {
+        // The bad record's stamp is unknown: deliver this scan's samples read so far and raise the error
+        // with the next scan, so that no frame before the bad record is lost.
+        error_ = std::current_exception();
+        done_ = true;
+        break;
+      }
       done_ = !pending_;
     }
     if (!pending_ || pending_->stamp_ns > end_ns) break;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <exception>
 #include <functional>
 #include <optional>
 #include <string>
@@ -23,13 +24,15 @@ class ImuStream {
   using Producer = std::function<std::optional<ImuSample>()>;
   explicit ImuStream(Producer next) : next_(std::move(next)) {}
 
-  /// The samples with stamp <= end_ns not handed out before, i.e. (previous end, end_ns].
+  /// The samples with stamp <= end_ns not handed out before, i.e. (previous end, end_ns]. A bad record
+  /// ends the samples of this call; its error is thrown by the next call.
   ImuSamples TakeUntil(TimeNs end_ns);
 
  private:
   Producer next_;
   std::optional<ImuSample> pending_;
   bool done_ = false;
+  std::exception_ptr error_;
 };
 
 struct StampedPose {

@@ -82,14 +82,17 @@ std::map<std::string, std::vector<double>> ReadKeyedNumbers(const std::filesyste
   return out;
 }
 
-const std::vector<double>& RequireKey(const std::map<std::string, std::vector<double>>& table, const std::string& key,
-                                      std::size_t count, const std::filesystem::path& path) {
+const std::vector<double>& RequireKey(const std::map<std::string, std::vector<double>>& table,
+                                      const std::string& key, std::size_t count,
+                                      const std::filesystem::path& path) {
   const auto it = table.find(key);
   if (it == table.end()) {
-    throw InputError(fmt::format("{}: expected a line '{}: <{} numbers>', found none", path.string(), key, count));
+    throw InputError(
+        fmt::format("{}: expected a line '{}: <{} numbers>', found none", path.string(), key, count));
   }
   if (it->second.size() != count) {
-    throw InputError(fmt::format("{}: '{}' has {} numbers, expected {}", path.string(), key, it->second.size(), count));
+    throw InputError(
+        fmt::format("{}: '{}' has {} numbers, expected {}", path.string(), key, it->second.size(), count));
   }
   return it->second;
 }

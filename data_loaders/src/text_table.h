@@ -47,7 +47,8 @@ std::map<std::string, std::vector<double>> ReadKeyedNumbers(const std::filesyste
 
 /// The numbers of `key` in a ReadKeyedNumbers result, which must hold exactly `count` of them; throws
 /// InputError naming `path`, the key and what was expected.
-const std::vector<double>& RequireKey(const std::map<std::string, std::vector<double>>& table, const std::string& key,
-                                      std::size_t count, const std::filesystem::path& path);
+const std::vector<double>& RequireKey(const std::map<std::string, std::vector<double>>& table,
+                                      const std::string& key, std::size_t count,
+                                      const std::filesystem::path& path);
 
 }  // namespace pgff::loaders

@@ -1,36 +1,62 @@
-// `pgff demo [--out DIR]`: the embedded default. The full job (simulate ~60 s with a corridor and a loop,
-// run pgff with deferred loop closure, write map.ply and the report) needs issues 3-9. Until then it runs
-// what exists: it resolves and validates the default configuration and writes it to the results folder,
-// then says which stages are missing and exits 2. It fabricates nothing.
+// `pgff demo [--out DIR]`: the embedded default. Simulates a 60 s walk through the mixed world (open
+// area, a corridor with a featureless stretch, open area; HDL-32E, 3DM-GX3-25 IMU), runs `pgff run
+// --method pgff` on it, and prints where the results are and the headline numbers. Loop closure (issue 6)
+// and the visual report (issue 8) are not built yet; the demo says so instead of faking them.
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <fstream>
 
 #include "commands.h"
-#include "pgff/app/config.h"
-#include "pgff/common/error.h"
+#include "pgff/app/progress.h"
+#include "pgff/common/version.h"
+#include "pgff/loaders/sim_writer.h"
+#include "pgff/sim/sequence.h"
+#include "run_command.h"
 
 namespace pgff::cli {
 
+namespace {
+
+void RunDemo(const std::string& out, Context& ctx) {
+  const std::filesystem::path dir(out);
+  sim::SimulationParams params;
+  params.world = "mixed";
+  params.sensor = "hdl32";
+  params.duration_s = 60.0;
+  params.seed = 1;
+  sim::SequenceSimulator simulator(params);
+  {
+    ProgressOptions progress_options;
+    progress_options.enabled = !ctx.quiet;
+    ProgressReporter progress("demo: simulate", simulator.NumFrames(), progress_options);
+    loaders::SimWriteOptions write_options;
+    write_options.generator = fmt::format("pgff {} demo", VersionString());
+    loaders::WriteSimulation(simulator, dir / "sequence", write_options,
+                             [&progress](std::size_t done) { progress.Update(done); });
+  }
+  RunOptions run;
+  run.input = (dir / "sequence").string();
+  run.method = "pgff";
+  run.loop = "off";
+  run.out = (dir / "results").string();
+  const nlohmann::json manifest = RunCommand(run, ctx);
+  fmt::print("pgff demo: sequence in {}, results (trajectories, frames.csv, run.json) in {}\n",
+             (dir / "sequence").string(), run.out);
+  if (manifest.contains("metrics") && manifest["metrics"].contains("ate_se3_m")) {
+    fmt::print("pgff demo: {} m walked; ATE {:.3f} m; {:.1f} frames/s\n",
+               manifest["metrics"].value("path_length_m", 0.0), manifest["metrics"]["ate_se3_m"]["rmse"].get<double>(),
+               manifest["counts"]["frames"].get<double>() / manifest["wall_time_s"].get<double>());
+  }
+  fmt::print("pgff demo: not built yet: loop closure (issue 6), map.ply (issue 6), report (issue 8)\n");
+}
+
+}  // namespace
+
 void AddDemoCommand(CLI::App& app, Context& ctx) {
-  CLI::App* demo = app.add_subcommand("demo", "simulate a short sequence, map it and write the report");
+  CLI::App* demo = app.add_subcommand("demo", "simulate a 60 s sequence, map it with pgff, print the results");
   auto out = std::make_shared<std::string>("pgff_demo");
-  demo->add_option("--out", *out, "results folder")->capture_default_str();
-  demo->callback([&ctx, out] {
-    PgffConfig config;
-    ApplyPreset("hdl32", config);
-    ValidateOrThrow(config, "demo defaults");
-    const std::filesystem::path dir(*out);
-    std::filesystem::create_directories(dir);
-    const std::filesystem::path config_path = dir / "config_resolved.yaml";
-    std::ofstream file(config_path);
-    if (!(file << DumpConfigYaml(config))) {
-      throw RuntimeError(fmt::format("{}: cannot write the resolved configuration", config_path.string()));
-    }
-    fmt::print("pgff demo: wrote {} (hdl32 preset, validated)\n", config_path.string());
-    ReportNotBuilt(ctx, "demo", "simulate, run and report stages are issues 3-9; no results were faked");
-  });
+  demo->add_option("--out", *out, "output folder")->capture_default_str();
+  demo->callback([&ctx, out] { RunDemo(*out, ctx); });
 }
 
 }  // namespace pgff::cli

@@ -31,7 +31,8 @@ void RunInspect(const InspectArgs& args, Context& ctx) {
   options.synthesize_point_time = args.synthesize_time;
   options.kitti_raw_imu_axes = args.kitti_raw_imu;
   options.point_time_unit = args.point_time_unit;
-  auto source = loaders::OpenSequence(args.input, args.format, loaders::FrameRange::Parse(args.frames), options);
+  auto source =
+      loaders::OpenSequence(args.input, args.format, loaders::FrameRange::Parse(args.frames), options);
   ProgressOptions progress_options;
   progress_options.enabled = !ctx.quiet;
   ProgressReporter progress("inspect", source->Info().num_frames.value_or(0), progress_options);
@@ -51,7 +52,8 @@ void RunInspect(const InspectArgs& args, Context& ctx) {
 
 void AddInspectCommand(CLI::App& app, Context& ctx) {
   auto args = std::make_shared<InspectArgs>();
-  CLI::App* sub = app.add_subcommand("inspect", "show what a loader sees in an input, and what to check before mapping");
+  CLI::App* sub =
+      app.add_subcommand("inspect", "show what a loader sees in an input, and what to check before mapping");
   sub->add_option("INPUT", args->input, "sequence folder")->required();
   sub->add_option("--format", args->format, "input format")
       ->check(CLI::IsMember(loaders::SequenceFormats()))

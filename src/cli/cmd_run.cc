@@ -18,24 +18,12 @@
 #include "pgff/lie/so3.h"
 #include "pgff/loaders/open_sequence.h"
 #include "pgff/odometry/lio.h"
+#include "run_command.h"
 #include "run_metrics.h"
 
 namespace pgff::cli {
 
 namespace {
-
-struct RunOptions {
-  std::string input;
-  std::string format = "auto";
-  std::string config_file;
-  std::string preset;
-  std::string method;
-  std::string loop;
-  std::string frames;
-  std::string out = "pgff_results";
-  int seed = -1;
-  int threads = 0;
-};
 
 PgffConfig ResolveConfig(const RunOptions& o, const loaders::SequenceInfo& info) {
   PgffConfig config;
@@ -82,7 +70,9 @@ std::unique_ptr<PointWeighting> MakeWeighting(const PgffConfig& config) {
   return std::make_unique<PgffWeighting>(config.surprise, config.consensus, seed);
 }
 
-void RunCommand(const RunOptions& o, Context& ctx) {
+}  // namespace
+
+nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
   const auto t0 = std::chrono::steady_clock::now();
   auto source = loaders::OpenSequence(o.input, o.format, loaders::FrameRange::Parse(o.frames));
   const loaders::SequenceInfo& info = source->Info();
@@ -147,9 +137,8 @@ void RunCommand(const RunOptions& o, Context& ctx) {
   }
   if (!stopped.is_null()) throw InputError(stopped["error"].get<std::string>() + " (results so far were written)");
   ctx.exit_code = 0;
+  return manifest;
 }
-
-}  // namespace
 
 void AddRunCommand(CLI::App& app, Context& ctx) {
   auto o = std::make_shared<RunOptions>();

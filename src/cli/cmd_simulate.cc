@@ -62,8 +62,8 @@ void RunSimulate(const SimulateOptions& options, Context& ctx) {
   write_options.export_kitti = options.export_format == "kitti";
   write_options.export_nclt = options.export_format == "nclt";
   write_options.generator = fmt::format("pgff {}", VersionString());
-  const loaders::SimWriteSummary summary =
-      loaders::WriteSimulation(simulator, dir, write_options, [&progress](std::size_t done) { progress.Update(done); });
+  const loaders::SimWriteSummary summary = loaders::WriteSimulation(
+      simulator, dir, write_options, [&progress](std::size_t done) { progress.Update(done); });
   progress.Finish();
   if (summary.nclt_dropped_points > 0) {
     fmt::print(stderr,
@@ -87,25 +87,30 @@ void RunSimulate(const SimulateOptions& options, Context& ctx) {
 void AddSimulateCommand(CLI::App& app, Context& ctx) {
   auto options = std::make_shared<SimulateOptions>();
   sim::SimulationParams& p = options->params;
-  CLI::App* sub = app.add_subcommand("simulate", "generate a simulated LiDAR-inertial sequence with ground truth");
+  CLI::App* sub =
+      app.add_subcommand("simulate", "generate a simulated LiDAR-inertial sequence with ground truth");
   sub->add_option("--world", p.world, "corridor|open|mixed|campus")->capture_default_str();
   sub->add_option("--sensor", p.sensor, "hdl32|hdl64|vlp16|os1-64")->capture_default_str();
-  sub->add_option("--imu", p.imu_preset, "IMU preset: 3dm-gx3-25|automotive-ins|bmi088")->capture_default_str();
+  sub->add_option("--imu", p.imu_preset, "IMU preset: 3dm-gx3-25|automotive-ins|bmi088")
+      ->capture_default_str();
   sub->add_option("--trajectory", options->trajectory,
                   "auto|walking|vehicle, or a poses file (KITTI ground truth or TUM) to follow; --world then "
                   "says what scenery lines it")
       ->capture_default_str();
-  sub->add_flag("--vehicle", p.world_params.vehicle_mode, "drive the open and campus worlds at vehicle speed");
+  sub->add_flag("--vehicle", p.world_params.vehicle_mode,
+                "drive the open and campus worlds at vehicle speed");
   sub->add_option("--duration", p.duration_s, "seconds to simulate (0: the whole route or poses file)")
       ->capture_default_str();
   sub->add_option("--dynamic", p.world_params.num_dynamic, "number of moving objects")->capture_default_str();
   sub->add_option("--seed", p.seed, "random seed")->capture_default_str();
   sub->add_option("--imu-rate", p.imu_rate_hz, "IMU rate, Hz")->capture_default_str();
-  sub->add_option("--route-length", p.world_params.route_length_m, "minimum route length, m (0: the world's default)");
+  sub->add_option("--route-length", p.world_params.route_length_m,
+                  "minimum route length, m (0: the world's default)");
   sub->add_option("--threads", p.lidar.threads, "ray casting threads (output does not depend on it)")
       ->capture_default_str();
   sub->add_flag("--no-noise", options->no_noise, "exact LiDAR ranges and a perfect IMU");
-  sub->add_option("--export", options->export_format, "also write the KITTI layout in OUT/kitti or the NCLT one in OUT/nclt")
+  sub->add_option("--export", options->export_format,
+                  "also write the KITTI layout in OUT/kitti or the NCLT one in OUT/nclt")
       ->check(CLI::IsMember({"kitti", "nclt"}));
   sub->add_option("--out", options->out, "output folder")->required();
   sub->callback([options, &ctx] { RunSimulate(*options, ctx); });

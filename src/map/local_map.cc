@@ -52,8 +52,8 @@ Eigen::Vector3i LocalMap::VoxelIndexOf(const Eigen::Vector3d& p_world) const {
 }
 
 std::uint32_t LocalMap::FindSlot(const Eigen::Vector3i& voxel) const {
-  if (!VoxelHashIndex::InRange(voxel)) return VoxelHashIndex::kNotFound;
-  return index_.Find(VoxelHashIndex::Key(voxel));
+  if (!VoxelBlockIndex::InRange(voxel)) return VoxelBlockIndex::kNotFound;
+  return index_.Find(voxel);
 }
 
 std::uint32_t LocalMap::NewSlot(const Eigen::Vector3i& voxel) {
@@ -62,7 +62,7 @@ std::uint32_t LocalMap::NewSlot(const Eigen::Vector3i& voxel) {
     slot = free_slots_.back();
     free_slots_.pop_back();
   } else {
-    PGFF_CHECK(voxels_.size() < VoxelHashIndex::kNotFound, "local map slot count overflow");
+    PGFF_CHECK(voxels_.size() < VoxelBlockIndex::kNotFound, "local map slot count overflow");
     slot = static_cast<std::uint32_t>(voxels_.size());
     voxels_.emplace_back();
     counts_.push_back(0);
@@ -71,7 +71,7 @@ std::uint32_t LocalMap::NewSlot(const Eigen::Vector3i& voxel) {
   }
   voxels_[slot] = Voxel{};
   voxel_of_slot_[slot] = voxel;
-  index_.Insert(VoxelHashIndex::Key(voxel), slot);
+  index_.Insert(voxel, slot);
   return slot;
 }
 
@@ -83,9 +83,9 @@ Eigen::Vector3d LocalMap::PointOf(std::uint32_t slot, std::uint32_t point) const
 bool LocalMap::TryInsertPoint(const Eigen::Vector3d& p_world, std::vector<std::uint32_t>& touched) {
   if (!p_world.allFinite()) return false;
   const Eigen::Vector3i voxel_index = VoxelIndexOf(p_world);
-  if (!VoxelHashIndex::InRange(voxel_index)) return false;
-  std::uint32_t slot = index_.Find(VoxelHashIndex::Key(voxel_index));
-  if (slot == VoxelHashIndex::kNotFound) slot = NewSlot(voxel_index);
+  if (!VoxelBlockIndex::InRange(voxel_index)) return false;
+  std::uint32_t slot = index_.Find(voxel_index);
+  if (slot == VoxelBlockIndex::kNotFound) slot = NewSlot(voxel_index);
 
   const int count = counts_[slot];
   if (count >= params_.max_points_per_voxel) return false;
@@ -169,7 +169,7 @@ std::size_t LocalMap::RemoveFar(const Eigen::Vector3d& sensor_world) {
     if (counts_[slot] == 0) continue;
     const Eigen::Vector3i& voxel = voxel_of_slot_[slot];
     if ((VoxelCentre(voxel) - sensor_world).squaredNorm() <= extent2) continue;
-    const bool erased = index_.Erase(VoxelHashIndex::Key(voxel));
+    const bool erased = index_.Erase(voxel);
     PGFF_CHECK(erased, "voxel ({}, {}, {}) missing from the hash", voxel.x(), voxel.y(), voxel.z());
     removed += counts_[slot];
     counts_[slot] = 0;
@@ -182,14 +182,14 @@ std::size_t LocalMap::RemoveFar(const Eigen::Vector3d& sensor_world) {
 std::optional<VoxelPlane> LocalMap::PlaneAt(const Eigen::Vector3d& p_world) const {
   if (!p_world.allFinite()) return std::nullopt;
   const std::uint32_t slot = FindSlot(VoxelIndexOf(p_world));
-  if (slot == VoxelHashIndex::kNotFound || counts_[slot] < 3) return std::nullopt;
+  if (slot == VoxelBlockIndex::kNotFound || counts_[slot] < 3) return std::nullopt;
   return voxels_[slot].plane;
 }
 
 std::optional<VoxelStatistics> LocalMap::StatisticsAt(const Eigen::Vector3d& p_world) const {
   if (!p_world.allFinite()) return std::nullopt;
   const std::uint32_t slot = FindSlot(VoxelIndexOf(p_world));
-  if (slot == VoxelHashIndex::kNotFound) return std::nullopt;
+  if (slot == VoxelBlockIndex::kNotFound) return std::nullopt;
   const Voxel& voxel = voxels_[slot];
   const double n = counts_[slot];
   const Eigen::Vector3d mean_offset = voxel.sum / n;

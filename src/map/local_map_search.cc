@@ -84,85 +84,118 @@ constexpr std::array<std::array<int, 3>, 26> kRing1Order = MakeRing1Order();
 
 // Distance along one axis from the query (at `local` in [0, v) inside its voxel) to the voxel `offset`
 // voxels away on that axis.
-double AxisGap(int offset, double local, double voxel_size) {
+inline double AxisGap(int offset, double local, double voxel_size) {
   if (offset > 0) return std::max(0.0, offset * voxel_size - local);
   if (offset < 0) return std::max(0.0, local + (-offset - 1) * voxel_size);
   return 0.0;
 }
 
+// Squared distance from the query to the voxel `offset` voxels away from its own.
+inline double LowerBound2(const Eigen::Vector3i& offset, const Eigen::Vector3d& local, double voxel_size) {
+  const double gx = AxisGap(offset.x(), local.x(), voxel_size), gy = AxisGap(offset.y(), local.y(), voxel_size),
+               gz = AxisGap(offset.z(), local.z(), voxel_size);
+  return gx * gx + gy * gy + gz * gz;
+}
+
 }  // namespace
+
+/// The 26 voxels around the query's own, looked up before the own voxel is scanned so that their point
+/// blocks are being fetched meanwhile. They span at most 2 blocks per axis; each block is probed once.
+/// The centre and its neighbours must be in range.
+class LocalMap::Ring1 {
+ public:
+  struct Candidate {
+    double lower_bound2;  // squared distance from the query to the voxel
+    std::uint32_t slot;
+    Eigen::Vector3i voxel;
+  };
+
+  Ring1(const LocalMap& map, const Eigen::Vector3i& centre)
+      : map_(map),
+        centre_(centre),
+        first_block_(VoxelBlockIndex::BlockOf(centre - Eigen::Vector3i::Ones())),
+        prefetch_radius2_(0.25 * map.params_.voxel_size_m * map.params_.voxel_size_m) {}
+
+  std::uint32_t Find(const Eigen::Vector3i& voxel) {
+    const Eigen::Vector3i block = VoxelBlockIndex::BlockOf(voxel);
+    const Eigen::Vector3i rel = block - first_block_;  // 0 or 1 per axis
+    const int i = rel.x() | (rel.y() << 1) | (rel.z() << 2);
+    if (!loaded_[i]) {
+      cells_[i] = map_.index_.Block(block);
+      loaded_[i] = true;
+    }
+    return cells_[i] == nullptr ? VoxelBlockIndex::kNotFound : cells_[i][VoxelBlockIndex::CellOf(voxel)];
+  }
+
+  /// Every occupied neighbour within the search radius, prefetched, sorted by lower bound (stably on the
+  /// fixed kRing1Order, so ties scan in the same order every time).
+  void Collect(const Eigen::Vector3d& local, const Neighbours& best) {
+    for (const auto& o : kRing1Order) {
+      const Eigen::Vector3i offset(o[0], o[1], o[2]);
+      const double lower_bound2 = LowerBound2(offset, local, map_.params_.voxel_size_m);
+      if (!best.MayContain(lower_bound2)) continue;
+      const std::uint32_t slot = Find(centre_ + offset);
+      if (slot == VoxelBlockIndex::kNotFound) continue;
+      // Only the likely ones: the 5th neighbour is typically within half a voxel, and prefetching all 26
+      // would saturate the outstanding-miss buffers.
+      if (lower_bound2 < prefetch_radius2_) __builtin_prefetch(map_.Offsets(slot));
+      Candidate c{lower_bound2, slot, centre_ + offset};
+      int j = n_++;
+      for (; j > 0 && candidates_[static_cast<std::size_t>(j - 1)].lower_bound2 > lower_bound2; --j) {
+        candidates_[static_cast<std::size_t>(j)] = candidates_[static_cast<std::size_t>(j - 1)];
+      }
+      candidates_[static_cast<std::size_t>(j)] = c;
+    }
+  }
+  int Size() const { return n_; }
+  const Candidate& operator[](int i) const { return candidates_[static_cast<std::size_t>(i)]; }
+
+ private:
+  const LocalMap& map_;
+  Eigen::Vector3i centre_;
+  Eigen::Vector3i first_block_;
+  std::array<const std::uint32_t*, 8> cells_{};
+  std::array<bool, 8> loaded_{};
+  double prefetch_radius2_;
+  std::array<Candidate, 26> candidates_;
+  int n_ = 0;
+};
 
 void LocalMap::ScanVoxel(std::uint32_t slot, const Eigen::Vector3i& voxel, const Eigen::Vector3d& query_world,
                          Neighbours& best) const {
-  const Eigen::Vector3f q = (query_world - VoxelCentre(voxel)).cast<float>();
+  const Eigen::Vector3d centre = VoxelCentre(voxel);
+  const Eigen::Vector3f q = (query_world - centre).cast<float>();
   const float* p = Offsets(slot);
   const int count = counts_[slot];
   for (int j = 0; j < count; ++j, p += 3) {
     const float dx = p[0] - q.x(), dy = p[1] - q.y(), dz = p[2] - q.z();
     const float d2 = dx * dx + dy * dy + dz * dz;
-    if (best.Accepts(d2)) best.Offer({d2, slot, static_cast<std::uint32_t>(j)});
+    if (best.Accepts(d2)) best.Offer({d2, centre + Eigen::Vector3d(p[0], p[1], p[2])});
+  }
+}
+
+void LocalMap::ScanRing1(const Ring1& ring1, const Eigen::Vector3d& query_world, Neighbours& best) const {
+  for (int i = 0; i < ring1.Size(); ++i) {
+    if (!best.MayContain(ring1[i].lower_bound2)) break;  // sorted: the rest are farther still
+    ScanVoxel(ring1[i].slot, ring1[i].voxel, query_world, best);
   }
 }
 
 void LocalMap::ScanShell(int ring, const Eigen::Vector3i& centre, const Eigen::Vector3d& query_world,
                          const Eigen::Vector3d& local, Neighbours& best) const {
-  const double v = params_.voxel_size_m;
   const auto visit = [&](int dx, int dy, int dz) {
-    const double gx = AxisGap(dx, local.x(), v), gy = AxisGap(dy, local.y(), v), gz = AxisGap(dz, local.z(), v);
-    if (!best.MayContain(gx * gx + gy * gy + gz * gz)) return;
-    const Eigen::Vector3i voxel = centre + Eigen::Vector3i(dx, dy, dz);
+    const Eigen::Vector3i offset(dx, dy, dz);
+    if (!best.MayContain(LowerBound2(offset, local, params_.voxel_size_m))) return;
+    const Eigen::Vector3i voxel = centre + offset;
     const std::uint32_t slot = FindSlot(voxel);
-    if (slot != VoxelHashIndex::kNotFound) ScanVoxel(slot, voxel, query_world, best);
+    if (slot != VoxelBlockIndex::kNotFound) ScanVoxel(slot, voxel, query_world, best);
   };
-  if (ring == 0) {
-    // Ring 1 is almost always needed next: start its hash lookups now so their misses overlap.
-    if (VoxelHashIndex::InRange(centre + Eigen::Vector3i::Ones()) &&
-        VoxelHashIndex::InRange(centre - Eigen::Vector3i::Ones())) {
-      for (const auto& o : kRing1Order) index_.Prefetch(VoxelHashIndex::Key(centre + Eigen::Vector3i(o[0], o[1], o[2])));
+  for (int dx = -ring; dx <= ring; ++dx) {
+    for (int dy = -ring; dy <= ring; ++dy) {
+      // Inside the shell's x-y square only the two z caps belong to this ring.
+      const int step_z = (std::abs(dx) == ring || std::abs(dy) == ring) ? 1 : 2 * ring;
+      for (int dz = -ring; dz <= ring; dz += step_z) visit(dx, dy, dz);
     }
-    visit(0, 0, 0);
-  } else if (ring == 1) {
-    ScanRing1(centre, query_world, local, best);
-  } else {
-    for (int dx = -ring; dx <= ring; ++dx) {
-      for (int dy = -ring; dy <= ring; ++dy) {
-        // Inside the shell's x-y square only the two z caps belong to this ring.
-        const int step_z = (std::abs(dx) == ring || std::abs(dy) == ring) ? 1 : 2 * ring;
-        for (int dz = -ring; dz <= ring; dz += step_z) visit(dx, dy, dz);
-      }
-    }
-  }
-}
-
-void LocalMap::ScanRing1(const Eigen::Vector3i& centre, const Eigen::Vector3d& query_world,
-                         const Eigen::Vector3d& local, Neighbours& best) const {
-  // Two passes so the memory accesses overlap: look up every voxel that may hold a closer point and
-  // prefetch its points, then scan them nearest-first, stopping at the first one the k-th distance rules out.
-  struct Candidate {
-    double lower_bound2;
-    std::uint32_t slot;
-    Eigen::Vector3i voxel;
-  };
-  const double v = params_.voxel_size_m;
-  std::array<Candidate, 26> candidates;
-  int n = 0;
-  for (const auto& o : kRing1Order) {
-    const double gx = AxisGap(o[0], local.x(), v), gy = AxisGap(o[1], local.y(), v), gz = AxisGap(o[2], local.z(), v);
-    const double lower_bound2 = gx * gx + gy * gy + gz * gz;
-    if (!best.MayContain(lower_bound2)) continue;
-    const Eigen::Vector3i voxel = centre + Eigen::Vector3i(o[0], o[1], o[2]);
-    const std::uint32_t slot = FindSlot(voxel);
-    if (slot == VoxelHashIndex::kNotFound) continue;
-    __builtin_prefetch(Offsets(slot));
-    candidates[static_cast<std::size_t>(n++)] = {lower_bound2, slot, voxel};
-  }
-  std::sort(candidates.begin(), candidates.begin() + n, [](const Candidate& a, const Candidate& b) {
-    return a.lower_bound2 < b.lower_bound2 || (a.lower_bound2 == b.lower_bound2 && a.slot < b.slot);
-  });
-  for (int i = 0; i < n; ++i) {
-    const Candidate& c = candidates[static_cast<std::size_t>(i)];
-    if (!best.MayContain(c.lower_bound2)) break;
-    ScanVoxel(c.slot, c.voxel, query_world, best);
   }
 }
 
@@ -182,22 +215,35 @@ int LocalMap::Search(const Eigen::Vector3d& query_world, double max_distance_m, 
   if (best.Capacity() == 0 || num_points_ == 0 || !query_world.allFinite() || !(max_distance_m >= 0.0)) return 0;
   const double v = params_.voxel_size_m;
   const Eigen::Vector3i centre = VoxelIndexOf(query_world);
+  if (!VoxelBlockIndex::InRange(centre - Eigen::Vector3i::Ones()) ||
+      !VoxelBlockIndex::InRange(centre + Eigen::Vector3i::Ones())) {
+    ScanAllVoxels(query_world, best);  // at the edge of the coordinate range (~524 km out): no rings
+    return best.Size();
+  }
   const Eigen::Vector3d local = query_world - centre.cast<double>() * v;
   // Distance from the query to its own voxel's nearest face: after ring r every unvisited point is at
   // least r * v + border away.
   const double border = std::max(0.0, std::min(local.minCoeff(), v - local.maxCoeff()));
-  for (int ring = 0;; ++ring) {
+  const auto done = [&](int ring) {
+    const double covered = ring * v + border;
+    return covered > max_distance_m || (best.Full() && best[best.Size() - 1].squared_distance <= covered * covered);
+  };
+  Ring1 ring1(*this, centre);
+  const std::uint32_t own = ring1.Find(centre);
+  if (own != VoxelBlockIndex::kNotFound) __builtin_prefetch(Offsets(own));
+  ring1.Collect(local, best);
+  if (own != VoxelBlockIndex::kNotFound) ScanVoxel(own, centre, query_world, best);
+  if (done(0)) return best.Size();
+  ScanRing1(ring1, query_world, best);
+  for (int ring = 2; !done(ring - 1); ++ring) {
     const std::size_t side = 2 * static_cast<std::size_t>(ring) + 1;
-    if (ring >= 2 && side * side * side > 2 * NumVoxels()) {
+    if (side * side * side > 2 * NumVoxels()) {
       // The rings would visit more voxels than the map has: one pass over all of them is cheaper.
       best.Reset();
       ScanAllVoxels(query_world, best);
       break;
     }
     ScanShell(ring, centre, query_world, local, best);
-    const double covered = ring * v + border;
-    if (covered > max_distance_m) break;
-    if (best.Full() && best[best.Size() - 1].squared_distance <= covered * covered) break;
   }
   return best.Size();
 }
@@ -219,12 +265,16 @@ int LocalMap::SortedResult(const Eigen::Vector3d& query_world, double max_distan
   const double max2 = max_distance_m * max_distance_m;
   int n = 0;
   for (int i = 0; i < best.Size(); ++i) {
-    const Eigen::Vector3d p = PointOf(best[i].slot, best[i].point);
+    const Eigen::Vector3d& p = best[i].point_world;
     const double d2 = (p - query_world).squaredNorm();
     if (d2 <= max2) items[n++] = {d2, p};
   }
-  std::stable_sort(items, items + n,
-                   [](const Item& a, const Item& b) { return a.squared_distance < b.squared_distance; });
+  for (int i = 1; i < n; ++i) {  // stable insertion sort: n is small and the input nearly sorted
+    const Item item = items[i];
+    int j = i;
+    for (; j > 0 && items[j - 1].squared_distance > item.squared_distance; --j) items[j] = items[j - 1];
+    items[j] = item;
+  }
   out.resize(static_cast<std::size_t>(n));
   if (squared_distances != nullptr) squared_distances->resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
@@ -248,7 +298,7 @@ PlaneFit LocalMap::FitPlane(const Eigen::Vector3d& query_world, double plane_thr
   std::array<Eigen::Vector3d, 64> points;
   const double max2 = params_.max_neighbour_distance_m * params_.max_neighbour_distance_m;
   for (int i = 0; i < best.Size(); ++i) {
-    const Eigen::Vector3d p = PointOf(best[i].slot, best[i].point);
+    const Eigen::Vector3d& p = best[i].point_world;
     if ((p - query_world).squaredNorm() <= max2) points[static_cast<std::size_t>(fit.num_points++)] = p;
   }
   if (fit.num_points < params_.knn) return fit;

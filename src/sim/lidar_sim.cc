@@ -22,14 +22,64 @@ ValidationErrors LidarSimParams::Validate() const {
   return e;
 }
 
-Eigen::Vector3f BeamDirectionLidar(const LidarModel& model, int ring, int firing) {
+namespace {
+
+constexpr int kMaxRings = 256;  // beams of one firing cast together (the sensors here have up to 64)
+
+double AzimuthRad(const LidarModel& model, int ring, int firing) {
   const double offset_deg = model.azimuth_offset_deg.empty() ? 0.0 : model.azimuth_offset_deg[ring];
-  const double azimuth =
-      M_PI - 2.0 * M_PI * firing / model.firings_per_revolution + offset_deg * M_PI / 180.0;
-  const double elevation = model.elevation_deg[ring] * M_PI / 180.0;
-  return Eigen::Vector3f(static_cast<float>(std::cos(elevation) * std::cos(azimuth)),
-                         static_cast<float>(std::cos(elevation) * std::sin(azimuth)),
-                         static_cast<float>(std::sin(elevation)));
+  return M_PI - 2.0 * M_PI * firing / model.firings_per_revolution + offset_deg * M_PI / 180.0;
+}
+
+double ElevationRad(const LidarModel& model, int ring) {
+  return model.elevation_deg[ring] * M_PI / 180.0;
+}
+
+Eigen::Vector3f Direction(double cos_elevation, double sin_elevation, double cos_azimuth,
+                          double sin_azimuth) {
+  return Eigen::Vector3f(static_cast<float>(cos_elevation * cos_azimuth),
+                         static_cast<float>(cos_elevation * sin_azimuth), static_cast<float>(sin_elevation));
+}
+
+// The sines and cosines of the beam angles of a sweep: of each ring's elevation once, and of a firing's
+// azimuth once per firing when no ring has an azimuth offset (Velodyne). The same numbers as
+// BeamDirectionLidar's, at a fraction of its trigonometry (it was a tenth of a sweep's time).
+class BeamAngles {
+ public:
+  explicit BeamAngles(const LidarModel& model) : model_(model) {
+    shared_azimuth_ = std::all_of(model.azimuth_offset_deg.begin(), model.azimuth_offset_deg.end(),
+                                  [](double offset) { return offset == 0.0; });
+    for (int ring = 0; ring < model.NumRings(); ++ring) {
+      cos_elevation_.push_back(std::cos(ElevationRad(model, ring)));
+      sin_elevation_.push_back(std::sin(ElevationRad(model, ring)));
+    }
+  }
+
+  // Directions in the LiDAR frame of every ring of one firing.
+  void Firing(int firing, Eigen::Vector3f* dirs_lidar) const {
+    const double azimuth = AzimuthRad(model_, 0, firing);
+    const double cos_shared = std::cos(azimuth), sin_shared = std::sin(azimuth);
+    for (int ring = 0; ring < model_.NumRings(); ++ring) {
+      double cos_azimuth = cos_shared, sin_azimuth = sin_shared;
+      if (!shared_azimuth_) {
+        cos_azimuth = std::cos(AzimuthRad(model_, ring, firing));
+        sin_azimuth = std::sin(AzimuthRad(model_, ring, firing));
+      }
+      dirs_lidar[ring] = Direction(cos_elevation_[ring], sin_elevation_[ring], cos_azimuth, sin_azimuth);
+    }
+  }
+
+ private:
+  const LidarModel& model_;
+  bool shared_azimuth_ = true;
+  std::vector<double> cos_elevation_, sin_elevation_;
+};
+
+}  // namespace
+
+Eigen::Vector3f BeamDirectionLidar(const LidarModel& model, int ring, int firing) {
+  const double azimuth = AzimuthRad(model, ring, firing), elevation = ElevationRad(model, ring);
+  return Direction(std::cos(elevation), std::sin(elevation), std::cos(azimuth), std::sin(azimuth));
 }
 
 namespace {
@@ -51,16 +101,22 @@ double DetectionProbability(const LidarModel& model, const LidarSimParams& param
   return (1.0 - params.dropout_base) * qs / (1.0 + qs);
 }
 
-// Casts all rings of one firing from the LiDAR pose at the firing time.
+// Casts all rings of one firing from the LiDAR pose at the firing time (together: they share the origin).
 void SimulateFiring(const RayCaster& caster, const World& world, const LidarModel& model,
-                    const LidarSimParams& params, const Eigen::Isometry3f& T_world_lidar, int firing,
-                    Rng& rng, Return* out) {
+                    const LidarSimParams& params, const BeamAngles& beams,
+                    const Eigen::Isometry3f& T_world_lidar, int firing, Rng& rng, Return* out) {
   const Eigen::Vector3f origin = T_world_lidar.translation();
+  Eigen::Vector3f dirs_lidar[kMaxRings], dirs_world[kMaxRings];
+  RayHit hits[kMaxRings];
+  beams.Firing(firing, dirs_lidar);
+  for (int ring = 0; ring < model.NumRings(); ++ring)
+    dirs_world[ring] = T_world_lidar.linear() * dirs_lidar[ring];
+  caster.CastFan(origin, dirs_world, model.NumRings(), static_cast<float>(model.min_range_m),
+                 static_cast<float>(model.max_range_m), hits);
   for (int ring = 0; ring < model.NumRings(); ++ring) {
-    const Eigen::Vector3f dir_lidar = BeamDirectionLidar(model, ring, firing);
-    const Eigen::Vector3f dir_world = T_world_lidar.linear() * dir_lidar;
-    const RayHit hit = caster.CastOne(origin, dir_world, static_cast<float>(model.min_range_m),
-                                      static_cast<float>(model.max_range_m));
+    const Eigen::Vector3f& dir_lidar = dirs_lidar[ring];
+    const Eigen::Vector3f& dir_world = dirs_world[ring];
+    const RayHit& hit = hits[ring];
     Return& r = out[ring];
     if (!hit.hit) continue;
     const float cos_incidence = std::abs(hit.normal_world.dot(dir_world));
@@ -111,8 +167,10 @@ Scan SimulateScan(RayCaster& caster, const ContinuousTrajectory& trajectory, con
                   const LidarSimParams& params, const ScanRequest& request, ScanTruth* truth) {
   const int firings = model.firings_per_revolution;
   const int rings = model.NumRings();
+  PGFF_CHECK(rings <= kMaxRings, "{} rings: at most {} are supported", rings, kMaxRings);
   const double firing_period_s = model.SweepDurationS() / firings;
   const Eigen::Isometry3d T_imu_lidar = request.T_imu_lidar;
+  const BeamAngles beams(model);
   std::vector<Return> returns(static_cast<std::size_t>(firings) * rings);
   const Rng base(request.seed);
   // Without moving objects the scene is the same at every instant: one slice.
@@ -128,7 +186,7 @@ Scan SimulateScan(RayCaster& caster, const ContinuousTrajectory& trajectory, con
         const Eigen::Isometry3f T_world_lidar =
             (trajectory.Evaluate(t).T_world_body() * T_imu_lidar).cast<float>();
         Rng rng = base.Split(static_cast<std::uint64_t>(k));
-        SimulateFiring(caster, caster.world(), model, params, T_world_lidar, k, rng,
+        SimulateFiring(caster, caster.world(), model, params, beams, T_world_lidar, k, rng,
                        &returns[static_cast<std::size_t>(k) * rings]);
       });
     });

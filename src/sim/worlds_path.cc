@@ -36,6 +36,44 @@ std::vector<RouteWaypoint> RouteFromPath(const std::vector<Eigen::Vector3d>& pat
   return route;
 }
 
+// The route with straight extensions of extend_m beyond both ends, on the grade of the route's last metres,
+// so that the street goes on where the path starts and ends (the sensor sees 100 m); before_m is the
+// extension's length before the start.
+std::vector<RouteWaypoint> Extended(const std::vector<RouteWaypoint>& route, double extend_m,
+                                    double* before_m) {
+  *before_m = 0.0;
+  if (extend_m <= 0.0) return route;
+  // Out of an end along the chord from the first point 5 m or more away from it (or from the far end).
+  const auto ray = [&](auto first, auto last) {
+    const Eigen::Vector3d end = first->position_world;
+    Eigen::Vector3d chord = end - std::prev(last)->position_world;
+    for (auto it = first; it != last; ++it) {
+      if ((end - it->position_world).template head<2>().norm() >= 5.0) {
+        chord = end - it->position_world;
+        break;
+      }
+    }
+    const double run = chord.head<2>().norm();
+    const double grade = std::clamp(chord.z() / run, -0.1, 0.1);
+    const int steps = static_cast<int>(std::ceil(extend_m));
+    std::vector<RouteWaypoint> points;
+    for (int j = 1; j <= steps; ++j) {
+      const double d = extend_m * j / steps;
+      RouteWaypoint w = *first;
+      w.position_world += Eigen::Vector3d(chord.x() / run * d, chord.y() / run * d, grade * d);
+      points.push_back(w);
+    }
+    return points;
+  };
+  const std::vector<RouteWaypoint> before = ray(route.begin(), route.end());
+  std::vector<RouteWaypoint> out(before.rbegin(), before.rend());
+  out.insert(out.end(), route.begin(), route.end());
+  const std::vector<RouteWaypoint> after = ray(route.rbegin(), route.rend());
+  out.insert(out.end(), after.begin(), after.end());
+  *before_m = RouteLength(before) + (before.front().position_world - route.front().position_world).norm();
+  return out;
+}
+
 // Ground materials: road or corridor floor near the path, sidewalk, then grass.
 int PathGroundMaterial(const PathIndex& path, const std::vector<RouteSegment>& segments,
                        const internal::StreetLayout& street, const internal::PathCorridorStyle& corridor,
@@ -69,7 +107,11 @@ World BuildWorldAlongPath(const std::string& kind, const std::vector<Eigen::Vect
   Rng& layout = streams.layout;
   const bool vehicle = params.vehicle_mode;
   world.segments = internal::PlanPathSegments(kind, RouteLength(world.route), params, layout);
-  const PathIndex path(world.route, 0.25, vehicle ? 3.0 : 1.0);
+  // A corridor walked from end to end is closed there; streets and canyons go on beyond the path.
+  const double extend_m = kind == "corridor" && !vehicle ? 0.0 : (vehicle ? 50.0 : 15.0);
+  double before_m = 0.0;
+  const std::vector<RouteWaypoint> extended = Extended(world.route, extend_m, &before_m);
+  const PathIndex path(extended, 0.25, vehicle ? 3.0 : 0.5, -before_m);
   const internal::StreetLayout street = internal::DrawStreetLayout(params, layout);
   const internal::PathCorridorStyle corridor = internal::DrawPathCorridorStyle(params, layout);
   const bool has_corridor = kind == "corridor" || kind == "mixed", has_street = kind != "corridor";

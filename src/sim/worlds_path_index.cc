@@ -36,12 +36,13 @@ bool OrientedRect::Overlaps(const OrientedRect& other, double gap_m) const {
   return true;
 }
 
-PathIndex::PathIndex(const std::vector<RouteWaypoint>& route, double step_m, double direction_window_m)
+PathIndex::PathIndex(const std::vector<RouteWaypoint>& route, double step_m, double direction_window_m,
+                     double first_s_m)
     : step_m_(step_m) {
   PGFF_CHECK(route.size() >= 2 && step_m > 0.0, "PathIndex needs a route");
-  samples_.push_back({route.front().position_world.head<2>(), route.front().position_world.z(), 0.0,
+  samples_.push_back({route.front().position_world.head<2>(), route.front().position_world.z(), first_s_m,
                       Eigen::Vector2d::UnitX()});
-  double s = 0.0;
+  double s = first_s_m;
   for (std::size_t i = 1; i < route.size(); ++i) {
     const Eigen::Vector3d a = route[i - 1].position_world, b = route[i].position_world;
     const int steps = std::max(1, static_cast<int>(std::ceil((b - a).head<2>().norm() / step_m)));

@@ -39,15 +39,18 @@ struct OrientedRect {
   bool Overlaps(const OrientedRect& other, double gap_m) const;
 };
 
-/// The route resampled every step_m with directions smoothed over +-direction_window_m, bucketed on a grid.
+/// The route resampled every step_m with directions smoothed over +-direction_window_m, bucketed on a grid;
+/// along-route distances start at first_s_m (negative when the route was extended before its start).
 /// Distances are to the sampled polyline, reduced by step_m / 2 so that they never exceed the true ones.
 class PathIndex {
  public:
-  PathIndex(const std::vector<RouteWaypoint>& route, double step_m, double direction_window_m);
+  PathIndex(const std::vector<RouteWaypoint>& route, double step_m, double direction_window_m,
+            double first_s_m = 0.0);
 
   const std::vector<PathSample>& Samples() const { return samples_; }
   double StepM() const { return step_m_; }
-  double LengthM() const { return samples_.back().s_m; }
+  double StartS() const { return samples_.front().s_m; }
+  double EndS() const { return samples_.back().s_m; }
   /// The sample nearest along-route distance s_m (clamped to the route).
   const PathSample& AtS(double s_m) const;
   /// Index of the sample nearest to p horizontally, or -1 when none is within max_m.

@@ -162,8 +162,8 @@ class StreetSide {
   Eigen::Vector2d Dir(double s_m) const { return path_.AtS(s_m).dir; }
 
   void Buildings(const StreetTemplate* same, Rng& rng) {
-    const double length = path_.LengthM();
-    for (double s = rng.Uniform(0.0, 10.0); s < length;) {
+    const double end = path_.EndS();
+    for (double s = path_.StartS() + rng.Uniform(0.0, 10.0); s < end;) {
       const StreetTemplate t = same != nullptr ? *same : DrawTemplate(street_.vehicle, rng);
       const bool empty_lot = same == nullptr && rng.Uniform() < 0.12;
       if (Open(s) && Open(s + 0.5 * t.frontage_m) && Open(s + t.frontage_m)) {
@@ -182,23 +182,23 @@ class StreetSide {
   }
 
   void Furniture(const StreetTemplate* same, Rng& rng) {
-    const double length = path_.LengthM();
+    const double start = path_.StartS(), end = path_.EndS();
     const StreetTemplate t = same != nullptr ? *same : DrawTemplate(street_.vehicle, rng);
     const double curb = street_.road_half_m;
     const double tree_lateral = curb + (street_.vehicle ? 1.2 : 1.5);
-    for (double s = rng.Uniform(0.0, t.tree_spacing_m); s < length; s += t.tree_spacing_m) {
+    for (double s = start + rng.Uniform(0.0, t.tree_spacing_m); s < end; s += t.tree_spacing_m) {
       const double jitter = same != nullptr ? 0.0 : rng.Uniform(-0.8, 0.8);
       if (same == nullptr && rng.Uniform() < 0.25) continue;  // gaps where a tree is missing
       if (Open(s)) placer_.AddTree(At(s + jitter, tree_lateral), rng);
     }
-    for (double s = rng.Uniform(0.0, t.pole_spacing_m); s < length; s += t.pole_spacing_m) {
+    for (double s = start + rng.Uniform(0.0, t.pole_spacing_m); s < end; s += t.pole_spacing_m) {
       const PathSample& p = path_.AtS(s);
       if (Open(s)) placer_.AddPole(At(s, curb + 0.5), -side_ * p.Left(), rng);
     }
     if (same != nullptr) return;
     if (street_.vehicle) {
       // Parked in the curb lane, mostly facing the traffic of their side (right-hand traffic).
-      for (double s = rng.Uniform(0.0, 6.0); s < length; s += 6.0) {
+      for (double s = start + rng.Uniform(0.0, 6.0); s < end; s += 6.0) {
         if (rng.Uniform() >= 0.3 || !Open(s)) continue;
         const double facing = (side_ < 0.0) == (rng.Uniform() < 0.85) ? 1.0 : -1.0;
         const double yaw = rng.Uniform(-0.04, 0.04);
@@ -206,7 +206,7 @@ class StreetSide {
         placer_.AddCar(At(s, curb - 1.1), d, rng);
       }
     } else {
-      for (double s = rng.Uniform(5.0, 25.0); s < length; s += rng.Uniform(15.0, 30.0)) {
+      for (double s = start + rng.Uniform(5.0, 25.0); s < end; s += rng.Uniform(15.0, 30.0)) {
         if (Open(s) && rng.Uniform() < 0.5) placer_.AddBench(At(s, curb + 0.8), Dir(s));
       }
     }
@@ -239,7 +239,8 @@ void AddLandmarksAlongPath(const PathIndex& path, const std::vector<RouteSegment
     double half = 0.0;
     const TriangleMesh landmark = MakeLandmark(kinds[k], rng, &half);
     for (int attempt = 0; attempt < 40; ++attempt) {
-      const double s = rng.Uniform(0.0, path.LengthM()), side = rng.Uniform() < 0.5 ? 1.0 : -1.0;
+      // On the route itself (not its extensions), where the platform passes them.
+      const double s = rng.Uniform(0.0, segments.back().end_m), side = rng.Uniform() < 0.5 ? 1.0 : -1.0;
       if (LabelAt(segments, s) != "open") continue;
       const PathSample& p = path.AtS(s);
       const double lateral = street.BuildingLineM() + 1.0 + half;

@@ -1,6 +1,7 @@
 // Corridor walls along a given path: offset curves of the path at the corridor's half width, cut where
 // another pass of the path comes too close (so crossings open up) and where the inside of a sharp turn folds,
 // simplified into straight runs that carry door recesses and pillars (indoors) or facades (urban canyon).
+#include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -86,36 +87,82 @@ class WallBuilder {
     const double h = style_.half_width_m;
     const std::size_t step = std::max<std::size_t>(
         1, static_cast<std::size_t>(std::lround((style_.vehicle ? 1.0 : 0.5) / path_.StepM())));
-    std::vector<std::vector<WallRun>> chains;
-    std::vector<WallRun> chain;
-    const auto flush = [&] {
-      if (chain.empty()) return;
-      std::vector<WallRun> runs;
-      Simplify(chain, 0, chain.size(), style_.vehicle ? 0.05 : 0.02, runs);
-      chains.push_back(std::move(runs));
-      chain.clear();
-    };
+    std::vector<std::vector<WallRun>> raw(1);
     for (std::size_t j = 0; j + step < samples.size(); j += step) {
       const PathSample &p = samples[j], &q = samples[j + step];
       const WallRun piece{p.xy + side * h * p.Left(), q.xy + side * h * q.Left(), p.s_m, q.s_m};
-      const bool keep =
-          IsCorridorLabel(LabelAt(segments_, p.s_m)) && IsCorridorLabel(LabelAt(segments_, q.s_m)) &&
-          piece.Length() > 0.05 && (piece.b - piece.a).dot(p.dir) > 0.2 * piece.Length() &&
-          path_.DistanceToSegment(piece.a, piece.b, h) >= h - kWallToleranceM && !Repeats(piece);
+      const bool keep = IsCorridorLabel(LabelAt(segments_, p.s_m)) &&
+                        IsCorridorLabel(LabelAt(segments_, q.s_m)) && piece.Length() > 0.05 &&
+                        (piece.b - piece.a).dot(p.dir) > 0.2 * piece.Length() && Clear(piece);
       if (!keep) {
-        flush();
+        if (!raw.back().empty()) raw.emplace_back();
         continue;
       }
-      if (!chain.empty() && (chain.back().b - piece.a).norm() > 1e-9) flush();
-      chain.push_back(piece);
+      raw.back().push_back(piece);
       Remember(piece);
     }
-    flush();
+    if (raw.back().empty()) raw.pop_back();
+    std::vector<std::vector<WallRun>> chains;
+    for (std::vector<WallRun>& chain : raw) {
+      if (!chains.empty() && JoinAtCorner(chains.back(), chain)) continue;
+      chains.push_back(std::move(chain));
+    }
+    for (std::vector<WallRun>& chain : chains) {
+      std::vector<WallRun> runs;
+      Simplify(chain, 0, chain.size(), style_.vehicle ? 0.05 : 0.02, runs);
+      chain = std::move(runs);
+    }
     return chains;
   }
 
  private:
   static constexpr double kCellM = 2.0;
+
+  bool Clear(const WallRun& piece) const {
+    const double h = style_.half_width_m;
+    return path_.DistanceToSegment(piece.a, piece.b, h) >= h - kWallToleranceM && !Repeats(piece);
+  }
+
+  // Direction of the chain over its last (or first) metre.
+  static Eigen::Vector2d EndDir(const std::vector<WallRun>& chain, bool at_end) {
+    Eigen::Vector2d d = Eigen::Vector2d::Zero();
+    double length = 0.0;
+    for (std::size_t k = 0; k < chain.size() && length < 1.0; ++k) {
+      const WallRun& piece = at_end ? chain[chain.size() - 1 - k] : chain[k];
+      d += piece.b - piece.a;
+      length += piece.Length();
+    }
+    return d.normalized();
+  }
+
+  // Where a turn cut the wall, continues both straight walls to where they meet (the square outer corner of a
+  // real corridor) if that keeps the clearance; appends `next` to `chain` and returns true then. Gaps between
+  // parallel walls (crossings) and on the inside of tight turns (the corner would be on the path) stay open.
+  bool JoinAtCorner(std::vector<WallRun>& chain, const std::vector<WallRun>& next) {
+    const double reach = 2.0 * style_.half_width_m + 2.0;
+    if (next.front().s_a - chain.back().s_b > 2.0 * reach) return false;
+    const Eigen::Vector2d a = chain.back().b, b = next.front().a;
+    const Eigen::Vector2d da = EndDir(chain, true), db = EndDir(next, false);
+    Eigen::Matrix2d m;
+    m << da, db;
+    if (std::abs(m.determinant()) < std::sin(20.0 * M_PI / 180.0)) return false;
+    const Eigen::Vector2d tu = m.colPivHouseholderQr().solve(b - a);  // a + t da = b - u db
+    if (tu.x() < 0.0 || tu.y() < 0.0 || tu.x() > reach || tu.y() > reach) return false;
+    const Eigen::Vector2d corner = a + tu.x() * da;
+    const double s_corner =
+        chain.back().s_b + (next.front().s_a - chain.back().s_b) * tu.x() / (tu.x() + tu.y() + 1e-9);
+    const WallRun first{a, corner, chain.back().s_b, s_corner}, second{corner, b, s_corner, next.front().s_a};
+    for (const WallRun& piece : {first, second}) {
+      if (piece.Length() > 0.05 && !Clear(piece)) return false;
+    }
+    for (const WallRun& piece : {first, second}) {
+      if (piece.Length() <= 0.05) continue;
+      chain.push_back(piece);
+      Remember(piece);
+    }
+    chain.insert(chain.end(), next.begin(), next.end());
+    return true;
+  }
 
   std::pair<long, long> Cell(const Eigen::Vector2d& xy) const {
     return {static_cast<long>(std::floor(xy.x() / kCellM)), static_cast<long>(std::floor(xy.y() / kCellM))};

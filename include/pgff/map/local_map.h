@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "pgff/map/params.h"
-#include "pgff/map/voxel_hash_index.h"
+#include "pgff/map/voxel_block_index.h"
 
 namespace pgff {
 
@@ -114,11 +114,11 @@ class LocalMap {
     VoxelPlane plane;                                       // valid when the count is >= 3
   };
   struct Neighbour {
-    float squared_distance;
-    std::uint32_t slot;
-    std::uint32_t point;
+    float squared_distance;          // ranking value, float relative to the voxel centre
+    Eigen::Vector3d point_world;     // the stored point
   };
   class Neighbours;  // bounded sorted list of the best candidates (local_map_search.cc)
+  class Ring1;       // the 26 voxels around a query's own (local_map_search.cc)
 
   std::uint32_t FindSlot(const Eigen::Vector3i& voxel) const;
   std::uint32_t NewSlot(const Eigen::Vector3i& voxel);
@@ -133,8 +133,7 @@ class LocalMap {
   int Search(const Eigen::Vector3d& query_world, double max_distance_m, Neighbours& best) const;
   void ScanVoxel(std::uint32_t slot, const Eigen::Vector3i& voxel, const Eigen::Vector3d& query_world,
                  Neighbours& best) const;
-  void ScanRing1(const Eigen::Vector3i& centre, const Eigen::Vector3d& query_world, const Eigen::Vector3d& local,
-                 Neighbours& best) const;
+  void ScanRing1(const Ring1& ring1, const Eigen::Vector3d& query_world, Neighbours& best) const;
   void ScanShell(int ring, const Eigen::Vector3i& centre, const Eigen::Vector3d& query_world,
                  const Eigen::Vector3d& local, Neighbours& best) const;
   void ScanAllVoxels(const Eigen::Vector3d& query_world, Neighbours& best) const;
@@ -144,7 +143,7 @@ class LocalMap {
   LocalMapParams params_;
   double inv_voxel_size_ = 0.0;
   std::size_t block_floats_ = 0;  // 3 * max_points_per_voxel
-  VoxelHashIndex index_;
+  VoxelBlockIndex index_;
   std::vector<Eigen::Vector3i> voxel_of_slot_;
   std::vector<std::uint16_t> counts_;  // points per slot; 0: the slot is free
   std::vector<Voxel> voxels_;

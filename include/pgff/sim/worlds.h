@@ -117,10 +117,12 @@ World BuildCampusWorld(const WorldParams& params, Rng& rng);
 ///             street width. A stretch of params.degenerate_length_m is featureless ("degenerate").
 ///   mixed     the path cut into alternating "open" and "corridor" stretches of the two above.
 /// The ground follows the path's height (a local plane fit, exact on a straight slope), flat across the
-/// road and rough beyond it. Everything keeps clear of the whole path (all its passes, so walls open where
-/// the path crosses itself): 1.5 m horizontally walking, 2.5 m for a vehicle, corridor walls at their half
-/// width less 0.15 m. Throws pgff::InputError for an unknown kind, invalid parameters or a path of fewer
-/// than 2 points or shorter than 5 m.
+/// road and rough beyond it, 60 m (vehicle) or 35 m (walking) to either side. Streets and canyons go on
+/// 50 m (vehicle) or 15 m (walking) straight beyond both ends of the path; a walking corridor is closed 1 m
+/// beyond them. Everything keeps clear of the whole path (all its passes, so walls open where the path
+/// crosses itself, and on the inside of turns tighter than the corridor's half width): 1.5 m horizontally
+/// walking, 2.5 m for a vehicle, corridor walls at their half width less 0.15 m. Throws pgff::InputError
+/// for an unknown kind, invalid parameters or a path of fewer than 2 points or shorter than 5 m.
 World BuildWorldAlongPath(const std::string& kind, const std::vector<Eigen::Vector3d>& path_world,
                           const WorldParams& params, Rng& rng);
 

@@ -50,6 +50,7 @@ Eigen::Isometry3d ReadMatrix4(const std::filesystem::path& path);
 
 /// Opens a KITTI odometry sequence folder (the one holding velodyne/) or a dataset root whose sequences/
 /// holds exactly one sequence.
-std::unique_ptr<SequenceSource> OpenKittiOdometry(const std::filesystem::path& path, const LoaderOptions& options);
+std::unique_ptr<SequenceSource> OpenKittiOdometry(const std::filesystem::path& path,
+                                                  const LoaderOptions& options);
 
 }  // namespace pgff::loaders

@@ -52,7 +52,9 @@ inline constexpr double kNcltScaleM = 0.005;
 inline constexpr double kNcltOffsetM = -100.0;
 
 /// raw * 0.005 - 100 (metres).
-inline double NcltDecode(std::uint16_t raw) { return raw * kNcltScaleM + kNcltOffsetM; }
+inline double NcltDecode(std::uint16_t raw) {
+  return raw * kNcltScaleM + kNcltOffsetM;
+}
 /// The nearest raw value of a coordinate in metres; throws InputError outside [-100, 227.675] m.
 std::uint16_t NcltEncode(double metres);
 

@@ -59,7 +59,8 @@ std::string DetectFormat(const std::filesystem::path& path);
 /// Opens `path` as `format` ("auto" = DetectFormat) restricted to `range`. Throws InputError for an
 /// unknown format, a layout that does not match the format, or a range outside the sequence (when its
 /// length is known here; otherwise Next() throws when the stream ends before range.first).
-std::unique_ptr<SequenceSource> OpenSequence(const std::filesystem::path& path, const std::string& format = "auto",
-                                             const FrameRange& range = {}, const LoaderOptions& options = {});
+std::unique_ptr<SequenceSource> OpenSequence(const std::filesystem::path& path,
+                                             const std::string& format = "auto", const FrameRange& range = {},
+                                             const LoaderOptions& options = {});
 
 }  // namespace pgff::loaders

@@ -35,11 +35,11 @@ namespace pgff::loaders {
 enum class TimeUnit { kSeconds, kMilliseconds, kMicroseconds, kNanoseconds };
 
 struct PointTimeConvention {
-  std::string field;        ///< attribute name it was read from
+  std::string field;  ///< attribute name it was read from
   TimeUnit unit = TimeUnit::kSeconds;
-  bool absolute = false;    ///< UNIX time rather than an offset within the scan
-  double spread_s = 0.0;    ///< max - min of the first scan, in seconds
-  bool forced = false;      ///< the unit was given, not detected
+  bool absolute = false;  ///< UNIX time rather than an offset within the scan
+  double spread_s = 0.0;  ///< max - min of the first scan, in seconds
+  bool forced = false;    ///< the unit was given, not detected
 
   double SecondsPerUnit() const;
   /// e.g. "field 'time_stamp': nanoseconds, relative to the scan (spread 0.0999 s on the first scan)".
@@ -49,14 +49,15 @@ struct PointTimeConvention {
 /// Unit and origin of per-point time values (see above), or with the unit given (`forced`, the
 /// --point-time-unit option: a detector cannot tell ns within a packet from us within a sweep); nullopt for
 /// an empty list.
-std::optional<PointTimeConvention> DetectPointTimeConvention(const std::vector<double>& values, const std::string& field,
+std::optional<PointTimeConvention> DetectPointTimeConvention(const std::vector<double>& values,
+                                                             const std::string& field,
                                                              std::optional<TimeUnit> forced = std::nullopt);
 
 /// "s", "ms", "us", "ns" -> the unit; "auto" -> nullopt; throws InputError otherwise.
 std::optional<TimeUnit> ParseTimeUnit(const std::string& name);
 
 /// Opens a ply-dir, pcd-dir or bin-dir folder (`format` says which).
-std::unique_ptr<SequenceSource> OpenPointCloudFolder(const std::filesystem::path& dir, const std::string& format,
-                                                     const LoaderOptions& options);
+std::unique_ptr<SequenceSource> OpenPointCloudFolder(const std::filesystem::path& dir,
+                                                     const std::string& format, const LoaderOptions& options);
 
 }  // namespace pgff::loaders

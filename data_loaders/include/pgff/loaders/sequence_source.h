@@ -15,22 +15,22 @@
 namespace pgff::loaders {
 
 struct Frame {
-  std::size_t index = 0;                          ///< position in the source (before --frames selection)
-  Scan scan;                                      ///< points in the LiDAR frame, per-point time if known
-  ImuSamples imu;                                 ///< IMU samples with stamp in (previous scan end, scan end]
+  std::size_t index = 0;  ///< position in the source (before --frames selection)
+  Scan scan;              ///< points in the LiDAR frame, per-point time if known
+  ImuSamples imu;         ///< IMU samples with stamp in (previous scan end, scan end]
   std::optional<Eigen::Isometry3d> T_world_body_gt;  ///< ground truth at scan end (body = IMU if present)
 };
 
 struct SequenceInfo {
-  std::string format;                             ///< "sim", "kitti", ...
+  std::string format;  ///< "sim", "kitti", ...
   std::string path;
-  std::optional<std::size_t> num_frames;          ///< when known without reading everything
+  std::optional<std::size_t> num_frames;  ///< when known without reading everything
   bool has_imu = false;
   bool has_point_time = false;
   bool has_ground_truth = false;
-  std::string lidar_model;                        ///< when the source says
+  std::string lidar_model;  ///< when the source says
   Eigen::Isometry3d T_imu_lidar = Eigen::Isometry3d::Identity();
-  bool extrinsic_known = false;                   ///< T_imu_lidar comes from the source (else the config's)
+  bool extrinsic_known = false;  ///< T_imu_lidar comes from the source (else the config's)
   /// Where the per-point time came from and in which unit it was found ("float seconds relative to the
   /// scan start, field 'time'", "synthesized from azimuth", ...); empty when there is none.
   std::string point_time_note;

@@ -26,6 +26,7 @@ struct SimWriteSummary {
 
 /// Simulates every frame of `simulator` and writes it; `on_frame(done)` is called after each frame.
 SimWriteSummary WriteSimulation(sim::SequenceSimulator& simulator, const std::filesystem::path& dir,
-                                const SimWriteOptions& options, const std::function<void(std::size_t)>& on_frame = {});
+                                const SimWriteOptions& options,
+                                const std::function<void(std::size_t)>& on_frame = {});
 
 }  // namespace pgff::loaders
