@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <vector>
 
 #include "pgff/loaders/kitti.h"
 #include "pgff/loaders/nclt.h"
@@ -47,8 +48,14 @@ void BM_ReadSequence(benchmark::State& state, const fs::path* dir, const char* f
       benchmark::Counter(static_cast<double>(state.iterations() * kRepeats), benchmark::Counter::kIsRate);
 }
 
+// With and without the reused read buffer that the sources keep: on a VM most of a 2 MB scan's read time
+// is the page faults of a fresh buffer.
 void BM_DecodeKittiBin(benchmark::State& state, const fs::path* scan) {
-  for (auto _ : state) benchmark::DoNotOptimize(pgff::loaders::ReadKittiBin(*scan).Size());
+  std::vector<float> buffer;
+  const bool reuse = state.range(0) != 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(pgff::loaders::ReadKittiBin(*scan, reuse ? &buffer : nullptr).Size());
+  }
   state.SetItemsProcessed(state.iterations());
 }
 
@@ -75,6 +82,9 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("ReadSequence/nclt_sync_hdl32", BM_ReadSequence, &nclt_dir, "nclt")
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("Decode/kitti_bin_hdl64", BM_DecodeKittiBin, &kitti_scan)
+      ->ArgName("reuse_buffer")
+      ->Arg(0)
+      ->Arg(1)
       ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("Decode/nclt_sync_hdl32", BM_DecodeNcltSync, &nclt_scan)
       ->Unit(benchmark::kMicrosecond);

@@ -282,6 +282,33 @@ void BM_Open3DKnn5(benchmark::State& state, const Data* d) {
   SetCounters(state, *d);
 }
 
+void BM_LocalMapKnn5MortonOrder(benchmark::State& state, const Data* d) {
+  const LocalMapParams params;
+  const std::vector<std::size_t> order = d->map->SpatialOrder(d->queries);
+  std::vector<Eigen::Vector3d> out;
+  std::vector<double> d2;
+  for (auto _ : state) {
+    int found = 0;
+    for (std::size_t i : order) found += d->map->KNearest(d->queries[i], 5, params.max_neighbour_distance_m, out, &d2);
+    benchmark::DoNotOptimize(found);
+  }
+  SetCounters(state, *d);
+}
+
+void BM_Open3DKnn5MortonOrder(benchmark::State& state, const Data* d) {
+  const Eigen::MatrixXd matrix = AsMatrix(d->map_points);
+  const open3d::geometry::KDTreeFlann tree(matrix);
+  const std::vector<std::size_t> order = d->map->SpatialOrder(d->queries);
+  std::vector<int> indices;
+  std::vector<double> d2;
+  for (auto _ : state) {
+    int found = 0;
+    for (std::size_t i : order) found += tree.SearchKNN(d->queries[i], 5, indices, d2);
+    benchmark::DoNotOptimize(found);
+  }
+  SetCounters(state, *d);
+}
+
 void BM_LocalMapFitPlane(benchmark::State& state, const Data* d) {
   for (auto _ : state) {
     int valid = 0;
@@ -331,6 +358,8 @@ int main(int argc, char** argv) {
   add("Open3D/KdTreeBuild500k", BM_Open3DKdTreeBuild);
   add("LocalMap/Knn5", BM_LocalMapKnn5);
   add("Open3D/Knn5", BM_Open3DKnn5);
+  add("LocalMap/Knn5MortonOrder", BM_LocalMapKnn5MortonOrder);
+  add("Open3D/Knn5MortonOrder", BM_Open3DKnn5MortonOrder);
   add("LocalMap/FitPlane", BM_LocalMapFitPlane);
   add("LocalMap/FitPlanesBatch", BM_LocalMapFitPlanesBatch);
   add("LocalMap/PlaneAt", BM_LocalMapPlaneAt);

@@ -17,8 +17,9 @@
 // ray.mask = 0 and Debian's Embree 3.13 is built with ray masks (RTC_DEVICE_PROPERTY_RAY_MASK_SUPPORTED),
 // so every ray of RaycastingScene misses here (hit_frac 0): its time is that of traversals that find
 // nothing, and its answers are unusable; EmbreeStream measures its method with the mask right.
-// Every variant runs on 1 and 2 threads; read the medians of 5 repetitions (real time, and CPU time when
-// other processes share the cores).
+// Every variant runs on 1 and 2 threads; read the medians of 5 repetitions. Time is real time, CPU the
+// process's CPU time over all threads: when other processes share the cores, rates from real time are low
+// and CPU time per iteration (divided by the threads) is what the work costs.
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 #include <open3d/core/Tensor.h>
@@ -88,6 +89,7 @@ BENCHMARK(BM_SimulateScan)
     ->Args({1, 8})
     ->Args({2, 8})
     ->ArgNames({"threads", "dynamic"})
+    ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
@@ -155,6 +157,7 @@ BENCHMARK(BM_CastRays_EmbreeOne)
     ->Arg(1)
     ->Arg(2)
     ->ArgName("threads")
+    ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
@@ -197,6 +200,7 @@ BENCHMARK(BM_CastRays_Open3d)
     ->Arg(1)
     ->Arg(2)
     ->ArgName("threads")
+    ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
@@ -281,6 +285,7 @@ BENCHMARK(BM_CastRays_EmbreeStream)
     ->Arg(1)
     ->Arg(2)
     ->ArgName("threads")
+    ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
@@ -312,6 +317,7 @@ BENCHMARK(BM_CastRays_EmbreeFan)
     ->Arg(1)
     ->Arg(2)
     ->ArgName("threads")
+    ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 

@@ -13,14 +13,16 @@ namespace pgff::loaders {
 
 namespace fs = std::filesystem;
 
-Scan ReadKittiBin(const fs::path& path) {
+Scan ReadKittiBin(const fs::path& path, std::vector<float>* buffer) {
   // Read straight into floats (one 2 MB buffer less per HDL-64E scan than going through bytes).
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
   const auto size = static_cast<std::size_t>(in.tellg());
   CheckWholeRecords(path, size, kKittiPointBytes, "float32 x y z reflectance");
   const std::size_t n = size / kKittiPointBytes;
-  std::vector<float> xyzr(4 * n);
+  std::vector<float> local;
+  std::vector<float>& xyzr = buffer != nullptr ? *buffer : local;
+  xyzr.resize(4 * n);
   in.seekg(0);
   if (n > 0 && !in.read(reinterpret_cast<char*>(xyzr.data()), static_cast<std::streamsize>(size))) {
     throw InputError(fmt::format("{}: read failed", path.string()));

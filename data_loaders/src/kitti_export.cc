@@ -37,7 +37,8 @@ KittiExportWriter::KittiExportWriter(const fs::path& dir, const Eigen::Isometry3
   times_ = OpenText(dir_ / "times.txt");
 }
 
-void KittiExportWriter::WriteFrame(std::size_t index, const Scan& scan, const Eigen::Isometry3d& T_world_imu_end) {
+void KittiExportWriter::WriteFrame(std::size_t index, const Scan& scan,
+                                   const Eigen::Isometry3d& T_world_imu_end) {
   PGFF_CHECK(index == poses_lidar0_.Size(), "KITTI frames must be consecutive (got {} after {})", index,
              poses_lidar0_.Size());
   if (!have_origin_) {
@@ -63,7 +64,8 @@ void KittiExportWriter::WriteImu(const ImuSamples& samples) {
   std::ofstream out = OpenText(dir_ / "imu.txt");
   for (const ImuSample& s : samples) {
     out << fmt::format("{:.9f} {} {} {} {} {} {}\n", NsToSeconds(s.stamp_ns - origin_ns_), s.gyro_rad_s.x(),
-                       s.gyro_rad_s.y(), s.gyro_rad_s.z(), s.accel_mps2.x(), s.accel_mps2.y(), s.accel_mps2.z());
+                       s.gyro_rad_s.y(), s.gyro_rad_s.z(), s.accel_mps2.x(), s.accel_mps2.y(),
+                       s.accel_mps2.z());
   }
 }
 

@@ -72,7 +72,7 @@ class KittiOdometrySource : public SkippableSource {
     const std::size_t k = cursor_;
     Frame frame;
     frame.index = k;
-    frame.scan = ReadKittiBin(scans_[k]);
+    frame.scan = ReadKittiBin(scans_[k], &read_buffer_);
     SetTiming(k, frame.scan);
     if (read_times_) frame.scan.time_offset_s = ReadPointTimes(k, frame.scan.Size());
     if (synthesize_)
@@ -223,6 +223,7 @@ class KittiOdometrySource : public SkippableSource {
   std::optional<TimeNs> last_imu_stamp_;
   std::optional<ImuStream> imu_;
   std::size_t cursor_ = 0;
+  std::vector<float> read_buffer_;
 };
 
 }  // namespace

@@ -69,7 +69,7 @@ class KittiRawSource : public SkippableSource {
     if (cursor_ >= scans_.size()) return std::nullopt;
     Frame frame;
     frame.index = cursor_;
-    frame.scan = ReadKittiBin(scans_[cursor_]);
+    frame.scan = ReadKittiBin(scans_[cursor_], &read_buffer_);
     SetTiming(cursor_, frame.scan);
     if (synthesize_)
       frame.scan.time_offset_s = AzimuthTimeOffsets(frame.scan.points_lidar, frame.scan.duration_s);
@@ -163,6 +163,7 @@ class KittiRawSource : public SkippableSource {
   std::size_t imu_cursor_ = 0, gt_cursor_ = 0, cursor_ = 0;
   std::optional<ImuStream> imu_;
   std::optional<PoseTrack> gt_;
+  std::vector<float> read_buffer_;
 };
 
 }  // namespace

@@ -105,6 +105,16 @@ std::unique_ptr<SequenceSource> OpenFormat(const fs::path& path, const std::stri
       fmt::format("--format '{}': unknown; expected one of {}", format, fmt::join(SequenceFormats(), ", ")));
 }
 
+// Users often pass the scan folder itself (NCLT's velodyne_sync/, KITTI's velodyne/): its .bin files would
+// otherwise be taken for a bin-dir of another record layout. The sequence is the folder above.
+fs::path SequenceFolder(const fs::path& path) {
+  const fs::path normal = fs::absolute(path).lexically_normal();
+  const fs::path dir = normal.filename().empty() ? normal.parent_path() : normal;
+  const std::string name = dir.filename().string();
+  if (name == "velodyne_sync" || name == "velodyne") return dir.parent_path();
+  return path;
+}
+
 }  // namespace
 
 const std::vector<std::string>& SequenceFormats() {
@@ -130,8 +140,10 @@ std::string DetectFormat(const fs::path& path) {
 
 std::unique_ptr<SequenceSource> OpenSequence(const fs::path& path, const std::string& format,
                                              const FrameRange& range, const LoaderOptions& options) {
-  const std::string resolved = format == "auto" ? DetectFormat(path) : format;
-  std::unique_ptr<SequenceSource> source = OpenFormat(path, resolved, options);
+  const fs::path folder =
+      format == "auto" || format == "kitti" || format == "nclt" ? SequenceFolder(path) : path;
+  const std::string resolved = format == "auto" ? DetectFormat(folder) : format;
+  std::unique_ptr<SequenceSource> source = OpenFormat(folder, resolved, options);
   if (range.All()) return source;
   return std::make_unique<RangeSource>(std::move(source), range);
 }

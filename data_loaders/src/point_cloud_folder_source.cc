@@ -72,10 +72,10 @@ class PointCloudFolderSource : public SkippableSource {
   }
 
  private:
-  CloudFile ReadFile(const fs::path& path) const {
+  CloudFile ReadFile(const fs::path& path) {
     if (!bin_) return ReadCloudFile(path);
     CloudFile cloud;
-    cloud.scan = ReadKittiBin(path);
+    cloud.scan = ReadKittiBin(path, &read_buffer_);
     return cloud;
   }
 
@@ -209,6 +209,7 @@ class PointCloudFolderSource : public SkippableSource {
   fs::path gt_path_;
   std::size_t gt_cursor_ = 0, cursor_ = 0;
   std::optional<PoseTrack> track_;
+  std::vector<float> read_buffer_;
 };
 
 }  // namespace

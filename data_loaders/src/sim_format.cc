@@ -5,9 +5,9 @@
 #include <cstring>
 #include <sstream>
 
+#include "csv.h"
 #include "pgff/common/error.h"
 #include "pgff/eval/trajectory_io.h"
-#include "csv.h"
 
 namespace pgff::loaders {
 
@@ -15,7 +15,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string ScanFileName(std::size_t index) { return fmt::format("{:06d}.bin", index); }
+std::string ScanFileName(std::size_t index) {
+  return fmt::format("{:06d}.bin", index);
+}
 
 std::ofstream OpenForWrite(const fs::path& path) {
   std::ofstream out(path, std::ios::binary);
@@ -32,9 +34,11 @@ SimFormatWriter::SimFormatWriter(const fs::path& dir) : dir_(dir) {
   frames_csv_ << "index,start_stamp_ns,end_stamp_ns,num_points\n";
 }
 
-void SimFormatWriter::WriteFrame(std::size_t index, const Scan& scan, const std::vector<std::uint8_t>& dynamic_flags) {
+void SimFormatWriter::WriteFrame(std::size_t index, const Scan& scan,
+                                 const std::vector<std::uint8_t>& dynamic_flags) {
   PGFF_CHECK(scan.CheckConsistent().empty(), "inconsistent scan: {}", scan.CheckConsistent());
-  PGFF_CHECK(scan.HasTime() && scan.HasIntensity() && scan.HasRing(), "sim scans carry time, intensity, ring");
+  PGFF_CHECK(scan.HasTime() && scan.HasIntensity() && scan.HasRing(),
+             "sim scans carry time, intensity, ring");
   PGFF_CHECK(dynamic_flags.empty() || dynamic_flags.size() == scan.Size(), "flags not aligned with points");
   std::vector<char> buffer(scan.Size() * kSimPointRecordBytes);
   for (std::size_t i = 0; i < scan.Size(); ++i) {
@@ -57,13 +61,14 @@ void SimFormatWriter::WriteFrame(std::size_t index, const Scan& scan, const std:
   ++frames_written_;
 }
 
-void SimFormatWriter::WriteImu(const ImuSamples& samples, const std::vector<Eigen::Matrix<double, 6, 1>>& true_biases) {
+void SimFormatWriter::WriteImu(const ImuSamples& samples,
+                               const std::vector<Eigen::Matrix<double, 6, 1>>& true_biases) {
   PGFF_CHECK(true_biases.empty() || true_biases.size() == samples.size(), "biases not aligned with samples");
   std::ofstream imu = OpenForWrite(dir_ / "imu.csv");
   imu << "stamp_ns,gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z\n";
   for (const ImuSample& s : samples) {
-    imu << fmt::format("{},{},{},{},{},{},{}\n", s.stamp_ns, s.gyro_rad_s.x(), s.gyro_rad_s.y(), s.gyro_rad_s.z(),
-                       s.accel_mps2.x(), s.accel_mps2.y(), s.accel_mps2.z());
+    imu << fmt::format("{},{},{},{},{},{},{}\n", s.stamp_ns, s.gyro_rad_s.x(), s.gyro_rad_s.y(),
+                       s.gyro_rad_s.z(), s.accel_mps2.x(), s.accel_mps2.y(), s.accel_mps2.z());
   }
   if (true_biases.empty()) return;
   std::ofstream bias = OpenForWrite(dir_ / "imu_bias_gt.csv");
@@ -78,7 +83,8 @@ void SimFormatWriter::WriteLoops(const std::vector<LoopTruth>& loops) {
   std::ofstream out = OpenForWrite(dir_ / "loops_gt.csv");
   out << "query_frame,match_frame,distance_m,yaw_diff_deg,time_gap_s\n";
   for (const LoopTruth& l : loops) {
-    out << fmt::format("{},{},{:.4f},{:.3f},{:.3f}\n", l.query, l.match, l.distance_m, l.yaw_diff_deg, l.time_gap_s);
+    out << fmt::format("{},{},{:.4f},{:.3f},{:.3f}\n", l.query, l.match, l.distance_m, l.yaw_diff_deg,
+                       l.time_gap_s);
   }
 }
 

@@ -99,9 +99,8 @@ inline double LowerBound2(const Eigen::Vector3i& offset, const Eigen::Vector3d& 
 
 }  // namespace
 
-/// The 26 voxels around the query's own, looked up before the own voxel is scanned so that their point
-/// blocks are being fetched meanwhile. They span at most 2 blocks per axis; each block is probed once.
-/// The centre and its neighbours must be in range.
+/// The 26 voxels around the query's own. They span at most 2 blocks per axis; each block is probed once,
+/// when first needed. The centre and its neighbours must be in range.
 class LocalMap::Ring1 {
  public:
   struct Candidate {
@@ -111,10 +110,7 @@ class LocalMap::Ring1 {
   };
 
   Ring1(const LocalMap& map, const Eigen::Vector3i& centre)
-      : map_(map),
-        centre_(centre),
-        first_block_(VoxelBlockIndex::BlockOf(centre - Eigen::Vector3i::Ones())),
-        prefetch_radius2_(0.25 * map.params_.voxel_size_m * map.params_.voxel_size_m) {}
+      : map_(map), centre_(centre), first_block_(VoxelBlockIndex::BlockOf(centre - Eigen::Vector3i::Ones())) {}
 
   std::uint32_t Find(const Eigen::Vector3i& voxel) {
     const Eigen::Vector3i block = VoxelBlockIndex::BlockOf(voxel);
@@ -127,24 +123,30 @@ class LocalMap::Ring1 {
     return cells_[i] == nullptr ? VoxelBlockIndex::kNotFound : cells_[i][VoxelBlockIndex::CellOf(voxel)];
   }
 
-  /// Every occupied neighbour within the search radius, prefetched, sorted by lower bound (stably on the
-  /// fixed kRing1Order, so ties scan in the same order every time).
+  /// Every occupied neighbour that may still hold an acceptable point, prefetched, sorted by lower bound
+  /// (stably on the fixed kRing1Order, so ties scan in the same order every time).
   void Collect(const Eigen::Vector3d& local, const Neighbours& best) {
+    // Squared gap to the neighbour voxel per axis and offset -1, 0, +1: the lower bounds without branches.
+    const double v = map_.params_.voxel_size_m;
+    std::array<std::array<double, 3>, 3> gap2;
+    for (int a = 0; a < 3; ++a) {
+      const double below = std::max(0.0, local[a]), above = std::max(0.0, v - local[a]);
+      gap2[static_cast<std::size_t>(a)] = {below * below, 0.0, above * above};
+    }
     for (const auto& o : kRing1Order) {
-      const Eigen::Vector3i offset(o[0], o[1], o[2]);
-      const double lower_bound2 = LowerBound2(offset, local, map_.params_.voxel_size_m);
+      const double lower_bound2 = gap2[0][static_cast<std::size_t>(o[0] + 1)] +
+                                  gap2[1][static_cast<std::size_t>(o[1] + 1)] +
+                                  gap2[2][static_cast<std::size_t>(o[2] + 1)];
       if (!best.MayContain(lower_bound2)) continue;
-      const std::uint32_t slot = Find(centre_ + offset);
+      const Eigen::Vector3i voxel = centre_ + Eigen::Vector3i(o[0], o[1], o[2]);
+      const std::uint32_t slot = Find(voxel);
       if (slot == VoxelBlockIndex::kNotFound) continue;
-      // Only the likely ones: the 5th neighbour is typically within half a voxel, and prefetching all 26
-      // would saturate the outstanding-miss buffers.
-      if (lower_bound2 < prefetch_radius2_) __builtin_prefetch(map_.Offsets(slot));
-      Candidate c{lower_bound2, slot, centre_ + offset};
+      __builtin_prefetch(map_.Offsets(slot));
       int j = n_++;
       for (; j > 0 && candidates_[static_cast<std::size_t>(j - 1)].lower_bound2 > lower_bound2; --j) {
         candidates_[static_cast<std::size_t>(j)] = candidates_[static_cast<std::size_t>(j - 1)];
       }
-      candidates_[static_cast<std::size_t>(j)] = c;
+      candidates_[static_cast<std::size_t>(j)] = Candidate{lower_bound2, slot, voxel};
     }
   }
   int Size() const { return n_; }
@@ -156,7 +158,6 @@ class LocalMap::Ring1 {
   Eigen::Vector3i first_block_;
   std::array<const std::uint32_t*, 8> cells_{};
   std::array<bool, 8> loaded_{};
-  double prefetch_radius2_;
   std::array<Candidate, 26> candidates_;
   int n_ = 0;
 };
@@ -230,10 +231,9 @@ int LocalMap::Search(const Eigen::Vector3d& query_world, double max_distance_m, 
   };
   Ring1 ring1(*this, centre);
   const std::uint32_t own = ring1.Find(centre);
-  if (own != VoxelBlockIndex::kNotFound) __builtin_prefetch(Offsets(own));
-  ring1.Collect(local, best);
   if (own != VoxelBlockIndex::kNotFound) ScanVoxel(own, centre, query_world, best);
   if (done(0)) return best.Size();
+  ring1.Collect(local, best);  // pruned by the k-th distance the own voxel gave
   ScanRing1(ring1, query_world, best);
   for (int ring = 2; !done(ring - 1); ++ring) {
     const std::size_t side = 2 * static_cast<std::size_t>(ring) + 1;
@@ -324,13 +324,44 @@ PlaneFit LocalMap::FitPlane(const Eigen::Vector3d& query_world, double plane_thr
   return fit;
 }
 
+std::vector<std::size_t> LocalMap::SpatialOrder(const std::vector<Eigen::Vector3d>& points_world) const {
+  // Morton code of each point's voxel (21 bits per axis, interleaved): nearby points become neighbours in
+  // the order, so consecutive queries reuse the voxels and blocks already in cache.
+  const auto spread = [](std::uint64_t x) {
+    x &= 0x1fffff;
+    x = (x | x << 32) & 0x1f00000000ffffULL;
+    x = (x | x << 16) & 0x1f0000ff0000ffULL;
+    x = (x | x << 8) & 0x100f00f00f00f00fULL;
+    x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+    x = (x | x << 2) & 0x1249249249249249ULL;
+    return x;
+  };
+  std::vector<std::pair<std::uint64_t, std::size_t>> coded(points_world.size());
+  for (std::size_t i = 0; i < points_world.size(); ++i) {
+    std::uint64_t code = 0;
+    if (points_world[i].allFinite()) {
+      const Eigen::Vector3i v = VoxelIndexOf(points_world[i]).cwiseMax(VoxelHashIndex::kMinCoordinate)
+                                    .cwiseMin(VoxelHashIndex::kMaxCoordinate);
+      const auto u = [](int c) { return static_cast<std::uint64_t>(c - VoxelHashIndex::kMinCoordinate); };
+      code = spread(u(v.x())) | spread(u(v.y())) << 1 | spread(u(v.z())) << 2;
+    }
+    coded[i] = {code, i};
+  }
+  std::sort(coded.begin(), coded.end());  // (code, index): a total order, so the same every run
+  std::vector<std::size_t> order(coded.size());
+  for (std::size_t i = 0; i < coded.size(); ++i) order[i] = coded[i].second;
+  return order;
+}
+
 std::vector<PlaneFit> LocalMap::FitPlanes(const std::vector<Eigen::Vector3d>& queries_world,
                                           double plane_threshold_m) const {
+  // Each fit depends only on its query, so the visiting order and the threads change speed, not results.
+  const std::vector<std::size_t> order = SpatialOrder(queries_world);
   std::vector<PlaneFit> fits(queries_world.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, queries_world.size(), 256),
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 256),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t i = r.begin(); i < r.end(); ++i) {
-                        fits[i] = FitPlane(queries_world[i], plane_threshold_m);
+                        fits[order[i]] = FitPlane(queries_world[order[i]], plane_threshold_m);
                       }
                     });
   return fits;

@@ -52,7 +52,7 @@ struct WallRun {
 // Douglas-Peucker: the chain's points that keep every dropped point within tol_m of the runs.
 void Simplify(const std::vector<WallRun>& chain, std::size_t first, std::size_t last, double tol_m,
               std::vector<WallRun>& out) {
-  // Points are chain[i].a for i in [first, last) and chain[last - 1].b; run k joins point k and k + 1.
+  // The chain's points: chain[i].a for i < size, chain.back().b for i = size; piece i joins points i, i + 1.
   const auto point = [&](std::size_t i) { return i < chain.size() ? chain[i].a : chain.back().b; };
   const auto s_of = [&](std::size_t i) { return i < chain.size() ? chain[i].s_a : chain.back().s_b; };
   const Eigen::Vector2d a = point(first), b = point(last);

@@ -68,6 +68,8 @@ TEST(RealDataTest, NcltScanLoadsAsASequenceFlippedToZUp) {
   EXPECT_EQ(frame->scan.points_lidar[7],
             Eigen::Vector3f(raw.points_lidar[7].x(), -raw.points_lidar[7].y(), -raw.points_lidar[7].z()));
   EXPECT_FALSE(source->Next());
+  // Passing the scan folder itself opens the same sequence (not a bin-dir of 16-byte records).
+  EXPECT_EQ(OpenSequence(dir / "velodyne_sync")->Info().format, "nclt");
 }
 
 // A KITTI layout around the two real scans: the real poses of sequence 00, times at 10 Hz (the real times.txt

@@ -80,8 +80,13 @@ class LocalMap {
   /// solved in world coordinates, so a plane through the world origin (offset ~ 0) cannot be fitted.
   PlaneFit FitPlane(const Eigen::Vector3d& query_world, double plane_threshold_m) const;
 
-  /// FitPlane for every query, in parallel (TBB); out[i] equals FitPlane(queries[i]) whatever the threads.
+  /// FitPlane for every query, in parallel (TBB) and in SpatialOrder for cache reuse; out[i] equals
+  /// FitPlane(queries[i]) whatever the threads.
   std::vector<PlaneFit> FitPlanes(const std::vector<Eigen::Vector3d>& queries_world, double plane_threshold_m) const;
+
+  /// A permutation of the points that visits them voxel by voxel along a Morton (Z-order) curve, ties by
+  /// index. Querying in this order instead of scan order saves cache misses (bench_map: LocalMap/*Morton*).
+  std::vector<std::size_t> SpatialOrder(const std::vector<Eigen::Vector3d>& points_world) const;
 
   /// O(1): the plane of the voxel containing p, or nullopt when that voxel is empty or has < 3 points.
   /// Planarity is not checked: the caller decides what is planar enough.

@@ -32,8 +32,9 @@ namespace pgff::loaders {
 inline constexpr std::size_t kKittiPointBytes = 16;
 
 /// Reads a KITTI velodyne .bin (throws InputError naming the file and the truncated record when the size
-/// is not a multiple of 16 bytes).
-Scan ReadKittiBin(const std::filesystem::path& path);
+/// is not a multiple of 16 bytes). `buffer`, when given, is reused for the file's bytes: a stream of
+/// 2 MB scans otherwise pays fresh-page faults for a new buffer every frame (most of the read time on a VM).
+Scan ReadKittiBin(const std::filesystem::path& path, std::vector<float>* buffer = nullptr);
 
 /// Per-point time offsets in s for a LiDAR spinning clockwise seen from above (Velodyne HDL/VLP: the
 /// azimuth atan2(y, x) decreases with time) whose sweep starts and ends behind it (azimuth +-pi):
