@@ -111,7 +111,8 @@ fs::path SequenceFolder(const fs::path& path) {
   const fs::path normal = fs::absolute(path).lexically_normal();
   const fs::path dir = normal.filename().empty() ? normal.parent_path() : normal;
   const std::string name = dir.filename().string();
-  if (name == "velodyne_sync" || name == "velodyne") return dir.parent_path();
+  if (name == "velodyne_sync") return dir.parent_path();
+  if (name == "velodyne" && fs::exists(dir.parent_path() / "times.txt")) return dir.parent_path();
   return path;
 }
 

@@ -80,6 +80,17 @@ Eigen::Vector3d LocalMap::PointOf(std::uint32_t slot, std::uint32_t point) const
   return VoxelCentre(voxel_of_slot_[slot]) + Eigen::Vector3d(p[0], p[1], p[2]);
 }
 
+Eigen::Vector3f LocalMap::StoredOffset(const Eigen::Vector3d& p_world, const Eigen::Vector3i& voxel) const {
+  const Eigen::Vector3d centre = VoxelCentre(voxel);
+  Eigen::Vector3f offset = (p_world - centre).cast<float>();
+  // Rounding to float may land a point just below the upper face on it; pull it back inside, so every
+  // stored point lies in its own voxel (VoxelIndexOf(Points()[i]) is the voxel holding it).
+  for (int a = 0; a < 3; ++a) {
+    while (VoxelIndexOf(centre + offset.cast<double>())[a] != voxel[a]) offset[a] = std::nextafter(offset[a], 0.0f);
+  }
+  return offset;
+}
+
 bool LocalMap::TryInsertPoint(const Eigen::Vector3d& p_world, std::vector<std::uint32_t>& touched) {
   if (!p_world.allFinite()) return false;
   const Eigen::Vector3i voxel_index = VoxelIndexOf(p_world);
@@ -89,15 +100,7 @@ bool LocalMap::TryInsertPoint(const Eigen::Vector3d& p_world, std::vector<std::u
 
   const int count = counts_[slot];
   if (count >= params_.max_points_per_voxel) return false;
-  const Eigen::Vector3d centre = VoxelCentre(voxel_index);
-  Eigen::Vector3f offset = (p_world - centre).cast<float>();
-  // Rounding to float may land a point just below the upper face on it; pull it back inside, so every
-  // stored point lies in its own voxel (VoxelIndexOf(Points()[i]) is the voxel holding it).
-  for (int a = 0; a < 3; ++a) {
-    while (VoxelIndexOf(centre + offset.cast<double>())[a] != voxel_index[a]) {
-      offset[a] = std::nextafter(offset[a], 0.0f);
-    }
-  }
+  const Eigen::Vector3f offset = StoredOffset(p_world, voxel_index);
   float* block = Offsets(slot);
   const float min_spacing2 = static_cast<float>(params_.min_point_spacing_m * params_.min_point_spacing_m);
   for (int j = 0; j < count; ++j) {

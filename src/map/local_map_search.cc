@@ -184,11 +184,21 @@ void LocalMap::ScanRing1(const Ring1& ring1, const Eigen::Vector3d& query_world,
 
 void LocalMap::ScanShell(int ring, const Eigen::Vector3i& centre, const Eigen::Vector3d& query_world,
                          const Eigen::Vector3d& local, Neighbours& best) const {
+  // Consecutive voxels of the walk mostly share a block: remember the last one probed.
+  Eigen::Vector3i last_block(VoxelHashIndex::kMaxCoordinate, 0, 0);  // no voxel's block
+  const std::uint32_t* last_cells = nullptr;
   const auto visit = [&](int dx, int dy, int dz) {
     const Eigen::Vector3i offset(dx, dy, dz);
     if (!best.MayContain(LowerBound2(offset, local, params_.voxel_size_m))) return;
     const Eigen::Vector3i voxel = centre + offset;
-    const std::uint32_t slot = FindSlot(voxel);
+    if (!VoxelBlockIndex::InRange(voxel)) return;
+    const Eigen::Vector3i block = VoxelBlockIndex::BlockOf(voxel);
+    if (block != last_block) {
+      last_block = block;
+      last_cells = index_.Block(block);
+    }
+    if (last_cells == nullptr) return;
+    const std::uint32_t slot = last_cells[VoxelBlockIndex::CellOf(voxel)];
     if (slot != VoxelBlockIndex::kNotFound) ScanVoxel(slot, voxel, query_world, best);
   };
   for (int dx = -ring; dx <= ring; ++dx) {

@@ -124,14 +124,29 @@ TEST(SequenceFromPosesTest, KittiStreetKeepsClearAndIsSeen) {
   }
 }
 
-// Every kind of scenery builds along the real drive and keeps the LiDAR clear.
+// Every kind of scenery builds along the real drive, with moving objects, and keeps the LiDAR clear.
 TEST(SequenceFromPosesTest, EveryKindLinesTheKittiDrive) {
   PGFF_REQUIRE_SHARED_DATA(path, "trajectories/kitti_gt/00.txt");
   for (const std::string& kind : WorldKinds()) {
     SimulationParams params = KittiParams(path, kind);
     params.duration_s = 30.0;
+    params.world_params.num_dynamic = 3;
     SequenceSimulator simulator(params);
     ASSERT_EQ(simulator.NumFrames(), 300u) << kind;
+    EXPECT_EQ(simulator.world().dynamic_objects.size(), 3u) << kind;
+    const auto segments = simulator.SegmentsAsFrames();
+    ASSERT_FALSE(segments.empty()) << kind;
+    for (std::size_t k = 0; k < segments.size(); ++k) {
+      EXPECT_LE(segments[k].first, segments[k].last) << kind;
+      EXPECT_LT(segments[k].last, simulator.NumFrames()) << kind;
+      if (k > 0) {
+        EXPECT_GE(segments[k].first, segments[k - 1].last) << kind;
+      }
+    }
+    if (kind == "corridor") {
+      EXPECT_TRUE(std::any_of(segments.begin(), segments.end(),
+                              [](const auto& s) { return s.label == "degenerate"; }));
+    }
     const test::BruteMesh brute(simulator.world().mesh);
     double min_m = 1e9;
     for (double t = 0.0; t <= 30.0; t += 0.25) {

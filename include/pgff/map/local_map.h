@@ -127,6 +127,7 @@ class LocalMap {
 
   std::uint32_t FindSlot(const Eigen::Vector3i& voxel) const;
   std::uint32_t NewSlot(const Eigen::Vector3i& voxel);
+  Eigen::Vector3f StoredOffset(const Eigen::Vector3d& p_world, const Eigen::Vector3i& voxel) const;
   bool TryInsertPoint(const Eigen::Vector3d& p_world, std::vector<std::uint32_t>& touched);
   void UpdatePlane(std::uint32_t slot);
   /// The slot's points as x, y, z float offsets from its voxel centre, point after point.

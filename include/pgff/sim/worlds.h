@@ -108,21 +108,25 @@ World BuildCampusWorld(const WorldParams& params, Rng& rng);
 /// horizontally, world frame z up; it becomes the world's route, one waypoint per point (speeds are left
 /// 0: the trajectory, not the route, sets the motion). The world is not rotated. params.vehicle_mode says
 /// the scale: a car on a street, or a person on foot.
-///   open      a street centred on the path: road (asphalt, vehicle: 10-14 m wide), sidewalks, buildings set
-///             back from the road, street trees, lamp poles, parked cars (vehicle) or benches (walking).
+///   open      a street centred on the path: road (vehicle: 10-13 m of asphalt and 2.5-4 m sidewalks;
+///             walking: a 2.4-4 m footpath), buildings set back from it, street trees, lamp poles, parked
+///             cars (vehicle) or benches (walking).
 ///   campus    the same with one building, tree and pole template repeated at a fixed pitch, so distinct
 ///             places along the path look alike, plus params.campus_num_landmarks unique landmarks.
-///   corridor  walking: walls at the corridor width either side of the path, floor, ceiling, repeating door
-///             recesses (and pillars in corridors of 3 m and more); vehicle: an urban canyon of facades at
-///             street width. A stretch of params.degenerate_length_m is featureless ("degenerate").
+///   corridor  walking: walls at the corridor width either side of the path (square outer corners), floor,
+///             ceiling, repeating door recesses (and, in half the corridors of 3 m or more, pillars); vehicle:
+///             an urban canyon of facades 14-20 m apart. A stretch of params.degenerate_length_m is
+///             featureless ("degenerate").
 ///   mixed     the path cut into alternating "open" and "corridor" stretches of the two above.
 /// The ground follows the path's height (a local plane fit, exact on a straight slope), flat across the
 /// road and rough beyond it, 60 m (vehicle) or 35 m (walking) to either side. Streets and canyons go on
 /// 50 m (vehicle) or 15 m (walking) straight beyond both ends of the path; a walking corridor is closed 1 m
 /// beyond them. Everything keeps clear of the whole path (all its passes, so walls open where the path
 /// crosses itself, and on the inside of turns tighter than the corridor's half width): 1.5 m horizontally
-/// walking, 2.5 m for a vehicle, corridor walls at their half width less 0.15 m. Throws pgff::InputError
-/// for an unknown kind, invalid parameters or a path of fewer than 2 points or shorter than 5 m.
+/// walking, 2.5 m for a vehicle, corridor walls at their half width less 0.15 m. params.num_dynamic moving
+/// objects walk beside the path as in BuildWorld. Deterministic for the Rng (not advanced). Throws
+/// pgff::InputError for an unknown kind, invalid parameters or a path of fewer than 2 points or shorter
+/// than 5 m.
 World BuildWorldAlongPath(const std::string& kind, const std::vector<Eigen::Vector3d>& path_world,
                           const WorldParams& params, Rng& rng);
 
