@@ -2,15 +2,16 @@
 //
 // Data: HDL-32E-like sweeps (32 rings, -30.67..+10.67 deg, 0.2 deg azimuth, 100 m, 2 cm range noise) ray cast
 // in an analytic street (ground, facades, parked cars, poles) from a sensor driving at 8 m/s, 10 Hz; each
-// sweep voxel-downsampled at 0.5 m in the world frame at 0.4 m (~9k points, what the odometry inserts). The map is
-// grown frame by frame (Insert + RemoveFar) until it holds 400k points (the street saturates at
-// ~420k within the default 100 m extent). Queries: the next sweep's downsampled points
-// under a 5 cm / 0.3 deg pose error, as the IEKF's first correspondence search sees them.
+// sweep voxel-downsampled at 0.5 m in the world frame at 0.4 m (~9k points, what the odometry inserts). The
+// map is grown frame by frame (Insert + RemoveFar) until it holds 400k points (the street saturates at ~420k
+// within the default 100 m extent). Queries: the next sweep's downsampled points under a 5 cm / 0.3 deg pose
+// error, as the IEKF's first correspondence search sees them.
 //
 // Open3D 0.16's KDTreeFlann (nanoflann) is static: a map built on it must be rebuilt to take new points,
 // so its "insert" is a build over the whole map. Run with the default 5 repetitions and read the medians
 // (and the minima, which are steadier on a shared machine).
 #include <benchmark/benchmark.h>
+#include <open3d/geometry/KDTreeFlann.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -18,7 +19,6 @@
 #include <cstdio>
 #include <memory>
 #include <numbers>
-#include <open3d/geometry/KDTreeFlann.h>
 #include <unordered_map>
 #include <vector>
 
@@ -60,19 +60,23 @@ Street MakeStreet(Rng& rng, double length_m) {
   Street s;
   for (int side : {-1, 1}) {
     for (double x = -120.0; x < length_m + 120.0;) {  // facades, with gaps and side streets
-      const double len = rng.Uniform(8.0, 25.0), setback = rng.Uniform(9.0, 16.0), depth = rng.Uniform(10, 20);
+      const double len = rng.Uniform(8.0, 25.0), setback = rng.Uniform(9.0, 16.0),
+                   depth = rng.Uniform(10, 20);
       const double y0 = side * setback, y1 = side * (setback + depth);
-      s.boxes.push_back({{x, std::min(y0, y1), kGroundZ}, {x + len, std::max(y0, y1), kGroundZ + rng.Uniform(6, 25)}});
+      s.boxes.push_back(
+          {{x, std::min(y0, y1), kGroundZ}, {x + len, std::max(y0, y1), kGroundZ + rng.Uniform(6, 25)}});
       x += len + (rng.Uniform() < 0.3 ? rng.Uniform(15.0, 40.0) : rng.Uniform(0.0, 8.0));
     }
     for (double x = -120.0; x < length_m + 120.0;) {  // a second row of buildings behind the first
       const double len = rng.Uniform(10.0, 30.0), setback = rng.Uniform(35.0, 50.0);
       const double y0 = side * setback, y1 = side * (setback + 15.0);
-      s.boxes.push_back({{x, std::min(y0, y1), kGroundZ}, {x + len, std::max(y0, y1), kGroundZ + rng.Uniform(10, 40)}});
+      s.boxes.push_back(
+          {{x, std::min(y0, y1), kGroundZ}, {x + len, std::max(y0, y1), kGroundZ + rng.Uniform(10, 40)}});
       x += len + rng.Uniform(5.0, 15.0);
     }
     for (double x = -120.0; x < length_m + 120.0; x += rng.Uniform(4.0, 9.0)) {  // street and yard trees
-      const Eigen::Vector2d trunk(x, side * (rng.Uniform() < 0.6 ? rng.Uniform(7.0, 8.0) : rng.Uniform(18.0, 34.0)));
+      const Eigen::Vector2d trunk(
+          x, side * (rng.Uniform() < 0.6 ? rng.Uniform(7.0, 8.0) : rng.Uniform(18.0, 34.0)));
       const double radius = rng.Uniform(1.5, 3.0);
       s.poles.push_back({trunk, 0.2, kGroundZ + 2.5});
       s.crowns.push_back({{trunk.x(), trunk.y(), kGroundZ + 2.5 + radius}, radius});
@@ -114,7 +118,8 @@ double HitPole(const Pole& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d
 }
 
 /// One sweep from `origin`, downsampled at `leaf_m` in the world frame (first point of each voxel kept).
-Points SimulateSweep(const Street& street, const Eigen::Vector3d& origin, double yaw, Rng& rng, double leaf_m) {
+Points SimulateSweep(const Street& street, const Eigen::Vector3d& origin, double yaw, Rng& rng,
+                     double leaf_m) {
   std::vector<const Box*> boxes;
   for (const Box& b : street.boxes) {
     const Eigen::Vector3d nearest = origin.cwiseMax(b.lo).cwiseMin(b.hi);
@@ -159,15 +164,17 @@ Points SimulateSweep(const Street& street, const Eigen::Vector3d& origin, double
 
 struct Data {
   Street street;
-  std::vector<Points> frames;         // downsampled sweeps, world frame
+  std::vector<Points> frames;  // downsampled sweeps, world frame
   std::vector<Eigen::Vector3d> origins;
-  std::size_t build_frames = 0;       // frames inserted to reach the target map size
-  std::unique_ptr<LocalMap> map;      // after build_frames
+  std::size_t build_frames = 0;   // frames inserted to reach the target map size
+  std::unique_ptr<LocalMap> map;  // after build_frames
   Points map_points;
-  Points queries;                     // frame build_frames under a small pose error
+  Points queries;  // frame build_frames under a small pose error
 };
 
-Eigen::Vector3d Origin(int frame) { return {kSpeedMps / kScanRateHz * frame, 0.3 * std::sin(0.05 * frame), 0.0}; }
+Eigen::Vector3d Origin(int frame) {
+  return {kSpeedMps / kScanRateHz * frame, 0.3 * std::sin(0.05 * frame), 0.0};
+}
 
 std::unique_ptr<Data> MakeData(std::size_t target_points, int extra_frames) {
   auto data = std::make_unique<Data>();
@@ -176,7 +183,8 @@ std::unique_ptr<Data> MakeData(std::size_t target_points, int extra_frames) {
   data->map = std::make_unique<LocalMap>(LocalMapParams{});
   for (int f = 0;; ++f) {
     data->origins.push_back(Origin(f));
-    data->frames.push_back(SimulateSweep(data->street, data->origins.back(), 0.02 * std::sin(0.1 * f), rng, kFrameLeafM));
+    data->frames.push_back(
+        SimulateSweep(data->street, data->origins.back(), 0.02 * std::sin(0.1 * f), rng, kFrameLeafM));
     if (data->build_frames == 0) {
       data->map->Insert(data->frames.back());
       data->map->RemoveFar(data->origins.back());
@@ -191,7 +199,8 @@ std::unique_ptr<Data> MakeData(std::size_t target_points, int extra_frames) {
   const Eigen::Isometry3d error = Eigen::Translation3d(0.04, -0.03, 0.01) *
                                   Eigen::AngleAxisd(0.3 * std::numbers::pi / 180.0, Eigen::Vector3d::UnitZ());
   const Eigen::Vector3d o = data->origins[data->build_frames];
-  for (const Eigen::Vector3d& p : data->frames[data->build_frames]) data->queries.push_back(o + error * (p - o));
+  for (const Eigen::Vector3d& p : data->frames[data->build_frames])
+    data->queries.push_back(o + error * (p - o));
   return data;
 }
 
@@ -263,7 +272,8 @@ void BM_LocalMapKnn5(benchmark::State& state, const Data* d) {
   std::vector<double> d2;
   for (auto _ : state) {
     int found = 0;
-    for (const Eigen::Vector3d& q : d->queries) found += d->map->KNearest(q, 5, params.max_neighbour_distance_m, out, &d2);
+    for (const Eigen::Vector3d& q : d->queries)
+      found += d->map->KNearest(q, 5, params.max_neighbour_distance_m, out, &d2);
     benchmark::DoNotOptimize(found);
   }
   SetCounters(state, *d);
@@ -277,33 +287,6 @@ void BM_Open3DKnn5(benchmark::State& state, const Data* d) {
   for (auto _ : state) {
     int found = 0;
     for (const Eigen::Vector3d& q : d->queries) found += tree.SearchKNN(q, 5, indices, d2);
-    benchmark::DoNotOptimize(found);
-  }
-  SetCounters(state, *d);
-}
-
-void BM_LocalMapKnn5MortonOrder(benchmark::State& state, const Data* d) {
-  const LocalMapParams params;
-  const std::vector<std::size_t> order = d->map->SpatialOrder(d->queries);
-  std::vector<Eigen::Vector3d> out;
-  std::vector<double> d2;
-  for (auto _ : state) {
-    int found = 0;
-    for (std::size_t i : order) found += d->map->KNearest(d->queries[i], 5, params.max_neighbour_distance_m, out, &d2);
-    benchmark::DoNotOptimize(found);
-  }
-  SetCounters(state, *d);
-}
-
-void BM_Open3DKnn5MortonOrder(benchmark::State& state, const Data* d) {
-  const Eigen::MatrixXd matrix = AsMatrix(d->map_points);
-  const open3d::geometry::KDTreeFlann tree(matrix);
-  const std::vector<std::size_t> order = d->map->SpatialOrder(d->queries);
-  std::vector<int> indices;
-  std::vector<double> d2;
-  for (auto _ : state) {
-    int found = 0;
-    for (std::size_t i : order) found += tree.SearchKNN(d->queries[i], 5, indices, d2);
     benchmark::DoNotOptimize(found);
   }
   SetCounters(state, *d);
@@ -349,7 +332,8 @@ int main(int argc, char** argv) {
     return benchmark::RegisterBenchmark(name, fn, data.get())
         ->Unit(benchmark::kMillisecond)
         ->Repetitions(5)
-        ->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); })
+        ->ComputeStatistics(
+            "min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); })
         ->ReportAggregatesOnly(true);
   };
   add("LocalMap/BuildFromFrames", BM_LocalMapBuildFromFrames);
@@ -358,8 +342,6 @@ int main(int argc, char** argv) {
   add("Open3D/KdTreeBuild500k", BM_Open3DKdTreeBuild);
   add("LocalMap/Knn5", BM_LocalMapKnn5);
   add("Open3D/Knn5", BM_Open3DKnn5);
-  add("LocalMap/Knn5MortonOrder", BM_LocalMapKnn5MortonOrder);
-  add("Open3D/Knn5MortonOrder", BM_Open3DKnn5MortonOrder);
   add("LocalMap/FitPlane", BM_LocalMapFitPlane);
   add("LocalMap/FitPlanesBatch", BM_LocalMapFitPlanesBatch);
   add("LocalMap/PlaneAt", BM_LocalMapPlaneAt);

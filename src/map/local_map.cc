@@ -86,7 +86,8 @@ Eigen::Vector3f LocalMap::StoredOffset(const Eigen::Vector3d& p_world, const Eig
   // Rounding to float may land a point just below the upper face on it; pull it back inside, so every
   // stored point lies in its own voxel (VoxelIndexOf(Points()[i]) is the voxel holding it).
   for (int a = 0; a < 3; ++a) {
-    while (VoxelIndexOf(centre + offset.cast<double>())[a] != voxel[a]) offset[a] = std::nextafter(offset[a], 0.0f);
+    while (VoxelIndexOf(centre + offset.cast<double>())[a] != voxel[a])
+      offset[a] = std::nextafter(offset[a], 0.0f);
   }
   return offset;
 }

@@ -92,7 +92,8 @@ inline double AxisGap(int offset, double local, double voxel_size) {
 
 // Squared distance from the query to the voxel `offset` voxels away from its own.
 inline double LowerBound2(const Eigen::Vector3i& offset, const Eigen::Vector3d& local, double voxel_size) {
-  const double gx = AxisGap(offset.x(), local.x(), voxel_size), gy = AxisGap(offset.y(), local.y(), voxel_size),
+  const double gx = AxisGap(offset.x(), local.x(), voxel_size),
+               gy = AxisGap(offset.y(), local.y(), voxel_size),
                gz = AxisGap(offset.z(), local.z(), voxel_size);
   return gx * gx + gy * gy + gz * gz;
 }
@@ -110,7 +111,9 @@ class LocalMap::Ring1 {
   };
 
   Ring1(const LocalMap& map, const Eigen::Vector3i& centre)
-      : map_(map), centre_(centre), first_block_(VoxelBlockIndex::BlockOf(centre - Eigen::Vector3i::Ones())) {}
+      : map_(map),
+        centre_(centre),
+        first_block_(VoxelBlockIndex::BlockOf(centre - Eigen::Vector3i::Ones())) {}
 
   std::uint32_t Find(const Eigen::Vector3i& voxel) {
     const Eigen::Vector3i block = VoxelBlockIndex::BlockOf(voxel);
@@ -218,12 +221,14 @@ void LocalMap::ScanAllVoxels(const Eigen::Vector3d& query_world, Neighbours& bes
     const Eigen::Vector3d lo = voxel.cast<double>() * v;
     const Eigen::Vector3d gap =
         (lo - query_world).cwiseMax(query_world - lo - Eigen::Vector3d::Constant(v)).cwiseMax(0.0);
-    if (best.MayContain(gap.squaredNorm())) ScanVoxel(static_cast<std::uint32_t>(slot), voxel, query_world, best);
+    if (best.MayContain(gap.squaredNorm()))
+      ScanVoxel(static_cast<std::uint32_t>(slot), voxel, query_world, best);
   }
 }
 
 int LocalMap::Search(const Eigen::Vector3d& query_world, double max_distance_m, Neighbours& best) const {
-  if (best.Capacity() == 0 || num_points_ == 0 || !query_world.allFinite() || !(max_distance_m >= 0.0)) return 0;
+  if (best.Capacity() == 0 || num_points_ == 0 || !query_world.allFinite() || !(max_distance_m >= 0.0))
+    return 0;
   const double v = params_.voxel_size_m;
   const Eigen::Vector3i centre = VoxelIndexOf(query_world);
   if (!VoxelBlockIndex::InRange(centre - Eigen::Vector3i::Ones()) ||
@@ -237,7 +242,8 @@ int LocalMap::Search(const Eigen::Vector3d& query_world, double max_distance_m, 
   const double border = std::max(0.0, std::min(local.minCoeff(), v - local.maxCoeff()));
   const auto done = [&](int ring) {
     const double covered = ring * v + border;
-    return covered > max_distance_m || (best.Full() && best[best.Size() - 1].squared_distance <= covered * covered);
+    return covered > max_distance_m ||
+           (best.Full() && best[best.Size() - 1].squared_distance <= covered * covered);
   };
   Ring1 ring1(*this, centre);
   const std::uint32_t own = ring1.Find(centre);
@@ -289,7 +295,8 @@ int LocalMap::SortedResult(const Eigen::Vector3d& query_world, double max_distan
   if (squared_distances != nullptr) squared_distances->resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     out[static_cast<std::size_t>(i)] = items[i].point;
-    if (squared_distances != nullptr) (*squared_distances)[static_cast<std::size_t>(i)] = items[i].squared_distance;
+    if (squared_distances != nullptr)
+      (*squared_distances)[static_cast<std::size_t>(i)] = items[i].squared_distance;
   }
   return n;
 }
@@ -334,44 +341,15 @@ PlaneFit LocalMap::FitPlane(const Eigen::Vector3d& query_world, double plane_thr
   return fit;
 }
 
-std::vector<std::size_t> LocalMap::SpatialOrder(const std::vector<Eigen::Vector3d>& points_world) const {
-  // Morton code of each point's voxel (21 bits per axis, interleaved): nearby points become neighbours in
-  // the order, so consecutive queries reuse the voxels and blocks already in cache.
-  const auto spread = [](std::uint64_t x) {
-    x &= 0x1fffff;
-    x = (x | x << 32) & 0x1f00000000ffffULL;
-    x = (x | x << 16) & 0x1f0000ff0000ffULL;
-    x = (x | x << 8) & 0x100f00f00f00f00fULL;
-    x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-    x = (x | x << 2) & 0x1249249249249249ULL;
-    return x;
-  };
-  std::vector<std::pair<std::uint64_t, std::size_t>> coded(points_world.size());
-  for (std::size_t i = 0; i < points_world.size(); ++i) {
-    std::uint64_t code = 0;
-    if (points_world[i].allFinite()) {
-      const Eigen::Vector3i v = VoxelIndexOf(points_world[i]).cwiseMax(VoxelHashIndex::kMinCoordinate)
-                                    .cwiseMin(VoxelHashIndex::kMaxCoordinate);
-      const auto u = [](int c) { return static_cast<std::uint64_t>(c - VoxelHashIndex::kMinCoordinate); };
-      code = spread(u(v.x())) | spread(u(v.y())) << 1 | spread(u(v.z())) << 2;
-    }
-    coded[i] = {code, i};
-  }
-  std::sort(coded.begin(), coded.end());  // (code, index): a total order, so the same every run
-  std::vector<std::size_t> order(coded.size());
-  for (std::size_t i = 0; i < coded.size(); ++i) order[i] = coded[i].second;
-  return order;
-}
-
 std::vector<PlaneFit> LocalMap::FitPlanes(const std::vector<Eigen::Vector3d>& queries_world,
                                           double plane_threshold_m) const {
-  // Each fit depends only on its query, so the visiting order and the threads change speed, not results.
-  const std::vector<std::size_t> order = SpatialOrder(queries_world);
+  // Each fit depends only on its query, so the threads change speed, not results. (Visiting the queries
+  // in Morton order instead of scan order was measured in bench_map and gained nothing.)
   std::vector<PlaneFit> fits(queries_world.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 256),
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, queries_world.size(), 256),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t i = r.begin(); i < r.end(); ++i) {
-                        fits[order[i]] = FitPlane(queries_world[order[i]], plane_threshold_m);
+                        fits[i] = FitPlane(queries_world[i], plane_threshold_m);
                       }
                     });
   return fits;

@@ -8,7 +8,9 @@ namespace {
 constexpr std::size_t kInitialCapacity = 1024;  // a power of two
 }  // namespace
 
-VoxelHashIndex::VoxelHashIndex() { Clear(); }
+VoxelHashIndex::VoxelHashIndex() {
+  Clear();
+}
 
 void VoxelHashIndex::Clear() {
   entries_.assign(kInitialCapacity, Entry{});

@@ -28,7 +28,7 @@ pgff_cli_test(NAME version COMMAND --version CODE 0 REGEX "pgff 0\\.1\\.0")
 pgff_cli_test(NAME help_lists_subcommands COMMAND --help CODE 0
   REGEX "run" "simulate" "eval")
 pgff_cli_test(NAME no_subcommand_is_an_error CODE 2 REGEX "subcommand")
-pgff_cli_test(NAME run_not_built COMMAND run input.bag CODE 2 REGEX "pgff run: not built yet")
+pgff_cli_test(NAME run_missing_input COMMAND run /nonexistent/input.bag CODE 2 REGEX "input.bag")
 pgff_cli_test(NAME config_dump_preset COMMAND config dump --preset hdl64 CODE 0
   REGEX "lidar_model: \"hdl64\"" "num_rings: 64")
 pgff_cli_test(NAME config_dump_unknown_preset COMMAND config dump --preset nope CODE 2

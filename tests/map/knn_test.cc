@@ -27,7 +27,8 @@ class KnnOracleTest : public testing::Test {
     ASSERT_GT(points_.size(), 0u);
   }
   void Check(const Eigen::Vector3d& query) {
-    for (const KnnCase& c : kCases) ExpectKnnMatchesBruteForce(*map_, points_, set_, query, c.k, c.max_distance_m);
+    for (const KnnCase& c : kCases)
+      ExpectKnnMatchesBruteForce(*map_, points_, set_, query, c.k, c.max_distance_m);
   }
 
   std::optional<LocalMap> map_;
@@ -39,16 +40,19 @@ TEST_F(KnnOracleTest, RandomCloudMatchesBruteForce) {
   Rng rng(11);
   const Eigen::Vector3d lo(-6, -6, -2), hi(6, 6, 2);
   Build(UniformCloud(rng, 20000, lo, hi));
-  for (int i = 0; i < 300; ++i) Check(UniformIn(rng, lo - Eigen::Vector3d::Constant(1), hi + Eigen::Vector3d::Constant(1)));
+  for (int i = 0; i < 300; ++i)
+    Check(UniformIn(rng, lo - Eigen::Vector3d::Constant(1), hi + Eigen::Vector3d::Constant(1)));
 }
 
 TEST_F(KnnOracleTest, StructuredCloudMatchesBruteForce) {
   // A street corner: ground, two walls and dense clutter, queries on and off the surfaces.
   Rng rng(12);
-  std::vector<Eigen::Vector3d> cloud = PlaneCloud(rng, 15000, Eigen::Vector3d::UnitZ(), 1.8, {0, 0, 0}, 8.0, 0.01);
+  std::vector<Eigen::Vector3d> cloud =
+      PlaneCloud(rng, 15000, Eigen::Vector3d::UnitZ(), 1.8, {0, 0, 0}, 8.0, 0.01);
   const std::vector<Eigen::Vector3d> wall1 =
       PlaneCloud(rng, 6000, Eigen::Vector3d(1, 0.3, 0).normalized(), -6.0, {6, 0, 0}, 4.0, 0.0);
-  const std::vector<Eigen::Vector3d> wall2 = PlaneCloud(rng, 6000, Eigen::Vector3d::UnitY(), 5.0, {0, -5, 0}, 4.0, 0.02);
+  const std::vector<Eigen::Vector3d> wall2 =
+      PlaneCloud(rng, 6000, Eigen::Vector3d::UnitY(), 5.0, {0, -5, 0}, 4.0, 0.02);
   const std::vector<Eigen::Vector3d> clutter = ClusterCloud(rng, 30, 200, 0.15, {-6, -4, -1.8}, {5, 4, 1});
   for (const auto* part : {&wall1, &wall2, &clutter}) cloud.insert(cloud.end(), part->begin(), part->end());
   Build(cloud);
@@ -92,8 +96,9 @@ TEST_F(KnnOracleTest, SparseCloudSearchesOuterRings) {
 }
 
 TEST_F(KnnOracleTest, KLargerThanAvailableReturnsAllWithinRadius) {
-  const std::vector<Eigen::Vector3d> cloud = {{0.1, 0.1, 0.1}, {0.9, 0.2, 0.1}, {-1.4, 0.3, 0.2}, {2.6, -1.1, 0.0},
-                                              {0.2, 3.7, -0.5}, {-5.0, -5.0, 5.0}, {12.0, 0.0, 0.0}};
+  const std::vector<Eigen::Vector3d> cloud = {{0.1, 0.1, 0.1},  {0.9, 0.2, 0.1},  {-1.4, 0.3, 0.2},
+                                              {2.6, -1.1, 0.0}, {0.2, 3.7, -0.5}, {-5.0, -5.0, 5.0},
+                                              {12.0, 0.0, 0.0}};
   Build(cloud);
   std::vector<Eigen::Vector3d> out;
   std::vector<double> d2;
@@ -101,7 +106,8 @@ TEST_F(KnnOracleTest, KLargerThanAvailableReturnsAllWithinRadius) {
   EXPECT_NEAR(d2.back(), 144.0, 1e-9);
   EXPECT_EQ(map_->KNearest({0, 0, 0}, 100, 2.0, out, &d2), 3);  // |(-1.4, .3, .2)| = 1.45 < 2 < |(2.6,..)|
   EXPECT_EQ(map_->KNearest({0, 0, 0}, 100, std::numeric_limits<double>::infinity(), out), 7);
-  for (const Eigen::Vector3d& q : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(30, 30, 30), Eigen::Vector3d(-3, 1, 2)}) {
+  for (const Eigen::Vector3d& q :
+       {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(30, 30, 30), Eigen::Vector3d(-3, 1, 2)}) {
     for (int k : {3, 7, 8, 100}) {
       for (double r : {0.5, 3.0, 50.0}) ExpectKnnMatchesBruteForce(*map_, points_, set_, q, k, r);
     }

@@ -1,4 +1,6 @@
 // LocalMap storage: density bound, RemoveFar, per-voxel statistics, determinism.
+#include "pgff/map/local_map.h"
+
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -8,7 +10,6 @@
 #include <set>
 
 #include "map_test_util.h"
-#include "pgff/map/local_map.h"
 
 namespace pgff::test {
 namespace {
@@ -18,7 +19,8 @@ TEST(LocalMapInsert, DensityBoundHolds) {
   LocalMapParams params;
   LocalMap map(params);
   std::size_t inserted = 0;
-  for (int round = 0; round < 5; ++round) inserted += map.Insert(UniformCloud(rng, 40000, {-3, -3, -1}, {3, 3, 1}));
+  for (int round = 0; round < 5; ++round)
+    inserted += map.Insert(UniformCloud(rng, 40000, {-3, -3, -1}, {3, 3, 1}));
   const std::vector<Eigen::Vector3d> points = map.Points();
   EXPECT_EQ(map.NumPoints(), inserted);
   EXPECT_EQ(points.size(), inserted);
@@ -43,12 +45,14 @@ TEST(LocalMapInsert, DropRules) {
   params.min_point_spacing_m = 0.1;
   LocalMap map(params);
   EXPECT_EQ(map.Insert({{0.05, 0.05, 0.05}}), 1u);
-  EXPECT_EQ(map.Insert({{0.05, 0.05, 0.05}}), 0u);   // duplicate
-  EXPECT_EQ(map.Insert({{0.14, 0.05, 0.05}}), 0u);   // 0.09 m away
-  EXPECT_EQ(map.Insert({{0.16, 0.05, 0.05}}), 1u);   // 0.11 m away
-  EXPECT_EQ(map.Insert({{0.55, 0.05, 0.05}}), 1u);   // 0.39 m away but in the next voxel: no spacing test across
-  EXPECT_EQ(map.Insert({{0.47, 0.05, 0.05}}), 1u);   // 0.08 m from the point in the next voxel: kept
-  EXPECT_EQ(map.Insert({{0.05, 0.4, 0.05}, {0.4, 0.4, 0.4}, {0.05, 0.05, 0.45}}), 1u);  // voxel full after one
+  EXPECT_EQ(map.Insert({{0.05, 0.05, 0.05}}), 0u);  // duplicate
+  EXPECT_EQ(map.Insert({{0.14, 0.05, 0.05}}), 0u);  // 0.09 m away
+  EXPECT_EQ(map.Insert({{0.16, 0.05, 0.05}}), 1u);  // 0.11 m away
+  EXPECT_EQ(map.Insert({{0.55, 0.05, 0.05}}),
+            1u);  // 0.39 m away but in the next voxel: no spacing test across
+  EXPECT_EQ(map.Insert({{0.47, 0.05, 0.05}}), 1u);  // 0.08 m from the point in the next voxel: kept
+  EXPECT_EQ(map.Insert({{0.05, 0.4, 0.05}, {0.4, 0.4, 0.4}, {0.05, 0.05, 0.45}}),
+            1u);  // voxel full after one
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(map.Insert({{nan, 0, 0}, {0, std::numeric_limits<double>::infinity(), 0}, {1e9, 0, 0}}), 0u);
   EXPECT_EQ(map.NumPoints(), 5u);
@@ -145,9 +149,10 @@ TEST(LocalMapStatistics, EqualRecomputationAfterInsertsAndRemovals) {
   LocalMap map(params);
   Eigen::Vector3d sensor(0, 0, 0);
   for (int frame = 0; frame < 6; ++frame) {
-    std::vector<Eigen::Vector3d> cloud = PlaneCloud(rng, 4000, Eigen::Vector3d::UnitZ(), 1.8, sensor, 14.0, 0.02);
-    const std::vector<Eigen::Vector3d> clutter =
-        ClusterCloud(rng, 10, 150, 0.3, sensor - Eigen::Vector3d(10, 10, 1), sensor + Eigen::Vector3d(10, 10, 2));
+    std::vector<Eigen::Vector3d> cloud =
+        PlaneCloud(rng, 4000, Eigen::Vector3d::UnitZ(), 1.8, sensor, 14.0, 0.02);
+    const std::vector<Eigen::Vector3d> clutter = ClusterCloud(
+        rng, 10, 150, 0.3, sensor - Eigen::Vector3d(10, 10, 1), sensor + Eigen::Vector3d(10, 10, 2));
     cloud.insert(cloud.end(), clutter.begin(), clutter.end());
     map.Insert(cloud);
     ExpectStatisticsMatchRecomputation(map);
@@ -163,8 +168,8 @@ std::vector<std::vector<Eigen::Vector3d>> SyntheticFrames(std::uint64_t seed) {
   for (int f = 0; f < 5; ++f) {
     const Eigen::Vector3d at(3.0 * f, 0, 0);
     std::vector<Eigen::Vector3d> frame = PlaneCloud(rng, 6000, Eigen::Vector3d::UnitZ(), 1.8, at, 15.0, 0.02);
-    const std::vector<Eigen::Vector3d> blobs = ClusterCloud(rng, 20, 200, 0.4, at - Eigen::Vector3d(12, 12, 1),
-                                                            at + Eigen::Vector3d(12, 12, 3));
+    const std::vector<Eigen::Vector3d> blobs =
+        ClusterCloud(rng, 20, 200, 0.4, at - Eigen::Vector3d(12, 12, 1), at + Eigen::Vector3d(12, 12, 3));
     frame.insert(frame.end(), blobs.begin(), blobs.end());
     frames.push_back(frame);
   }
@@ -198,8 +203,9 @@ MapFingerprint RunSequence(int threads) {
     map.KNearest(q, 5, 2.24, out);
     fp.neighbours.insert(fp.neighbours.end(), out.begin(), out.end());
     if (const auto plane = map.PlaneAt(q)) {
-      fp.plane_values.insert(fp.plane_values.end(), {plane->planarity, plane->thickness_m, plane->normal_world.x(),
-                                                     plane->normal_world.y(), plane->normal_world.z()});
+      fp.plane_values.insert(fp.plane_values.end(),
+                             {plane->planarity, plane->thickness_m, plane->normal_world.x(),
+                              plane->normal_world.y(), plane->normal_world.z()});
     }
   }
   for (const PlaneFit& fit : map.FitPlanes(queries, 0.1)) {

@@ -25,7 +25,8 @@ inline Eigen::Vector3d UniformIn(Rng& rng, const Eigen::Vector3d& lo, const Eige
   return {rng.Uniform(lo.x(), hi.x()), rng.Uniform(lo.y(), hi.y()), rng.Uniform(lo.z(), hi.z())};
 }
 
-inline std::vector<Eigen::Vector3d> UniformCloud(Rng& rng, int n, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+inline std::vector<Eigen::Vector3d> UniformCloud(Rng& rng, int n, const Eigen::Vector3d& lo,
+                                                 const Eigen::Vector3d& hi) {
   std::vector<Eigen::Vector3d> points;
   for (int i = 0; i < n; ++i) points.push_back(UniformIn(rng, lo, hi));
   return points;
@@ -72,21 +73,25 @@ inline std::vector<BruteNeighbour> BruteForceKnn(const std::vector<Eigen::Vector
     const double d2 = (p - query).squaredNorm();
     if (d2 <= max_distance_m * max_distance_m) all.push_back({d2, p});
   }
-  std::stable_sort(all.begin(), all.end(),
-                   [](const BruteNeighbour& a, const BruteNeighbour& b) { return a.squared_distance < b.squared_distance; });
+  std::stable_sort(all.begin(), all.end(), [](const BruteNeighbour& a, const BruteNeighbour& b) {
+    return a.squared_distance < b.squared_distance;
+  });
   if (static_cast<int>(all.size()) > k) all.resize(static_cast<std::size_t>(k));
   return all;
 }
 
 using PointKey = std::tuple<double, double, double>;
-inline PointKey KeyOf(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+inline PointKey KeyOf(const Eigen::Vector3d& p) {
+  return {p.x(), p.y(), p.z()};
+}
 
 /// Checks one query against the oracle over map_points (= map.Points()): same count, same sorted
 /// distances, every returned point a map point at the distance reported.
 inline void ExpectKnnMatchesBruteForce(const LocalMap& map, const std::vector<Eigen::Vector3d>& map_points,
                                        const std::map<PointKey, int>& point_set, const Eigen::Vector3d& query,
                                        int k, double max_distance_m) {
-  SCOPED_TRACE(testing::Message() << "query (" << query.transpose() << ") k=" << k << " max=" << max_distance_m);
+  SCOPED_TRACE(testing::Message() << "query (" << query.transpose() << ") k=" << k
+                                  << " max=" << max_distance_m);
   std::vector<Eigen::Vector3d> out;
   std::vector<double> d2;
   const int n = map.KNearest(query, k, max_distance_m, out, &d2);

@@ -121,7 +121,8 @@ TEST(FitPlane, RejectsNeighboursFromTwoParallelPlanes) {
     for (int v = 0; v < 3; ++v) {
       const double a = 2.0 * std::numbers::pi * v / 3.0 + 0.3 * cell;
       cloud.push_back(q + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), -0.3));
-      cloud.push_back(q + Eigen::Vector3d(r * std::cos(a + std::numbers::pi / 3), r * std::sin(a + std::numbers::pi / 3), 0.3));
+      cloud.push_back(q + Eigen::Vector3d(r * std::cos(a + std::numbers::pi / 3),
+                                          r * std::sin(a + std::numbers::pi / 3), 0.3));
     }
   }
   map.Insert(cloud);
@@ -157,8 +158,8 @@ TEST(FitPlane, BatchEqualsSequential) {
   Rng rng(34);
   LocalMap map(LocalMapParams{});
   map.Insert(PlaneCloud(rng, 20000, kNormal, kOffset, kC0, 3.0, 0.02));
-  const std::vector<Eigen::Vector3d> queries = UniformCloud(rng, 3000, kC0 - Eigen::Vector3d::Constant(3),
-                                                            kC0 + Eigen::Vector3d::Constant(3));
+  const std::vector<Eigen::Vector3d> queries =
+      UniformCloud(rng, 3000, kC0 - Eigen::Vector3d::Constant(3), kC0 + Eigen::Vector3d::Constant(3));
   const std::vector<PlaneFit> batch = map.FitPlanes(queries, 0.1);
   ASSERT_EQ(batch.size(), queries.size());
   int valid = 0;

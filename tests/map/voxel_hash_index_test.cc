@@ -1,11 +1,12 @@
 // VoxelHashIndex against std::unordered_map under random inserts and erases (backward-shift deletion and
 // growth are where an open-addressing table breaks).
+#include "pgff/map/voxel_hash_index.h"
+
 #include <gtest/gtest.h>
 
 #include <unordered_map>
 
 #include "pgff/common/rng.h"
-#include "pgff/map/voxel_hash_index.h"
 
 namespace pgff::test {
 namespace {
@@ -16,7 +17,8 @@ TEST(VoxelHashIndex, MatchesUnorderedMapUnderRandomInsertsAndErases) {
   std::unordered_map<std::uint64_t, std::uint32_t> oracle;
   // A small coordinate range forces long probe runs, collisions and erases inside runs.
   const auto random_key = [&] {
-    const Eigen::Vector3i v(static_cast<int>(rng.UniformIndex(40)) - 20, static_cast<int>(rng.UniformIndex(40)) - 20,
+    const Eigen::Vector3i v(static_cast<int>(rng.UniformIndex(40)) - 20,
+                            static_cast<int>(rng.UniformIndex(40)) - 20,
                             static_cast<int>(rng.UniformIndex(8)) - 4);
     return VoxelHashIndex::Key(v);
   };

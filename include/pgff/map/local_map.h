@@ -34,13 +34,16 @@ struct PlaneFit {
 /// The plane statistics of one voxel, from the covariance of its points (eigenvalues l1 >= l2 >= l3).
 struct VoxelPlane {
   Eigen::Vector3d mean_world = Eigen::Vector3d::Zero();
-  Eigen::Vector3d normal_world = Eigen::Vector3d::UnitZ();  ///< eigenvector of l3; sign: largest |component| > 0
-  double planarity = 0.0;    ///< (l2 - l3) / l1, in [0, 1]
-  double thickness_m = 0.0;  ///< sqrt(l3): RMS distance of the voxel's points to the plane
+  Eigen::Vector3d normal_world =
+      Eigen::Vector3d::UnitZ();  ///< eigenvector of l3; sign: largest |component| > 0
+  double planarity = 0.0;        ///< (l2 - l3) / l1, in [0, 1]
+  double thickness_m = 0.0;      ///< sqrt(l3): RMS distance of the voxel's points to the plane
   int num_points = 0;
 
   /// Signed distance of p to the plane through mean_world (m).
-  double SignedDistance(const Eigen::Vector3d& p_world) const { return normal_world.dot(p_world - mean_world); }
+  double SignedDistance(const Eigen::Vector3d& p_world) const {
+    return normal_world.dot(p_world - mean_world);
+  }
 };
 
 /// The raw statistics behind a VoxelPlane: mean and (population, 1/n) covariance of the voxel's points.
@@ -71,8 +74,8 @@ class LocalMap {
   /// hold a closer point (27 voxels when the k-th neighbour is nearer than the query's voxel border plus one
   /// voxel; more rings up to max_distance_m otherwise). Distances are ranked in float relative to each
   /// voxel's centre and returned in double. Returns the count; out (and squared_distances) are replaced.
-  int KNearest(const Eigen::Vector3d& query_world, int k, double max_distance_m, std::vector<Eigen::Vector3d>& out,
-               std::vector<double>* squared_distances = nullptr) const;
+  int KNearest(const Eigen::Vector3d& query_world, int k, double max_distance_m,
+               std::vector<Eigen::Vector3d>& out, std::vector<double>* squared_distances = nullptr) const;
 
   /// FAST-LIO2's plane (esti_plane) from the params' knn nearest neighbours: least squares A n' = -1 over
   /// the neighbours, n = n' / |n'|, offset = 1 / |n'|. Valid when knn neighbours lie within
@@ -80,13 +83,9 @@ class LocalMap {
   /// solved in world coordinates, so a plane through the world origin (offset ~ 0) cannot be fitted.
   PlaneFit FitPlane(const Eigen::Vector3d& query_world, double plane_threshold_m) const;
 
-  /// FitPlane for every query, in parallel (TBB) and in SpatialOrder for cache reuse; out[i] equals
-  /// FitPlane(queries[i]) whatever the threads.
-  std::vector<PlaneFit> FitPlanes(const std::vector<Eigen::Vector3d>& queries_world, double plane_threshold_m) const;
-
-  /// A permutation of the points that visits them voxel by voxel along a Morton (Z-order) curve, ties by
-  /// index. Querying in this order instead of scan order saves cache misses (bench_map: LocalMap/*Morton*).
-  std::vector<std::size_t> SpatialOrder(const std::vector<Eigen::Vector3d>& points_world) const;
+  /// FitPlane for every query, in parallel (TBB); out[i] equals FitPlane(queries[i]) whatever the threads.
+  std::vector<PlaneFit> FitPlanes(const std::vector<Eigen::Vector3d>& queries_world,
+                                  double plane_threshold_m) const;
 
   /// O(1): the plane of the voxel containing p, or nullopt when that voxel is empty or has < 3 points.
   /// Planarity is not checked: the caller decides what is planar enough.
@@ -114,13 +113,13 @@ class LocalMap {
   // Per slot, statistics only: the search touches voxel_of_slot_, counts_ and the point block.
   struct Voxel {
     bool plane_dirty = false;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();          // of the stored offsets from the centre
-    Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();    // of offset * offset^T
-    VoxelPlane plane;                                       // valid when the count is >= 3
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();        // of the stored offsets from the centre
+    Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();  // of offset * offset^T
+    VoxelPlane plane;                                     // valid when the count is >= 3
   };
   struct Neighbour {
-    float squared_distance;          // ranking value, float relative to the voxel centre
-    Eigen::Vector3d point_world;     // the stored point
+    float squared_distance;       // ranking value, float relative to the voxel centre
+    Eigen::Vector3d point_world;  // the stored point
   };
   class Neighbours;  // bounded sorted list of the best candidates (local_map_search.cc)
   class Ring1;       // the 26 voxels around a query's own (local_map_search.cc)
@@ -131,7 +130,9 @@ class LocalMap {
   bool TryInsertPoint(const Eigen::Vector3d& p_world, std::vector<std::uint32_t>& touched);
   void UpdatePlane(std::uint32_t slot);
   /// The slot's points as x, y, z float offsets from its voxel centre, point after point.
-  const float* Offsets(std::uint32_t slot) const { return offsets_.data() + std::size_t{slot} * block_floats_; }
+  const float* Offsets(std::uint32_t slot) const {
+    return offsets_.data() + std::size_t{slot} * block_floats_;
+  }
   float* Offsets(std::uint32_t slot) { return offsets_.data() + std::size_t{slot} * block_floats_; }
   Eigen::Vector3d PointOf(std::uint32_t slot, std::uint32_t point) const;
 

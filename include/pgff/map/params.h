@@ -6,13 +6,14 @@
 namespace pgff {
 
 struct LocalMapParams {
-  double voxel_size_m = 0.5;           ///< map insertion resolution (FAST-LIO2 filter_size_map)
-  int max_points_per_voxel = 20;       ///< density bound
+  double voxel_size_m = 0.5;      ///< map insertion resolution (FAST-LIO2 filter_size_map)
+  int max_points_per_voxel = 20;  ///< density bound
   /// A new point closer than this to a point already in its voxel is dropped (KISS-ICP's rule; its value
-  /// sqrt(voxel^2 / max_points) is 0.11 m for the defaults above). 0 keeps every point until the voxel is full.
+  /// sqrt(voxel^2 / max_points) is 0.11 m for the defaults above). 0 keeps every point until the voxel is
+  /// full.
   double min_point_spacing_m = 0.1;
-  double extent_m = 100.0;             ///< points farther than this from the sensor are removed
-  int knn = 5;                         ///< neighbours for the plane fit (FAST-LIO2 NUM_MATCH_POINTS)
+  double extent_m = 100.0;                 ///< points farther than this from the sensor are removed
+  int knn = 5;                             ///< neighbours for the plane fit (FAST-LIO2 NUM_MATCH_POINTS)
   double max_neighbour_distance_m = 2.24;  ///< farthest neighbour accepted for a plane (sqrt(5 m^2))
 
   ValidationErrors Validate() const;
@@ -21,7 +22,8 @@ struct LocalMapParams {
   void VisitFields(V&& v) {
     v("voxel_size_m", voxel_size_m, "m", "map voxel size");
     v("max_points_per_voxel", max_points_per_voxel, "points", "points kept per voxel");
-    v("min_point_spacing_m", min_point_spacing_m, "m", "a new point this close to one in its voxel is dropped");
+    v("min_point_spacing_m", min_point_spacing_m, "m",
+      "a new point this close to one in its voxel is dropped");
     v("extent_m", extent_m, "m", "local map radius around the sensor");
     v("knn", knn, "points", "neighbours for the point-to-plane fit");
     v("max_neighbour_distance_m", max_neighbour_distance_m, "m", "farthest neighbour accepted");

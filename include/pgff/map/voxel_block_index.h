@@ -53,9 +53,9 @@ class VoxelBlockIndex {
   void Clear();
 
  private:
-  VoxelHashIndex blocks_;                 // block coordinates -> block number
-  std::vector<std::uint32_t> cells_;      // kCellsPerBlock per block number
-  std::vector<std::uint16_t> occupied_;   // voxels per block number
+  VoxelHashIndex blocks_;                // block coordinates -> block number
+  std::vector<std::uint32_t> cells_;     // kCellsPerBlock per block number
+  std::vector<std::uint16_t> occupied_;  // voxels per block number
   std::vector<std::uint32_t> free_blocks_;
   std::size_t size_ = 0;
 };

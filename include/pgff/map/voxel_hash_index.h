@@ -36,8 +36,6 @@ class VoxelHashIndex {
       if (e.key == key) return e.value;
     }
   }
-  /// Hints the CPU to fetch key's home bucket (a batch of lookups then overlaps its cache misses).
-  void Prefetch(std::uint64_t key) const { __builtin_prefetch(&entries_[Home(key)]); }
   /// Stores key -> value; key must not be present and value must not be kNotFound.
   void Insert(std::uint64_t key, std::uint32_t value);
   /// Removes key; returns whether it was present.
