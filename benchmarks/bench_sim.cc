@@ -208,7 +208,7 @@ BENCHMARK(BM_CastRays_Open3d)
 class EmbreeScene {
  public:
   explicit EmbreeScene(const pgff::sim::TriangleMesh& mesh) {
-    device_ = rtcNewDevice("threads=1");
+    device_ = rtcNewDevice(nullptr);  // "threads=1" would cap all of the process's TBB at one thread
     scene_ = rtcNewScene(device_);
     RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
@@ -223,7 +223,7 @@ class EmbreeScene {
     rtcCommitGeometry(g);
     rtcAttachGeometry(scene_, g);
     rtcReleaseGeometry(g);
-    rtcCommitScene(scene_);
+    tbb::task_arena(1).execute([this] { rtcCommitScene(scene_); });  // the same BVH as RayCaster's
   }
   ~EmbreeScene() {
     rtcReleaseScene(scene_);

@@ -24,7 +24,7 @@ ValidationErrors LidarSimParams::Validate() const {
 
 namespace {
 
-constexpr int kMaxRings = 256;  // beams of one firing cast together (the sensors here have up to 64)
+constexpr int kMaxRings = 256;  // beam directions of one firing on the stack (the sensors here have up to 64)
 
 double AzimuthRad(const LidarModel& model, int ring, int firing) {
   const double offset_deg = model.azimuth_offset_deg.empty() ? 0.0 : model.azimuth_offset_deg[ring];
@@ -101,22 +101,20 @@ double DetectionProbability(const LidarModel& model, const LidarSimParams& param
   return (1.0 - params.dropout_base) * qs / (1.0 + qs);
 }
 
-// Casts all rings of one firing from the LiDAR pose at the firing time (together: they share the origin).
+// Casts all rings of one firing from the LiDAR pose at the firing time. One rtcIntersect1 per ray: Embree's
+// packet kernels (rtcIntersect16 on a firing's beams, 1.2x faster) resolve rays through triangle edges a
+// little differently, about one ray in millions, and would change the output (bench_sim.cc).
 void SimulateFiring(const RayCaster& caster, const World& world, const LidarModel& model,
                     const LidarSimParams& params, const BeamAngles& beams,
                     const Eigen::Isometry3f& T_world_lidar, int firing, Rng& rng, Return* out) {
   const Eigen::Vector3f origin = T_world_lidar.translation();
-  Eigen::Vector3f dirs_lidar[kMaxRings], dirs_world[kMaxRings];
-  RayHit hits[kMaxRings];
+  Eigen::Vector3f dirs_lidar[kMaxRings];
   beams.Firing(firing, dirs_lidar);
-  for (int ring = 0; ring < model.NumRings(); ++ring)
-    dirs_world[ring] = T_world_lidar.linear() * dirs_lidar[ring];
-  caster.CastFan(origin, dirs_world, model.NumRings(), static_cast<float>(model.min_range_m),
-                 static_cast<float>(model.max_range_m), hits);
   for (int ring = 0; ring < model.NumRings(); ++ring) {
     const Eigen::Vector3f& dir_lidar = dirs_lidar[ring];
-    const Eigen::Vector3f& dir_world = dirs_world[ring];
-    const RayHit& hit = hits[ring];
+    const Eigen::Vector3f dir_world = T_world_lidar.linear() * dir_lidar;
+    const RayHit hit = caster.CastOne(origin, dir_world, static_cast<float>(model.min_range_m),
+                                      static_cast<float>(model.max_range_m));
     Return& r = out[ring];
     if (!hit.hit) continue;
     const float cos_incidence = std::abs(hit.normal_world.dot(dir_world));

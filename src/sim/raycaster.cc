@@ -2,8 +2,8 @@
 
 #include <embree3/rtcore.h>
 #include <fmt/format.h>
+#include <tbb/task_arena.h>
 
-#include <algorithm>
 #include <cstring>
 
 #include "pgff/common/error.h"
@@ -33,6 +33,12 @@ RTCGeometry MakeTriangleGeometry(RTCDevice device, const TriangleMesh& mesh) {
   return geometry;
 }
 
+// Builds the scene's BVH on the calling thread alone: the build, and so the hit chosen among equally near
+// triangles, cannot depend on how many threads are about. (Embree's TBB tasks run in the caller's arena.)
+void CommitScene(RTCScene scene) {
+  tbb::task_arena(1).execute([scene] { rtcCommitScene(scene); });
+}
+
 }  // namespace
 
 struct RayCaster::Impl {
@@ -46,7 +52,10 @@ struct RayCaster::Impl {
   // Material of each static triangle is world.mesh.triangle_material; objects take their mesh's.
 
   explicit Impl(const World& w) : world(w) {
-    device = rtcNewDevice("threads=1");  // we parallelise over rays ourselves (deterministic order)
+    // No "threads=1" here: with TBB tasking Embree turns a thread count into a process-wide
+    // tbb::global_control, which left the simulator's own ray-casting arena a single thread. BVH builds
+    // run single-threaded anyway (CommitScene), so the scene and every hit stay what they were.
+    device = rtcNewDevice(nullptr);
     if (device == nullptr) throw RuntimeError("Embree: cannot create a device");
     rtcSetDeviceErrorFunction(device, ThrowOnDeviceError, nullptr);
     static_scene = rtcNewScene(device);
@@ -55,7 +64,7 @@ struct RayCaster::Impl {
       rtcAttachGeometry(static_scene, g);
       rtcReleaseGeometry(g);
     }
-    rtcCommitScene(static_scene);
+    CommitScene(static_scene);
     dynamic_scene = rtcNewScene(device);
     rtcSetSceneFlags(dynamic_scene, RTC_SCENE_FLAG_DYNAMIC);
     for (const DynamicObject& object : world.dynamic_objects) {
@@ -63,7 +72,7 @@ struct RayCaster::Impl {
       RTCGeometry g = MakeTriangleGeometry(device, object.mesh_object);
       rtcAttachGeometry(scene, g);
       rtcReleaseGeometry(g);
-      rtcCommitScene(scene);
+      CommitScene(scene);
       object_scenes.push_back(scene);
       RTCGeometry instance = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
       rtcSetGeometryInstancedScene(instance, scene);
@@ -100,7 +109,7 @@ void RayCaster::SetTime(double t_s) {
     rtcSetGeometryTransform(impl_->instances[i], 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, T.data());
     rtcCommitGeometry(impl_->instances[i]);
   }
-  rtcCommitScene(impl_->dynamic_scene);
+  CommitScene(impl_->dynamic_scene);
 }
 
 namespace {
@@ -137,57 +146,13 @@ void RayCaster::Cast(const std::vector<Eigen::Vector3f>& origins_world,
   }
 }
 
-namespace {
-
-// The hit as callers see it: unit normal facing the ray.
-RayHit FinishHit(unsigned geom_id, float tfar, const Eigen::Vector3f& normal, int material, bool dynamic,
-                 const Eigen::Vector3f& dir) {
-  RayHit out;
-  out.dynamic = dynamic;
-  if (geom_id == RTC_INVALID_GEOMETRY_ID) return out;
-  out.hit = true;
-  out.range_m = tfar;
-  out.material = material;
-  Eigen::Vector3f n = normal;
-  n.normalize();
-  if (n.dot(dir) > 0) n = -n;
-  out.normal_world = n;
-  return out;
-}
-
-constexpr int kPacket = 16;
-
-// Rays i in [0, n) of a packet from one origin; the lanes beyond n are inactive.
-void MakePacket(const Eigen::Vector3f& origin, const Eigen::Vector3f* dirs, int n, float tnear,
-                const float* tfar, RTCRayHit16& rh, int* valid) {
-  for (int j = 0; j < kPacket; ++j) {
-    const int i = std::min(j, n - 1);
-    valid[j] = j < n ? -1 : 0;
-    rh.ray.org_x[j] = origin.x();
-    rh.ray.org_y[j] = origin.y();
-    rh.ray.org_z[j] = origin.z();
-    rh.ray.dir_x[j] = dirs[i].x();
-    rh.ray.dir_y[j] = dirs[i].y();
-    rh.ray.dir_z[j] = dirs[i].z();
-    rh.ray.tnear[j] = tnear;
-    rh.ray.tfar[j] = tfar[i];
-    rh.ray.time[j] = 0.f;
-    rh.ray.mask[j] = 0xFFFFFFFFu;
-    rh.ray.id[j] = 0;
-    rh.ray.flags[j] = 0;
-    rh.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
-  }
-}
-
-}  // namespace
-
 RayHit RayCaster::CastOne(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float min_range_m,
                           float max_range_m) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh = MakeRay(origin, dir, min_range_m, max_range_m);
   rtcIntersect1(impl_->static_scene, &context, &rh);
+  RayHit out;
   int material = -1;
   if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID) material = impl_->world.mesh.triangle_material[rh.hit.primID];
   if (!impl_->instances.empty()) {
@@ -200,51 +165,22 @@ RayHit RayCaster::CastOne(const Eigen::Vector3f& origin, const Eigen::Vector3f& 
       // Embree reports the geometric normal of instance hits in the object frame.
       const Eigen::Vector3f n_world =
           impl_->R_world_object[object] * Eigen::Vector3f(dyn.hit.Ng_x, dyn.hit.Ng_y, dyn.hit.Ng_z);
-      return FinishHit(dyn.hit.geomID, dyn.ray.tfar, n_world, material, true, dir);
+      rh = dyn;
+      rh.hit.Ng_x = n_world.x();
+      rh.hit.Ng_y = n_world.y();
+      rh.hit.Ng_z = n_world.z();
+      out.dynamic = true;
     }
   }
-  return FinishHit(rh.hit.geomID, rh.ray.tfar, Eigen::Vector3f(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z),
-                   material, false, dir);
-}
-
-void RayCaster::CastFan(const Eigen::Vector3f& origin, const Eigen::Vector3f* dirs, int count,
-                        float min_range_m, float max_range_m, RayHit* hits) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  float far[kPacket];
-  std::fill(far, far + kPacket, max_range_m);
-  for (int first = 0; first < count; first += kPacket) {
-    const int n = std::min(kPacket, count - first);
-    const Eigen::Vector3f* d = dirs + first;
-    alignas(64) int valid[kPacket];
-    alignas(64) RTCRayHit16 rh;
-    MakePacket(origin, d, n, min_range_m, far, rh, valid);
-    rtcIntersect16(valid, impl_->static_scene, &context, &rh);
-    for (int j = 0; j < n; ++j) {
-      const int material = rh.hit.geomID[j] != RTC_INVALID_GEOMETRY_ID
-                               ? impl_->world.mesh.triangle_material[rh.hit.primID[j]]
-                               : -1;
-      hits[first + j] =
-          FinishHit(rh.hit.geomID[j], rh.ray.tfar[j],
-                    Eigen::Vector3f(rh.hit.Ng_x[j], rh.hit.Ng_y[j], rh.hit.Ng_z[j]), material, false, d[j]);
-    }
-    if (impl_->instances.empty()) continue;
-    // The dynamic scene up to each ray's static hit, as CastOne searches it.
-    alignas(64) int dyn_valid[kPacket];
-    alignas(64) RTCRayHit16 dyn;
-    MakePacket(origin, d, n, min_range_m, rh.ray.tfar, dyn, dyn_valid);
-    rtcIntersect16(dyn_valid, impl_->dynamic_scene, &context, &dyn);
-    for (int j = 0; j < n; ++j) {
-      if (dyn.hit.geomID[j] == RTC_INVALID_GEOMETRY_ID) continue;
-      const unsigned object = dyn.hit.instID[0][j];
-      const int material =
-          impl_->world.dynamic_objects[object].mesh_object.triangle_material[dyn.hit.primID[j]];
-      const Eigen::Vector3f n_world =
-          impl_->R_world_object[object] * Eigen::Vector3f(dyn.hit.Ng_x[j], dyn.hit.Ng_y[j], dyn.hit.Ng_z[j]);
-      hits[first + j] = FinishHit(dyn.hit.geomID[j], dyn.ray.tfar[j], n_world, material, true, d[j]);
-    }
-  }
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return out;
+  out.hit = true;
+  out.range_m = rh.ray.tfar;
+  out.material = material;
+  Eigen::Vector3f n(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+  n.normalize();
+  if (n.dot(dir) > 0) n = -n;
+  out.normal_world = n;
+  return out;
 }
 
 }  // namespace pgff::sim

@@ -43,7 +43,10 @@ class ExportRoundTripTest : public ::testing::Test {
     options.export_nclt = true;
     summary_ = WriteSimulation(simulator, *dir_, options);
   }
-  static void TearDownTestSuite() { delete dir_; }
+  static void TearDownTestSuite() {
+    std::filesystem::remove_all(*dir_);
+    delete dir_;
+  }
 
   static Sources Open() {
     return {OpenSequence(*dir_), OpenSequence(*dir_ / "kitti"), OpenSequence(*dir_ / "nclt")};

@@ -53,7 +53,7 @@ TEST(RealDataTest, NcltScanDecodesUnsignedInsideTheSensorRange) {
   EXPECT_GT(max_coordinate, 63.835);
 }
 
-TEST(RealDataTest, DISABLED_NcltScanLoadsAsASequenceFlippedToZUp) {
+TEST(RealDataTest, NcltScanLoadsAsASequenceFlippedToZUp) {
   PGFF_REQUIRE_SHARED_DATA(path, kNcltScan);
   const fs::path dir = test::MakeTempDir("real_nclt") / "2012-01-15";
   fs::create_directories(dir / "velodyne_sync");

@@ -8,7 +8,6 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
-#include "pgff/common/rng.h"
 #include "pgff/sim/raycaster.h"
 #include "shared_data.h"
 
@@ -151,37 +150,6 @@ TEST(RayCasterTest, MovingObjectsAreCastAtTheirPoseAtTheGivenTime) {
   hit = caster.CastOne(origin, dir, 0.1f, 100.f);
   EXPECT_FALSE(hit.dynamic);
   EXPECT_NEAR(hit.range_m, 10.0f, 1e-3);
-}
-
-// The simulator casts a firing's beams together (CastFan, packets of 16); that must not change a single hit.
-TEST(RayCasterTest, CastFanGivesExactlyWhatCastOneGives) {
-  World world = MakeRoomWorld();
-  AddRoom(world.mesh, Eigen::Vector3f(2, -1, -1.5f), Eigen::Vector3f(3, 1, 0.5f), 1);  // a box inside the room
-  DynamicObject walker;
-  AddRoom(walker.mesh_object, Eigen::Vector3f(-0.25f, -0.25f, 0), Eigen::Vector3f(0.25f, 0.25f, 1.8f), 1);
-  walker.path_world = {{-4, -3, -1.5}, {-4, 3, -1.5}};
-  world.dynamic_objects.push_back(walker);
-  RayCaster caster(world);
-  Rng rng(9);
-  int dynamic_hits = 0;
-  for (int trial = 0; trial < 20; ++trial) {
-    caster.SetTime(0.5 * trial);
-    const Eigen::Vector3f origin(rng.Uniform(-8, 8), rng.Uniform(-4, 4), rng.Uniform(-1, 1));
-    std::vector<Eigen::Vector3f> dirs(37);  // not a multiple of the packet size
-    for (Eigen::Vector3f& d : dirs) d = rng.GaussianVector(3).cast<float>().normalized();
-    std::vector<RayHit> fan(dirs.size());
-    caster.CastFan(origin, dirs.data(), static_cast<int>(dirs.size()), 0.3f, 15.f, fan.data());
-    for (std::size_t i = 0; i < dirs.size(); ++i) {
-      const RayHit one = caster.CastOne(origin, dirs[i], 0.3f, 15.f);
-      ASSERT_EQ(fan[i].hit, one.hit) << trial << " " << i;
-      EXPECT_EQ(fan[i].range_m, one.range_m);
-      EXPECT_EQ(fan[i].normal_world, one.normal_world);
-      EXPECT_EQ(fan[i].material, one.material);
-      EXPECT_EQ(fan[i].dynamic, one.dynamic);
-      dynamic_hits += one.dynamic;
-    }
-  }
-  EXPECT_GT(dynamic_hits, 0);
 }
 
 TEST(LidarSimTest, NoiseFreePointsLieOnTheMeshAtTheirCapturePose) {

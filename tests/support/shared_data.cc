@@ -2,6 +2,9 @@
 
 #include <cstdlib>
 #include <random>
+#include <string>
+
+#include <unistd.h>
 
 namespace pgff::test {
 
@@ -16,6 +19,8 @@ std::filesystem::path MakeTempDir(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string leaf = "pgff_test_" + name;
   if (info != nullptr) leaf += std::string("_") + info->test_suite_name() + "_" + info->name();
+  // ctest runs each test in its own process, several at once: the pid keeps suites' shared dirs apart.
+  leaf += "_" + std::to_string(::getpid());
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / leaf;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);

@@ -40,12 +40,6 @@ class RayCaster {
   RayHit CastOne(const Eigen::Vector3f& origin_world, const Eigen::Vector3f& dir_world, float min_range_m,
                  float max_range_m) const;
 
-  /// count rays from one origin (the beams of a LiDAR firing) into hits[0, count): ray by ray what CastOne
-  /// gives, cast in coherent packets of 16 (rtcIntersect16), which Embree traverses about 1.7 times faster.
-  /// Thread-safe like Cast.
-  void CastFan(const Eigen::Vector3f& origin_world, const Eigen::Vector3f* dirs_world, int count,
-               float min_range_m, float max_range_m, RayHit* hits) const;
-
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
