@@ -33,6 +33,7 @@ find_package(Open3D REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(data_loaders)
+add_subdirectory(render)
 add_subdirectory(src/cli ${CMAKE_BINARY_DIR}/cli)
 
 if(PGFF_BUILD_TESTS)

@@ -54,3 +54,8 @@ pgff_add_test(NAME test_odometry_e2e SOURCES odometry/lio_test.cc DEPS pgff::odo
   LABELS e2e)
 
 pgff_add_test(NAME test_features SOURCES features/pgff_weighting_test.cc DEPS pgff::features)
+
+# --- render (issue 8): run with DISPLAY unset; OSMesa needs no display ---
+pgff_add_test(NAME test_render
+  SOURCES render/renderer_test.cc render/colormap_test.cc
+  DEPS pgff::render)

@@ -1,0 +1,10 @@
+# Headless figure rendering (issue 8): OSMesa offscreen GL, cairo composition, figure recipes, the report.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PGFF_OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(PGFF_CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+pgff_add_module(NAME render
+  SOURCES src/image.cc src/colormap.cc src/camera.cc src/gl_renderer.cc
+  DEPS pgff::common pgff::eval Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE_DEPS PkgConfig::PGFF_OSMESA PkgConfig::PGFF_CAIRO fmt::fmt)
+target_include_directories(pgff_render PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
