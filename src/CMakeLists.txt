@@ -19,7 +19,10 @@ pgff_add_module(NAME odometry
   SOURCES odometry/params.cc odometry/gnc.cc odometry/iekf.cc odometry/lio.cc odometry/preprocess.cc
   DEPS pgff::common pgff::lie pgff::imu pgff::map pgff::features)
 pgff_add_module(NAME loop SOURCES loop/params.cc DEPS pgff::common)
-pgff_add_module(NAME graph SOURCES graph/params.cc DEPS pgff::common)
+pgff_add_module(NAME graph
+  SOURCES graph/params.cc graph/keyframe_selector.cc graph/keyframe_scan.cc graph/information.cc
+          graph/pose_graph.cc graph/frame_correction.cc
+  DEPS pgff::common pgff::lie PRIVATE_DEPS Ceres::ceres)
 pgff_add_module(NAME mapping SOURCES mapping/params.cc DEPS pgff::common)
 
 # App layer (DESIGN.md 1.1): config loading with the embedded sensor presets, progress reporting.

@@ -55,6 +55,14 @@ pgff_add_test(NAME test_odometry_e2e SOURCES odometry/lio_test.cc DEPS pgff::odo
 
 pgff_add_test(NAME test_features SOURCES features/pgff_weighting_test.cc DEPS pgff::features)
 
+# --- graph and mapping modules ---
+pgff_add_test(NAME test_graph
+  SOURCES graph/pose_graph_test.cc graph/information_test.cc graph/keyframes_test.cc
+          graph/frame_correction_test.cc
+  DEPS pgff::graph Ceres::ceres)
+# White-box: the Ceres residual functor is private to the module.
+target_include_directories(test_graph PRIVATE ${PROJECT_SOURCE_DIR}/src/graph)
+
 # --- render (issue 8): run with DISPLAY unset; OSMesa needs no display ---
 pgff_add_test(NAME test_render
   SOURCES render/renderer_test.cc render/colormap_test.cc

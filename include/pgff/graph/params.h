@@ -24,8 +24,25 @@ struct KeyframeParams {
 
 struct PoseGraphParams {
   std::string loop_loss = "cauchy";  ///< cauchy | huber | none: robust loss on loop edges
-  double loop_loss_scale = 1.0;      ///< scale of the robust loss (in whitened residual units)
+  /// Scale of the robust loss in whitened residual units (sigmas of the loop edge's own information).
+  /// 5, not 1: with a single loop against a chain of odometry edges, Cauchy at 1 sigma makes opening a
+  /// correct loop cheaper (its cost grows only as log) than the odometry strain of closing it; at 5 a
+  /// correct loop keeps full weight up to a few sigma while a wrong one (tens to hundreds of sigma) is
+  /// still turned down (tests/graph/pose_graph_test.cc shows both).
+  double loop_loss_scale = 5.0;
   int max_iterations = 100;          ///< Ceres iterations per optimisation
+  /// Graduated non-convexity of the loop loss: solve with scale * factor^(steps-1), ..., * factor, * 1,
+  /// each warm-started. A correct loop after long drift starts many sigmas off (its own information knows
+  /// nothing of the drift) and a robust loss at the final scale would discard it; at the large scales it
+  /// acts quadratically and closes, then the loss tightens and only edges that stay inconsistent with the
+  /// odometry are turned down (Yang et al., "Graduated Non-Convexity for Robust Spatial Perception", 2020).
+  int loss_continuation_steps = 4;
+  double loss_continuation_factor = 10.0;
+  int num_threads = 1;               ///< Ceres threads; 1 keeps Optimize deterministic
+  /// Floor of the odometry edge covariance (information.h): about the odometry's drift over one keyframe
+  /// distance (1 % of 1 m) and 0.1 deg, so no odometry edge is stiffer than that.
+  double odometry_min_sigma_m = 0.01;
+  double odometry_min_sigma_deg = 0.1;
 
   ValidationErrors Validate() const;
 
@@ -34,6 +51,11 @@ struct PoseGraphParams {
     v("loop_loss", loop_loss, "", "cauchy|huber|none: robust loss of loop edges");
     v("loop_loss_scale", loop_loss_scale, "", "robust loss scale");
     v("max_iterations", max_iterations, "", "Ceres iterations per optimisation");
+    v("loss_continuation_steps", loss_continuation_steps, "", "GNC stages of the loop loss (1: none)");
+    v("loss_continuation_factor", loss_continuation_factor, "", "loop loss scale ratio between GNC stages");
+    v("num_threads", num_threads, "", "Ceres threads (1: deterministic)");
+    v("odometry_min_sigma_m", odometry_min_sigma_m, "m", "floor of the odometry edge translation sigma");
+    v("odometry_min_sigma_deg", odometry_min_sigma_deg, "deg", "floor of the odometry edge rotation sigma");
   }
 };
 

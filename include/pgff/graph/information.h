@@ -1,0 +1,32 @@
+// Information matrices of pose-graph edges, in the tangent order xi = [rho; phi] with right perturbation
+// (lie/se3.h): T = T_hat * Exp(xi).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "pgff/graph/params.h"
+#include "pgff/lie/se3.h"
+
+namespace pgff {
+
+/// Converts the filter's pose block to the graph's tangent order. cov_rot_pos is the 6x6 block of the
+/// IEKF covariance over [kRot, kPos] (imu/state_layout.h: R = R_hat Exp(dtheta) in the body frame,
+/// p = p_hat + dp in the world frame). To first order T_hat Exp([rho; phi]) has R = R_hat Exp(phi),
+/// p = p_hat + R_hat rho, so phi = dtheta, rho = R_world_body^T dp.
+lie::Matrix6d PoseCovarianceFromFilter(const lie::Matrix6d& cov_rot_pos, const Eigen::Matrix3d& R_world_body);
+
+/// Information (inverse covariance) of an odometry edge from a 6x6 covariance in [rho; phi] order.
+///
+/// The covariance is symmetrised and floored so that it dominates diag(s_t^2 I3, s_r^2 I3), with
+/// s_t = params.odometry_min_sigma_m and s_r = params.odometry_min_sigma_deg: in the scaled coordinates
+/// D^-1 Sigma D^-1 (D = diag of the floor sigmas) every eigenvalue below 1 is raised to 1. The information
+/// is therefore always SPD and bounded by diag(1/s^2). Why a floor: the IEKF's posterior covariance
+/// measures how well one scan is registered to the local map, not the drift between keyframes, and can be
+/// near singular along well-constrained directions; an edge that stiff would leave loop closures nothing
+/// to correct. A non-finite covariance is a bug upstream (checked).
+lie::Matrix6d OdometryInformation(const lie::Matrix6d& covariance_xi, const PoseGraphParams& params);
+
+/// diag(1/sigma_m^2 I3, 1/sigma_rad^2 I3): an isotropic edge information (loop edges, tests).
+lie::Matrix6d IsotropicInformation(double sigma_translation_m, double sigma_rotation_rad);
+
+}  // namespace pgff
