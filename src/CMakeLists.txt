@@ -23,7 +23,10 @@ pgff_add_module(NAME graph
   SOURCES graph/params.cc graph/keyframe_selector.cc graph/keyframe_scan.cc graph/information.cc
           graph/pose_graph.cc graph/frame_correction.cc
   DEPS pgff::common pgff::lie PRIVATE_DEPS Ceres::ceres)
-pgff_add_module(NAME mapping SOURCES mapping/params.cc DEPS pgff::common)
+pgff_add_module(NAME mapping
+  SOURCES mapping/params.cc mapping/attributed_cloud.cc mapping/voxel_accumulator.cc mapping/global_map.cc
+          mapping/ply_writer.cc mapping/ply_reader.cc
+  DEPS pgff::common pgff::lie pgff::graph)
 
 # App layer (DESIGN.md 1.1): config loading with the embedded sensor presets, progress reporting.
 set(PGFF_PRESET_FILES

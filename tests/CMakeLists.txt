@@ -62,6 +62,10 @@ pgff_add_test(NAME test_graph
   DEPS pgff::graph Ceres::ceres)
 # White-box: the Ceres residual functor is private to the module.
 target_include_directories(test_graph PRIVATE ${PROJECT_SOURCE_DIR}/src/graph)
+# Open3D only here: it proves that other tools read our map.ply with its attributes.
+pgff_add_test(NAME test_mapping
+  SOURCES mapping/global_map_test.cc mapping/ply_io_test.cc
+  DEPS pgff::mapping Open3D::Open3D)
 
 # --- render (issue 8): run with DISPLAY unset; OSMesa needs no display ---
 pgff_add_test(NAME test_render

@@ -1,0 +1,134 @@
+#include "pgff/mapping/ply_io.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <open3d/t/geometry/PointCloud.h>
+#include <open3d/t/io/PointCloudIO.h>
+
+#include "pgff/common/error.h"
+#include "shared_data.h"
+
+namespace pgff {
+namespace {
+
+AttributedCloud SampleCloud() {
+  AttributedCloud cloud;
+  const std::vector<std::string> names = {"intensity", "time", "weight", "surprise", "consensus"};
+  for (const std::string& n : names) cloud.attributes.push_back(PointAttribute{n, {}});
+  for (int i = 0; i < 1000; ++i) {
+    cloud.points.emplace_back(0.1f * i, -0.37f * i, 1e3f + 0.001f * i);
+    for (std::size_t a = 0; a < names.size(); ++a) {
+      cloud.attributes[a].values.push_back(static_cast<float>(i) * 0.25f + static_cast<float>(a));
+    }
+  }
+  cloud.attributes[2].values[7] = std::numeric_limits<float>::quiet_NaN();  // "weight unknown"
+  return cloud;
+}
+
+TEST(Ply, RoundTripKeepsPointsAndAttributesExactly) {
+  const auto dir = test::MakeTempDir("ply_roundtrip");
+  const std::string path = (dir / "map.ply").string();
+  const AttributedCloud cloud = SampleCloud();
+  WritePly(path, cloud);
+  const AttributedCloud back = ReadPly(path);
+  ASSERT_EQ(back.Size(), cloud.Size());
+  ASSERT_EQ(back.attributes.size(), cloud.attributes.size());
+  for (std::size_t i = 0; i < cloud.Size(); ++i) ASSERT_EQ(back.points[i], cloud.points[i]) << i;
+  for (std::size_t a = 0; a < cloud.attributes.size(); ++a) {
+    EXPECT_EQ(back.attributes[a].name, cloud.attributes[a].name);
+    for (std::size_t i = 0; i < cloud.Size(); ++i) {
+      const float x = cloud.attributes[a].values[i], y = back.attributes[a].values[i];
+      ASSERT_TRUE(x == y || (std::isnan(x) && std::isnan(y))) << cloud.attributes[a].name << " " << i;
+    }
+  }
+  // 15 + ... header plus exactly 8 floats per point.
+  EXPECT_GT(std::filesystem::file_size(path), cloud.Size() * 8 * sizeof(float));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Ply, Open3dReadsOurFileWithItsAttributes) {
+  const auto dir = test::MakeTempDir("ply_open3d");
+  const std::string path = (dir / "map.ply").string();
+  const AttributedCloud cloud = SampleCloud();
+  WritePly(path, cloud);
+  open3d::t::geometry::PointCloud pcd;
+  ASSERT_TRUE(open3d::t::io::ReadPointCloud(path, pcd));
+  const auto positions = pcd.GetPointPositions().To(open3d::core::Float32).Contiguous();
+  ASSERT_EQ(positions.GetShape(0), static_cast<int64_t>(cloud.Size()));
+  const float* p = positions.GetDataPtr<float>();
+  for (std::size_t i = 0; i < cloud.Size(); i += 97) {
+    EXPECT_EQ(p[3 * i + 0], cloud.points[i].x());
+    EXPECT_EQ(p[3 * i + 2], cloud.points[i].z());
+  }
+  for (const char* name : {"intensity", "weight", "time", "surprise", "consensus"}) {
+    ASSERT_TRUE(pcd.HasPointAttr(name)) << name;
+    const auto values = pcd.GetPointAttr(name).To(open3d::core::Float32).Contiguous();
+    ASSERT_EQ(values.NumElements(), static_cast<int64_t>(cloud.Size())) << name;
+    EXPECT_EQ(values.GetDataPtr<float>()[500], (*cloud.Find(name))[500]) << name;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Ply, ReadsOtherScalarTypesAndSkipsLeadingElements) {
+  const auto dir = test::MakeTempDir("ply_types");
+  const std::string path = (dir / "typed.ply").string();
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << "ply\nformat binary_little_endian 1.0\ncomment foreign\nelement camera 1\nproperty int id\n"
+           "element vertex 2\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\n"
+           "property int label\nend_header\n";
+    const std::int32_t camera = 42;
+    out.write(reinterpret_cast<const char*>(&camera), 4);
+    for (int i = 0; i < 2; ++i) {
+      const double xyz[3] = {1.5 + i, -2.0, 3.25};
+      out.write(reinterpret_cast<const char*>(xyz), sizeof(xyz));
+      const std::uint8_t red = static_cast<std::uint8_t>(200 + i);
+      out.write(reinterpret_cast<const char*>(&red), 1);
+      const std::int32_t label = -7 * i;
+      out.write(reinterpret_cast<const char*>(&label), 4);
+    }
+  }
+  const AttributedCloud cloud = ReadPly(path);
+  ASSERT_EQ(cloud.Size(), 2u);
+  EXPECT_EQ(cloud.points[1], Eigen::Vector3f(2.5f, -2.0f, 3.25f));
+  EXPECT_EQ((*cloud.Find("red"))[1], 201.f);
+  EXPECT_EQ((*cloud.Find("label"))[1], -7.f);
+  std::filesystem::remove_all(dir);
+}
+
+void ExpectInputError(const std::string& path, const std::string& expected_fragment) {
+  try {
+    ReadPly(path);
+    ADD_FAILURE() << "no error for " << path;
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find(expected_fragment), std::string::npos) << what;
+  }
+}
+
+TEST(Ply, BadFilesGiveInputErrorsNamingFileAndExpectation) {
+  const auto dir = test::MakeTempDir("ply_bad");
+  const auto write = [&](const std::string& name, const std::string& text) {
+    const std::string path = (dir / name).string();
+    std::ofstream(path, std::ios::binary) << text;
+    return path;
+  };
+  ExpectInputError((dir / "missing.ply").string(), "cannot open");
+  ExpectInputError(write("text.ply", "hello\n"), "expected the first line 'ply'");
+  ExpectInputError(write("ascii.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n"),
+                   "expected binary_little_endian");
+  ExpectInputError(write("noz.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 0\nproperty float x\n"
+                                    "property float y\nend_header\n"),
+                   "without x, y and z");
+  ExpectInputError(write("short.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                                      "property float y\nproperty float z\nend_header\n0123456789"),
+                   "truncated PLY: expected 3 vertices");
+  ExpectInputError(write("noend.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"), "end_header");
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace pgff
