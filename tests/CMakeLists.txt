@@ -69,5 +69,7 @@ pgff_add_test(NAME test_mapping
 
 # --- render (issue 8): run with DISPLAY unset; OSMesa needs no display ---
 pgff_add_test(NAME test_render
-  SOURCES render/renderer_test.cc render/colormap_test.cc
-  DEPS pgff::render)
+  SOURCES render/renderer_test.cc render/colormap_test.cc render/ply_test.cc render/figures_test.cc
+          render/synthetic_results.cc
+  DEPS pgff::render pgff::eval fmt::fmt)
+# --- end render ---

@@ -1,0 +1,152 @@
+// Trajectory figure: top view of the estimate (and compared runs) against ground truth, loop edges of
+// committed hypotheses, the map as a grey background when there is one, optional colour by error.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "figure_common.h"
+#include "pgff/eval/metrics.h"
+
+namespace pgff::render::detail {
+
+namespace {
+
+struct Series {
+  std::string label;
+  std::vector<Eigen::Vector3f> points;
+  Rgba8 color;
+  bool dashed = false;
+};
+
+std::vector<Eigen::Vector3f> Transform(const std::vector<Eigen::Vector3f>& points, const eval::Sim3Transform& t) {
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(points.size());
+  for (const Eigen::Vector3f& p : points) out.push_back((t * p.cast<double>()).cast<float>());
+  return out;
+}
+
+double Rmse(const std::vector<double>& errors) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (double e : errors) {
+    if (std::isfinite(e)) {
+      sum += e * e;
+      ++n;
+    }
+  }
+  return n ? std::sqrt(sum / n) : std::nan("");
+}
+
+}  // namespace
+
+FigureResult RenderTrajectory(const ResultsFolder& folder, const std::filesystem::path& out, const FigureOptions& o) {
+  const AlignedEstimate main = AlignToGroundTruth(folder.trajectory, folder.ground_truth);
+  const bool by_error = o.color_by == "error" && main.aligned;
+  std::vector<Series> series;
+  std::vector<std::string> caption_parts;
+  if (folder.ground_truth) series.push_back({"ground truth", Positions3f(*folder.ground_truth), kGroundTruthColor});
+  if (!folder.odometry.Empty() && o.compare.empty()) {
+    const AlignedEstimate odo = AlignToGroundTruth(folder.odometry, folder.ground_truth);
+    bool differs = folder.odometry.Size() != folder.trajectory.Size();
+    for (std::size_t i = 0; !differs && i < folder.odometry.Size(); ++i) {
+      differs = (folder.odometry.Position(i) - folder.trajectory.Position(i)).norm() > 1e-6;
+    }
+    if (differs) series.push_back({"odometry (before loop closure)", Positions3f(odo.trajectory), kOdometryColor, true});
+  }
+  const std::size_t main_index = series.size();
+  series.push_back({o.compare.empty() ? "estimate" : folder.name, Positions3f(main.trajectory), kEstimateColor});
+  for (std::size_t i = 0; i < o.compare.size(); ++i) {
+    const ResultsFolder other = LoadResultsFolder(o.compare[i], folder.ground_truth
+                                                                     ? std::optional(folder.ground_truth_path)
+                                                                     : std::nullopt);
+    const AlignedEstimate a = AlignToGroundTruth(other.trajectory, folder.ground_truth);
+    series.push_back({other.name, Positions3f(a.trajectory), SeriesColor(i + 1)});
+    if (a.aligned) caption_parts.push_back(fmt::format("{}: ATE RMSE {}", other.name, FormatMetres(Rmse(a.error_m))));
+  }
+  // Loop edges of committed hypotheses, between the two frames' positions.
+  std::vector<Eigen::Vector3f> loop_edges;
+  if (folder.loops) {
+    for (const LoopRecord& r : *folder.loops) {
+      if (r.status != "committed") continue;
+      const auto a = folder.FramePosition(r.query_frame), b = folder.FramePosition(r.match_frame);
+      if (!a || !b) continue;
+      loop_edges.push_back((main.transform * *a).cast<float>());
+      loop_edges.push_back((main.transform * *b).cast<float>());
+    }
+  }
+  PlyCloud map;
+  if (!folder.map_ply.empty()) {
+    map = Subsample(ReadPly(folder.map_ply), 400'000);
+    map.positions = Transform(map.positions, main.transform);
+  }
+
+  std::vector<const std::vector<Eigen::Vector3f>*> sets;
+  for (const Series& s : series) sets.push_back(&s.points);
+  const Bounds3 bounds = BoundsOfAll(sets);
+  const int width = 1300, height = 1100;
+  Canvas canvas(width, height, out);
+  std::string subtitle = fmt::format("{} poses, path {}", folder.trajectory.Size(),
+                                     FormatMetres(folder.trajectory.PathLengthM()));
+  if (main.aligned) subtitle += fmt::format(", ATE RMSE {} (SE(3)-aligned to ground truth)", FormatMetres(Rmse(main.error_m)));
+  const double top = canvas.Title("Trajectory, top view", subtitle);
+  const double right_margin = by_error ? 120 : 20;
+  const double pad = 0.04 * std::max(bounds.Size().x(), bounds.Size().y()) + 0.5;
+  PlotAxes axes(canvas, {20, top + 10, width - 40 - right_margin, height - top - 30},
+                {bounds.min.x() - pad, bounds.max.x() + pad}, {bounds.min.y() - pad, bounds.max.y() + pad}, "x [m]",
+                "y [m]");
+  axes.SetEqualAspect();
+  ValueRange error_range{0.0, 1.0};
+  if (by_error) {
+    std::vector<float> e(main.error_m.begin(), main.error_m.end());
+    error_range = PercentileRange(e, 0.0, 98.0);
+    error_range.min = 0.0;
+  }
+  DrawTopViewPanel(canvas, axes, o.supersample, [&](OffscreenRenderer& r) {
+    if (map.Size() > 0) r.DrawPoints(map.positions, {kMapColor}, 1.5f);
+    for (std::size_t i = 0; i < series.size(); ++i) {
+      const Series& s = series[i];
+      if (i == main_index && by_error) {
+        std::vector<float> e(main.error_m.begin(), main.error_m.end());
+        r.DrawPoints(s.points, ColorizeValues(e, Colormap::kTurbo, error_range), 4.0f);
+        continue;
+      }
+      r.DrawLineStrip(s.points, s.dashed ? WithAlpha(s.color, 200) : s.color, i == main_index ? 2.5f : 2.0f);
+    }
+    r.DrawLines(loop_edges, kLoopColor, 1.5f);
+    const auto& p = series[main_index].points;
+    if (!p.empty()) {
+      r.DrawMarkers({p.front()}, {44, 160, 44, 255}, 11.0f, MarkerShape::kDisc);
+      r.DrawMarkers({p.back()}, {214, 39, 40, 255}, 10.0f, MarkerShape::kSquare);
+    }
+  });
+  axes.DrawFrame(false);
+  std::vector<LegendEntry> legend;
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const Series& s = series[i];
+    legend.push_back({s.label + (i == main_index && by_error ? " (colour = error)" : ""), s.color,
+                      s.dashed ? LegendMark::kDashedLine : LegendMark::kLine});
+  }
+  if (!loop_edges.empty()) legend.push_back({fmt::format("loop edges ({})", loop_edges.size() / 2), kLoopColor});
+  if (map.Size() > 0) legend.push_back({"map", kMapColor, LegendMark::kBox});
+  legend.push_back({"start", {44, 160, 44, 255}, LegendMark::kDisc});
+  canvas.Legend(axes.data_rect().x + 10, axes.data_rect().y + 10, legend);
+  canvas.ScaleBar(axes.data_rect().x + 20, axes.data_rect().Bottom() - 16,
+                  (axes.x_range().max - axes.x_range().min) / axes.data_rect().w);
+  if (by_error) {
+    canvas.Colorbar({axes.data_rect().Right() + 20, axes.data_rect().y + 40, 22, axes.data_rect().h - 80},
+                    Colormap::kTurbo, error_range, "position error [m]");
+  }
+  canvas.Finish();
+
+  std::string caption = fmt::format("Top view of the estimated trajectory ({} poses, {} path)",
+                                    folder.trajectory.Size(), FormatMetres(folder.trajectory.PathLengthM()));
+  caption += main.aligned ? fmt::format(" against ground truth (black), SE(3)-aligned: ATE RMSE {}",
+                                        FormatMetres(Rmse(main.error_m)))
+                          : " (no ground truth found)";
+  if (by_error) caption += "; estimate coloured by position error";
+  if (folder.loops) caption += fmt::format("; {} committed loop edges in red", loop_edges.size() / 2);
+  for (const std::string& p : caption_parts) caption += "; " + p;
+  return {out, caption + "."};
+}
+
+}  // namespace pgff::render::detail
