@@ -18,7 +18,10 @@ pgff_add_module(NAME features
 pgff_add_module(NAME odometry
   SOURCES odometry/params.cc odometry/gnc.cc odometry/iekf.cc odometry/lio.cc odometry/preprocess.cc
   DEPS pgff::common pgff::lie pgff::imu pgff::map pgff::features)
-pgff_add_module(NAME loop SOURCES loop/params.cc DEPS pgff::common)
+pgff_add_module(NAME loop
+  SOURCES loop/params.cc loop/scan_context.cc loop/verification.cc loop/evidence.cc loop/hypothesis_manager.cc
+          loop/loop_closer.cc loop/loop_audit.cc
+  DEPS pgff::common pgff::lie PRIVATE_DEPS Open3D::Open3D)
 pgff_add_module(NAME graph
   SOURCES graph/params.cc graph/keyframe_selector.cc graph/keyframe_scan.cc graph/information.cc
           graph/pose_graph.cc graph/frame_correction.cc

@@ -73,3 +73,8 @@ pgff_add_test(NAME test_render
           render/synthetic_results.cc
   DEPS pgff::render pgff::eval fmt::fmt)
 # --- end render ---
+
+pgff_add_test(NAME test_loop
+  SOURCES loop/synthetic_scene.cc loop/scan_context_test.cc loop/hypothesis_manager_test.cc
+          loop/verification_test.cc loop/evidence_test.cc loop/loop_closer_test.cc
+  DEPS pgff::loop)

@@ -9,12 +9,15 @@
 namespace pgff {
 
 struct ScanContextParams {
-  int num_rings = 20;                ///< radial bins (Kim and Kim 2018)
-  int num_sectors = 60;              ///< azimuthal bins
-  double max_radius_m = 80.0;        ///< descriptor range
-  int num_candidates = 10;           ///< ring-key k-NN candidates checked per query
-  int exclude_recent_keyframes = 50; ///< keyframes too recent to be loop candidates
-  double tau_init = 0.7;             ///< Table 1: hypothesis creation threshold on similarity in [0, 1]
+  int num_rings = 20;                 ///< radial bins (Kim and Kim 2018)
+  int num_sectors = 60;               ///< azimuthal bins
+  double max_radius_m = 80.0;         ///< descriptor range
+  int num_candidates = 10;            ///< ring-key k-NN candidates checked per query
+  int exclude_recent_keyframes = 50;  ///< keyframes too recent to be loop candidates
+  double tau_init = 0.7;              ///< Table 1: hypothesis creation threshold on similarity in [0, 1]
+  /// Added to point heights (gravity-aligned body frame, z up, origin at the body) so that ground bins are
+  /// positive and an empty bin (0) differs from a bin at z = 0; Kim and Kim add the sensor height.
+  double height_offset_m = 2.0;
 
   ValidationErrors Validate() const;
 
@@ -26,15 +29,22 @@ struct ScanContextParams {
     v("num_candidates", num_candidates, "", "ring-key candidates per query");
     v("exclude_recent_keyframes", exclude_recent_keyframes, "keyframes", "recent keyframes excluded");
     v("tau_init", tau_init, "", "tau_init: similarity needed to create a hypothesis");
+    v("height_offset_m", height_offset_m, "m", "added to point heights so ground bins are positive");
   }
 };
 
 struct LoopVerificationParams {
   std::string method = "gicp";        ///< gicp | icp (Open3D)
-  double max_correspondence_m = 1.0;  ///< registration correspondence distance
-  double min_fitness = 0.3;           ///< share of points with a correspondence needed to pass
+  double max_correspondence_m = 0.6;  ///< fine-stage correspondence distance (fitness and RMSE use it)
+  double min_fitness = 0.5;           ///< share of query points with a correspondence needed to pass
   double max_rmse_m = 0.3;            ///< inlier RMSE allowed
   int submap_radius_keyframes = 5;    ///< keyframes either side of the match in the target submap
+  /// First registration stage (the Scan Context guess has no translation).
+  double coarse_correspondence_m = 3.0;
+  int max_iterations = 30;       ///< iterations per registration stage
+  double voxel_size_m = 0.5;     ///< query and submap are voxel downsampled to this before registration
+  double normal_radius_m = 1.0;  ///< neighbourhood of normals (icp) and covariances (gicp, also k <= 20)
+  int max_verifications = 3;     ///< candidates registered per keyframe (best similarity first)
 
   ValidationErrors Validate() const;
 
@@ -45,15 +55,48 @@ struct LoopVerificationParams {
     v("min_fitness", min_fitness, "", "minimum registration fitness");
     v("max_rmse_m", max_rmse_m, "m", "maximum inlier RMSE");
     v("submap_radius_keyframes", submap_radius_keyframes, "keyframes", "submap half-width around the match");
+    v("coarse_correspondence_m", coarse_correspondence_m, "m", "correspondence distance of the coarse stage");
+    v("max_iterations", max_iterations, "", "registration iterations per stage");
+    v("voxel_size_m", voxel_size_m, "m", "voxel size of query and submap before registration");
+    v("normal_radius_m", normal_radius_m, "m", "radius of normal and covariance estimation");
+    v("max_verifications", max_verifications, "", "candidates registered per keyframe");
   }
 };
 
 struct HypothesisParams {
-  std::string mode = "deferred";     ///< deferred | immediate | off
-  double tau_commit = 50.0;          ///< Table 1: posterior ratio needed to commit (eq 23)
-  double tau_reject = 0.01;          ///< Table 1: posterior below which a hypothesis is rejected (eq 24)
-  int h_max = 20;                    ///< Table 1: maximum active hypotheses
-  int t_max_frames = 100;            ///< hypotheses older than this are expired (open; provisional)
+  std::string mode = "deferred";  ///< deferred | immediate | off
+  double tau_commit = 50.0;       ///< Table 1: posterior ratio needed to commit (eq 23)
+  double tau_reject = 0.01;       ///< Table 1: posterior below which a hypothesis is rejected (eq 24)
+  int h_max = 20;                 ///< Table 1: maximum active hypotheses
+  /// T_max (open in the paper). 100 frames = 10 s at 10 Hz: the paper's mean time to commit (47 frames)
+  /// plus two standard deviations (2 x 23 frames).
+  int t_max_frames = 100;
+
+  // Prior of a new hypothesis (open in the paper): P(h_new) = clamp(prior_scale * similarity * fitness,
+  // prior_min, 0.9); the existing hypotheses and the null h_0 give up that mass in proportion.
+  double prior_scale = 0.5;
+  double prior_min = 0.05;
+  // A new hypothesis that places the query keyframe within these of an active one is a duplicate (the same
+  // loop event seen again); it is logged as rejected instead of competing with its twin under eq 23.
+  double duplicate_distance_m = 2.0;
+  double duplicate_angle_deg = 10.0;
+  // A candidate is not even registered when an active hypothesis already places the query keyframe within
+  // this of the candidate's match keyframe (it would be a duplicate; saves the registration).
+  double skip_verification_distance_m = 5.0;
+
+  // Evidence of eq 21 (evidence.h explains the model): a robust inlier/outlier mixture per point.
+  int evidence_points = 500;              ///< points of the current scan used per frame (strided subsample)
+  double evidence_sigma_m = 0.15;         ///< sigma_r of the inlier Gaussian on the residual
+  double evidence_outlier_range_m = 1.5;  ///< uniform outlier range; points farther from the map say nothing
+  double evidence_plane_max_distance_m =
+      0.5;                                ///< nearest map point closer than this: point-to-plane residual
+  double evidence_inlier_fraction = 0.8;  ///< share of inliers expected under a true hypothesis
+  double evidence_chance_fraction = 0.4;  ///< share of chance inliers under the null (ground, generic walls)
+  double evidence_weight = 1.0;           ///< effective independent observations per frame (tempering)
+  double evidence_footprint_m = 12.0;     ///< empty old map this near an old keyframe counts as an outlier
+  double evidence_region_radius_m =
+      30.0;                              ///< evidence only when the hypothesised pose is this near the match
+  int evidence_min_covered_points = 30;  ///< fewer points near the old map: no evidence this frame
 
   ValidationErrors Validate() const;
 
@@ -64,6 +107,25 @@ struct HypothesisParams {
     v("tau_reject", tau_reject, "", "tau_reject: rejection posterior (eq 24)");
     v("h_max", h_max, "", "H_max: maximum active hypotheses");
     v("t_max_frames", t_max_frames, "frames", "T_max: hypothesis age limit");
+    v("prior_scale", prior_scale, "", "prior of a new hypothesis = prior_scale * similarity * fitness");
+    v("prior_min", prior_min, "", "smallest prior of a new hypothesis");
+    v("duplicate_distance_m", duplicate_distance_m, "m", "placement distance of a duplicate hypothesis");
+    v("duplicate_angle_deg", duplicate_angle_deg, "deg", "placement angle of a duplicate hypothesis");
+    v("skip_verification_distance_m", skip_verification_distance_m, "m",
+      "no registration when an active hypothesis places the query this near the match");
+    v("evidence_points", evidence_points, "", "scan points used for evidence per frame");
+    v("evidence_sigma_m", evidence_sigma_m, "m", "sigma_r of the inlier residual Gaussian (eq 21)");
+    v("evidence_outlier_range_m", evidence_outlier_range_m, "m", "uniform outlier range and coverage radius");
+    v("evidence_plane_max_distance_m", evidence_plane_max_distance_m, "m",
+      "point-to-plane residual when the nearest map point is this close");
+    v("evidence_inlier_fraction", evidence_inlier_fraction, "", "inlier share under a true hypothesis");
+    v("evidence_chance_fraction", evidence_chance_fraction, "", "chance inlier share under the null h_0");
+    v("evidence_weight", evidence_weight, "", "effective independent observations per frame");
+    v("evidence_footprint_m", evidence_footprint_m, "m",
+      "empty old map this near an old keyframe is an outlier");
+    v("evidence_region_radius_m", evidence_region_radius_m, "m",
+      "evidence only this near the match keyframe");
+    v("evidence_min_covered_points", evidence_min_covered_points, "", "points near the old map needed");
   }
 };
 

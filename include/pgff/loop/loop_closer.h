@@ -1,0 +1,154 @@
+// Deferred multi-hypothesis loop closure (paper section 3.4) as one object the run pipeline drives:
+//   AddKeyframe  on each keyframe: Scan Context candidates -> verification against the match submap ->
+//                hypotheses (eq 20); returns loops committed at once (mode immediate)
+//   OnFrame      on every frame (keyframes too, after AddKeyframe): evidence (eq 21) -> Bayes update
+//                (eq 22) -> commit / reject / expire (eqs 23-24); returns newly committed loops
+//   UpdateKeyframePoses after a pose graph optimisation.
+// Poses: Keyframe::T_world_body and OnFrame's T_world_body must come from the same source (odometry, or the
+// corrected trajectory consistently); hypotheses only use poses relative to their query keyframe.
+// Every candidate that reached tau_init is kept as an audit record (loops.csv).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pgff/common/time.h"
+#include "pgff/lie/se3.h"
+#include "pgff/loop/hypothesis_manager.h"
+#include "pgff/loop/params.h"
+#include "pgff/loop/scan_context.h"
+
+namespace pgff {
+
+class RegionMap;
+
+struct Keyframe {
+  int id = -1;           ///< increasing
+  int frame_index = -1;  ///< frame of the sequence it was taken at
+  TimeNs stamp_ns = 0;
+  Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
+  std::vector<Eigen::Vector3f> points_body;  ///< downsampled deskewed scan, body frame
+};
+
+/// A committed loop: the edge T_match_query between two keyframes for the pose graph.
+struct LoopConstraint {
+  int query_keyframe = -1;
+  int match_keyframe = -1;
+  Eigen::Isometry3d T_match_query = Eigen::Isometry3d::Identity();
+  /// Right perturbation T_match_query * Exp(delta), delta = [rho; phi] (VerificationResult::information).
+  lie::Matrix6d information = lie::Matrix6d::Zero();
+  int hypothesis_id = -1;
+  int commit_frame = -1;
+};
+
+struct LoopCloserParams {
+  ScanContextParams scan_context;
+  LoopVerificationParams verification;
+  HypothesisParams hypotheses;
+};
+
+/// One candidate with similarity >= tau_init, verified or not.
+struct LoopCandidateRecord {
+  int id = -1;  ///< also the hypothesis id when a hypothesis was created
+  int query_keyframe = -1, match_keyframe = -1;
+  int query_frame = -1, match_frame = -1;
+  int created_frame = -1;
+  double descriptor_score = 0.0;
+  double yaw_guess_rad = 0.0;
+  double fitness = 0.0;
+  double rmse_m = 0.0;
+  bool has_hypothesis = false;
+  std::string status;  ///< for rows without a hypothesis: "unverified" or "rejected" (duplicate)
+  std::string reason;
+};
+
+struct LoopCloserStats {
+  int frames = 0, keyframes = 0;
+  int candidates_below_tau_init = 0;  ///< best candidate of a keyframe below tau_init (not logged)
+  int verifications = 0, verification_failures = 0, duplicates = 0;
+  int hypotheses = 0, committed = 0, rejected = 0, pruned = 0, expired = 0, pending = 0;
+  double mean_active_hypotheses = 0.0;  ///< per OnFrame call
+  double mean_frames_to_commit = 0.0;   ///< deferred commits only
+  double mean_seconds_to_commit = 0.0;  ///< when stamps were given
+  double mean_on_frame_ms = 0.0, max_on_frame_ms = 0.0;
+  double mean_add_keyframe_ms = 0.0, max_add_keyframe_ms = 0.0;
+};
+
+class LoopCloser {
+ public:
+  explicit LoopCloser(LoopCloserParams params);
+  ~LoopCloser();
+  LoopCloser(const LoopCloser&) = delete;
+  LoopCloser& operator=(const LoopCloser&) = delete;
+
+  std::vector<LoopConstraint> AddKeyframe(Keyframe keyframe);
+  /// stamp_ns < 0: unknown (time to commit is then counted in frames only).
+  std::vector<LoopConstraint> OnFrame(int frame_index, const Eigen::Isometry3d& T_world_body,
+                                      const std::vector<Eigen::Vector3f>& points_body, TimeNs stamp_ns = -1);
+  /// Replaces stored keyframe poses (ids must exist), e.g. with the optimised graph.
+  void UpdateKeyframePoses(const std::map<int, Eigen::Isometry3d>& T_world_body_by_keyframe);
+
+  const std::vector<LoopCandidateRecord>& Records() const { return records_; }
+  const HypothesisManager& Hypotheses() const { return manager_; }
+  const std::vector<LoopConstraint>& Committed() const { return committed_; }
+  LoopCloserStats Stats() const;
+  /// loops.csv: id,query_frame,match_frame,query_keyframe,match_keyframe,created_frame,descriptor_score,
+  /// yaw_guess_deg,fitness,rmse_m,status,reason,resolved_frame,posterior_history
+  std::string LoopsCsv() const;
+  /// Writes LoopsCsv(); throws RuntimeError naming the path when it cannot.
+  void WriteLoopsCsv(const std::string& path) const;
+
+  struct Submap {
+    std::vector<Eigen::Vector3f> points_match;   ///< keyframes match +- submap_radius_keyframes
+    std::vector<Eigen::Vector3d> origins_match;  ///< their body origins
+  };
+  /// The match keyframe's submap in its body frame, from the stored keyframe poses.
+  Submap BuildSubmap(int match_keyframe) const;
+
+ private:
+  struct StoredKeyframe {
+    Keyframe keyframe;
+    Eigen::Matrix3d R_G_body;  ///< gravity alignment at insertion (scan_context.h)
+  };
+  const StoredKeyframe& Stored(int keyframe_id) const;
+  std::vector<LoopConstraint> ProcessCandidates(const StoredKeyframe& query,
+                                                const std::vector<ScanContextCandidate>& candidates);
+  LoopCandidateRecord MakeRecord(const StoredKeyframe& query, const ScanContextCandidate& candidate);
+  void VerifyAndCreate(const StoredKeyframe& query, const ScanContextCandidate& candidate,
+                       LoopCandidateRecord& record, std::vector<LoopConstraint>& out);
+  void CreateHypothesis(const StoredKeyframe& query, LoopCandidateRecord& record,
+                        const Eigen::Isometry3d& T_match_query, const lie::Matrix6d& information,
+                        const Submap& submap, std::vector<LoopConstraint>& out);
+  /// Where active hypothesis h places a keyframe with pose T_world_body, in the old map's world frame.
+  Eigen::Isometry3d PlaceUnder(const Hypothesis& h, const Eigen::Isometry3d& T_world_body) const;
+  std::string CoveredBy(const StoredKeyframe& query, int match_keyframe) const;
+  std::string DuplicateOf(const StoredKeyframe& query, int match_keyframe,
+                          const Eigen::Isometry3d& T_match_query) const;
+  LoopConstraint MakeConstraint(int hypothesis_id, int commit_frame) const;
+  void Finish(const HypothesisManager::Decisions& decisions, int frame_index, TimeNs stamp_ns,
+              std::vector<LoopConstraint>& out);
+  void DropResolvedRegions();
+
+  LoopCloserParams params_;
+  ScanContextDatabase database_;
+  HypothesisManager manager_;
+  std::vector<StoredKeyframe> keyframes_;
+  std::map<int, std::size_t> keyframe_index_;
+  std::vector<LoopCandidateRecord> records_;
+  std::map<int, lie::Matrix6d> information_;           ///< per hypothesis, from verification
+  std::map<int, std::unique_ptr<RegionMap>> regions_;  ///< old region maps of active hypotheses
+  std::vector<LoopConstraint> committed_;
+  int next_id_ = 0;
+
+  // Statistics.
+  LoopCloserStats counts_;
+  double sum_active_ = 0.0, sum_on_frame_ms_ = 0.0, sum_add_keyframe_ms_ = 0.0;
+  double sum_frames_to_commit_ = 0.0, sum_seconds_to_commit_ = 0.0;
+  int deferred_commits_ = 0, timed_commits_ = 0;
+};
+
+}  // namespace pgff

@@ -1,0 +1,175 @@
+#include "pgff/loop/loop_closer.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "synthetic_scene.h"
+
+namespace pgff {
+namespace {
+
+using loop_test::AngleDeg;
+using loop_test::Box;
+using loop_test::PlanarPose;
+using loop_test::Scene;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kAliasOffsetX = 400.0;  // place B, an alias of part of place A
+constexpr int kFramesPerPass = 41;
+constexpr int kKeyframeEvery = 2;
+
+// Place A around the origin; place B at x + 400 repeats A's boxes in x < kSharedMaxX (the aliased part) and
+// has different boxes elsewhere. Ground everywhere.
+constexpr double kSharedMaxX = -8.0;
+
+Scene RevisitWorld() {
+  Rng rng(42);
+  const std::vector<Box> boxes_a = loop_test::RandomBoxes(rng, {-50, -30}, {50, 30}, 70);
+  std::vector<Box> boxes_b = loop_test::RandomBoxes(rng, {kSharedMaxX, -30}, {50, 30}, 45);
+  for (const Box& b : boxes_a) {
+    if (b.centre_xy.x() < kSharedMaxX) boxes_b.push_back(b);
+  }
+  for (Box& b : boxes_b) b.centre_xy.x() += kAliasOffsetX;
+  Scene scene;
+  scene.AddGround({-60, -40}, {60, 40}, 1.0);
+  scene.AddGround({kAliasOffsetX - 60, -40}, {kAliasOffsetX + 60, 40}, 1.0);
+  scene.AddBoxes(boxes_a, 0.4);
+  scene.AddBoxes(boxes_b, 0.4);
+  return scene;
+}
+
+struct Frame {
+  Eigen::Isometry3d T_world_true;
+  Eigen::Isometry3d T_world_odom;
+};
+
+// Pass 1 through A (+x), pass 2 through B (+x) from its aliased end, pass 3 back through A (-x, 1 m to the
+// side) with the odometry drifted by several metres and degrees.
+std::vector<Frame> RevisitRoute() {
+  std::vector<Frame> frames;
+  for (int k = 0; k < kFramesPerPass; ++k) {
+    const Eigen::Isometry3d T = PlanarPose(-20.0 + k, 0.0, 0.0);
+    frames.push_back({T, T});
+  }
+  const Eigen::Isometry3d drift_b = PlanarPose(5.0, -3.0, 3.0 * kDeg, 0.0);
+  for (int k = 0; k < kFramesPerPass; ++k) {
+    const Eigen::Isometry3d T = PlanarPose(kAliasOffsetX - 20.0 + k, 0.0, 0.0);
+    frames.push_back({T, drift_b * T});
+  }
+  for (int k = 0; k < kFramesPerPass; ++k) {
+    const Eigen::Isometry3d drift = PlanarPose(-6.0 + 0.005 * k, 4.0, (-5.0 + 0.03 * k) * kDeg, 0.0);
+    const Eigen::Isometry3d T = PlanarPose(20.0 - k, 1.0, std::numbers::pi);
+    frames.push_back({T, drift * T});
+  }
+  return frames;
+}
+
+LoopCloserParams TestParams(const std::string& mode) {
+  LoopCloserParams p;
+  p.scan_context.exclude_recent_keyframes = 10;
+  p.verification.max_verifications = 2;
+  p.hypotheses.mode = mode;
+  return p;
+}
+
+struct RunResult {
+  std::vector<LoopConstraint> constraints;
+  std::vector<Frame> frames;
+  std::vector<int> keyframe_frame;  // keyframe id -> frame index
+};
+
+RunResult RunRevisit(LoopCloser& closer) {
+  const Scene scene = RevisitWorld();
+  RunResult run;
+  run.frames = RevisitRoute();
+  Rng rng(7);
+  for (int f = 0; f < static_cast<int>(run.frames.size()); ++f) {
+    const Frame& frame = run.frames[f];
+    const std::vector<Eigen::Vector3f> scan = scene.ScanFrom(frame.T_world_true, 30.0, rng, 0.5, 0.02);
+    const TimeNs stamp = SecondsToNs(0.1 * f);
+    if (f % kKeyframeEvery == 0) {
+      const int id = static_cast<int>(run.keyframe_frame.size());
+      run.keyframe_frame.push_back(f);
+      for (const LoopConstraint& c : closer.AddKeyframe({id, f, stamp, frame.T_world_odom, scan})) {
+        run.constraints.push_back(c);
+      }
+    }
+    for (const LoopConstraint& c : closer.OnFrame(f, frame.T_world_odom, scan, stamp))
+      run.constraints.push_back(c);
+  }
+  return run;
+}
+
+Eigen::Isometry3d TrueRelative(const RunResult& run, const LoopConstraint& c) {
+  const Eigen::Isometry3d& T_world_match = run.frames[run.keyframe_frame[c.match_keyframe]].T_world_true;
+  const Eigen::Isometry3d& T_world_query = run.frames[run.keyframe_frame[c.query_keyframe]].T_world_true;
+  return T_world_match.inverse() * T_world_query;
+}
+
+bool InAlias(const RunResult& run, int keyframe) {
+  const int f = run.keyframe_frame[keyframe];
+  return f >= kFramesPerPass && f < 2 * kFramesPerPass;
+}
+
+TEST(LoopCloserTest, DeferredCommitsTheTrueRevisitAndNotTheAlias) {
+  LoopCloser closer(TestParams("deferred"));
+  const RunResult run = RunRevisit(closer);
+  std::printf("%s", closer.LoopsCsv().c_str());
+  const LoopCloserStats s = closer.Stats();
+  std::printf(
+      "hypotheses %d committed %d rejected %d expired %d pending %d; mean active %.2f, frames to commit "
+      "%.1f (%.2f s); OnFrame %.3f ms (max %.2f), AddKeyframe %.1f ms (max %.1f)\n",
+      s.hypotheses, s.committed, s.rejected, s.expired, s.pending, s.mean_active_hypotheses,
+      s.mean_frames_to_commit, s.mean_seconds_to_commit, s.mean_on_frame_ms, s.max_on_frame_ms,
+      s.mean_add_keyframe_ms, s.max_add_keyframe_ms);
+  ASSERT_FALSE(run.constraints.empty());
+  // The alias did become a hypothesis (descriptor and registration were fooled), and was not committed.
+  int alias_hypotheses = 0;
+  for (const auto& [id, h] : closer.Hypotheses().All()) {
+    if (!InAlias(run, h.query_keyframe)) continue;
+    ++alias_hypotheses;
+    EXPECT_NE(h.status, HypothesisStatus::kCommitted) << "alias hypothesis " << id;
+  }
+  EXPECT_GT(alias_hypotheses, 0);
+  for (const LoopConstraint& c : run.constraints) {
+    EXPECT_FALSE(InAlias(run, c.query_keyframe)) << "alias committed: hypothesis " << c.hypothesis_id;
+    const Eigen::Isometry3d error = TrueRelative(run, c).inverse() * c.T_match_query;
+    EXPECT_LT(error.translation().norm(), 0.1) << "hypothesis " << c.hypothesis_id;
+    EXPECT_LT(AngleDeg(error.rotation()), 1.0) << "hypothesis " << c.hypothesis_id;
+    EXPECT_GT(c.commit_frame, run.keyframe_frame[c.query_keyframe]);  // deferred
+    EXPECT_GT(c.information.trace(), 0.0);
+  }
+  EXPECT_EQ(s.committed, static_cast<int>(run.constraints.size()));
+  EXPECT_GT(s.mean_frames_to_commit, 0.0);
+}
+
+TEST(LoopCloserTest, ImmediateModeCommitsAtVerificationAliasIncluded) {
+  LoopCloserParams params = TestParams("immediate");
+  params.verification.max_verifications = 1;
+  LoopCloser closer(params);
+  const RunResult run = RunRevisit(closer);
+  ASSERT_FALSE(run.constraints.empty());
+  for (const LoopConstraint& c : run.constraints)
+    EXPECT_EQ(c.commit_frame, run.keyframe_frame[c.query_keyframe]);
+  int alias = 0;
+  for (const LoopConstraint& c : run.constraints) alias += InAlias(run, c.query_keyframe) ? 1 : 0;
+  std::printf("immediate: %zu commits, %d in the alias\n", run.constraints.size(), alias);
+  // The baseline the paper compares against: the aliased place is committed.
+  EXPECT_GT(alias, 0);
+  EXPECT_EQ(closer.Stats().mean_active_hypotheses, 0.0);
+}
+
+TEST(LoopCloserTest, OffModeDoesNothing) {
+  LoopCloser closer(TestParams("off"));
+  const RunResult run = RunRevisit(closer);
+  EXPECT_TRUE(run.constraints.empty());
+  EXPECT_TRUE(closer.Records().empty());
+}
+
+}  // namespace
+}  // namespace pgff

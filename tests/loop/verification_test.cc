@@ -1,0 +1,102 @@
+#include "pgff/loop/verification.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <chrono>
+#include <cstdio>
+#include <numbers>
+
+#include "synthetic_scene.h"
+
+namespace pgff {
+namespace {
+
+using loop_test::AngleDeg;
+using loop_test::PlanarPose;
+using loop_test::Scene;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Scene BoxScene(std::uint64_t seed) {
+  Rng rng(seed);
+  Scene scene;
+  scene.AddGround({-45, -45}, {45, 45}, 1.0);
+  scene.AddBoxes(loop_test::RandomBoxes(rng, {-35, -35}, {35, 35}, 35, 0.0, 3.0), 0.4);
+  return scene;
+}
+
+Eigen::Isometry3d YawOnlyGuess(const Eigen::Isometry3d& T, double extra_yaw_rad) {
+  const Eigen::Vector3d x = T.rotation().col(0);
+  Eigen::Isometry3d guess = Eigen::Isometry3d::Identity();
+  guess.linear() = Eigen::AngleAxisd(std::atan2(x.y(), x.x()) + extra_yaw_rad, Eigen::Vector3d::UnitZ())
+                       .toRotationMatrix();
+  return guess;
+}
+
+class VerificationTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(VerificationTest, RecoversAKnownTransformFromAYawGuess) {
+  const Scene scene = BoxScene(5);
+  const Eigen::Isometry3d T_world_query = PlanarPose(0.0, 0.0, 0.0);
+  const Eigen::Isometry3d T_world_match = PlanarPose(2.5, -1.0, 25.0 * kDeg);
+  const Eigen::Isometry3d T_match_query_true = T_world_match.inverse() * T_world_query;
+  Rng rng(6);
+  const auto query = scene.ScanFrom(T_world_query, 40.0, rng, 0.7, 0.02);
+  const auto submap = scene.ScanFrom(T_world_match, 40.0, rng, 0.7, 0.02);
+  LoopVerificationParams params;
+  params.method = GetParam();
+  const auto start = std::chrono::steady_clock::now();
+  const VerificationResult r =
+      VerifyCandidate(query, submap, YawOnlyGuess(T_match_query_true, 4.0 * kDeg), params);
+  std::printf("VerifyCandidate %.1f ms\n",
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  std::printf("%s: query %zu submap %zu fitness %.3f rmse %.3f\n", GetParam().c_str(), query.size(),
+              submap.size(), r.fitness, r.inlier_rmse_m);
+  ASSERT_TRUE(r.passed) << r.reason;
+  EXPECT_TRUE(r.reason.empty());
+  const Eigen::Isometry3d error = T_match_query_true.inverse() * r.T_match_query;
+  EXPECT_LT(error.translation().norm(), 0.05);
+  EXPECT_LT(AngleDeg(error.rotation()), 0.3);
+  EXPECT_GT(r.fitness, 0.8);
+  EXPECT_LT(r.inlier_rmse_m, 0.25);  // point-to-point at the 0.5 m voxel size
+  // The information is symmetric positive definite and large (many correspondences).
+  EXPECT_NEAR((r.information - r.information.transpose()).norm(), 0.0, 1e-6 * r.information.norm());
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<lie::Matrix6d>(r.information).eigenvalues().minCoeff(), 10.0);
+}
+
+TEST_P(VerificationTest, RejectsAWrongPlacePair) {
+  Rng rng(7);
+  const auto query = BoxScene(8).ScanFrom(PlanarPose(0, 0, 0), 40.0, rng, 0.7, 0.02);
+  const auto submap = BoxScene(9).ScanFrom(PlanarPose(0, 0, 0), 40.0, rng, 0.7, 0.02);
+  LoopVerificationParams params;
+  params.method = GetParam();
+  const VerificationResult r = VerifyCandidate(query, submap, Eigen::Isometry3d::Identity(), params);
+  std::printf("%s wrong place: fitness %.3f rmse %.3f reason %s\n", GetParam().c_str(), r.fitness,
+              r.inlier_rmse_m, r.reason.c_str());
+  EXPECT_FALSE(r.passed);
+  EXPECT_FALSE(r.reason.empty());
+  EXPECT_LT(r.fitness, 0.6);
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, VerificationTest, ::testing::Values("gicp", "icp"));
+
+TEST(VerificationInformationTest, Open3dOrderIsConvertedToRhoPhiRightPerturbation) {
+  // A diagonal Open3D information [phi; rho] at the identity becomes [rho; phi].
+  lie::Matrix6d open3d = lie::Matrix6d::Zero();
+  open3d.diagonal() << 1, 2, 3, 4, 5, 6;
+  const lie::Matrix6d ours = InformationFromOpen3d(open3d, Eigen::Isometry3d::Identity());
+  EXPECT_NEAR((ours.diagonal() - (lie::Vector6d() << 4, 5, 6, 1, 2, 3).finished()).norm(), 0.0, 1e-12);
+  // Away from the identity the quadratic form is the same for delta_left = Ad(T) delta_right.
+  Eigen::Isometry3d T = PlanarPose(1.0, 2.0, 0.5);
+  const lie::Matrix6d ours_T = InformationFromOpen3d(open3d, T);
+  const lie::Vector6d delta_right = (lie::Vector6d() << 0.1, -0.2, 0.05, 0.01, 0.02, -0.03).finished();
+  const lie::Vector6d delta_left = lie::Adjoint(T) * delta_right;
+  Eigen::PermutationMatrix<6> swap;
+  swap.indices() << 3, 4, 5, 0, 1, 2;
+  const lie::Vector6d delta_left_open3d = swap * delta_left;  // [phi; rho]
+  EXPECT_NEAR(delta_right.dot(ours_T * delta_right), delta_left_open3d.dot(open3d * delta_left_open3d), 1e-9);
+}
+
+}  // namespace
+}  // namespace pgff
