@@ -173,7 +173,7 @@ std::string LoopCloser::DuplicateOf(const StoredKeyframe& query, int match_keyfr
     const double angle = AngleDeg(other.rotation().transpose() * placed.rotation());
     if (distance < params_.hypotheses.duplicate_distance_m &&
         angle < params_.hypotheses.duplicate_angle_deg) {
-      return fmt::format("duplicate of hypothesis {} ({:.2f} m, {:.1f} deg)", id, distance, angle);
+      return fmt::format("duplicate of hypothesis {} ({:.2f} m / {:.1f} deg)", id, distance, angle);
     }
   }
   return "";

@@ -77,7 +77,7 @@ VerificationResult VerifyCandidate(const std::vector<Eigen::Vector3f>& query_poi
   const auto target = ToCloud(submap_points_match, params.voxel_size_m);
   if (source->points_.size() < 10 || target->points_.size() < 10) {
     out.reason =
-        fmt::format("too few points (query {}, submap {})", source->points_.size(), target->points_.size());
+        fmt::format("too few points (query {} / submap {})", source->points_.size(), target->points_.size());
     return out;
   }
   // The coarse stage runs on clouds twice as sparse: its wide correspondence radius makes every search slow.

@@ -1,13 +1,16 @@
 #include "pgff/loop/loop_closer.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <set>
 #include <sstream>
 
+#include "pgff/common/error.h"
 #include "synthetic_scene.h"
 
 namespace pgff {
@@ -116,6 +119,58 @@ bool InAlias(const RunResult& run, int keyframe) {
   return f >= kFramesPerPass && f < 2 * kFramesPerPass;
 }
 
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (char c : line) {
+    if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  return fields;
+}
+
+// loops.csv: the exact header, one row per record, 14 fields, statuses from the documented set, histories
+// of pending/resolved hypotheses as frame:posterior pairs; WriteLoopsCsv writes the same text.
+void ExpectLoopsCsvIsComplete(const LoopCloser& closer) {
+  const std::string csv = closer.LoopsCsv();
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(
+      line,
+      "id,query_frame,match_frame,query_keyframe,match_keyframe,created_frame,descriptor_score,yaw_guess_deg,"
+      "fitness,rmse_m,status,reason,resolved_frame,posterior_history");
+  const std::set<std::string> statuses = {"committed", "rejected", "pruned",
+                                          "expired",   "pending",  "unverified"};
+  std::size_t rows = 0;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = SplitCsvLine(line);
+    ASSERT_EQ(f.size(), 14u) << line;
+    EXPECT_TRUE(statuses.contains(f[10])) << line;
+    if (f[10] != "pending") {
+      EXPECT_FALSE(f[11].empty()) << line;  // every decision has a reason
+    }
+    if (f[10] == "committed" || f[10] == "pending") {
+      EXPECT_NE(f[13].find(':'), std::string::npos) << line;
+    }
+    ++rows;
+  }
+  EXPECT_EQ(rows, closer.Records().size());
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("pgff_loops_test_" + std::to_string(::getpid()) + ".csv");
+  closer.WriteLoopsCsv(path.string());
+  std::ifstream file(path);
+  const std::string written((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(written, csv);
+  std::filesystem::remove(path);
+  EXPECT_THROW(closer.WriteLoopsCsv("/nonexistent_dir_pgff/loops.csv"), RuntimeError);
+}
+
 TEST(LoopCloserTest, DeferredCommitsTheTrueRevisitAndNotTheAlias) {
   LoopCloser closer(TestParams("deferred"));
   const RunResult run = RunRevisit(closer);
@@ -146,6 +201,8 @@ TEST(LoopCloserTest, DeferredCommitsTheTrueRevisitAndNotTheAlias) {
   }
   EXPECT_EQ(s.committed, static_cast<int>(run.constraints.size()));
   EXPECT_GT(s.mean_frames_to_commit, 0.0);
+  EXPECT_NEAR(s.mean_seconds_to_commit, 0.1 * s.mean_frames_to_commit, 1e-6);
+  ExpectLoopsCsvIsComplete(closer);
 }
 
 TEST(LoopCloserTest, ImmediateModeCommitsAtVerificationAliasIncluded) {
@@ -162,6 +219,20 @@ TEST(LoopCloserTest, ImmediateModeCommitsAtVerificationAliasIncluded) {
   // The baseline the paper compares against: the aliased place is committed.
   EXPECT_GT(alias, 0);
   EXPECT_EQ(closer.Stats().mean_active_hypotheses, 0.0);
+}
+
+TEST(LoopCloserTest, UpdateKeyframePosesMovesTheSubmap) {
+  LoopCloser closer(TestParams("deferred"));
+  const std::vector<Eigen::Vector3f> points = {{1.0f, 0.0f, 0.0f}};
+  closer.AddKeyframe({0, 0, 0, PlanarPose(0.0, 0.0, 0.0), points});
+  closer.AddKeyframe({1, 1, 0, PlanarPose(1.0, 0.0, 0.0), points});
+  // Keyframe 1's point, seen from keyframe 0: 1 m ahead of it, so 2 m ahead of keyframe 0.
+  EXPECT_NEAR((closer.BuildSubmap(0).points_match[1] - Eigen::Vector3f(2.0f, 0.0f, 0.0f)).norm(), 0.0f,
+              1e-5f);
+  closer.UpdateKeyframePoses({{1, PlanarPose(0.0, 3.0, std::numbers::pi / 2)}});
+  const LoopCloser::Submap submap = closer.BuildSubmap(0);
+  EXPECT_NEAR((submap.points_match[1] - Eigen::Vector3f(0.0f, 4.0f, 0.0f)).norm(), 0.0f, 1e-5f);
+  EXPECT_NEAR((submap.origins_match[1] - Eigen::Vector3d(0.0, 3.0, 0.0)).norm(), 0.0, 1e-9);
 }
 
 TEST(LoopCloserTest, OffModeDoesNothing) {
