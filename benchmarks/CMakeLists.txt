@@ -26,3 +26,8 @@ add_executable(bench_loaders bench_loaders.cc)
 target_link_libraries(bench_loaders PRIVATE pgff::loaders benchmark::benchmark fmt::fmt)
 target_compile_definitions(bench_loaders PRIVATE PGFF_SHARED_DATA_DIR="${PGFF_SHARED_DATA_DIR}")
 pgff_set_warnings(bench_loaders)
+
+# --- mapping: global map build and PLY export ---
+add_executable(bench_mapping bench_mapping.cc)
+target_link_libraries(bench_mapping PRIVATE pgff::mapping benchmark::benchmark)
+pgff_set_warnings(bench_mapping)

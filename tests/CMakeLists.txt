@@ -64,7 +64,7 @@ pgff_add_test(NAME test_graph
 target_include_directories(test_graph PRIVATE ${PROJECT_SOURCE_DIR}/src/graph)
 # Open3D only here: it proves that other tools read our map.ply with its attributes.
 pgff_add_test(NAME test_mapping
-  SOURCES mapping/global_map_test.cc mapping/ply_io_test.cc
+  SOURCES mapping/global_map_test.cc mapping/ply_io_test.cc mapping/loop_map_test.cc
   DEPS pgff::mapping Open3D::Open3D)
 
 # --- render (issue 8): run with DISPLAY unset; OSMesa needs no display ---

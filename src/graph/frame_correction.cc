@@ -4,9 +4,10 @@
 
 namespace pgff {
 
-std::vector<Eigen::Isometry3d> CorrectFramePoses(const std::vector<Eigen::Isometry3d>& odometry_poses,
-                                                 const std::vector<std::size_t>& keyframe_frame_indices,
-                                                 const std::vector<Eigen::Isometry3d>& corrected_keyframe_poses) {
+std::vector<Eigen::Isometry3d> CorrectFramePoses(
+    const std::vector<Eigen::Isometry3d>& odometry_poses,
+    const std::vector<std::size_t>& keyframe_frame_indices,
+    const std::vector<Eigen::Isometry3d>& corrected_keyframe_poses) {
   PGFF_CHECK(keyframe_frame_indices.size() == corrected_keyframe_poses.size(),
              "{} keyframe frame indices for {} corrected poses", keyframe_frame_indices.size(),
              corrected_keyframe_poses.size());

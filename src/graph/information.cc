@@ -7,7 +7,8 @@
 
 namespace pgff {
 
-lie::Matrix6d PoseCovarianceFromFilter(const lie::Matrix6d& cov_rot_pos, const Eigen::Matrix3d& R_world_body) {
+lie::Matrix6d PoseCovarianceFromFilter(const lie::Matrix6d& cov_rot_pos,
+                                       const Eigen::Matrix3d& R_world_body) {
   // xi = J [dtheta; dp] with J = [0, R^T; I, 0] (derivation in the header).
   lie::Matrix6d J = lie::Matrix6d::Zero();
   J.block<3, 3>(0, 3) = R_world_body.transpose();

@@ -65,7 +65,8 @@ float ChannelMean(const std::vector<float>& channel, const std::vector<std::size
 }
 
 void AppendVoxel(const std::vector<Eigen::Vector3d>& points, const SourceChannels& c,
-                 const std::vector<std::size_t>& order, std::size_t begin, std::size_t end, KeyframeScan& out) {
+                 const std::vector<std::size_t>& order, std::size_t begin, std::size_t end,
+                 KeyframeScan& out) {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (std::size_t k = begin; k < end; ++k) centroid += points[order[k]];
   centroid /= static_cast<double>(end - begin);
@@ -122,7 +123,8 @@ KeyframeScan MakeKeyframeScan(const KeyframeScanSource& source, double voxel_siz
   out.dropped_points = scan.Size() - order.size();
   // Stable: equal keys keep the input order, so the channel sums are always taken in the same order.
   if (voxel_size_m > 0.0) {
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
   }
   for (std::size_t begin = 0; begin < order.size();) {
     std::size_t end = begin + 1;

@@ -63,7 +63,8 @@ PoseGraph::PoseGraph(const PoseGraphParams& params) : params_(params) {
 
 void PoseGraph::AddNode(KeyframeId id, const Eigen::Isometry3d& T_world_body) {
   PGFF_CHECK(!HasNode(id), "pose graph node {} exists", id);
-  nodes_.emplace(id, Node{Eigen::Quaterniond(T_world_body.rotation()).normalized(), T_world_body.translation()});
+  nodes_.emplace(id,
+                 Node{Eigen::Quaterniond(T_world_body.rotation()).normalized(), T_world_body.translation()});
 }
 
 void PoseGraph::SetPose(KeyframeId id, const Eigen::Isometry3d& T_world_body) {
@@ -165,7 +166,8 @@ PoseGraphSummary PoseGraph::Optimize() {
     summary.converged = stage.termination_type == ceres::CONVERGENCE;
     summary.message = stage.message;
   }
-  summary.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  summary.time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   for (auto& [id, node] : nodes_) node.q_world_body.normalize();
   return summary;
 }

@@ -53,7 +53,8 @@ void GlobalMap::Add(const KeyframeScan& scan, const Eigen::Isometry3d& T_world_b
   }
 }
 
-void GlobalMap::Build(const std::vector<KeyframeScan>& scans, const std::vector<Eigen::Isometry3d>& T_world_body) {
+void GlobalMap::Build(const std::vector<KeyframeScan>& scans,
+                      const std::vector<Eigen::Isometry3d>& T_world_body) {
   PGFF_CHECK(scans.size() == T_world_body.size(), "{} keyframe scans for {} poses", scans.size(),
              T_world_body.size());
   Clear();
@@ -61,17 +62,22 @@ void GlobalMap::Build(const std::vector<KeyframeScan>& scans, const std::vector<
 }
 
 AttributedCloud GlobalMap::ToCloud() const {
-  AttributedCloud cloud;
   const std::vector<std::uint32_t> slots = voxels_.SlotsInKeyOrder();
-  cloud.points.reserve(slots.size());
-  for (std::uint32_t s : slots) cloud.points.push_back(voxels_.Centroid(s).cast<float>());
+  AttributedCloud cloud;
+  cloud.points.resize(slots.size());
+  std::vector<int> channels;  // map channel of each output attribute
   for (int c = 0; c < kNumMapChannels; ++c) {
     if (!voxels_.ChannelUsed(c)) continue;
     if (c != kMapIntensity && !params_.write_attributes) continue;
-    PointAttribute attribute{kMapChannelNames[c], {}};
-    attribute.values.reserve(slots.size());
-    for (std::uint32_t s : slots) attribute.values.push_back(voxels_.ChannelMean(s, c));
-    cloud.attributes.push_back(std::move(attribute));
+    channels.push_back(c);
+    cloud.attributes.push_back(PointAttribute{kMapChannelNames[c], std::vector<float>(slots.size())});
+  }
+  // One pass, voxel by voxel: each voxel is read once (one cache line) rather than once per attribute.
+  for (std::size_t i = 0; i < slots.size(); ++i) {
+    cloud.points[i] = voxels_.Centroid(slots[i]).cast<float>();
+    for (std::size_t a = 0; a < channels.size(); ++a) {
+      cloud.attributes[a].values[i] = voxels_.ChannelMean(slots[i], channels[a]);
+    }
   }
   return cloud;
 }

@@ -1,4 +1,5 @@
 // Binary little-endian PLY reader: header parse, then the vertex rows decoded by property type.
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <cstdint>
@@ -35,11 +36,11 @@ struct PlyElement {
 
 bool ParseType(const std::string& word, PlyType& type) {
   static const std::pair<const char*, PlyType> kTypes[] = {
-      {"char", PlyType::kInt8},     {"int8", PlyType::kInt8},     {"uchar", PlyType::kUInt8},
-      {"uint8", PlyType::kUInt8},   {"short", PlyType::kInt16},   {"int16", PlyType::kInt16},
-      {"ushort", PlyType::kUInt16}, {"uint16", PlyType::kUInt16}, {"int", PlyType::kInt32},
-      {"int32", PlyType::kInt32},   {"uint", PlyType::kUInt32},   {"uint32", PlyType::kUInt32},
-      {"float", PlyType::kFloat32}, {"float32", PlyType::kFloat32}, {"double", PlyType::kFloat64},
+      {"char", PlyType::kInt8},      {"int8", PlyType::kInt8},       {"uchar", PlyType::kUInt8},
+      {"uint8", PlyType::kUInt8},    {"short", PlyType::kInt16},     {"int16", PlyType::kInt16},
+      {"ushort", PlyType::kUInt16},  {"uint16", PlyType::kUInt16},   {"int", PlyType::kInt32},
+      {"int32", PlyType::kInt32},    {"uint", PlyType::kUInt32},     {"uint32", PlyType::kUInt32},
+      {"float", PlyType::kFloat32},  {"float32", PlyType::kFloat32}, {"double", PlyType::kFloat64},
       {"float64", PlyType::kFloat64}};
   for (const auto& [name, t] : kTypes) {
     if (word == name) {
@@ -52,33 +53,53 @@ bool ParseType(const std::string& word, PlyType& type) {
 
 std::size_t TypeSize(PlyType type) {
   switch (type) {
-    case PlyType::kInt8: case PlyType::kUInt8: return 1;
-    case PlyType::kInt16: case PlyType::kUInt16: return 2;
-    case PlyType::kInt32: case PlyType::kUInt32: case PlyType::kFloat32: return 4;
-    case PlyType::kFloat64: return 8;
+    case PlyType::kInt8:
+    case PlyType::kUInt8:
+      return 1;
+    case PlyType::kInt16:
+    case PlyType::kUInt16:
+      return 2;
+    case PlyType::kInt32:
+    case PlyType::kUInt32:
+    case PlyType::kFloat32:
+      return 4;
+    case PlyType::kFloat64:
+      return 8;
   }
   return 0;
 }
 
+/// dst[i] = row i's value at offset, for count rows of row bytes: one tight loop per property and type.
 template <typename T>
-double Load(const char* p) {
-  T v;
-  std::memcpy(&v, p, sizeof(T));
-  return static_cast<double>(v);
+void DecodeColumn(const char* rows, std::size_t row, std::size_t offset, std::size_t count, float* dst,
+                  std::size_t dst_stride) {
+  for (std::size_t i = 0; i < count; ++i) {
+    T v;
+    std::memcpy(&v, rows + i * row + offset, sizeof(T));
+    dst[i * dst_stride] = static_cast<float>(v);
+  }
 }
 
-double Decode(const char* p, PlyType type) {
+void DecodeColumn(PlyType type, const char* rows, std::size_t row, std::size_t offset, std::size_t count,
+                  float* dst, std::size_t dst_stride) {
   switch (type) {
-    case PlyType::kInt8: return Load<std::int8_t>(p);
-    case PlyType::kUInt8: return Load<std::uint8_t>(p);
-    case PlyType::kInt16: return Load<std::int16_t>(p);
-    case PlyType::kUInt16: return Load<std::uint16_t>(p);
-    case PlyType::kInt32: return Load<std::int32_t>(p);
-    case PlyType::kUInt32: return Load<std::uint32_t>(p);
-    case PlyType::kFloat32: return Load<float>(p);
-    case PlyType::kFloat64: return Load<double>(p);
+    case PlyType::kInt8:
+      return DecodeColumn<std::int8_t>(rows, row, offset, count, dst, dst_stride);
+    case PlyType::kUInt8:
+      return DecodeColumn<std::uint8_t>(rows, row, offset, count, dst, dst_stride);
+    case PlyType::kInt16:
+      return DecodeColumn<std::int16_t>(rows, row, offset, count, dst, dst_stride);
+    case PlyType::kUInt16:
+      return DecodeColumn<std::uint16_t>(rows, row, offset, count, dst, dst_stride);
+    case PlyType::kInt32:
+      return DecodeColumn<std::int32_t>(rows, row, offset, count, dst, dst_stride);
+    case PlyType::kUInt32:
+      return DecodeColumn<std::uint32_t>(rows, row, offset, count, dst, dst_stride);
+    case PlyType::kFloat32:
+      return DecodeColumn<float>(rows, row, offset, count, dst, dst_stride);
+    case PlyType::kFloat64:
+      return DecodeColumn<double>(rows, row, offset, count, dst, dst_stride);
   }
-  return 0.0;
 }
 
 void ParseProperty(const std::string& path, std::istringstream& words, std::vector<PlyElement>& elements) {
@@ -149,7 +170,8 @@ std::size_t RowBytes(const std::string& path, const PlyElement& element) {
   return bytes;
 }
 
-AttributedCloud DecodeVertices(const std::string& path, const PlyElement& vertex, const std::vector<char>& data) {
+AttributedCloud DecodeVertices(const std::string& path, const PlyElement& vertex,
+                               const std::vector<char>& data) {
   const std::size_t row = RowBytes(path, vertex);
   AttributedCloud cloud;
   cloud.points.resize(vertex.count);
@@ -169,17 +191,21 @@ AttributedCloud DecodeVertices(const std::string& path, const PlyElement& vertex
       cloud.attributes.push_back(PointAttribute{p.name, std::vector<float>(vertex.count)});
     }
   }
-  if (xyz_slot[0] < 0 || xyz_slot[1] < 0 || xyz_slot[2] < 0) Fail(path, "PLY vertex element without x, y and z");
-  for (std::size_t i = 0; i < vertex.count; ++i) {
-    const char* r = data.data() + i * row;
+  if (xyz_slot[0] < 0 || xyz_slot[1] < 0 || xyz_slot[2] < 0)
+    Fail(path, "PLY vertex element without x, y and z");
+  // Blocks of rows that stay in cache while each property column is decoded.
+  constexpr std::size_t kBlock = 4096;
+  for (std::size_t begin = 0; begin < vertex.count; begin += kBlock) {
+    const std::size_t n = std::min(kBlock, vertex.count - begin);
+    const char* rows = data.data() + begin * row;
     for (int a = 0; a < 3; ++a) {
       const auto k = static_cast<std::size_t>(xyz_slot[a]);
-      cloud.points[i][a] = static_cast<float>(Decode(r + offsets[k], vertex.properties[k].type));
+      DecodeColumn(vertex.properties[k].type, rows, row, offsets[k], n, cloud.points[begin].data() + a, 3);
     }
     for (std::size_t k = 0; k < vertex.properties.size(); ++k) {
       if (attribute_of[k] < 0) continue;
-      cloud.attributes[static_cast<std::size_t>(attribute_of[k])].values[i] =
-          static_cast<float>(Decode(r + offsets[k], vertex.properties[k].type));
+      float* dst = cloud.attributes[static_cast<std::size_t>(attribute_of[k])].values.data() + begin;
+      DecodeColumn(vertex.properties[k].type, rows, row, offsets[k], n, dst, 1);
     }
   }
   return cloud;
@@ -200,8 +226,8 @@ AttributedCloud ReadPly(const std::string& path) {
     std::vector<char> data(row * element.count);
     in.read(data.data(), static_cast<std::streamsize>(data.size()));
     if (static_cast<std::size_t>(in.gcount()) != data.size()) {
-      Fail(path, fmt::format("truncated PLY: expected {} vertices of {} bytes ({} bytes), found {}", element.count,
-                             row, data.size(), in.gcount()));
+      Fail(path, fmt::format("truncated PLY: expected {} vertices of {} bytes ({} bytes), found {}",
+                             element.count, row, data.size(), in.gcount()));
     }
     return DecodeVertices(path, element, data);
   }

@@ -11,7 +11,8 @@
 namespace pgff {
 namespace {
 
-static_assert(std::endian::native == std::endian::little, "the PLY writer stores floats as they are in memory");
+static_assert(std::endian::native == std::endian::little,
+              "the PLY writer stores floats as they are in memory");
 
 bool IsPlyWord(const std::string& name) {
   if (name.empty()) return false;
@@ -56,7 +57,8 @@ void WritePly(const std::string& path, const AttributedCloud& cloud) {
       block.insert(block.end(), {cloud.points[i].x(), cloud.points[i].y(), cloud.points[i].z()});
       for (const PointAttribute& a : cloud.attributes) block.push_back(a.values[i]);
     }
-    out.write(reinterpret_cast<const char*>(block.data()), static_cast<std::streamsize>(block.size() * sizeof(float)));
+    out.write(reinterpret_cast<const char*>(block.data()),
+              static_cast<std::streamsize>(block.size() * sizeof(float)));
   }
   out.flush();
   if (!out) throw RuntimeError(fmt::format("{}: write failed ({})", path, std::strerror(errno)));

@@ -13,13 +13,53 @@ constexpr float kUnknown = std::numeric_limits<float>::quiet_NaN();
 
 using Index3 = Eigen::Matrix<std::int64_t, 3, 1>;
 
-/// Running weighted mean: merging n_add samples of mean m_add into n_old samples of mean m_old.
+/// Running weighted mean: merging n_add samples of mean m_add into n_old samples of mean m_old. Means, not
+/// sums, so that float stays accurate however many points a voxel collects.
 inline float MergeMean(float m_old, std::uint32_t n_old, float m_add, std::uint32_t n_add) {
   const double n = static_cast<double>(n_old) + static_cast<double>(n_add);
   return static_cast<float>(m_old + (static_cast<double>(m_add) - m_old) * (static_cast<double>(n_add) / n));
 }
 
 }  // namespace
+
+std::uint64_t VoxelSlotTable::Mix(VoxelKey key) {
+  std::uint64_t z = key + 0x9e3779b97f4a7c15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+void VoxelSlotTable::Reserve(std::size_t n) {
+  while (cells_.size() < 2 * n) Grow();
+}
+
+void VoxelSlotTable::Grow() {
+  std::vector<Cell> old = std::move(cells_);
+  cells_.assign(old.empty() ? 1024 : 2 * old.size(), Cell{});
+  size_ = 0;
+  bool inserted = false;
+  for (const Cell& c : old) {
+    if (c.slot != kEmpty) FindOrInsert(c.key, c.slot, inserted);
+  }
+}
+
+std::uint32_t VoxelSlotTable::FindOrInsert(VoxelKey key, std::uint32_t next_slot, bool& inserted) {
+  if (2 * (size_ + 1) > cells_.size()) Grow();
+  const std::size_t mask = cells_.size() - 1;
+  for (std::size_t c = Mix(key) & mask;; c = (c + 1) & mask) {
+    Cell& cell = cells_[c];
+    if (cell.slot == kEmpty) {
+      cell = Cell{key, next_slot};
+      ++size_;
+      inserted = true;
+      return next_slot;
+    }
+    if (cell.key == key) {
+      inserted = false;
+      return cell.slot;
+    }
+  }
+}
 
 VoxelAccumulator::VoxelAccumulator(double voxel_size_m, int num_channels)
     : voxel_size_m_(voxel_size_m), num_channels_(num_channels) {
@@ -28,37 +68,27 @@ VoxelAccumulator::VoxelAccumulator(double voxel_size_m, int num_channels)
              kMaxChannels);
 }
 
-std::uint32_t VoxelAccumulator::SlotFor(VoxelKey key) {
-  const auto [it, inserted] = slots_.try_emplace(key, static_cast<std::uint32_t>(keys_.size()));
+VoxelAccumulator::Voxel& VoxelAccumulator::VoxelFor(VoxelKey key) {
+  PGFF_CHECK(voxels_.size() < VoxelSlotTable::kEmpty, "too many voxels");
+  bool inserted = false;
+  const std::uint32_t slot = slots_.FindOrInsert(key, static_cast<std::uint32_t>(voxels_.size()), inserted);
   if (inserted) {
-    PGFF_CHECK(keys_.size() < std::numeric_limits<std::uint32_t>::max(), "too many voxels");
-    keys_.push_back(key);
-    offset_mean_.emplace_back(Eigen::Vector3f::Zero());
-    count_.push_back(0);
-    for (int c = 0; c < num_channels_; ++c) {
-      if (!used_[c]) continue;
-      mean_[c].push_back(0.0f);
-      known_[c].push_back(0);
-    }
+    voxels_.emplace_back();
+    voxels_.back().key = key;
   }
-  return it->second;
+  return voxels_[slot];
 }
 
-void VoxelAccumulator::Merge(std::uint32_t slot, const Eigen::Vector3f& offset_mean, std::uint32_t n,
+void VoxelAccumulator::Merge(Voxel& v, const Eigen::Vector3f& offset_mean, std::uint32_t n,
                              const std::array<float, kMaxChannels>& means,
                              const std::array<std::uint32_t, kMaxChannels>& known) {
-  const std::uint32_t n_old = count_[slot];
-  for (int a = 0; a < 3; ++a) offset_mean_[slot][a] = MergeMean(offset_mean_[slot][a], n_old, offset_mean[a], n);
-  count_[slot] = n_old + n;
+  for (int a = 0; a < 3; ++a) v.offset_mean[a] = MergeMean(v.offset_mean[a], v.count, offset_mean[a], n);
+  v.count += n;
   for (int c = 0; c < num_channels_; ++c) {
     if (known[c] == 0) continue;
-    if (!used_[c]) {  // first value of this channel: give every voxel an (empty) entry
-      used_[c] = true;
-      mean_[c].assign(count_.size(), 0.0f);
-      known_[c].assign(count_.size(), 0);
-    }
-    mean_[c][slot] = MergeMean(mean_[c][slot], known_[c][slot], means[c], known[c]);
-    known_[c][slot] += known[c];
+    used_[c] = true;
+    v.mean[c] = MergeMean(v.mean[c], v.known[c], means[c], known[c]);
+    v.known[c] += known[c];
   }
 }
 
@@ -69,60 +99,54 @@ bool VoxelAccumulator::Add(const Eigen::Vector3d& p_world, const std::array<floa
   const Eigen::Vector3f offset = (p_world - index->cast<double>() * voxel_size_m_).cast<float>();
   std::array<std::uint32_t, kMaxChannels> known{};
   for (int c = 0; c < num_channels_; ++c) known[c] = std::isnan(channels[c]) ? 0 : 1;
-  Merge(SlotFor(*key), offset, 1, channels, known);
+  Merge(VoxelFor(*key), offset, 1, channels, known);
   return true;
 }
 
 std::vector<std::uint32_t> VoxelAccumulator::SlotsInKeyOrder() const {
-  std::vector<std::uint32_t> order(keys_.size());
-  for (std::uint32_t s = 0; s < order.size(); ++s) order[s] = s;
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return keys_[a] < keys_[b]; });
+  // Sorting (key, slot) pairs in place is several times faster than sorting slots through the voxels.
+  std::vector<std::pair<VoxelKey, std::uint32_t>> pairs(voxels_.size());
+  for (std::uint32_t s = 0; s < pairs.size(); ++s) pairs[s] = {voxels_[s].key, s};
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<std::uint32_t> order(pairs.size());
+  for (std::size_t k = 0; k < pairs.size(); ++k) order[k] = pairs[k].second;
   return order;
 }
 
 void VoxelAccumulator::Coarsen() {
   VoxelAccumulator coarse(2.0 * voxel_size_m_, num_channels_);
-  coarse.slots_.reserve(slots_.size() / 4 + 1);
+  coarse.slots_.Reserve(voxels_.size() / 4 + 1);
+  coarse.used_ = used_;
   // Key order: the merge order, hence the float rounding, does not depend on the hash table.
   for (std::uint32_t s : SlotsInKeyOrder()) {
-    const Index3 fine = UnpackVoxelKey(keys_[s]);
+    const Voxel& fine = voxels_[s];
+    const Index3 index = UnpackVoxelKey(fine.key);
     // Arithmetic shift = floor division by 2, also for negative indices.
-    const Index3 parent(fine[0] >> 1, fine[1] >> 1, fine[2] >> 1);
-    const Eigen::Vector3f shift = ((fine - 2 * parent).cast<double>() * voxel_size_m_).cast<float>();
-    std::array<float, kMaxChannels> means{};
-    std::array<std::uint32_t, kMaxChannels> known{};
-    for (int c = 0; c < num_channels_; ++c) {
-      if (!used_[c]) continue;
-      means[c] = mean_[c][s];
-      known[c] = known_[c][s];
-    }
+    const Index3 parent(index[0] >> 1, index[1] >> 1, index[2] >> 1);
+    const Eigen::Vector3f shift = ((index - 2 * parent).cast<double>() * voxel_size_m_).cast<float>();
     const auto key = PackVoxelKey(parent);
     PGFF_CHECK(key.has_value(), "coarser voxel index out of range");
-    coarse.Merge(coarse.SlotFor(*key), offset_mean_[s] + shift, count_[s], means, known);
+    coarse.Merge(coarse.VoxelFor(*key), fine.offset_mean + shift, fine.count, fine.mean, fine.known);
   }
   *this = std::move(coarse);
 }
 
 Eigen::Vector3d VoxelAccumulator::Centroid(std::uint32_t slot) const {
-  return UnpackVoxelKey(keys_[slot]).cast<double>() * voxel_size_m_ + offset_mean_[slot].cast<double>();
+  const Voxel& v = voxels_[slot];
+  return UnpackVoxelKey(v.key).cast<double>() * voxel_size_m_ + v.offset_mean.cast<double>();
 }
 
 float VoxelAccumulator::ChannelMean(std::uint32_t slot, int channel) const {
-  if (!used_[channel] || known_[channel][slot] == 0) return kUnknown;
-  return mean_[channel][slot];
+  const Voxel& v = voxels_[slot];
+  return v.known[channel] == 0 ? kUnknown : v.mean[channel];
 }
 
 std::size_t VoxelAccumulator::BytesUsed() const {
-  // A libstdc++ hash node holds the pair and a next pointer (~24 bytes) plus one bucket pointer.
-  std::size_t bytes = slots_.size() * 24 + slots_.bucket_count() * sizeof(void*);
-  bytes += keys_.capacity() * sizeof(VoxelKey) + offset_mean_.capacity() * sizeof(Eigen::Vector3f) +
-           count_.capacity() * sizeof(std::uint32_t);
-  for (int c = 0; c < num_channels_; ++c) {
-    bytes += mean_[c].capacity() * sizeof(float) + known_[c].capacity() * sizeof(std::uint32_t);
-  }
-  return bytes;
+  return slots_.BytesUsed() + voxels_.capacity() * sizeof(Voxel);
 }
 
-void VoxelAccumulator::Clear() { *this = VoxelAccumulator(voxel_size_m_, num_channels_); }
+void VoxelAccumulator::Clear() {
+  *this = VoxelAccumulator(voxel_size_m_, num_channels_);
+}
 
 }  // namespace pgff

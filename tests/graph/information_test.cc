@@ -7,7 +7,9 @@
 namespace pgff {
 namespace {
 
-double MinEigenvalue(const lie::Matrix6d& M) { return Eigen::SelfAdjointEigenSolver<lie::Matrix6d>(M).eigenvalues()(0); }
+double MinEigenvalue(const lie::Matrix6d& M) {
+  return Eigen::SelfAdjointEigenSolver<lie::Matrix6d>(M).eigenvalues()(0);
+}
 
 lie::Matrix6d FloorScale(const PoseGraphParams& p) {
   lie::Vector6d s;
@@ -20,10 +22,10 @@ TEST(Information, FromCovarianceIsSpdAndBoundedByTheFloor) {
   const PoseGraphParams params;
   lie::Matrix6d A = lie::Matrix6d::Random();
   const std::vector<lie::Matrix6d> covariances = {
-      lie::Matrix6d::Zero(),                                // singular: the filter knows nothing better
-      1e-12 * lie::Matrix6d::Identity(),                    // far below the floor
-      1e-4 * A * A.transpose(),                             // generic, possibly ill-conditioned
-      lie::Matrix6d::Identity(),                            // far above the floor
+      lie::Matrix6d::Zero(),              // singular: the filter knows nothing better
+      1e-12 * lie::Matrix6d::Identity(),  // far below the floor
+      1e-4 * A * A.transpose(),           // generic, possibly ill-conditioned
+      lie::Matrix6d::Identity(),          // far above the floor
   };
   for (const lie::Matrix6d& cov : covariances) {
     const lie::Matrix6d info = OdometryInformation(cov, params);
@@ -32,7 +34,8 @@ TEST(Information, FromCovarianceIsSpdAndBoundedByTheFloor) {
     EXPECT_EQ(Eigen::LLT<lie::Matrix6d>(info).info(), Eigen::Success);
     // Never stiffer than the floor: D Omega D <= I.
     const lie::Matrix6d D = FloorScale(params);
-    EXPECT_LE(Eigen::SelfAdjointEigenSolver<lie::Matrix6d>(D * info * D).eigenvalues().maxCoeff(), 1.0 + 1e-9);
+    EXPECT_LE(Eigen::SelfAdjointEigenSolver<lie::Matrix6d>(D * info * D).eigenvalues().maxCoeff(),
+              1.0 + 1e-9);
   }
 }
 

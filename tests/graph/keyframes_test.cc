@@ -17,7 +17,7 @@ Eigen::Isometry3d Pose(double x, double yaw_deg) {
 TEST(KeyframeSelector, FirstPoseAndThresholdsMakeKeyframes) {
   KeyframeParams params;  // 1 m, 10 deg
   KeyframeSelector selector(params);
-  EXPECT_TRUE(selector.IsKeyframe(Pose(5.0, 0.0)));   // first pose
+  EXPECT_TRUE(selector.IsKeyframe(Pose(5.0, 0.0)));  // first pose
   EXPECT_FALSE(selector.IsKeyframe(Pose(5.99, 0.0)));
   EXPECT_TRUE(selector.IsKeyframe(Pose(6.0, 0.0)));   // distance reached
   EXPECT_FALSE(selector.IsKeyframe(Pose(6.5, 9.9)));  // neither, measured from 6.0
@@ -32,8 +32,8 @@ Scan TwoVoxelScan() {
   Scan scan;
   scan.start_stamp_ns = 1'000'000'000;
   // Voxel size 1: three points in voxel (0,0,0), one in (2,0,0), one non-finite.
-  scan.points_lidar = {{0.1f, 0.1f, 0.1f}, {2.5f, 0.5f, 0.5f}, {0.3f, 0.3f, 0.3f}, {0.5f, 0.5f, 0.5f},
-                       {NAN, 0.f, 0.f}};
+  scan.points_lidar = {
+      {0.1f, 0.1f, 0.1f}, {2.5f, 0.5f, 0.5f}, {0.3f, 0.3f, 0.3f}, {0.5f, 0.5f, 0.5f}, {NAN, 0.f, 0.f}};
   scan.intensity = {10.f, 50.f, 20.f, 30.f, 0.f};
   scan.time_offset_s = {0.01f, 0.02f, 0.03f, 0.05f, 0.f};
   return scan;

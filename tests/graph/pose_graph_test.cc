@@ -30,13 +30,16 @@ PoseGraph MakeOdometryGraph(const test::SquareLoop& s, const PoseGraphParams& pa
 }
 
 void AddTrueLoop(PoseGraph& graph, const test::SquareLoop& s, int i, int j, int hypothesis) {
-  graph.AddLoopEdge(i, j, s.truth[static_cast<std::size_t>(i)].inverse() * s.truth[static_cast<std::size_t>(j)],
+  graph.AddLoopEdge(i, j,
+                    s.truth[static_cast<std::size_t>(i)].inverse() * s.truth[static_cast<std::size_t>(j)],
                     IsotropicInformation(kLoopSigmaM, kLoopSigmaRad), hypothesis);
 }
 
 // 40 m square, 0.3 deg yaw bias per metre plus noise: the odometry ends 1.5 m from the start. (A scale
 // error would survive loop closure: a closed square can still be too large.)
-test::SquareLoop DriftedSquare() { return test::MakeSquareLoop(10.0, 10, 0.3, 1.0, 0.01, 0.001, 7); }
+test::SquareLoop DriftedSquare() {
+  return test::MakeSquareLoop(10.0, 10, 0.3, 1.0, 0.01, 0.001, 7);
+}
 
 TEST(PoseGraph, LoopEdgeCorrectsDriftedSquare) {
   const test::SquareLoop s = DriftedSquare();
@@ -46,12 +49,14 @@ TEST(PoseGraph, LoopEdgeCorrectsDriftedSquare) {
 
   const PoseGraphSummary summary = graph.Optimize();
   EXPECT_TRUE(summary.converged) << summary.message;
-  EXPECT_LT(summary.final_cost, 0.5 * summary.initial_cost) << summary.initial_cost << " -> " << summary.final_cost;
+  EXPECT_LT(summary.final_cost, 0.5 * summary.initial_cost)
+      << summary.initial_cost << " -> " << summary.final_cost;
   const std::vector<Eigen::Isometry3d> poses = graph.PosesInIdOrder();
   const double ate_after = test::PositionRmse(poses, s.truth);
   EXPECT_GT(ate_before, 0.7);
   EXPECT_LT(ate_after, 0.15 * ate_before) << "before " << ate_before << " after " << ate_after;
-  std::cout << "ATE " << ate_before << " -> " << ate_after << " max " << test::MaxPositionError(poses, s.truth) << "\n";
+  std::cout << "ATE " << ate_before << " -> " << ate_after << " max "
+            << test::MaxPositionError(poses, s.truth) << "\n";
   EXPECT_LT(test::MaxPositionError(poses, s.truth), 0.25);
   // The loop closes: the last pose is back on the first.
   EXPECT_LT((poses.back().translation() - poses.front().translation()).norm(), 0.1);
@@ -64,7 +69,8 @@ TEST(PoseGraph, CauchyLossResistsAWrongLoopEdge) {
     PoseGraphParams params;
     params.loop_loss = loss;
     PoseGraph graph = MakeOdometryGraph(s, params);
-    graph.AddLoopEdge(0, 20, Eigen::Isometry3d::Identity(), IsotropicInformation(kLoopSigmaM, kLoopSigmaRad), 9);
+    graph.AddLoopEdge(0, 20, Eigen::Isometry3d::Identity(), IsotropicInformation(kLoopSigmaM, kLoopSigmaRad),
+                      9);
     graph.Optimize();
     return test::MaxPositionError(graph.PosesInIdOrder(), s.odometry);
   };

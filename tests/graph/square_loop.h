@@ -12,8 +12,8 @@
 namespace pgff::test {
 
 struct SquareLoop {
-  std::vector<Eigen::Isometry3d> truth;     ///< T_world_body per keyframe
-  std::vector<Eigen::Isometry3d> odometry;  ///< integrated drifted relative motions
+  std::vector<Eigen::Isometry3d> truth;           ///< T_world_body per keyframe
+  std::vector<Eigen::Isometry3d> odometry;        ///< integrated drifted relative motions
   std::vector<Eigen::Isometry3d> odometry_steps;  ///< T_k_k+1 measured
 };
 
@@ -30,7 +30,8 @@ inline SquareLoop MakeSquareLoop(double side_m, int steps_per_side, double yaw_b
       Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
       step.translation() = Eigen::Vector3d(step_m, 0.0, 0.0);
       // Turn at the end of a side, so that the 4th side ends on the start pose.
-      if (k == steps_per_side - 1) step.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).matrix();
+      if (k == steps_per_side - 1)
+        step.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).matrix();
       true_steps.push_back(step);
       T = T * step;
       s.truth.push_back(T);
@@ -46,7 +47,8 @@ inline SquareLoop MakeSquareLoop(double side_m, int steps_per_side, double yaw_b
         noise_rad * n01(rng), noise_rad * n01(rng);
     Eigen::Isometry3d measured = step;
     measured.translation() *= scale_error;
-    measured.linear() = Eigen::AngleAxisd(yaw_bias_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()) * step.linear();
+    measured.linear() =
+        Eigen::AngleAxisd(yaw_bias_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()) * step.linear();
     measured = measured * lie::ExpSE3(noise);
     s.odometry_steps.push_back(measured);
     T_odom = T_odom * measured;
@@ -62,9 +64,11 @@ inline double PositionRmse(const std::vector<Eigen::Isometry3d>& a, const std::v
   return std::sqrt(sum / static_cast<double>(a.size()));
 }
 
-inline double MaxPositionError(const std::vector<Eigen::Isometry3d>& a, const std::vector<Eigen::Isometry3d>& b) {
+inline double MaxPositionError(const std::vector<Eigen::Isometry3d>& a,
+                               const std::vector<Eigen::Isometry3d>& b) {
   double worst = 0.0;
-  for (std::size_t k = 0; k < a.size(); ++k) worst = std::max(worst, (a[k].translation() - b[k].translation()).norm());
+  for (std::size_t k = 0; k < a.size(); ++k)
+    worst = std::max(worst, (a[k].translation() - b[k].translation()).norm());
   return worst;
 }
 

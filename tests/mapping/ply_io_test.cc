@@ -1,11 +1,11 @@
 #include "pgff/mapping/ply_io.h"
 
 #include <gtest/gtest.h>
+#include <open3d/t/geometry/PointCloud.h>
+#include <open3d/t/io/PointCloudIO.h>
 
 #include <filesystem>
 #include <fstream>
-#include <open3d/t/geometry/PointCloud.h>
-#include <open3d/t/io/PointCloudIO.h>
 
 #include "pgff/common/error.h"
 #include "shared_data.h"
@@ -118,15 +118,19 @@ TEST(Ply, BadFilesGiveInputErrorsNamingFileAndExpectation) {
   };
   ExpectInputError((dir / "missing.ply").string(), "cannot open");
   ExpectInputError(write("text.ply", "hello\n"), "expected the first line 'ply'");
-  ExpectInputError(write("ascii.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n"),
-                   "expected binary_little_endian");
-  ExpectInputError(write("noz.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 0\nproperty float x\n"
-                                    "property float y\nend_header\n"),
+  ExpectInputError(
+      write("ascii.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n"),
+      "expected binary_little_endian");
+  ExpectInputError(write("noz.ply",
+                         "ply\nformat binary_little_endian 1.0\nelement vertex 0\nproperty float x\n"
+                         "property float y\nend_header\n"),
                    "without x, y and z");
-  ExpectInputError(write("short.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
-                                      "property float y\nproperty float z\nend_header\n0123456789"),
+  ExpectInputError(write("short.ply",
+                         "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                         "property float y\nproperty float z\nend_header\n0123456789"),
                    "truncated PLY: expected 3 vertices");
-  ExpectInputError(write("noend.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"), "end_header");
+  ExpectInputError(write("noend.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"),
+                   "end_header");
   std::filesystem::remove_all(dir);
 }
 

@@ -12,8 +12,9 @@ namespace pgff {
 /// odometry's relative motion since that keyframe applied to the keyframe's corrected pose. Frames before
 /// the first keyframe are carried by the first keyframe. keyframe_frame_indices: strictly increasing,
 /// < odometry_poses.size(), one per corrected pose (checked).
-std::vector<Eigen::Isometry3d> CorrectFramePoses(const std::vector<Eigen::Isometry3d>& odometry_poses,
-                                                 const std::vector<std::size_t>& keyframe_frame_indices,
-                                                 const std::vector<Eigen::Isometry3d>& corrected_keyframe_poses);
+std::vector<Eigen::Isometry3d> CorrectFramePoses(
+    const std::vector<Eigen::Isometry3d>& odometry_poses,
+    const std::vector<std::size_t>& keyframe_frame_indices,
+    const std::vector<Eigen::Isometry3d>& corrected_keyframe_poses);
 
 }  // namespace pgff

@@ -37,15 +37,15 @@ class KeyframeSelector {
 /// channels are empty when the source did not provide them; inside a present channel NaN means "not
 /// known for this point" (e.g. PGFF weights exist only for the registration points).
 struct KeyframeScan {
-  TimeNs start_stamp_ns = 0;        ///< the scan's start stamp; time_offset_s is relative to it
-  std::vector<float> x, y, z;       ///< body frame, m
-  std::vector<float> intensity;     ///< as delivered by the sensor
-  std::vector<float> time_offset_s; ///< per-point time from start_stamp_ns, s
-  std::vector<float> weight;        ///< w_i (eq 19)
-  std::vector<float> surprise;      ///< S_i (eq 7)
-  std::vector<float> consensus;     ///< C_i (Algorithm 1 line 19)
-  std::size_t input_points = 0;     ///< points of the source scan
-  std::size_t dropped_points = 0;   ///< non-finite or beyond the voxel key range (VoxelKey)
+  TimeNs start_stamp_ns = 0;         ///< the scan's start stamp; time_offset_s is relative to it
+  std::vector<float> x, y, z;        ///< body frame, m
+  std::vector<float> intensity;      ///< as delivered by the sensor
+  std::vector<float> time_offset_s;  ///< per-point time from start_stamp_ns, s
+  std::vector<float> weight;         ///< w_i (eq 19)
+  std::vector<float> surprise;       ///< S_i (eq 7)
+  std::vector<float> consensus;      ///< C_i (Algorithm 1 line 19)
+  std::size_t input_points = 0;      ///< points of the source scan
+  std::size_t dropped_points = 0;    ///< non-finite or beyond the voxel key range (VoxelKey)
 
   std::size_t Size() const { return x.size(); }
   Eigen::Vector3f Point(std::size_t i) const { return {x[i], y[i], z[i]}; }
@@ -56,9 +56,9 @@ struct KeyframeScan {
 /// What a keyframe scan is made from: a deskewed scan and, optionally, PGFF weights of a subset of its
 /// points (LioFrameOutput::weights for registration_indices).
 struct KeyframeScanSource {
-  const Scan* scan = nullptr;                          ///< deskewed, LiDAR frame at the scan end
+  const Scan* scan = nullptr;  ///< deskewed, LiDAR frame at the scan end
   Eigen::Isometry3d T_body_lidar = Eigen::Isometry3d::Identity();
-  const PointWeights* weights = nullptr;               ///< may be null (uniform / gnc methods)
+  const PointWeights* weights = nullptr;                     ///< may be null (uniform / gnc methods)
   const std::vector<std::size_t>* weight_indices = nullptr;  ///< scan index of weights entry k; null: all
 };
 

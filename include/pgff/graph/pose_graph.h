@@ -2,8 +2,9 @@
 // edge (i, j, T_i_j, Omega) has the residual
 //   r = Log(T_i_j^-1 * T_world_i^-1 * T_world_j)    in xi = [rho; phi] (lie/se3.h),
 // whitened as L^T r with Omega = L L^T, so the cost is r^T Omega r / 2. Loop edges get the robust loss of
-// PoseGraphParams (they may be wrong), tightened in GNC stages (params.h); odometry edges none. The node with the smallest id is held fixed
-// (gauge freedom). Single-threaded by default, which makes Optimize deterministic.
+// PoseGraphParams (they may be wrong), tightened in GNC stages (params.h); odometry edges none. The node with
+// the smallest id is held fixed (gauge freedom). Single-threaded by default, which makes Optimize
+// deterministic.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -29,16 +30,16 @@ struct PoseGraphEdge {
   Eigen::Isometry3d T_i_j = Eigen::Isometry3d::Identity();  ///< measured pose of j in i's frame
   lie::Matrix6d information = lie::Matrix6d::Identity();    ///< [rho; phi] order, SPD
   bool is_loop = false;
-  int hypothesis_id = -1;                                   ///< loop edges: the hypothesis committed
+  int hypothesis_id = -1;  ///< loop edges: the hypothesis committed
 };
 
 struct PoseGraphSummary {
   int iterations = 0;
-  double initial_cost = 0.0;      ///< Ceres cost (1/2 sum of robustified squared whitened residuals)
+  double initial_cost = 0.0;  ///< Ceres cost (1/2 sum of robustified squared whitened residuals)
   double final_cost = 0.0;
   double time_ms = 0.0;
-  bool converged = false;         ///< Ceres reported CONVERGENCE
-  std::string message;            ///< Ceres' termination message
+  bool converged = false;  ///< Ceres reported CONVERGENCE
+  std::string message;     ///< Ceres' termination message
   int num_nodes = 0;
   int num_edges = 0;
   int num_loop_edges = 0;
@@ -72,8 +73,8 @@ class PoseGraph {
   /// L^T Residual: the vector whose squared norm is the edge's Mahalanobis distance.
   lie::Vector6d WhitenedResidual(std::size_t edge_index) const;
 
-  /// Optimises all poses but the smallest id's (one Ceres solve per GNC stage); writes them back. With fewer than 2 nodes or no edges it
-  /// does nothing and returns converged = true.
+  /// Optimises all poses but the smallest id's (one Ceres solve per GNC stage); writes them back. With fewer
+  /// than 2 nodes or no edges it does nothing and returns converged = true.
   PoseGraphSummary Optimize();
 
  private:

@@ -38,7 +38,8 @@ inline Eigen::Matrix<std::int64_t, 3, 1> UnpackVoxelKey(VoxelKey key) {
 }
 
 /// Voxel index of p (floor(p / voxel_size)); nullopt for non-finite points or beyond the key range.
-inline std::optional<Eigen::Matrix<std::int64_t, 3, 1>> VoxelIndex(const Eigen::Vector3d& p, double voxel_size) {
+inline std::optional<Eigen::Matrix<std::int64_t, 3, 1>> VoxelIndex(const Eigen::Vector3d& p,
+                                                                   double voxel_size) {
   Eigen::Matrix<std::int64_t, 3, 1> index;
   for (int a = 0; a < 3; ++a) {
     const double f = std::floor(p[a] / voxel_size);

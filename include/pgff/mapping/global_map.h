@@ -17,19 +17,26 @@
 namespace pgff {
 
 /// Attribute channels of the map in PLY order, with their property names.
-enum MapChannel : int { kMapIntensity = 0, kMapTime, kMapWeight, kMapSurprise, kMapConsensus, kNumMapChannels };
+enum MapChannel : int {
+  kMapIntensity = 0,
+  kMapTime,
+  kMapWeight,
+  kMapSurprise,
+  kMapConsensus,
+  kNumMapChannels
+};
 inline constexpr const char* kMapChannelNames[kNumMapChannels] = {"intensity", "time", "weight", "surprise",
                                                                   "consensus"};
 
 struct GlobalMapStats {
-  std::size_t keyframes = 0;          ///< scans added
-  std::size_t input_points = 0;       ///< points of those scans
-  std::size_t dropped_points = 0;     ///< non-finite or beyond the voxel key range
-  std::size_t voxels = 0;             ///< points of the map
+  std::size_t keyframes = 0;       ///< scans added
+  std::size_t input_points = 0;    ///< points of those scans
+  std::size_t dropped_points = 0;  ///< non-finite or beyond the voxel key range
+  std::size_t voxels = 0;          ///< points of the map
   double requested_voxel_size_m = 0.0;
-  double voxel_size_m = 0.0;          ///< in use: larger than requested after coarsening
-  int coarsenings = 0;                ///< times the voxel size was doubled to stay within max_points
-  std::size_t bytes = 0;              ///< approximate memory of the accumulators
+  double voxel_size_m = 0.0;  ///< in use: larger than requested after coarsening
+  int coarsenings = 0;        ///< times the voxel size was doubled to stay within max_points
+  std::size_t bytes = 0;      ///< approximate memory of the accumulators
 };
 
 class GlobalMap {

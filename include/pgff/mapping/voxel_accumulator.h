@@ -7,16 +7,40 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "pgff/graph/voxel_key.h"
 
 namespace pgff {
 
+/// VoxelKey -> slot, open addressing with linear probing (load <= 1/2, power-of-two capacity, key and
+/// slot in one cell so that a lookup is one cache miss). About twice as fast and half the memory of
+/// std::unordered_map at the 10M-voxel sizes of a global map.
+class VoxelSlotTable {
+ public:
+  static constexpr std::uint32_t kEmpty = 0xffffffffu;
+
+  /// The slot of key, inserting next_slot when absent (inserted tells which).
+  std::uint32_t FindOrInsert(VoxelKey key, std::uint32_t next_slot, bool& inserted);
+  std::size_t Size() const { return size_; }
+  std::size_t BytesUsed() const { return cells_.capacity() * sizeof(Cell); }
+  void Reserve(std::size_t n);
+
+ private:
+  struct Cell {
+    VoxelKey key = 0;
+    std::uint32_t slot = kEmpty;  ///< kEmpty marks a free cell
+  };
+  static std::uint64_t Mix(VoxelKey key);  ///< splitmix64 finaliser: packed keys are far from uniform
+  void Grow();
+
+  std::vector<Cell> cells_;
+  std::size_t size_ = 0;
+};
+
 class VoxelAccumulator {
  public:
-  static constexpr int kMaxChannels = 8;
+  static constexpr int kMaxChannels = 5;
 
   /// num_channels attribute channels (each may stay unused).
   VoxelAccumulator(double voxel_size_m, int num_channels);
@@ -27,31 +51,39 @@ class VoxelAccumulator {
   /// Doubles the voxel size, merging voxels.
   void Coarsen();
 
-  std::size_t NumVoxels() const { return count_.size(); }
+  std::size_t NumVoxels() const { return voxels_.size(); }
   double voxel_size_m() const { return voxel_size_m_; }
   /// Voxel slots in increasing key order (deterministic output order).
   std::vector<std::uint32_t> SlotsInKeyOrder() const;
   Eigen::Vector3d Centroid(std::uint32_t slot) const;
   /// Mean of the channel over the voxel's points where it was known; NaN when it never was.
   float ChannelMean(std::uint32_t slot, int channel) const;
+  /// Whether any point had a value of the channel.
   bool ChannelUsed(int channel) const { return used_[static_cast<std::size_t>(channel)]; }
-  /// Approximate heap bytes (arrays plus hash nodes).
+  /// Heap bytes (voxel array plus hash table, capacities).
   std::size_t BytesUsed() const;
   void Clear();
 
  private:
-  std::uint32_t SlotFor(VoxelKey key);
-  void Merge(std::uint32_t slot, const Eigen::Vector3f& offset_mean, std::uint32_t n,
-             const std::array<float, kMaxChannels>& means, const std::array<std::uint32_t, kMaxChannels>& known);
+  /// One cache line per voxel: Add and ToCloud touch one line, not one per channel array.
+  struct Voxel {
+    VoxelKey key = 0;
+    Eigen::Vector3f offset_mean =
+        Eigen::Vector3f::Zero();  ///< centroid from the voxel corner: float is exact
+    std::uint32_t count = 0;
+    std::array<float, kMaxChannels> mean{};
+    std::array<std::uint32_t, kMaxChannels> known{};
+  };
+
+  Voxel& VoxelFor(VoxelKey key);
+  void Merge(Voxel& v, const Eigen::Vector3f& offset_mean, std::uint32_t n,
+             const std::array<float, kMaxChannels>& means,
+             const std::array<std::uint32_t, kMaxChannels>& known);
 
   double voxel_size_m_;
   int num_channels_;
-  std::unordered_map<VoxelKey, std::uint32_t> slots_;
-  std::vector<VoxelKey> keys_;
-  std::vector<Eigen::Vector3f> offset_mean_;  ///< centroid relative to the voxel corner: float stays exact
-  std::vector<std::uint32_t> count_;
-  std::array<std::vector<float>, kMaxChannels> mean_;
-  std::array<std::vector<std::uint32_t>, kMaxChannels> known_;
+  VoxelSlotTable slots_;
+  std::vector<Voxel> voxels_;
   std::array<bool, kMaxChannels> used_{};
 };
 
