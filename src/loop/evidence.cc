@@ -47,8 +47,8 @@ bool RegionMap::InFootprint(const Eigen::Vector3d& p_match, double footprint_m) 
 RegionMap::Nearest RegionMap::Query(const Eigen::Vector3d& p_match, double max_distance_m) const {
   Nearest out;
   if (impl_->cloud->points_.empty()) return out;
-  std::vector<int> index(1);
-  std::vector<double> distance2(1);
+  thread_local std::vector<int> index(1);  // reused: one query per evidence point
+  thread_local std::vector<double> distance2(1);
   if (impl_->tree.SearchKNN(p_match, 1, index, distance2) < 1) return out;
   out.point_distance_m = std::sqrt(distance2[0]);
   if (out.point_distance_m > max_distance_m) return out;

@@ -7,6 +7,7 @@
 #include <open3d/pipelines/registration/Registration.h>
 #include <open3d/pipelines/registration/TransformationEstimation.h>
 
+#include <algorithm>
 #include <memory>
 
 namespace pgff {
@@ -33,8 +34,10 @@ void PrepareForMethod(PointCloud& cloud, const LoopVerificationParams& params) {
 }
 
 reg::RegistrationResult Register(const PointCloud& source, const PointCloud& target, double max_distance_m,
-                                 const Eigen::Matrix4d& init, const LoopVerificationParams& params) {
-  const reg::ICPConvergenceCriteria criteria(1e-6, 1e-6, params.max_iterations);
+                                 const Eigen::Matrix4d& init, int iterations,
+                                 const LoopVerificationParams& params) {
+  // Stops when fitness and RMSE change by less than 1e-5 between iterations (Open3D's criteria).
+  const reg::ICPConvergenceCriteria criteria(1e-5, 1e-5, iterations);
   if (params.method == "gicp") {
     return reg::RegistrationGeneralizedICP(source, target, max_distance_m, init,
                                            reg::TransformationEstimationForGeneralizedICP(), criteria);
@@ -86,10 +89,12 @@ VerificationResult VerifyCandidate(const std::vector<Eigen::Vector3f>& query_poi
   for (PointCloud* cloud : {source.get(), target.get(), coarse_source.get(), coarse_target.get()}) {
     PrepareForMethod(*cloud, params);
   }
-  const reg::RegistrationResult coarse = Register(
-      *coarse_source, *coarse_target, params.coarse_correspondence_m, T_match_query_guess.matrix(), params);
-  const reg::RegistrationResult fine =
-      Register(*source, *target, params.max_correspondence_m, coarse.transformation_, params);
+  // A third of the iterations suffices to bring the coarse stage within the fine stage's reach.
+  const reg::RegistrationResult coarse =
+      Register(*coarse_source, *coarse_target, params.coarse_correspondence_m, T_match_query_guess.matrix(),
+               std::max(5, params.max_iterations / 3), params);
+  const reg::RegistrationResult fine = Register(*source, *target, params.max_correspondence_m,
+                                                coarse.transformation_, params.max_iterations, params);
   out.T_match_query.matrix() = fine.transformation_;
   out.T_match_query.linear() =
       Eigen::Quaterniond(out.T_match_query.rotation()).normalized().toRotationMatrix();

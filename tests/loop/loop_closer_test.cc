@@ -24,7 +24,7 @@ using loop_test::Scene;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kAliasOffsetX = 400.0;  // place B, an alias of part of place A
 constexpr int kFramesPerPass = 41;
-constexpr int kKeyframeEvery = 2;
+constexpr int kKeyframeEvery = 3;
 
 // Place A around the origin; place B at x + 400 repeats A's boxes in x < kSharedMaxX (the aliased part) and
 // has different boxes elsewhere. Ground everywhere.
@@ -86,10 +86,12 @@ struct RunResult {
   std::vector<int> keyframe_frame;  // keyframe id -> frame index
 };
 
-RunResult RunRevisit(LoopCloser& closer) {
+/// Runs the first num_frames frames of RevisitRoute (all by default) through the closer.
+RunResult RunRevisit(LoopCloser& closer, int num_frames = 3 * kFramesPerPass) {
   const Scene scene = RevisitWorld();
   RunResult run;
   run.frames = RevisitRoute();
+  run.frames.resize(num_frames);
   Rng rng(7);
   for (int f = 0; f < static_cast<int>(run.frames.size()); ++f) {
     const Frame& frame = run.frames[f];
@@ -208,8 +210,9 @@ TEST(LoopCloserTest, DeferredCommitsTheTrueRevisitAndNotTheAlias) {
 TEST(LoopCloserTest, ImmediateModeCommitsAtVerificationAliasIncluded) {
   LoopCloserParams params = TestParams("immediate");
   params.verification.max_verifications = 1;
+  params.verification.method = "icp";  // the cheaper registration keeps the test fast; the mode is under test
   LoopCloser closer(params);
-  const RunResult run = RunRevisit(closer);
+  const RunResult run = RunRevisit(closer, kFramesPerPass + 20);  // A, then the first half of its alias B
   ASSERT_FALSE(run.constraints.empty());
   for (const LoopConstraint& c : run.constraints)
     EXPECT_EQ(c.commit_frame, run.keyframe_frame[c.query_keyframe]);
