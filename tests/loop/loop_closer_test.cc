@@ -28,7 +28,7 @@ constexpr int kKeyframeEvery = 3;
 
 // Place A around the origin; place B at x + 400 repeats A's boxes in x < kSharedMaxX (the aliased part) and
 // has different boxes elsewhere. Ground everywhere.
-constexpr double kSharedMaxX = -8.0;
+constexpr double kSharedMaxX = -12.0;
 
 Scene RevisitWorld() {
   Rng rng(42);
