@@ -58,7 +58,7 @@ pgff_add_test(NAME test_features SOURCES features/pgff_weighting_test.cc DEPS pg
 # --- graph and mapping modules ---
 pgff_add_test(NAME test_graph
   SOURCES graph/pose_graph_test.cc graph/information_test.cc graph/keyframes_test.cc
-          graph/frame_correction_test.cc
+          graph/frame_correction_test.cc graph/params_test.cc
   DEPS pgff::graph Ceres::ceres)
 # White-box: the Ceres residual functor is private to the module.
 target_include_directories(test_graph PRIVATE ${PROJECT_SOURCE_DIR}/src/graph)

@@ -4,7 +4,7 @@ namespace pgff {
 
 ValidationErrors GlobalMapParams::Validate() const {
   ValidationErrors e;
-  RequireInRange(e, voxel_size_m, 0.0, 10.0, "voxel_size_m");
+  RequireInRange(e, voxel_size_m, 0.001, 10.0, "voxel_size_m");  // one point per voxel needs a voxel
   RequireInRange(e, max_points, 1000, 2000000000, "max_points");
   return e;
 }

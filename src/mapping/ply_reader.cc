@@ -170,8 +170,9 @@ std::size_t RowBytes(const std::string& path, const PlyElement& element) {
   return bytes;
 }
 
-AttributedCloud DecodeVertices(const std::string& path, const PlyElement& vertex,
-                               const std::vector<char>& data) {
+/// Decodes the vertex rows from the stream (positioned at the first row), one block of rows at a time: no
+/// copy of the whole file in memory, and the block stays in cache while each property column is decoded.
+AttributedCloud DecodeVertices(const std::string& path, const PlyElement& vertex, std::istream& in) {
   const std::size_t row = RowBytes(path, vertex);
   AttributedCloud cloud;
   cloud.points.resize(vertex.count);
@@ -193,11 +194,13 @@ AttributedCloud DecodeVertices(const std::string& path, const PlyElement& vertex
   }
   if (xyz_slot[0] < 0 || xyz_slot[1] < 0 || xyz_slot[2] < 0)
     Fail(path, "PLY vertex element without x, y and z");
-  // Blocks of rows that stay in cache while each property column is decoded.
   constexpr std::size_t kBlock = 4096;
+  std::vector<char> block(kBlock * row);
   for (std::size_t begin = 0; begin < vertex.count; begin += kBlock) {
     const std::size_t n = std::min(kBlock, vertex.count - begin);
-    const char* rows = data.data() + begin * row;
+    in.read(block.data(), static_cast<std::streamsize>(n * row));
+    if (static_cast<std::size_t>(in.gcount()) != n * row) Fail(path, "read error in the vertex data");
+    const char* rows = block.data();
     for (int a = 0; a < 3; ++a) {
       const auto k = static_cast<std::size_t>(xyz_slot[a]);
       DecodeColumn(vertex.properties[k].type, rows, row, offsets[k], n, cloud.points[begin].data() + a, 3);
@@ -223,13 +226,16 @@ AttributedCloud ReadPly(const std::string& path) {
       in.seekg(static_cast<std::streamoff>(row * element.count), std::ios::cur);  // skip what precedes
       continue;
     }
-    std::vector<char> data(row * element.count);
-    in.read(data.data(), static_cast<std::streamsize>(data.size()));
-    if (static_cast<std::size_t>(in.gcount()) != data.size()) {
+    // Checked before anything is allocated, so that a corrupt count cannot ask for terabytes.
+    const std::streamoff here = in.tellg();
+    in.seekg(0, std::ios::end);
+    const std::streamoff available = in.tellg() - here;
+    in.seekg(here);
+    if (available < 0 || static_cast<std::size_t>(available) < row * element.count) {
       Fail(path, fmt::format("truncated PLY: expected {} vertices of {} bytes ({} bytes), found {}",
-                             element.count, row, data.size(), in.gcount()));
+                             element.count, row, row * element.count, available));
     }
-    return DecodeVertices(path, element, data);
+    return DecodeVertices(path, element, in);
   }
   Fail(path, "PLY without a 'vertex' element");
 }

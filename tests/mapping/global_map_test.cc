@@ -148,5 +148,13 @@ TEST(GlobalMap, NonFinitePointsAreCountedNotSilentlyDropped) {
   EXPECT_EQ(map.stats().voxels, 1u);
 }
 
+TEST(MappingParams, DefaultsValidateAndZeroVoxelIsRejected) {
+  EXPECT_TRUE(GlobalMapParams{}.Validate().empty());
+  GlobalMapParams p;
+  p.voxel_size_m = 0.0;
+  ASSERT_EQ(p.Validate().size(), 1u);
+  EXPECT_NE(p.Validate()[0].find("voxel_size_m"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace pgff
