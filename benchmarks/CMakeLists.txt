@@ -31,3 +31,8 @@ pgff_set_warnings(bench_loaders)
 add_executable(bench_mapping bench_mapping.cc)
 target_link_libraries(bench_mapping PRIVATE pgff::mapping benchmark::benchmark)
 pgff_set_warnings(bench_mapping)
+
+# --- loop: Scan Context, evidence per hypothesis, Bayes update, verification; the loop tests' scenes ---
+add_executable(bench_loop bench_loop.cc ${PROJECT_SOURCE_DIR}/tests/loop/synthetic_scene.cc)
+target_link_libraries(bench_loop PRIVATE pgff::loop benchmark::benchmark)
+pgff_set_warnings(bench_loop)
