@@ -86,7 +86,7 @@ const Hypothesis& HypothesisManager::Add(int id, int frame_index, int query_keyf
   h.T_match_query = T_match_query;
   h.created_frame = frame_index;
   h.log_posterior = std::log(prior);
-  h.history.push_back({frame_index, prior});
+  h.history.push_back({frame_index, prior, 0.0});
   if (params_.mode == "immediate") {
     Resolve(id, HypothesisStatus::kCommitted, frame_index, "immediate mode: committed once verified");
   } else if (params_.mode == "off") {
@@ -118,20 +118,20 @@ HypothesisManager::Decisions HypothesisManager::Update(int frame_index,
                                                        const std::map<int, double>& log_likelihoods,
                                                        double null_log_likelihood) {
   Decisions decisions;
-  bool any_updated = false;
+  std::map<int, double> applied;  // per updated hypothesis, its log-likelihood this frame
   for (int id : active_) {
     Hypothesis& h = hypotheses_[id];
     if (h.created_frame >= frame_index) continue;
     const auto it = log_likelihoods.find(id);
-    h.log_posterior += it != log_likelihoods.end() ? it->second : null_log_likelihood;
-    any_updated = true;
+    applied[id] = it != log_likelihoods.end() ? it->second : null_log_likelihood;
+    h.log_posterior += applied[id];
   }
-  if (any_updated) {
+  if (!applied.empty()) {
     null_log_posterior_ += null_log_likelihood;  // eq 22 numerator of h_0 (uniform likelihood)
     Renormalise();
-    for (int id : active_) {
+    for (const auto& [id, log_likelihood] : applied) {
       Hypothesis& h = hypotheses_[id];
-      if (h.created_frame < frame_index) h.history.push_back({frame_index, std::exp(h.log_posterior)});
+      h.history.push_back({frame_index, std::exp(h.log_posterior), log_likelihood - null_log_likelihood});
     }
   }
   RejectUnlikely(frame_index, decisions);

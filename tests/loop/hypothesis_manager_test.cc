@@ -51,6 +51,8 @@ TEST(HypothesisManagerTest, BayesUpdateFollowsEq22) {
   // P(h1) = 3 * 0.4 / (3 * 0.4 + 1 * 0.6).
   EXPECT_NEAR(m.Posterior(1), 1.2 / 1.8, 1e-12);
   EXPECT_NEAR(m.NullPosterior(), 0.6 / 1.8, 1e-12);
+  ASSERT_EQ(m.Get(1).history.size(), 2u);
+  EXPECT_NEAR(m.Get(1).history.back().log_likelihood_ratio, std::log(3.0), 1e-12);
 }
 
 TEST(HypothesisManagerTest, ConsistentEvidenceCommitsTheCorrectAndRejectsTheWrong) {

@@ -29,6 +29,7 @@ const char* ToString(HypothesisStatus status);
 struct PosteriorSample {
   int frame = 0;
   double posterior = 0.0;  ///< P(h_j | z_1:frame) after that frame's update (or the prior at creation)
+  double log_likelihood_ratio = 0.0;  ///< log P(z_frame | h_j) - log P(z_frame | h_0) applied (0 at creation)
 };
 
 /// h_j of eq 20: (T_rel, P(h_j), t_create, evidence history).
