@@ -65,7 +65,10 @@ std::vector<LoopConstraint> LoopCloser::AddKeyframe(Keyframe keyframe) {
   keyframe_index_[stored.keyframe.id] = keyframes_.size();
   keyframes_.push_back(std::move(stored));
   ++counts_.keyframes;
-  if (params_.hypotheses.mode == "off") return {};
+  if (params_.hypotheses.mode == "off") {
+    keyframes_.back().keyframe.points_body = {};  // never needed: keep the pose only
+    return {};
+  }
 
   const StoredKeyframe& query = keyframes_.back();
   const Eigen::Matrix3f R_G_body = query.R_G_body.cast<float>();
@@ -146,8 +149,7 @@ void LoopCloser::VerifyAndCreate(const StoredKeyframe& query, const ScanContextC
 }
 
 Eigen::Isometry3d LoopCloser::PlaceUnder(const Hypothesis& h, const Eigen::Isometry3d& T_world_body) const {
-  // The correction h implies from the new odometry frame into the old map: T_world_match T_rel
-  // T_world_query^-1.
+  // h's correction from the current odometry frame into the old map: T_world_match T_rel T_world_query^-1.
   return Stored(h.match_keyframe).keyframe.T_world_body * h.T_match_query *
          Stored(h.query_keyframe).keyframe.T_world_body.inverse() * T_world_body;
 }
@@ -167,7 +169,13 @@ std::string LoopCloser::CoveredBy(const StoredKeyframe& query, int match_keyfram
 std::string LoopCloser::DuplicateOf(const StoredKeyframe& query, int match_keyframe,
                                     const Eigen::Isometry3d& T_match_query) const {
   const Eigen::Isometry3d placed = Stored(match_keyframe).keyframe.T_world_body * T_match_query;
-  for (int id : manager_.ActiveIds()) {
+  // Rivals: the active hypotheses, and loops already committed for this very keyframe (immediate mode), so
+  // one place seen from one keyframe gives one edge in either mode.
+  std::vector<int> rivals = manager_.ActiveIds();
+  for (const LoopConstraint& c : committed_) {
+    if (c.query_keyframe == query.keyframe.id) rivals.push_back(c.hypothesis_id);
+  }
+  for (int id : rivals) {
     const Eigen::Isometry3d other = PlaceUnder(manager_.Get(id), query.keyframe.T_world_body);
     const double distance = (other.translation() - placed.translation()).norm();
     const double angle = AngleDeg(other.rotation().transpose() * placed.rotation());
