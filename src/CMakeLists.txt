@@ -16,7 +16,8 @@ pgff_add_module(NAME features
   SOURCES features/params.cc features/surprise.cc features/consensus.cc features/pgff_weighting.cc
   DEPS pgff::common pgff::lie pgff::imu pgff::map)
 pgff_add_module(NAME odometry
-  SOURCES odometry/params.cc odometry/gnc.cc odometry/iekf.cc odometry/lio.cc odometry/preprocess.cc
+  SOURCES odometry/params.cc odometry/gnc.cc odometry/iekf.cc odometry/lio.cc odometry/motion_model.cc
+          odometry/preprocess.cc
   DEPS pgff::common pgff::lie pgff::imu pgff::map pgff::features)
 pgff_add_module(NAME loop
   SOURCES loop/params.cc loop/scan_context.cc loop/verification.cc loop/evidence.cc loop/hypothesis_manager.cc
@@ -30,6 +31,8 @@ pgff_add_module(NAME mapping
   SOURCES mapping/params.cc mapping/attributed_cloud.cc mapping/voxel_accumulator.cc mapping/global_map.cc
           mapping/ply_writer.cc mapping/ply_reader.cc
   DEPS pgff::common pgff::lie pgff::graph)
+pgff_add_module(NAME pipeline SOURCES pipeline/mapping_session.cc
+  DEPS pgff::odometry pgff::loop pgff::graph pgff::mapping nlohmann_json::nlohmann_json)
 
 # App layer (DESIGN.md 1.1): config loading with the embedded sensor presets, progress reporting.
 set(PGFF_PRESET_FILES

@@ -14,6 +14,7 @@ namespace pgff {
 ValidationErrors RunParams::Validate() const {
   ValidationErrors e;
   RequireOneOf(e, method, {"pgff", "uniform", "gnc", "pgff-gnc"}, "method");
+  RequireOneOf(e, mode, {"auto", "lidar-inertial", "lidar-only"}, "mode");
   Require(e, seed >= 0, "seed", fmt::format("must be >= 0 (got {})", seed));
   RequireInRange(e, threads, 1, 256, "threads");
   return e;

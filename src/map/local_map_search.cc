@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -308,6 +309,22 @@ int LocalMap::KNearest(const Eigen::Vector3d& query_world, int k, double max_dis
   return SortedResult(query_world, max_distance_m, best, out, squared_distances);
 }
 
+namespace {
+
+// Middle scatter eigenvalue below ratio x the largest: the points lie along a line (LocalMapParams).
+bool IsLineLike(const Eigen::Vector3d* points, int n, double ratio) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int i = 0; i < n; ++i) mean += points[i];
+  mean /= n;
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < n; ++i) scatter.noalias() += (points[i] - mean) * (points[i] - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(scatter, Eigen::EigenvaluesOnly);  // ascending
+  return eig.eigenvalues()[1] < ratio * eig.eigenvalues()[2];
+}
+
+}  // namespace
+
 PlaneFit LocalMap::FitPlane(const Eigen::Vector3d& query_world, double plane_threshold_m) const {
   PlaneFit fit;
   Neighbours best(params_.knn, params_.max_neighbour_distance_m);
@@ -338,6 +355,9 @@ PlaneFit LocalMap::FitPlane(const Eigen::Vector3d& query_world, double plane_thr
     fit.max_abs_residual_m = std::max(fit.max_abs_residual_m, r);
   }
   fit.valid = fit.max_abs_residual_m <= plane_threshold_m;
+  if (fit.valid && params_.min_plane_spread_ratio > 0.0) {
+    fit.valid = !IsLineLike(points.data(), fit.num_points, params_.min_plane_spread_ratio);
+  }
   return fit;
 }
 

@@ -12,6 +12,7 @@ ValidationErrors LocalMapParams::Validate() const {
   Require(e, extent_m > voxel_size_m, "extent_m", fmt::format("must exceed voxel_size_m (got {})", extent_m));
   RequireInRange(e, knn, 3, 50, "knn");
   RequirePositive(e, max_neighbour_distance_m, "max_neighbour_distance_m");
+  RequireInRange(e, min_plane_spread_ratio, 0.0, 1.0, "min_plane_spread_ratio");
   return e;
 }
 

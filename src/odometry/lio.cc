@@ -33,7 +33,8 @@ LioOdometry::LioOdometry(const LioParams& params, const Eigen::Isometry3d& T_imu
       weighting_(std::move(weighting)),
       initializer_(params.imu),
       map_(params.map),
-      iekf_(params.iekf, params.gnc, params.use_gnc) {}
+      iekf_(params.iekf, params.gnc, params.use_gnc),
+      motion_model_(params.motion_model) {}
 
 bool LioOdometry::Initialise(const ImuSamples& imu, LioFrameOutput& out) {
   out.diagnostics.note = "imu initialisation";
@@ -82,6 +83,29 @@ void LioOdometry::InsertIntoMap(const std::vector<Eigen::Vector3d>& points_imu, 
   map_.RemoveFar(state.T_world_imu() * T_imu_lidar_.translation());
 }
 
+std::optional<LioOdometry::Prior> LioOdometry::PredictWithImu(const ImuSamples& imu, TimeNs scan_end_ns,
+                                                              LioFrameOutput& out) {
+  ImuSamples window;
+  if (last_imu_) window.push_back(*last_imu_);
+  window.insert(window.end(), imu.begin(), imu.end());
+  if (!imu.empty()) last_imu_ = imu.back();
+  if (!initialized_ && !Initialise(imu, out)) return std::nullopt;
+  if (window.empty()) {
+    throw InputError(fmt::format("frame {}: no IMU samples to propagate with", out.diagnostics.index));
+  }
+  PropagationResult prop = Propagate(state_, P_, window, scan_end_ns, params_.imu);
+  return Prior{prop.state, prop.P, std::move(prop.poses)};
+}
+
+LioOdometry::Prior LioOdometry::PredictWithMotionModel(const Scan& scan) {
+  if (!initialized_) {
+    state_ = motion_model_.Start(scan.start_stamp_ns, P_);
+    initialized_ = true;
+  }
+  MotionPrediction prediction = motion_model_.Predict(state_, P_, scan.start_stamp_ns, scan.EndStampNs());
+  return Prior{prediction.state, prediction.P, std::move(prediction.poses)};
+}
+
 LioFrameOutput LioOdometry::ProcessFrame(const Scan& scan, const ImuSamples& imu, std::size_t index) {
   Stopwatch watch;
   LioFrameOutput out;
@@ -89,20 +113,22 @@ LioFrameOutput LioOdometry::ProcessFrame(const Scan& scan, const ImuSamples& imu
   d.index = index;
   d.stamp_ns = scan.EndStampNs();
   d.points_in = scan.Size();
-  ImuSamples window;
-  if (last_imu_) window.push_back(*last_imu_);
-  window.insert(window.end(), imu.begin(), imu.end());
-  if (!imu.empty()) last_imu_ = imu.back();
-  if (!initialized_ && !Initialise(imu, out)) return out;
-  if (window.empty()) throw InputError(fmt::format("frame {}: no IMU samples to propagate with", index));
-  const PropagationResult prop = Propagate(state_, P_, window, d.stamp_ns, params_.imu);
+  std::optional<Prior> prior;
+  if (params_.lidar_only) {
+    prior = PredictWithMotionModel(scan);
+  } else {
+    prior = PredictWithImu(imu, d.stamp_ns, out);
+    if (!prior) return out;
+  }
+  const Prior& prop = *prior;
   d.ms.imu = watch.LapMs();
   Preprocess(scan, prop.poses, out);
   const std::vector<Eigen::Vector3d> points_imu = RegistrationPointsImu(out);
   d.ms.preprocess = watch.LapMs();
   if (map_.Empty()) {
     state_ = prop.state;
-    P_ = prop.P;
+    // LiDAR-only: the first pose defines the world frame, so it keeps the Start covariance (tiny).
+    if (!params_.lidar_only) P_ = prop.P;
     d.note = "first map";
   } else {
     std::vector<double> weights;
@@ -121,6 +147,7 @@ LioFrameOutput LioOdometry::ProcessFrame(const Scan& scan, const ImuSamples& imu
     d.condition_number = result.condition_number;
     d.degenerate = result.degenerate;
   }
+  if (params_.lidar_only) motion_model_.Correct(state_);
   InsertIntoMap(points_imu, state_);
   d.ms.map = watch.LapMs();
   d.ms.total = d.ms.imu + d.ms.preprocess + d.ms.weights + d.ms.update + d.ms.map;

@@ -15,7 +15,8 @@ struct RunResult {
   double mean_iterations = 0;
 };
 
-RunResult RunSimulated(const std::string& world, double duration_s, bool deskew, std::uint64_t seed) {
+RunResult RunSimulated(const std::string& world, double duration_s, bool deskew, std::uint64_t seed,
+                       bool lidar_only = false) {
   sim::SimulationParams sp;
   sp.world = world;
   sp.sensor = "vlp16";
@@ -25,6 +26,7 @@ RunResult RunSimulated(const std::string& world, double duration_s, bool deskew,
   LioParams lp;
   lp.preprocess.deskew = deskew ? "auto" : "none";
   lp.blind_m = 0.5;
+  lp.lidar_only = lidar_only;
   LioOdometry lio(lp, sp.T_imu_lidar());
   const Trajectory gt = simulator.GroundTruthAtScanEnds();
   const auto& imu = simulator.imu().samples;
@@ -35,7 +37,7 @@ RunResult RunSimulated(const std::string& world, double duration_s, bool deskew,
     const Scan scan = simulator.SimulateFrame(i);
     ImuSamples window;
     while (next_imu < imu.size() && imu[next_imu].stamp_ns <= scan.EndStampNs()) window.push_back(imu[next_imu++]);
-    const LioFrameOutput out = lio.ProcessFrame(scan, window, i);
+    const LioFrameOutput out = lio.ProcessFrame(scan, lidar_only ? ImuSamples{} : window, i);
     if (!out.has_pose) continue;
     r.estimate.Add(out.diagnostics.stamp_ns, out.state.T_world_imu());
     r.truth.Add(gt.stamps_ns[i], gt.poses[i]);
@@ -55,6 +57,17 @@ TEST(LioTest, TracksASimulatedOpenSequence) {
             << " m, mean iterations " << r.mean_iterations << "\n";
   EXPECT_LT(ate.statistics.rmse, 0.15);
   EXPECT_LT(r.mean_iterations, 4.5);
+}
+
+// LiDAR-only mode (issue 10): the same sequence without its IMU, on the constant-velocity model.
+TEST(LioTest, LidarOnlyTracksTheOpenSequenceWithoutItsImu) {
+  const RunResult r = RunSimulated("open", 12.0, true, 3, /*lidar_only=*/true);
+  ASSERT_EQ(r.frames_with_pose, 120);  // no IMU initialisation window: a pose from the first frame on
+  const eval::AteResult ate = eval::ComputeAte(r.truth, r.estimate, eval::Alignment::kSe3);
+  ASSERT_TRUE(ate.failure.empty()) << ate.failure;
+  std::cout << "open 12 s LiDAR-only: ATE rmse " << ate.statistics.rmse << " m over " << r.truth.PathLengthM()
+            << " m, mean iterations " << r.mean_iterations << "\n";
+  EXPECT_LT(ate.statistics.rmse, 0.3);
 }
 
 TEST(LioTest, TwoRunsGiveIdenticalTrajectories) {

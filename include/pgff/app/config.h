@@ -14,6 +14,7 @@
 #include "pgff/loop/params.h"
 #include "pgff/map/params.h"
 #include "pgff/mapping/params.h"
+#include "pgff/odometry/motion_model.h"
 #include "pgff/odometry/params.h"
 
 namespace pgff {
@@ -21,6 +22,8 @@ namespace pgff {
 /// Run-level choices that are not a module's.
 struct RunParams {
   std::string method = "pgff";       ///< pgff | uniform | gnc | pgff-gnc
+  /// auto | lidar-inertial | lidar-only: auto = lidar-inertial when the source has an IMU (DESIGN.md 3)
+  std::string mode = "auto";
   int seed = 1;                      ///< the one seed of the run (DESIGN.md 1.4)
   int threads = 1;                   ///< worker threads; results do not depend on it
 
@@ -29,6 +32,7 @@ struct RunParams {
   template <class V>
   void VisitFields(V&& v) {
     v("method", method, "", "pgff|uniform|gnc|pgff-gnc");
+    v("mode", mode, "", "auto|lidar-inertial|lidar-only (auto: lidar-inertial when there is an IMU)");
     v("seed", seed, "", "random seed");
     v("threads", threads, "", "worker threads (outputs do not depend on it)");
   }
@@ -42,6 +46,7 @@ struct PgffConfig {
   LocalMapParams local_map;
   IekfParams iekf;
   GncParams gnc;
+  MotionModelParams motion_model;
   SurpriseParams surprise;
   ConsensusParams consensus;
   ScanContextParams scan_context;
@@ -61,6 +66,7 @@ struct PgffConfig {
     v("local_map", local_map);
     v("iekf", iekf);
     v("gnc", gnc);
+    v("motion_model", motion_model);
     v("surprise", surprise);
     v("consensus", consensus);
     v("scan_context", scan_context);

@@ -13,8 +13,17 @@ struct LocalMapParams {
   /// full.
   double min_point_spacing_m = 0.1;
   double extent_m = 100.0;                 ///< points farther than this from the sensor are removed
-  int knn = 5;                             ///< neighbours for the plane fit (FAST-LIO2 NUM_MATCH_POINTS)
+  /// Neighbours for the plane fit. FAST-LIO2's NUM_MATCH_POINTS is 5; 10 with the line test below was
+  /// measured better on every simulated sequence tried (20 s mixed HDL-32E, LIO: ATE 0.011 -> 0.003 m,
+  /// pose NEES 13493 -> 85; 12 s open VLP-16 driving, LiDAR-only: 0.197 -> 0.016 m), so it is the default;
+  /// examples/config/fastlio2-planes.yaml restores FAST-LIO2's plane model exactly.
+  int knn = 10;
   double max_neighbour_distance_m = 2.24;  ///< farthest neighbour accepted for a plane (sqrt(5 m^2))
+  /// Neighbours that lie along a line (one LiDAR ring on the ground) fit every plane through that line;
+  /// FAST-LIO2's esti_plane accepts them and its IMU prior hides the arbitrary normal, but without an IMU
+  /// such planes pin the scan to the previous one's rings ("standing still"). A fit is rejected when the
+  /// neighbours' middle scatter eigenvalue is below this share of the largest. 0 = FAST-LIO2 (no test).
+  double min_plane_spread_ratio = 0.1;
 
   ValidationErrors Validate() const;
 
@@ -27,6 +36,8 @@ struct LocalMapParams {
     v("extent_m", extent_m, "m", "local map radius around the sensor");
     v("knn", knn, "points", "neighbours for the point-to-plane fit");
     v("max_neighbour_distance_m", max_neighbour_distance_m, "m", "farthest neighbour accepted");
+    v("min_plane_spread_ratio", min_plane_spread_ratio, "",
+      "reject line-like plane neighbourhoods: middle/largest scatter eigenvalue below this (0: off)");
   }
 };
 

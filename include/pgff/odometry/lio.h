@@ -21,6 +21,7 @@
 #include "pgff/map/params.h"
 #include "pgff/odometry/frame_diagnostics.h"
 #include "pgff/odometry/iekf.h"
+#include "pgff/odometry/motion_model.h"
 #include "pgff/odometry/params.h"
 
 namespace pgff {
@@ -32,6 +33,10 @@ struct LioParams {
   IekfParams iekf;
   GncParams gnc;
   bool use_gnc = false;          ///< methods gnc and pgff-gnc
+  /// LiDAR-only mode (issue 10): the constant-velocity model replaces the IMU; ProcessFrame ignores any
+  /// IMU samples. The body frame is then whatever T_imu_lidar says it is (identity: the LiDAR itself).
+  bool lidar_only = false;
+  MotionModelParams motion_model;
   double blind_m = 1.0;          ///< from SensorParams
   double max_range_m = 100.0;
 };
@@ -54,7 +59,8 @@ class LioOdometry {
   LioOdometry(const LioParams& params, const Eigen::Isometry3d& T_imu_lidar,
               std::unique_ptr<PointWeighting> weighting = nullptr);
 
-  /// Processes one frame: the scan and the IMU samples with stamps in (previous scan end, scan end].
+  /// Processes one frame: the scan and the IMU samples with stamps in (previous scan end, scan end]
+  /// (unused in LiDAR-only mode).
   LioFrameOutput ProcessFrame(const Scan& scan, const ImuSamples& imu, std::size_t index);
 
   const LocalMap& map() const { return map_; }
@@ -63,7 +69,15 @@ class LioOdometry {
   const std::string& init_failure() const { return init_failure_; }
 
  private:
+  /// The prior at the scan end and the in-sweep poses for deskewing, from the IMU or the motion model.
+  struct Prior {
+    NavState state;
+    state::Cov P;
+    std::vector<ImuPoseSample> poses;
+  };
   bool Initialise(const ImuSamples& imu, LioFrameOutput& out);
+  std::optional<Prior> PredictWithImu(const ImuSamples& imu, TimeNs scan_end_ns, LioFrameOutput& out);
+  Prior PredictWithMotionModel(const Scan& scan);
   void Preprocess(const Scan& scan, const std::vector<ImuPoseSample>& poses, LioFrameOutput& out) const;
   std::vector<Eigen::Vector3d> RegistrationPointsImu(const LioFrameOutput& out) const;
   void InsertIntoMap(const std::vector<Eigen::Vector3d>& points_imu, const NavState& state);
@@ -74,6 +88,7 @@ class LioOdometry {
   StaticInitializer initializer_;
   LocalMap map_;
   IteratedEkf iekf_;
+  ConstantVelocityModel motion_model_;
   bool initialized_ = false;
   NavState state_;
   state::Cov P_ = state::Cov::Zero();
