@@ -1,6 +1,6 @@
 // `pgff run INPUT`: odometry over a recorded or simulated sequence into the results folder (DESIGN.md
-// section 5), with the methods uniform (FAST-LIO2-equivalent), gnc, pgff and pgff-gnc. Loop closure
-// (issue 6) is not built yet: the run says so and maps with odometry only.
+// section 5), with the methods uniform (FAST-LIO2-equivalent), gnc, pgff and pgff-gnc, in LiDAR-inertial
+// or LiDAR-only mode; then keyframes, deferred loop closure, pose graph and global map (MappingSession).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -17,7 +17,9 @@
 #include "pgff/common/version.h"
 #include "pgff/lie/so3.h"
 #include "pgff/loaders/open_sequence.h"
+#include "pgff/mapping/ply_io.h"
 #include "pgff/odometry/lio.h"
+#include "pgff/pipeline/mapping_session.h"
 #include "run_command.h"
 #include "run_metrics.h"
 
@@ -35,6 +37,7 @@ PgffConfig ResolveConfig(const RunOptions& o, const loaders::SequenceInfo& info)
   if (!preset.empty()) ApplyPreset(preset, config);
   if (!o.config_file.empty()) ApplyConfigFile(o.config_file, config);
   if (!o.method.empty()) config.run.method = o.method;
+  if (!o.mode.empty()) config.run.mode = o.mode;
   if (!o.loop.empty()) config.hypotheses.mode = o.loop;
   if (o.seed >= 0) config.run.seed = o.seed;
   if (o.threads > 0) config.run.threads = o.threads;
@@ -50,6 +53,7 @@ LioParams MakeLioParams(const PgffConfig& c) {
   p.iekf = c.iekf;
   p.gnc = c.gnc;
   p.use_gnc = c.run.method == "gnc" || c.run.method == "pgff-gnc";
+  p.motion_model = c.motion_model;
   p.blind_m = c.sensor.blind_m;
   p.max_range_m = c.sensor.max_range_m;
   return p;
@@ -61,6 +65,47 @@ Eigen::Isometry3d ConfigExtrinsic(const SensorParams& s) {
   T.linear() = lie::RotationFromRollPitchYaw(rpy.x(), rpy.y(), rpy.z());
   T.translation() = s.t_imu_lidar_m;
   return T;
+}
+
+MappingSessionParams MakeSessionParams(const PgffConfig& c) {
+  MappingSessionParams p;
+  p.keyframes = c.keyframes;
+  p.pose_graph = c.pose_graph;
+  p.global_map = c.global_map;
+  p.loop.scan_context = c.scan_context;
+  p.loop.verification = c.loop_verification;
+  p.loop.hypotheses = c.hypotheses;
+  return p;
+}
+
+// Frames whose weighted scan is kept as snapshots/frame_NNNNNN.ply (the weights figure, Fig. 3): five
+// spread over the sequence when its length is known, else one every 100 frames.
+bool IsSnapshotFrame(std::size_t index, std::optional<std::size_t> num_frames) {
+  if (!num_frames || *num_frames < 10) return index > 0 && index % 100 == 0;
+  for (int k = 1; k <= 5; ++k) {
+    if (index == *num_frames * static_cast<std::size_t>(k) / 6) return true;
+  }
+  return false;
+}
+
+// The registration points of a frame in the world frame with their S, C, w (method pgff).
+void WriteSnapshot(const std::filesystem::path& dir, const LioFrameOutput& out, const Eigen::Isometry3d& T_imu_lidar) {
+  if (out.weights.weight.empty()) return;
+  std::filesystem::create_directories(dir);
+  AttributedCloud cloud;
+  PointAttribute intensity{"intensity", {}}, surprise{"surprise", {}}, consensus{"consensus", {}}, weight{"weight", {}};
+  const Eigen::Isometry3f T_world_lidar = (out.state.T_world_imu() * T_imu_lidar).cast<float>();
+  const Scan& scan = out.deskewed_scan;
+  for (std::size_t k = 0; k < out.registration_indices.size(); ++k) {
+    const std::size_t i = out.registration_indices[k];
+    cloud.points.push_back(T_world_lidar * scan.points_lidar[i]);
+    intensity.values.push_back(scan.intensity.empty() ? 0.f : scan.intensity[i]);
+    surprise.values.push_back(out.weights.surprise[k]);
+    consensus.values.push_back(out.weights.consensus[k]);
+    weight.values.push_back(out.weights.weight[k]);
+  }
+  cloud.attributes = {intensity, surprise, consensus, weight};
+  WritePly((dir / fmt::format("frame_{:06d}.ply", out.diagnostics.index)).string(), cloud);
 }
 
 std::unique_ptr<PointWeighting> MakeWeighting(const PgffConfig& config) {
@@ -77,18 +122,28 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
   auto source = loaders::OpenSequence(o.input, o.format, loaders::FrameRange::Parse(o.frames));
   const loaders::SequenceInfo& info = source->Info();
   const PgffConfig config = ResolveConfig(o, info);
-  if (!info.has_imu) throw InputError(fmt::format("{}: no IMU stream; LiDAR-only mode is issue 10", o.input));
-  if (config.hypotheses.mode != "off" && !ctx.quiet) {
-    fmt::print(stderr, "pgff run: loop closure is not built yet (issue 6): running odometry only (--loop off)\n");
+  const bool lidar_only = config.run.mode == "lidar-only" || (config.run.mode == "auto" && !info.has_imu);
+  if (!lidar_only && !info.has_imu) {
+    throw InputError(fmt::format("{}: no IMU stream, but --mode lidar-inertial was asked for", o.input));
   }
   for (const std::string& w : info.warnings) fmt::print(stderr, "pgff run: warning: {}\n", w);
-  const Eigen::Isometry3d T_imu_lidar = info.extrinsic_known ? info.T_imu_lidar : ConfigExtrinsic(config.sensor);
-  LioOdometry odometry(MakeLioParams(config), T_imu_lidar, MakeWeighting(config));
+  // LiDAR-only: the body is the LiDAR unless the source knows where its IMU sits (the simulator), so that
+  // poses stay in the frame of the source's ground truth.
+  Eigen::Isometry3d T_imu_lidar = info.extrinsic_known ? info.T_imu_lidar : ConfigExtrinsic(config.sensor);
+  if (lidar_only && !info.extrinsic_known) T_imu_lidar = Eigen::Isometry3d::Identity();
+  if (!ctx.quiet) {
+    fmt::print(stderr, "pgff run: mode {}{}\n", lidar_only ? "lidar-only (constant-velocity motion model)" : "lidar-inertial",
+               lidar_only && info.has_imu ? ", the source's IMU is ignored" : "");
+  }
+  LioParams lio_params = MakeLioParams(config);
+  lio_params.lidar_only = lidar_only;
+  LioOdometry odometry(lio_params, T_imu_lidar, MakeWeighting(config));
+  MappingSession session(MakeSessionParams(config), T_imu_lidar);
   ResultsWriter writer(o.out, config);
   ProgressOptions progress_options;
   progress_options.enabled = !ctx.quiet;
   ProgressReporter progress("run", info.num_frames.value_or(0), progress_options);
-  Trajectory estimate, ground_truth;
+  Trajectory ground_truth;
   std::vector<state::Cov> covariances;
   std::size_t frames = 0, without_pose = 0;
   nlohmann::json stopped;
@@ -97,8 +152,14 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
       const LioFrameOutput out = odometry.ProcessFrame(frame->scan, frame->imu, frame->index);
       writer.WriteFrame(out.diagnostics);
       if (out.has_pose) {
-        estimate.Add(out.diagnostics.stamp_ns, out.state.T_world_imu());
         covariances.push_back(out.covariance);
+        for (const LoopEvent& e : session.AddFrame(out)) {
+          if (ctx.verbose) {
+            fmt::print(stderr, "pgff run: frame {}: loop committed, keyframe {} -> {} (hypothesis {})\n",
+                       e.commit_frame, e.query_keyframe, e.match_keyframe, e.hypothesis_id);
+          }
+        }
+        if (IsSnapshotFrame(frame->index, info.num_frames)) WriteSnapshot(writer.dir() / "snapshots", out, T_imu_lidar);
       } else {
         ++without_pose;
       }
@@ -110,30 +171,47 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
     stopped = {{"error", e.what()}, {"after_frames", frames}};
   }
   progress.Finish();
-  writer.WriteTrajectories(estimate, estimate);
+  // Whatever stopped the input, what was mapped so far is written (DESIGN.md 1.6).
+  session.Finish();
+  const Trajectory& odometry_poses = session.odometry();
+  const Trajectory estimate = session.CorrectedTrajectory();
+  writer.WriteTrajectories(estimate, odometry_poses);
+  session.WriteLoopsCsv((writer.dir() / "loops.csv").string());
+  nlohmann::json map_stats;
+  const AttributedCloud map_cloud = session.BuildGlobalMap(&map_stats);
+  WritePly((writer.dir() / "map.ply").string(), map_cloud);
   nlohmann::json manifest;
   manifest["pgff_version"] = VersionString();
   manifest["command_line"] = ctx.argv;
   manifest["input"] = {{"path", o.input}, {"format", info.format}, {"frames_total", info.num_frames.value_or(0)}};
   manifest["method"] = config.run.method;
   manifest["ablation"] = config.consensus.ablation;
-  manifest["loop"] = "off (loop closure not built yet)";
+  manifest["loop"] = session.Summary();
+  manifest["map"] = map_stats;
   manifest["seed"] = config.run.seed;
   manifest["threads"] = config.run.threads;
-  manifest["mode"] = "lidar-inertial";
+  manifest["mode"] = lidar_only ? "lidar-only" : "lidar-inertial";
   manifest["counts"] = {{"frames", frames}, {"frames_without_pose", without_pose}, {"poses", estimate.Size()}};
   manifest["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!ground_truth.Empty()) manifest["metrics"] = ComputeRunMetrics(ground_truth, estimate, covariances);
+  if (!ground_truth.Empty()) {
+    // NEES belongs to the filter: it is computed on the odometry, whose poses the covariances describe.
+    manifest["metrics_odometry"] = ComputeRunMetrics(ground_truth, odometry_poses, covariances);
+    manifest["metrics"] = session.loop_events().empty() ? manifest["metrics_odometry"]
+                                                        : ComputeRunMetrics(ground_truth, estimate, {});
+  }
   if (!stopped.is_null()) manifest["stopped"] = stopped;
   writer.WriteRunJson(manifest);
   const double seconds = manifest["wall_time_s"].get<double>();
-  fmt::print("pgff run: {} frames in {:.1f} s ({:.1f} frames/s), results in {}\n", frames, seconds,
-             frames / std::max(seconds, 1e-9), o.out);
+  fmt::print("pgff run: {} frames in {:.1f} s ({:.1f} frames/s), {} keyframes, {} loops committed, map {} points; "
+             "results in {}\n", frames, seconds, frames / std::max(seconds, 1e-9), session.num_keyframes(),
+             session.loop_events().size(), map_cloud.Size(), o.out);
   if (manifest.contains("metrics") && manifest["metrics"].contains("ate_se3_m")) {
     const auto& m = manifest["metrics"];
-    fmt::print("pgff run: ATE {:.3f} m (SE(3)), drift {:.2f} % over {} m, pose NEES {:.2f}\n",
-               m["ate_se3_m"]["rmse"].get<double>(), m.value("drift_percent", std::nan("")),
-               m.value("rpe_delta_m", 0.0), m.value("nees_pose_mean", std::nan("")));
+    const auto& mo = manifest["metrics_odometry"];
+    fmt::print("pgff run: ATE {:.3f} m (SE(3); odometry only {:.3f} m), drift {:.2f} % over {} m, pose NEES {:.2f}\n",
+               m["ate_se3_m"]["rmse"].get<double>(), mo.contains("ate_se3_m") ? mo["ate_se3_m"]["rmse"].get<double>() : std::nan(""),
+               m.value("drift_percent", std::nan("")), m.value("rpe_delta_m", 0.0),
+               mo.value("nees_pose_mean", std::nan("")));
   }
   if (!stopped.is_null()) throw InputError(stopped["error"].get<std::string>() + " (results so far were written)");
   ctx.exit_code = 0;
@@ -150,6 +228,8 @@ void AddRunCommand(CLI::App& app, Context& ctx) {
   sub->add_option("--method", o->method, "pgff|uniform|gnc|pgff-gnc (default from the config: pgff)")
       ->check(CLI::IsMember({"pgff", "uniform", "gnc", "pgff-gnc"}));
   sub->add_option("--loop", o->loop, "deferred|immediate|off")->check(CLI::IsMember({"deferred", "immediate", "off"}));
+  sub->add_option("--mode", o->mode, "auto|lidar-inertial|lidar-only (auto: lidar-only when there is no IMU)")
+      ->check(CLI::IsMember({"auto", "lidar-inertial", "lidar-only"}));
   sub->add_option("--frames", o->frames, "A:B, half-open frame range");
   sub->add_option("--seed", o->seed, "random seed (default from the config)");
   sub->add_option("--threads", o->threads, "worker threads (results do not depend on it)");

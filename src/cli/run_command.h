@@ -15,6 +15,7 @@ struct RunOptions {
   std::string preset;
   std::string method;
   std::string loop;
+  std::string mode;
   std::string frames;
   std::string out = "pgff_results";
   int seed = -1;

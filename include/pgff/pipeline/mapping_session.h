@@ -1,0 +1,91 @@
+// What `pgff run` does after the odometry (DESIGN.md section 3): keyframes, deferred loop closure, the
+// pose graph, the corrected trajectory and the global map. One MappingSession per run; it is fed every
+// frame's odometry output in order and is independent of the odometry method (uniform / gnc / pgff) and
+// mode (LiDAR-inertial / LiDAR-only).
+//
+// Poses: the loop closer works on odometry poses only (its hypotheses use poses relative to their query
+// keyframe, so a correction elsewhere would not change them); the pose graph starts from odometry and is
+// optimised on every commit and at the end; CorrectFramePoses carries the keyframe correction to frames.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "pgff/common/trajectory.h"
+#include "pgff/graph/keyframes.h"
+#include "pgff/graph/params.h"
+#include "pgff/graph/pose_graph.h"
+#include "pgff/loop/loop_closer.h"
+#include "pgff/mapping/attributed_cloud.h"
+#include "pgff/mapping/params.h"
+#include "pgff/odometry/lio.h"
+
+namespace pgff {
+
+struct MappingSessionParams {
+  KeyframeParams keyframes;
+  PoseGraphParams pose_graph;
+  GlobalMapParams global_map;
+  LoopCloserParams loop;  ///< loop.hypotheses.mode: deferred | immediate | off
+  /// Odometry edge uncertainty between consecutive keyframes, growing with the distance travelled
+  /// (a drift model: the filter's absolute covariance says how well a scan fits the local map, not how
+  /// much the odometry drifts). Floored by PoseGraphParams::odometry_min_sigma_*.
+  double odometry_drift_fraction = 0.01;       ///< translation std per metre travelled (1 %)
+  double odometry_drift_deg_per_m = 0.05;      ///< rotation std per metre travelled
+  int evidence_points = 2000;                  ///< registration points handed to the loop closer per frame
+};
+
+struct LoopEvent {
+  int hypothesis_id = -1;
+  int query_keyframe = -1, match_keyframe = -1;
+  int commit_frame = -1;
+  PoseGraphSummary optimisation;
+};
+
+class MappingSession {
+ public:
+  /// T_body_lidar: where the LiDAR sits in the odometry's body frame (LioOdometry's T_imu_lidar).
+  MappingSession(const MappingSessionParams& params, const Eigen::Isometry3d& T_body_lidar);
+
+  /// One frame of odometry output (frames without a pose are ignored). Returns the loops committed now.
+  std::vector<LoopEvent> AddFrame(const LioFrameOutput& out);
+
+  /// Final optimisation (if any loop was committed since the last one).
+  void Finish();
+
+  const Trajectory& odometry() const { return odometry_; }
+  /// Every frame's pose with the pose-graph correction (equal to odometry() without loops).
+  Trajectory CorrectedTrajectory() const;
+  /// Keyframe scans at corrected poses, voxelised (GlobalMapParams).
+  AttributedCloud BuildGlobalMap(nlohmann::json* stats = nullptr) const;
+  /// loops.csv (LoopCloser::LoopsCsv); writes the header only when loop closure is off.
+  void WriteLoopsCsv(const std::string& path) const;
+  /// Counts and timings for run.json.
+  nlohmann::json Summary() const;
+  const std::vector<LoopEvent>& loop_events() const { return events_; }
+  std::size_t num_keyframes() const { return store_.Size(); }
+
+ private:
+  void AddKeyframe(const LioFrameOutput& out, std::size_t frame);
+  std::vector<LoopEvent> Commit(const std::vector<LoopConstraint>& loops);
+  lie::Matrix6d OdometryEdgeInformation(const Eigen::Isometry3d& T_i_j) const;
+  std::vector<Eigen::Vector3f> EvidencePoints(const LioFrameOutput& out) const;
+
+  MappingSessionParams params_;
+  Eigen::Isometry3d T_body_lidar_;
+  bool loops_on_;
+  KeyframeSelector selector_;
+  KeyframeStore store_;
+  PoseGraph graph_;
+  std::unique_ptr<LoopCloser> loop_closer_;
+  Trajectory odometry_;
+  std::vector<std::size_t> keyframe_pose_index_;  ///< index into odometry_ of each keyframe
+  std::vector<LoopEvent> events_;
+  bool dirty_ = false;  ///< loops added since the last optimisation
+  double graph_ms_ = 0.0;
+};
+
+}  // namespace pgff

@@ -1,0 +1,186 @@
+#include "pgff/pipeline/mapping_session.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+
+#include "pgff/common/error.h"
+#include "pgff/graph/frame_correction.h"
+#include "pgff/graph/information.h"
+#include "pgff/mapping/global_map.h"
+
+namespace pgff {
+
+namespace {
+
+double MsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+MappingSession::MappingSession(const MappingSessionParams& params, const Eigen::Isometry3d& T_body_lidar)
+    : params_(params),
+      T_body_lidar_(T_body_lidar),
+      loops_on_(params.loop.hypotheses.mode != "off"),
+      selector_(params.keyframes),
+      store_(params.keyframes),
+      graph_(params.pose_graph) {
+  if (loops_on_) loop_closer_ = std::make_unique<LoopCloser>(params.loop);
+}
+
+lie::Matrix6d MappingSession::OdometryEdgeInformation(const Eigen::Isometry3d& T_i_j) const {
+  const double d_m = T_i_j.translation().norm();
+  const double sigma_t = params_.odometry_drift_fraction * d_m;
+  const double sigma_r = params_.odometry_drift_deg_per_m * d_m * M_PI / 180.0;
+  lie::Matrix6d cov = lie::Matrix6d::Zero();
+  cov.diagonal() << sigma_t * sigma_t, sigma_t * sigma_t, sigma_t * sigma_t, sigma_r * sigma_r,
+      sigma_r * sigma_r, sigma_r * sigma_r;
+  return OdometryInformation(cov, params_.pose_graph);  // floored: never singular
+}
+
+// A strided subsample of the registration points in the body frame: the loop closer's evidence (eq 21).
+std::vector<Eigen::Vector3f> MappingSession::EvidencePoints(const LioFrameOutput& out) const {
+  const std::vector<std::size_t>& idx = out.registration_indices;
+  const std::size_t stride = std::max<std::size_t>(1, idx.size() / std::max(1, params_.evidence_points));
+  std::vector<Eigen::Vector3f> points;
+  points.reserve(idx.size() / stride + 1);
+  const Eigen::Isometry3f T = T_body_lidar_.cast<float>();
+  for (std::size_t k = 0; k < idx.size(); k += stride) points.push_back(T * out.deskewed_scan.points_lidar[idx[k]]);
+  return points;
+}
+
+void MappingSession::AddKeyframe(const LioFrameOutput& out, std::size_t frame) {
+  KeyframeScanSource source;
+  source.scan = &out.deskewed_scan;
+  source.T_body_lidar = T_body_lidar_;
+  if (!out.weights.weight.empty()) {
+    source.weights = &out.weights;
+    source.weight_indices = &out.registration_indices;
+  }
+  const Eigen::Isometry3d& T_world_body = odometry_.poses.back();
+  const int id = store_.Add(source, frame);
+  if (id == 0) {
+    graph_.AddNode(id, T_world_body);
+  } else {
+    // After a correction a new node starts from its predecessor's corrected pose, not from odometry.
+    const Eigen::Isometry3d& T_prev = odometry_.poses[keyframe_pose_index_.back()];
+    const Eigen::Isometry3d T_i_j = T_prev.inverse() * T_world_body;
+    graph_.AddNode(id, graph_.Pose(id - 1) * T_i_j);
+    graph_.AddOdometryEdge(id - 1, id, T_i_j, OdometryEdgeInformation(T_i_j));
+    if (!events_.empty()) dirty_ = true;
+  }
+  keyframe_pose_index_.push_back(odometry_.Size() - 1);
+  if (!loop_closer_) return;
+  Keyframe keyframe;
+  keyframe.id = id;
+  keyframe.frame_index = static_cast<int>(out.diagnostics.index);
+  keyframe.stamp_ns = out.diagnostics.stamp_ns;
+  keyframe.T_world_body = T_world_body;
+  const KeyframeScan& scan = store_.scan(id);
+  keyframe.points_body.reserve(scan.Size());
+  for (std::size_t i = 0; i < scan.Size(); ++i) keyframe.points_body.push_back(scan.Point(i));
+  Commit(loop_closer_->AddKeyframe(std::move(keyframe)));
+}
+
+std::vector<LoopEvent> MappingSession::Commit(const std::vector<LoopConstraint>& loops) {
+  std::vector<LoopEvent> events;
+  for (const LoopConstraint& loop : loops) {
+    graph_.AddLoopEdge(loop.match_keyframe, loop.query_keyframe, loop.T_match_query, loop.information,
+                       loop.hypothesis_id);
+    LoopEvent event;
+    event.hypothesis_id = loop.hypothesis_id;
+    event.query_keyframe = loop.query_keyframe;
+    event.match_keyframe = loop.match_keyframe;
+    event.commit_frame = loop.commit_frame;
+    events.push_back(event);
+  }
+  if (!events.empty()) {
+    // Optimise on each commit (issue 6): the corrected poses are what a user sees mid-run.
+    const auto t0 = std::chrono::steady_clock::now();
+    events.back().optimisation = graph_.Optimize();
+    graph_ms_ += MsSince(t0);
+    dirty_ = false;
+  }
+  events_.insert(events_.end(), events.begin(), events.end());
+  return events;
+}
+
+std::vector<LoopEvent> MappingSession::AddFrame(const LioFrameOutput& out) {
+  if (!out.has_pose) return {};
+  const Eigen::Isometry3d T_world_body = out.state.T_world_imu();
+  odometry_.Add(out.diagnostics.stamp_ns, T_world_body);
+  const std::size_t before = events_.size();
+  if (selector_.IsKeyframe(T_world_body)) AddKeyframe(out, out.diagnostics.index);
+  if (loop_closer_) {
+    Commit(loop_closer_->OnFrame(static_cast<int>(out.diagnostics.index), T_world_body, EvidencePoints(out),
+                                 out.diagnostics.stamp_ns));
+  }
+  return {events_.begin() + static_cast<std::ptrdiff_t>(before), events_.end()};
+}
+
+void MappingSession::Finish() {
+  if (!dirty_) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  graph_.Optimize();
+  graph_ms_ += MsSince(t0);
+  dirty_ = false;
+}
+
+Trajectory MappingSession::CorrectedTrajectory() const {
+  if (events_.empty() || keyframe_pose_index_.empty()) return odometry_;
+  Trajectory out;
+  out.stamps_ns = odometry_.stamps_ns;
+  out.poses = CorrectFramePoses(odometry_.poses, keyframe_pose_index_, graph_.PosesInIdOrder());
+  return out;
+}
+
+AttributedCloud MappingSession::BuildGlobalMap(nlohmann::json* stats) const {
+  GlobalMap map(params_.global_map, odometry_.Empty() ? std::nullopt : std::optional<TimeNs>(odometry_.stamps_ns[0]));
+  map.Build(store_.scans(), graph_.PosesInIdOrder());
+  if (stats != nullptr) {
+    const GlobalMapStats s = map.stats();
+    *stats = {{"keyframes", s.keyframes},         {"input_points", s.input_points},
+              {"points", s.voxels},               {"dropped_points", s.dropped_points},
+              {"voxel_size_m", s.voxel_size_m},   {"requested_voxel_size_m", s.requested_voxel_size_m},
+              {"coarsenings", s.coarsenings},     {"accumulator_bytes", s.bytes},
+              {"keyframe_store_bytes", store_.BytesUsed()}};
+  }
+  return map.ToCloud();
+}
+
+void MappingSession::WriteLoopsCsv(const std::string& path) const {
+  if (loop_closer_) {
+    loop_closer_->WriteLoopsCsv(path);
+    return;
+  }
+  std::ofstream out(path);
+  if (!out) throw RuntimeError(fmt::format("{}: cannot open for writing", path));
+  out << "id,query_frame,match_frame,query_keyframe,match_keyframe,created_frame,descriptor_score,"
+         "yaw_guess_deg,fitness,rmse_m,status,reason,resolved_frame,posterior_history\n";
+}
+
+nlohmann::json MappingSession::Summary() const {
+  nlohmann::json j;
+  j["mode"] = params_.loop.hypotheses.mode;
+  j["keyframes"] = store_.Size();
+  j["loop_edges"] = events_.size();
+  j["pose_graph_ms_total"] = graph_ms_;
+  if (loop_closer_) {
+    const LoopCloserStats s = loop_closer_->Stats();
+    j["candidates_logged"] = loop_closer_->Records().size();
+    j["verifications"] = s.verifications;
+    j["verification_failures"] = s.verification_failures;
+    j["hypotheses"] = {{"created", s.hypotheses}, {"committed", s.committed}, {"rejected", s.rejected},
+                       {"pruned", s.pruned},      {"expired", s.expired},     {"pending", s.pending}};
+    j["mean_active_hypotheses"] = s.mean_active_hypotheses;
+    j["mean_frames_to_commit"] = s.mean_frames_to_commit;
+    j["mean_seconds_to_commit"] = s.mean_seconds_to_commit;
+    j["ms_per_frame"] = {{"on_frame_mean", s.mean_on_frame_ms}, {"on_frame_max", s.max_on_frame_ms},
+                         {"add_keyframe_mean", s.mean_add_keyframe_ms}, {"add_keyframe_max", s.max_add_keyframe_ms}};
+  }
+  return j;
+}
+
+}  // namespace pgff
