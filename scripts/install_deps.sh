@@ -16,6 +16,7 @@ PACKAGES=(
   libceres-dev             # pose graph
   libcairo2-dev            # 2D figure composition
   fonts-dejavu-core
+  chromium                 # headless browser: the report's e2e test (skipped without it)
   libpcap-dev
   nlohmann-json3-dev
   libgtest-dev libgmock-dev

@@ -72,8 +72,9 @@ pgff_add_test(NAME test_render
   SOURCES render/renderer_test.cc render/colormap_test.cc render/ply_test.cc render/figures_test.cc
           render/synthetic_results.cc
   DEPS pgff::render pgff::eval fmt::fmt)
+pgff_add_test(NAME test_render_e2e SOURCES render/browser_test.cc render/synthetic_results.cc
+  DEPS pgff::render pgff::eval fmt::fmt LABELS e2e)
 # --- end render ---
-
 pgff_add_test(NAME test_loop
   SOURCES loop/synthetic_scene.cc loop/scan_context_test.cc loop/hypothesis_manager_test.cc
           loop/verification_test.cc loop/evidence_test.cc loop/loop_closer_test.cc

@@ -98,16 +98,38 @@ Camera FitPerspective(const Bounds3& bounds, int width_px, int height_px, const 
   const double aspect = static_cast<double>(width_px) / height_px;
   const double fov_y = preset.fov_y_deg * deg;
   const double fov_min = aspect >= 1.0 ? fov_y : 2.0 * std::atan(std::tan(fov_y / 2) * aspect);
-  const double distance = preset.margin * radius / std::sin(fov_min / 2);
   // Direction from the target to the eye: azimuth 0 puts the eye on -y looking along +y.
   const Eigen::Vector3d back(std::sin(az) * std::cos(el), -std::cos(az) * std::cos(el), std::sin(el));
   Camera camera;
   camera.width_px = width_px;
   camera.height_px = height_px;
   camera.orthographic = false;
-  camera.view = LookAt(center + distance * back, center, Eigen::Vector3d::UnitZ());
-  camera.projection = PerspectiveMatrix(fov_y, aspect, std::max(distance - 2 * radius, distance * 1e-3),
-                                        distance + 2 * radius);
+  auto place = [&](double distance) {
+    camera.view = LookAt(center + distance * back, center, Eigen::Vector3d::UnitZ());
+    camera.projection = PerspectiveMatrix(fov_y, aspect, std::max(distance - 2 * radius, distance * 1e-3),
+                                          distance + 2 * radius);
+  };
+  // The bounding sphere always fits; flat data (a scan, a map) fits much closer: bisect the distance at
+  // which the box's eight corners are just inside the image, shrunk by the margin.
+  double far = preset.margin * radius / std::sin(fov_min / 2), near = 0.05 * far;
+  auto fits = [&](double distance) {
+    place(distance);
+    for (int c = 0; c < 8 && bounds.Valid(); ++c) {
+      const Eigen::Vector3d p((c & 1) ? bounds.max.x() : bounds.min.x(),
+                              (c & 2) ? bounds.max.y() : bounds.min.y(),
+                              (c & 4) ? bounds.max.z() : bounds.min.z());
+      const Eigen::Vector4d clip = camera.projection * camera.view * p.homogeneous();
+      if (clip.w() <= 0) return false;
+      const double limit = 1.0 / preset.margin;
+      if (std::abs(clip.x() / clip.w()) > limit || std::abs(clip.y() / clip.w()) > limit) return false;
+    }
+    return true;
+  };
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (near + far);
+    (fits(mid) ? far : near) = mid;
+  }
+  place(far);
   return camera;
 }
 

@@ -169,10 +169,18 @@ void Canvas::Legend(double x, double y, const std::vector<LegendEntry>& entries,
     const double cy = y + pad + size / 2 + row * i;
     const double x0 = x + pad;
     switch (e.mark) {
-      case LegendMark::kLine: Polyline({{x0, cy}, {x0 + mark, cy}}, e.color, 2.5); break;
-      case LegendMark::kDashedLine: Polyline({{x0, cy}, {x0 + mark, cy}}, e.color, 2.0, true); break;
-      case LegendMark::kDisc: Disc(x0 + mark / 2, cy, size * 0.38, e.color, {40, 40, 40, 255}); break;
-      case LegendMark::kBox: FillRect({x0 + 4, cy - size * 0.4, mark - 8, size * 0.8}, e.color); break;
+      case LegendMark::kLine:
+        Polyline({{x0, cy}, {x0 + mark, cy}}, e.color, 2.5);
+        break;
+      case LegendMark::kDashedLine:
+        Polyline({{x0, cy}, {x0 + mark, cy}}, e.color, 2.0, true);
+        break;
+      case LegendMark::kDisc:
+        Disc(x0 + mark / 2, cy, size * 0.38, e.color, {40, 40, 40, 255});
+        break;
+      case LegendMark::kBox:
+        FillRect({x0 + 4, cy - size * 0.4, mark - 8, size * 0.8}, e.color);
+        break;
     }
     Text(x0 + mark + pad, cy, e.label, {.size = size, .middle = true});
   }
@@ -193,7 +201,8 @@ void Canvas::ScaleBar(double x, double y, double metres_per_px, double max_px, R
   FillRect({x, y - 3, px, 6}, color);
   FillRect({x + px / 2, y - 3, px / 2, 6}, {255, 255, 255, 255});
   StrokeRect({x, y - 3, px, 6}, color, 1.0);
-  const std::string text = length >= 1000 ? fmt::format("{:g} km", length / 1000) : fmt::format("{:g} m", length);
+  const std::string text =
+      length >= 1000 ? fmt::format("{:g} km", length / 1000) : fmt::format("{:g} m", length);
   Text(x + px / 2, y - 8, text, {.size = 12, .align = Align::kCenter});
 }
 
@@ -248,7 +257,9 @@ void Canvas::Clip(const Rect& r) {
   cairo_clip(impl_->cr);
 }
 
-void Canvas::ResetClip() { cairo_restore(impl_->cr); }
+void Canvas::ResetClip() {
+  cairo_restore(impl_->cr);
+}
 
 void Canvas::Finish() {
   if (impl_->finished) return;
@@ -263,8 +274,8 @@ void Canvas::Finish() {
     }
   }
   if (status != CAIRO_STATUS_SUCCESS) {
-    throw RuntimeError(fmt::format("{}: cannot write the figure ({})", impl_->out.string(),
-                                   cairo_status_to_string(status)));
+    throw RuntimeError(
+        fmt::format("{}: cannot write the figure ({})", impl_->out.string(), cairo_status_to_string(status)));
   }
 }
 

@@ -18,21 +18,23 @@ struct Stop {
 // 2019), interpolated linearly in between: within 2/255 of the full tables everywhere.
 // Viridis: entries k/255 of the 256-entry table, k = {0, 8, ..., 248, 255} (8-bit sRGB).
 constexpr Stop kViridis[] = {
-    {0, 68, 1, 84}, {8, 71, 13, 96}, {16, 72, 24, 106}, {24, 72, 35, 116}, {32, 71, 45, 123}, {40, 69, 55, 129},
-    {48, 66, 64, 134}, {56, 62, 73, 137}, {64, 59, 82, 139}, {72, 55, 91, 141}, {80, 51, 99, 141}, {88, 47, 107, 142},
-    {96, 44, 114, 142}, {104, 41, 122, 142}, {112, 38, 130, 142}, {120, 35, 137, 142}, {128, 33, 145, 140}, {136, 31, 152, 139},
-    {144, 31, 160, 136}, {152, 34, 167, 133}, {160, 40, 174, 128}, {168, 50, 182, 122}, {176, 63, 188, 115}, {184, 78, 195, 107},
-    {192, 94, 201, 98}, {200, 112, 207, 87}, {208, 132, 212, 75}, {216, 152, 216, 62}, {224, 173, 220, 48}, {232, 194, 223, 35},
+    {0, 68, 1, 84},      {8, 71, 13, 96},     {16, 72, 24, 106},   {24, 72, 35, 116},   {32, 71, 45, 123},
+    {40, 69, 55, 129},   {48, 66, 64, 134},   {56, 62, 73, 137},   {64, 59, 82, 139},   {72, 55, 91, 141},
+    {80, 51, 99, 141},   {88, 47, 107, 142},  {96, 44, 114, 142},  {104, 41, 122, 142}, {112, 38, 130, 142},
+    {120, 35, 137, 142}, {128, 33, 145, 140}, {136, 31, 152, 139}, {144, 31, 160, 136}, {152, 34, 167, 133},
+    {160, 40, 174, 128}, {168, 50, 182, 122}, {176, 63, 188, 115}, {184, 78, 195, 107}, {192, 94, 201, 98},
+    {200, 112, 207, 87}, {208, 132, 212, 75}, {216, 152, 216, 62}, {224, 173, 220, 48}, {232, 194, 223, 35},
     {240, 216, 226, 25}, {248, 236, 229, 27}, {255, 253, 231, 37},
 };
 // Turbo: entries k/255 of the 256-entry table, k = {0, 8, ..., 248, 255} (8-bit sRGB).
 constexpr Stop kTurbo[] = {
-    {0, 48, 18, 59}, {8, 57, 42, 115}, {16, 64, 64, 162}, {24, 68, 86, 199}, {32, 70, 107, 227}, {40, 70, 128, 246},
-    {48, 66, 148, 255}, {56, 55, 168, 250}, {64, 40, 188, 235}, {72, 28, 205, 216}, {80, 24, 221, 194}, {88, 31, 233, 175},
-    {96, 50, 242, 152}, {104, 78, 249, 125}, {112, 109, 254, 98}, {120, 139, 255, 75}, {128, 164, 252, 60}, {136, 185, 246, 53},
-    {144, 205, 236, 52}, {152, 223, 223, 55}, {160, 238, 207, 58}, {168, 248, 190, 57}, {176, 253, 172, 52}, {184, 254, 150, 43},
-    {192, 251, 126, 33}, {200, 244, 102, 23}, {208, 235, 80, 14}, {216, 223, 63, 8}, {224, 208, 47, 5}, {232, 190, 33, 2},
-    {240, 169, 22, 1}, {248, 146, 11, 1}, {255, 122, 4, 3},
+    {0, 48, 18, 59},     {8, 57, 42, 115},    {16, 64, 64, 162},   {24, 68, 86, 199},   {32, 70, 107, 227},
+    {40, 70, 128, 246},  {48, 66, 148, 255},  {56, 55, 168, 250},  {64, 40, 188, 235},  {72, 28, 205, 216},
+    {80, 24, 221, 194},  {88, 31, 233, 175},  {96, 50, 242, 152},  {104, 78, 249, 125}, {112, 109, 254, 98},
+    {120, 139, 255, 75}, {128, 164, 252, 60}, {136, 185, 246, 53}, {144, 205, 236, 52}, {152, 223, 223, 55},
+    {160, 238, 207, 58}, {168, 248, 190, 57}, {176, 253, 172, 52}, {184, 254, 150, 43}, {192, 251, 126, 33},
+    {200, 244, 102, 23}, {208, 235, 80, 14},  {216, 223, 63, 8},   {224, 208, 47, 5},   {232, 190, 33, 2},
+    {240, 169, 22, 1},   {248, 146, 11, 1},   {255, 122, 4, 3},
 };
 
 template <std::size_t N>
@@ -52,13 +54,19 @@ Rgba8 Interpolate(const Stop (&stops)[N], double t) {
 using Vec3 = std::array<double, 3>;
 constexpr Vec3 kWhiteD65{0.9505, 1.0, 1.089};
 
-double SrgbToLinear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
+double SrgbToLinear(double c) {
+  return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
 double LinearToSrgb(double c) {
   c = std::clamp(c, 0.0, 1.0);
   return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
 }
-double LabF(double t) { return t > 0.008856 ? std::cbrt(t) : 7.787 * t + 16.0 / 116.0; }
-double LabFInv(double t) { return t > 0.20689 ? t * t * t : (t - 16.0 / 116.0) / 7.787; }
+double LabF(double t) {
+  return t > 0.008856 ? std::cbrt(t) : 7.787 * t + 16.0 / 116.0;
+}
+double LabFInv(double t) {
+  return t > 0.20689 ? t * t * t : (t - 16.0 / 116.0) / 7.787;
+}
 
 Vec3 SrgbToMsh(const Vec3& srgb) {
   const double r = SrgbToLinear(srgb[0]), g = SrgbToLinear(srgb[1]), b = SrgbToLinear(srgb[2]);
@@ -113,9 +121,12 @@ Rgba8 CoolWarm(double t) {
 
 std::string_view ColormapName(Colormap colormap) {
   switch (colormap) {
-    case Colormap::kViridis: return "viridis";
-    case Colormap::kTurbo: return "turbo";
-    case Colormap::kCoolWarm: return "coolwarm";
+    case Colormap::kViridis:
+      return "viridis";
+    case Colormap::kTurbo:
+      return "turbo";
+    case Colormap::kCoolWarm:
+      return "coolwarm";
   }
   return "?";
 }
@@ -131,9 +142,12 @@ Rgba8 MapColor(Colormap colormap, double t) {
   if (std::isnan(t)) return {128, 128, 128, 255};
   t = std::clamp(t, 0.0, 1.0);
   switch (colormap) {
-    case Colormap::kViridis: return Interpolate(kViridis, t);
-    case Colormap::kTurbo: return Interpolate(kTurbo, t);
-    case Colormap::kCoolWarm: return CoolWarm(t);
+    case Colormap::kViridis:
+      return Interpolate(kViridis, t);
+    case Colormap::kTurbo:
+      return Interpolate(kTurbo, t);
+    case Colormap::kCoolWarm:
+      return CoolWarm(t);
   }
   return {};
 }
@@ -146,7 +160,8 @@ ValueRange PercentileRange(const std::vector<float>& values, double lower_percen
   }
   if (finite.empty()) return {0.0, 1.0};
   auto at = [&finite](double percent) {
-    const auto k = static_cast<std::size_t>(std::clamp(percent / 100.0, 0.0, 1.0) * (finite.size() - 1) + 0.5);
+    const auto k =
+        static_cast<std::size_t>(std::clamp(percent / 100.0, 0.0, 1.0) * (finite.size() - 1) + 0.5);
     std::nth_element(finite.begin(), finite.begin() + static_cast<std::ptrdiff_t>(k), finite.end());
     return static_cast<double>(finite[k]);
   };

@@ -9,7 +9,8 @@
 
 namespace pgff::render::detail {
 
-FigureResult RenderFailure(const ResultsFolder& folder, const std::filesystem::path& out, const FigureOptions& o) {
+FigureResult RenderFailure(const ResultsFolder& folder, const std::filesystem::path& out,
+                           const FigureOptions& o) {
   const FramesTable& f = *folder.frames;
   const std::vector<double> index = f.Column("index");
   const std::vector<double> degenerate = f.Column("degenerate");
@@ -25,15 +26,16 @@ FigureResult RenderFailure(const ResultsFolder& folder, const std::filesystem::p
   const std::vector<Eigen::Vector3f> path = Positions3f(folder.trajectory);
   const int width = 1400, height = 1000;
   Canvas canvas(width, height, out);
-  const double top = canvas.Title("Degenerate frames", fmt::format("{} of {} frames flagged degenerate ({:.1f} %)",
-                                                                   bad, f.rows, 100.0 * bad / std::max<std::size_t>(1, f.rows)));
+  const double top =
+      canvas.Title("Degenerate frames", fmt::format("{} of {} frames flagged degenerate ({:.1f} %)", bad,
+                                                    f.rows, 100.0 * bad / std::max<std::size_t>(1, f.rows)));
   // (a) top view.
   const Rect a{20, top + 30, 640, height - top - 50};
   canvas.PanelLabel(a, 0, "trajectory, degenerate frames in red");
   const Bounds3 bounds = BoundsOfAll({&path});
   const double pad = 0.05 * std::max(bounds.Size().x(), bounds.Size().y()) + 0.5;
-  PlotAxes pa(canvas, a, {bounds.min.x() - pad, bounds.max.x() + pad}, {bounds.min.y() - pad, bounds.max.y() + pad},
-              "x [m]", "y [m]");
+  PlotAxes pa(canvas, a, {bounds.min.x() - pad, bounds.max.x() + pad},
+              {bounds.min.y() - pad, bounds.max.y() + pad}, "x [m]", "y [m]");
   pa.SetEqualAspect();
   DrawTopViewPanel(canvas, pa, o.supersample, [&](OffscreenRenderer& r) {
     r.DrawLineStrip(path, kEstimateColor, 2.0f);
@@ -72,26 +74,32 @@ FigureResult RenderFailure(const ResultsFolder& folder, const std::filesystem::p
     (degenerate[i] == 1.0 ? w_bad : w_normal).push_back(w[i]);
   }
   const AxisRange wr = RangeOf(w, 0.02);
-  const Histogram hn = MakeHistogram(w_normal, 40, wr.min, wr.max), hb = MakeHistogram(w_bad, 40, wr.min, wr.max);
+  const Histogram hn = MakeHistogram(w_normal, 40, wr.min, wr.max),
+                  hb = MakeHistogram(w_bad, 40, wr.min, wr.max);
   // Densities, so that the few degenerate frames are comparable with the many normal ones.
   const double sn = w_normal.empty() ? 0 : 1.0 / (w_normal.size() * hn.BinWidth());
   const double sb = w_bad.empty() ? 0 : 1.0 / (w_bad.size() * hb.BinWidth());
   double dmax = 1e-9;
-  for (std::size_t i = 0; i < hn.counts.size(); ++i) dmax = std::max({dmax, hn.counts[i] * sn, hb.counts[i] * sb});
+  for (std::size_t i = 0; i < hn.counts.size(); ++i)
+    dmax = std::max({dmax, hn.counts[i] * sn, hb.counts[i] * sb});
   PlotAxes pc(canvas, c, {wr.min, wr.max}, {0.0, dmax * 1.12}, "mean weight w", "density");
   pc.DrawFrame();
   pc.HistogramBars(hn, WithAlpha(kEstimateColor, 150), sn);
   pc.HistogramBars(hb, WithAlpha(kDegenerateColor, 150), sb);
-  if (w_normal.empty() && w_bad.empty()) pc.Note("no mean_weight values (method without weights)");
-  else if (w_bad.empty()) pc.Note("no degenerate frames");
-  canvas.Legend(pc.data_rect().Right() - 230, pc.data_rect().y + 10,
-                {{fmt::format("normal ({})", w_normal.size()), WithAlpha(kEstimateColor, 150), LegendMark::kBox},
-                 {fmt::format("degenerate ({})", w_bad.size()), WithAlpha(kDegenerateColor, 150), LegendMark::kBox}});
+  if (w_normal.empty() && w_bad.empty())
+    pc.Note("no mean_weight values (method without weights)");
+  else if (w_bad.empty())
+    pc.Note("no degenerate frames");
+  canvas.Legend(
+      pc.data_rect().Right() - 230, pc.data_rect().y + 10,
+      {{fmt::format("normal ({})", w_normal.size()), WithAlpha(kEstimateColor, 150), LegendMark::kBox},
+       {fmt::format("degenerate ({})", w_bad.size()), WithAlpha(kDegenerateColor, 150), LegendMark::kBox}});
   canvas.Finish();
-  return {out, fmt::format("{} of {} frames were flagged degenerate (red on the trajectory and shaded in the "
-                           "condition-number plot). Bottom right: distribution of the per-frame mean PGFF weight for "
-                           "normal and degenerate frames (normalised densities).",
-                           bad, f.rows)};
+  return {out, fmt::format(
+                   "{} of {} frames were flagged degenerate (red on the trajectory and shaded in the "
+                   "condition-number plot). Bottom right: distribution of the per-frame mean PGFF weight for "
+                   "normal and degenerate frames (normalised densities).",
+                   bad, f.rows)};
 }
 
 }  // namespace pgff::render::detail

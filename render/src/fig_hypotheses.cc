@@ -25,7 +25,8 @@ constexpr const char* kStatuses[] = {"committed", "rejected", "pruned", "expired
 
 }  // namespace
 
-FigureResult RenderHypotheses(const ResultsFolder& folder, const std::filesystem::path& out, const FigureOptions&) {
+FigureResult RenderHypotheses(const ResultsFolder& folder, const std::filesystem::path& out,
+                              const FigureOptions&) {
   const std::vector<LoopRecord>& loops = *folder.loops;
   const double tau_commit = folder.ConfigNumber("hypotheses", "tau_commit").value_or(50.0);
   const double tau_reject = folder.ConfigNumber("hypotheses", "tau_reject").value_or(0.01);
@@ -56,7 +57,8 @@ FigureResult RenderHypotheses(const ResultsFolder& folder, const std::filesystem
                                   fmt::format("{} hypotheses, {} committed, {} rejected", loops.size(),
                                               counts["committed"], counts["rejected"]));
   const Rect a{20, top + 30, width - 40.0, 520};
-  canvas.PanelLabel(a, 0, fmt::format("posterior over frames ({} of {} hypotheses shown)", shown.size(), loops.size()));
+  canvas.PanelLabel(
+      a, 0, fmt::format("posterior over frames ({} of {} hypotheses shown)", shown.size(), loops.size()));
   AxisRange pr{tau_reject / 10, tau_commit * 10};
   for (double p : posteriors) {
     if (p > 0) pr = {std::min(pr.min, p / 2), std::max(pr.max, p * 2)};
@@ -66,8 +68,10 @@ FigureResult RenderHypotheses(const ResultsFolder& folder, const std::filesystem
   pa.DrawFrame();
   pa.HLine(tau_commit, {44, 160, 44, 255});
   pa.HLine(tau_reject, {214, 39, 40, 255});
-  pa.Text(fr.min, tau_commit, fmt::format("  tau_commit = {:g}", tau_commit), {.size = 11, .color = {44, 130, 44, 255}});
-  pa.Text(fr.min, tau_reject, fmt::format("  tau_reject = {:g}", tau_reject), {.size = 11, .color = {190, 30, 30, 255}});
+  pa.Text(fr.min, tau_commit, fmt::format("  tau_commit = {:g}", tau_commit),
+          {.size = 11, .color = {44, 130, 44, 255}});
+  pa.Text(fr.min, tau_reject, fmt::format("  tau_reject = {:g}", tau_reject),
+          {.size = 11, .color = {190, 30, 30, 255}});
   for (const LoopRecord* r : shown) {
     std::vector<double> x, y;
     for (const auto& [f, p] : r->posterior_history) {
@@ -89,21 +93,25 @@ FigureResult RenderHypotheses(const ResultsFolder& folder, const std::filesystem
   canvas.PanelLabel(b, 1, "hypotheses per outcome");
   double cmax = 1;
   for (const auto& [s, n] : counts) cmax = std::max(cmax, static_cast<double>(n));
-  PlotAxes pb(canvas, b, {0.0, static_cast<double>(std::size(kStatuses))}, {0.0, cmax * 1.15}, "", "hypotheses");
+  PlotAxes pb(canvas, b, {0.0, static_cast<double>(std::size(kStatuses))}, {0.0, cmax * 1.15}, "",
+              "hypotheses");
+  pb.HideXTickLabels();
   pb.DrawFrame();
   for (std::size_t i = 0; i < std::size(kStatuses); ++i) {
     const double n = counts.count(kStatuses[i]) ? counts[kStatuses[i]] : 0;
     pb.Bars({i + 0.2}, {i + 0.8}, {n}, StatusColor(kStatuses[i]));
-    pb.Text(i + 0.5, n, fmt::format("{:g}", n), {.size = 12, .align = Align::kCenter});
-    canvas.Text(pb.X(i + 0.5), pb.data_rect().Bottom() + 34, kStatuses[i], {.size = 12, .align = Align::kCenter});
+    canvas.Text(pb.X(i + 0.5), pb.Y(n) - 6, fmt::format("{:g}", n), {.size = 12, .align = Align::kCenter});
+    canvas.Text(pb.X(i + 0.5), pb.data_rect().Bottom() + 34, kStatuses[i],
+                {.size = 12, .align = Align::kCenter});
   }
   canvas.Finish();
-  return {out, fmt::format("Posterior ratio of the {} longest-lived loop hypotheses (of {}) over frames, coloured by "
-                           "outcome, with the commitment threshold tau_commit = {:g} and the rejection threshold "
-                           "tau_reject = {:g}; dots mark commits and rejections. {} committed, {} rejected, {} "
-                           "pruned, {} expired, {} pending.",
-                           shown.size(), loops.size(), tau_commit, tau_reject, counts["committed"],
-                           counts["rejected"], counts["pruned"], counts["expired"], counts["pending"])};
+  return {out, fmt::format(
+                   "Posterior ratio of the {} longest-lived loop hypotheses (of {}) over frames, coloured by "
+                   "outcome, with the commitment threshold tau_commit = {:g} and the rejection threshold "
+                   "tau_reject = {:g}; dots mark commits and rejections. {} committed, {} rejected, {} "
+                   "pruned, {} expired, {} pending.",
+                   shown.size(), loops.size(), tau_commit, tau_reject, counts["committed"],
+                   counts["rejected"], counts["pruned"], counts["expired"], counts["pending"])};
 }
 
 }  // namespace pgff::render::detail

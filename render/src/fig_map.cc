@@ -9,7 +9,8 @@
 
 namespace pgff::render::detail {
 
-FigureResult RenderMap(const ResultsFolder& folder, const std::filesystem::path& out, const FigureOptions& o) {
+FigureResult RenderMap(const ResultsFolder& folder, const std::filesystem::path& out,
+                       const FigureOptions& o) {
   PlyCloud cloud = ReadPly(folder.map_ply);
   const std::string by = o.color_by.empty() ? "height" : o.color_by;
   std::vector<float> values;
@@ -24,7 +25,8 @@ FigureResult RenderMap(const ResultsFolder& folder, const std::filesystem::path&
   } else {
     std::string names = "height";
     for (const auto& [n, v] : cloud.attributes) names += ", " + n;
-    throw InputError(fmt::format("{}: no attribute '{}' to colour by (one of {})", folder.map_ply.string(), by, names));
+    throw InputError(
+        fmt::format("{}: no attribute '{}' to colour by (one of {})", folder.map_ply.string(), by, names));
   }
   const ValueRange range = PercentileRange(values, 1.0, 99.0);
   // Draw low points first so that high ones win where the depth test ties (it does not for a top view).
@@ -38,8 +40,8 @@ FigureResult RenderMap(const ResultsFolder& folder, const std::filesystem::path&
                                               bounds.Size().x(), bounds.Size().y(), by));
   const double pad = 0.02 * std::max(bounds.Size().x(), bounds.Size().y()) + 0.2;
   PlotAxes axes(canvas, {20, top + 10, width - 170.0, height - top - 30},
-                {bounds.min.x() - pad, bounds.max.x() + pad}, {bounds.min.y() - pad, bounds.max.y() + pad}, "x [m]",
-                "y [m]");
+                {bounds.min.x() - pad, bounds.max.x() + pad}, {bounds.min.y() - pad, bounds.max.y() + pad},
+                "x [m]", "y [m]");
   axes.SetEqualAspect();
   const double m_per_px = (axes.x_range().max - axes.x_range().min) / axes.data_rect().w;
   // About one pixel per point at the figure's scale, at least 1 px.
@@ -52,7 +54,8 @@ FigureResult RenderMap(const ResultsFolder& folder, const std::filesystem::path&
   canvas.ScaleBar(axes.data_rect().x + 20, axes.data_rect().Bottom() - 16, m_per_px);
   canvas.Colorbar({axes.data_rect().Right() + 25, axes.data_rect().y + 40, 22, axes.data_rect().h - 80},
                   Colormap::kViridis, range, label);
-  if (!path.empty()) canvas.Legend(axes.data_rect().x + 10, axes.data_rect().y + 10, {{"trajectory", {230, 30, 30, 255}}});
+  if (!path.empty())
+    canvas.Legend(axes.data_rect().x + 10, axes.data_rect().y + 10, {{"trajectory", {230, 30, 30, 255}}});
   canvas.Finish();
   return {out, fmt::format("The global map ({} points, {:.0f} m x {:.0f} m) seen from above, coloured by {} "
                            "(viridis, 1st to 99th percentile: {:.3g} to {:.3g}), with the trajectory in red.",

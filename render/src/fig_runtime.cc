@@ -44,7 +44,8 @@ double Mean(const std::vector<double>& v) {
 
 }  // namespace
 
-FigureResult RenderRuntime(const ResultsFolder& folder, const std::filesystem::path& out, const FigureOptions&) {
+FigureResult RenderRuntime(const ResultsFolder& folder, const std::filesystem::path& out,
+                           const FigureOptions&) {
   const FramesTable& f = *folder.frames;
   const std::vector<double> index = f.Column("index");
   const std::vector<double> total = f.Column("ms_total");
@@ -54,8 +55,9 @@ FigureResult RenderRuntime(const ResultsFolder& folder, const std::filesystem::p
   const int width = 1300, height = 1050;
   Canvas canvas(width, height, out);
   const double mean_total = Mean(total);
-  const double top = canvas.Title("Runtime per frame", fmt::format("{} frames, mean {:.1f} ms per frame ({:.1f} Hz)",
-                                                                   f.rows, mean_total, 1000.0 / mean_total));
+  const double top =
+      canvas.Title("Runtime per frame", fmt::format("{} frames, mean {:.1f} ms per frame ({:.1f} Hz)", f.rows,
+                                                    mean_total, 1000.0 / mean_total));
   const Rect a{20, top + 30, width - 40.0, 450};
   canvas.PanelLabel(a, 0, fmt::format("time per module (mean of {} frames per bar)", per_bin));
   std::vector<double> lefts, rights, bottoms(bins, 0.0), bar_total(bins, 0.0);
@@ -79,7 +81,8 @@ FigureResult RenderRuntime(const ResultsFolder& folder, const std::filesystem::p
     return out_v;
   };
   const std::vector<double> total_b = binned(total);
-  const double y_max = std::max(1.0, *std::max_element(total_b.begin(), total_b.end()) * 1.1);
+  // Headroom for the legend above the bars.
+  const double y_max = std::max(1.0, *std::max_element(total_b.begin(), total_b.end()) * 1.4);
   PlotAxes pa(canvas, a, {0.0, static_cast<double>(f.rows)}, {0.0, y_max}, "frame", "time [ms]");
   pa.DrawFrame();
   std::vector<LegendEntry> legend;
@@ -103,17 +106,21 @@ FigureResult RenderRuntime(const ResultsFolder& folder, const std::filesystem::p
   const double col[] = {b.x + 10, b.x + 230, b.x + 330, b.x + 430, b.x + 530};
   double y = b.y + 30;
   const char* heads[] = {"module", "mean", "median", "p95", "share"};
-  for (int c = 0; c < 5; ++c) canvas.Text(col[c] + (c ? 70 : 0), y, heads[c], {.size = 13, .bold = true, .align = c ? Align::kRight : Align::kLeft});
+  for (int c = 0; c < 5; ++c)
+    canvas.Text(col[c] + (c ? 70 : 0), y, heads[c],
+                {.size = 13, .bold = true, .align = c ? Align::kRight : Align::kLeft});
   canvas.Polyline({{b.x, y + 8}, {b.x + 610, y + 8}}, {80, 80, 80, 255}, 1.0);
   std::string slowest;
   double slowest_mean = -1;
   auto row = [&](const std::string& label, const std::vector<double>& v) {
     y += 26;
     const double mean = Mean(v);
-    const std::string cells[] = {label, fmt::format("{:.2f}", mean), fmt::format("{:.2f}", Percentile(v, 0.5)),
-                                 fmt::format("{:.2f}", Percentile(v, 0.95)),
-                                 fmt::format("{:.1f} %", 100.0 * mean / mean_total)};
-    for (int c = 0; c < 5; ++c) canvas.Text(col[c] + (c ? 70 : 0), y, cells[c], {.size = 13, .align = c ? Align::kRight : Align::kLeft});
+    const std::string cells[] = {
+        label, fmt::format("{:.2f}", mean), fmt::format("{:.2f}", Percentile(v, 0.5)),
+        fmt::format("{:.2f}", Percentile(v, 0.95)), fmt::format("{:.1f} %", 100.0 * mean / mean_total)};
+    for (int c = 0; c < 5; ++c)
+      canvas.Text(col[c] + (c ? 70 : 0), y, cells[c],
+                  {.size = 13, .align = c ? Align::kRight : Align::kLeft});
     return mean;
   };
   for (const Module& m : kModules) {
@@ -142,10 +149,11 @@ FigureResult RenderRuntime(const ResultsFolder& folder, const std::filesystem::p
   const double mean_it = Mean(iterations);
   if (iterations.empty()) pc.Note("no IEKF updates");
   canvas.Finish();
-  return {out, fmt::format("Time per frame split by module (stacked, {} frames per bar): mean {:.1f} ms per frame; "
-                           "the largest share is {} ({:.1f} ms). The table gives mean, median and 95th percentile "
-                           "per module; right: IEKF iterations per frame (mean {:.2f}).",
-                           per_bin, mean_total, slowest, slowest_mean, mean_it)};
+  return {out, fmt::format(
+                   "Time per frame split by module (stacked, {} frames per bar): mean {:.1f} ms per frame; "
+                   "the largest share is {} ({:.1f} ms). The table gives mean, median and 95th percentile "
+                   "per module; right: IEKF iterations per frame (mean {:.2f}).",
+                   per_bin, mean_total, slowest, slowest_mean, mean_it)};
 }
 
 }  // namespace pgff::render::detail

@@ -18,11 +18,34 @@ struct Series {
   bool dashed = false;
 };
 
-std::vector<Eigen::Vector3f> Transform(const std::vector<Eigen::Vector3f>& points, const eval::Sim3Transform& t) {
+std::vector<Eigen::Vector3f> Transform(const std::vector<Eigen::Vector3f>& points,
+                                       const eval::Sim3Transform& t) {
   std::vector<Eigen::Vector3f> out;
   out.reserve(points.size());
   for (const Eigen::Vector3f& p : points) out.push_back((t * p.cast<double>()).cast<float>());
   return out;
+}
+
+// GL lines have no dash pattern: dashes of dash_m on, dash_m off along the polyline, as segment pairs.
+std::vector<Eigen::Vector3f> Dashes(const std::vector<Eigen::Vector3f>& points, double dash_m) {
+  std::vector<Eigen::Vector3f> segments;
+  double s = 0;
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    const Eigen::Vector3f a = points[i - 1], b = points[i];
+    const double len = (b - a).norm();
+    double t = 0;
+    while (t < len) {
+      const double phase = std::fmod(s + t, 2 * dash_m);
+      const double step = std::min(len - t, (phase < dash_m ? dash_m : 2 * dash_m) - phase);
+      if (phase < dash_m) {
+        segments.push_back(a + (b - a) * static_cast<float>(t / len));
+        segments.push_back(a + (b - a) * static_cast<float>((t + step) / len));
+      }
+      t += std::max(step, 1e-9);
+    }
+    s += len;
+  }
+  return segments;
 }
 
 double Rmse(const std::vector<double>& errors) {
@@ -39,29 +62,33 @@ double Rmse(const std::vector<double>& errors) {
 
 }  // namespace
 
-FigureResult RenderTrajectory(const ResultsFolder& folder, const std::filesystem::path& out, const FigureOptions& o) {
+FigureResult RenderTrajectory(const ResultsFolder& folder, const std::filesystem::path& out,
+                              const FigureOptions& o) {
   const AlignedEstimate main = AlignToGroundTruth(folder.trajectory, folder.ground_truth);
   const bool by_error = o.color_by == "error" && main.aligned;
   std::vector<Series> series;
   std::vector<std::string> caption_parts;
-  if (folder.ground_truth) series.push_back({"ground truth", Positions3f(*folder.ground_truth), kGroundTruthColor});
+  if (folder.ground_truth)
+    series.push_back({"ground truth", Positions3f(*folder.ground_truth), kGroundTruthColor});
   if (!folder.odometry.Empty() && o.compare.empty()) {
     const AlignedEstimate odo = AlignToGroundTruth(folder.odometry, folder.ground_truth);
     bool differs = folder.odometry.Size() != folder.trajectory.Size();
     for (std::size_t i = 0; !differs && i < folder.odometry.Size(); ++i) {
       differs = (folder.odometry.Position(i) - folder.trajectory.Position(i)).norm() > 1e-6;
     }
-    if (differs) series.push_back({"odometry (before loop closure)", Positions3f(odo.trajectory), kOdometryColor, true});
+    if (differs)
+      series.push_back({"odometry (before loop closure)", Positions3f(odo.trajectory), kOdometryColor, true});
   }
   const std::size_t main_index = series.size();
-  series.push_back({o.compare.empty() ? "estimate" : folder.name, Positions3f(main.trajectory), kEstimateColor});
+  series.push_back(
+      {o.compare.empty() ? "estimate" : folder.name, Positions3f(main.trajectory), kEstimateColor});
   for (std::size_t i = 0; i < o.compare.size(); ++i) {
-    const ResultsFolder other = LoadResultsFolder(o.compare[i], folder.ground_truth
-                                                                     ? std::optional(folder.ground_truth_path)
-                                                                     : std::nullopt);
+    const ResultsFolder other = LoadResultsFolder(
+        o.compare[i], folder.ground_truth ? std::optional(folder.ground_truth_path) : std::nullopt);
     const AlignedEstimate a = AlignToGroundTruth(other.trajectory, folder.ground_truth);
     series.push_back({other.name, Positions3f(a.trajectory), SeriesColor(i + 1)});
-    if (a.aligned) caption_parts.push_back(fmt::format("{}: ATE RMSE {}", other.name, FormatMetres(Rmse(a.error_m))));
+    if (a.aligned)
+      caption_parts.push_back(fmt::format("{}: ATE RMSE {}", other.name, FormatMetres(Rmse(a.error_m))));
   }
   // Loop edges of committed hypotheses, between the two frames' positions.
   std::vector<Eigen::Vector3f> loop_edges;
@@ -87,13 +114,15 @@ FigureResult RenderTrajectory(const ResultsFolder& folder, const std::filesystem
   Canvas canvas(width, height, out);
   std::string subtitle = fmt::format("{} poses, path {}", folder.trajectory.Size(),
                                      FormatMetres(folder.trajectory.PathLengthM()));
-  if (main.aligned) subtitle += fmt::format(", ATE RMSE {} (SE(3)-aligned to ground truth)", FormatMetres(Rmse(main.error_m)));
+  if (main.aligned)
+    subtitle +=
+        fmt::format(", ATE RMSE {} (SE(3)-aligned to ground truth)", FormatMetres(Rmse(main.error_m)));
   const double top = canvas.Title("Trajectory, top view", subtitle);
   const double right_margin = by_error ? 120 : 20;
   const double pad = 0.04 * std::max(bounds.Size().x(), bounds.Size().y()) + 0.5;
   PlotAxes axes(canvas, {20, top + 10, width - 40 - right_margin, height - top - 30},
-                {bounds.min.x() - pad, bounds.max.x() + pad}, {bounds.min.y() - pad, bounds.max.y() + pad}, "x [m]",
-                "y [m]");
+                {bounds.min.x() - pad, bounds.max.x() + pad}, {bounds.min.y() - pad, bounds.max.y() + pad},
+                "x [m]", "y [m]");
   axes.SetEqualAspect();
   ValueRange error_range{0.0, 1.0};
   if (by_error) {
@@ -101,6 +130,7 @@ FigureResult RenderTrajectory(const ResultsFolder& folder, const std::filesystem
     error_range = PercentileRange(e, 0.0, 98.0);
     error_range.min = 0.0;
   }
+  const double m_per_px = (axes.x_range().max - axes.x_range().min) / axes.data_rect().w;
   DrawTopViewPanel(canvas, axes, o.supersample, [&](OffscreenRenderer& r) {
     if (map.Size() > 0) r.DrawPoints(map.positions, {kMapColor}, 1.5f);
     for (std::size_t i = 0; i < series.size(); ++i) {
@@ -110,8 +140,14 @@ FigureResult RenderTrajectory(const ResultsFolder& folder, const std::filesystem
         r.DrawPoints(s.points, ColorizeValues(e, Colormap::kTurbo, error_range), 4.0f);
         continue;
       }
-      r.DrawLineStrip(s.points, s.dashed ? WithAlpha(s.color, 200) : s.color, i == main_index ? 2.5f : 2.0f);
+      if (s.label == "ground truth") continue;  // drawn last, thin, on top of the estimates
+      if (s.dashed) {
+        r.DrawLines(Dashes(s.points, 8.0 * m_per_px), s.color, 2.2f);
+        continue;
+      }
+      r.DrawLineStrip(s.points, s.color, i == main_index ? 3.0f : 2.2f);
     }
+    if (folder.ground_truth) r.DrawLineStrip(series.front().points, kGroundTruthColor, 1.2f);
     r.DrawLines(loop_edges, kLoopColor, 1.5f);
     const auto& p = series[main_index].points;
     if (!p.empty()) {
@@ -126,12 +162,12 @@ FigureResult RenderTrajectory(const ResultsFolder& folder, const std::filesystem
     legend.push_back({s.label + (i == main_index && by_error ? " (colour = error)" : ""), s.color,
                       s.dashed ? LegendMark::kDashedLine : LegendMark::kLine});
   }
-  if (!loop_edges.empty()) legend.push_back({fmt::format("loop edges ({})", loop_edges.size() / 2), kLoopColor});
+  if (!loop_edges.empty())
+    legend.push_back({fmt::format("loop edges ({})", loop_edges.size() / 2), kLoopColor});
   if (map.Size() > 0) legend.push_back({"map", kMapColor, LegendMark::kBox});
   legend.push_back({"start", {44, 160, 44, 255}, LegendMark::kDisc});
   canvas.Legend(axes.data_rect().x + 10, axes.data_rect().y + 10, legend);
-  canvas.ScaleBar(axes.data_rect().x + 20, axes.data_rect().Bottom() - 16,
-                  (axes.x_range().max - axes.x_range().min) / axes.data_rect().w);
+  canvas.ScaleBar(axes.data_rect().x + 20, axes.data_rect().Bottom() - 16, m_per_px);
   if (by_error) {
     canvas.Colorbar({axes.data_rect().Right() + 20, axes.data_rect().y + 40, 22, axes.data_rect().h - 80},
                     Colormap::kTurbo, error_range, "position error [m]");

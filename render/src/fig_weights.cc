@@ -33,13 +33,14 @@ struct Panel {
 
 }  // namespace
 
-FigureResult RenderWeights(const ResultsFolder& folder, const std::filesystem::path& out, const FigureOptions& o) {
+FigureResult RenderWeights(const ResultsFolder& folder, const std::filesystem::path& out,
+                           const FigureOptions& o) {
   const std::filesystem::path path = PickSnapshot(folder, o);
   const PlyCloud cloud = ReadPly(path);
   std::vector<Panel> panels;
   panels.push_back({"raw scan", {{60, 60, 70, 255}}, std::nullopt, {}, ""});
-  auto add = [&](const char* attribute, const std::string& caption, Colormap cmap, std::optional<ValueRange> fixed,
-                 const std::string& unit) {
+  auto add = [&](const char* attribute, const std::string& caption, Colormap cmap,
+                 std::optional<ValueRange> fixed, const std::string& unit) {
     const std::vector<float>* v = cloud.Attribute(attribute);
     if (v == nullptr) {
       panels.push_back({caption + " (not in snapshot)", {{200, 200, 200, 255}}, std::nullopt, {}, ""});
@@ -64,15 +65,18 @@ FigureResult RenderWeights(const ResultsFolder& folder, const std::filesystem::p
   const double top = canvas.Title("PGFF point weights of one scan",
                                   fmt::format("{}: {} points (world frame)", frame_name, cloud.Size()));
   const double pw = (width - 60) / 2.0, ph = (height - top - 90) / 2.0;
-  const Camera camera_preset = FitPerspective(BoundsOf(cloud.positions), static_cast<int>(pw - 110),
-                                              static_cast<int>(ph), {.azimuth_deg = -30, .elevation_deg = 50});
+  const Camera camera_preset =
+      FitPerspective(BoundsOf(cloud.positions), static_cast<int>(pw - 110), static_cast<int>(ph),
+                     {.azimuth_deg = -30, .elevation_deg = 50});
   const float size = cloud.Size() > 200'000 ? 1.5f : 2.5f;
   for (std::size_t i = 0; i < panels.size(); ++i) {
     const Rect cell{20 + (i % 2) * (pw + 20), top + 40 + (i / 2) * (ph + 40), pw, ph};
     const Rect view{cell.x, cell.y, cell.w - 110, cell.h};
     canvas.PanelLabel(cell, static_cast<int>(i), panels[i].caption);
-    OffscreenRenderer r({.width_px = static_cast<int>(view.w), .height_px = static_cast<int>(view.h),
-                         .supersample = o.supersample, .background = {250, 250, 250, 255}});
+    OffscreenRenderer r({.width_px = static_cast<int>(view.w),
+                         .height_px = static_cast<int>(view.h),
+                         .supersample = o.supersample,
+                         .background = {250, 250, 250, 255}});
     r.SetCamera(camera_preset);
     r.Clear();
     r.DrawPoints(cloud.positions, panels[i].colors, size);
@@ -91,10 +95,11 @@ FigureResult RenderWeights(const ResultsFolder& folder, const std::filesystem::p
     for (float x : *v) s += x;
     return s / v->size();
   };
-  return {out, fmt::format("One processed scan ({}, {} points) shown as (a) raw points, (b) geometric surprise S "
-                           "(mean {:.3g}), (c) particle consensus C (mean {:.3g}) and (d) the combined weight "
-                           "w = (1 + alpha_S S) C^beta (mean {:.3g}; blue below 1, red above).",
-                           frame_name, cloud.Size(), mean_of("surprise"), mean_of("consensus"), mean_of("weight"))};
+  return {out, fmt::format(
+                   "One processed scan ({}, {} points) shown as (a) raw points, (b) geometric surprise S "
+                   "(mean {:.3g}), (c) particle consensus C (mean {:.3g}) and (d) the combined weight "
+                   "w = (1 + alpha_S S) C^beta (mean {:.3g}; blue below 1, red above).",
+                   frame_name, cloud.Size(), mean_of("surprise"), mean_of("consensus"), mean_of("weight"))};
 }
 
 }  // namespace pgff::render::detail

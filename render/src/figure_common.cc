@@ -11,8 +11,8 @@
 namespace pgff::render::detail {
 
 Rgba8 SeriesColor(std::size_t i) {
-  static constexpr Rgba8 kPalette[] = {{31, 119, 180, 255}, {44, 160, 44, 255},  {148, 103, 189, 255},
-                                       {255, 127, 14, 255}, {140, 86, 75, 255},  {227, 119, 194, 255},
+  static constexpr Rgba8 kPalette[] = {{31, 119, 180, 255}, {44, 160, 44, 255}, {148, 103, 189, 255},
+                                       {255, 127, 14, 255}, {140, 86, 75, 255}, {227, 119, 194, 255},
                                        {23, 190, 207, 255}, {188, 189, 34, 255}};
   return kPalette[i % std::size(kPalette)];
 }
@@ -43,7 +43,8 @@ PlyCloud Subsample(const PlyCloud& cloud, std::size_t max_points) {
   return out;
 }
 
-AlignedEstimate AlignToGroundTruth(const Trajectory& estimate, const std::optional<Trajectory>& ground_truth) {
+AlignedEstimate AlignToGroundTruth(const Trajectory& estimate,
+                                   const std::optional<Trajectory>& ground_truth) {
   AlignedEstimate result;
   result.trajectory = estimate;
   result.error_m.assign(estimate.Size(), std::numeric_limits<double>::quiet_NaN());
@@ -59,7 +60,8 @@ AlignedEstimate AlignToGroundTruth(const Trajectory& estimate, const std::option
   result.aligned = true;
   for (std::size_t k = 0; k < association.Size(); ++k) {
     const std::size_t e = association.est_indices[k];
-    result.error_m[e] = (result.trajectory.Position(e) - ground_truth->Position(association.ref_indices[k])).norm();
+    result.error_m[e] =
+        (result.trajectory.Position(e) - ground_truth->Position(association.ref_indices[k])).norm();
   }
   return result;
 }
@@ -67,7 +69,8 @@ AlignedEstimate AlignToGroundTruth(const Trajectory& estimate, const std::option
 void DrawTopViewPanel(Canvas& canvas, const PlotAxes& axes, int supersample,
                       const std::function<void(OffscreenRenderer&)>& draw) {
   const Rect& r = axes.data_rect();
-  const int w = std::max(1, static_cast<int>(std::lround(r.w))), h = std::max(1, static_cast<int>(std::lround(r.h)));
+  const int w = std::max(1, static_cast<int>(std::lround(r.w))),
+            h = std::max(1, static_cast<int>(std::lround(r.h)));
   OffscreenRenderer renderer({.width_px = w, .height_px = h, .supersample = supersample});
   const TopViewWindow window{axes.x_range().min, axes.x_range().max, axes.y_range().min, axes.y_range().max};
   renderer.SetCamera(TopViewCamera(window, w, h));

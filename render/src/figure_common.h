@@ -55,14 +55,18 @@ Bounds3 BoundsOfAll(const std::vector<const std::vector<Eigen::Vector3f>*>& sets
 
 std::string FormatMetres(double m);
 
-FigureResult RenderWeights(const ResultsFolder& folder, const std::filesystem::path& out, const FigureOptions& o);
+FigureResult RenderWeights(const ResultsFolder& folder, const std::filesystem::path& out,
+                           const FigureOptions& o);
 FigureResult RenderTrajectory(const ResultsFolder& folder, const std::filesystem::path& out,
                               const FigureOptions& o);
-FigureResult RenderFailure(const ResultsFolder& folder, const std::filesystem::path& out, const FigureOptions& o);
-FigureResult RenderNeff(const ResultsFolder& folder, const std::filesystem::path& out, const FigureOptions& o);
+FigureResult RenderFailure(const ResultsFolder& folder, const std::filesystem::path& out,
+                           const FigureOptions& o);
+FigureResult RenderNeff(const ResultsFolder& folder, const std::filesystem::path& out,
+                        const FigureOptions& o);
 FigureResult RenderHypotheses(const ResultsFolder& folder, const std::filesystem::path& out,
                               const FigureOptions& o);
-FigureResult RenderRuntime(const ResultsFolder& folder, const std::filesystem::path& out, const FigureOptions& o);
+FigureResult RenderRuntime(const ResultsFolder& folder, const std::filesystem::path& out,
+                           const FigureOptions& o);
 FigureResult RenderMap(const ResultsFolder& folder, const std::filesystem::path& out, const FigureOptions& o);
 
 }  // namespace pgff::render::detail

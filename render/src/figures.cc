@@ -10,11 +10,13 @@
 namespace pgff::render {
 
 const std::vector<FigureInfo>& Figures() {
-  static const std::vector<FigureInfo> kFigures = {
-      {"trajectory", "Trajectory"},          {"map", "Global map"},
-      {"weights", "PGFF point weights"},     {"neff", "Particle filter health"},
-      {"failure", "Degenerate frames"},      {"hypotheses", "Loop hypotheses"},
-      {"runtime", "Runtime"}};
+  static const std::vector<FigureInfo> kFigures = {{"trajectory", "Trajectory"},
+                                                   {"map", "Global map"},
+                                                   {"weights", "PGFF point weights"},
+                                                   {"neff", "Particle filter health"},
+                                                   {"failure", "Degenerate frames"},
+                                                   {"hypotheses", "Loop hypotheses"},
+                                                   {"runtime", "Runtime"}};
   return kFigures;
 }
 
@@ -30,11 +32,13 @@ std::string MissingData(const std::string& figure, const ResultsFolder& folder) 
   }
   if (figure == "map") return folder.map_ply.empty() ? "no map.ply" : "";
   if (figure == "weights") {
-    return folder.snapshots.empty() ? "no snapshots/frame_NNNNNN.ply (weight snapshots of processed scans)" : "";
+    return folder.snapshots.empty() ? "no snapshots/frame_NNNNNN.ply (weight snapshots of processed scans)"
+                                    : "";
   }
   if (figure == "neff") {
     if (!frames) return "no frames.csv";
-    return folder.frames->HasValues("n_eff") ? "" : "frames.csv has no n_eff values (method without particles)";
+    return folder.frames->HasValues("n_eff") ? ""
+                                             : "frames.csv has no n_eff values (method without particles)";
   }
   if (figure == "failure") {
     if (!frames) return "no frames.csv";
@@ -52,8 +56,8 @@ std::string MissingData(const std::string& figure, const ResultsFolder& folder) 
   return fmt::format("unknown figure '{}'", figure);
 }
 
-FigureResult RenderFigure(const std::string& figure, const ResultsFolder& folder, const std::filesystem::path& out,
-                          const FigureOptions& options) {
+FigureResult RenderFigure(const std::string& figure, const ResultsFolder& folder,
+                          const std::filesystem::path& out, const FigureOptions& options) {
   if (!IsFigure(figure)) {
     std::string names;
     for (const FigureInfo& f : Figures()) names += (names.empty() ? "" : ", ") + f.name;

@@ -53,21 +53,23 @@ void main() {
 
 // GL entry points used here, loaded from OSMesa.
 struct GlApi {
-#define PGFF_GL_FUNCTIONS(X)                                                                              \
-  X(glViewport) X(glClearColor) X(glClear) X(glEnable) X(glDisable) X(glDrawArrays) X(glLineWidth)        \
-  X(glGetString) X(glFinish) X(glDepthFunc) X(glBlendFunc) X(glCreateShader) X(glShaderSource)            \
-  X(glCompileShader) X(glGetShaderiv) X(glGetShaderInfoLog) X(glCreateProgram) X(glAttachShader)          \
-  X(glBindAttribLocation) X(glLinkProgram) X(glGetProgramiv) X(glGetProgramInfoLog) X(glUseProgram)       \
-  X(glGetUniformLocation) X(glUniformMatrix4fv) X(glUniform1f) X(glUniform1i) X(glEnableVertexAttribArray) \
-  X(glDisableVertexAttribArray) X(glVertexAttribPointer) X(glVertexAttrib4f) X(glVertexAttrib1f)          \
-  X(glDeleteShader) X(glDeleteProgram)
+// clang-format off
+#define PGFF_GL_FUNCTIONS(X)                                                                            \
+  X(glViewport) X(glClearColor) X(glClear) X(glEnable) X(glDisable) X(glDrawArrays) X(glLineWidth)      \
+  X(glGetString) X(glFinish) X(glDepthFunc) X(glBlendFunc) X(glCreateShader) X(glShaderSource)          \
+  X(glCompileShader) X(glGetShaderiv) X(glGetShaderInfoLog) X(glCreateProgram) X(glAttachShader)        \
+  X(glBindAttribLocation) X(glLinkProgram) X(glGetProgramiv) X(glGetProgramInfoLog) X(glUseProgram)     \
+  X(glGetUniformLocation) X(glUniformMatrix4fv) X(glUniform1f) X(glUniform1i)                           \
+  X(glEnableVertexAttribArray) X(glDisableVertexAttribArray) X(glVertexAttribPointer)                   \
+  X(glVertexAttrib4f) X(glVertexAttrib1f) X(glDeleteShader) X(glDeleteProgram)
+// clang-format on
 #define PGFF_GL_MEMBER(name) decltype(&::name) name = nullptr;
   PGFF_GL_FUNCTIONS(PGFF_GL_MEMBER)
 #undef PGFF_GL_MEMBER
 
   void Load() {
-#define PGFF_GL_LOAD(name)                                                              \
-  name = reinterpret_cast<decltype(&::name)>(OSMesaGetProcAddress(#name));              \
+#define PGFF_GL_LOAD(name)                                                 \
+  name = reinterpret_cast<decltype(&::name)>(OSMesaGetProcAddress(#name)); \
   if (name == nullptr) throw RuntimeError("OSMesa: no entry point " #name);
     PGFF_GL_FUNCTIONS(PGFF_GL_LOAD)
 #undef PGFF_GL_LOAD
@@ -169,8 +171,17 @@ struct OffscreenRenderer::Impl {
 OffscreenRenderer::OffscreenRenderer(const RendererOptions& options) : options_(options), impl_(new Impl) {
   PGFF_CHECK(options.width_px > 0 && options.height_px > 0, "renderer size {}x{}", options.width_px,
              options.height_px);
-  const int attribs[] = {OSMESA_FORMAT,     OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
-                         OSMESA_ACCUM_BITS, 0,           OSMESA_PROFILE,    OSMESA_COMPAT_PROFILE, 0};
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         24,
+                         OSMESA_STENCIL_BITS,
+                         0,
+                         OSMESA_ACCUM_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_COMPAT_PROFILE,
+                         0};
   impl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
   if (impl_->context == nullptr) throw RuntimeError("OSMesa: cannot create a compatibility-profile context");
   GLint max_w = 0, max_h = 0;
@@ -233,18 +244,21 @@ void OffscreenRenderer::Clear() {
   impl_->gl.glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 }
 
-void OffscreenRenderer::DrawPoints(const std::vector<Eigen::Vector3f>& points, const std::vector<Rgba8>& colors,
-                                   float size_px, const std::vector<float>& sizes_px) {
+void OffscreenRenderer::DrawPoints(const std::vector<Eigen::Vector3f>& points,
+                                   const std::vector<Rgba8>& colors, float size_px,
+                                   const std::vector<float>& sizes_px) {
   impl_->Draw(GL_POINTS, points, colors, size_px, sizes_px, kShapeDisc, true);
 }
 
-void OffscreenRenderer::DrawLineStrip(const std::vector<Eigen::Vector3f>& points, Rgba8 color, float width_px) {
+void OffscreenRenderer::DrawLineStrip(const std::vector<Eigen::Vector3f>& points, Rgba8 color,
+                                      float width_px) {
   impl_->MakeCurrent();
   impl_->gl.glLineWidth(width_px * static_cast<float>(impl_->factor));
   impl_->Draw(GL_LINE_STRIP, points, {color}, 1.0f, {}, kShapeFlat, false);
 }
 
-void OffscreenRenderer::DrawLines(const std::vector<Eigen::Vector3f>& endpoints, Rgba8 color, float width_px) {
+void OffscreenRenderer::DrawLines(const std::vector<Eigen::Vector3f>& endpoints, Rgba8 color,
+                                  float width_px) {
   impl_->MakeCurrent();
   impl_->gl.glLineWidth(width_px * static_cast<float>(impl_->factor));
   impl_->Draw(GL_LINES, endpoints, {color}, 1.0f, {}, kShapeFlat, false);

@@ -62,7 +62,8 @@ void WritePng(const std::filesystem::path& path, const Image& image) {
   const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
   cairo_surface_destroy(surface);
   if (status != CAIRO_STATUS_SUCCESS) {
-    throw RuntimeError(fmt::format("{}: cannot write PNG ({})", path.string(), cairo_status_to_string(status)));
+    throw RuntimeError(
+        fmt::format("{}: cannot write PNG ({})", path.string(), cairo_status_to_string(status)));
   }
 }
 
@@ -92,8 +93,11 @@ Image ReadPng(const std::filesystem::path& path) {
     for (int x = 0; x < image.width; ++x) {
       const std::uint32_t v = row[x];
       const std::uint32_t a = v >> 24;
-      auto un = [a](std::uint32_t c) { return static_cast<std::uint8_t>(a == 0 ? 0 : (c * 255 + a / 2) / a); };
-      image.At(x, y) = {un((v >> 16) & 0xff), un((v >> 8) & 0xff), un(v & 0xff), static_cast<std::uint8_t>(a)};
+      auto un = [a](std::uint32_t c) {
+        return static_cast<std::uint8_t>(a == 0 ? 0 : (c * 255 + a / 2) / a);
+      };
+      image.At(x, y) = {un((v >> 16) & 0xff), un((v >> 8) & 0xff), un(v & 0xff),
+                        static_cast<std::uint8_t>(a)};
     }
   }
   cairo_surface_destroy(argb);

@@ -29,7 +29,13 @@ std::vector<double> NiceTicks(double min, double max, int target) {
 std::string FormatTick(double value, double step) {
   const double a = std::abs(value);
   if (a >= 1e6 || (a > 0 && a < 1e-3)) return fmt::format("{:.2g}", value);
-  const int decimals = step > 0 ? std::clamp(static_cast<int>(-std::floor(std::log10(step) + 1e-9)), 0, 6) : 2;
+  int decimals = 0;  // as many as the step needs: 2.5 -> 1, 0.25 -> 2, 20 -> 0
+  if (!(step > 0)) decimals = 2;
+  while (step > 0 && decimals < 6) {
+    const double scaled = step * std::pow(10.0, decimals);
+    if (std::abs(scaled - std::round(scaled)) < 1e-6 * std::max(1.0, scaled)) break;
+    ++decimals;
+  }
   return fmt::format("{:.{}f}", value, decimals);
 }
 
@@ -67,7 +73,12 @@ constexpr Rgba8 kGridColor{225, 225, 225, 255};
 
 PlotAxes::PlotAxes(Canvas& canvas, const Rect& area, AxisRange x, AxisRange y, std::string x_label,
                    std::string y_label, bool log_y)
-    : canvas_(canvas), area_(area), x_(x), y_(y), x_label_(std::move(x_label)), y_label_(std::move(y_label)),
+    : canvas_(canvas),
+      area_(area),
+      x_(x),
+      y_(y),
+      x_label_(std::move(x_label)),
+      y_label_(std::move(y_label)),
       log_y_(log_y) {
   const double left = y_label_.empty() ? 50 : 72, bottom = x_label_.empty() ? 26 : 46;
   data_ = {area.x + left, area.y + 6, area.w - left - 12, area.h - bottom - 6};
@@ -89,14 +100,18 @@ void PlotAxes::SetEqualAspect() {
   }
 }
 
-double PlotAxes::X(double x) const { return data_.x + (x - x_.min) / (x_.max - x_.min) * data_.w; }
+double PlotAxes::X(double x) const {
+  return data_.x + (x - x_.min) / (x_.max - x_.min) * data_.w;
+}
 
 double PlotAxes::Y(double y) const {
   const double v = log_y_ ? std::log10(std::max(y, 1e-300)) : y;
   return data_.Bottom() - (v - y_.min) / (y_.max - y_.min) * data_.h;
 }
 
-double PlotAxes::ClampY(double y) const { return std::clamp(y, data_.y, data_.Bottom()); }
+double PlotAxes::ClampY(double y) const {
+  return std::clamp(y, data_.y, data_.Bottom());
+}
 
 void PlotAxes::DrawFrame(bool grid) {
   const std::vector<double> xt = NiceTicks(x_.min, x_.max, std::max(3, static_cast<int>(data_.w / 90)));
@@ -111,9 +126,11 @@ void PlotAxes::DrawFrame(bool grid) {
   }
   for (double v : xt) {
     const double px = X(v);
+    if (!x_tick_labels_) continue;
     if (grid) canvas_.Polyline({{px, data_.y}, {px, data_.Bottom()}}, kGridColor, 0.8);
     canvas_.Polyline({{px, data_.Bottom()}, {px, data_.Bottom() + 4}}, kAxisColor, 1.0);
-    canvas_.Text(px, data_.Bottom() + 17, FormatTick(v, xstep), {.size = 11, .align = Align::kCenter});
+    if (x_tick_labels_)
+      canvas_.Text(px, data_.Bottom() + 17, FormatTick(v, xstep), {.size = 11, .align = Align::kCenter});
   }
   for (double v : yt) {
     const double py = data_.Bottom() - (v - y_.min) / (y_.max - y_.min) * data_.h;
@@ -124,7 +141,8 @@ void PlotAxes::DrawFrame(bool grid) {
   }
   canvas_.StrokeRect(data_, kAxisColor, 1.0);
   if (!x_label_.empty()) {
-    canvas_.Text(data_.x + data_.w / 2, data_.Bottom() + 38, x_label_, {.size = 12.5, .align = Align::kCenter});
+    canvas_.Text(data_.x + data_.w / 2, data_.Bottom() + 38, x_label_,
+                 {.size = 12.5, .align = Align::kCenter});
   }
   if (!y_label_.empty()) {
     canvas_.Text(area_.x + 14, data_.y + data_.h / 2, y_label_,
@@ -151,7 +169,8 @@ void PlotAxes::Line(const std::vector<double>& xs, const std::vector<double>& ys
   canvas_.ResetClip();
 }
 
-void PlotAxes::Scatter(const std::vector<double>& xs, const std::vector<double>& ys, Rgba8 color, double radius) {
+void PlotAxes::Scatter(const std::vector<double>& xs, const std::vector<double>& ys, Rgba8 color,
+                       double radius) {
   canvas_.Clip(data_.Inset(-radius));
   for (std::size_t i = 0; i < std::min(xs.size(), ys.size()); ++i) {
     if (std::isfinite(xs[i]) && std::isfinite(ys[i])) canvas_.Disc(X(xs[i]), Y(ys[i]), radius, color);

@@ -33,10 +33,12 @@ struct Property {
 
 bool ParseKind(const std::string& t, Kind& kind) {
   static const std::pair<const char*, Kind> kNames[] = {
-      {"char", Kind::kInt8},     {"int8", Kind::kInt8},     {"uchar", Kind::kUint8},    {"uint8", Kind::kUint8},
-      {"short", Kind::kInt16},   {"int16", Kind::kInt16},   {"ushort", Kind::kUint16},  {"uint16", Kind::kUint16},
-      {"int", Kind::kInt32},     {"int32", Kind::kInt32},   {"uint", Kind::kUint32},    {"uint32", Kind::kUint32},
-      {"float", Kind::kFloat32}, {"float32", Kind::kFloat32}, {"double", Kind::kFloat64}, {"float64", Kind::kFloat64}};
+      {"char", Kind::kInt8},      {"int8", Kind::kInt8},       {"uchar", Kind::kUint8},
+      {"uint8", Kind::kUint8},    {"short", Kind::kInt16},     {"int16", Kind::kInt16},
+      {"ushort", Kind::kUint16},  {"uint16", Kind::kUint16},   {"int", Kind::kInt32},
+      {"int32", Kind::kInt32},    {"uint", Kind::kUint32},     {"uint32", Kind::kUint32},
+      {"float", Kind::kFloat32},  {"float32", Kind::kFloat32}, {"double", Kind::kFloat64},
+      {"float64", Kind::kFloat64}};
   for (const auto& [n, k] : kNames) {
     if (t == n) {
       kind = k;
@@ -48,10 +50,18 @@ bool ParseKind(const std::string& t, Kind& kind) {
 
 std::size_t SizeOf(Kind kind) {
   switch (kind) {
-    case Kind::kInt8: case Kind::kUint8: return 1;
-    case Kind::kInt16: case Kind::kUint16: return 2;
-    case Kind::kInt32: case Kind::kUint32: case Kind::kFloat32: return 4;
-    case Kind::kFloat64: return 8;
+    case Kind::kInt8:
+    case Kind::kUint8:
+      return 1;
+    case Kind::kInt16:
+    case Kind::kUint16:
+      return 2;
+    case Kind::kInt32:
+    case Kind::kUint32:
+    case Kind::kFloat32:
+      return 4;
+    case Kind::kFloat64:
+      return 8;
   }
   return 0;
 }
@@ -65,14 +75,22 @@ float Load(const char* p) {
 
 float Decode(Kind kind, const char* p) {
   switch (kind) {
-    case Kind::kInt8: return Load<std::int8_t>(p);
-    case Kind::kUint8: return Load<std::uint8_t>(p);
-    case Kind::kInt16: return Load<std::int16_t>(p);
-    case Kind::kUint16: return Load<std::uint16_t>(p);
-    case Kind::kInt32: return Load<std::int32_t>(p);
-    case Kind::kUint32: return Load<std::uint32_t>(p);
-    case Kind::kFloat32: return Load<float>(p);
-    case Kind::kFloat64: return Load<double>(p);
+    case Kind::kInt8:
+      return Load<std::int8_t>(p);
+    case Kind::kUint8:
+      return Load<std::uint8_t>(p);
+    case Kind::kInt16:
+      return Load<std::int16_t>(p);
+    case Kind::kUint16:
+      return Load<std::uint16_t>(p);
+    case Kind::kInt32:
+      return Load<std::int32_t>(p);
+    case Kind::kUint32:
+      return Load<std::uint32_t>(p);
+    case Kind::kFloat32:
+      return Load<float>(p);
+    case Kind::kFloat64:
+      return Load<double>(p);
   }
   return 0.0f;
 }
@@ -84,7 +102,9 @@ struct Header {
 };
 
 Header ParseHeader(std::istream& in, const fs::path& path) {
-  auto fail = [&path](const std::string& what) { return InputError(fmt::format("{}: {}", path.string(), what)); };
+  auto fail = [&path](const std::string& what) {
+    return InputError(fmt::format("{}: {}", path.string(), what));
+  };
   std::string line;
   if (!std::getline(in, line) || line.substr(0, 3) != "ply") throw fail("not a PLY file (no 'ply' magic)");
   Header header;
@@ -112,7 +132,8 @@ Header ParseHeader(std::istream& in, const fs::path& path) {
       std::size_t count = 0;
       words >> name >> count;
       if (!seen_vertex && name != "vertex") {
-        throw fail(fmt::format("header line {}: the first element is '{}', expected 'vertex'", line_no, name));
+        throw fail(
+            fmt::format("header line {}: the first element is '{}', expected 'vertex'", line_no, name));
       }
       in_vertex = !seen_vertex;
       if (in_vertex) header.count = count;
@@ -144,9 +165,12 @@ PlyCloud ReadPly(const fs::path& path) {
   std::vector<int> slot(header.properties.size(), -1);  // attribute index per property, or -1 for x/y/z
   for (std::size_t i = 0; i < header.properties.size(); ++i) {
     const std::string& n = header.properties[i].name;
-    if (n == "x") ix = static_cast<int>(i);
-    else if (n == "y") iy = static_cast<int>(i);
-    else if (n == "z") iz = static_cast<int>(i);
+    if (n == "x")
+      ix = static_cast<int>(i);
+    else if (n == "y")
+      iy = static_cast<int>(i);
+    else if (n == "z")
+      iz = static_cast<int>(i);
     else {
       slot[i] = static_cast<int>(cloud.attributes.size());
       cloud.attributes.push_back({n, std::vector<float>(header.count)});
@@ -176,15 +200,16 @@ PlyCloud ReadPly(const fs::path& path) {
     }
     for (std::size_t k = 0; k < header.count; ++k) {
       const char* base = data.data() + k * stride;
-      for (std::size_t i = 0; i < row.size(); ++i) row[i] = Decode(header.properties[i].kind, base + offsets[i]);
+      for (std::size_t i = 0; i < row.size(); ++i)
+        row[i] = Decode(header.properties[i].kind, base + offsets[i]);
       store(k);
     }
   } else {
     for (std::size_t k = 0; k < header.count; ++k) {
       for (float& v : row) {
         double d = 0;
-        if (!(in >> d)) throw InputError(fmt::format("{}: vertex {}: expected {} numbers", path.string(), k,
-                                                     row.size()));
+        if (!(in >> d))
+          throw InputError(fmt::format("{}: vertex {}: expected {} numbers", path.string(), k, row.size()));
         v = static_cast<float>(d);
       }
       store(k);
@@ -210,7 +235,8 @@ void WritePly(const fs::path& path, const PlyCloud& cloud) {
     row[1] = cloud.positions[k].y();
     row[2] = cloud.positions[k].z();
     for (std::size_t a = 0; a < cloud.attributes.size(); ++a) row[3 + a] = cloud.attributes[a].second[k];
-    out.write(reinterpret_cast<const char*>(row.data()), static_cast<std::streamsize>(row.size() * sizeof(float)));
+    out.write(reinterpret_cast<const char*>(row.data()),
+              static_cast<std::streamsize>(row.size() * sizeof(float)));
   }
   if (!out) throw RuntimeError(fmt::format("{}: write failed", path.string()));
 }

@@ -21,11 +21,20 @@ std::string Escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -64,7 +73,8 @@ Rows SummaryRows(const ResultsFolder& f) {
   const std::string frames = Text(Find(run, {"counts", "frames"}));
   const std::string no_pose = Text(Find(run, {"counts", "frames_without_pose"}));
   if (!frames.empty()) {
-    add("frames", frames + (no_pose.empty() || no_pose == "0" ? "" : fmt::format(" ({} without a pose)", no_pose)));
+    add("frames",
+        frames + (no_pose.empty() || no_pose == "0" ? "" : fmt::format(" ({} without a pose)", no_pose)));
   } else if (f.frames) {
     add("frames", std::to_string(f.frames->rows));
   }
@@ -77,7 +87,8 @@ Rows SummaryRows(const ResultsFolder& f) {
   }
   if (const nlohmann::json* wall = Find(run, {"wall_time_s"}); wall && wall->is_number()) {
     std::string s = fmt::format("{:.1f} s", wall->get<double>());
-    if (f.frames && wall->get<double>() > 0) s += fmt::format(" ({:.1f} frames/s)", f.frames->rows / wall->get<double>());
+    if (f.frames && wall->get<double>() > 0)
+      s += fmt::format(" ({:.1f} frames/s)", f.frames->rows / wall->get<double>());
     add("processing time", s);
   }
   add("seed", Text(Find(run, {"seed"})));
@@ -100,8 +111,10 @@ Rows SummaryRows(const ResultsFolder& f) {
     add("RPE translation RMSE", fmt::format("{} per {} m", detail::FormatMetres(rpe->get<double>()),
                                             Text(Find(run, {"metrics", "rpe_delta_m"}))));
   }
-  if (const nlohmann::json* d = Find(run, {"metrics", "drift_percent"})) add("drift", fmt::format("{:.3f} %", d->get<double>()));
-  if (const nlohmann::json* n = Find(run, {"metrics", "nees_pose_mean"})) add("pose NEES (mean)", fmt::format("{:.2f}", n->get<double>()));
+  if (const nlohmann::json* d = Find(run, {"metrics", "drift_percent"}))
+    add("drift", fmt::format("{:.3f} %", d->get<double>()));
+  if (const nlohmann::json* n = Find(run, {"metrics", "nees_pose_mean"}))
+    add("pose NEES (mean)", fmt::format("{:.2f}", n->get<double>()));
   if (!f.ground_truth_path.empty()) add("ground truth", f.ground_truth_path.string());
   if (f.loops) {
     std::map<std::string, int> counts;
@@ -169,17 +182,19 @@ figcaption { margin-top: 0.4em; line-height: 1.4; }
     html += fmt::format("<tr><th>{}</th><td>{}</td></tr>\n", Escape(k), Escape(v));
   }
   html += "</table>\n";
-  for (const std::string& w : folder.warnings) html += fmt::format("<p class=\"skipped\">warning: {}</p>\n", Escape(w));
+  for (const std::string& w : folder.warnings)
+    html += fmt::format("<p class=\"skipped\">warning: {}</p>\n", Escape(w));
   int number = 0;
   for (const auto& [info, r] : drawn) {
-    html += fmt::format("<figure id=\"{0}\"><img src=\"{1}\" alt=\"{2}\">\n<figcaption><b>Figure {3}: {2}.</b> "
-                        "{4}</figcaption></figure>\n",
-                        info.name, Escape(r.path.filename().string()), Escape(info.title), ++number,
-                        Escape(r.caption));
+    html += fmt::format(
+        "<figure id=\"{0}\"><img src=\"{1}\" alt=\"{2}\">\n<figcaption><b>Figure {3}: {2}.</b> "
+        "{4}</figcaption></figure>\n",
+        info.name, Escape(r.path.filename().string()), Escape(info.title), ++number, Escape(r.caption));
   }
   if (!summary.skipped.empty()) {
     html += "<h2>Not drawn</h2>\n<ul class=\"skipped\">\n";
-    for (const auto& [name, why] : summary.skipped) html += fmt::format("<li>{}: {}</li>\n", name, Escape(why));
+    for (const auto& [name, why] : summary.skipped)
+      html += fmt::format("<li>{}: {}</li>\n", name, Escape(why));
     html += "</ul>\n";
   }
   html += "</body></html>\n";

@@ -69,7 +69,8 @@ std::map<std::string, std::map<std::string, std::string>> ReadConfigScalars(cons
     std::string value = line.substr(colon + 1);
     value.erase(0, value.find_first_not_of(' '));
     while (!value.empty() && (value.back() == ' ' || value.back() == '\r')) value.pop_back();
-    if (value.size() >= 2 && value.front() == '"' && value.back() == '"') value = value.substr(1, value.size() - 2);
+    if (value.size() >= 2 && value.front() == '"' && value.back() == '"')
+      value = value.substr(1, value.size() - 2);
     if (top) {
       section = key;
       if (!value.empty()) config[""][key] = value;
@@ -94,7 +95,9 @@ std::optional<fs::path> FindGroundTruth(const fs::path& dir, const nlohmann::jso
     return std::nullopt;
   };
   std::vector<fs::path> candidates;
-  for (auto keys : {std::initializer_list<const char*>{"ground_truth"}, {"gt"}, {"input", "ground_truth"},
+  for (auto keys : {std::initializer_list<const char*>{"ground_truth"},
+                    {"gt"},
+                    {"input", "ground_truth"},
                     {"input", "gt"}}) {
     if (auto p = from_json(keys)) candidates.push_back(p->is_relative() ? dir / *p : *p);
   }
@@ -126,7 +129,8 @@ FramesTable ReadFramesCsv(const fs::path& path) {
   if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
   FramesTable table;
   std::string line;
-  if (!std::getline(in, line)) throw InputError(fmt::format("{}: empty, expected a header line", path.string()));
+  if (!std::getline(in, line))
+    throw InputError(fmt::format("{}: empty, expected a header line", path.string()));
   table.columns = SplitCsv(line);
   for (const std::string& c : table.columns) {
     if (c != "note") table.values[c];
@@ -137,8 +141,8 @@ FramesTable ReadFramesCsv(const fs::path& path) {
     if (line.empty()) continue;
     const std::vector<std::string> fields = SplitCsv(line);
     if (fields.size() < table.columns.size() - 1) {
-      throw InputError(fmt::format("{}:{}: {} fields, expected {} (header)", path.string(), line_no, fields.size(),
-                                   table.columns.size()));
+      throw InputError(fmt::format("{}:{}: {} fields, expected {} (header)", path.string(), line_no,
+                                   fields.size(), table.columns.size()));
     }
     for (std::size_t i = 0; i < table.columns.size(); ++i) {
       const std::string cell = i < fields.size() ? fields[i] : std::string();
@@ -163,12 +167,14 @@ std::vector<LoopRecord> ReadLoopsCsv(const fs::path& path) {
     auto it = std::find(header.begin(), header.end(), name);
     return it == header.end() ? -1 : static_cast<int>(it - header.begin());
   };
-  const int c_id = col("id"), c_q = col("query_frame"), c_m = col("match_frame"), c_created = col("created_frame"),
-            c_score = col("descriptor_score"), c_yaw = col("yaw_guess_deg"), c_fit = col("fitness"),
-            c_rmse = col("rmse_m"), c_status = col("status"), c_reason = col("reason"),
-            c_resolved = col("resolved_frame"), c_history = col("posterior_history");
+  const int c_id = col("id"), c_q = col("query_frame"), c_m = col("match_frame"),
+            c_created = col("created_frame"), c_score = col("descriptor_score"), c_yaw = col("yaw_guess_deg"),
+            c_fit = col("fitness"), c_rmse = col("rmse_m"), c_status = col("status"),
+            c_reason = col("reason"), c_resolved = col("resolved_frame"),
+            c_history = col("posterior_history");
   if (c_q < 0 || c_m < 0 || c_status < 0) {
-    throw InputError(fmt::format("{}:1: expected columns query_frame, match_frame and status", path.string()));
+    throw InputError(
+        fmt::format("{}:1: expected columns query_frame, match_frame and status", path.string()));
   }
   std::vector<LoopRecord> loops;
   int line_no = 1;
@@ -199,8 +205,8 @@ std::vector<LoopRecord> ReadLoopsCsv(const fs::path& path) {
       if (frame >= 0 && std::isfinite(posterior)) r.posterior_history.emplace_back(frame, posterior);
     }
     if (r.query_frame < 0 || r.match_frame < 0) {
-      throw InputError(fmt::format("{}:{}: query_frame and match_frame must be frame indices", path.string(),
-                                   line_no));
+      throw InputError(
+          fmt::format("{}:{}: query_frame and match_frame must be frame indices", path.string(), line_no));
     }
     loops.push_back(std::move(r));
   }
@@ -237,8 +243,8 @@ std::optional<double> ResultsFolder::ConfigNumber(const std::string& section, co
 
 ResultsFolder LoadResultsFolder(const fs::path& dir, const std::optional<fs::path>& gt_override) {
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw InputError(fmt::format("{}: not a results folder (no such directory)",
-                                                               dir.string()));
+  if (!fs::is_directory(dir, ec))
+    throw InputError(fmt::format("{}: not a results folder (no such directory)", dir.string()));
   ResultsFolder f;
   f.dir = dir;
   auto has = [&dir](const char* name) {
@@ -266,8 +272,10 @@ ResultsFolder LoadResultsFolder(const fs::path& dir, const std::optional<fs::pat
     std::sort(f.snapshots.begin(), f.snapshots.end());
   }
   if (!f.frames && f.trajectory.Empty() && !f.loops && f.map_ply.empty() && f.snapshots.empty()) {
-    throw InputError(fmt::format("{}: not a results folder (none of frames.csv, trajectory_tum.txt, loops.csv, "
-                                 "map.ply, snapshots/)", dir.string()));
+    throw InputError(
+        fmt::format("{}: not a results folder (none of frames.csv, trajectory_tum.txt, loops.csv, "
+                    "map.ply, snapshots/)",
+                    dir.string()));
   }
   const std::optional<fs::path> gt = gt_override ? gt_override : FindGroundTruth(dir, f.run);
   if (gt) {
@@ -278,7 +286,8 @@ ResultsFolder LoadResultsFolder(const fs::path& dir, const std::optional<fs::pat
     f.ground_truth_path = *gt;
   }
   std::string label = fs::absolute(dir).lexically_normal().filename().string();
-  if (label.empty() || label == "results") label = fs::absolute(dir).lexically_normal().parent_path().filename().string() + "/" + label;
+  if (label.empty() || label == "results")
+    label = fs::absolute(dir).lexically_normal().parent_path().filename().string() + "/" + label;
   const std::string method = f.run.value("method", std::string());
   f.name = method.empty() ? label : fmt::format("{} ({})", method, label);
   return f;

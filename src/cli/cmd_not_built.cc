@@ -30,14 +30,6 @@ void AddNotBuilt(CLI::App& app, Context& ctx, const std::string& name, const std
 
 }  // namespace
 
-void AddRenderCommand(CLI::App& app, Context& ctx) {
-  AddNotBuilt(app, ctx, "render", "render one figure of a results folder", "headless rendering is issue 8");
-}
-
-void AddReportCommand(CLI::App& app, Context& ctx) {
-  AddNotBuilt(app, ctx, "report", "render every figure and report.html", "headless rendering is issue 8");
-}
-
 void AddBenchCommand(CLI::App& app, Context& ctx) {
   AddNotBuilt(app, ctx, "bench", "the experiment suite of the paper's tables", "the experiment suite is issue 9");
 }

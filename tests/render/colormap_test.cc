@@ -1,8 +1,8 @@
+#include "pgff/render/colormap.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
-
-#include "pgff/render/colormap.h"
 
 namespace pgff::render {
 namespace {

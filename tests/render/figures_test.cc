@@ -1,4 +1,6 @@
 // Every figure renders from a small synthetic results folder; the PNG has the figure's size and is not blank.
+#include "pgff/render/figures.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -8,7 +10,6 @@
 
 #include "pgff/common/error.h"
 #include "pgff/render/canvas.h"
-#include "pgff/render/figures.h"
 #include "pgff/render/image.h"
 #include "pgff/render/plot.h"
 #include "pgff/render/report.h"
@@ -30,6 +31,14 @@ class FiguresTest : public ::testing::Test {
   static fs::path* dir_;
 };
 fs::path* FiguresTest::dir_ = nullptr;
+
+FigureOptions Options(int supersample, std::string color_by = "", std::vector<fs::path> compare = {}) {
+  FigureOptions o;
+  o.supersample = supersample;
+  o.color_by = std::move(color_by);
+  o.compare = std::move(compare);
+  return o;
+}
 
 std::string Slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -59,14 +68,15 @@ TEST_F(FiguresTest, FolderIsReadCompletely) {
 TEST_F(FiguresTest, EveryFigureRendersAtItsSizeAndIsNotBlank) {
   const ResultsFolder folder = LoadResultsFolder(*dir_);
   const std::map<std::string, std::pair<int, int>> sizes = {
-      {"trajectory", {1300, 1100}}, {"map", {1400, 1150}},    {"weights", {1500, 1150}}, {"neff", {1300, 950}},
-      {"failure", {1400, 1000}},    {"hypotheses", {1300, 950}}, {"runtime", {1300, 1050}}};
+      {"trajectory", {1300, 1100}}, {"map", {1400, 1150}},     {"weights", {1500, 1150}},
+      {"neff", {1300, 950}},        {"failure", {1400, 1000}}, {"hypotheses", {1300, 950}},
+      {"runtime", {1300, 1050}}};
   ASSERT_EQ(Figures().size(), sizes.size());
   for (const FigureInfo& info : Figures()) {
     SCOPED_TRACE(info.name);
     EXPECT_EQ(MissingData(info.name, folder), "");
     const fs::path out = *dir_ / "figs" / (info.name + ".png");
-    const FigureResult r = RenderFigure(info.name, folder, out, {.supersample = 1});
+    const FigureResult r = RenderFigure(info.name, folder, out, Options(1));
     EXPECT_FALSE(r.caption.empty());
     const Image image = ReadPng(out);
     EXPECT_EQ(image.width, sizes.at(info.name).first);
@@ -81,8 +91,7 @@ TEST_F(FiguresTest, TrajectoryColouredByErrorAndComparedRuns) {
   const fs::path other = testing::FreshDir("figures_other");
   testing::WriteSyntheticResults(other, {.map = false, .snapshots = false, .loops = false, .drift = 0.2});
   const ResultsFolder folder = LoadResultsFolder(*dir_);
-  const FigureResult r = RenderFigure("trajectory", folder, *dir_ / "cmp.png",
-                                      {.supersample = 1, .compare = {other}, .color_by = "error"});
+  const FigureResult r = RenderFigure("trajectory", folder, *dir_ / "cmp.png", Options(1, "error", {other}));
   EXPECT_NE(r.caption.find("ATE RMSE"), std::string::npos) << r.caption;
   EXPECT_NE(r.caption.find("2 committed loop edges"), std::string::npos) << r.caption;
   EXPECT_EQ(ReadPng(*dir_ / "cmp.png").width, 1300);
@@ -98,8 +107,8 @@ TEST_F(FiguresTest, PlotsAlsoWritePdfAndSvg) {
 
 TEST_F(FiguresTest, MapColouredByIntensityAndUnknownAttributeIsAnError) {
   const ResultsFolder folder = LoadResultsFolder(*dir_);
-  EXPECT_NO_THROW(RenderFigure("map", folder, *dir_ / "map_i.png", {.supersample = 1, .color_by = "intensity"}));
-  EXPECT_THROW(RenderFigure("map", folder, *dir_ / "map_x.png", {.color_by = "nope"}), InputError);
+  EXPECT_NO_THROW(RenderFigure("map", folder, *dir_ / "map_i.png", Options(1, "intensity")));
+  EXPECT_THROW(RenderFigure("map", folder, *dir_ / "map_x.png", Options(1, "nope")), InputError);
 }
 
 TEST(Figures, MissingDataIsSaidAndNotDrawn) {
@@ -118,7 +127,12 @@ TEST(Figures, MissingDataIsSaidAndNotDrawn) {
 TEST(Report, WritesEveryFigureAndAnOfflineHtml) {
   const fs::path dir = testing::FreshDir("report");
   testing::WriteSyntheticResults(dir, {.snapshots = false});
-  const ReportSummary summary = WriteReport(dir, {.supersample = 1, .quiet = true});
+  const ReportSummary summary = WriteReport(dir, [] {
+    ReportOptions o;
+    o.supersample = 1;
+    o.quiet = true;
+    return o;
+  }());
   EXPECT_EQ(summary.figures.size(), Figures().size() - 1);
   ASSERT_EQ(summary.skipped.size(), 1u);
   EXPECT_EQ(summary.skipped[0].first, "weights");

@@ -1,9 +1,10 @@
+#include "pgff/render/ply.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 
 #include "pgff/common/error.h"
-#include "pgff/render/ply.h"
 #include "synthetic_results.h"
 
 namespace pgff::render {
@@ -26,9 +27,10 @@ TEST(Ply, BinaryRoundTripKeepsPositionsAndAttributes) {
 
 TEST(Ply, ReadsMixedTypesAsciiAndSkipsLaterElements) {
   const auto dir = testing::FreshDir("ply_ascii");
-  std::ofstream(dir / "a.ply") << "ply\nformat ascii 1.0\nelement vertex 2\nproperty double x\nproperty double y\n"
-                                  "property double z\nproperty uchar red\nelement face 0\n"
-                                  "property list uchar int vertex_indices\nend_header\n1 2 3 255\n4 5 6 7\n";
+  std::ofstream(dir / "a.ply")
+      << "ply\nformat ascii 1.0\nelement vertex 2\nproperty double x\nproperty double y\n"
+         "property double z\nproperty uchar red\nelement face 0\n"
+         "property list uchar int vertex_indices\nend_header\n1 2 3 255\n4 5 6 7\n";
   const PlyCloud cloud = ReadPly(dir / "a.ply");
   ASSERT_EQ(cloud.Size(), 2u);
   EXPECT_EQ(cloud.positions[1], Eigen::Vector3f(4, 5, 6));
@@ -37,16 +39,18 @@ TEST(Ply, ReadsMixedTypesAsciiAndSkipsLaterElements) {
 
 TEST(Ply, BadFilesNameTheProblem) {
   const auto dir = testing::FreshDir("ply_bad");
-  std::ofstream(dir / "noxyz.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float a\n"
-                                      "end_header\n";
+  std::ofstream(dir / "noxyz.ply")
+      << "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float a\n"
+         "end_header\n";
   try {
     ReadPly(dir / "noxyz.ply");
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no x, y, z"), std::string::npos) << e.what();
   }
-  std::ofstream(dir / "short.ply") << "ply\nformat binary_little_endian 1.0\nelement vertex 10\nproperty float x\n"
-                                      "property float y\nproperty float z\nend_header\n0123";
+  std::ofstream(dir / "short.ply")
+      << "ply\nformat binary_little_endian 1.0\nelement vertex 10\nproperty float x\n"
+         "property float y\nproperty float z\nend_header\n0123";
   EXPECT_THROW(ReadPly(dir / "short.ply"), InputError);
   std::ofstream(dir / "big.ply") << "ply\nformat binary_big_endian 1.0\nelement vertex 0\nend_header\n";
   EXPECT_THROW(ReadPly(dir / "big.ply"), InputError);

@@ -72,7 +72,7 @@ TEST(OffscreenRenderer, PerPointSizesAndLines) {
   renderer.DrawPoints({Eigen::Vector3f(2, 5, 0), Eigen::Vector3f(8, 5, 0)}, {kRed}, 1.0f, {2.0f, 16.0f});
   Image image = renderer.Read();
   EXPECT_EQ(image.At(80, 50), kRed);
-  EXPECT_EQ(image.At(80 + 6, 50), kRed);   // inside the 16 px disc
+  EXPECT_EQ(image.At(80 + 6, 50), kRed);    // inside the 16 px disc
   EXPECT_EQ(image.At(20 + 4, 50), kWhite);  // outside the 2 px disc
   renderer.DrawLineStrip({Eigen::Vector3f(0, 1.05f, 0), Eigen::Vector3f(10, 1.05f, 0)}, {0, 0, 0, 255}, 3.0f);
   image = renderer.Read();

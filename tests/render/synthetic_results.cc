@@ -1,7 +1,6 @@
 #include "synthetic_results.h"
 
 #include <fmt/format.h>
-#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <Eigen/Geometry>
@@ -18,7 +17,7 @@ namespace pgff::render::testing {
 namespace fs = std::filesystem;
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / fmt::format("pgff_render_{}_{}", ::getpid(), name);
+  const fs::path dir = fs::temp_directory_path() / fmt::format("pgff_render_{}_{}", ::getpid(), name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -52,8 +51,10 @@ Trajectory MakeTrajectory(int frames, double drift, double noise_phase) {
 
 void WriteFrames(const fs::path& path, int frames) {
   std::ofstream out(path);
-  out << "index,stamp_ns,points_in,points_used,correspondences,iterations,converged,condition_number,degenerate,"
-         "deskewed,n_eff,max_particle_weight,resampled,num_particles,share_evaluated,mean_surprise,mean_consensus,"
+  out << "index,stamp_ns,points_in,points_used,correspondences,iterations,converged,condition_number,"
+         "degenerate,"
+         "deskewed,n_eff,max_particle_weight,resampled,num_particles,share_evaluated,mean_surprise,mean_"
+         "consensus,"
          "mean_weight,ms_imu,ms_preprocess,ms_weights,ms_update,ms_map,ms_total,note\n";
   for (int k = 0; k < frames; ++k) {
     const bool init = k < 2;
@@ -65,20 +66,23 @@ void WriteFrames(const fs::path& path, int frames) {
     const double ms_update = 3.0 + (k % 4), ms_weights = 2.0 + 0.5 * std::sin(0.2 * k);
     const double total = 0.1 + 1.4 + ms_weights + ms_update + 0.7 + 0.3;
     if (init) {
-      out << fmt::format("{},{},50000,0,0,0,0,,0,0,,,0,0,,,,,0.000,0.000,0.000,0.000,0.000,0.000,imu initialisation\n",
-                         k, kStart + k * kStep);
+      out << fmt::format(
+          "{},{},50000,0,0,0,0,,0,0,,,0,0,,,,,0.000,0.000,0.000,0.000,0.000,0.000,imu initialisation\n", k,
+          kStart + k * kStep);
       continue;
     }
-    out << fmt::format("{},{},50000,3000,2800,{},1,{:.6g},{},1,{:.6g},{:.6g},{},50,0.3,0.05,0.9,{:.6g},0.100,1.400,"
-                       "{:.3f},{:.3f},0.700,{:.3f},\n",
-                       k, kStart + k * kStep, 1 + (k % 4 == 0 ? 2 : k % 3), cond, degenerate ? 1 : 0, n_eff,
-                       0.02 + 0.03 * (50 - n_eff) / 50, resampled ? 1 : 0, w, ms_weights, ms_update, total);
+    out << fmt::format(
+        "{},{},50000,3000,2800,{},1,{:.6g},{},1,{:.6g},{:.6g},{},50,0.3,0.05,0.9,{:.6g},0.100,1.400,"
+        "{:.3f},{:.3f},0.700,{:.3f},\n",
+        k, kStart + k * kStep, 1 + (k % 4 == 0 ? 2 : k % 3), cond, degenerate ? 1 : 0, n_eff,
+        0.02 + 0.03 * (50 - n_eff) / 50, resampled ? 1 : 0, w, ms_weights, ms_update, total);
   }
 }
 
 void WriteLoops(const fs::path& path) {
   std::ofstream out(path);
-  out << "id,query_frame,match_frame,query_keyframe,match_keyframe,created_frame,descriptor_score,yaw_guess_deg,"
+  out << "id,query_frame,match_frame,query_keyframe,match_keyframe,created_frame,descriptor_score,yaw_guess_"
+         "deg,"
          "fitness,rmse_m,status,reason,resolved_frame,posterior_history\n";
   struct Row {
     int q, m;
@@ -97,9 +101,9 @@ void WriteLoops(const fs::path& path) {
       p *= r.growth;
       if (p > 50 || p < 0.01) break;
     }
-    out << fmt::format("{},{},{},{},{},{},0.21,12.5,0.8,0.05,{},{},{},{}\n", id++, r.q, r.m, r.q / 5, r.m / 5, r.q,
-                       r.status, r.status == std::string("committed") ? "posterior ratio above tau_commit" : "",
-                       f, history);
+    out << fmt::format(
+        "{},{},{},{},{},{},0.21,12.5,0.8,0.05,{},{},{},{}\n", id++, r.q, r.m, r.q / 5, r.m / 5, r.q, r.status,
+        r.status == std::string("committed") ? "posterior ratio above tau_commit" : "", f, history);
   }
 }
 
@@ -114,7 +118,8 @@ PlyCloud MakeCloud(int n, double radius, unsigned seed) {
   for (int i = 0; i < n; ++i) {
     const double a = 2 * std::numbers::pi * uniform(), r = radius * std::sqrt(uniform());
     const bool wall = uniform() < 0.4;
-    const double x = wall ? radius * std::cos(a) : r * std::cos(a), y = wall ? 0.5 * radius * std::sin(a) : 0.5 * r * std::sin(a);
+    const double x = wall ? radius * std::cos(a) : r * std::cos(a),
+                 y = wall ? 0.5 * radius * std::sin(a) : 0.5 * r * std::sin(a);
     const double z = wall ? 3.0 * uniform() : 0.05 * uniform();
     cloud.positions.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
     const float s = static_cast<float>(wall ? 0.2 * uniform() : 0.6 + 0.4 * uniform());
@@ -125,7 +130,10 @@ PlyCloud MakeCloud(int n, double radius, unsigned seed) {
     consensus.push_back(c);
     weight.push_back(static_cast<float>((1 + 2 * s) * c * c));
   }
-  cloud.attributes = {{"intensity", intensity}, {"time", time}, {"weight", weight}, {"surprise", surprise},
+  cloud.attributes = {{"intensity", intensity},
+                      {"time", time},
+                      {"weight", weight},
+                      {"surprise", surprise},
                       {"consensus", consensus}};
   return cloud;
 }
@@ -148,17 +156,19 @@ void WriteSyntheticResults(const fs::path& dir, const SyntheticOptions& o) {
   if (o.ground_truth) eval::WriteTum(dir / "ground_truth_tum.txt", gt);
   WriteFrames(dir / "frames.csv", o.frames);
   if (o.loops) WriteLoops(dir / "loops.csv");
-  if (o.map) WritePly(dir / "map.ply", MakeCloud(20000, 22.0, 7));
+  if (o.map) WritePly(dir / "map.ply", MakeCloud(o.map_points, 22.0, 7));
   if (o.snapshots) {
     fs::create_directories(dir / "snapshots");
-    WritePly(dir / "snapshots" / "frame_000100.ply", MakeCloud(6000, 15.0, 11));
+    WritePly(dir / "snapshots" / "frame_000100.ply", MakeCloud(o.snapshot_points, 15.0, 11));
   }
   std::ofstream(dir / "run.json") << R"({"method": "pgff", "mode": "lidar-inertial", "seed": 1, "threads": 1,
-  "counts": {"frames": )" << o.frames << R"(, "frames_without_pose": 2},
+  "counts": {"frames": )" << o.frames
+                                  << R"(, "frames_without_pose": 2},
   "input": {"format": "sim", "path": "/nonexistent/sequence"}, "wall_time_s": 12.5, "pgff_version": "0.1.0",
   "command_line": ["pgff", "run", "seq"]})";
-  std::ofstream(dir / "config_resolved.yaml") << "consensus:\n  num_particles: 50  # M\n  gamma: 0.5  # gamma\n"
-                                                 "hypotheses:\n  tau_commit: 50.0\n  tau_reject: 0.01\n";
+  std::ofstream(dir / "config_resolved.yaml")
+      << "consensus:\n  num_particles: 50  # M\n  gamma: 0.5  # gamma\n"
+         "hypotheses:\n  tau_commit: 50.0\n  tau_reject: 0.01\n";
 }
 
 }  // namespace pgff::render::testing

@@ -12,13 +12,15 @@ struct SyntheticOptions {
   bool loops = true;
   bool ground_truth = true;
   double drift = 0.02;  ///< lateral drift of the estimate per frame, metres (for a second run)
+  int map_points = 20000;
+  int snapshot_points = 6000;
 };
 
 /// Writes trajectory_tum.txt, odometry_tum.txt, ground_truth_tum.txt, frames.csv, loops.csv, map.ply,
 /// snapshots/frame_000100.ply, run.json and config_resolved.yaml into `dir` (created).
 void WriteSyntheticResults(const std::filesystem::path& dir, const SyntheticOptions& options = {});
 
-/// A fresh folder under the test temp dir, unique per process and name.
+/// A fresh folder under the system temp dir, unique per process and name.
 std::filesystem::path FreshDir(const std::string& name);
 
 }  // namespace pgff::render::testing

@@ -57,6 +57,7 @@ struct PerspectivePreset {
 };
 
 /// A perspective camera on the preset's direction, at the distance where the bounds' sphere fits.
-Camera FitPerspective(const Bounds3& bounds, int width_px, int height_px, const PerspectivePreset& preset = {});
+Camera FitPerspective(const Bounds3& bounds, int width_px, int height_px,
+                      const PerspectivePreset& preset = {});
 
 }  // namespace pgff::render

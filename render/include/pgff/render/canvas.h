@@ -33,8 +33,8 @@ struct TextStyle {
   bool bold = false;
   Rgba8 color{30, 30, 30, 255};
   Align align = Align::kLeft;
-  bool middle = false;      ///< y is the vertical middle of the text instead of its baseline
-  double angle_deg = 0.0;   ///< counter-clockwise rotation about (x, y)
+  bool middle = false;     ///< y is the vertical middle of the text instead of its baseline
+  double angle_deg = 0.0;  ///< counter-clockwise rotation about (x, y)
 };
 
 enum class LegendMark { kLine, kDashedLine, kDisc, kBox };
@@ -70,7 +70,8 @@ class Canvas {
   /// A framed legend whose top-left corner is (x, y).
   void Legend(double x, double y, const std::vector<LegendEntry>& entries, double size = 12.0);
   /// A bar of a round length (1, 2, 5 x 10^k m) no longer than max_px, left end at (x, y).
-  void ScaleBar(double x, double y, double metres_per_px, double max_px = 160.0, Rgba8 color = {20, 20, 20, 255});
+  void ScaleBar(double x, double y, double metres_per_px, double max_px = 160.0,
+                Rgba8 color = {20, 20, 20, 255});
 
   void Polyline(const std::vector<Eigen::Vector2d>& points, Rgba8 color, double width, bool dashed = false);
   void FillRect(const Rect& rect, Rgba8 color);

@@ -18,10 +18,10 @@
 namespace pgff::render {
 
 struct FigureOptions {
-  int supersample = 2;                              ///< antialiasing factor of the GL panels
-  std::vector<std::filesystem::path> compare;       ///< trajectory: more results folders overlaid
-  std::string color_by;                             ///< map: height|intensity|<attribute>; trajectory: error
-  std::optional<long> frame;                        ///< weights: the snapshot of this frame
+  int supersample = 2;                         ///< antialiasing factor of the GL panels
+  std::vector<std::filesystem::path> compare;  ///< trajectory: more results folders overlaid
+  std::string color_by;                        ///< map: height|intensity|<attribute>; trajectory: error
+  std::optional<long> frame;                   ///< weights: the snapshot of this frame
 };
 
 struct FigureInfo {
@@ -43,7 +43,7 @@ struct FigureResult {
 
 /// Renders one figure to `out` (.png, or .pdf / .svg). Throws pgff::InputError when the data is missing
 /// (the message is MissingData's) and pgff::RuntimeError when the file cannot be written.
-FigureResult RenderFigure(const std::string& figure, const ResultsFolder& folder, const std::filesystem::path& out,
-                          const FigureOptions& options = {});
+FigureResult RenderFigure(const std::string& figure, const ResultsFolder& folder,
+                          const std::filesystem::path& out, const FigureOptions& options = {});
 
 }  // namespace pgff::render

@@ -32,8 +32,8 @@ Histogram MakeHistogram(const std::vector<double>& values, int bins, double lo, 
 class PlotAxes {
  public:
   /// `area` includes room for tick labels and axis labels; the data area is inside it.
-  PlotAxes(Canvas& canvas, const Rect& area, AxisRange x, AxisRange y, std::string x_label, std::string y_label,
-           bool log_y = false);
+  PlotAxes(Canvas& canvas, const Rect& area, AxisRange x, AxisRange y, std::string x_label,
+           std::string y_label, bool log_y = false);
 
   /// Widens one range so that one metre is as long on x as on y (top views). Call before drawing.
   void SetEqualAspect();
@@ -44,13 +44,16 @@ class PlotAxes {
   double Y(double y) const;
 
   void DrawFrame(bool grid = true);
+  /// No numbers under the x axis (for categorical bars labelled by the caller).
+  void HideXTickLabels() { x_tick_labels_ = false; }
   /// NaN values break the line.
   void Line(const std::vector<double>& xs, const std::vector<double>& ys, Rgba8 color, double width = 1.5,
             bool dashed = false);
-  void Scatter(const std::vector<double>& xs, const std::vector<double>& ys, Rgba8 color, double radius = 3.0);
+  void Scatter(const std::vector<double>& xs, const std::vector<double>& ys, Rgba8 color,
+               double radius = 3.0);
   /// Bars from `bottoms` (or the axis) up to bottoms + heights, between lefts[i] and rights[i].
-  void Bars(const std::vector<double>& lefts, const std::vector<double>& rights, const std::vector<double>& heights,
-            Rgba8 color, const std::vector<double>& bottoms = {});
+  void Bars(const std::vector<double>& lefts, const std::vector<double>& rights,
+            const std::vector<double>& heights, Rgba8 color, const std::vector<double>& bottoms = {});
   void HistogramBars(const Histogram& histogram, Rgba8 color, double scale = 1.0);
   void HLine(double y, Rgba8 color, bool dashed = true, double width = 1.2);
   void VLine(double x, Rgba8 color, bool dashed = true, double width = 1.2);
@@ -66,6 +69,7 @@ class PlotAxes {
   AxisRange x_, y_;
   std::string x_label_, y_label_;
   bool log_y_;
+  bool x_tick_labels_ = true;
 };
 
 }  // namespace pgff::render

@@ -19,7 +19,7 @@ struct ReportOptions {
 
 struct ReportSummary {
   std::filesystem::path html;
-  std::vector<std::string> figures;                           ///< rendered, in report order
+  std::vector<std::string> figures;                          ///< rendered, in report order
   std::vector<std::pair<std::string, std::string>> skipped;  ///< (figure, what data was missing)
 };
 

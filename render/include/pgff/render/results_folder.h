@@ -48,9 +48,9 @@ struct ResultsFolder {
   std::optional<Trajectory> ground_truth;
   std::filesystem::path ground_truth_path;
   std::optional<std::vector<LoopRecord>> loops;
-  std::filesystem::path map_ply;               ///< empty when absent
+  std::filesystem::path map_ply;                 ///< empty when absent
   std::vector<std::filesystem::path> snapshots;  ///< snapshots/frame_NNNNNN.ply, sorted
-  std::vector<std::string> warnings;           ///< files present but unreadable, said in words
+  std::vector<std::string> warnings;             ///< files present but unreadable, said in words
 
   /// Position of frame `index` (frames.csv stamp -> nearest trajectory pose within 50 ms).
   std::optional<Eigen::Vector3d> FramePosition(long index) const;
