@@ -40,3 +40,10 @@ pgff_cli_test(NAME eval_ate_kitti00
   NEEDS trajectories/evo/KITTI_00_gt.txt)
 pgff_cli_test(NAME eval_missing_file COMMAND eval ate /nonexistent/gt.txt /nonexistent/est.txt CODE 2
   REGEX "gt.txt")
+# --- render (issue 8) ---
+pgff_cli_test(NAME render_missing_folder COMMAND render /nonexistent/run --figure map CODE 2
+  REGEX "not a results folder")
+pgff_cli_test(NAME render_unknown_figure COMMAND render /nonexistent/run --figure nope CODE 2
+  REGEX "unknown figure 'nope'")
+pgff_cli_test(NAME report_missing_folder COMMAND report /nonexistent/run CODE 2 REGEX "not a results folder")
+# --- end render ---
