@@ -24,9 +24,18 @@ std::pair<Eigen::Vector3d, double> PositiveOffset(const Eigen::Vector3d& n, doub
   return d < 0 ? std::pair{Eigen::Vector3d(-n), -d} : std::pair{n, d};
 }
 
+/// FAST-LIO2's plane model (5 neighbours, no line test: examples/config/fastlio2-planes.yaml), which the
+/// FitPlane tests below pin down; the defaults differ only in those two values.
+LocalMapParams FastLio2PlaneParams() {
+  LocalMapParams p;
+  p.knn = 5;
+  p.min_plane_spread_ratio = 0.0;
+  return p;
+}
+
 TEST(FitPlane, RecoversNoiseFreeTiltedPlane) {
   Rng rng(31);
-  LocalMap map(LocalMapParams{});
+  LocalMap map(FastLio2PlaneParams());
   map.Insert(PlaneCloud(rng, 20000, kNormal, kOffset, kC0, 3.0, 0.0));
   const auto [n_ref, d_ref] = PositiveOffset(kNormal, kOffset);
   const std::vector<Eigen::Vector3d> queries = PlaneCloud(rng, 300, kNormal, kOffset, kC0, 2.0, 0.03);
@@ -45,7 +54,7 @@ TEST(FitPlane, RecoversNoiseFreeTiltedPlane) {
 
 TEST(FitPlane, NoisyPlaneIsAcceptedWithSmallNormalError) {
   Rng rng(32);
-  LocalMap map(LocalMapParams{});
+  LocalMap map(FastLio2PlaneParams());
   map.Insert(PlaneCloud(rng, 20000, kNormal, kOffset, kC0, 3.0, 0.01));
   int valid = 0;
   double angle_sum = 0.0;
@@ -65,7 +74,7 @@ TEST(FitPlane, RejectsEdgeBetweenTwoPlanes) {
   // A wall x = 10 meeting the ground z = -1.8, both sampled every 0.3 m; the query sits on the edge.
   // (At 0.2 m sampling the best-fit diagonal plane stays within ~0.095 m of the 5 neighbours and passes
   // FAST-LIO2's 0.1 m check: the check rejects corners only at the scale of the threshold.)
-  LocalMap map(LocalMapParams{});
+  LocalMap map(FastLio2PlaneParams());
   std::vector<Eigen::Vector3d> cloud;
   for (int i = 0; i <= 14; ++i) {
     for (int j = -14; j <= 14; ++j) {
@@ -88,7 +97,7 @@ TEST(FitPlane, RejectsEdgeBetweenTwoPlanes) {
 
 TEST(FitPlane, RejectsCornerOfThreePlanes) {
   // Two walls x = 10 and y = 3 and the ground z = -1.8, sampled every 0.3 m; queries near the corner.
-  LocalMap map(LocalMapParams{});
+  LocalMap map(FastLio2PlaneParams());
   std::vector<Eigen::Vector3d> cloud;
   for (int i = 0; i <= 14; ++i) {
     for (int j = 0; j <= 14; ++j) {
@@ -112,7 +121,7 @@ TEST(FitPlane, RejectsNeighboursFromTwoParallelPlanes) {
   // pins any plane within 0.1 m to near-horizontal, and two points of the other floor 0.6 m off it.
   // (Not a random sampling: when the 5 neighbours happen to line up on both floors, a steep plane passes
   // within 0.1 m of them; FAST-LIO2's check shares this blind spot, which is why the IEKF gates residuals.)
-  LocalMap map(LocalMapParams{});
+  LocalMap map(FastLio2PlaneParams());
   const double r = 0.4 / std::sqrt(3.0);
   std::vector<Eigen::Vector3d> cloud, queries;
   for (int cell = 0; cell < 5; ++cell) {
@@ -135,7 +144,7 @@ TEST(FitPlane, RejectsNeighboursFromTwoParallelPlanes) {
 }
 
 TEST(FitPlane, RejectsTooFewNeighbours) {
-  LocalMap map(LocalMapParams{});
+  LocalMap map(FastLio2PlaneParams());
   map.Insert({{5.0, 0.0, -1.0}, {5.3, 0.0, -1.0}, {5.0, 0.3, -1.0}, {5.3, 0.3, -1.0}});
   PlaneFit fit = map.FitPlane({5.1, 0.1, -1.0}, 0.1);
   EXPECT_FALSE(fit.valid);
@@ -156,7 +165,7 @@ TEST(FitPlane, RejectsTooFewNeighbours) {
 
 TEST(FitPlane, BatchEqualsSequential) {
   Rng rng(34);
-  LocalMap map(LocalMapParams{});
+  LocalMap map(FastLio2PlaneParams());
   map.Insert(PlaneCloud(rng, 20000, kNormal, kOffset, kC0, 3.0, 0.02));
   const std::vector<Eigen::Vector3d> queries =
       UniformCloud(rng, 3000, kC0 - Eigen::Vector3d::Constant(3), kC0 + Eigen::Vector3d::Constant(3));
@@ -175,7 +184,7 @@ TEST(FitPlane, BatchEqualsSequential) {
 
 TEST(PlaneAt, NormalMatchesThePlane) {
   Rng rng(35);
-  LocalMap map(LocalMapParams{});
+  LocalMap map(FastLio2PlaneParams());
   map.Insert(PlaneCloud(rng, 20000, kNormal, kOffset, kC0, 3.0, 0.0));
   int checked = 0;
   const std::vector<Eigen::Vector3d> points = map.Points();
@@ -196,7 +205,7 @@ TEST(PlaneAt, NormalMatchesThePlane) {
 TEST(PlaneAt, PointToPlaneDistanceOfOffPlanePoints) {
   // What the particle consensus evaluates: |d(p, M)| for points displaced along the normal.
   Rng rng(36);
-  LocalMap map(LocalMapParams{});
+  LocalMap map(FastLio2PlaneParams());
   map.Insert(PlaneCloud(rng, 20000, Eigen::Vector3d::UnitZ(), 1.8, {0, 0, 0}, 5.0, 0.005));
   int checked = 0;
   for (const Eigen::Vector3d& p : PlaneCloud(rng, 500, Eigen::Vector3d::UnitZ(), 1.8, {0, 0, 0}, 4.0, 0.0)) {
@@ -213,7 +222,7 @@ TEST(PlaneAt, PointToPlaneDistanceOfOffPlanePoints) {
 }
 
 TEST(PlaneAt, EmptyFewAndCollinearVoxels) {
-  LocalMap map(LocalMapParams{});
+  LocalMap map(FastLio2PlaneParams());
   EXPECT_FALSE(map.PlaneAt({0.1, 0.1, 0.1}).has_value());
   map.Insert({{0.1, 0.1, 0.1}, {0.3, 0.1, 0.1}});
   EXPECT_FALSE(map.PlaneAt({0.2, 0.2, 0.2}).has_value());  // 2 points
@@ -226,6 +235,34 @@ TEST(PlaneAt, EmptyFewAndCollinearVoxels) {
   EXPECT_NEAR(line->planarity, 0.0, 1e-6);
   EXPECT_FALSE(map.PlaneAt({0.7, 0.2, 0.2}).has_value());  // the neighbour voxel is empty
   EXPECT_FALSE(map.PlaneAt({std::nan(""), 0.0, 0.0}).has_value());
+}
+
+
+// One LiDAR ring on flat ground: the neighbours lie along a line, which every plane through that line fits.
+// FAST-LIO2 accepts such a fit although the neighbours do not determine its normal (whichever plane through
+// the line the solver lands on); the default line test rejects it, and keeps accepting real planes.
+TEST(FitPlane, LineLikeNeighboursAreRejectedByTheDefaultLineTest) {
+  std::vector<Eigen::Vector3d> ring;
+  for (int k = 0; k < 400; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / 400.0;  // 10 m ring, 0.16 m spacing
+    ring.emplace_back(10.0 * std::cos(a), 10.0 * std::sin(a), -1.8);
+  }
+  LocalMap fastlio2(FastLio2PlaneParams());
+  LocalMap ours{LocalMapParams{}};
+  fastlio2.Insert(ring);
+  ours.Insert(ring);
+  const Eigen::Vector3d query(10.05, 0.1, -1.8);
+  const PlaneFit accepted = fastlio2.FitPlane(query, 0.1);
+  EXPECT_TRUE(accepted.valid);
+  EXPECT_FALSE(ours.FitPlane(query, 0.1).valid);
+  // A real plane still passes with the defaults.
+  Rng rng(33);
+  LocalMap plane{LocalMapParams{}};
+  plane.Insert(PlaneCloud(rng, 20000, kNormal, kOffset, kC0, 3.0, 0.0));
+  const PlaneFit fit = plane.FitPlane(kC0, 0.1);
+  ASSERT_TRUE(fit.valid);
+  EXPECT_EQ(fit.num_points, 10);
+  EXPECT_LT(std::abs(std::abs(fit.normal_world.dot(kNormal)) - 1.0), 1e-6);
 }
 
 }  // namespace
