@@ -25,12 +25,10 @@ std::shared_ptr<PointCloud> ToCloud(const std::vector<Eigen::Vector3f>& points, 
 }
 
 void PrepareForMethod(PointCloud& cloud, const LoopVerificationParams& params) {
-  const open3d::geometry::KDTreeSearchParamHybrid search(params.normal_radius_m, 20);
-  if (params.method == "gicp") {
-    cloud.EstimateCovariances(search);
-  } else {
-    cloud.EstimateNormals(search);
-  }
+  // Normals for both methods: GICP then builds its plane covariances R diag(eps, 1, 1) R^T from them, which
+  // stay well conditioned (raw neighbourhood covariances of planar patches are near singular and make
+  // Open3D's matrix square root in the GICP step fail).
+  cloud.EstimateNormals(open3d::geometry::KDTreeSearchParamHybrid(params.normal_radius_m, 20));
 }
 
 reg::RegistrationResult Register(const PointCloud& source, const PointCloud& target, double max_distance_m,

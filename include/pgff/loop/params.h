@@ -43,7 +43,7 @@ struct LoopVerificationParams {
   double coarse_correspondence_m = 3.0;
   int max_iterations = 30;       ///< iterations per registration stage
   double voxel_size_m = 0.5;     ///< query and submap are voxel downsampled to this before registration
-  double normal_radius_m = 1.0;  ///< neighbourhood of normals (icp) and covariances (gicp, also k <= 20)
+  double normal_radius_m = 1.0;  ///< neighbourhood of normals (k <= 20; GICP covariances come from them)
   int max_verifications = 3;     ///< candidates registered per keyframe (best similarity first)
 
   ValidationErrors Validate() const;
