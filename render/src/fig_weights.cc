@@ -38,7 +38,7 @@ FigureResult RenderWeights(const ResultsFolder& folder, const std::filesystem::p
   const std::filesystem::path path = PickSnapshot(folder, o);
   const PlyCloud cloud = ReadPly(path);
   std::vector<Panel> panels;
-  panels.push_back({"raw scan", {{60, 60, 70, 255}}, std::nullopt, {}, ""});
+  panels.push_back({"raw scan", {{25, 25, 30, 255}}, std::nullopt, {}, ""});
   auto add = [&](const char* attribute, const std::string& caption, Colormap cmap,
                  std::optional<ValueRange> fixed, const std::string& unit) {
     const std::vector<float>* v = cloud.Attribute(attribute);
@@ -66,8 +66,8 @@ FigureResult RenderWeights(const ResultsFolder& folder, const std::filesystem::p
                                   fmt::format("{}: {} points (world frame)", frame_name, cloud.Size()));
   const double pw = (width - 60) / 2.0, ph = (height - top - 90) / 2.0;
   const Camera camera_preset =
-      FitPerspective(BoundsOf(cloud.positions), static_cast<int>(pw - 110), static_cast<int>(ph),
-                     {.azimuth_deg = -30, .elevation_deg = 50});
+      FitPerspective(PercentileBounds(cloud.positions, 2.0, 98.0), static_cast<int>(pw - 110),
+                     static_cast<int>(ph), {.azimuth_deg = -30, .elevation_deg = 50});
   const float size = cloud.Size() > 200'000 ? 1.5f : 2.5f;
   for (std::size_t i = 0; i < panels.size(); ++i) {
     const Rect cell{20 + (i % 2) * (pw + 20), top + 40 + (i / 2) * (ph + 40), pw, ph};
@@ -76,7 +76,7 @@ FigureResult RenderWeights(const ResultsFolder& folder, const std::filesystem::p
     OffscreenRenderer r({.width_px = static_cast<int>(view.w),
                          .height_px = static_cast<int>(view.h),
                          .supersample = o.supersample,
-                         .background = {250, 250, 250, 255}});
+                         .background = {150, 150, 155, 255}});  // both ends of every colormap show
     r.SetCamera(camera_preset);
     r.Clear();
     r.DrawPoints(cloud.positions, panels[i].colors, size);

@@ -87,6 +87,21 @@ std::vector<double> FrameTimesS(const FramesTable& frames) {
   return t;
 }
 
+Bounds3 PercentileBounds(const std::vector<Eigen::Vector3f>& points, double lower_percent,
+                         double upper_percent) {
+  Bounds3 bounds;
+  if (points.empty()) return bounds;
+  for (int axis = 0; axis < 3; ++axis) {
+    std::vector<float> v;
+    v.reserve(points.size());
+    for (const Eigen::Vector3f& p : points) v.push_back(p[axis]);
+    const ValueRange r = PercentileRange(v, lower_percent, upper_percent);
+    bounds.min[axis] = r.min;
+    bounds.max[axis] = r.max;
+  }
+  return bounds;
+}
+
 Bounds3 BoundsOfAll(const std::vector<const std::vector<Eigen::Vector3f>*>& sets) {
   Bounds3 bounds;
   for (const auto* set : sets) {

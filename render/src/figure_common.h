@@ -50,6 +50,10 @@ void DrawTopViewPanel(Canvas& canvas, const PlotAxes& axes, int supersample,
 /// x values for per-frame plots: seconds since the first frame (stamp_ns), else frame indices.
 std::vector<double> FrameTimesS(const FramesTable& frames);
 
+/// Per-axis [lower, upper] percentile box of the points: camera fits that ignore a few far outliers.
+Bounds3 PercentileBounds(const std::vector<Eigen::Vector3f>& points, double lower_percent,
+                         double upper_percent);
+
 /// Axis range of the x/y positions of several point sets, padded.
 Bounds3 BoundsOfAll(const std::vector<const std::vector<Eigen::Vector3f>*>& sets);
 
