@@ -1,5 +1,5 @@
 // `pgff eval ate|rpe|kitti GT EST [...]`: trajectory metrics with evo's and the KITTI devkit's definitions
-// (DESIGN.md section 4), and `pgff eval run DIR --gt FILE`, which is not built yet.
+// (DESIGN.md section 4), and `pgff eval run` (cmd_eval_run.cc).
 #include <fmt/format.h>
 
 #include <memory>
@@ -253,13 +253,7 @@ void AddEvalCommand(CLI::App& app, Context& ctx) {
                    RunRpe);
   AddMetricCommand(*eval_app, ctx, "kitti", "KITTI devkit segment drift (t_err %, r_err deg/100 m) and ATE",
                    "sim3", RunKitti);
-  CLI::App* run =
-      eval_app->add_subcommand("run", "metrics of a results folder (ATE, RPE, loops P/R/F1, NEES)");
-  run->add_option("dir", "results folder of `pgff run`");
-  run->add_option("--gt", "ground-truth trajectory file");
-  run->allow_extras();
-  run->callback(
-      [&ctx] { ReportNotBuilt(ctx, "eval run", "needs the results folder of `pgff run`, issue 6"); });
+  AddEvalRunCommand(*eval_app, ctx);
 }
 
 }  // namespace pgff::cli

@@ -177,6 +177,7 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
   const Trajectory estimate = session.CorrectedTrajectory();
   writer.WriteTrajectories(estimate, odometry_poses);
   session.WriteLoopsCsv((writer.dir() / "loops.csv").string());
+  session.WriteLoopEdgesCsv((writer.dir() / "loop_edges.csv").string());
   nlohmann::json map_stats;
   const AttributedCloud map_cloud = session.BuildGlobalMap(&map_stats);
   WritePly((writer.dir() / "map.ply").string(), map_cloud);

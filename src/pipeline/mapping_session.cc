@@ -1,5 +1,7 @@
 #include "pgff/pipeline/mapping_session.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -94,6 +96,9 @@ std::vector<LoopEvent> MappingSession::Commit(const std::vector<LoopConstraint>&
     event.query_keyframe = loop.query_keyframe;
     event.match_keyframe = loop.match_keyframe;
     event.commit_frame = loop.commit_frame;
+    event.query_frame = store_.frame_index(loop.query_keyframe);
+    event.match_frame = store_.frame_index(loop.match_keyframe);
+    event.T_match_query = loop.T_match_query;
     events.push_back(event);
   }
   if (!events.empty()) {
@@ -159,6 +164,20 @@ void MappingSession::WriteLoopsCsv(const std::string& path) const {
   if (!out) throw RuntimeError(fmt::format("{}: cannot open for writing", path));
   out << "id,query_frame,match_frame,query_keyframe,match_keyframe,created_frame,descriptor_score,"
          "yaw_guess_deg,fitness,rmse_m,status,reason,resolved_frame,posterior_history\n";
+}
+
+void MappingSession::WriteLoopEdgesCsv(const std::string& path) const {
+  std::ofstream out(path);
+  if (!out) throw RuntimeError(fmt::format("{}: cannot open for writing", path));
+  out << "hypothesis_id,query_frame,match_frame,query_keyframe,match_keyframe,commit_frame,tx,ty,tz,qx,qy,qz,qw\n";
+  for (const LoopEvent& e : events_) {
+    const Eigen::Vector3d t = e.T_match_query.translation();
+    const Eigen::Quaterniond q(e.T_match_query.linear());
+    out << fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.9f},{:.9f},{:.9f},{:.9f}\n", e.hypothesis_id,
+                       e.query_frame, e.match_frame, e.query_keyframe, e.match_keyframe, e.commit_frame, t.x(),
+                       t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+  }
+  if (!out) throw RuntimeError(fmt::format("{}: write failed", path));
 }
 
 nlohmann::json MappingSession::Summary() const {

@@ -41,7 +41,9 @@ struct MappingSessionParams {
 struct LoopEvent {
   int hypothesis_id = -1;
   int query_keyframe = -1, match_keyframe = -1;
+  std::size_t query_frame = 0, match_frame = 0;  ///< sequence frame indices of the two keyframes
   int commit_frame = -1;
+  Eigen::Isometry3d T_match_query = Eigen::Isometry3d::Identity();
   PoseGraphSummary optimisation;
 };
 
@@ -63,6 +65,10 @@ class MappingSession {
   AttributedCloud BuildGlobalMap(nlohmann::json* stats = nullptr) const;
   /// loops.csv (LoopCloser::LoopsCsv); writes the header only when loop closure is off.
   void WriteLoopsCsv(const std::string& path) const;
+  /// loop_edges.csv: one row per committed loop edge with its relative pose, for `pgff eval run` and the
+  /// trajectory figure: hypothesis_id,query_frame,match_frame,query_keyframe,match_keyframe,commit_frame,
+  /// tx,ty,tz,qx,qy,qz,qw (T_match_query: the query keyframe's body in the match keyframe's body frame).
+  void WriteLoopEdgesCsv(const std::string& path) const;
   /// Counts and timings for run.json.
   nlohmann::json Summary() const;
   const std::vector<LoopEvent>& loop_events() const { return events_; }

@@ -1,0 +1,226 @@
+// `pgff eval run DIR [--gt FILE|SIMDIR]`: the metrics of a results folder of `pgff run` (issue 6): ATE and
+// drift before loop closure (odometry_tum.txt) and after (trajectory_tum.txt), loop precision / recall / F1
+// with the paper's 2 m / 5 deg rule (eval/loop_metrics.h), written to DIR/eval.json and printed.
+//
+// Ground truth: --gt a TUM file (matched by stamp), a KITTI poses file (pose k = frame k), or a simulator
+// folder (its gt_scan_end_tum.txt and loops_gt.csv); without --gt, the run's input when it was a simulator
+// folder. True revisits come from loops_gt.csv when there is one, else from the ground-truth poses
+// (--loop-radius, --loop-min-gap, as the simulator computes them).
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "commands.h"
+#include "pgff/common/error.h"
+#include "pgff/eval/association.h"
+#include "pgff/eval/loop_metrics.h"
+#include "pgff/eval/trajectory_io.h"
+#include "pgff/sim/revisits.h"
+#include "run_metrics.h"
+
+namespace pgff::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct EvalRunArgs {
+  std::string dir;
+  std::string gt;
+  std::string loops_gt;
+  double loop_radius_m = 5.0;
+  double loop_min_gap_s = 30.0;
+};
+
+// Rows of a CSV with a header, as strings (no quoted fields: the files read here have none).
+std::vector<std::vector<std::string>> ReadCsvRows(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::vector<std::string> fields;
+    std::stringstream ss(line);
+    std::string f;
+    while (std::getline(ss, f, ',')) fields.push_back(f);
+    rows.push_back(std::move(fields));
+  }
+  return rows;
+}
+
+double Number(const std::vector<std::string>& row, std::size_t col, const fs::path& path, std::size_t line) {
+  try {
+    return std::stod(row.at(col));
+  } catch (const std::exception&) {
+    throw InputError(fmt::format("{}: line {}: column {} is not a number", path.string(), line + 2, col + 1));
+  }
+}
+
+// frames.csv: frame index -> scan end stamp.
+std::vector<TimeNs> FrameStamps(const fs::path& dir) {
+  const fs::path path = dir / "frames.csv";
+  std::vector<TimeNs> stamps;
+  const auto rows = ReadCsvRows(path);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const auto index = static_cast<std::size_t>(Number(rows[k], 0, path, k));
+    if (stamps.size() <= index) stamps.resize(index + 1, -1);
+    stamps[index] = std::stoll(rows[k].at(1));
+  }
+  return stamps;
+}
+
+struct GroundTruth {
+  Trajectory poses;        ///< stamped
+  fs::path loops_gt;       ///< empty: compute revisits
+  std::string description;
+};
+
+GroundTruth ResolveGroundTruth(const EvalRunArgs& a, const std::vector<TimeNs>& frame_stamps) {
+  fs::path gt = a.gt;
+  if (gt.empty()) {
+    const nlohmann::json run = nlohmann::json::parse(std::ifstream(fs::path(a.dir) / "run.json"));
+    const std::string input = run.at("input").value("path", "");
+    if (fs::is_regular_file(fs::path(input) / "gt_scan_end_tum.txt")) gt = input;
+  }
+  if (gt.empty()) throw InputError(fmt::format("{}: no --gt given and the run's input has no ground truth", a.dir));
+  GroundTruth out;
+  if (fs::is_directory(gt)) {
+    out.poses = eval::ReadTum(gt / "gt_scan_end_tum.txt");
+    if (fs::is_regular_file(gt / "loops_gt.csv")) out.loops_gt = gt / "loops_gt.csv";
+  } else if (eval::GuessFormat(gt) == eval::TrajectoryFormat::kKitti) {
+    out.poses = eval::ReadKitti(gt);  // pose k is frame k
+    out.poses.stamps_ns.clear();
+    for (std::size_t k = 0; k < out.poses.Size(); ++k) {
+      out.poses.stamps_ns.push_back(k < frame_stamps.size() ? frame_stamps[k] : -1);
+    }
+  } else {
+    out.poses = eval::ReadTum(gt);
+  }
+  if (!a.loops_gt.empty()) out.loops_gt = a.loops_gt;
+  out.description = gt.string();
+  return out;
+}
+
+// Ground-truth pose of every frame, by stamp (within 1 ms).
+std::vector<std::optional<Eigen::Isometry3d>> GtByFrame(const Trajectory& gt, const std::vector<TimeNs>& stamps) {
+  Trajectory frames;
+  for (TimeNs t : stamps) frames.Add(t, Eigen::Isometry3d::Identity());
+  std::vector<std::optional<Eigen::Isometry3d>> out(stamps.size());
+  const eval::Association assoc = eval::AssociateByStamps(gt, frames, 1'000'000);
+  if (!assoc.Ok()) return out;
+  for (std::size_t k = 0; k < assoc.Size(); ++k) out[assoc.est_indices[k]] = gt.poses[assoc.ref_indices[k]];
+  return out;
+}
+
+std::vector<eval::LoopTruth> TrueRevisits(const GroundTruth& gt, const EvalRunArgs& a,
+                                          const std::vector<std::optional<Eigen::Isometry3d>>& gt_by_frame,
+                                          const std::vector<TimeNs>& stamps) {
+  std::vector<eval::LoopTruth> truth;
+  if (!gt.loops_gt.empty()) {
+    const auto rows = ReadCsvRows(gt.loops_gt);
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      eval::LoopTruth t;
+      t.query = static_cast<std::size_t>(Number(rows[k], 0, gt.loops_gt, k));
+      t.match = static_cast<std::size_t>(Number(rows[k], 1, gt.loops_gt, k));
+      truth.push_back(t);
+    }
+    return truth;
+  }
+  // Revisits among the frames with ground truth, mapped back to frame indices.
+  std::vector<Eigen::Isometry3d> poses;
+  std::vector<double> times;
+  std::vector<std::size_t> frame_of;
+  for (std::size_t f = 0; f < gt_by_frame.size(); ++f) {
+    if (!gt_by_frame[f]) continue;
+    poses.push_back(*gt_by_frame[f]);
+    times.push_back(NsToSeconds(stamps[f] - stamps.front()));
+    frame_of.push_back(f);
+  }
+  for (eval::LoopTruth t : sim::FindTrueRevisits(poses, times, a.loop_radius_m, a.loop_min_gap_s)) {
+    t.query = frame_of[t.query];
+    t.match = frame_of[t.match];
+    truth.push_back(t);
+  }
+  return truth;
+}
+
+std::vector<eval::CommittedLoop> ReadLoopEdges(const fs::path& path) {
+  std::vector<eval::CommittedLoop> loops;
+  if (!fs::exists(path)) return loops;
+  const auto rows = ReadCsvRows(path);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const auto& r = rows[k];
+    eval::CommittedLoop l;
+    l.hypothesis_id = static_cast<int>(Number(r, 0, path, k));
+    l.query_frame = static_cast<std::size_t>(Number(r, 1, path, k));
+    l.match_frame = static_cast<std::size_t>(Number(r, 2, path, k));
+    const Eigen::Quaterniond q(Number(r, 12, path, k), Number(r, 9, path, k), Number(r, 10, path, k),
+                               Number(r, 11, path, k));
+    l.T_match_query.linear() = q.normalized().toRotationMatrix();
+    l.T_match_query.translation() = Eigen::Vector3d(Number(r, 6, path, k), Number(r, 7, path, k), Number(r, 8, path, k));
+    loops.push_back(l);
+  }
+  return loops;
+}
+
+nlohmann::json LoopJson(const eval::LoopMetrics& m) {
+  nlohmann::json j = {{"committed", m.committed},         {"true_positives", m.true_positives},
+                      {"false_positives", m.false_positives}, {"revisit_events", m.events},
+                      {"events_found", m.events_found},   {"false_negatives", m.events - m.events_found},
+                      {"precision", m.precision},         {"recall", m.recall},
+                      {"f1", m.f1}};
+  for (const eval::LoopVerdict& v : m.verdicts) {
+    j["loops"].push_back({{"hypothesis_id", v.hypothesis_id}, {"translation_error_m", v.translation_error_m},
+                          {"rotation_error_deg", v.rotation_error_deg}, {"true_positive", v.true_positive},
+                          {"note", v.note}});
+  }
+  return j;
+}
+
+void RunEvalRun(const EvalRunArgs& a, Context& ctx) {
+  const fs::path dir(a.dir);
+  const std::vector<TimeNs> stamps = FrameStamps(dir);
+  const GroundTruth gt = ResolveGroundTruth(a, stamps);
+  const auto gt_by_frame = GtByFrame(gt.poses, stamps);
+  nlohmann::json out;
+  out["ground_truth"] = gt.description;
+  out["odometry"] = ComputeRunMetrics(gt.poses, eval::ReadTum(dir / "odometry_tum.txt"), {});
+  out["final"] = ComputeRunMetrics(gt.poses, eval::ReadTum(dir / "trajectory_tum.txt"), {});
+  const auto truth = TrueRevisits(gt, a, gt_by_frame, stamps);
+  const eval::LoopMetrics loops = eval::EvaluateLoops(ReadLoopEdges(dir / "loop_edges.csv"), truth, gt_by_frame);
+  out["loops"] = LoopJson(loops);
+  out["loops"]["truth_source"] = gt.loops_gt.empty() ? "computed from ground-truth poses" : gt.loops_gt.string();
+  std::ofstream(dir / "eval.json") << out.dump(2) << "\n";
+  const auto ate = [](const nlohmann::json& m) {
+    return m.contains("ate_se3_m") ? m["ate_se3_m"]["rmse"].get<double>() : std::nan("");
+  };
+  fmt::print("ATE (SE(3) rmse): odometry {:.4f} m, after loop closure {:.4f} m\n", ate(out["odometry"]), ate(out["final"]));
+  fmt::print("loops: {} committed, TP {} FP {}, revisit events {} (found {}, FN {}), precision {:.3f} recall {:.3f} "
+             "F1 {:.3f}\n", loops.committed, loops.true_positives, loops.false_positives, loops.events,
+             loops.events_found, loops.events - loops.events_found, loops.precision, loops.recall, loops.f1);
+  fmt::print("written: {}\n", (dir / "eval.json").string());
+  ctx.exit_code = 0;
+}
+
+}  // namespace
+
+void AddEvalRunCommand(CLI::App& eval_app, Context& ctx) {
+  auto a = std::make_shared<EvalRunArgs>();
+  CLI::App* run = eval_app.add_subcommand("run", "metrics of a results folder (ATE before/after loops, loop P/R/F1)");
+  run->add_option("dir", a->dir, "results folder of `pgff run`")->required()->check(CLI::ExistingDirectory);
+  run->add_option("--gt", a->gt, "ground truth: TUM or KITTI poses file, or a simulator folder (default: the run's "
+                                 "input when it is one)");
+  run->add_option("--loops-gt", a->loops_gt, "true revisits (loops_gt.csv layout)")->check(CLI::ExistingFile);
+  run->add_option("--loop-radius", a->loop_radius_m, "revisit distance when computed from poses (m)")
+      ->capture_default_str();
+  run->add_option("--loop-min-gap", a->loop_min_gap_s, "revisit minimum time gap when computed (s)")
+      ->capture_default_str();
+  run->callback([a, &ctx] { RunEvalRun(*a, ctx); });
+}
+
+}  // namespace pgff::cli
