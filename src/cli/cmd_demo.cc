@@ -1,7 +1,7 @@
 // `pgff demo [--out DIR]`: the embedded default. Simulates a 60 s walk through the mixed world (open
 // area, a corridor with a featureless stretch, open area; HDL-32E, 3DM-GX3-25 IMU), runs `pgff run
-// --method pgff` on it, and prints where the results are and the headline numbers. Loop closure (issue 6)
-// and the visual report (issue 8) are not built yet; the demo says so instead of faking them.
+// --method pgff --loop deferred` on it (results folder with map.ply, loops.csv), writes the visual report
+// (`pgff report`) and prints where everything is and the headline numbers.
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -10,6 +10,7 @@
 #include "pgff/app/progress.h"
 #include "pgff/common/version.h"
 #include "pgff/loaders/sim_writer.h"
+#include "pgff/render/report.h"
 #include "pgff/sim/sequence.h"
 #include "run_command.h"
 
@@ -37,23 +38,26 @@ void RunDemo(const std::string& out, Context& ctx) {
   RunOptions run;
   run.input = (dir / "sequence").string();
   run.method = "pgff";
-  run.loop = "off";
+  run.loop = "deferred";
   run.out = (dir / "results").string();
   const nlohmann::json manifest = RunCommand(run, ctx);
-  fmt::print("pgff demo: sequence in {}, results (trajectories, frames.csv, run.json) in {}\n",
+  render::ReportOptions report_options;
+  report_options.quiet = ctx.quiet;
+  const render::ReportSummary report = render::WriteReport(run.out, report_options);
+  fmt::print("pgff demo: sequence in {}, results (trajectories, map.ply, loops.csv, frames.csv, run.json) in {}\n",
              (dir / "sequence").string(), run.out);
+  fmt::print("pgff demo: report with {} figures: {}\n", report.figures.size(), report.html.string());
   if (manifest.contains("metrics") && manifest["metrics"].contains("ate_se3_m")) {
     fmt::print("pgff demo: {} m walked; ATE {:.3f} m; {:.1f} frames/s\n",
                manifest["metrics"].value("path_length_m", 0.0), manifest["metrics"]["ate_se3_m"]["rmse"].get<double>(),
                manifest["counts"]["frames"].get<double>() / manifest["wall_time_s"].get<double>());
   }
-  fmt::print("pgff demo: not built yet: loop closure (issue 6), map.ply (issue 6), report (issue 8)\n");
 }
 
 }  // namespace
 
 void AddDemoCommand(CLI::App& app, Context& ctx) {
-  CLI::App* demo = app.add_subcommand("demo", "simulate a 60 s sequence, map it with pgff, print the results");
+  CLI::App* demo = app.add_subcommand("demo", "simulate a 60 s sequence, map it with pgff, write the report");
   auto out = std::make_shared<std::string>("pgff_demo");
   demo->add_option("--out", *out, "output folder")->capture_default_str();
   demo->callback([&ctx, out] { RunDemo(*out, ctx); });
