@@ -37,8 +37,8 @@ struct LoopVerificationParams {
   std::string method = "gicp";        ///< gicp | icp (Open3D)
   double max_correspondence_m = 0.6;  ///< fine-stage correspondence distance (fitness and RMSE use it)
   double min_fitness = 0.5;           ///< share of query points with a correspondence needed to pass
-  double max_rmse_m = 0.3;            ///< inlier RMSE allowed
-  int submap_radius_keyframes = 5;    ///< keyframes either side of the match in the target submap
+  double max_rmse_m = 0.35;         ///< inlier RMSE allowed (point-to-point, bounded by max_correspondence_m)
+  int submap_radius_keyframes = 5;  ///< keyframes either side of the match in the target submap
   /// First registration stage (the Scan Context guess has no translation).
   double coarse_correspondence_m = 3.0;
   int max_iterations = 30;       ///< iterations per registration stage
