@@ -30,7 +30,8 @@ pgff_add_test(NAME test_loaders
   SOURCES loaders/sim_format_test.cc loaders/sim_roundtrip_test.cc loaders/loader_fixtures.cc
           loaders/export_roundtrip_test.cc loaders/inspect_test.cc loaders/kitti_raw_test.cc loaders/kitti_test.cc
           loaders/nclt_test.cc loaders/point_cloud_folder_test.cc loaders/real_data_test.cc
-  DEPS pgff::loaders pgff::lie)
+          loaders/lidar_only_real_test.cc
+  DEPS pgff::loaders pgff::lie pgff::odometry)
 
 pgff_add_test(NAME test_sim_motion
   SOURCES sim/motion_test.cc sim/imu_synth_test.cc sim/kitti_motion_test.cc
@@ -75,6 +76,7 @@ pgff_add_test(NAME test_render
 pgff_add_test(NAME test_render_e2e SOURCES render/browser_test.cc render/synthetic_results.cc
   DEPS pgff::render pgff::eval fmt::fmt LABELS e2e)
 # --- end render ---
+
 pgff_add_test(NAME test_loop
   SOURCES loop/synthetic_scene.cc loop/scan_context_test.cc loop/hypothesis_manager_test.cc
           loop/verification_test.cc loop/evidence_test.cc loop/loop_closer_test.cc

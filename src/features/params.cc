@@ -28,6 +28,7 @@ ValidationErrors ConsensusParams::Validate() const {
   Require(e, kappa >= 0.0, "kappa", fmt::format("must be >= 0 (got {})", kappa));
   RequireInRange(e, lazy_fraction, 0.0, 1.0, "lazy_fraction");
   RequireOneOf(e, skipped_consensus, {"mean", "one"}, "skipped_consensus");
+  RequireInRange(e, min_frame_consensus, 0.0, 1.0, "min_frame_consensus");
   RequireOneOf(e, ablation, {"none", "no-surprise", "no-particles", "no-coupling"}, "ablation");
   RequirePositive(e, fixed_jitter_rot_rad, "fixed_jitter_rot_rad");
   RequirePositive(e, fixed_jitter_pos_m, "fixed_jitter_pos_m");

@@ -47,7 +47,11 @@ std::vector<double> PgffWeighting::Compute(const std::vector<Eigen::Vector3d>& p
     for (std::size_t i = 0; i < n; ++i) sum += evaluated[i] ? cr.consensus[i] : 0.0;
     const double mean_evaluated = cr.evaluated > 0 ? sum / cr.evaluated : 1.0;
     const double skipped = consensus_params_.skipped_consensus == "one" ? 1.0 : mean_evaluated;
-    for (std::size_t i = 0; i < n; ++i) C[i] = evaluated[i] ? cr.consensus[i] : skipped;
+    if (cr.evaluated > 0 && mean_evaluated < consensus_params_.min_frame_consensus) {
+      diag.note = "consensus fallback";  // the particles say nothing this frame (ConsensusParams)
+    } else {
+      for (std::size_t i = 0; i < n; ++i) C[i] = evaluated[i] ? cr.consensus[i] : skipped;
+    }
     diag.n_eff = cr.n_eff;
     diag.max_particle_weight = cr.max_weight;
     diag.resampled = cr.resampled;

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <fstream>
 
+#include "shared_data.h"
+
 namespace pgff::test {
 
 void WriteText(const std::filesystem::path& path, const std::string& text) {
@@ -66,6 +68,28 @@ void AppendNcltHit(std::vector<char>& bytes, std::uint16_t x, std::uint16_t y, s
 
 double MaxDiff(const Eigen::Isometry3d& A, const Eigen::Isometry3d& B) {
   return (A.matrix() - B.matrix()).cwiseAbs().maxCoeff();
+}
+
+// A KITTI layout around the two real scans: the real poses of sequence 00, times at 10 Hz (the real times.txt
+// is not in the shared data; the ground truth does not depend on it) and the Tr of data/README.md.
+std::filesystem::path MakeKitti00Pair(const std::filesystem::path& data) {
+  namespace fs = std::filesystem;
+  const fs::path root = test::MakeTempDir("real_kitti");
+  const fs::path seq = root / "sequences" / "00";
+  fs::create_directories(seq / "velodyne");
+  fs::create_directories(root / "poses");
+  for (const char* name : {"000094.bin", "000095.bin"}) {
+    fs::create_symlink(data / "scans/kitti00_94_95" / name, seq / "velodyne" / name);
+  }
+  fs::create_symlink(data / "trajectories/kitti_gt/00.txt", root / "poses" / "00.txt");
+  std::string times;
+  for (int k = 0; k < 96; ++k) times += fmt::format("{:.6e}\n", 0.1 * k);
+  test::WriteText(seq / "times.txt", times);
+  test::WriteText(seq / "calib.txt",
+                  "Tr: 4.276802385584e-04 -9.999672484946e-01 -8.084491683471e-03 -1.198459927713e-02 "
+                  "-7.210626507497e-03 8.081198471645e-03 -9.999413164504e-01 -5.403984729748e-02 "
+                  "9.999738645903e-01 4.859485810390e-04 -7.206933692422e-03 -2.921968648686e-01\n");
+  return seq;
 }
 
 }  // namespace pgff::test

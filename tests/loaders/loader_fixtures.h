@@ -31,4 +31,8 @@ void AppendNcltHit(std::vector<char>& bytes, std::uint16_t x, std::uint16_t y, s
 /// Max |A - B| over the 4x4 entries.
 double MaxDiff(const Eigen::Isometry3d& A, const Eigen::Isometry3d& B);
 
+/// A KITTI odometry layout (sequences/00 with the two real scans 94/95, poses/00.txt, 10 Hz times.txt,
+/// calib.txt with the Tr of data/README.md) in a temp dir, around the shared data folder `data`.
+std::filesystem::path MakeKitti00Pair(const std::filesystem::path& data);
+
 }  // namespace pgff::test

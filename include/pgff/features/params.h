@@ -48,6 +48,11 @@ struct ConsensusParams {
   bool adaptive_count = true;        ///< false fixes M = num_particles (ablation w/o coupling)
   double lazy_fraction = 0.3;        ///< share of points (highest S) evaluated by the particles (sec 3.6.2)
   std::string skipped_consensus = "mean";  ///< mean | one: C of points lazy evaluation skips
+  /// When the particles agree on (almost) nothing - the prior is far broader than tau_c, as on the first
+  /// motion of LiDAR-only mode - eq 19 would give every point w ~ 0 and the update no information. Below
+  /// this mean consensus (over the evaluated points) the frame uses C = 1 (surprise-only weights) and its
+  /// frames.csv note says "consensus fallback". Not in the paper, whose IMU prior is always narrow.
+  double min_frame_consensus = 0.05;
   std::string ablation = "none";     ///< none | no-surprise | no-particles | no-coupling (Table 7)
   double fixed_jitter_rot_rad = 0.005;  ///< no-coupling ablation: jitter std that ignores Sigma
   double fixed_jitter_pos_m = 0.02;
@@ -69,6 +74,8 @@ struct ConsensusParams {
     v("adaptive_count", adaptive_count, "", "scale M with tr(Sigma) (false: fixed M)");
     v("lazy_fraction", lazy_fraction, "", "share of points (highest surprise) the particles evaluate");
     v("skipped_consensus", skipped_consensus, "", "mean|one: consensus of points lazy evaluation skips");
+    v("min_frame_consensus", min_frame_consensus, "",
+      "below this mean consensus a frame falls back to C = 1 (surprise-only weights)");
     v("ablation", ablation, "", "none|no-surprise|no-particles|no-coupling (paper Table 7)");
     v("fixed_jitter_rot_rad", fixed_jitter_rot_rad, "rad", "jitter std of the no-coupling ablation (rotation)");
     v("fixed_jitter_pos_m", fixed_jitter_pos_m, "m", "jitter std of the no-coupling ablation (position)");
