@@ -47,3 +47,24 @@ pgff_cli_test(NAME render_unknown_figure COMMAND render /nonexistent/run --figur
   REGEX "unknown figure 'nope'")
 pgff_cli_test(NAME report_missing_folder COMMAND report /nonexistent/run CODE 2 REGEX "not a results folder")
 # --- end render ---
+
+# --- the whole pipeline on a short simulated walk: simulate -> run (pgff, deferred loops) -> eval run ->
+# report, and the same sequence in LiDAR-only mode. Fixtures order the steps; each checks real outputs.
+set(PGFF_E2E_DIR ${CMAKE_CURRENT_BINARY_DIR}/pipeline_e2e)
+pgff_cli_test(NAME pipeline_simulate
+  COMMAND simulate --world corridor --sensor vlp16 --duration 8 --seed 3 --out ${PGFF_E2E_DIR}/seq --quiet
+  CODE 0 REGEX "80 frames")
+pgff_cli_test(NAME pipeline_run
+  COMMAND run ${PGFF_E2E_DIR}/seq --method pgff --loop deferred --out ${PGFF_E2E_DIR}/res --quiet
+  CODE 0 REGEX "80 frames" "keyframes, 0 loops committed, map [1-9][0-9]+ points" "ATE 0\\.0[0-9]+ m")
+pgff_cli_test(NAME pipeline_eval_run COMMAND eval run ${PGFF_E2E_DIR}/res
+  CODE 0 REGEX "odometry 0\\.0[0-9]+ m" "0 committed" "eval.json")
+pgff_cli_test(NAME pipeline_report COMMAND report ${PGFF_E2E_DIR}/res
+  CODE 0 REGEX "report.html")
+pgff_cli_test(NAME pipeline_lidar_only
+  COMMAND run ${PGFF_E2E_DIR}/seq --mode lidar-only --method uniform --loop off --out ${PGFF_E2E_DIR}/res_lo
+  CODE 0 REGEX "mode lidar-only" "80 frames")
+set_tests_properties(cli.pipeline_simulate PROPERTIES FIXTURES_SETUP pgff_e2e_seq)
+set_tests_properties(cli.pipeline_run PROPERTIES FIXTURES_REQUIRED pgff_e2e_seq FIXTURES_SETUP pgff_e2e_res)
+set_tests_properties(cli.pipeline_lidar_only PROPERTIES FIXTURES_REQUIRED pgff_e2e_seq)
+set_tests_properties(cli.pipeline_eval_run cli.pipeline_report PROPERTIES FIXTURES_REQUIRED pgff_e2e_res)
