@@ -85,18 +85,17 @@ const Hypothesis& HypothesisManager::Add(int id, int frame_index, int query_keyf
   h.match_keyframe = match_keyframe;
   h.T_match_query = T_match_query;
   h.created_frame = frame_index;
-  // The new mass comes from h_0 only: P(h_new) = prior P(h_0), P(h_0) <- (1 - prior) P(h_0). A newcomer is
-  // an alternative to "no loop"; taking mass from the active hypotheses would let every new (aliased)
-  // candidate knock back one that is accumulating evidence (observed on the simulated campus).
-  const double null_before = std::exp(null_log_posterior_);
-  h.log_posterior = std::log(prior) + null_log_posterior_;
-  h.history.push_back({frame_index, prior * null_before, 0.0});
+  h.log_posterior = std::log(prior);
+  h.history.push_back({frame_index, prior, 0.0});
   if (params_.mode == "immediate") {
     Resolve(id, HypothesisStatus::kCommitted, frame_index, "immediate mode: committed once verified");
   } else if (params_.mode == "off") {
     Resolve(id, HypothesisStatus::kRejected, frame_index, "loop closure off");
   } else {
-    null_log_posterior_ += std::log1p(-prior);
+    // The new mass comes from h_0 and the active hypotheses in proportion: P_k <- (1 - prior) P_k.
+    const double log_rest = std::log1p(-prior);
+    null_log_posterior_ += log_rest;
+    for (int other : active_) hypotheses_[other].log_posterior += log_rest;
     active_.push_back(id);
     PruneToCapacity(frame_index);
   }

@@ -15,16 +15,15 @@ double TotalMass(const HypothesisManager& m) {
   return total;
 }
 
-TEST(HypothesisManagerTest, NewHypothesisTakesItsPriorFromTheNull) {
+TEST(HypothesisManagerTest, NewHypothesisTakesItsPriorFromTheOthers) {
   HypothesisManager m{HypothesisParams{}};
   m.Add(1, 0, 10, 2, kIdentity, 0.3);
   EXPECT_NEAR(m.Posterior(1), 0.3, 1e-12);
   EXPECT_NEAR(m.NullPosterior(), 0.7, 1e-12);
   m.Add(2, 0, 10, 5, kIdentity, 0.2);
-  EXPECT_NEAR(m.Posterior(2), 0.2 * 0.7, 1e-12);
-  EXPECT_NEAR(m.Posterior(1), 0.3, 1e-12);  // not diluted
+  EXPECT_NEAR(m.Posterior(2), 0.2, 1e-12);
+  EXPECT_NEAR(m.Posterior(1), 0.3 * 0.8, 1e-12);
   EXPECT_NEAR(m.NullPosterior(), 0.7 * 0.8, 1e-12);
-  EXPECT_NEAR(m.Get(2).history.front().posterior, 0.14, 1e-12);
   EXPECT_NEAR(TotalMass(m), 1.0, 1e-12);
 }
 
@@ -73,10 +72,10 @@ TEST(HypothesisManagerTest, ConsistentEvidenceCommitsTheCorrectAndRejectsTheWron
   EXPECT_EQ(m.Get(1).status, HypothesisStatus::kCommitted);
   EXPECT_EQ(m.Get(2).status, HypothesisStatus::kRejected);
   EXPECT_LT(m.Get(2).resolved_frame, commit_frame);
-  // Start: h1 0.25, h2 0.25 * 0.75 (its share of h0), h0 0.5625. h2 falls below tau_reject at t = 6 and its
-  // mass returns to h0; then P(h1) / P(h0) grows by e^0.4 per frame and first exceeds 50 at t = 12.
+  // Start: h1 0.1875 (diluted by h2), h2 0.25, h0 0.5625. h2 falls below tau_reject at t = 6 and its mass
+  // returns to h0; then P(h1) / P(h0) grows by e^0.4 per frame and first exceeds 50 at t = 13.
   EXPECT_EQ(m.Get(2).resolved_frame, 6);
-  EXPECT_EQ(commit_frame, 12);
+  EXPECT_EQ(commit_frame, 13);
   const double last = m.Get(1).history.back().posterior;
   EXPECT_GT(last / (1.0 - last), params.tau_commit);
   EXPECT_NE(m.Get(1).reason.find("tau_commit"), std::string::npos);
@@ -102,8 +101,8 @@ TEST(HypothesisManagerTest, TwoEquallySupportedRivalsDoNotCommit) {
   for (int frame = 1; frame <= 50; ++frame) m.Update(frame, {{1, 0.5}, {2, 0.5}}, 0.0);
   EXPECT_EQ(m.Get(1).status, HypothesisStatus::kPending);
   EXPECT_EQ(m.Get(2).status, HypothesisStatus::kPending);
-  // Their ratio stays at the prior ratio (h2 took its share of what h0 had left): 0.21 / 0.3.
-  EXPECT_NEAR(m.Posterior(2) / m.Posterior(1), 0.7, 1e-9);
+  // Their ratio stays at the prior ratio (h1 was diluted by h2's arrival): 0.21 / 0.3.
+  EXPECT_NEAR(m.Posterior(1) / m.Posterior(2), 0.7, 1e-9);
 }
 
 TEST(HypothesisManagerTest, HMaxPrunesTheLowest) {

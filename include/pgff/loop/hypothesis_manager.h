@@ -1,8 +1,8 @@
 // Multi-hypothesis loop closure manager (paper section 3.4, eqs 20-24).
 //
 // Hypotheses h_1..h_n and the null h_0 ("no valid loop closure") share one normalised distribution:
-// P(h_0) + sum_j P(h_j) = 1. A new hypothesis takes its prior share (HypothesisPrior) of the null's mass
-// only: P(h_new) = prior P(h_0), so hypotheses already gaining evidence are not diluted by newcomers. Each Update is one Bayes step (eq 22) with per-hypothesis log-likelihoods and the
+// P(h_0) + sum_j P(h_j) = 1. A new hypothesis takes its prior mass from all the others in proportion
+// (HypothesisPrior). Each Update is one Bayes step (eq 22) with per-hypothesis log-likelihoods and the
 // null's; then, in this order: rejection below tau_reject (eq 24), commitment when the posterior ratio
 // against every other hypothesis including h_0 exceeds tau_commit (eq 23), expiry after T_max frames
 // (section 3.4.4). A hypothesis leaving the set (for any reason) returns its mass to h_0: after a commit the
@@ -54,7 +54,7 @@ class HypothesisManager {
  public:
   explicit HypothesisManager(HypothesisParams params);
 
-  /// Adds h_id (ids unique, chosen by the caller) taking the share prior in (0, 1) of P(h_0).
+  /// Adds h_id (ids unique, chosen by the caller) with prior probability prior in (0, 1).
   const Hypothesis& Add(int id, int frame_index, int query_keyframe, int match_keyframe,
                         const Eigen::Isometry3d& T_match_query, double prior);
 

@@ -72,8 +72,8 @@ struct HypothesisParams {
   /// plus two standard deviations (2 x 23 frames).
   int t_max_frames = 100;
 
-  // Prior of a new hypothesis (open in the paper): the share clamp(prior_scale * similarity * fitness,
-  // prior_min, 0.9) of the null's mass P(h_0) (the other hypotheses keep theirs).
+  // Prior of a new hypothesis (open in the paper): P(h_new) = clamp(prior_scale * similarity * fitness,
+  // prior_min, 0.9); the existing hypotheses and the null h_0 give up that mass in proportion.
   double prior_scale = 0.5;
   double prior_min = 0.05;
   // A new hypothesis that places the query keyframe within these of an active one is a duplicate (the same
