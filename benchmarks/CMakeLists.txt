@@ -32,13 +32,13 @@ add_executable(bench_mapping bench_mapping.cc)
 target_link_libraries(bench_mapping PRIVATE pgff::mapping benchmark::benchmark)
 pgff_set_warnings(bench_mapping)
 
-# --- loop: Scan Context, evidence per hypothesis, Bayes update, verification; the loop tests' scenes ---
-add_executable(bench_loop bench_loop.cc ${PROJECT_SOURCE_DIR}/tests/loop/synthetic_scene.cc)
-target_link_libraries(bench_loop PRIVATE pgff::loop benchmark::benchmark)
-pgff_set_warnings(bench_loop)
-
 # --- render (issue 8): OSMesa map rendering and a full report; the synthetic results folder of the tests ---
 add_executable(bench_render bench_render.cc ${PROJECT_SOURCE_DIR}/tests/render/synthetic_results.cc)
 target_link_libraries(bench_render PRIVATE pgff::render pgff::eval benchmark::benchmark fmt::fmt)
 pgff_set_warnings(bench_render)
 # --- end render ---
+
+# --- loop: Scan Context, evidence per hypothesis, Bayes update, verification; the loop tests' scenes ---
+add_executable(bench_loop bench_loop.cc ${PROJECT_SOURCE_DIR}/tests/loop/synthetic_scene.cc)
+target_link_libraries(bench_loop PRIVATE pgff::loop benchmark::benchmark)
+pgff_set_warnings(bench_loop)

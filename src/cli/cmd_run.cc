@@ -119,9 +119,15 @@ std::unique_ptr<PointWeighting> MakeWeighting(const PgffConfig& config) {
 
 nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
   const auto t0 = std::chrono::steady_clock::now();
-  auto source = loaders::OpenSequence(o.input, o.format, loaders::FrameRange::Parse(o.frames));
+  const loaders::FrameRange range = loaders::FrameRange::Parse(o.frames);
+  // Opened once to learn the sensor (the preset), then with the loader options the config asks for.
+  const PgffConfig config = ResolveConfig(o, loaders::OpenSequence(o.input, o.format, range)->Info());
+  loaders::LoaderOptions loader_options;
+  loader_options.synthesize_point_time = config.preprocess.missing_time == "azimuth";
+  loader_options.point_time_unit = o.point_time_unit;
+  loader_options.kitti_raw_imu_axes = o.kitti_raw_imu;
+  auto source = loaders::OpenSequence(o.input, o.format, range, loader_options);
   const loaders::SequenceInfo& info = source->Info();
-  const PgffConfig config = ResolveConfig(o, info);
   const bool lidar_only = config.run.mode == "lidar-only" || (config.run.mode == "auto" && !info.has_imu);
   if (!lidar_only && !info.has_imu) {
     throw InputError(fmt::format("{}: no IMU stream, but --mode lidar-inertial was asked for", o.input));
@@ -232,6 +238,12 @@ void AddRunCommand(CLI::App& app, Context& ctx) {
   sub->add_option("--mode", o->mode, "auto|lidar-inertial|lidar-only (auto: lidar-only when there is no IMU)")
       ->check(CLI::IsMember({"auto", "lidar-inertial", "lidar-only"}));
   sub->add_option("--frames", o->frames, "A:B, half-open frame range");
+  sub->add_option("--point-time-unit", o->point_time_unit, "PLY/PCD folders: unit of the per-point time field")
+      ->check(CLI::IsMember({"auto", "s", "ms", "us", "ns"}))
+      ->capture_default_str();
+  sub->add_option("--kitti-raw-imu", o->kitti_raw_imu, "KITTI raw IMU axes: xyz (body) or flu")
+      ->check(CLI::IsMember({"xyz", "flu"}))
+      ->capture_default_str();
   sub->add_option("--seed", o->seed, "random seed (default from the config)");
   sub->add_option("--threads", o->threads, "worker threads (results do not depend on it)");
   sub->add_option("--out", o->out, "results folder")->capture_default_str();

@@ -17,6 +17,8 @@ struct RunOptions {
   std::string loop;
   std::string mode;
   std::string frames;
+  std::string point_time_unit = "auto";  ///< LoaderOptions: PLY/PCD time field unit
+  std::string kitti_raw_imu = "xyz";     ///< LoaderOptions: KITTI raw OXTS axes
   std::string out = "pgff_results";
   int seed = -1;
   int threads = 0;

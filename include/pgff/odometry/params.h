@@ -11,7 +11,9 @@ struct PreprocessParams {
   double voxel_size_m = 0.5;      ///< registration downsampling (FAST-LIO2 filter_size_surf)
   int point_stride = 1;           ///< keep every n-th point before downsampling (FAST-LIO2 point_filter_num)
   std::string deskew = "auto";    ///< auto | imu | none; auto = imu when per-point time exists
-  std::string missing_time = "azimuth";  ///< azimuth | none: per-point time for scans without it
+  /// azimuth | none: per-point time for scans without it (KITTI, bin folders): `pgff run` asks the loader
+  /// to synthesize it from the azimuth (loaders::LoaderOptions::synthesize_point_time) or leaves it out.
+  std::string missing_time = "azimuth";
 
   ValidationErrors Validate() const;
 
