@@ -7,8 +7,8 @@
 // compaction), frames cycling over the middle of the route; dynamic:0 is the static scene the figure
 // is about, dynamic:8 re-places eight moving objects 100 times a sweep. BM_CastRays_* cast the same rays,
 // those of one sweep (69,504, each from the LiDAR pose at its firing time):
-//   EmbreeOne     RayCaster::CastOne, one rtcIntersect1 per ray, parallel over firings;
-//   EmbreeFan     RayCaster::CastFan, the firing's rays in coherent packets of 16, as the simulator casts;
+//   EmbreeOne     RayCaster::CastOne, one rtcIntersect1 per ray, parallel over firings, as the simulator
+//                 casts (packets of 16 were 1.2x faster but resolved rare edge hits differently);
 //   Open3d        open3d::t::geometry::RaycastingScene::CastRays on an (N, 6) Float32 tensor, the world
 //                 mesh added as vertex and triangle tensors;
 //   EmbreeStream  what RaycastingScene does inside (Open3D 0.16: rtcIntersect1M over batches of 1024 rays
@@ -282,38 +282,6 @@ void BM_CastRays_EmbreeStream(benchmark::State& state) {
   state.counters["hit_frac"] = HitFraction(sweep, range);
 }
 BENCHMARK(BM_CastRays_EmbreeStream)
-    ->Arg(1)
-    ->Arg(2)
-    ->ArgName("threads")
-    ->MeasureProcessCPUTime()
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond);
-
-void BM_CastRays_EmbreeFan(benchmark::State& state) {
-  const Sweep& sweep = TheSweep();
-  const pgff::sim::RayCaster caster(Simulator(1).world());
-  constexpr int kMaxRings = 64;
-  if (sweep.rings > kMaxRings) state.SkipWithError("more rings than the benchmark's buffer");
-  std::vector<float> range(sweep.Size());
-  tbb::task_arena arena(static_cast<int>(state.range(0)));
-  for (auto _ : state) {
-    arena.execute([&] {
-      tbb::parallel_for(0, sweep.Firings(), [&](int k) {
-        const std::size_t first = static_cast<std::size_t>(k) * sweep.rings;
-        pgff::sim::RayHit hits[kMaxRings];
-        caster.CastFan(sweep.origins[first], &sweep.dirs[first], sweep.rings, sweep.min_range_m,
-                       sweep.max_range_m, hits);
-        for (int r = 0; r < sweep.rings; ++r) {
-          range[first + r] = hits[r].hit ? hits[r].range_m : std::numeric_limits<float>::infinity();
-        }
-      });
-    });
-    benchmark::DoNotOptimize(range.data());
-  }
-  SetRate(state, "rays_per_s", static_cast<double>(sweep.Size()));
-  state.counters["hit_frac"] = HitFraction(sweep, range);
-}
-BENCHMARK(BM_CastRays_EmbreeFan)
     ->Arg(1)
     ->Arg(2)
     ->ArgName("threads")
