@@ -62,6 +62,11 @@ std::vector<LoopConstraint> LoopCloser::AddKeyframe(Keyframe keyframe) {
   PGFF_CHECK(keyframes_.empty() || keyframe.id > keyframes_.back().keyframe.id, "keyframe ids must increase");
   StoredKeyframe stored{std::move(keyframe), Eigen::Matrix3d::Identity()};
   stored.R_G_body = GravityAlignedRotation(stored.keyframe.T_world_body.rotation());
+  if (!keyframes_.empty()) {
+    const StoredKeyframe& previous = keyframes_.back();
+    stored.path_m = previous.path_m + (stored.keyframe.T_world_body.translation() -
+                                       previous.keyframe.T_world_body.translation()).norm();
+  }
   keyframe_index_[stored.keyframe.id] = keyframes_.size();
   keyframes_.push_back(std::move(stored));
   ++counts_.keyframes;
@@ -98,8 +103,12 @@ std::vector<LoopConstraint> LoopCloser::ProcessCandidates(
       break;
     LoopCandidateRecord record = MakeRecord(query, c);
     record.reason = CoveredBy(query, c.match_keyframe);
+    if (!record.reason.empty()) ++counts_.duplicates;
+    if (record.reason.empty()) {
+      record.reason = OdometryGate(query, c.match_keyframe, nullptr);
+      if (!record.reason.empty()) ++counts_.odometry_gated;
+    }
     if (!record.reason.empty()) {
-      ++counts_.duplicates;
       record.status = "rejected";
     } else {
       ++verified;
@@ -145,7 +154,32 @@ void LoopCloser::VerifyAndCreate(const StoredKeyframe& query, const ScanContextC
     record.reason = v.reason;
     return;
   }
+  record.reason = OdometryGate(query, match.keyframe.id, &v.T_match_query);
+  if (!record.reason.empty()) {
+    ++counts_.odometry_gated;
+    record.status = "rejected";
+    return;
+  }
   CreateHypothesis(query, record, v.T_match_query, v.information, submap, out);
+}
+
+std::string LoopCloser::OdometryGate(const StoredKeyframe& query, int match_keyframe,
+                                     const Eigen::Isometry3d* T_match_query) const {
+  const LoopVerificationParams& p = params_.verification;
+  if (p.odometry_gate_fraction <= 0.0) return {};
+  const StoredKeyframe& match = Stored(match_keyframe);
+  const double allowed_m = std::max(p.odometry_gate_min_m, p.odometry_gate_fraction * (query.path_m - match.path_m));
+  const Eigen::Isometry3d T_odom = match.keyframe.T_world_body.inverse() * query.keyframe.T_world_body;
+  if (T_match_query == nullptr) {
+    const double apart_m = T_odom.translation().norm();
+    if (apart_m <= allowed_m + p.odometry_gate_place_radius_m) return {};
+    return fmt::format("odometry gate: keyframes {:.1f} m apart by odometry (allowed {:.1f} m + {:.1f} m)", apart_m,
+                       allowed_m, p.odometry_gate_place_radius_m);
+  }
+  const double moved_m = (T_odom.inverse() * *T_match_query).translation().norm();
+  if (moved_m <= allowed_m) return {};
+  return fmt::format("odometry gate: the loop moves the query {:.1f} m from its odometry pose (allowed {:.1f} m)",
+                     moved_m, allowed_m);
 }
 
 Eigen::Isometry3d LoopCloser::PlaceUnder(const Hypothesis& h, const Eigen::Isometry3d& T_world_body) const {

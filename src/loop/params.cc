@@ -27,6 +27,9 @@ ValidationErrors LoopVerificationParams::Validate() const {
   RequirePositive(e, voxel_size_m, "voxel_size_m");
   RequirePositive(e, normal_radius_m, "normal_radius_m");
   RequireInRange(e, max_verifications, 1, 1000, "max_verifications");
+  RequireInRange(e, odometry_gate_fraction, 0.0, 10.0, "odometry_gate_fraction");
+  RequireInRange(e, odometry_gate_min_m, 0.0, 1e6, "odometry_gate_min_m");
+  RequireInRange(e, odometry_gate_place_radius_m, 0.0, 1e6, "odometry_gate_place_radius_m");
   return e;
 }
 

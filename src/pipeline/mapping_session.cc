@@ -191,6 +191,7 @@ nlohmann::json MappingSession::Summary() const {
     j["candidates_logged"] = loop_closer_->Records().size();
     j["verifications"] = s.verifications;
     j["verification_failures"] = s.verification_failures;
+    j["odometry_gated"] = s.odometry_gated;
     j["hypotheses"] = {{"created", s.hypotheses}, {"committed", s.committed}, {"rejected", s.rejected},
                        {"pruned", s.pruned},      {"expired", s.expired},     {"pending", s.pending}};
     j["mean_active_hypotheses"] = s.mean_active_hypotheses;

@@ -77,6 +77,9 @@ LoopCloserParams TestParams(const std::string& mode) {
   p.scan_context.exclude_recent_keyframes = 10;
   p.verification.max_verifications = 2;
   p.hypotheses.mode = mode;
+  // The alias here sits where odometry could never put it; these tests are about the paper's evidence,
+  // so the odometry gate (a pgff addition, tested below) is off.
+  p.verification.odometry_gate_fraction = 0.0;
   return p;
 }
 
@@ -243,6 +246,27 @@ TEST(LoopCloserTest, OffModeDoesNothing) {
   const RunResult run = RunRevisit(closer);
   EXPECT_TRUE(run.constraints.empty());
   EXPECT_TRUE(closer.Records().empty());
+}
+
+// With the odometry gate on (the default), the alias is never registered nor committed, in either mode,
+// while the true revisit still closes.
+TEST(LoopCloserTest, OdometryGateKeepsTheAliasOutInBothModes) {
+  for (const std::string mode : {"immediate", "deferred"}) {
+    LoopCloserParams params = TestParams(mode);
+    params.verification.odometry_gate_fraction = LoopVerificationParams{}.odometry_gate_fraction;
+    LoopCloser closer(params);
+    const RunResult r = RunRevisit(closer);
+    int gated = 0;
+    for (const LoopCandidateRecord& rec : closer.Records()) gated += rec.reason.rfind("odometry gate", 0) == 0;
+    EXPECT_GT(gated, 0) << mode;
+    EXPECT_EQ(closer.Stats().odometry_gated, gated) << mode;
+    ASSERT_FALSE(r.constraints.empty()) << mode;
+    for (const LoopConstraint& c : r.constraints) {
+      const Eigen::Isometry3d T_true = r.frames[r.keyframe_frame[c.match_keyframe]].T_world_true.inverse() *
+                                       r.frames[r.keyframe_frame[c.query_keyframe]].T_world_true;
+      EXPECT_LT((T_true.inverse() * c.T_match_query).translation().norm(), 0.1) << mode;
+    }
+  }
 }
 
 }  // namespace

@@ -70,6 +70,7 @@ struct LoopCloserStats {
   int frames = 0, keyframes = 0;
   int candidates_below_tau_init = 0;  ///< best candidate of a keyframe below tau_init (not logged)
   int verifications = 0, verification_failures = 0, duplicates = 0;
+  int odometry_gated = 0;  ///< candidates the odometry gate rejected (LoopVerificationParams)
   int hypotheses = 0, committed = 0, rejected = 0, pruned = 0, expired = 0, pending = 0;
   double mean_active_hypotheses = 0.0;  ///< per OnFrame call
   double mean_frames_to_commit = 0.0;   ///< deferred commits only
@@ -113,7 +114,12 @@ class LoopCloser {
   struct StoredKeyframe {
     Keyframe keyframe;
     Eigen::Matrix3d R_G_body;  ///< gravity alignment at insertion (scan_context.h)
+    double path_m = 0.0;       ///< odometry path length from the first keyframe (odometry gate)
   };
+  /// The odometry gate (LoopVerificationParams): empty when the candidate passes, else the reason.
+  /// T_match_query == nullptr: the pre-registration test on positions only.
+  std::string OdometryGate(const StoredKeyframe& query, int match_keyframe,
+                           const Eigen::Isometry3d* T_match_query) const;
   const StoredKeyframe& Stored(int keyframe_id) const;
   std::vector<LoopConstraint> ProcessCandidates(const StoredKeyframe& query,
                                                 const std::vector<ScanContextCandidate>& candidates);

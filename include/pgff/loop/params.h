@@ -45,6 +45,15 @@ struct LoopVerificationParams {
   double voxel_size_m = 0.5;     ///< query and submap are voxel downsampled to this before registration
   double normal_radius_m = 1.0;  ///< neighbourhood of normals (k <= 20; GICP covariances come from them)
   int max_verifications = 3;     ///< candidates registered per keyframe (best similarity first)
+  /// Odometry gate (a pgff addition; the paper has none, 0 turns it off): a loop may move the query
+  /// keyframe from where odometry puts it relative to the match by at most
+  /// max(odometry_gate_min_m, odometry_gate_fraction * path travelled between the two keyframes).
+  /// Candidates whose odometry positions are farther apart than that plus odometry_gate_place_radius_m
+  /// are not registered at all. Measured need: on the aliased campus (identical blocks, 180-degree
+  /// symmetric), every loop committed without the gate was 43-87 m wrong while odometry drifted < 0.1 m.
+  double odometry_gate_fraction = 0.05;
+  double odometry_gate_min_m = 3.0;
+  double odometry_gate_place_radius_m = 10.0;  ///< how far apart two scans of one place can be taken
 
   ValidationErrors Validate() const;
 
@@ -60,6 +69,11 @@ struct LoopVerificationParams {
     v("voxel_size_m", voxel_size_m, "m", "voxel size of query and submap before registration");
     v("normal_radius_m", normal_radius_m, "m", "radius of normal and covariance estimation");
     v("max_verifications", max_verifications, "", "candidates registered per keyframe");
+    v("odometry_gate_fraction", odometry_gate_fraction, "",
+      "loop correction allowed per metre travelled between the keyframes (0: no odometry gate)");
+    v("odometry_gate_min_m", odometry_gate_min_m, "m", "smallest loop correction always allowed");
+    v("odometry_gate_place_radius_m", odometry_gate_place_radius_m, "m",
+      "scans of one place are at most this far apart (odometry pre-gate)");
   }
 };
 
