@@ -176,10 +176,18 @@ std::string LoopCloser::OdometryGate(const StoredKeyframe& query, int match_keyf
     return fmt::format("odometry gate: keyframes {:.1f} m apart by odometry (allowed {:.1f} m + {:.1f} m)", apart_m,
                        allowed_m, p.odometry_gate_place_radius_m);
   }
-  const double moved_m = (T_odom.inverse() * *T_match_query).translation().norm();
-  if (moved_m <= allowed_m) return {};
-  return fmt::format("odometry gate: the loop moves the query {:.1f} m from its odometry pose (allowed {:.1f} m)",
-                     moved_m, allowed_m);
+  const Eigen::Isometry3d correction = T_odom.inverse() * *T_match_query;
+  const double moved_m = correction.translation().norm();
+  if (moved_m > allowed_m) {
+    return fmt::format("odometry gate: the loop moves the query {:.1f} m from its odometry pose (allowed {:.1f} m)",
+                       moved_m, allowed_m);
+  }
+  const double turned_deg = Eigen::AngleAxisd(correction.linear()).angle() * 180.0 / std::numbers::pi;
+  const double allowed_deg =
+      std::max(p.odometry_gate_min_deg, p.odometry_gate_deg_per_100m * (query.path_m - match.path_m) / 100.0);
+  if (turned_deg <= allowed_deg) return {};
+  return fmt::format("odometry gate: the loop turns the query {:.1f} deg from its odometry pose (allowed {:.1f} deg)",
+                     turned_deg, allowed_deg);
 }
 
 Eigen::Isometry3d LoopCloser::PlaceUnder(const Hypothesis& h, const Eigen::Isometry3d& T_world_body) const {

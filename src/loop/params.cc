@@ -30,6 +30,8 @@ ValidationErrors LoopVerificationParams::Validate() const {
   RequireInRange(e, odometry_gate_fraction, 0.0, 10.0, "odometry_gate_fraction");
   RequireInRange(e, odometry_gate_min_m, 0.0, 1e6, "odometry_gate_min_m");
   RequireInRange(e, odometry_gate_place_radius_m, 0.0, 1e6, "odometry_gate_place_radius_m");
+  RequireInRange(e, odometry_gate_min_deg, 0.0, 180.0, "odometry_gate_min_deg");
+  RequireInRange(e, odometry_gate_deg_per_100m, 0.0, 180.0, "odometry_gate_deg_per_100m");
   return e;
 }
 

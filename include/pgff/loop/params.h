@@ -54,6 +54,10 @@ struct LoopVerificationParams {
   double odometry_gate_fraction = 0.05;
   double odometry_gate_min_m = 3.0;
   double odometry_gate_place_radius_m = 10.0;  ///< how far apart two scans of one place can be taken
+  /// The same for rotation: at most max(odometry_gate_min_deg, odometry_gate_deg_per_100m * path / 100 m).
+  /// (The two wrong commits left by the translation gate on the campus were 180 degrees off.)
+  double odometry_gate_min_deg = 5.0;
+  double odometry_gate_deg_per_100m = 5.0;
 
   ValidationErrors Validate() const;
 
@@ -74,6 +78,9 @@ struct LoopVerificationParams {
     v("odometry_gate_min_m", odometry_gate_min_m, "m", "smallest loop correction always allowed");
     v("odometry_gate_place_radius_m", odometry_gate_place_radius_m, "m",
       "scans of one place are at most this far apart (odometry pre-gate)");
+    v("odometry_gate_min_deg", odometry_gate_min_deg, "deg", "smallest loop rotation correction always allowed");
+    v("odometry_gate_deg_per_100m", odometry_gate_deg_per_100m, "deg",
+      "loop rotation correction allowed per 100 m travelled between the keyframes");
   }
 };
 
