@@ -108,6 +108,19 @@ void WriteSnapshot(const std::filesystem::path& dir, const LioFrameOutput& out, 
   WritePly((dir / fmt::format("frame_{:06d}.ply", out.diagnostics.index)).string(), cloud);
 }
 
+// After the last frame: final optimisation, trajectories (corrected and odometry), loops.csv,
+// loop_edges.csv and map.ply. Returns the corrected trajectory; map_stats gets the map's counts.
+Trajectory WriteMappingOutputs(MappingSession& session, ResultsWriter& writer, nlohmann::json& map_stats) {
+  session.Finish();
+  Trajectory estimate = session.CorrectedTrajectory();
+  writer.WriteTrajectories(estimate, session.odometry());
+  session.WriteLoopsCsv((writer.dir() / "loops.csv").string());
+  session.WriteLoopEdgesCsv((writer.dir() / "loop_edges.csv").string());
+  const AttributedCloud map_cloud = session.BuildGlobalMap(&map_stats);
+  WritePly((writer.dir() / "map.ply").string(), map_cloud);
+  return estimate;
+}
+
 std::unique_ptr<PointWeighting> MakeWeighting(const PgffConfig& config) {
   if (config.run.method != "pgff" && config.run.method != "pgff-gnc") return nullptr;
   // The particles' random stream: derived from the run seed, independent of any other stream.
@@ -178,15 +191,9 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
   }
   progress.Finish();
   // Whatever stopped the input, what was mapped so far is written (DESIGN.md 1.6).
-  session.Finish();
-  const Trajectory& odometry_poses = session.odometry();
-  const Trajectory estimate = session.CorrectedTrajectory();
-  writer.WriteTrajectories(estimate, odometry_poses);
-  session.WriteLoopsCsv((writer.dir() / "loops.csv").string());
-  session.WriteLoopEdgesCsv((writer.dir() / "loop_edges.csv").string());
   nlohmann::json map_stats;
-  const AttributedCloud map_cloud = session.BuildGlobalMap(&map_stats);
-  WritePly((writer.dir() / "map.ply").string(), map_cloud);
+  const Trajectory estimate = WriteMappingOutputs(session, writer, map_stats);
+  const Trajectory& odometry_poses = session.odometry();
   nlohmann::json manifest;
   manifest["pgff_version"] = VersionString();
   manifest["command_line"] = ctx.argv;
@@ -211,7 +218,7 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
   const double seconds = manifest["wall_time_s"].get<double>();
   fmt::print("pgff run: {} frames in {:.1f} s ({:.1f} frames/s), {} keyframes, {} loops committed, map {} points; "
              "results in {}\n", frames, seconds, frames / std::max(seconds, 1e-9), session.num_keyframes(),
-             session.loop_events().size(), map_cloud.Size(), o.out);
+             session.loop_events().size(), map_stats.value("points", std::size_t{0}), o.out);
   if (manifest.contains("metrics") && manifest["metrics"].contains("ate_se3_m")) {
     const auto& m = manifest["metrics"];
     const auto& mo = manifest["metrics_odometry"];
