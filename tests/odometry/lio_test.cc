@@ -67,7 +67,8 @@ TEST(LioTest, LidarOnlyTracksTheOpenSequenceWithoutItsImu) {
   ASSERT_TRUE(ate.failure.empty()) << ate.failure;
   std::cout << "open 12 s LiDAR-only: ATE rmse " << ate.statistics.rmse << " m over " << r.truth.PathLengthM()
             << " m, mean iterations " << r.mean_iterations << "\n";
-  EXPECT_LT(ate.statistics.rmse, 0.3);
+  // Measured 0.047 m; FAST-LIO2's plane fit without the line test gave 0.35 m here (map/params.h).
+  EXPECT_LT(ate.statistics.rmse, 0.1);
 }
 
 TEST(LioTest, TwoRunsGiveIdenticalTrajectories) {
