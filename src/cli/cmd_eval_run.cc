@@ -64,6 +64,7 @@ double Number(const std::vector<std::string>& row, std::size_t col, const fs::pa
 // frames.csv: frame index -> scan end stamp.
 std::vector<TimeNs> FrameStamps(const fs::path& dir) {
   const fs::path path = dir / "frames.csv";
+  if (!fs::is_regular_file(path)) throw InputError(fmt::format("{}: not a results folder of `pgff run` (no frames.csv)", dir.string()));
   std::vector<TimeNs> stamps;
   const auto rows = ReadCsvRows(path);
   for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -82,10 +83,11 @@ struct GroundTruth {
 
 GroundTruth ResolveGroundTruth(const EvalRunArgs& a, const std::vector<TimeNs>& frame_stamps) {
   fs::path gt = a.gt;
-  if (gt.empty()) {
-    const nlohmann::json run = nlohmann::json::parse(std::ifstream(fs::path(a.dir) / "run.json"));
-    const std::string input = run.at("input").value("path", "");
-    if (fs::is_regular_file(fs::path(input) / "gt_scan_end_tum.txt")) gt = input;
+  const fs::path run_json = fs::path(a.dir) / "run.json";
+  if (gt.empty() && fs::is_regular_file(run_json)) {
+    const nlohmann::json run = nlohmann::json::parse(std::ifstream(run_json), nullptr, /*allow_exceptions=*/false);
+    const std::string input = run.is_object() && run.contains("input") ? run["input"].value("path", "") : "";
+    if (!input.empty() && fs::is_regular_file(fs::path(input) / "gt_scan_end_tum.txt")) gt = input;
   }
   if (gt.empty()) throw InputError(fmt::format("{}: no --gt given and the run's input has no ground truth", a.dir));
   GroundTruth out;
