@@ -64,7 +64,8 @@ double Number(const std::vector<std::string>& row, std::size_t col, const fs::pa
 // frames.csv: frame index -> scan end stamp.
 std::vector<TimeNs> FrameStamps(const fs::path& dir) {
   const fs::path path = dir / "frames.csv";
-  if (!fs::is_regular_file(path)) throw InputError(fmt::format("{}: not a results folder of `pgff run` (no frames.csv)", dir.string()));
+  if (!fs::is_regular_file(path))
+    throw InputError(fmt::format("{}: not a results folder of `pgff run` (no frames.csv)", dir.string()));
   std::vector<TimeNs> stamps;
   const auto rows = ReadCsvRows(path);
   for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -76,8 +77,8 @@ std::vector<TimeNs> FrameStamps(const fs::path& dir) {
 }
 
 struct GroundTruth {
-  Trajectory poses;        ///< stamped
-  fs::path loops_gt;       ///< empty: compute revisits
+  Trajectory poses;   ///< stamped
+  fs::path loops_gt;  ///< empty: compute revisits
   std::string description;
 };
 
@@ -85,11 +86,13 @@ GroundTruth ResolveGroundTruth(const EvalRunArgs& a, const std::vector<TimeNs>& 
   fs::path gt = a.gt;
   const fs::path run_json = fs::path(a.dir) / "run.json";
   if (gt.empty() && fs::is_regular_file(run_json)) {
-    const nlohmann::json run = nlohmann::json::parse(std::ifstream(run_json), nullptr, /*allow_exceptions=*/false);
+    const nlohmann::json run =
+        nlohmann::json::parse(std::ifstream(run_json), nullptr, /*allow_exceptions=*/false);
     const std::string input = run.is_object() && run.contains("input") ? run["input"].value("path", "") : "";
     if (!input.empty() && fs::is_regular_file(fs::path(input) / "gt_scan_end_tum.txt")) gt = input;
   }
-  if (gt.empty()) throw InputError(fmt::format("{}: no --gt given and the run's input has no ground truth", a.dir));
+  if (gt.empty())
+    throw InputError(fmt::format("{}: no --gt given and the run's input has no ground truth", a.dir));
   GroundTruth out;
   if (fs::is_directory(gt)) {
     out.poses = eval::ReadTum(gt / "gt_scan_end_tum.txt");
@@ -109,7 +112,8 @@ GroundTruth ResolveGroundTruth(const EvalRunArgs& a, const std::vector<TimeNs>& 
 }
 
 // Ground-truth pose of every frame, by stamp (within 1 ms).
-std::vector<std::optional<Eigen::Isometry3d>> GtByFrame(const Trajectory& gt, const std::vector<TimeNs>& stamps) {
+std::vector<std::optional<Eigen::Isometry3d>> GtByFrame(const Trajectory& gt,
+                                                        const std::vector<TimeNs>& stamps) {
   Trajectory frames;
   for (TimeNs t : stamps) frames.Add(t, Eigen::Isometry3d::Identity());
   std::vector<std::optional<Eigen::Isometry3d>> out(stamps.size());
@@ -164,21 +168,28 @@ std::vector<eval::CommittedLoop> ReadLoopEdges(const fs::path& path) {
     const Eigen::Quaterniond q(Number(r, 12, path, k), Number(r, 9, path, k), Number(r, 10, path, k),
                                Number(r, 11, path, k));
     l.T_match_query.linear() = q.normalized().toRotationMatrix();
-    l.T_match_query.translation() = Eigen::Vector3d(Number(r, 6, path, k), Number(r, 7, path, k), Number(r, 8, path, k));
+    l.T_match_query.translation() =
+        Eigen::Vector3d(Number(r, 6, path, k), Number(r, 7, path, k), Number(r, 8, path, k));
     loops.push_back(l);
   }
   return loops;
 }
 
 nlohmann::json LoopJson(const eval::LoopMetrics& m) {
-  nlohmann::json j = {{"committed", m.committed},         {"true_positives", m.true_positives},
-                      {"false_positives", m.false_positives}, {"revisit_events", m.events},
-                      {"events_found", m.events_found},   {"false_negatives", m.events - m.events_found},
-                      {"precision", m.precision},         {"recall", m.recall},
+  nlohmann::json j = {{"committed", m.committed},
+                      {"true_positives", m.true_positives},
+                      {"false_positives", m.false_positives},
+                      {"revisit_events", m.events},
+                      {"events_found", m.events_found},
+                      {"false_negatives", m.events - m.events_found},
+                      {"precision", m.precision},
+                      {"recall", m.recall},
                       {"f1", m.f1}};
   for (const eval::LoopVerdict& v : m.verdicts) {
-    j["loops"].push_back({{"hypothesis_id", v.hypothesis_id}, {"translation_error_m", v.translation_error_m},
-                          {"rotation_error_deg", v.rotation_error_deg}, {"true_positive", v.true_positive},
+    j["loops"].push_back({{"hypothesis_id", v.hypothesis_id},
+                          {"translation_error_m", v.translation_error_m},
+                          {"rotation_error_deg", v.rotation_error_deg},
+                          {"true_positive", v.true_positive},
                           {"note", v.note}});
   }
   return j;
@@ -194,17 +205,22 @@ void RunEvalRun(const EvalRunArgs& a, Context& ctx) {
   out["odometry"] = ComputeRunMetrics(gt.poses, eval::ReadTum(dir / "odometry_tum.txt"), {});
   out["final"] = ComputeRunMetrics(gt.poses, eval::ReadTum(dir / "trajectory_tum.txt"), {});
   const auto truth = TrueRevisits(gt, a, gt_by_frame, stamps);
-  const eval::LoopMetrics loops = eval::EvaluateLoops(ReadLoopEdges(dir / "loop_edges.csv"), truth, gt_by_frame);
+  const eval::LoopMetrics loops =
+      eval::EvaluateLoops(ReadLoopEdges(dir / "loop_edges.csv"), truth, gt_by_frame);
   out["loops"] = LoopJson(loops);
-  out["loops"]["truth_source"] = gt.loops_gt.empty() ? "computed from ground-truth poses" : gt.loops_gt.string();
+  out["loops"]["truth_source"] =
+      gt.loops_gt.empty() ? "computed from ground-truth poses" : gt.loops_gt.string();
   std::ofstream(dir / "eval.json") << out.dump(2) << "\n";
   const auto ate = [](const nlohmann::json& m) {
     return m.contains("ate_se3_m") ? m["ate_se3_m"]["rmse"].get<double>() : std::nan("");
   };
-  fmt::print("ATE (SE(3) rmse): odometry {:.4f} m, after loop closure {:.4f} m\n", ate(out["odometry"]), ate(out["final"]));
-  fmt::print("loops: {} committed, TP {} FP {}, revisit events {} (found {}, FN {}), precision {:.3f} recall {:.3f} "
-             "F1 {:.3f}\n", loops.committed, loops.true_positives, loops.false_positives, loops.events,
-             loops.events_found, loops.events - loops.events_found, loops.precision, loops.recall, loops.f1);
+  fmt::print("ATE (SE(3) rmse): odometry {:.4f} m, after loop closure {:.4f} m\n", ate(out["odometry"]),
+             ate(out["final"]));
+  fmt::print(
+      "loops: {} committed, TP {} FP {}, revisit events {} (found {}, FN {}), precision {:.3f} recall {:.3f} "
+      "F1 {:.3f}\n",
+      loops.committed, loops.true_positives, loops.false_positives, loops.events, loops.events_found,
+      loops.events - loops.events_found, loops.precision, loops.recall, loops.f1);
   fmt::print("written: {}\n", (dir / "eval.json").string());
   ctx.exit_code = 0;
 }
@@ -213,10 +229,12 @@ void RunEvalRun(const EvalRunArgs& a, Context& ctx) {
 
 void AddEvalRunCommand(CLI::App& eval_app, Context& ctx) {
   auto a = std::make_shared<EvalRunArgs>();
-  CLI::App* run = eval_app.add_subcommand("run", "metrics of a results folder (ATE before/after loops, loop P/R/F1)");
+  CLI::App* run =
+      eval_app.add_subcommand("run", "metrics of a results folder (ATE before/after loops, loop P/R/F1)");
   run->add_option("dir", a->dir, "results folder of `pgff run`")->required()->check(CLI::ExistingDirectory);
-  run->add_option("--gt", a->gt, "ground truth: TUM or KITTI poses file, or a simulator folder (default: the run's "
-                                 "input when it is one)");
+  run->add_option("--gt", a->gt,
+                  "ground truth: TUM or KITTI poses file, or a simulator folder (default: the run's "
+                  "input when it is one)");
   run->add_option("--loops-gt", a->loops_gt, "true revisits (loops_gt.csv layout)")->check(CLI::ExistingFile);
   run->add_option("--loop-radius", a->loop_radius_m, "revisit distance when computed from poses (m)")
       ->capture_default_str();

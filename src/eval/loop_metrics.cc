@@ -15,7 +15,8 @@ struct Event {
 };
 
 std::vector<Event> RevisitEvents(std::vector<LoopTruth> truth, std::size_t max_gap) {
-  std::sort(truth.begin(), truth.end(), [](const LoopTruth& a, const LoopTruth& b) { return a.query < b.query; });
+  std::sort(truth.begin(), truth.end(),
+            [](const LoopTruth& a, const LoopTruth& b) { return a.query < b.query; });
   std::vector<Event> events;
   for (const LoopTruth& t : truth) {
     if (events.empty() || t.query > events.back().last + max_gap) {
@@ -41,8 +42,8 @@ LoopVerdict Judge(const CommittedLoop& loop, const std::vector<std::optional<Eig
   const Eigen::Isometry3d E = T_true.inverse() * loop.T_match_query;
   v.translation_error_m = E.translation().norm();
   v.rotation_error_deg = Eigen::AngleAxisd(E.linear()).angle() * 180.0 / std::numbers::pi;
-  v.true_positive =
-      v.translation_error_m < params.max_translation_error_m && v.rotation_error_deg < params.max_rotation_error_deg;
+  v.true_positive = v.translation_error_m < params.max_translation_error_m &&
+                    v.rotation_error_deg < params.max_rotation_error_deg;
   return v;
 }
 
@@ -59,7 +60,8 @@ LoopMetrics EvaluateLoops(const std::vector<CommittedLoop>& loops, const std::ve
     if (v.true_positive) {
       ++m.true_positives;
       for (Event& e : events) {
-        if (loop.query_frame + params.max_event_gap >= e.first && loop.query_frame <= e.last + params.max_event_gap) {
+        if (loop.query_frame + params.max_event_gap >= e.first &&
+            loop.query_frame <= e.last + params.max_event_gap) {
           e.found = true;
         }
       }
@@ -69,7 +71,8 @@ LoopMetrics EvaluateLoops(const std::vector<CommittedLoop>& loops, const std::ve
     m.verdicts.push_back(v);
   }
   m.events = static_cast<int>(events.size());
-  m.events_found = static_cast<int>(std::count_if(events.begin(), events.end(), [](const Event& e) { return e.found; }));
+  m.events_found =
+      static_cast<int>(std::count_if(events.begin(), events.end(), [](const Event& e) { return e.found; }));
   m.precision = m.committed > 0 ? static_cast<double>(m.true_positives) / m.committed : 1.0;
   m.recall = m.events > 0 ? static_cast<double>(m.events_found) / m.events : 0.0;
   m.f1 = m.precision + m.recall > 0 ? 2 * m.precision * m.recall / (m.precision + m.recall) : 0.0;

@@ -31,7 +31,8 @@ state::Cov InertBlocks() {
 
 // T Exp(xi tau) as a deskew entry: body rates omega = phi, v_body = rho (T' = T xi^), so
 // v_world = R rho and a_world = R (phi x rho) for PoseAt's constant-acceleration step.
-ImuPoseSample SampleOnTwist(const Eigen::Isometry3d& T0, const lie::Vector6d& xi_per_s, TimeNs t0_ns, TimeNs t_ns) {
+ImuPoseSample SampleOnTwist(const Eigen::Isometry3d& T0, const lie::Vector6d& xi_per_s, TimeNs t0_ns,
+                            TimeNs t_ns) {
   const double tau_s = static_cast<double>(t_ns - t0_ns) / kNsPerS;
   const Eigen::Isometry3d T = T0 * lie::ExpSE3(xi_per_s * tau_s);
   ImuPoseSample s;
@@ -82,8 +83,10 @@ MotionPrediction ConstantVelocityModel::Predict(const NavState& x, const state::
   Q.block<3, 3>(state::kRot, state::kRot).diagonal().setConstant(sr * sr * dt_s);
   Q.block<3, 3>(state::kPos, state::kPos).diagonal().setConstant(sp * sp * dt_s);
   if (!twist_per_s_) {
-    Q.block<3, 3>(state::kRot, state::kRot).diagonal().array() += std::pow(params_.initial_sigma_rotation_rad, 2);
-    Q.block<3, 3>(state::kPos, state::kPos).diagonal().array() += std::pow(params_.initial_sigma_position_m, 2);
+    Q.block<3, 3>(state::kRot, state::kRot).diagonal().array() +=
+        std::pow(params_.initial_sigma_rotation_rad, 2);
+    Q.block<3, 3>(state::kPos, state::kPos).diagonal().array() +=
+        std::pow(params_.initial_sigma_position_m, 2);
   }
   out.P = InertBlocks();
   out.P.topLeftCorner<6, 6>() = F * P.topLeftCorner<6, 6>() * F.transpose() + Q;

@@ -49,7 +49,8 @@ std::vector<Eigen::Vector3f> MappingSession::EvidencePoints(const LioFrameOutput
   std::vector<Eigen::Vector3f> points;
   points.reserve(idx.size() / stride + 1);
   const Eigen::Isometry3f T = T_body_lidar_.cast<float>();
-  for (std::size_t k = 0; k < idx.size(); k += stride) points.push_back(T * out.deskewed_scan.points_lidar[idx[k]]);
+  for (std::size_t k = 0; k < idx.size(); k += stride)
+    points.push_back(T * out.deskewed_scan.points_lidar[idx[k]]);
   return points;
 }
 
@@ -142,14 +143,19 @@ Trajectory MappingSession::CorrectedTrajectory() const {
 }
 
 AttributedCloud MappingSession::BuildGlobalMap(nlohmann::json* stats) const {
-  GlobalMap map(params_.global_map, odometry_.Empty() ? std::nullopt : std::optional<TimeNs>(odometry_.stamps_ns[0]));
+  GlobalMap map(params_.global_map,
+                odometry_.Empty() ? std::nullopt : std::optional<TimeNs>(odometry_.stamps_ns[0]));
   map.Build(store_.scans(), graph_.PosesInIdOrder());
   if (stats != nullptr) {
     const GlobalMapStats s = map.stats();
-    *stats = {{"keyframes", s.keyframes},         {"input_points", s.input_points},
-              {"points", s.voxels},               {"dropped_points", s.dropped_points},
-              {"voxel_size_m", s.voxel_size_m},   {"requested_voxel_size_m", s.requested_voxel_size_m},
-              {"coarsenings", s.coarsenings},     {"accumulator_bytes", s.bytes},
+    *stats = {{"keyframes", s.keyframes},
+              {"input_points", s.input_points},
+              {"points", s.voxels},
+              {"dropped_points", s.dropped_points},
+              {"voxel_size_m", s.voxel_size_m},
+              {"requested_voxel_size_m", s.requested_voxel_size_m},
+              {"coarsenings", s.coarsenings},
+              {"accumulator_bytes", s.bytes},
               {"keyframe_store_bytes", store_.BytesUsed()}};
   }
   return map.ToCloud();
@@ -169,13 +175,14 @@ void MappingSession::WriteLoopsCsv(const std::string& path) const {
 void MappingSession::WriteLoopEdgesCsv(const std::string& path) const {
   std::ofstream out(path);
   if (!out) throw RuntimeError(fmt::format("{}: cannot open for writing", path));
-  out << "hypothesis_id,query_frame,match_frame,query_keyframe,match_keyframe,commit_frame,tx,ty,tz,qx,qy,qz,qw\n";
+  out << "hypothesis_id,query_frame,match_frame,query_keyframe,match_keyframe,commit_frame,tx,ty,tz,qx,qy,qz,"
+         "qw\n";
   for (const LoopEvent& e : events_) {
     const Eigen::Vector3d t = e.T_match_query.translation();
     const Eigen::Quaterniond q(e.T_match_query.linear());
-    out << fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.9f},{:.9f},{:.9f},{:.9f}\n", e.hypothesis_id,
-                       e.query_frame, e.match_frame, e.query_keyframe, e.match_keyframe, e.commit_frame, t.x(),
-                       t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+    out << fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.9f},{:.9f},{:.9f},{:.9f}\n",
+                       e.hypothesis_id, e.query_frame, e.match_frame, e.query_keyframe, e.match_keyframe,
+                       e.commit_frame, t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
   }
   if (!out) throw RuntimeError(fmt::format("{}: write failed", path));
 }
@@ -197,8 +204,10 @@ nlohmann::json MappingSession::Summary() const {
     j["mean_active_hypotheses"] = s.mean_active_hypotheses;
     j["mean_frames_to_commit"] = s.mean_frames_to_commit;
     j["mean_seconds_to_commit"] = s.mean_seconds_to_commit;
-    j["ms_per_frame"] = {{"on_frame_mean", s.mean_on_frame_ms}, {"on_frame_max", s.max_on_frame_ms},
-                         {"add_keyframe_mean", s.mean_add_keyframe_ms}, {"add_keyframe_max", s.max_add_keyframe_ms}};
+    j["ms_per_frame"] = {{"on_frame_mean", s.mean_on_frame_ms},
+                         {"on_frame_max", s.max_on_frame_ms},
+                         {"add_keyframe_mean", s.mean_add_keyframe_ms},
+                         {"add_keyframe_max", s.max_add_keyframe_ms}};
   }
   return j;
 }

@@ -25,7 +25,8 @@ std::vector<Frame> ReadAll(const std::filesystem::path& input) {
 }
 
 // Poses of the frames in the given order; the body is the LiDAR (no IMU, no extrinsic).
-std::vector<Eigen::Isometry3d> Track(const std::vector<Frame>& frames, const std::vector<std::size_t>& order) {
+std::vector<Eigen::Isometry3d> Track(const std::vector<Frame>& frames,
+                                     const std::vector<std::size_t>& order) {
   LioOdometry lio(LidarOnlyParams(), Eigen::Isometry3d::Identity());
   std::vector<Eigen::Isometry3d> poses;
   TimeNs stamp = 0;

@@ -43,15 +43,16 @@ struct MotionModelParams {
     v("sigma_rotation_rad_per_sqrt_s", sigma_rotation_rad_per_sqrt_s, "rad/sqrt(s)",
       "LiDAR-only: rotation random walk of the constant-velocity prediction");
     v("initial_sigma_position_m", initial_sigma_position_m, "m", "LiDAR-only: first-motion position std");
-    v("initial_sigma_rotation_rad", initial_sigma_rotation_rad, "rad", "LiDAR-only: first-motion rotation std");
+    v("initial_sigma_rotation_rad", initial_sigma_rotation_rad, "rad",
+      "LiDAR-only: first-motion rotation std");
     v("gravity_mps2", gravity_mps2, "m/s^2", "LiDAR-only: nominal gravity (not estimated)");
   }
 };
 
 struct MotionPrediction {
-  NavState state;                          ///< predicted pose at the scan end (velocity = the twist's)
-  state::Cov P = state::Cov::Zero();       ///< pose block propagated; the other blocks inert
-  std::vector<ImuPoseSample> poses;        ///< T_world_body over the sweep, for DeskewToScanEnd
+  NavState state;                     ///< predicted pose at the scan end (velocity = the twist's)
+  state::Cov P = state::Cov::Zero();  ///< pose block propagated; the other blocks inert
+  std::vector<ImuPoseSample> poses;   ///< T_world_body over the sweep, for DeskewToScanEnd
 };
 
 class ConstantVelocityModel {
@@ -63,7 +64,8 @@ class ConstantVelocityModel {
 
   /// Prediction from the posterior (x, P) at x.stamp_ns to scan_end_ns; sweep_start_ns bounds the deskew
   /// poses. T_pred = T_x Exp(xi dt / dt_last) with xi the last frame's body twist (zero before one is known).
-  MotionPrediction Predict(const NavState& x, const state::Cov& P, TimeNs sweep_start_ns, TimeNs scan_end_ns) const;
+  MotionPrediction Predict(const NavState& x, const state::Cov& P, TimeNs sweep_start_ns,
+                           TimeNs scan_end_ns) const;
 
   /// Records the posterior of the frame just updated; the twist from the previous posterior to it is the
   /// next frame's motion.

@@ -33,9 +33,9 @@ struct MappingSessionParams {
   /// Odometry edge uncertainty between consecutive keyframes, growing with the distance travelled
   /// (a drift model: the filter's absolute covariance says how well a scan fits the local map, not how
   /// much the odometry drifts). Floored by PoseGraphParams::odometry_min_sigma_*.
-  double odometry_drift_fraction = 0.01;       ///< translation std per metre travelled (1 %)
-  double odometry_drift_deg_per_m = 0.05;      ///< rotation std per metre travelled
-  int evidence_points = 2000;                  ///< registration points handed to the loop closer per frame
+  double odometry_drift_fraction = 0.01;   ///< translation std per metre travelled (1 %)
+  double odometry_drift_deg_per_m = 0.05;  ///< rotation std per metre travelled
+  int evidence_points = 2000;              ///< registration points handed to the loop closer per frame
 };
 
 struct LoopEvent {
