@@ -9,6 +9,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "cairo_image.h"
 #include "pgff/common/error.h"
 #include "pgff/render/plot.h"
 
@@ -111,19 +112,7 @@ void Canvas::PanelLabel(const Rect& panel, int index, const std::string& caption
 
 void Canvas::DrawImage(const Image& image, const Rect& where) {
   if (image.Empty()) return;
-  cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, image.width, image.height);
-  cairo_surface_flush(s);
-  unsigned char* data = cairo_image_surface_get_data(s);
-  const int stride = cairo_image_surface_get_stride(s);
-  for (int y = 0; y < image.height; ++y) {
-    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-    for (int x = 0; x < image.width; ++x) {
-      const Rgba8& p = image.At(x, y);
-      auto pm = [&p](std::uint8_t c) { return static_cast<std::uint32_t>((c * p.a + 127) / 255); };
-      row[x] = (static_cast<std::uint32_t>(p.a) << 24) | (pm(p.r) << 16) | (pm(p.g) << 8) | pm(p.b);
-    }
-  }
-  cairo_surface_mark_dirty(s);
+  cairo_surface_t* s = ToCairoSurface(image);
   cairo_t* cr = impl_->cr;
   cairo_save(cr);
   cairo_translate(cr, where.x, where.y);

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 
+#include "cairo_image.h"
 #include "pgff/common/error.h"
 
 namespace pgff::render {
@@ -45,7 +46,7 @@ std::size_t CountPixelsUnlike(const Image& image, Rgba8 background, int toleranc
   return count;
 }
 
-void WritePng(const std::filesystem::path& path, const Image& image) {
+cairo_surface_t* ToCairoSurface(const Image& image) {
   cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, image.width, image.height);
   cairo_surface_flush(surface);
   unsigned char* data = cairo_image_surface_get_data(surface);
@@ -59,6 +60,11 @@ void WritePng(const std::filesystem::path& path, const Image& image) {
     }
   }
   cairo_surface_mark_dirty(surface);
+  return surface;
+}
+
+void WritePng(const std::filesystem::path& path, const Image& image) {
+  cairo_surface_t* surface = ToCairoSurface(image);
   const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
   cairo_surface_destroy(surface);
   if (status != CAIRO_STATUS_SUCCESS) {
