@@ -42,3 +42,8 @@ pgff_set_warnings(bench_render)
 add_executable(bench_loop bench_loop.cc ${PROJECT_SOURCE_DIR}/tests/loop/synthetic_scene.cc)
 target_link_libraries(bench_loop PRIVATE pgff::loop benchmark::benchmark)
 pgff_set_warnings(bench_loop)
+
+# --- odometry (issues 4 and 5): per-frame time and module breakdown of each method on simulated scans ---
+add_executable(bench_odometry bench_odometry.cc)
+target_link_libraries(bench_odometry PRIVATE pgff::app pgff::odometry pgff::sim TBB::tbb benchmark::benchmark)
+pgff_set_warnings(bench_odometry)

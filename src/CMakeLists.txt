@@ -14,7 +14,7 @@ pgff_add_module(NAME map SOURCES map/params.cc map/voxel_hash_index.cc map/voxel
   DEPS pgff::common PRIVATE_DEPS TBB::tbb)
 pgff_add_module(NAME features
   SOURCES features/params.cc features/surprise.cc features/consensus.cc features/pgff_weighting.cc
-  DEPS pgff::common pgff::lie pgff::imu pgff::map)
+  DEPS pgff::common pgff::lie pgff::imu pgff::map PRIVATE_DEPS TBB::tbb)
 pgff_add_module(NAME odometry
   SOURCES odometry/params.cc odometry/gnc.cc odometry/iekf.cc odometry/lio.cc odometry/motion_model.cc
           odometry/preprocess.cc
@@ -48,7 +48,7 @@ add_custom_command(OUTPUT ${PGFF_PRESETS_CC}
   DEPENDS ${PGFF_PRESET_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedPresets.cmake
   COMMENT "Embedding sensor presets" VERBATIM)
 pgff_add_module(NAME app
-  SOURCES app/config.cc app/config_yaml.cc app/presets.cc app/progress.cc app/results_writer.cc
+  SOURCES app/config.cc app/config_yaml.cc app/presets.cc app/progress.cc app/results_writer.cc app/odometry_setup.cc
           ${PGFF_PRESETS_CC}
   DEPS pgff::common pgff::imu pgff::map pgff::features pgff::odometry pgff::loop pgff::graph
        pgff::mapping pgff::eval nlohmann_json::nlohmann_json

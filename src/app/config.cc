@@ -16,7 +16,7 @@ ValidationErrors RunParams::Validate() const {
   RequireOneOf(e, method, {"pgff", "uniform", "gnc", "pgff-gnc"}, "method");
   RequireOneOf(e, mode, {"auto", "lidar-inertial", "lidar-only"}, "mode");
   Require(e, seed >= 0, "seed", fmt::format("must be >= 0 (got {})", seed));
-  RequireInRange(e, threads, 1, 256, "threads");
+  RequireInRange(e, threads, 0, 256, "threads");
   return e;
 }
 

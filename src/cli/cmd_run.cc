@@ -2,20 +2,20 @@
 // section 5), with the methods uniform (FAST-LIO2-equivalent), gnc, pgff and pgff-gnc, in LiDAR-inertial
 // or LiDAR-only mode; then keyframes, deferred loop closure, pose graph and global map (MappingSession).
 #include <fmt/format.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <optional>
 
 #include "commands.h"
 #include "pgff/app/config.h"
+#include "pgff/app/odometry_setup.h"
 #include "pgff/app/progress.h"
 #include "pgff/app/results_writer.h"
 #include "pgff/common/error.h"
-#include "pgff/common/rng.h"
-#include "pgff/features/pgff_weighting.h"
 #include "pgff/common/version.h"
-#include "pgff/lie/so3.h"
 #include "pgff/loaders/open_sequence.h"
 #include "pgff/mapping/ply_io.h"
 #include "pgff/odometry/lio.h"
@@ -43,28 +43,6 @@ PgffConfig ResolveConfig(const RunOptions& o, const loaders::SequenceInfo& info)
   if (o.threads > 0) config.run.threads = o.threads;
   ValidateOrThrow(config, o.config_file.empty() ? "defaults and flags" : o.config_file);
   return config;
-}
-
-LioParams MakeLioParams(const PgffConfig& c) {
-  LioParams p;
-  p.imu = c.imu;
-  p.preprocess = c.preprocess;
-  p.map = c.local_map;
-  p.iekf = c.iekf;
-  p.gnc = c.gnc;
-  p.use_gnc = c.run.method == "gnc" || c.run.method == "pgff-gnc";
-  p.motion_model = c.motion_model;
-  p.blind_m = c.sensor.blind_m;
-  p.max_range_m = c.sensor.max_range_m;
-  return p;
-}
-
-Eigen::Isometry3d ConfigExtrinsic(const SensorParams& s) {
-  const Eigen::Vector3d rpy = s.rpy_imu_lidar_deg * M_PI / 180.0;
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = lie::RotationFromRollPitchYaw(rpy.x(), rpy.y(), rpy.z());
-  T.translation() = s.t_imu_lidar_m;
-  return T;
 }
 
 MappingSessionParams MakeSessionParams(const PgffConfig& c) {
@@ -121,13 +99,6 @@ Trajectory WriteMappingOutputs(MappingSession& session, ResultsWriter& writer, n
   return estimate;
 }
 
-std::unique_ptr<PointWeighting> MakeWeighting(const PgffConfig& config) {
-  if (config.run.method != "pgff" && config.run.method != "pgff-gnc") return nullptr;
-  // The particles' random stream: derived from the run seed, independent of any other stream.
-  const std::uint64_t seed = Rng(static_cast<std::uint64_t>(config.run.seed)).Split(0x9FF).NextU64();
-  return std::make_unique<PgffWeighting>(config.surprise, config.consensus, seed);
-}
-
 }  // namespace
 
 nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
@@ -154,6 +125,9 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
     fmt::print(stderr, "pgff run: mode {}{}\n", lidar_only ? "lidar-only (constant-velocity motion model)" : "lidar-inertial",
                lidar_only && info.has_imu ? ", the source's IMU is ignored" : "");
   }
+  // run.threads bounds every parallel loop of the run (TBB); 0 leaves TBB its default, all cores.
+  std::optional<tbb::global_control> thread_limit;
+  if (config.run.threads > 0) thread_limit.emplace(tbb::global_control::max_allowed_parallelism, config.run.threads);
   LioParams lio_params = MakeLioParams(config);
   lio_params.lidar_only = lidar_only;
   LioOdometry odometry(lio_params, T_imu_lidar, MakeWeighting(config));
@@ -252,7 +226,7 @@ void AddRunCommand(CLI::App& app, Context& ctx) {
       ->check(CLI::IsMember({"xyz", "flu"}))
       ->capture_default_str();
   sub->add_option("--seed", o->seed, "random seed (default from the config)");
-  sub->add_option("--threads", o->threads, "worker threads (results do not depend on it)");
+  sub->add_option("--threads", o->threads, "worker threads, 0 = all cores (results do not depend on it)");
   sub->add_option("--out", o->out, "results folder")->capture_default_str();
   sub->callback([o, &ctx] { RunCommand(*o, ctx); });
 }

@@ -3,7 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <Eigen/Geometry>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "pgff/eval/align.h"
 #include "pgff/eval/association.h"
@@ -19,12 +22,21 @@ nlohmann::json StatsJson(const eval::Statistics& s) {
           {"min", s.min},   {"max", s.max},   {"n", s.n}};
 }
 
-// NEES of the pose: e = [Log(R_gt^T R_est); p_est - p_gt] after aligning the estimate, with the pose block
-// of P (body-frame rotation, world position; the alignment rotation carries the position block along).
-double MeanPoseNees(const Trajectory& gt, const Trajectory& est_aligned, const Eigen::Matrix3d& R_align,
-                    const std::vector<state::Cov>& covariances, const std::vector<std::size_t>& est_indices) {
-  double sum = 0.0;
-  int n = 0;
+// NEES of the pose (6-DoF): e = [Log(R_gt^T R_est); p_est - p_gt] against the pose block of P (body-frame
+// rotation, world position), with the estimate anchored to the truth at the first matched pose by the
+// filter's gauge: a rotation about gravity and a translation (4-DoF). The filter's world is gravity-aligned
+// with yaw 0 and the origin at the start (imu/initializer.h), so its P says how far the pose can have moved
+// from that anchor; a whole-trajectory least-squares alignment (the first version) moves the start pose too,
+// where P is tiny, and gave NEES in the 1e5 for millimetre errors. Returns the mean and the median.
+std::pair<double, double> PoseNees(const Trajectory& gt, const Trajectory& est, const std::vector<state::Cov>& covariances,
+                                   const std::vector<std::size_t>& est_indices) {
+  if (gt.Size() == 0) return {std::nan(""), std::nan("")};
+  // Anchor: yaw of R_gt0 R_est0^T (about world z) and the translation that puts est 0 on gt 0.
+  const Eigen::Matrix3d dR = gt.poses[0].linear() * est.poses[0].linear().transpose();
+  const double yaw = std::atan2(dR(1, 0) - dR(0, 1), dR(0, 0) + dR(1, 1));
+  const Eigen::Matrix3d R_align = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d t_align = gt.poses[0].translation() - R_align * est.poses[0].translation();
+  std::vector<double> values;
   for (std::size_t k = 0; k < gt.Size(); ++k) {
     const state::Cov& P = covariances[est_indices[k]];
     Eigen::Matrix<double, 6, 6> S = P.topLeftCorner<6, 6>();
@@ -32,14 +44,18 @@ double MeanPoseNees(const Trajectory& gt, const Trajectory& est_aligned, const E
     S.block<3, 3>(0, 3) = S.block<3, 3>(0, 3) * R_align.transpose();
     S.block<3, 3>(3, 0) = S.block<3, 3>(0, 3).transpose();
     Eigen::Matrix<double, 6, 1> e;
-    e.head<3>() = lie::LogSO3(gt.poses[k].linear().transpose() * est_aligned.poses[k].linear());
-    e.tail<3>() = est_aligned.poses[k].translation() - gt.poses[k].translation();
+    e.head<3>() = lie::LogSO3(gt.poses[k].linear().transpose() * (R_align * est.poses[k].linear()));
+    e.tail<3>() = R_align * est.poses[k].translation() + t_align - gt.poses[k].translation();
     const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(S);
     if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().array() > 0).all()) continue;
-    sum += e.dot(ldlt.solve(e));
-    ++n;
+    values.push_back(e.dot(ldlt.solve(e)));
   }
-  return n > 0 ? sum / n : std::nan("");
+  if (values.empty()) return {std::nan(""), std::nan("")};
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  std::vector<double> sorted = values;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  return {sum / values.size(), sorted[sorted.size() / 2]};
 }
 
 }  // namespace
@@ -74,10 +90,10 @@ nlohmann::json ComputeRunMetrics(const Trajectory& gt_all, const Trajectory& est
     m["rpe_rotation_deg"] = StatsJson(rpe.rotation);
     m["drift_percent"] = 100.0 * rpe.translation.mean / delta_m;
   }
-  const auto alignment = eval::ComputeAlignment(gt, est, eval::Alignment::kSe3);
-  if (alignment && !covariances.empty()) {
-    const Trajectory aligned = eval::Transformed(est, *alignment);
-    m["nees_pose_mean"] = MeanPoseNees(gt, aligned, alignment->rotation, covariances, association.est_indices);
+  if (!covariances.empty()) {
+    const auto [mean, median] = PoseNees(gt, est, covariances, association.est_indices);
+    m["nees_pose_mean"] = mean;  // 6 for a consistent filter (chi-square with 6 degrees of freedom)
+    m["nees_pose_median"] = median;
   }
   return m;
 }

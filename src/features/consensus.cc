@@ -1,5 +1,8 @@
 #include "pgff/features/consensus.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -78,7 +81,10 @@ SetEvaluation EvaluateSet(const std::vector<Particle>& particles, const std::vec
   SetEvaluation e;
   std::vector<double> ll(particles.size());
   e.votes.assign(particles.size(), std::vector<std::uint8_t>(idx.size()));
-  for (std::size_t m = 0; m < particles.size(); ++m) ll[m] = Vote(particles[m], points, idx, map, p.tau_c_m, e.votes[m]);
+  // Particles are independent (each writes its own ll and votes): parallel, thread-count independent.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, particles.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t m = r.begin(); m != r.end(); ++m) ll[m] = Vote(particles[m], points, idx, map, p.tau_c_m, e.votes[m]);
+  });
   e.weights = NormalisedWeights(ll, p.sigma_d_m);
   return e;
 }

@@ -1,11 +1,15 @@
 #include "pgff/features/surprise.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
 #include "pgff/map/local_map.h"
+#include "pgff/map/voxel_block_index.h"
 
 namespace pgff {
 
@@ -31,70 +35,102 @@ struct KeyHash {
   }
 };
 
-// Eq 8: running mean descriptor and count per voxel of delta_v.
-struct VoxelDescriptorStats {
-  Descriptor sum = Descriptor::Zero();
-  int count = 0;
-  Descriptor Mean() const { return sum / count; }
+// Eq 8: mean descriptor and count per voxel of delta_v, in slot order; VoxelBlockIndex maps voxel -> slot.
+struct VoxelDescriptorTable {
+  VoxelBlockIndex index;
+  std::vector<Eigen::Vector3i> voxel_of_slot;
+  std::vector<Descriptor> sum;
+  std::vector<int> count;
 };
-using VoxelTable = std::unordered_map<Eigen::Vector3i, VoxelDescriptorStats, KeyHash>;
 
 Eigen::Vector3i VoxelOf(const Eigen::Vector3d& p, double voxel_m) {
   return (p / voxel_m).array().floor().cast<int>();
 }
 
-// Eq 9: Gaussian-weighted, count-weighted mean descriptor over voxels within r_v of voxel v.
-Descriptor RegionalMean(const VoxelTable& table, const Eigen::Vector3i& v, const SurpriseParams& p) {
-  const int r = p.region_radius_voxels;
-  const double inv_two_sigma2 = 1.0 / (2.0 * p.sigma_r_voxels * p.sigma_r_voxels);
+// Eq 9: Gaussian-weighted, count-weighted mean descriptor over the voxels within r_v of voxel v (a ball).
+// The ball's bounding cube is visited block by block (one hash probe per 4^3-voxel block instead of one
+// per voxel); gaussian_of_d2[d2] = exp(-d2 / (2 sigma_r^2)).
+Descriptor RegionalMean(const VoxelDescriptorTable& table, const Eigen::Vector3i& v, int r,
+                        const std::vector<double>& gaussian_of_d2) {
+  using B = VoxelBlockIndex;
+  const Eigen::Vector3i lo = v.array() - r, hi = v.array() + r;
+  const Eigen::Vector3i block_lo = B::BlockOf(lo), block_hi = B::BlockOf(hi);
   Descriptor numerator = Descriptor::Zero();
   double denominator = 0.0;
-  for (int dx = -r; dx <= r; ++dx) {
-    for (int dy = -r; dy <= r; ++dy) {
-      for (int dz = -r; dz <= r; ++dz) {
-        const int d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 > r * r) continue;  // a ball of radius r_v voxels
-        const auto it = table.find(v + Eigen::Vector3i(dx, dy, dz));
-        if (it == table.end()) continue;
-        const double w = std::exp(-d2 * inv_two_sigma2) * it->second.count;
-        numerator += w * it->second.Mean();
-        denominator += w;
+  for (int bx = block_lo.x(); bx <= block_hi.x(); ++bx) {
+    for (int by = block_lo.y(); by <= block_hi.y(); ++by) {
+      for (int bz = block_lo.z(); bz <= block_hi.z(); ++bz) {
+        const std::uint32_t* cells = table.index.Block({bx, by, bz});
+        if (cells == nullptr) continue;
+        const Eigen::Vector3i first = Eigen::Vector3i(bx, by, bz) * B::kBlockSide;
+        const Eigen::Vector3i from = first.cwiseMax(lo), to = (first.array() + (B::kBlockSide - 1)).matrix().cwiseMin(hi);
+        for (int x = from.x(); x <= to.x(); ++x) {
+          for (int y = from.y(); y <= to.y(); ++y) {
+            for (int z = from.z(); z <= to.z(); ++z) {
+              const int d2 = (x - v.x()) * (x - v.x()) + (y - v.y()) * (y - v.y()) + (z - v.z()) * (z - v.z());
+              if (d2 > r * r) continue;
+              const std::uint32_t slot = cells[B::CellOf({x, y, z})];
+              if (slot == B::kNotFound) continue;
+              // weight g * count on the voxel's mean: g * sum
+              numerator += gaussian_of_d2[d2] * table.sum[slot];
+              denominator += gaussian_of_d2[d2] * table.count[slot];
+            }
+          }
+        }
       }
     }
   }
   return numerator / denominator;  // the point's own voxel is always present
 }
 
-// Eqs 3-6 for every point, neighbours from the scan itself.
-std::vector<Descriptor> Descriptors(const std::vector<Eigen::Vector3d>& points, const SurpriseParams& p,
-                                    std::vector<bool>& isolated) {
+// The scan's own k-NN index. Its voxels hold exactly as many points as the densest one needs: a fixed
+// large cap (the first version used 1000) made every frame allocate and clear 12 kB per voxel, which was
+// 60 % of the weighting time on HDL-64E scans (perf, issue 5).
+LocalMap ScanIndex(const std::vector<Eigen::Vector3d>& points, const SurpriseParams& p) {
   LocalMapParams index_params;
   index_params.voxel_size_m = std::max(0.25, p.neighbour_radius_m / 2.0);
-  index_params.max_points_per_voxel = 1000;  // an index of the scan, not a density-bounded map
   index_params.min_point_spacing_m = 1e-6;
   index_params.extent_m = 1e9;
+  std::unordered_map<Eigen::Vector3i, int, KeyHash> count_of_voxel;
+  count_of_voxel.reserve(points.size());
+  int densest = 1;
+  for (const Eigen::Vector3d& q : points) {
+    if (q.allFinite()) densest = std::max(densest, ++count_of_voxel[VoxelOf(q, index_params.voxel_size_m)]);
+  }
+  // A voxel denser than the uint16 count keeps its first 65535 points (never met at scan densities).
+  index_params.max_points_per_voxel = std::min(densest, 65535);
   LocalMap index(index_params);
   index.Insert(points);
+  return index;
+}
+
+// Eqs 3-6 for every point, neighbours from the scan itself. Points are independent: the loop runs in
+// parallel and gives the same result whatever the threads.
+std::vector<Descriptor> Descriptors(const std::vector<Eigen::Vector3d>& points, const SurpriseParams& p,
+                                    std::vector<std::uint8_t>& isolated) {
+  const LocalMap index = ScanIndex(points, p);
   std::vector<Descriptor> out(points.size());
-  std::vector<Eigen::Vector3d> neighbours;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const int n = index.KNearest(points[i], p.k, p.neighbour_radius_m, neighbours);
-    if (n < 3) {
-      isolated[i] = true;
-      out[i] = Descriptor(0.0, 0.0, 1.0);  // no local geometry: counted as scatter, its S is 0
-      continue;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
+    std::vector<Eigen::Vector3d> neighbours;
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      const int n = index.KNearest(points[i], p.k, p.neighbour_radius_m, neighbours);
+      if (n < 3) {
+        isolated[i] = 1;
+        out[i] = Descriptor(0.0, 0.0, 1.0);  // no local geometry: counted as scatter, its S is 0
+        continue;
+      }
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (int j = 0; j < n; ++j) mean += neighbours[j];
+      mean /= n;
+      Eigen::Matrix3d C = Eigen::Matrix3d::Zero();  // eq 3
+      for (int j = 0; j < n; ++j) C.noalias() += (neighbours[j] - mean) * (neighbours[j] - mean).transpose();
+      C /= n;
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+      eig.computeDirect(C, Eigen::EigenvaluesOnly);
+      const Eigen::Vector3d l = eig.eigenvalues().cwiseMax(0.0);  // ascending
+      out[i] = DescriptorFromEigenvalues(l[2], l[1], l[0], p.epsilon);
     }
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (int j = 0; j < n; ++j) mean += neighbours[j];
-    mean /= n;
-    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();  // eq 3
-    for (int j = 0; j < n; ++j) C.noalias() += (neighbours[j] - mean) * (neighbours[j] - mean).transpose();
-    C /= n;
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-    eig.computeDirect(C, Eigen::EigenvaluesOnly);
-    const Eigen::Vector3d l = eig.eigenvalues().cwiseMax(0.0);  // ascending
-    out[i] = DescriptorFromEigenvalues(l[2], l[1], l[0], p.epsilon);
-  }
+  });
   return out;
 }
 
@@ -102,26 +138,42 @@ std::vector<Descriptor> Descriptors(const std::vector<Eigen::Vector3d>& points, 
 
 SurpriseResult ComputeSurprise(const std::vector<Eigen::Vector3d>& points, const SurpriseParams& p) {
   SurpriseResult r;
-  std::vector<bool> isolated(points.size(), false);
+  std::vector<std::uint8_t> isolated(points.size(), 0);
   r.descriptors = Descriptors(points, p, isolated);
-  r.points_without_neighbours = static_cast<std::size_t>(std::count(isolated.begin(), isolated.end(), true));
-  VoxelTable table;
-  std::vector<Eigen::Vector3i> voxel_of(points.size());
+  r.points_without_neighbours = static_cast<std::size_t>(std::count(isolated.begin(), isolated.end(), 1));
+  VoxelDescriptorTable table;
+  std::vector<std::uint32_t> slot_of(points.size(), VoxelBlockIndex::kNotFound);
   for (std::size_t i = 0; i < points.size(); ++i) {
-    voxel_of[i] = VoxelOf(points[i], p.voxel_size_m);
-    VoxelDescriptorStats& s = table[voxel_of[i]];
-    s.sum += r.descriptors[i];
-    ++s.count;
+    const Eigen::Vector3i v = VoxelOf(points[i], p.voxel_size_m);
+    if (!VoxelBlockIndex::InRange(v)) continue;  // beyond +-2^20 voxels (or not finite): S = 0
+    std::uint32_t slot = table.index.Find(v);
+    if (slot == VoxelBlockIndex::kNotFound) {
+      slot = static_cast<std::uint32_t>(table.voxel_of_slot.size());
+      table.index.Insert(v, slot);
+      table.voxel_of_slot.push_back(v);
+      table.sum.push_back(Descriptor::Zero());
+      table.count.push_back(0);
+    }
+    table.sum[slot] += r.descriptors[i];
+    ++table.count[slot];
+    slot_of[i] = slot;
   }
-  std::unordered_map<Eigen::Vector3i, Descriptor, KeyHash> regional_of_voxel;  // eq 9 once per voxel
+  const int rv = p.region_radius_voxels;
+  std::vector<double> gaussian_of_d2(rv * rv + 1);
+  for (int d2 = 0; d2 <= rv * rv; ++d2) gaussian_of_d2[d2] = std::exp(-d2 / (2.0 * p.sigma_r_voxels * p.sigma_r_voxels));
+  std::vector<Descriptor> regional_of_slot(table.voxel_of_slot.size());  // eq 9 once per voxel, in parallel
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, regional_of_slot.size(), 64), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t slot = range.begin(); slot != range.end(); ++slot) {
+      regional_of_slot[slot] = RegionalMean(table, table.voxel_of_slot[slot], rv, gaussian_of_d2);
+    }
+  });
   r.regional.resize(points.size());
   r.surprise.resize(points.size());
   r.weight.resize(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
-    auto it = regional_of_voxel.find(voxel_of[i]);
-    if (it == regional_of_voxel.end()) it = regional_of_voxel.emplace(voxel_of[i], RegionalMean(table, voxel_of[i], p)).first;
-    r.regional[i] = it->second;
-    r.surprise[i] = isolated[i] ? 0.0 : KlSurprise(r.descriptors[i], r.regional[i], p.epsilon);
+    const bool usable = !isolated[i] && slot_of[i] != VoxelBlockIndex::kNotFound;
+    r.regional[i] = slot_of[i] != VoxelBlockIndex::kNotFound ? regional_of_slot[slot_of[i]] : r.descriptors[i];
+    r.surprise[i] = usable ? KlSurprise(r.descriptors[i], r.regional[i], p.epsilon) : 0.0;
     r.weight[i] = 1.0 + p.alpha_s * r.surprise[i];  // eq 10
   }
   return r;

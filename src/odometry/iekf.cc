@@ -53,12 +53,16 @@ IteratedEkf::IteratedEkf(const IekfParams& params, const GncParams& gnc_params, 
 
 std::vector<PlaneResidual> IteratedEkf::Correspondences(const NavState& x, const std::vector<Eigen::Vector3d>& points_imu,
                                                         const LocalMap& map) const {
+  std::vector<Eigen::Vector3d> points_world(points_imu.size());
+  for (std::size_t i = 0; i < points_imu.size(); ++i) points_world[i] = x.R_world_imu * points_imu[i] + x.p_world_imu;
+  // The plane fits are the update's cost (k-NN per point): in parallel, identical whatever the threads.
+  const std::vector<PlaneFit> planes = map.FitPlanes(points_world, params_.plane_threshold_m);
   std::vector<PlaneResidual> out;
   out.reserve(points_imu.size());
   for (std::size_t i = 0; i < points_imu.size(); ++i) {
     const Eigen::Vector3d& p_imu = points_imu[i];
-    const Eigen::Vector3d p_world = x.R_world_imu * p_imu + x.p_world_imu;
-    const PlaneFit plane = map.FitPlane(p_world, params_.plane_threshold_m);
+    const Eigen::Vector3d& p_world = points_world[i];
+    const PlaneFit& plane = planes[i];
     if (!plane.valid) continue;
     const double r = plane.normal_world.dot(p_world) + plane.offset;
     if (std::abs(r) * params_.max_residual_range_factor >= std::sqrt(p_imu.norm())) continue;

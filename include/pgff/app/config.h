@@ -25,7 +25,7 @@ struct RunParams {
   /// auto | lidar-inertial | lidar-only: auto = lidar-inertial when the source has an IMU (DESIGN.md 3)
   std::string mode = "auto";
   int seed = 1;                      ///< the one seed of the run (DESIGN.md 1.4)
-  int threads = 1;                   ///< worker threads; results do not depend on it
+  int threads = 0;                   ///< worker threads (0: all cores); results do not depend on it
 
   ValidationErrors Validate() const;
 
@@ -34,7 +34,7 @@ struct RunParams {
     v("method", method, "", "pgff|uniform|gnc|pgff-gnc");
     v("mode", mode, "", "auto|lidar-inertial|lidar-only (auto: lidar-inertial when there is an IMU)");
     v("seed", seed, "", "random seed");
-    v("threads", threads, "", "worker threads (outputs do not depend on it)");
+    v("threads", threads, "", "worker threads, 0 = all cores (outputs do not depend on it)");
   }
 };
 

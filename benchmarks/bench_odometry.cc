@@ -1,0 +1,176 @@
+// Per-frame odometry time (issue 4: <= 20 ms per HDL-64E frame on 2 threads, with the per-module
+// breakdown; issue 5: PGFF weighting <= 10 % of the frame and total within +5 % of uniform).
+//
+// A simulated mixed-world walk (HDL-64E or HDL-32E, 3DM-GX3-25 IMU, sweep distortion on) is simulated once
+// into memory; each benchmark iteration runs the odometry over all its frames from a fresh start, with the
+// built-in sensor preset and the method's configuration exactly as `pgff run` builds them. Time is the
+// wall time of the frames after the first kWarmUpFrames (IMU initialisation and the first map), reported
+// per frame; the counters are medians over those frames of the frame's own module timers (FrameDiagnostics,
+// the same numbers as frames.csv). Arguments: threads (TBB max_allowed_parallelism).
+//
+//   build/benchmarks/bench_odometry --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "pgff/app/config.h"
+#include "pgff/app/odometry_setup.h"
+#include "pgff/odometry/lio.h"
+#include "pgff/sim/sequence.h"
+
+namespace pgff {
+namespace {
+
+constexpr std::size_t kWarmUpFrames = 10;
+
+struct RecordedFrame {
+  Scan scan;
+  ImuSamples imu;
+};
+
+struct Recording {
+  Eigen::Isometry3d T_imu_lidar;
+  std::vector<RecordedFrame> frames;
+};
+
+const Recording& SimulatedWalk(const std::string& sensor) {
+  static std::map<std::string, Recording> cache;
+  auto it = cache.find(sensor);
+  if (it != cache.end()) return it->second;
+  sim::SimulationParams sp;
+  sp.world = "mixed";
+  sp.sensor = sensor;
+  sp.duration_s = 4.0;
+  sp.seed = 1;
+  sp.lidar.threads = 2;
+  sim::SequenceSimulator simulator(sp);
+  Recording r;
+  r.T_imu_lidar = sp.T_imu_lidar();
+  const auto& imu = simulator.imu().samples;
+  std::size_t next_imu = 0;
+  for (std::size_t i = 0; i < simulator.NumFrames(); ++i) {
+    RecordedFrame f;
+    f.scan = simulator.SimulateFrame(i);
+    while (next_imu < imu.size() && imu[next_imu].stamp_ns <= f.scan.EndStampNs()) f.imu.push_back(imu[next_imu++]);
+    r.frames.push_back(std::move(f));
+  }
+  return cache.emplace(sensor, std::move(r)).first->second;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+void BM_OdometryFrame(benchmark::State& state, const std::string& sensor, const std::string& method) {
+  const Recording& recording = SimulatedWalk(sensor);
+  PgffConfig config;
+  ApplyPreset(sensor, config);
+  config.run.method = method;
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
+  std::map<std::string, std::vector<double>> module_ms;
+  std::vector<double> raw_points, iterations;
+  for (auto _ : state) {
+    LioOdometry lio(MakeLioParams(config), recording.T_imu_lidar, MakeWeighting(config));
+    double timed_s = 0.0;
+    std::size_t timed_frames = 0;
+    for (std::size_t i = 0; i < recording.frames.size(); ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const LioFrameOutput out = lio.ProcessFrame(recording.frames[i].scan, recording.frames[i].imu, i);
+      const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (i < kWarmUpFrames || !out.has_pose) continue;
+      timed_s += dt;
+      ++timed_frames;
+      const ModuleTimesMs& t = out.diagnostics.ms;
+      module_ms["imu_ms"].push_back(t.imu);
+      module_ms["preprocess_ms"].push_back(t.preprocess);
+      module_ms["weights_ms"].push_back(t.weights);
+      module_ms["update_ms"].push_back(t.update);
+      module_ms["map_ms"].push_back(t.map);
+      module_ms["total_ms"].push_back(t.total);
+      raw_points.push_back(static_cast<double>(out.diagnostics.points_in));
+      iterations.push_back(out.diagnostics.iterations);
+    }
+    state.SetIterationTime(timed_s / std::max<std::size_t>(1, timed_frames));  // per frame
+  }
+  for (const auto& [name, values] : module_ms) state.counters[name] = Median(values);
+  state.counters["raw_points"] = Median(raw_points);
+  double sum_iterations = 0.0;
+  for (double x : iterations) sum_iterations += x;
+  state.counters["mean_iterations"] = sum_iterations / std::max<std::size_t>(1, iterations.size());
+  const double total = state.counters["total_ms"];
+  state.counters["weights_share"] = total > 0.0 ? state.counters["weights_ms"] / total : 0.0;
+}
+
+// The update's plane fits alone (issue 4: the update dominates the frame): the local map after 30 frames
+// of the HDL-64E walk, rebuilt with the benchmark's knn and max_neighbour_distance_m, queried at the next
+// frame's registration points placed at its estimated pose. One thread; time per frame of queries.
+void BM_FitPlanesOneFrame(benchmark::State& state) {
+  const Recording& recording = SimulatedWalk("hdl64");
+  PgffConfig config;
+  ApplyPreset("hdl64", config);
+  config.run.method = "uniform";
+  LioOdometry lio(MakeLioParams(config), recording.T_imu_lidar, nullptr);
+  std::vector<Eigen::Vector3d> queries_world;
+  for (std::size_t i = 0; i <= 30 && i < recording.frames.size(); ++i) {
+    const LioFrameOutput out = lio.ProcessFrame(recording.frames[i].scan, recording.frames[i].imu, i);
+    if (i < 30) continue;
+    const Eigen::Isometry3d T_world_lidar = out.state.T_world_imu() * recording.T_imu_lidar;
+    for (std::size_t k : out.registration_indices) {
+      queries_world.push_back(T_world_lidar * out.deskewed_scan.points_lidar[k].cast<double>());
+    }
+  }
+  LocalMapParams map_params = config.local_map;
+  map_params.knn = static_cast<int>(state.range(0));
+  map_params.max_neighbour_distance_m = state.range(1) / 100.0;
+  map_params.max_points_per_voxel = std::max(map_params.max_points_per_voxel, map_params.knn);
+  LocalMap map(map_params);
+  map.Insert(lio.map().Points());
+  int valid = 0;
+  for (auto _ : state) {
+    valid = 0;
+    for (const Eigen::Vector3d& q : queries_world) valid += map.FitPlane(q, config.iekf.plane_threshold_m).valid ? 1 : 0;
+  }
+  state.counters["queries"] = static_cast<double>(queries_world.size());
+  state.counters["valid_share"] = static_cast<double>(valid) / std::max<std::size_t>(1, queries_world.size());
+}
+BENCHMARK(BM_FitPlanesOneFrame)
+    ->ArgNames({"knn", "max_cm"})
+    ->Args({10, 224})
+    ->Args({10, 150})
+    ->Args({10, 100})
+    ->Args({5, 224})
+    ->Unit(benchmark::kMillisecond);
+
+void Register() {
+  for (const std::string sensor : {"hdl64", "hdl32"}) {
+    for (const std::string method : {"uniform", "pgff", "gnc", "pgff-gnc"}) {
+      benchmark::RegisterBenchmark(("BM_OdometryFrame/" + sensor + "/" + method).c_str(), BM_OdometryFrame, sensor,
+                                   method)
+          ->ArgName("threads")
+          ->Arg(1)
+          ->Arg(2)
+          ->UseManualTime()
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(2);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace pgff
+
+int main(int argc, char** argv) {
+  pgff::Register();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,39 @@
+#include "pgff/app/odometry_setup.h"
+
+#include <cmath>
+
+#include "pgff/common/rng.h"
+#include "pgff/features/pgff_weighting.h"
+#include "pgff/lie/so3.h"
+
+namespace pgff {
+
+LioParams MakeLioParams(const PgffConfig& c) {
+  LioParams p;
+  p.imu = c.imu;
+  p.preprocess = c.preprocess;
+  p.map = c.local_map;
+  p.iekf = c.iekf;
+  p.gnc = c.gnc;
+  p.use_gnc = c.run.method == "gnc" || c.run.method == "pgff-gnc";
+  p.motion_model = c.motion_model;
+  p.blind_m = c.sensor.blind_m;
+  p.max_range_m = c.sensor.max_range_m;
+  return p;
+}
+
+Eigen::Isometry3d ConfigExtrinsic(const SensorParams& s) {
+  const Eigen::Vector3d rpy = s.rpy_imu_lidar_deg * M_PI / 180.0;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = lie::RotationFromRollPitchYaw(rpy.x(), rpy.y(), rpy.z());
+  T.translation() = s.t_imu_lidar_m;
+  return T;
+}
+
+std::unique_ptr<PointWeighting> MakeWeighting(const PgffConfig& config) {
+  if (config.run.method != "pgff" && config.run.method != "pgff-gnc") return nullptr;
+  const std::uint64_t seed = Rng(static_cast<std::uint64_t>(config.run.seed)).Split(0x9FF).NextU64();
+  return std::make_unique<PgffWeighting>(config.surprise, config.consensus, seed);
+}
+
+}  // namespace pgff
