@@ -15,11 +15,15 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "pgff/app/config.h"
 #include "pgff/app/odometry_setup.h"
+#include "pgff/features/consensus.h"
+#include "pgff/features/pgff_weighting.h"
+#include "pgff/features/surprise.h"
 #include "pgff/odometry/lio.h"
 #include "pgff/sim/sequence.h"
 
@@ -56,7 +60,8 @@ const Recording& SimulatedWalk(const std::string& sensor) {
   for (std::size_t i = 0; i < simulator.NumFrames(); ++i) {
     RecordedFrame f;
     f.scan = simulator.SimulateFrame(i);
-    while (next_imu < imu.size() && imu[next_imu].stamp_ns <= f.scan.EndStampNs()) f.imu.push_back(imu[next_imu++]);
+    while (next_imu < imu.size() && imu[next_imu].stamp_ns <= f.scan.EndStampNs())
+      f.imu.push_back(imu[next_imu++]);
     r.frames.push_back(std::move(f));
   }
   return cache.emplace(sensor, std::move(r)).first->second;
@@ -135,7 +140,8 @@ void BM_FitPlanesOneFrame(benchmark::State& state) {
   int valid = 0;
   for (auto _ : state) {
     valid = 0;
-    for (const Eigen::Vector3d& q : queries_world) valid += map.FitPlane(q, config.iekf.plane_threshold_m).valid ? 1 : 0;
+    for (const Eigen::Vector3d& q : queries_world)
+      valid += map.FitPlane(q, config.iekf.plane_threshold_m).valid ? 1 : 0;
   }
   state.counters["queries"] = static_cast<double>(queries_world.size());
   state.counters["valid_share"] = static_cast<double>(valid) / std::max<std::size_t>(1, queries_world.size());
@@ -148,11 +154,87 @@ BENCHMARK(BM_FitPlanesOneFrame)
     ->Args({5, 224})
     ->Unit(benchmark::kMillisecond);
 
+// The two halves of the PGFF weighting on one HDL-64E frame (frame 30 of the walk, at its prior): the
+// surprise (eqs 3-10) and the particle consensus (eqs 11-17) with the default lazy share. Threads as above.
+struct WeightingFrame {
+  std::vector<Eigen::Vector3d> points_imu;
+  NavState prior;
+  state::Cov P_prior;
+  std::unique_ptr<LioOdometry> lio;  // owns the local map of frames 0-29
+};
+
+const WeightingFrame& Frame30() {
+  static const WeightingFrame frame = [] {
+    const Recording& recording = SimulatedWalk("hdl64");
+    PgffConfig config;
+    ApplyPreset("hdl64", config);
+    config.run.method = "uniform";
+    WeightingFrame f;
+    f.lio = std::make_unique<LioOdometry>(MakeLioParams(config), recording.T_imu_lidar, nullptr);
+    LioFrameOutput out;
+    for (std::size_t i = 0; i < 30; ++i)
+      out = f.lio->ProcessFrame(recording.frames[i].scan, recording.frames[i].imu, i);
+    // Frame 30's points at frame 29's posterior: the prior of a constant pose is close enough for timing.
+    const LioFrameOutput next = [&] {
+      LioOdometry copy(MakeLioParams(config), recording.T_imu_lidar, nullptr);
+      LioFrameOutput o;
+      for (std::size_t i = 0; i <= 30; ++i)
+        o = copy.ProcessFrame(recording.frames[i].scan, recording.frames[i].imu, i);
+      return o;
+    }();
+    for (std::size_t k : next.registration_indices) {
+      f.points_imu.push_back(recording.T_imu_lidar * next.deskewed_scan.points_lidar[k].cast<double>());
+    }
+    f.prior = out.state;
+    f.P_prior = out.covariance;
+    return f;
+  }();
+  return frame;
+}
+
+void BM_SurpriseOneFrame(benchmark::State& state) {
+  const WeightingFrame& f = Frame30();
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
+  SurpriseParams params;
+  params.neighbourhood = state.range(1) == 0 ? "knn" : "cells";
+  for (auto _ : state) benchmark::DoNotOptimize(ComputeSurprise(f.points_imu, params));
+  state.counters["points"] = static_cast<double>(f.points_imu.size());
+}
+BENCHMARK(BM_SurpriseOneFrame)
+    ->ArgNames({"threads", "cells"})
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_ConsensusOneFrame(benchmark::State& state) {
+  const WeightingFrame& f = Frame30();
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
+  const ConsensusParams params;
+  const SurpriseResult surprise = ComputeSurprise(f.points_imu, SurpriseParams{});
+  PgffWeighting weighting(SurpriseParams{}, params, 1);
+  const std::vector<bool> evaluate = weighting.LazyMask(surprise.surprise);
+  ParticleConsensus consensus(params, 1);
+  const PoseCovariance Sigma = f.P_prior.topLeftCorner<6, 6>();
+  int particles = 0;
+  for (auto _ : state) {
+    const ConsensusResult r = consensus.Evaluate(f.points_imu, evaluate, f.prior, Sigma, f.lio->map());
+    particles = r.num_particles;
+  }
+  state.counters["particles"] = particles;
+  state.counters["evaluated"] = static_cast<double>(std::count(evaluate.begin(), evaluate.end(), true));
+}
+BENCHMARK(BM_ConsensusOneFrame)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 void Register() {
   for (const std::string sensor : {"hdl64", "hdl32"}) {
     for (const std::string method : {"uniform", "pgff", "gnc", "pgff-gnc"}) {
-      benchmark::RegisterBenchmark(("BM_OdometryFrame/" + sensor + "/" + method).c_str(), BM_OdometryFrame, sensor,
-                                   method)
+      benchmark::RegisterBenchmark(("BM_OdometryFrame/" + sensor + "/" + method).c_str(), BM_OdometryFrame,
+                                   sensor, method)
           ->ArgName("threads")
           ->Arg(1)
           ->Arg(2)

@@ -4,6 +4,7 @@
 # markdown table row per run from run.json. Usage:
 #   scripts/eval_odometry.sh OUT_DIR [DURATION_S] [SEEDS] [METHODS]
 # e.g. scripts/eval_odometry.sh /tmp/pgff_eval 60 "1 2 3" "uniform uniform-nodeskew gnc pgff pgff-gnc"
+# WORLDS="mixed" limits the worlds (default: corridor open mixed); PGFF=path picks the binary.
 set -euo pipefail
 out=${1:?output folder}
 duration=${2:-60}
@@ -15,7 +16,7 @@ nodeskew="$out/nodeskew.yaml"
 printf 'preprocess:\n  deskew: "none"\n' > "$nodeskew"
 echo "| world | seed | method | path m | ATE m | drift % | NEES | frames/s | mean iters |"
 echo "|---|---|---|---|---|---|---|---|---|"
-for world in corridor open mixed; do
+for world in ${WORLDS:-corridor open mixed}; do
   for seed in $seeds; do
     seq="$out/seq_${world}_${seed}"
     [ -f "$seq/manifest.json" ] || "$pgff" -q simulate --world "$world" --duration "$duration" --seed "$seed" --out "$seq" >/dev/null

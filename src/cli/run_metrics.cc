@@ -2,8 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -18,8 +18,8 @@ namespace pgff::cli {
 namespace {
 
 nlohmann::json StatsJson(const eval::Statistics& s) {
-  return {{"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median}, {"std", s.std},
-          {"min", s.min},   {"max", s.max},   {"n", s.n}};
+  return {{"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median}, {"std", s.std}, {"min", s.min},
+          {"max", s.max},   {"n", s.n}};
 }
 
 // NEES of the pose (6-DoF): e = [Log(R_gt^T R_est); p_est - p_gt] against the pose block of P (body-frame
@@ -28,7 +28,8 @@ nlohmann::json StatsJson(const eval::Statistics& s) {
 // with yaw 0 and the origin at the start (imu/initializer.h), so its P says how far the pose can have moved
 // from that anchor; a whole-trajectory least-squares alignment (the first version) moves the start pose too,
 // where P is tiny, and gave NEES in the 1e5 for millimetre errors. Returns the mean and the median.
-std::pair<double, double> PoseNees(const Trajectory& gt, const Trajectory& est, const std::vector<state::Cov>& covariances,
+std::pair<double, double> PoseNees(const Trajectory& gt, const Trajectory& est,
+                                   const std::vector<state::Cov>& covariances,
                                    const std::vector<std::size_t>& est_indices) {
   if (gt.Size() == 0) return {std::nan(""), std::nan("")};
   // Anchor: yaw of R_gt0 R_est0^T (about world z) and the translation that puts est 0 on gt 0.

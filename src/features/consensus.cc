@@ -25,8 +25,9 @@ Particle MakeParticle(const NavState& prior, const Eigen::Matrix<double, 6, 1>& 
 }
 
 // Indicators (eq 12) and the tempered truncated log-likelihood (eq 14, see the header) of one particle.
-double Vote(const Particle& particle, const std::vector<Eigen::Vector3d>& points, const std::vector<std::size_t>& idx,
-            const LocalMap& map, double tau_c, std::vector<std::uint8_t>& votes) {
+double Vote(const Particle& particle, const std::vector<Eigen::Vector3d>& points,
+            const std::vector<std::size_t>& idx, const LocalMap& map, double tau_c,
+            std::vector<std::uint8_t>& votes) {
   double cost = 0.0;
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const Eigen::Vector3d p_world = particle.R_world_imu * points[idx[k]] + particle.p_world_imu;
@@ -77,21 +78,25 @@ struct SetEvaluation {
 };
 
 SetEvaluation EvaluateSet(const std::vector<Particle>& particles, const std::vector<Eigen::Vector3d>& points,
-                          const std::vector<std::size_t>& idx, const LocalMap& map, const ConsensusParams& p) {
+                          const std::vector<std::size_t>& idx, const LocalMap& map,
+                          const ConsensusParams& p) {
   SetEvaluation e;
   std::vector<double> ll(particles.size());
   e.votes.assign(particles.size(), std::vector<std::uint8_t>(idx.size()));
   // Particles are independent (each writes its own ll and votes): parallel, thread-count independent.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, particles.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t m = r.begin(); m != r.end(); ++m) ll[m] = Vote(particles[m], points, idx, map, p.tau_c_m, e.votes[m]);
-  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, particles.size(), 4),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t m = r.begin(); m != r.end(); ++m)
+                        ll[m] = Vote(particles[m], points, idx, map, p.tau_c_m, e.votes[m]);
+                    });
   e.weights = NormalisedWeights(ll, p.sigma_d_m);
   return e;
 }
 
 }  // namespace
 
-ParticleConsensus::ParticleConsensus(const ConsensusParams& params, std::uint64_t seed) : params_(params), rng_(seed) {}
+ParticleConsensus::ParticleConsensus(const ConsensusParams& params, std::uint64_t seed)
+    : params_(params), rng_(seed) {}
 
 int ParticleConsensus::ParticleCount(const PoseCovariance& Sigma_pose) const {
   if (!params_.adaptive_count || params_.ablation == "no-coupling") return params_.num_particles;
@@ -100,7 +105,8 @@ int ParticleConsensus::ParticleCount(const PoseCovariance& Sigma_pose) const {
 }
 
 double ParticleConsensus::DistanceToMap(const Eigen::Vector3d& p_world, const LocalMap& map, double max_m) {
-  if (const std::optional<VoxelPlane> plane = map.PlaneAt(p_world)) return std::abs(plane->SignedDistance(p_world));
+  if (const std::optional<VoxelPlane> plane = map.PlaneAt(p_world))
+    return std::abs(plane->SignedDistance(p_world));
   // A point on a surface can fall just across a voxel face: try the face neighbours, nearest face first,
   // as long as the face is nearer than max_m (farther, the point cannot be within max_m of a plane there).
   const double v = map.Params().voxel_size_m;
@@ -115,7 +121,8 @@ double ParticleConsensus::DistanceToMap(const Eigen::Vector3d& p_world, const Lo
     if (distance_m >= max_m) break;
     Eigen::Vector3d neighbour = p_world;
     neighbour[face / 2] += (face % 2 == 0 ? -1.0 : 1.0) * (distance_m + 0.5 * v);
-    if (const std::optional<VoxelPlane> plane = map.PlaneAt(neighbour)) return std::abs(plane->SignedDistance(p_world));
+    if (const std::optional<VoxelPlane> plane = map.PlaneAt(neighbour))
+      return std::abs(plane->SignedDistance(p_world));
   }
   return std::numeric_limits<double>::infinity();
 }
@@ -141,7 +148,8 @@ ConsensusResult ParticleConsensus::Evaluate(const std::vector<Eigen::Vector3d>& 
     PoseCovariance jitter = params_.eta * Sigma_pose;
     if (params_.ablation == "no-coupling") {
       jitter.setZero();
-      jitter.diagonal() << Eigen::Vector3d::Constant(params_.fixed_jitter_rot_rad * params_.fixed_jitter_rot_rad),
+      jitter.diagonal() << Eigen::Vector3d::Constant(params_.fixed_jitter_rot_rad *
+                                                     params_.fixed_jitter_rot_rad),
           Eigen::Vector3d::Constant(params_.fixed_jitter_pos_m * params_.fixed_jitter_pos_m);
     }
     std::vector<Particle> resampled;

@@ -11,6 +11,9 @@ ValidationErrors SurpriseParams::Validate() const {
   RequirePositive(e, sigma_r_voxels, "sigma_r_voxels");
   RequireInRange(e, epsilon, 1e-15, 1e-1, "epsilon");
   RequirePositive(e, neighbour_radius_m, "neighbour_radius_m");
+  Require(e, neighbourhood == "knn" || neighbourhood == "cells", "neighbourhood",
+          fmt::format("must be knn or cells (got '{}')", neighbourhood));
+  RequireInRange(e, cell_size_m, 0.01, 10.0, "cell_size_m");
   return e;
 }
 

@@ -51,10 +51,12 @@ state::Cov BoxminusJacobian(const state::Vec& dx) {
 IteratedEkf::IteratedEkf(const IekfParams& params, const GncParams& gnc_params, bool use_gnc)
     : params_(params), gnc_params_(gnc_params), use_gnc_(use_gnc) {}
 
-std::vector<PlaneResidual> IteratedEkf::Correspondences(const NavState& x, const std::vector<Eigen::Vector3d>& points_imu,
+std::vector<PlaneResidual> IteratedEkf::Correspondences(const NavState& x,
+                                                        const std::vector<Eigen::Vector3d>& points_imu,
                                                         const LocalMap& map) const {
   std::vector<Eigen::Vector3d> points_world(points_imu.size());
-  for (std::size_t i = 0; i < points_imu.size(); ++i) points_world[i] = x.R_world_imu * points_imu[i] + x.p_world_imu;
+  for (std::size_t i = 0; i < points_imu.size(); ++i)
+    points_world[i] = x.R_world_imu * points_imu[i] + x.p_world_imu;
   // The plane fits are the update's cost (k-NN per point): in parallel, identical whatever the threads.
   const std::vector<PlaneFit> planes = map.FitPlanes(points_world, params_.plane_threshold_m);
   std::vector<PlaneResidual> out;
@@ -78,12 +80,13 @@ std::vector<PlaneResidual> IteratedEkf::Correspondences(const NavState& x, const
 }
 
 IekfResult IteratedEkf::Update(const NavState& prior, const state::Cov& P_prior,
-                               const std::vector<Eigen::Vector3d>& points_imu, const std::vector<double>& weights,
-                               const LocalMap& map) const {
-  PGFF_CHECK(weights.empty() || weights.size() == points_imu.size(), "{} weights for {} points", weights.size(),
-             points_imu.size());
+                               const std::vector<Eigen::Vector3d>& points_imu,
+                               const std::vector<double>& weights, const LocalMap& map) const {
+  PGFF_CHECK(weights.empty() || weights.size() == points_imu.size(), "{} weights for {} points",
+             weights.size(), points_imu.size());
   const double information = 1.0 / (params_.point_noise_std_m * params_.point_noise_std_m);
-  const int max_iterations = use_gnc_ ? std::max(params_.max_iterations, gnc_params_.max_steps) : params_.max_iterations;
+  const int max_iterations =
+      use_gnc_ ? std::max(params_.max_iterations, gnc_params_.max_steps) : params_.max_iterations;
   GncReweighting gnc(gnc_params_);
   IekfResult result;
   NavState x = prior;

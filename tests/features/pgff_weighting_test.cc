@@ -1,11 +1,13 @@
+#include "pgff/features/pgff_weighting.h"
+
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
 #include "pgff/features/consensus.h"
-#include "pgff/features/pgff_weighting.h"
 #include "pgff/features/surprise.h"
 
 namespace pgff {
@@ -19,7 +21,8 @@ double Mean(const std::vector<double>& v, const std::vector<std::size_t>& idx) {
 
 // A 20 x 20 m floor sampled every 0.25 m and a short post (0.1 m steps from 0.3 to 0.9 m) at the origin:
 // a small linear feature inside a planar region (the paper's "corner in a planar wall region").
-std::vector<Eigen::Vector3d> FloorWithPole(std::vector<std::size_t>& pole, std::vector<std::size_t>& far_floor) {
+std::vector<Eigen::Vector3d> FloorWithPole(std::vector<std::size_t>& pole,
+                                           std::vector<std::size_t>& far_floor) {
   std::vector<Eigen::Vector3d> pts;
   for (double x = -10; x <= 10; x += 0.25) {
     for (double y = -10; y <= 10; y += 0.25) {
@@ -50,9 +53,56 @@ TEST(SurpriseTest, APoleInAPlanarRegionIsMoreSurprisingThanTheFloor) {
   for (std::size_t i : far_floor) EXPECT_LT(r.descriptors[i][2], 1e-6);
   for (std::size_t i : pole) EXPECT_GT(r.descriptors[i][0] + r.descriptors[i][2], 0.5);  // not planar
   for (std::size_t i : pole) {
-    EXPECT_NEAR(r.descriptors[i].sum(), 1.0, 1e-4);  // l1 / (l1 + eps) with l1 ~ 0.03 m^2
+    EXPECT_NEAR(r.descriptors[i].sum(), 1.0, 1e-4);            // l1 / (l1 + eps) with l1 ~ 0.03 m^2
     EXPECT_DOUBLE_EQ(r.weight[i], 1.0 + 2.0 * r.surprise[i]);  // eq 10, alpha_S = 2
   }
+}
+
+// neighbourhood = cells: the descriptor must be that of the covariance of exactly the points in the 27
+// cells around the point's own (brute force here), and the pole must still stand out of the floor.
+TEST(SurpriseTest, CellsNeighbourhoodIsTheCovarianceOfThe27CellsAndFindsThePole) {
+  SurpriseParams params;
+  params.neighbourhood = "cells";
+  params.cell_size_m = 0.5;
+  std::vector<Eigen::Vector3d> cloud;
+  std::uint64_t state = 12345;
+  const auto uniform = [&state] {  // a small LCG: the test needs no pgff RNG to be correct
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  for (int i = 0; i < 400; ++i)
+    cloud.emplace_back(100.0 + 3 * uniform(), -50.0 + 3 * uniform(), 2.0 + 0.4 * uniform());
+  const SurpriseResult r = ComputeSurprise(cloud, params);
+  const auto cell = [](const Eigen::Vector3d& q) {
+    return Eigen::Vector3i((q / 0.5).array().floor().cast<int>());
+  };
+  for (std::size_t i = 0; i < cloud.size(); i += 37) {
+    std::vector<Eigen::Vector3d> nb;
+    for (const Eigen::Vector3d& q : cloud) {
+      if ((cell(q) - cell(cloud[i])).cwiseAbs().maxCoeff() <= 1) nb.push_back(q);
+    }
+    ASSERT_GE(nb.size(), 3u);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& q : nb) mean += q;
+    mean /= static_cast<double>(nb.size());
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    for (const auto& q : nb) C += (q - mean) * (q - mean).transpose();
+    C /= static_cast<double>(nb.size());
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
+    const Eigen::Vector3d l = eig.eigenvalues();
+    const Descriptor expected = DescriptorFromEigenvalues(l[2], l[1], l[0], params.epsilon);
+    EXPECT_NEAR((r.descriptors[i] - expected).norm(), 0.0, 1e-9) << "point " << i;
+  }
+  std::vector<std::size_t> pole, far_floor;
+  const auto pts = FloorWithPole(pole, far_floor);
+  const SurpriseResult rp = ComputeSurprise(pts, params);
+  const double pole_s = Mean(rp.surprise, pole), floor_s = Mean(rp.surprise, far_floor);
+  std::cout << "cells: S pole " << pole_s << ", floor " << floor_s << "\n";
+  // Less contrast than k-NN (measured 0.157 vs 0.051 here, k-NN 0.82 vs 0.015): the pole's lower cells also
+  // hold 2 x 2 floor points and their 27-cell neighbourhood is mostly floor; the floor's S comes from its
+  // border, where the cells are cut. The cost of the speed, documented with the option.
+  EXPECT_GT(pole_s, 0.1);
+  EXPECT_GT(pole_s, 2.5 * floor_s);
 }
 
 TEST(SurpriseTest, KlIsZeroAtTheRegionalMeanAndPositiveAway) {
@@ -73,7 +123,8 @@ struct ConsensusScene {
 
 void AddPillar(std::vector<Eigen::Vector3d>& pts, double cx, double cy, double step) {
   for (double z = 0.2; z < 2.5; z += step) {
-    for (int a = 0; a < 24; ++a) pts.emplace_back(cx + 0.15 * std::cos(a * M_PI / 12), cy + 0.15 * std::sin(a * M_PI / 12), z);
+    for (int a = 0; a < 24; ++a)
+      pts.emplace_back(cx + 0.15 * std::cos(a * M_PI / 12), cy + 0.15 * std::sin(a * M_PI / 12), z);
   }
 }
 
@@ -115,9 +166,10 @@ TEST(ConsensusTest, UniquePlanesAgreeAliasedPillarsAndMovingObjectsDoNot) {
   ParticleConsensus consensus(ConsensusParams{}, 9);
   const std::vector<bool> all(s.points.size(), true);
   const ConsensusResult r = consensus.Evaluate(s.points, all, NavState{}, AlongRowUncertainty(), s.map);
-  const double wall = Mean(r.consensus, s.wall), pillars = Mean(r.consensus, s.pillars), ghost = Mean(r.consensus, s.ghost);
-  std::cout << "C: wall " << wall << ", pillars " << pillars << ", moving object " << ghost << ", N_eff " << r.n_eff
-            << " -> " << r.n_eff_after << "\n";
+  const double wall = Mean(r.consensus, s.wall), pillars = Mean(r.consensus, s.pillars),
+               ghost = Mean(r.consensus, s.ghost);
+  std::cout << "C: wall " << wall << ", pillars " << pillars << ", moving object " << ghost << ", N_eff "
+            << r.n_eff << " -> " << r.n_eff_after << "\n";
   EXPECT_GT(wall, 0.95);
   EXPECT_LT(pillars, wall - 0.3);
   EXPECT_LT(ghost, 0.05);

@@ -11,13 +11,20 @@ namespace pgff {
 
 /// Geometric surprise prior, section 3.2 (eqs 3-10).
 struct SurpriseParams {
-  int k = 20;                        ///< Table 1: neighbourhood size for the covariance (eq 3)
-  double voxel_size_m = 0.5;         ///< Table 1: delta_v, voxel resolution of the statistics (eq 8)
-  int region_radius_voxels = 3;      ///< Table 1: r_v, regional radius (eq 9)
-  double alpha_s = 2.0;              ///< Table 1: alpha_S, surprise influence (eq 10)
-  double sigma_r_voxels = 1.5;       ///< eq 9 smoothing (open in the paper; provisional: r_v / 2)
-  double epsilon = 1e-6;             ///< stability constant of eqs 4-7
-  double neighbour_radius_m = 2.0;   ///< k-NN search radius (fewer than 3 neighbours: S = 0)
+  int k = 20;                       ///< Table 1: neighbourhood size for the covariance (eq 3)
+  double voxel_size_m = 0.5;        ///< Table 1: delta_v, voxel resolution of the statistics (eq 8)
+  int region_radius_voxels = 3;     ///< Table 1: r_v, regional radius (eq 9)
+  double alpha_s = 2.0;             ///< Table 1: alpha_S, surprise influence (eq 10)
+  double sigma_r_voxels = 1.5;      ///< eq 9 smoothing (open in the paper; provisional: r_v / 2)
+  double epsilon = 1e-6;            ///< stability constant of eqs 4-7
+  double neighbour_radius_m = 2.0;  ///< k-NN search radius (fewer than 3 neighbours: S = 0)
+  /// knn | cells. knn is eq 3: the k nearest scan points (3.8 us per point on HDL-64E scans, the bulk of
+  /// the weighting's cost). cells (a pgff speed option, not the paper) takes the covariance of the scan
+  /// points in the 3 x 3 x 3 cells of cell_size_m around the point's cell from per-cell moments: O(27)
+  /// per occupied cell instead of a k-NN search per point, with a neighbourhood of comparable size
+  /// (a 1.5 m cube at 0.5 m holds ~10-30 points of a 0.5 m-downsampled scan, k = 20 reaches ~1.2 m).
+  std::string neighbourhood = "knn";
+  double cell_size_m = 0.5;  ///< cells mode: the cell edge (m)
 
   ValidationErrors Validate() const;
 
@@ -30,30 +37,32 @@ struct SurpriseParams {
     v("sigma_r_voxels", sigma_r_voxels, "voxels", "sigma_r: Gaussian smoothing of eq 9");
     v("epsilon", epsilon, "", "stability constant of eqs 4-7");
     v("neighbour_radius_m", neighbour_radius_m, "m", "k-NN search radius of the covariance");
+    v("neighbourhood", neighbourhood, "", "knn (eq 3) | cells (3x3x3 cells around the point: faster)");
+    v("cell_size_m", cell_size_m, "m", "cells neighbourhood: cell edge");
   }
 };
 
 /// Particle consensus, section 3.3 (eqs 11-17) and 3.6.2 (lazy evaluation, adaptive M).
 struct ConsensusParams {
-  int num_particles = 50;            ///< Table 1: M (base particle count)
-  double tau_c_m = 0.3;              ///< Table 1: tau_c, correspondence threshold (eq 12)
-  double beta = 2.0;                 ///< Table 1: consensus sharpness, w_C = C^beta (eq 15)
-  double gamma = 0.5;                ///< Table 1: resample when N_eff < gamma M (eq 16)
-  double sigma_d_m = 0.1;            ///< eq 14 likelihood scale (open; provisional)
-  double s_min = 0.05;               ///< lazy evaluation threshold on S_i (open; provisional)
-  double eta = 0.1;                  ///< jitter scale of eq 17 (open; provisional)
-  int m_min = 50;                    ///< adaptive M = m_min + floor(kappa tr(Sigma)) (open; provisional)
-  int m_max = 100;                   ///< upper bound of adaptive M (open; provisional)
-  double kappa = 1000.0;             ///< particles per unit trace of the pose covariance (open; provisional)
-  bool adaptive_count = true;        ///< false fixes M = num_particles (ablation w/o coupling)
-  double lazy_fraction = 0.3;        ///< share of points (highest S) evaluated by the particles (sec 3.6.2)
+  int num_particles = 50;      ///< Table 1: M (base particle count)
+  double tau_c_m = 0.3;        ///< Table 1: tau_c, correspondence threshold (eq 12)
+  double beta = 2.0;           ///< Table 1: consensus sharpness, w_C = C^beta (eq 15)
+  double gamma = 0.5;          ///< Table 1: resample when N_eff < gamma M (eq 16)
+  double sigma_d_m = 0.1;      ///< eq 14 likelihood scale (open; provisional)
+  double s_min = 0.05;         ///< lazy evaluation threshold on S_i (open; provisional)
+  double eta = 0.1;            ///< jitter scale of eq 17 (open; provisional)
+  int m_min = 50;              ///< adaptive M = m_min + floor(kappa tr(Sigma)) (open; provisional)
+  int m_max = 100;             ///< upper bound of adaptive M (open; provisional)
+  double kappa = 1000.0;       ///< particles per unit trace of the pose covariance (open; provisional)
+  bool adaptive_count = true;  ///< false fixes M = num_particles (ablation w/o coupling)
+  double lazy_fraction = 0.3;  ///< share of points (highest S) evaluated by the particles (sec 3.6.2)
   std::string skipped_consensus = "mean";  ///< mean | one: C of points lazy evaluation skips
   /// When the particles agree on (almost) nothing - the prior is far broader than tau_c, as on the first
   /// motion of LiDAR-only mode - eq 19 would give every point w ~ 0 and the update no information. Below
   /// this mean consensus (over the evaluated points) the frame uses C = 1 (surprise-only weights) and its
   /// frames.csv note says "consensus fallback". Not in the paper, whose IMU prior is always narrow.
   double min_frame_consensus = 0.05;
-  std::string ablation = "none";     ///< none | no-surprise | no-particles | no-coupling (Table 7)
+  std::string ablation = "none";        ///< none | no-surprise | no-particles | no-coupling (Table 7)
   double fixed_jitter_rot_rad = 0.005;  ///< no-coupling ablation: jitter std that ignores Sigma
   double fixed_jitter_pos_m = 0.02;
 
@@ -77,7 +86,8 @@ struct ConsensusParams {
     v("min_frame_consensus", min_frame_consensus, "",
       "below this mean consensus a frame falls back to C = 1 (surprise-only weights)");
     v("ablation", ablation, "", "none|no-surprise|no-particles|no-coupling (paper Table 7)");
-    v("fixed_jitter_rot_rad", fixed_jitter_rot_rad, "rad", "jitter std of the no-coupling ablation (rotation)");
+    v("fixed_jitter_rot_rad", fixed_jitter_rot_rad, "rad",
+      "jitter std of the no-coupling ablation (rotation)");
     v("fixed_jitter_pos_m", fixed_jitter_pos_m, "m", "jitter std of the no-coupling ablation (position)");
   }
 };
