@@ -79,3 +79,9 @@ pgff_add_module(NAME sim_worlds
           sim/worlds_open.cc sim/worlds_mixed.cc sim/worlds_campus.cc sim/worlds_dynamic.cc
           sim/worlds_path.cc sim/worlds_path_index.cc sim/worlds_path_street.cc sim/worlds_path_walls.cc
   DEPS pgff::common)
+# --- experiments: suites, statistics and tables of `pgff bench` (issue 9) ---
+pgff_add_module(NAME experiments
+  SOURCES experiments/suite.cc experiments/wilcoxon.cc experiments/table.cc experiments/run_record.cc
+          experiments/bench_data.cc experiments/tables_odometry.cc experiments/tables_loops.cc
+          experiments/tables_runtime.cc
+  DEPS pgff::common nlohmann_json::nlohmann_json fmt::fmt)

@@ -81,3 +81,14 @@ pgff_add_test(NAME test_loop
   SOURCES loop/synthetic_scene.cc loop/scan_context_test.cc loop/hypothesis_manager_test.cc
           loop/verification_test.cc loop/evidence_test.cc loop/loop_closer_test.cc
   DEPS pgff::loop)
+
+# --- experiments (issue 9): Wilcoxon, suites, tables of `pgff bench`; the e2e test runs the binary ---
+pgff_add_test(NAME test_experiments
+  SOURCES experiments/wilcoxon_test.cc experiments/tables_test.cc experiments/synthetic_bench.cc
+  DEPS pgff::experiments fmt::fmt)
+if(TARGET pgff)
+  pgff_add_test(NAME test_experiments_e2e SOURCES experiments/bench_e2e_test.cc DEPS nlohmann_json::nlohmann_json
+    LABELS e2e)
+  target_compile_definitions(test_experiments_e2e PRIVATE PGFF_BINARY="$<TARGET_FILE:pgff>")
+  add_dependencies(test_experiments_e2e pgff)
+endif()

@@ -6,3 +6,8 @@ target_link_libraries(pgff PRIVATE pgff::app pgff::eval pgff::loaders pgff::sim 
                                    nlohmann_json::nlohmann_json pgff::render)
 pgff_set_warnings(pgff)
 set_target_properties(pgff PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# `pgff bench` (issue 9): the experiment suite; the tables come from the experiments module.
+target_sources(pgff PRIVATE cmd_bench.cc bench_runner.cc bench_sequences.cc)
+target_link_libraries(pgff PRIVATE pgff::experiments)
+target_compile_definitions(pgff PRIVATE PGFF_SHARED_DATA_DIR_DEFAULT="${PGFF_SHARED_DATA_DIR}")

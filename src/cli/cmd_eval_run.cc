@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "eval_run.h"
 #include "pgff/common/error.h"
 #include "pgff/eval/association.h"
 #include "pgff/eval/loop_metrics.h"
@@ -26,14 +27,6 @@ namespace pgff::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct EvalRunArgs {
-  std::string dir;
-  std::string gt;
-  std::string loops_gt;
-  double loop_radius_m = 5.0;
-  double loop_min_gap_s = 30.0;
-};
 
 // Rows of a CSV with a header, as strings (no quoted fields: the files read here have none).
 std::vector<std::vector<std::string>> ReadCsvRows(const fs::path& path) {
@@ -196,6 +189,27 @@ nlohmann::json LoopJson(const eval::LoopMetrics& m) {
 }
 
 void RunEvalRun(const EvalRunArgs& a, Context& ctx) {
+  const nlohmann::json out = EvaluateRunFolder(a);
+  const auto ate = [](const nlohmann::json& m) {
+    return m.contains("ate_se3_m") ? m["ate_se3_m"]["rmse"].get<double>() : std::nan("");
+  };
+  fmt::print("ATE (SE(3) rmse): odometry {:.4f} m, after loop closure {:.4f} m\n", ate(out["odometry"]),
+             ate(out["final"]));
+  const nlohmann::json& loops = out["loops"];
+  fmt::print(
+      "loops: {} committed, TP {} FP {}, revisit events {} (found {}, FN {}), precision {:.3f} recall {:.3f} "
+      "F1 {:.3f}\n",
+      loops["committed"].get<int>(), loops["true_positives"].get<int>(), loops["false_positives"].get<int>(),
+      loops["revisit_events"].get<int>(), loops["events_found"].get<int>(),
+      loops["false_negatives"].get<int>(), loops["precision"].get<double>(), loops["recall"].get<double>(),
+      loops["f1"].get<double>());
+  fmt::print("written: {}\n", (fs::path(a.dir) / "eval.json").string());
+  ctx.exit_code = 0;
+}
+
+}  // namespace
+
+nlohmann::json EvaluateRunFolder(const EvalRunArgs& a) {
   const fs::path dir(a.dir);
   const std::vector<TimeNs> stamps = FrameStamps(dir);
   const GroundTruth gt = ResolveGroundTruth(a, stamps);
@@ -211,21 +225,8 @@ void RunEvalRun(const EvalRunArgs& a, Context& ctx) {
   out["loops"]["truth_source"] =
       gt.loops_gt.empty() ? "computed from ground-truth poses" : gt.loops_gt.string();
   std::ofstream(dir / "eval.json") << out.dump(2) << "\n";
-  const auto ate = [](const nlohmann::json& m) {
-    return m.contains("ate_se3_m") ? m["ate_se3_m"]["rmse"].get<double>() : std::nan("");
-  };
-  fmt::print("ATE (SE(3) rmse): odometry {:.4f} m, after loop closure {:.4f} m\n", ate(out["odometry"]),
-             ate(out["final"]));
-  fmt::print(
-      "loops: {} committed, TP {} FP {}, revisit events {} (found {}, FN {}), precision {:.3f} recall {:.3f} "
-      "F1 {:.3f}\n",
-      loops.committed, loops.true_positives, loops.false_positives, loops.events, loops.events_found,
-      loops.events - loops.events_found, loops.precision, loops.recall, loops.f1);
-  fmt::print("written: {}\n", (dir / "eval.json").string());
-  ctx.exit_code = 0;
+  return out;
 }
-
-}  // namespace
 
 void AddEvalRunCommand(CLI::App& eval_app, Context& ctx) {
   auto a = std::make_shared<EvalRunArgs>();

@@ -1,0 +1,116 @@
+#include "bench_sequences.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "pgff/app/progress.h"
+#include "pgff/common/error.h"
+#include "pgff/common/version.h"
+#include "pgff/loaders/sim_writer.h"
+#include "pgff/sim/sequence.h"
+
+namespace pgff::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path ParamsFile(const fs::path& dir) {
+  return dir.parent_path() / (dir.filename().string() + ".params.json");
+}
+
+bool IsMotionKind(const std::string& trajectory) {
+  return trajectory == "walking" || trajectory == "vehicle";
+}
+
+// The poses file the simulator follows: the suite's file, or its lines from trajectory_first_pose on
+// (written next to the sequence).
+fs::path PosesFile(const experiments::SequenceSpec& s, const fs::path& dir) {
+  if (s.trajectory_first_pose <= 0) return s.trajectory;
+  const fs::path trimmed = dir.parent_path() / (dir.filename().string() + ".poses.txt");
+  std::ifstream in(s.trajectory);
+  std::ofstream out(trimmed);
+  std::string line;
+  for (int k = 0; std::getline(in, line); ++k) {
+    if (k >= s.trajectory_first_pose) out << line << '\n';
+  }
+  if (!out) throw RuntimeError(fmt::format("{}: cannot write", trimmed.string()));
+  return trimmed;
+}
+
+sim::SimulationParams SimulationParamsOf(const experiments::SequenceSpec& s, const fs::path& dir,
+                                         int threads) {
+  sim::SimulationParams p;
+  p.world = s.world;
+  p.sensor = s.sensor;
+  p.imu_preset = s.imu;
+  p.duration_s = s.duration_s;
+  p.seed = s.seed;
+  p.world_params.vehicle_mode = s.vehicle_scale;
+  if (IsMotionKind(s.trajectory)) {
+    p.motion = s.trajectory;
+  } else {
+    p.trajectory_file =
+        PosesFile(s, dir).string();  // `pgff simulate --trajectory FILE`: the scale follows it
+  }
+  p.lidar.threads = threads;
+  return p;
+}
+
+}  // namespace
+
+nlohmann::json SequenceParams(const experiments::SequenceSpec& spec) {
+  nlohmann::json j = experiments::ToJson(spec);
+  j.erase("name");
+  j.erase("type");
+  j.erase("purpose");
+  j["generator"] = fmt::format("pgff {}", VersionString());
+  if (!IsMotionKind(spec.trajectory)) {
+    std::error_code ec;
+    const auto bytes = fs::file_size(spec.trajectory, ec);
+    j["trajectory_file_bytes"] = ec ? -1 : static_cast<long long>(bytes);
+  }
+  return j;
+}
+
+bool SequenceReady(const fs::path& dir, const nlohmann::json& params) {
+  std::ifstream in(ParamsFile(dir));
+  if (!in || !fs::is_regular_file(dir / "manifest.json")) return false;
+  const nlohmann::json stored = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  return stored == params;
+}
+
+void GenerateSequence(const experiments::SequenceSpec& spec, const fs::path& dir,
+                      const nlohmann::json& params, int threads, bool quiet) {
+  fs::remove(ParamsFile(dir));
+  fs::remove_all(dir);
+  if (!IsMotionKind(spec.trajectory) && !fs::is_regular_file(spec.trajectory))
+    throw InputError(fmt::format("{}: trajectory file not found", spec.trajectory));
+  sim::SequenceSimulator simulator(SimulationParamsOf(spec, dir, threads));
+  ProgressOptions progress_options;
+  progress_options.enabled = !quiet;
+  ProgressReporter progress("bench: simulate " + spec.name, simulator.NumFrames(), progress_options);
+  loaders::SimWriteOptions write_options;
+  write_options.generator = fmt::format("pgff {} bench", VersionString());
+  loaders::WriteSimulation(simulator, dir, write_options,
+                           [&progress](std::size_t done) { progress.Update(done); });
+  progress.Finish();
+  std::ofstream out(ParamsFile(dir));
+  out << params.dump(2) << "\n";
+  if (!out) throw RuntimeError(fmt::format("{}: cannot write", ParamsFile(dir).string()));
+}
+
+std::size_t SequenceFrames(const fs::path& dir, const experiments::SequenceSpec& spec) {
+  std::ifstream in(dir / "manifest.json");
+  if (in) {
+    const nlohmann::json m = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (m.is_object() && m.contains("num_frames")) return m["num_frames"].get<std::size_t>();
+  }
+  constexpr std::size_t kWholeCampusRouteFrames = 3619;  // --world campus --trajectory vehicle, seed 1
+  return spec.duration_s > 0 ? static_cast<std::size_t>(std::lround(spec.duration_s * 10.0))
+                             : kWholeCampusRouteFrames;
+}
+
+}  // namespace pgff::cli
