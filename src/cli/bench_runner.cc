@@ -91,7 +91,8 @@ fs::path MethodConfig(const fs::path& out, const MethodSpec& m) {
 // What a run folder must have been made with to be reused.
 nlohmann::json RunIdentity(const RunSpec& run, const MethodSpec& m, const nlohmann::json& sequence_params) {
   nlohmann::json method = experiments::ToJson(m);
-  method.erase("label");
+  method.erase("label");          // a row label
+  method.erase("deterministic");  // how many runs are made, not how one is made
   return {{"run", experiments::ToJson(run)}, {"method", method}, {"sequence", sequence_params}};
 }
 

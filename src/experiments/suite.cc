@@ -70,7 +70,10 @@ MethodSpec Loops(const std::string& loop, const std::string& odometry_method) {
   m.purpose = "loops";
   m.method = odometry_method;
   m.loop = loop;
-  m.deterministic = odometry_method == "uniform" || odometry_method == "gnc";
+  // Never deterministic, whatever the odometry: the corrected trajectory of two identical runs differs in
+  // the 12th digit (measured on the quick campus, same seed, 1 thread; the pose graph), so these are run
+  // N times.
+  m.deterministic = false;
   return m;
 }
 

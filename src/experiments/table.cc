@@ -17,12 +17,21 @@ std::string CsvField(const std::string& text) {
   return out + "\"";
 }
 
-// Numbers in CSV: shortest text that reads back to the same double (deterministic).
+// Numbers in the files: 6 significant digits. Repeats of a run can differ in the 12th digit (the pose
+// graph's result is not bit-reproducible), which must not make two suites' tables differ.
 std::string CsvValue(const nlohmann::json& v) {
   if (v.is_null()) return "";
   if (v.is_string()) return CsvField(v.get<std::string>());
-  if (v.is_number_float()) return fmt::format("{}", v.get<double>());
+  if (v.is_number_float()) return fmt::format("{:.6g}", v.get<double>());
   return CsvField(v.dump());
+}
+
+nlohmann::json Rounded(const nlohmann::json& v) {
+  if (v.is_number_float()) return std::stod(fmt::format("{:.6g}", v.get<double>()));
+  if (!v.is_object()) return v;
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [key, value] : v.items()) out[key] = Rounded(value);
+  return out;
 }
 
 std::string Fixed(double v, int precision) {
@@ -117,8 +126,12 @@ std::string Table::ToCsv() const {
 }
 
 nlohmann::json Table::ToJson() const {
-  nlohmann::json j = {
-      {"id", id}, {"title", title}, {"columns", nlohmann::json::array()}, {"rows", rows}, {"notes", notes}};
+  nlohmann::json j = {{"id", id},
+                      {"title", title},
+                      {"columns", nlohmann::json::array()},
+                      {"rows", nlohmann::json::array()},
+                      {"notes", notes}};
+  for (const nlohmann::json& row : rows) j["rows"].push_back(Rounded(row));
   for (const Column& c : columns) {
     j["columns"].push_back({{"key", c.key}, {"header", c.header}, {"timing", c.timing}});
   }

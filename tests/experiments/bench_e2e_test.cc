@@ -70,16 +70,15 @@ TEST(BenchE2e, MinimalSuiteRunsResumesAndRecordsFailures) {
   }
   EXPECT_EQ(Read(runs / "uniform/run0/trajectory_tum.txt"), Read(runs / "uniform/run1/trajectory_tum.txt"));
 
-  // The tables agree with the run folders.
+  // The tables agree with the run folders (the files hold 6 significant digits).
   const nlohmann::json t3 = ReadJson(out / "tables" / "table3_odometry.json");
   const double pgff_mean = (RunAte(runs / "pgff/run0") + RunAte(runs / "pgff/run1")) / 2;
-  EXPECT_NEAR(RowOf(t3, "method", "pgff")["ate_m"]["mean"].get<double>(), pgff_mean, 1e-12);
-  EXPECT_NEAR(RowOf(t3, "method", "uniform")["ate_m"]["mean"].get<double>(), RunAte(runs / "uniform/run0"),
-              1e-12);
+  const double uniform_ate = RunAte(runs / "uniform/run0");
+  EXPECT_NEAR(RowOf(t3, "method", "pgff")["ate_m"]["mean"].get<double>(), pgff_mean, 5e-6 * pgff_mean);
+  EXPECT_NEAR(RowOf(t3, "method", "uniform")["ate_m"]["mean"].get<double>(), uniform_ate, 5e-6 * uniform_ate);
   EXPECT_EQ(RowOf(t3, "method", "uniform")["n_pairs"].get<int>(), 2);
   const nlohmann::json t5 = ReadJson(out / "tables" / "table5_per_sequence.json");
-  EXPECT_NEAR(RowOf(t5, "sequence", "corridor-s1-15s")["uniform"].get<double>(),
-              RunAte(runs / "uniform/run0"), 1e-12);
+  EXPECT_NEAR(RowOf(t5, "sequence", "corridor-s1-15s")["uniform"].get<double>(), uniform_ate, 5e-6 * uniform_ate);
   const std::string md = Read(out / "tables.md");
   for (const char* text : {"Table 3.", "Table 5.", "Table 8.", "Table 9.", "byte-identical",
                            "runs/corridor-s1-15s/pgff/run0/report/report.html"}) {

@@ -1,7 +1,7 @@
 // A results table of `pgff bench` with its three renderings: markdown (tables.md), CSV and JSON. Cells are
 // JSON values: a number, a string (text, or "failed: reason"), {"mean", "std", "n"} for mean ± std, or
 // null (not applicable, shown as "–"). Rendering is a pure function of the cells, so equal tables give
-// byte-identical files.
+// byte-identical files; the CSV and JSON files hold numbers to 6 significant digits.
 #pragma once
 
 #include <nlohmann/json.hpp>
