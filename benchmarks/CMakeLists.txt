@@ -46,4 +46,5 @@ pgff_set_warnings(bench_loop)
 # --- odometry (issues 4 and 5): per-frame time and module breakdown of each method on simulated scans ---
 add_executable(bench_odometry bench_odometry.cc)
 target_link_libraries(bench_odometry PRIVATE pgff::app pgff::odometry pgff::sim TBB::tbb benchmark::benchmark)
+target_compile_definitions(bench_odometry PRIVATE PGFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 pgff_set_warnings(bench_odometry)

@@ -78,6 +78,10 @@ void BM_OdometryFrame(benchmark::State& state, const std::string& sensor, const 
   PgffConfig config;
   ApplyPreset(sensor, config);
   config.run.method = method;
+  if (method == "pgff-lightweight") {  // the shipped preset file, as `--config` would apply it
+    ApplyConfigFile(PGFF_SOURCE_DIR "/examples/config/lightweight.yaml", config);
+    config.run.method = "pgff";
+  }
   const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
   std::map<std::string, std::vector<double>> module_ms;
   std::vector<double> raw_points, iterations;
@@ -232,7 +236,7 @@ BENCHMARK(BM_ConsensusOneFrame)
 
 void Register() {
   for (const std::string sensor : {"hdl64", "hdl32"}) {
-    for (const std::string method : {"uniform", "pgff", "gnc", "pgff-gnc"}) {
+    for (const std::string method : {"uniform", "pgff", "pgff-lightweight", "gnc", "pgff-gnc"}) {
       benchmark::RegisterBenchmark(("BM_OdometryFrame/" + sensor + "/" + method).c_str(), BM_OdometryFrame,
                                    sensor, method)
           ->ArgName("threads")
