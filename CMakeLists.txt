@@ -30,6 +30,7 @@ find_package(Threads REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(Open3D REQUIRED)
+find_package(OpenMP REQUIRED)  # only to pin Open3D's registration to one thread (loop/verification.cc)
 find_package(Ceres REQUIRED)  # pose graph (graph module)
 
 add_subdirectory(src)

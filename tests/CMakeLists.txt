@@ -80,7 +80,7 @@ pgff_add_test(NAME test_render_e2e SOURCES render/browser_test.cc render/synthet
 pgff_add_test(NAME test_loop
   SOURCES loop/synthetic_scene.cc loop/scan_context_test.cc loop/hypothesis_manager_test.cc
           loop/verification_test.cc loop/evidence_test.cc loop/loop_closer_test.cc
-  DEPS pgff::loop)
+  DEPS pgff::loop OpenMP::OpenMP_CXX)
 
 # --- experiments (issue 9): Wilcoxon, suites, tables of `pgff bench`; the e2e test runs the binary ---
 pgff_add_test(NAME test_experiments

@@ -1,6 +1,7 @@
 #include "pgff/loop/verification.h"
 
 #include <fmt/format.h>
+#include <omp.h>
 #include <open3d/geometry/KDTreeSearchParam.h>
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/pipelines/registration/GeneralizedICP.h>
@@ -16,6 +17,22 @@ namespace reg = open3d::pipelines::registration;
 using open3d::geometry::PointCloud;
 
 namespace {
+
+// Open3D's registration collects correspondences from its OpenMP threads in whatever order the threads
+// finish (a critical section), and sums over them in that order: two identical runs gave loop poses that
+// differ in the 12th digit, which the pose graph carries into the corrected trajectory. Verification
+// therefore runs Open3D on one OpenMP thread (determinism, DESIGN.md 1.4); the thread count is restored
+// afterwards. Measured cost: see bench_loop BM_VerifyCandidate.
+class SingleOpenMpThread {
+ public:
+  SingleOpenMpThread() : previous_(omp_get_max_threads()) { omp_set_num_threads(1); }
+  ~SingleOpenMpThread() { omp_set_num_threads(previous_); }
+  SingleOpenMpThread(const SingleOpenMpThread&) = delete;
+  SingleOpenMpThread& operator=(const SingleOpenMpThread&) = delete;
+
+ private:
+  int previous_;
+};
 
 std::shared_ptr<PointCloud> ToCloud(const std::vector<Eigen::Vector3f>& points, double voxel_m) {
   PointCloud cloud;
@@ -72,6 +89,7 @@ VerificationResult VerifyCandidate(const std::vector<Eigen::Vector3f>& query_poi
                                    const std::vector<Eigen::Vector3f>& submap_points_match,
                                    const Eigen::Isometry3d& T_match_query_guess,
                                    const LoopVerificationParams& params) {
+  const SingleOpenMpThread one_thread;
   VerificationResult out;
   out.T_match_query = T_match_query_guess;
   const auto source = ToCloud(query_points_query, params.voxel_size_m);

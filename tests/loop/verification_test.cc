@@ -1,6 +1,7 @@
 #include "pgff/loop/verification.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <Eigen/Eigenvalues>
 #include <chrono>
@@ -63,6 +64,31 @@ TEST_P(VerificationTest, RecoversAKnownTransformFromAYawGuess) {
   // The information is symmetric positive definite and large (many correspondences).
   EXPECT_NEAR((r.information - r.information.transpose()).norm(), 0.0, 1e-6 * r.information.norm());
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<lie::Matrix6d>(r.information).eigenvalues().minCoeff(), 10.0);
+}
+
+// Determinism (DESIGN.md 1.4): Open3D gathers correspondences from its OpenMP threads in finishing order;
+// verification pins it to one thread, so repeats are bitwise identical even with several threads allowed.
+TEST_P(VerificationTest, RepeatsAreBitwiseIdenticalWithSeveralOpenMpThreads) {
+  const Scene scene = BoxScene(5);
+  const Eigen::Isometry3d T_world_match = PlanarPose(2.5, -1.0, 25.0 * kDeg);
+  const Eigen::Isometry3d T_match_query_true = T_world_match.inverse();
+  Rng rng(6);
+  const auto query = scene.ScanFrom(Eigen::Isometry3d::Identity(), 40.0, rng, 0.7, 0.02);
+  const auto submap = scene.ScanFrom(T_world_match, 40.0, rng, 0.7, 0.02);
+  LoopVerificationParams params;
+  params.method = GetParam();
+  omp_set_num_threads(4);  // more threads than cores: the finishing order varies most
+  const VerificationResult first =
+      VerifyCandidate(query, submap, YawOnlyGuess(T_match_query_true, 4.0 * kDeg), params);
+  ASSERT_TRUE(first.passed) << first.reason;
+  for (int repeat = 0; repeat < 4; ++repeat) {
+    const VerificationResult again =
+        VerifyCandidate(query, submap, YawOnlyGuess(T_match_query_true, 4.0 * kDeg), params);
+    EXPECT_EQ(again.T_match_query.matrix(), first.T_match_query.matrix()) << "repeat " << repeat;
+    EXPECT_EQ(again.information, first.information) << "repeat " << repeat;
+    EXPECT_EQ(again.fitness, first.fitness);
+  }
+  EXPECT_EQ(omp_get_max_threads(), 4);  // the caller's setting is restored
 }
 
 TEST_P(VerificationTest, RejectsAWrongPlacePair) {
