@@ -30,6 +30,7 @@ bool IsMotionKind(const std::string& trajectory) {
 fs::path PosesFile(const experiments::SequenceSpec& s, const fs::path& dir) {
   if (s.trajectory_first_pose <= 0) return s.trajectory;
   const fs::path trimmed = dir.parent_path() / (dir.filename().string() + ".poses.txt");
+  fs::create_directories(dir.parent_path());
   std::ifstream in(s.trajectory);
   std::ofstream out(trimmed);
   std::string line;

@@ -70,10 +70,9 @@ MethodSpec Loops(const std::string& loop, const std::string& odometry_method) {
   m.purpose = "loops";
   m.method = odometry_method;
   m.loop = loop;
-  // Never deterministic, whatever the odometry: the corrected trajectory of two identical runs differs in
-  // the 12th digit (measured on the quick campus, same seed, 1 thread; the pose graph), so these are run
-  // N times.
-  m.deterministic = false;
+  // Loop closure draws no random numbers either (since 4a99637 its registration is also bit-reproducible:
+  // uniform odometry with deferred loops gave identical trajectories for seeds 1 and 2).
+  m.deterministic = odometry_method == "uniform" || odometry_method == "gnc";
   return m;
 }
 

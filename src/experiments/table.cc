@@ -17,8 +17,8 @@ std::string CsvField(const std::string& text) {
   return out + "\"";
 }
 
-// Numbers in the files: 6 significant digits. Repeats of a run can differ in the 12th digit (the pose
-// graph's result is not bit-reproducible), which must not make two suites' tables differ.
+// Numbers in the files: 6 significant digits (full precision stays in the run folders), so that noise in
+// the last bits of a result could not make two suites' tables differ.
 std::string CsvValue(const nlohmann::json& v) {
   if (v.is_null()) return "";
   if (v.is_string()) return CsvField(v.get<std::string>());

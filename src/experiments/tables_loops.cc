@@ -119,8 +119,8 @@ Table BuildTable6(const BenchData& data) {
                num("f1", "F1", 3, CellKind::kNumber),
                num("active_hypotheses", "Active hyp.", 2, CellKind::kNumber),
                num("time_to_commit_s", "Time to commit (s)", 1, CellKind::kNumber),
-               num("ate_odometry_m", "ATE odometry (m)", 3, CellKind::kNumber),
-               num("ate_final_m", "ATE after loops (m)", 3, CellKind::kNumber),
+               num("ate_odometry_m", "ATE odometry (m)", 4, CellKind::kNumber),
+               num("ate_final_m", "ATE after loops (m)", 4, CellKind::kNumber),
                num("runs", "Runs", 0, CellKind::kInt),
                num("loop_ms_per_frame", "Loop ms/frame", 2, CellKind::kNumber, true)};
   const auto campus = SequencesOfTypes(data.suite, {"campus"});

@@ -54,7 +54,7 @@ Table BuildTable3(const BenchData& data) {
   t.columns = {Text("dataset", "Dataset"),
                Text("method", "Method"),
                Text("label", "Variant"),
-               Number("ate_m", "ATE (m)", 3, CellKind::kMeanStd),
+               Number("ate_m", "ATE (m)", 4, CellKind::kMeanStd),
                Number("rpe_t_percent", "RPE t (%)", 2, CellKind::kMeanStd),
                Number("rpe_r_deg_per_100m", "RPE r (°/100 m)", 2, CellKind::kMeanStd),
                Text("runs", "Cells"),
@@ -104,7 +104,7 @@ Table BuildTable5(const BenchData& data) {
       fmt::format("Table 5. ATE (m) per sequence, mean over {} runs, by environment type", data.suite.runs);
   t.columns = {Text("type", "Type"), Text("sequence", "Seq."), Number("dist_m", "Dist. (m)", 0)};
   const auto methods = MethodsOfPurpose(data.suite, "odometry");
-  for (const MethodSpec* m : methods) t.columns.push_back(Number(m->name, m->name, 3));
+  for (const MethodSpec* m : methods) t.columns.push_back(Number(m->name, m->name, 4));
   std::vector<std::string> problems;
   for (const std::string& type : OdometryTypes()) {
     const auto sequences = SequencesOfTypes(data.suite, {type});
@@ -141,8 +141,8 @@ Table BuildTable5b(const BenchData& data) {
   t.columns = {Text("type", "Type"),
                Text("method", "Method"),
                Number("n_pairs", "n", 0, CellKind::kInt),
-               Number("ate_method_m", "ATE method (m)", 3),
-               Number("ate_reference_m", "ATE " + data.suite.reference_method + " (m)", 3),
+               Number("ate_method_m", "ATE method (m)", 4),
+               Number("ate_reference_m", "ATE " + data.suite.reference_method + " (m)", 4),
                Number("delta_ate", "ΔATE of " + data.suite.reference_method, 1, CellKind::kPercent),
                Number("p_ate", "p", 3, CellKind::kPValue)};
   if (!FindMethod(data.suite, data.suite.reference_method)) return t;
@@ -179,7 +179,7 @@ Table BuildTable7(const BenchData& data) {
   t.columns = {Text("variant", "Variant"),
                Text("method", "Method"),
                Text("sequences", "Sequences"),
-               Number("ate_m", "ATE (m)", 3, CellKind::kMeanStd),
+               Number("ate_m", "ATE (m)", 4, CellKind::kMeanStd),
                Number("delta_ate", "ΔATE", 1, CellKind::kPercent),
                Number("rpe_t_percent", "RPE t (%)", 2, CellKind::kMeanStd),
                Number("rpe_r_deg_per_100m", "RPE r (°/100 m)", 2, CellKind::kMeanStd),

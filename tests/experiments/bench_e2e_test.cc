@@ -78,7 +78,8 @@ TEST(BenchE2e, MinimalSuiteRunsResumesAndRecordsFailures) {
   EXPECT_NEAR(RowOf(t3, "method", "uniform")["ate_m"]["mean"].get<double>(), uniform_ate, 5e-6 * uniform_ate);
   EXPECT_EQ(RowOf(t3, "method", "uniform")["n_pairs"].get<int>(), 2);
   const nlohmann::json t5 = ReadJson(out / "tables" / "table5_per_sequence.json");
-  EXPECT_NEAR(RowOf(t5, "sequence", "corridor-s1-15s")["uniform"].get<double>(), uniform_ate, 5e-6 * uniform_ate);
+  EXPECT_NEAR(RowOf(t5, "sequence", "corridor-s1-15s")["uniform"].get<double>(), uniform_ate,
+              5e-6 * uniform_ate);
   const std::string md = Read(out / "tables.md");
   for (const char* text : {"Table 3.", "Table 5.", "Table 8.", "Table 9.", "byte-identical",
                            "runs/corridor-s1-15s/pgff/run0/report/report.html"}) {
@@ -130,6 +131,26 @@ TEST(BenchE2e, TwoRunsOfTheSameSuiteGiveIdenticalTables) {
           << key;
     }
   }
+}
+
+// paper-sim's KITTI drive starts at pose 544 of KITTI 00, where the car stands still.
+TEST(BenchE2e, KittiDriveFollowsTheGroundTruthFromItsStandstill) {
+  PGFF_REQUIRE_SHARED_DATA(kitti00, "trajectories/kitti_gt/00.txt");
+  const fs::path out = test::MakeTempDir("bench_e2e_kitti");
+  std::string log;
+  ASSERT_EQ(
+      Pgff("bench --suite paper-sim --sequences kitti00-open --methods uniform --runs 1 --duration 8 --out " +
+               out.string() + " --shared-data " + kitti00.parent_path().parent_path().parent_path().string(),
+           &log),
+      0)
+      << log;
+  std::ifstream original(kitti00), trimmed(out / "sequences" / "kitti00-open.poses.txt");
+  std::string line, first;
+  for (int k = 0; k <= 544; ++k) std::getline(original, line);
+  std::getline(trimmed, first);
+  EXPECT_EQ(first, line);  // line 545 = pose 544
+  const nlohmann::json run = ReadJson(out / "runs" / "kitti00-open" / "uniform" / "run0" / "run.json");
+  EXPECT_LT(run["metrics_odometry"]["ate_se3_m"]["rmse"].get<double>(), 0.5) << run.dump();
 }
 
 TEST(BenchE2e, BadSuiteAndMethodNamesListWhatIsAllowed) {

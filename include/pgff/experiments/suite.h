@@ -20,11 +20,10 @@
 //   uniform and pgff, 2 runs, one 65 s vehicle-scale campus (`--vehicle`: its first revisit comes after
 //   about 52 s, the walking-scale campus's only after 170 s) with uniform odometry for speed.
 //
-// Runs: run r uses run.seed = r + 1. Methods without random numbers (uniform, gnc) run once per sequence
-// (run0) plus one repeat with another seed on their first sequence, which the tables compare byte for
-// byte to confirm that the repeats are identical (a repeat that differs makes `pgff bench` run the
-// method N times). The loop runs are run N times even on uniform odometry: their corrected trajectories
-// are not bit-reproducible (the odometry is).
+// Runs: run r uses run.seed = r + 1. Methods without random numbers (uniform, gnc, and the loop runs on
+// uniform odometry) run once per sequence (run0) plus one repeat with another seed on their first
+// sequence, which the tables compare byte for byte to confirm that the repeats are identical (a repeat
+// that differs makes `pgff bench` run the method N times).
 #pragma once
 
 #include <cstdint>
