@@ -125,6 +125,8 @@ class BenchRunner {
   double EtaSeconds(const std::vector<Pending>& pending, std::size_t next) const;
   bool ReviseDeterministicMethods();
   std::string WriteReport();
+  std::vector<std::string> TablesHeader(const std::string& report, bool final_write) const;
+  void WriteSummary(const std::string& report, bool final_write) const;
   void WriteTablesAndSummary(const std::string& report, bool final_write);
 
   fs::path SequenceDir(const std::string& name) const { return out_ / "sequences" / name; }
@@ -140,6 +142,7 @@ class BenchRunner {
   std::map<std::string, std::pair<double, std::size_t>>
       speed_;  ///< method -> (seconds, frames) this invocation
   std::map<std::string, std::string> sequence_failures_;
+  nlohmann::json previous_ = nlohmann::json::array();  ///< earlier invocations' entries of bench.json
 };
 
 bool BenchRunner::EnsureSequence(const SequenceSpec& s, std::string* failure) {
@@ -321,16 +324,16 @@ std::string BenchRunner::WriteReport() {
   return (fs::path("runs") / candidates.front() / "report" / "report.html").string();
 }
 
-void BenchRunner::WriteTablesAndSummary(const std::string& report, bool final_write) {
-  const double wall = Now() - start_s_;
+std::vector<std::string> BenchRunner::TablesHeader(const std::string& report, bool final_write) const {
   std::vector<std::string> header = {fmt::format("# pgff bench: suite {}", suite_.name), ""};
   header.push_back(fmt::format("{} runs per method (run r uses run.seed r + 1); {} sequences:", suite_.runs,
                                suite_.sequences.size()));
   for (const SequenceSpec& s : suite_.sequences) {
-    header.push_back(fmt::format("- {}: world {}, trajectory {}{}, seed {}, {}, {} + {} IMU", s.name, s.world,
-                                 s.trajectory, s.vehicle_scale ? " (vehicle scale)" : "", s.seed,
-                                 s.duration_s > 0 ? fmt::format("{:.0f} s", s.duration_s) : "whole route",
-                                 s.sensor, s.imu));
+    header.push_back(fmt::format(
+        "- {}: world {}, trajectory {}{}{}, seed {}, {}, {} + {} IMU", s.name, s.world, s.trajectory,
+        s.trajectory_first_pose > 0 ? fmt::format(" from pose {}", s.trajectory_first_pose) : "",
+        s.vehicle_scale ? " (vehicle scale)" : "", s.seed,
+        s.duration_s > 0 ? fmt::format("{:.0f} s", s.duration_s) : "whole route", s.sensor, s.imu));
   }
   std::vector<std::string> methods;
   for (const MethodSpec& m : suite_.methods) methods.push_back(fmt::format("{} ({})", m.name, m.label));
@@ -338,31 +341,50 @@ void BenchRunner::WriteTablesAndSummary(const std::string& report, bool final_wr
   header.push_back(fmt::format("Methods: {}.", fmt::join(methods, "; ")));
   for (const std::string& n : suite_.notes) header.push_back("Note: " + n);
   if (!report.empty()) header.push_back(fmt::format("\nFigure report of one run: [{}]({})", report, report));
+  double total = Now() - start_s_;
+  for (const nlohmann::json& p : previous_) total += p.value("wall_time_s", 0.0);
   header.push_back(
-      fmt::format("\nTiming: {} of this invocation ({}): {} runs made, {} reused, {} failed; the runs' own "
-                  "time {}, sequence generation {}.",
-                  FormatDuration(wall), final_write ? "complete" : "in progress", made_, reused_, failed_,
-                  FormatDuration(run_seconds_), FormatDuration(simulate_seconds_)));
-  const experiments::BenchData data = experiments::LoadBench(out_);
-  experiments::WriteTables(out_, experiments::BuildTables(data), header);
-  nlohmann::json summary = {{"suite", suite_.name},
-                            {"complete", final_write},
-                            {"wall_time_s", wall},
-                            {"runs_planned", planned_},
-                            {"runs_made", made_},
-                            {"runs_reused", reused_},
-                            {"runs_failed", failed_},
-                            {"run_time_s", run_seconds_},
-                            {"simulate_time_s", simulate_seconds_},
-                            {"tables", "tables.md"},
-                            {"report", report}};
+      fmt::format("\nTiming: this invocation {} ({}): {} runs made, {} reused, {} failed; the runs' own time "
+                  "{}, sequence "
+                  "generation {}. All {} invocations on this folder: {}.",
+                  FormatDuration(Now() - start_s_), final_write ? "complete" : "in progress", made_, reused_,
+                  failed_, FormatDuration(run_seconds_), FormatDuration(simulate_seconds_),
+                  previous_.size() + 1, FormatDuration(total)));
+  return header;
+}
+
+// bench.json: this invocation's counts and times, and every earlier invocation's (a resumed suite's
+// wall time is their sum).
+void BenchRunner::WriteSummary(const std::string& report, bool final_write) const {
+  nlohmann::json now = {{"complete", final_write},    {"wall_time_s", Now() - start_s_},
+                        {"runs_planned", planned_},   {"runs_made", made_},
+                        {"runs_reused", reused_},     {"runs_failed", failed_},
+                        {"run_time_s", run_seconds_}, {"simulate_time_s", simulate_seconds_}};
   for (const auto& [method, sf] : speed_)
-    summary["seconds_per_frame"][method] = sf.second > 0 ? sf.first / sf.second : 0.0;
+    now["seconds_per_frame"][method] = sf.second > 0 ? sf.first / sf.second : 0.0;
+  nlohmann::json summary = now;
+  summary["suite"] = suite_.name;
+  summary["tables"] = "tables.md";
+  summary["report"] = report;
+  summary["invocations"] = previous_;
+  summary["invocations"].push_back(now);
+  double total = 0.0;
+  for (const nlohmann::json& p : summary["invocations"]) total += p.value("wall_time_s", 0.0);
+  summary["wall_time_s_all_invocations"] = total;
   WriteJson(out_ / "bench.json", summary);
+}
+
+void BenchRunner::WriteTablesAndSummary(const std::string& report, bool final_write) {
+  const experiments::BenchData data = experiments::LoadBench(out_);
+  experiments::WriteTables(out_, experiments::BuildTables(data), TablesHeader(report, final_write));
+  WriteSummary(report, final_write);
 }
 
 void BenchRunner::Run() {
   WriteSuiteJson(out_, suite_);
+  const nlohmann::json old = ReadJson(out_ / "bench.json");
+  if (old.is_object() && old.contains("invocations") && old["invocations"].is_array())
+    previous_ = old["invocations"];
   for (const std::string& n : suite_.notes) fmt::print("bench: note: {}\n", n);
   Execute(experiments::PlanRuns(suite_));
   if (ReviseDeterministicMethods()) Execute(experiments::PlanRuns(suite_));

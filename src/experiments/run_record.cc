@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -125,7 +126,15 @@ RunRecord LoadRunRecord(const fs::path& dir) {
   // run.json says 0 s when nothing was committed: that is no time, not an instant commitment.
   if (At(run, "loop/hypotheses/committed") > 0)
     r.mean_seconds_to_commit = At(run, "loop/mean_seconds_to_commit");
-  r.loop_ms_per_frame = At(run, "loop/ms_per_frame/on_frame_mean");
+  r.hypothesis_ms_per_frame = At(run, "loop/ms_per_frame/on_frame_mean");
+  const double frames = At(run, "counts/frames");
+  const auto or_zero = [](double v) { return std::isfinite(v) ? v : 0.0; };
+  if (std::isfinite(r.hypothesis_ms_per_frame) && frames > 0) {
+    r.loop_ms_per_frame = r.hypothesis_ms_per_frame +
+                          or_zero(At(run, "loop/ms_per_frame/add_keyframe_mean")) *
+                              or_zero(At(run, "loop/keyframes")) / frames +
+                          or_zero(At(run, "loop/pose_graph_ms_total")) / frames;
+  }
   r.wall_time_s = At(run, "wall_time_s");
   const nlohmann::json eval = ReadJson(dir / "eval.json");
   if (eval.is_object() && eval.contains("loops")) {

@@ -22,7 +22,8 @@ struct LoopTotals {
 };
 
 struct RowValues {
-  std::vector<double> tp, fp, fn, precision, recall, f1, hyps, t_commit, ate_odometry, ate_final, loop_ms;
+  std::vector<double> tp, fp, fn, precision, recall, f1, hyps, t_commit, ate_odometry, ate_final, hyp_ms,
+      loop_ms;
   std::vector<std::string> problems;
 };
 
@@ -30,7 +31,7 @@ struct RowValues {
 bool AddRun(const BenchData& data, const std::string& method,
             const std::vector<const SequenceSpec*>& sequences, int r, RowValues& v) {
   LoopTotals totals;
-  std::vector<double> hyps, t_commit, ate_odometry, ate_final, loop_ms;
+  std::vector<double> hyps, t_commit, ate_odometry, ate_final, hyp_ms, loop_ms;
   for (const SequenceSpec* s : sequences) {
     const RunRecord* rec = RecordOf(data, s->name, method, r);
     const std::string where = fmt::format("{}/{}/run{}", s->name, method, r);
@@ -50,6 +51,7 @@ bool AddRun(const BenchData& data, const std::string& method,
     if (std::isfinite(rec->mean_seconds_to_commit)) t_commit.push_back(rec->mean_seconds_to_commit);
     ate_odometry.push_back(rec->ate_m);
     ate_final.push_back(rec->ate_final_m);
+    hyp_ms.push_back(rec->hypothesis_ms_per_frame);
     loop_ms.push_back(rec->loop_ms_per_frame);
   }
   v.tp.push_back(totals.tp);
@@ -62,6 +64,7 @@ bool AddRun(const BenchData& data, const std::string& method,
   if (!t_commit.empty()) v.t_commit.push_back(Mean(t_commit));
   v.ate_odometry.push_back(Mean(ate_odometry));
   v.ate_final.push_back(Mean(ate_final));
+  v.hyp_ms.push_back(Mean(hyp_ms));
   v.loop_ms.push_back(Mean(loop_ms));
   return true;
 }
@@ -94,6 +97,7 @@ nlohmann::json Row(const BenchData& data, const MethodSpec& m,
   row["time_to_commit_s"] = Num(Mean(v.t_commit));
   row["ate_odometry_m"] = Num(Mean(v.ate_odometry));
   row["ate_final_m"] = Num(Mean(v.ate_final));
+  row["hypothesis_ms_per_frame"] = Num(Mean(v.hyp_ms));
   row["loop_ms_per_frame"] = Num(Mean(v.loop_ms));
   return row;
 }
@@ -122,6 +126,7 @@ Table BuildTable6(const BenchData& data) {
                num("ate_odometry_m", "ATE odometry (m)", 4, CellKind::kNumber),
                num("ate_final_m", "ATE after loops (m)", 4, CellKind::kNumber),
                num("runs", "Runs", 0, CellKind::kInt),
+               num("hypothesis_ms_per_frame", "Hyp. ms/frame", 2, CellKind::kNumber, true),
                num("loop_ms_per_frame", "Loop ms/frame", 2, CellKind::kNumber, true)};
   const auto campus = SequencesOfTypes(data.suite, {"campus"});
   if (campus.empty()) return t;
@@ -139,8 +144,10 @@ Table BuildTable6(const BenchData& data) {
       "sums, "
       "mean over runs. Active hyp.: mean number of active hypotheses per frame; time to commit: mean time "
       "from a "
-      "hypothesis' creation to its commitment (commits only); loop ms/frame: the loop closer's mean time per "
-      "frame."};
+      "hypothesis' creation to its commitment (commits only).",
+      "Hyp. ms/frame: the hypotheses' evidence update per frame (the paper's 0.53 ms); loop ms/frame: "
+      "everything "
+      "loop closure costs (evidence, keyframe descriptors and registration, pose graph) over the frames."};
   for (const std::string& n : RepeatNotes(data, "loops")) t.notes.push_back(n);
   for (const std::string& n : ProblemNotes(problems)) t.notes.push_back(n);
   return t;

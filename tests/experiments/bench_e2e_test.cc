@@ -95,6 +95,11 @@ TEST(BenchE2e, MinimalSuiteRunsResumesAndRecordsFailures) {
   ASSERT_EQ(Pgff(MinimalBench(out), &log), 0) << log;
   EXPECT_NE(log.find("4 complete (reused), 0 to run"), std::string::npos) << log;
   EXPECT_EQ(Read(out / "tables" / "table5_per_sequence.csv"), t5_csv);
+  const nlohmann::json resumed = ReadJson(out / "bench.json");
+  ASSERT_EQ(resumed["invocations"].size(), 2u);  // the suite's wall time sums both
+  EXPECT_EQ(resumed["runs_made"].get<int>(), 0);
+  EXPECT_NEAR(resumed["wall_time_s_all_invocations"].get<double>(),
+              bench["wall_time_s"].get<double>() + resumed["wall_time_s"].get<double>(), 1e-9);
 
   // A failing run (a scan of the sequence broken) is recorded with its reason; the others are kept.
   fs::resize_file(seq / "scans" / "000030.bin", 0);

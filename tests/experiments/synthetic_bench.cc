@@ -48,7 +48,9 @@ void WriteFakeRun(const fs::path& out, const std::string& sequence, const std::s
     run_json["loop"] = {{"mean_active_hypotheses", v.active_hypotheses},
                         {"mean_seconds_to_commit", v.seconds_to_commit},
                         {"hypotheses", {{"committed", v.tp + v.fp}}},
-                        {"ms_per_frame", {{"on_frame_mean", v.loop_ms}}}};
+                        {"keyframes", 10},
+                        {"pose_graph_ms_total", 20.0},
+                        {"ms_per_frame", {{"on_frame_mean", v.loop_ms}, {"add_keyframe_mean", 4.0}}}};
     std::ofstream(dir / "eval.json") << nlohmann::json{
         {"loops",
          {{"committed", v.tp + v.fp},

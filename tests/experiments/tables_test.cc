@@ -175,6 +175,9 @@ TEST(BenchTables, Table6LoopCountsAndRatiosPerStrategy) {
   EXPECT_NEAR(deferred["active_hypotheses"].get<double>(), 1.5, kTol);
   EXPECT_NEAR(deferred["time_to_commit_s"].get<double>(), 4.0, kTol);
   EXPECT_NEAR(deferred["ate_final_m"].get<double>(), 2.5, kTol);
+  // 0.5 ms evidence + 10 keyframes x 4 ms + 20 ms pose graph over the run's single frame.
+  EXPECT_NEAR(deferred["hypothesis_ms_per_frame"].get<double>(), 0.5, kTol);
+  EXPECT_NEAR(deferred["loop_ms_per_frame"].get<double>(), 0.5 + 10 * 4.0 + 20.0, kTol);
 }
 
 TEST(BenchTables, Table7DeltaAteAgainstFullPgff) {

@@ -46,7 +46,11 @@ struct RunRecord {
 
   // Loop closure (run.json "loop" and eval.json).
   LoopCounts loops;
-  double mean_active_hypotheses = kNaN, mean_seconds_to_commit = kNaN, loop_ms_per_frame = kNaN;
+  double mean_active_hypotheses = kNaN, mean_seconds_to_commit = kNaN;
+  double hypothesis_ms_per_frame = kNaN;  ///< the hypotheses' evidence per frame (the paper's 0.53 ms)
+  /// Everything loop closure costs, spread over the frames: evidence, keyframe descriptors and
+  /// registration, pose graph.
+  double loop_ms_per_frame = kNaN;
 
   FrameSeries frames;
   double wall_time_s = kNaN;
