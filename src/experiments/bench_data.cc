@@ -209,7 +209,10 @@ std::vector<std::string> StatisticsNotes(const BenchData& data) {
       fmt::format("p: two-sided Wilcoxon signed-rank test of the method's values against {}'s, paired by "
                   "(sequence, run); exact null distribution for n <= {} non-zero differences without ties, "
                   "else the normal approximation with the tie correction; zero differences are discarded "
-                  "(Wilcoxon's method). With n pairs the smallest possible exact p is 2/2^n.",
+                  "(Wilcoxon's method). With n pairs the smallest possible exact p is 2/2^n. A deterministic "
+                  "method's one run is paired with each of the "
+                  "other's runs; when both are deterministic the n pairs are copies of one comparison and p "
+                  "says nothing.",
                   data.suite.reference_method, kExactMaxN)};
 }
 
