@@ -34,6 +34,7 @@ int Pgff(const std::string& args, std::string* log) {
   const std::string command = std::string(PGFF_BINARY) + " " + args + " > " + log_file.string() + " 2>&1";
   const int status = std::system(command.c_str());
   *log = Read(log_file);
+  fs::remove(log_file);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -113,6 +114,7 @@ TEST(BenchE2e, MinimalSuiteRunsResumesAndRecordsFailures) {
   EXPECT_NE(marker["failure"].get<std::string>().find("000030.bin"), std::string::npos) << marker.dump();
   EXPECT_EQ(Read(runs / "uniform/run0/bench_run.json"), uniform_marker);
   EXPECT_NE(Read(out / "tables.md").find("failed: corridor-s1-15s/pgff/run1"), std::string::npos);
+  if (!HasFailure()) fs::remove_all(out);  // ~50 MB of sequence
 }
 
 TEST(BenchE2e, TwoRunsOfTheSameSuiteGiveIdenticalTables) {
@@ -136,6 +138,10 @@ TEST(BenchE2e, TwoRunsOfTheSameSuiteGiveIdenticalTables) {
           << key;
     }
   }
+  if (!HasFailure()) {
+    fs::remove_all(a);
+    fs::remove_all(b);
+  }
 }
 
 // paper-sim's KITTI drive starts at pose 544 of KITTI 00, where the car stands still.
@@ -156,6 +162,7 @@ TEST(BenchE2e, KittiDriveFollowsTheGroundTruthFromItsStandstill) {
   EXPECT_EQ(first, line);  // line 545 = pose 544
   const nlohmann::json run = ReadJson(out / "runs" / "kitti00-open" / "uniform" / "run0" / "run.json");
   EXPECT_LT(run["metrics_odometry"]["ate_se3_m"]["rmse"].get<double>(), 0.5) << run.dump();
+  if (!HasFailure()) fs::remove_all(out);
 }
 
 TEST(BenchE2e, BadSuiteAndMethodNamesListWhatIsAllowed) {
@@ -168,6 +175,7 @@ TEST(BenchE2e, BadSuiteAndMethodNamesListWhatIsAllowed) {
       << log;
   EXPECT_EQ(Pgff("bench --suite quick --sequences tunnel --out " + out.string(), &log), 2);
   EXPECT_NE(log.find("'tunnel' is not a sequence or type of suite quick"), std::string::npos) << log;
+  fs::remove_all(out);
 }
 
 }  // namespace
