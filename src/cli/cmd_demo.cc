@@ -1,5 +1,6 @@
-// `pgff demo [--out DIR]`: the embedded default. Simulates a 60 s walk through the mixed world (open
-// area, a corridor with a featureless stretch, open area; HDL-32E, 3DM-GX3-25 IMU), runs `pgff run
+// `pgff demo [--out DIR]`: the embedded default. Simulates a 65 s drive through the aliased campus world
+// at vehicle speed (streets between identical blocks, one revisit of the start at ~55 s; HDL-32E,
+// 3DM-GX3-25 IMU), runs `pgff run
 // --method pgff --loop deferred` on it (results folder with map.ply, loops.csv), writes the visual report
 // (`pgff report`) and prints where everything is and the headline numbers: ATE before and after loop
 // closure, loops committed (true/false by `pgff eval run`'s 2 m / 5 deg rule, written to eval.json) and
@@ -43,7 +44,7 @@ void PrintHeadline(const nlohmann::json& manifest, const nlohmann::json& eval) {
       "found){}\n",
       loops["committed"].get<int>(), loops["true_positives"].get<int>(), loops["false_positives"].get<int>(),
       loops["events_found"].get<int>(), revisits,
-      revisits == 0 ? "; the walk revisits no place, so there is no loop to close" : "");
+      revisits == 0 ? "; the sequence revisits no place, so there is no loop to close" : "");
   const double seconds = manifest["wall_time_s"].get<double>();
   const double frames = manifest["counts"]["frames"].get<double>();
   fmt::print("pgff demo: {:.0f} frames in {:.1f} s: {:.1f} frames/s\n", frames, seconds,
@@ -53,9 +54,15 @@ void PrintHeadline(const nlohmann::json& manifest, const nlohmann::json& eval) {
 void RunDemo(const std::string& out, Context& ctx) {
   const std::filesystem::path dir(out);
   sim::SimulationParams params;
-  params.world = "mixed";
+  // The issue asks for a corridor stretch and a loop. The mixed world has the corridor but its walk never
+  // returns (the demo showed 0 loops); the campus drive revisits its start, and its streets between
+  // blocks are the corridor-like, aliased part where deferred commitment matters. Same sequence as the
+  // quick bench suite's campus-v1-65s.
+  params.world = "campus";
+  params.motion = "vehicle";
+  params.world_params.vehicle_mode = true;
   params.sensor = "hdl32";
-  params.duration_s = 60.0;
+  params.duration_s = 65.0;
   params.seed = 1;
   sim::SequenceSimulator simulator(params);
   {
@@ -87,7 +94,8 @@ void RunDemo(const std::string& out, Context& ctx) {
 }  // namespace
 
 void AddDemoCommand(CLI::App& app, Context& ctx) {
-  CLI::App* demo = app.add_subcommand("demo", "simulate a 60 s sequence, map it with pgff, write the report");
+  CLI::App* demo = app.add_subcommand(
+      "demo", "simulate a 65 s campus drive with a loop, map it with pgff, write the report");
   auto out = std::make_shared<std::string>("pgff_demo");
   demo->add_option("--out", *out, "output folder")->capture_default_str();
   demo->callback([&ctx, out] { RunDemo(*out, ctx); });
