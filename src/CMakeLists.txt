@@ -59,7 +59,7 @@ pgff_add_module(NAME lie SOURCES lie/so3.cc lie/se3.cc DEPS pgff::common)
 # --- eval module (appended by its author) ---
 pgff_add_module(NAME eval
   SOURCES eval/align.cc eval/association.cc eval/kitti.cc eval/kitti_io.cc eval/metrics.cc eval/pairs.cc
-          eval/text_lines.cc eval/trajectory_io.cc eval/tum_io.cc eval/loop_metrics.cc
+          eval/text_lines.cc eval/trajectory_io.cc eval/tum_io.cc eval/loop_metrics.cc eval/nees.cc
   DEPS pgff::common)
 # --- sim: LiDAR models, Embree ray casting, scan simulation ---
 pgff_add_module(NAME sim

@@ -1,0 +1,30 @@
+// Normalised estimation error squared of a filter's 6-DoF pose (issue 4: ideal 6, the dimension).
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "pgff/common/trajectory.h"
+
+namespace pgff::eval {
+
+using PoseCovariance6 = Eigen::Matrix<double, 6, 6>;  ///< [dtheta (body), dp (world)], rad and m
+
+struct NeesResult {
+  double mean = 0.0;
+  double median = 0.0;
+  std::size_t n = 0;        ///< poses used
+  std::size_t skipped = 0;  ///< poses whose covariance is not positive definite
+};
+
+/// NEES of index-aligned poses (est[i] belongs to ref[i], covariances[i] to est[i]):
+/// e = [Log(R_ref^T R_est); p_est - p_ref], NEES = e^T P^-1 e, with the estimate first anchored to the
+/// reference at pose 0 by a filter's gauge: a rotation about the world z axis (gravity) and a translation.
+/// A gravity-aligned filter that starts at yaw 0 and the origin knows its pose relative to that start, so
+/// its covariance is to be compared with the error from the same anchor, not after a least-squares
+/// alignment of the whole trajectory (which moves the start, where the covariance is tiny).
+/// Empty input or no usable pose: n = 0 and mean = median = NaN.
+NeesResult ComputeAnchoredPoseNees(const Trajectory& ref, const Trajectory& est,
+                                   const std::vector<PoseCovariance6>& covariances);
+
+}  // namespace pgff::eval
