@@ -108,26 +108,22 @@ Table BuildTable6(const BenchData& data) {
   Table t;
   t.id = "table6_loops";
   t.title = "Table 6. Loop closure on the aliased campus: immediate vs deferred commitment";
-  const auto num = [](const std::string& key, const std::string& header, int precision, CellKind kind,
-                      bool timing = false) {
-    return Column{key, header, kind, precision, timing};
-  };
-  t.columns = {num("descriptor", "Descriptor", 0, CellKind::kText),
-               num("strategy", "Strategy", 0, CellKind::kText),
-               num("sequence", "Sequences", 0, CellKind::kText),
-               num("tp", "TP", 0, CellKind::kInt),
-               num("fp", "FP", 0, CellKind::kInt),
-               num("fn", "FN", 0, CellKind::kInt),
-               num("precision", "Prec.", 3, CellKind::kNumber),
-               num("recall", "Recall", 3, CellKind::kNumber),
-               num("f1", "F1", 3, CellKind::kNumber),
-               num("active_hypotheses", "Active hyp.", 2, CellKind::kNumber),
-               num("time_to_commit_s", "Time to commit (s)", 1, CellKind::kNumber),
-               num("ate_odometry_m", "ATE odometry (m)", 4, CellKind::kNumber),
-               num("ate_final_m", "ATE after loops (m)", 4, CellKind::kNumber),
-               num("runs", "Runs", 0, CellKind::kInt),
-               num("hypothesis_ms_per_frame", "Hyp. ms/frame", 2, CellKind::kNumber, true),
-               num("loop_ms_per_frame", "Loop ms/frame", 2, CellKind::kNumber, true)};
+  t.columns = {TextColumn("descriptor", "Descriptor"),
+               TextColumn("strategy", "Strategy"),
+               TextColumn("sequence", "Sequences"),
+               NumberColumn("tp", "TP", 0, CellKind::kInt),
+               NumberColumn("fp", "FP", 0, CellKind::kInt),
+               NumberColumn("fn", "FN", 0, CellKind::kInt),
+               NumberColumn("precision", "Prec.", 3),
+               NumberColumn("recall", "Recall", 3),
+               NumberColumn("f1", "F1", 3),
+               NumberColumn("active_hypotheses", "Active hyp.", 2),
+               NumberColumn("time_to_commit_s", "Time to commit (s)", 1),
+               NumberColumn("ate_odometry_m", "ATE odometry (m)", 4),
+               NumberColumn("ate_final_m", "ATE after loops (m)", 4),
+               NumberColumn("runs", "Runs", 0, CellKind::kInt),
+               NumberColumn("hypothesis_ms_per_frame", "Hyp. ms/frame", 2, CellKind::kNumber, true),
+               NumberColumn("loop_ms_per_frame", "Loop ms/frame", 2, CellKind::kNumber, true)};
   const auto campus = SequencesOfTypes(data.suite, {"campus"});
   if (campus.empty()) return t;
   std::vector<std::string> problems;

@@ -31,14 +31,6 @@ nlohmann::json RelativeChange(const Paired& p) {
   return Num((Mean(p.x) - Mean(p.y)) / Mean(p.y));
 }
 
-Column Text(const std::string& key, const std::string& header) {
-  return {key, header, CellKind::kText, 0, false};
-}
-Column Number(const std::string& key, const std::string& header, int precision,
-              CellKind kind = CellKind::kNumber) {
-  return {key, header, kind, precision, false};
-}
-
 std::string RpeNote() {
   return "RPE over Δ = path length / 4 (1 m to 100 m; run.json rpe_delta_m): translation as % of Δ, rotation "
          "in "
@@ -51,15 +43,15 @@ Table BuildTable3(const BenchData& data) {
   Table t;
   t.id = "table3_odometry";
   t.title = fmt::format("Table 3. Odometry accuracy (mean ± std over {} runs)", data.suite.runs);
-  t.columns = {Text("dataset", "Dataset"),
-               Text("method", "Method"),
-               Text("label", "Variant"),
-               Number("ate_m", "ATE (m)", 4, CellKind::kMeanStd),
-               Number("rpe_t_percent", "RPE t (%)", 2, CellKind::kMeanStd),
-               Number("rpe_r_deg_per_100m", "RPE r (°/100 m)", 2, CellKind::kMeanStd),
-               Text("runs", "Cells"),
-               Number("p_ate", "p (ATE vs " + data.suite.reference_method + ")", 3, CellKind::kPValue),
-               Number("n_pairs", "n", 0, CellKind::kInt)};
+  t.columns = {TextColumn("dataset", "Dataset"),
+               TextColumn("method", "Method"),
+               TextColumn("label", "Variant"),
+               NumberColumn("ate_m", "ATE (m)", 4, CellKind::kMeanStd),
+               NumberColumn("rpe_t_percent", "RPE t (%)", 2, CellKind::kMeanStd),
+               NumberColumn("rpe_r_deg_per_100m", "RPE r (°/100 m)", 2, CellKind::kMeanStd),
+               TextColumn("runs", "Cells"),
+               NumberColumn("p_ate", "p (ATE vs " + data.suite.reference_method + ")", 3, CellKind::kPValue),
+               NumberColumn("n_pairs", "n", 0, CellKind::kInt)};
   std::vector<std::string> problems;
   for (const Dataset& d : Datasets()) {
     const auto sequences = SequencesOfTypes(data.suite, d.types);
@@ -102,9 +94,10 @@ Table BuildTable5(const BenchData& data) {
   t.id = "table5_per_sequence";
   t.title =
       fmt::format("Table 5. ATE (m) per sequence, mean over {} runs, by environment type", data.suite.runs);
-  t.columns = {Text("type", "Type"), Text("sequence", "Seq."), Number("dist_m", "Dist. (m)", 0)};
+  t.columns = {TextColumn("type", "Type"), TextColumn("sequence", "Seq."),
+               NumberColumn("dist_m", "Dist. (m)", 0)};
   const auto methods = MethodsOfPurpose(data.suite, "odometry");
-  for (const MethodSpec* m : methods) t.columns.push_back(Number(m->name, m->name, 4));
+  for (const MethodSpec* m : methods) t.columns.push_back(NumberColumn(m->name, m->name, 4));
   std::vector<std::string> problems;
   for (const std::string& type : OdometryTypes()) {
     const auto sequences = SequencesOfTypes(data.suite, {type});
@@ -138,13 +131,13 @@ Table BuildTable5b(const BenchData& data) {
   Table t;
   t.id = "table5b_pvalues";
   t.title = "Table 5b. Wilcoxon p of ATE against " + data.suite.reference_method + " per environment type";
-  t.columns = {Text("type", "Type"),
-               Text("method", "Method"),
-               Number("n_pairs", "n", 0, CellKind::kInt),
-               Number("ate_method_m", "ATE method (m)", 4),
-               Number("ate_reference_m", "ATE " + data.suite.reference_method + " (m)", 4),
-               Number("delta_ate", "ΔATE of " + data.suite.reference_method, 1, CellKind::kPercent),
-               Number("p_ate", "p", 3, CellKind::kPValue)};
+  t.columns = {TextColumn("type", "Type"),
+               TextColumn("method", "Method"),
+               NumberColumn("n_pairs", "n", 0, CellKind::kInt),
+               NumberColumn("ate_method_m", "ATE method (m)", 4),
+               NumberColumn("ate_reference_m", "ATE " + data.suite.reference_method + " (m)", 4),
+               NumberColumn("delta_ate", "ΔATE of " + data.suite.reference_method, 1, CellKind::kPercent),
+               NumberColumn("p_ate", "p", 3, CellKind::kPValue)};
   if (!FindMethod(data.suite, data.suite.reference_method)) return t;
   for (const std::string& type : OdometryTypes()) {
     const auto sequences = SequencesOfTypes(data.suite, {type});
@@ -176,15 +169,15 @@ Table BuildTable7(const BenchData& data) {
   const std::string& ref = data.suite.reference_method;
   t.id = "table7_ablation";
   t.title = "Table 7. Component ablation (ΔATE against full " + ref + ")";
-  t.columns = {Text("variant", "Variant"),
-               Text("method", "Method"),
-               Text("sequences", "Sequences"),
-               Number("ate_m", "ATE (m)", 4, CellKind::kMeanStd),
-               Number("delta_ate", "ΔATE", 1, CellKind::kPercent),
-               Number("rpe_t_percent", "RPE t (%)", 2, CellKind::kMeanStd),
-               Number("rpe_r_deg_per_100m", "RPE r (°/100 m)", 2, CellKind::kMeanStd),
-               Number("p_ate", "p", 3, CellKind::kPValue),
-               Number("n_pairs", "n", 0, CellKind::kInt)};
+  t.columns = {TextColumn("variant", "Variant"),
+               TextColumn("method", "Method"),
+               TextColumn("sequences", "Sequences"),
+               NumberColumn("ate_m", "ATE (m)", 4, CellKind::kMeanStd),
+               NumberColumn("delta_ate", "ΔATE", 1, CellKind::kPercent),
+               NumberColumn("rpe_t_percent", "RPE t (%)", 2, CellKind::kMeanStd),
+               NumberColumn("rpe_r_deg_per_100m", "RPE r (°/100 m)", 2, CellKind::kMeanStd),
+               NumberColumn("p_ate", "p", 3, CellKind::kPValue),
+               NumberColumn("n_pairs", "n", 0, CellKind::kInt)};
   const auto odometry = SequencesOfTypes(data.suite, OdometryTypes());
   std::vector<std::string> problems;
   const auto add = [&](const MethodSpec& m, const std::string& label,
@@ -250,18 +243,18 @@ Table BuildTable9(const BenchData& data) {
   Table t;
   t.id = "table9_nees";
   t.title = "Table 9. Pose NEES (ideal 6.0 for a 6-DoF pose)";
-  t.columns = {Text("method", "Method")};
+  t.columns = {TextColumn("method", "Method")};
   std::vector<std::string> types;
   for (const std::string& type : OdometryTypes()) {
     if (!SequencesOfTypes(data.suite, {type}).empty()) {
       types.push_back(type);
-      t.columns.push_back(Number(type, type, 1));
+      t.columns.push_back(NumberColumn(type, type, 1));
     }
   }
   if (types.empty()) return t;
-  t.columns.push_back(Number("all_mean", "all (mean)", 1));
-  t.columns.push_back(Number("all_median", "all (median)", 1));
-  t.columns.push_back(Number("abs_mean_minus_6", "|mean - 6|", 1));
+  t.columns.push_back(NumberColumn("all_mean", "all (mean)", 1));
+  t.columns.push_back(NumberColumn("all_median", "all (median)", 1));
+  t.columns.push_back(NumberColumn("abs_mean_minus_6", "|mean - 6|", 1));
   std::vector<std::string> problems;
   for (const MethodSpec* m : MethodsOfPurpose(data.suite, "odometry")) {
     nlohmann::json row = nlohmann::json::object({{"method", m->name}});  // one pair: not an array

@@ -50,12 +50,12 @@ Table BuildTable8(const BenchData& data) {
   Table t;
   t.id = "table8_runtime";
   t.title = "Table 8. Per-frame runtime (median ms over all frames of all runs)";
-  t.columns = {{"method", "Method", CellKind::kText, 0, false},
-               {"runs", "Runs", CellKind::kInt, 0, false},
-               {"frames", "Frames", CellKind::kInt, 0, false}};
-  for (const Module& m : Modules()) t.columns.push_back({m.key, m.header, CellKind::kNumber, 2, true});
-  t.columns.push_back({"iterations", "IEKF iterations", CellKind::kMeanStd, 2, false});
-  t.columns.push_back({"condition_number", "Condition no. (median)", CellKind::kNumber, 0, false});
+  t.columns = {TextColumn("method", "Method"), NumberColumn("runs", "Runs", 0, CellKind::kInt),
+               NumberColumn("frames", "Frames", 0, CellKind::kInt)};
+  for (const Module& m : Modules())
+    t.columns.push_back(NumberColumn(m.key, m.header, 2, CellKind::kNumber, true));
+  t.columns.push_back(NumberColumn("iterations", "IEKF iterations", 2, CellKind::kMeanStd));
+  t.columns.push_back(NumberColumn("condition_number", "Condition no. (median)", 0));
   std::map<std::string, nlohmann::json> by_method;
   for (const MethodSpec* m : MethodsOfPurpose(data.suite, "odometry")) {
     std::size_t runs = 0;

@@ -27,6 +27,15 @@ struct Column {
   bool timing = false;  ///< wall-clock values: the only cells that differ between identical suites
 };
 
+/// The columns of the tables: text, and numbers of `kind` (timing: wall-clock values).
+inline Column TextColumn(const std::string& key, const std::string& header) {
+  return {key, header, CellKind::kText, 0, false};
+}
+inline Column NumberColumn(const std::string& key, const std::string& header, int precision,
+                           CellKind kind = CellKind::kNumber, bool timing = false) {
+  return {key, header, kind, precision, timing};
+}
+
 struct Table {
   std::string id;     ///< file stem, e.g. "table3_odometry"
   std::string title;  ///< e.g. "Table 3. Odometry accuracy"
