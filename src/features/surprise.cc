@@ -6,7 +6,6 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 
 #include "pgff/map/local_map.h"
 #include "pgff/map/voxel_block_index.h"
@@ -28,17 +27,26 @@ double KlSurprise(const Descriptor& a, const Descriptor& abar, double epsilon) {
 
 namespace {
 
-struct KeyHash {
-  std::size_t operator()(const Eigen::Vector3i& k) const {
-    return static_cast<std::size_t>(k.x()) * 73856093u ^ static_cast<std::size_t>(k.y()) * 19349669u ^
-           static_cast<std::size_t>(k.z()) * 83492791u;
+// Voxel -> dense slot number in first-seen order, for the per-voxel tables below.
+struct VoxelSlots {
+  VoxelBlockIndex index;
+  std::vector<Eigen::Vector3i> voxels;  ///< by slot
+
+  /// The voxel's slot; a new one (the last) when it was absent. v must be in VoxelBlockIndex's range.
+  std::uint32_t SlotOf(const Eigen::Vector3i& v) {
+    std::uint32_t slot = index.Find(v);
+    if (slot == VoxelBlockIndex::kNotFound) {
+      slot = static_cast<std::uint32_t>(voxels.size());
+      index.Insert(v, slot);
+      voxels.push_back(v);
+    }
+    return slot;
   }
 };
 
 // Eq 8: mean descriptor and count per voxel of delta_v, in slot order; VoxelBlockIndex maps voxel -> slot.
 struct VoxelDescriptorTable {
-  VoxelBlockIndex index;
-  std::vector<Eigen::Vector3i> voxel_of_slot;
+  VoxelSlots slots;
   std::vector<Descriptor> sum;
   std::vector<int> count;
 };
@@ -68,7 +76,7 @@ Descriptor RegionalMean(const VoxelDescriptorTable& table, const Eigen::Vector3i
   for (int bx = block_lo.x(); bx <= block_hi.x(); ++bx) {
     for (int by = block_lo.y(); by <= block_hi.y(); ++by) {
       for (int bz = block_lo.z(); bz <= block_hi.z(); ++bz) {
-        const std::uint32_t* cells = table.index.Block({bx, by, bz});
+        const std::uint32_t* cells = table.slots.index.Block({bx, by, bz});
         if (cells == nullptr) continue;
         const Eigen::Vector3i first = Eigen::Vector3i(bx, by, bz) * B::kBlockSide;
         const Eigen::Vector3i from = first.cwiseMax(lo),
@@ -101,11 +109,16 @@ LocalMap ScanIndex(const std::vector<Eigen::Vector3d>& points, const SurprisePar
   index_params.voxel_size_m = std::max(0.25, p.neighbour_radius_m / 2.0);
   index_params.min_point_spacing_m = 1e-6;
   index_params.extent_m = 1e9;
-  std::unordered_map<Eigen::Vector3i, int, KeyHash> count_of_voxel;
-  count_of_voxel.reserve(points.size());
+  VoxelSlots slots;
+  std::vector<int> count;
   int densest = 1;
   for (const Eigen::Vector3d& q : points) {
-    if (q.allFinite()) densest = std::max(densest, ++count_of_voxel[VoxelOf(q, index_params.voxel_size_m)]);
+    if (!q.allFinite()) continue;
+    const Eigen::Vector3i v = VoxelOf(q, index_params.voxel_size_m);
+    if (!VoxelBlockIndex::InRange(v)) continue;  // LocalMap::Insert drops these
+    const std::uint32_t slot = slots.SlotOf(v);
+    if (slot == count.size()) count.push_back(0);
+    densest = std::max(densest, ++count[slot]);
   }
   // A voxel denser than the uint16 count keeps its first 65535 points (never met at scan densities).
   index_params.max_points_per_voxel = std::min(densest, 65535);
@@ -153,8 +166,7 @@ std::vector<Descriptor> CellDescriptors(const std::vector<Eigen::Vector3d>& poin
     Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
   };
   const double c = p.cell_size_m;
-  VoxelBlockIndex index;
-  std::vector<Eigen::Vector3i> cell_of_slot;
+  VoxelSlots cells;
   std::vector<Moments> moments;
   std::vector<std::uint32_t> slot_of(points.size(), VoxelBlockIndex::kNotFound);
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -163,13 +175,8 @@ std::vector<Descriptor> CellDescriptors(const std::vector<Eigen::Vector3d>& poin
         !VoxelBlockIndex::InRange(cell + Eigen::Vector3i::Ones())) {
       continue;
     }
-    std::uint32_t slot = index.Find(cell);
-    if (slot == VoxelBlockIndex::kNotFound) {
-      slot = static_cast<std::uint32_t>(cell_of_slot.size());
-      index.Insert(cell, slot);
-      cell_of_slot.push_back(cell);
-      moments.emplace_back();
-    }
+    const std::uint32_t slot = cells.SlotOf(cell);
+    if (slot == moments.size()) moments.emplace_back();
     const Eigen::Vector3d d = points[i] - (cell.cast<double>().array() + 0.5).matrix() * c;
     Moments& m = moments[slot];
     ++m.n;
@@ -177,9 +184,9 @@ std::vector<Descriptor> CellDescriptors(const std::vector<Eigen::Vector3d>& poin
     m.outer.noalias() += d * d.transpose();
     slot_of[i] = slot;
   }
-  std::vector<Descriptor> descriptor_of_slot(cell_of_slot.size());
-  std::vector<std::uint8_t> isolated_slot(cell_of_slot.size(), 0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cell_of_slot.size(), 64),
+  std::vector<Descriptor> descriptor_of_slot(cells.voxels.size());
+  std::vector<std::uint8_t> isolated_slot(cells.voxels.size(), 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cells.voxels.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t slot = r.begin(); slot != r.end(); ++slot) {
                         int n = 0;
@@ -189,7 +196,7 @@ std::vector<Descriptor> CellDescriptors(const std::vector<Eigen::Vector3d>& poin
                           for (int dy = -1; dy <= 1; ++dy) {
                             for (int dz = -1; dz <= 1; ++dz) {
                               const std::uint32_t j =
-                                  index.Find(cell_of_slot[slot] + Eigen::Vector3i(dx, dy, dz));
+                                  cells.index.Find(cells.voxels[slot] + Eigen::Vector3i(dx, dy, dz));
                               if (j == VoxelBlockIndex::kNotFound) continue;
                               const Moments& m = moments[j];
                               const Eigen::Vector3d shift =
@@ -235,11 +242,8 @@ SurpriseResult ComputeSurprise(const std::vector<Eigen::Vector3d>& points, const
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3i v = VoxelOf(points[i], p.voxel_size_m);
     if (!VoxelBlockIndex::InRange(v)) continue;  // beyond +-2^20 voxels (or not finite): S = 0
-    std::uint32_t slot = table.index.Find(v);
-    if (slot == VoxelBlockIndex::kNotFound) {
-      slot = static_cast<std::uint32_t>(table.voxel_of_slot.size());
-      table.index.Insert(v, slot);
-      table.voxel_of_slot.push_back(v);
+    const std::uint32_t slot = table.slots.SlotOf(v);
+    if (slot == table.sum.size()) {
       table.sum.push_back(Descriptor::Zero());
       table.count.push_back(0);
     }
@@ -251,12 +255,12 @@ SurpriseResult ComputeSurprise(const std::vector<Eigen::Vector3d>& points, const
   std::vector<double> gaussian_of_d2(rv * rv + 1);
   for (int d2 = 0; d2 <= rv * rv; ++d2)
     gaussian_of_d2[d2] = std::exp(-d2 / (2.0 * p.sigma_r_voxels * p.sigma_r_voxels));
-  std::vector<Descriptor> regional_of_slot(table.voxel_of_slot.size());  // eq 9 once per voxel, in parallel
+  std::vector<Descriptor> regional_of_slot(table.slots.voxels.size());  // eq 9 once per voxel, in parallel
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, regional_of_slot.size(), 64),
                     [&](const tbb::blocked_range<std::size_t>& range) {
                       for (std::size_t slot = range.begin(); slot != range.end(); ++slot) {
                         regional_of_slot[slot] =
-                            RegionalMean(table, table.voxel_of_slot[slot], rv, gaussian_of_d2);
+                            RegionalMean(table, table.slots.voxels[slot], rv, gaussian_of_d2);
                       }
                     });
   r.regional.resize(points.size());
