@@ -4,7 +4,7 @@
 
 #include "pgff/common/rng.h"
 #include "pgff/features/pgff_weighting.h"
-#include "pgff/lie/so3.h"
+#include "pgff/lie/se3.h"
 
 namespace pgff {
 
@@ -23,11 +23,7 @@ LioParams MakeLioParams(const PgffConfig& c) {
 }
 
 Eigen::Isometry3d ConfigExtrinsic(const SensorParams& s) {
-  const Eigen::Vector3d rpy = s.rpy_imu_lidar_deg * M_PI / 180.0;
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = lie::RotationFromRollPitchYaw(rpy.x(), rpy.y(), rpy.z());
-  T.translation() = s.t_imu_lidar_m;
-  return T;
+  return lie::PoseFromTranslationRollPitchYawDeg(s.t_imu_lidar_m, s.rpy_imu_lidar_deg);
 }
 
 std::unique_ptr<PointWeighting> MakeWeighting(const PgffConfig& config) {

@@ -28,7 +28,4 @@ void AddBenchCommand(CLI::App& app, Context& ctx);
 void AddDemoCommand(CLI::App& app, Context& ctx);
 void AddConfigCommand(CLI::App& app, Context& ctx);
 
-/// Prints "pgff NAME: not built yet (WHAT)" and sets exit code 2: no fake output for missing stages.
-void ReportNotBuilt(Context& ctx, const std::string& name, const std::string& what);
-
 }  // namespace pgff::cli

@@ -1,5 +1,5 @@
 // The `pgff` binary: CLI11 subcommands of DESIGN.md section 4. Exit codes: 0 ok, 1 runtime failure,
-// 2 bad arguments, configuration or input (the message says what), and 2 for commands not built yet.
+// 2 bad arguments, configuration or input (the message says what).
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>

@@ -120,4 +120,12 @@ Vector6d BoxminusSE3(const Eigen::Isometry3d& T1, const Eigen::Isometry3d& T2) {
   return LogSE3(T2.inverse(Eigen::Isometry) * T1);
 }
 
+Eigen::Isometry3d PoseFromTranslationRollPitchYawDeg(const Eigen::Vector3d& t_m, const Eigen::Vector3d& rpy_deg) {
+  const Eigen::Vector3d rpy_rad = rpy_deg * M_PI / 180.0;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = RotationFromRollPitchYaw(rpy_rad.x(), rpy_rad.y(), rpy_rad.z());
+  T.translation() = t_m;
+  return T;
+}
+
 }  // namespace pgff::lie

@@ -9,7 +9,7 @@
 #include "pgff/common/error.h"
 #include "pgff/common/rng.h"
 #include "pgff/eval/trajectory_io.h"
-#include "pgff/lie/so3.h"
+#include "pgff/lie/se3.h"
 #include "pgff/sim/kitti_trajectory.h"
 #include "pgff/sim/revisits.h"
 
@@ -110,11 +110,7 @@ ValidationErrors SimulationParams::Validate() const {
 }
 
 Eigen::Isometry3d SimulationParams::T_imu_lidar() const {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  const Eigen::Vector3d rpy = rpy_imu_lidar_deg * M_PI / 180.0;
-  T.linear() = lie::RotationFromRollPitchYaw(rpy.x(), rpy.y(), rpy.z());
-  T.translation() = t_imu_lidar_m;
-  return T;
+  return lie::PoseFromTranslationRollPitchYawDeg(t_imu_lidar_m, rpy_imu_lidar_deg);
 }
 
 SequenceSimulator::SequenceSimulator(const SimulationParams& params) : params_(params) {

@@ -216,5 +216,16 @@ TEST(Se3, BoxplusIsRightPerturbationAndBoxminusInvertsIt) {
   }
 }
 
+TEST(Se3, ExtrinsicFromDegreesIsYawThenTranslation) {
+  // yaw 90 deg (roll, pitch 0): x -> y; the translation is applied after the rotation.
+  const Eigen::Isometry3d T =
+      PoseFromTranslationRollPitchYawDeg(Eigen::Vector3d(1.0, 2.0, 3.0), Eigen::Vector3d(0.0, 0.0, 90.0));
+  EXPECT_TRUE(AllNear(T * Eigen::Vector3d::UnitX(), Eigen::Vector3d(1.0, 3.0, 3.0), 1e-15));
+  // Degrees, not radians: 30/20/10 deg equals RotationFromRollPitchYaw of the same angles in radians.
+  const Eigen::Isometry3d U = PoseFromTranslationRollPitchYawDeg(Eigen::Vector3d::Zero(),
+                                                                 Eigen::Vector3d(30.0, 20.0, 10.0));
+  EXPECT_TRUE(AllNear(U.linear(), RotationFromRollPitchYaw(kPi / 6, kPi / 9, kPi / 18), 1e-15));
+}
+
 }  // namespace
 }  // namespace pgff::lie

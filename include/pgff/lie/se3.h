@@ -49,4 +49,8 @@ Eigen::Isometry3d BoxplusSE3(const Eigen::Isometry3d& T, const Vector6d& delta);
 /// Boxminus matching BoxplusSE3: T1 ⊖ T2 = Log(T2^-1 T1), so T2 ⊕ (T1 ⊖ T2) = T1.
 Vector6d BoxminusSE3(const Eigen::Isometry3d& T1, const Eigen::Isometry3d& T2);
 
+/// The pose of an extrinsic as configuration files give it: translation (m) and intrinsic ZYX roll, pitch,
+/// yaw in degrees (RotationFromRollPitchYaw).
+Eigen::Isometry3d PoseFromTranslationRollPitchYawDeg(const Eigen::Vector3d& t_m, const Eigen::Vector3d& rpy_deg);
+
 }  // namespace pgff::lie
