@@ -1,7 +1,7 @@
 configure_file(common/version.cc.in ${CMAKE_CURRENT_BINARY_DIR}/common/version.cc @ONLY)
 
 pgff_add_module(NAME common
-  SOURCES common/error.cc common/rng.cc common/scan.cc common/sensor_params.cc common/time.cc
+  SOURCES common/csv.cc common/error.cc common/rng.cc common/scan.cc common/sensor_params.cc common/time.cc
           common/trajectory.cc ${CMAKE_CURRENT_BINARY_DIR}/common/version.cc
   DEPS Eigen3::Eigen fmt::fmt)
 

@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "pgff/common/csv.h"
 #include "pgff/common/error.h"
 #include "pgff/eval/trajectory_io.h"
 
@@ -18,24 +19,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  bool quoted = false;
-  for (char c : line) {
-    if (c == '"') {
-      quoted = !quoted;
-    } else if (c == ',' && !quoted) {
-      fields.push_back(field);
-      field.clear();
-    } else if (c != '\r') {
-      field += c;
-    }
-  }
-  fields.push_back(field);
-  return fields;
-}
 
 double ParseNumber(const std::string& s) {
   if (s.empty()) return kNaN;
@@ -125,27 +108,20 @@ bool FramesTable::HasValues(const std::string& column) const {
 }
 
 FramesTable ReadFramesCsv(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
+  const CsvTable csv = ReadCsvTable(path);
   FramesTable table;
-  std::string line;
-  if (!std::getline(in, line))
-    throw InputError(fmt::format("{}: empty, expected a header line", path.string()));
-  table.columns = SplitCsv(line);
+  table.columns = csv.header;
   for (const std::string& c : table.columns) {
     if (c != "note") table.values[c];
   }
-  int line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty()) continue;
-    const std::vector<std::string> fields = SplitCsv(line);
-    if (fields.size() < table.columns.size() - 1) {
-      throw InputError(fmt::format("{}:{}: {} fields, expected {} (header)", path.string(), line_no,
-                                   fields.size(), table.columns.size()));
+  for (std::size_t k = 0; k < csv.rows.size(); ++k) {
+    const std::vector<std::string>& fields = csv.rows[k];
+    if (fields.size() + 1 < table.columns.size()) {  // the last column (note) may be left off
+      throw InputError(fmt::format("{}:{}: {} fields, expected {} (header)", path.string(),
+                                   csv.line_numbers[k], fields.size(), table.columns.size()));
     }
     for (std::size_t i = 0; i < table.columns.size(); ++i) {
-      const std::string cell = i < fields.size() ? fields[i] : std::string();
+      const std::string& cell = csv.Field(k, static_cast<int>(i));
       if (table.columns[i] == "note") {
         table.notes.push_back(cell);
       } else {
@@ -158,15 +134,10 @@ FramesTable ReadFramesCsv(const fs::path& path) {
 }
 
 std::vector<LoopRecord> ReadLoopsCsv(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
-  std::string line;
-  if (!std::getline(in, line)) return {};
-  const std::vector<std::string> header = SplitCsv(line);
-  auto col = [&header](const char* name) -> int {
-    auto it = std::find(header.begin(), header.end(), name);
-    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
-  };
+  std::error_code ec;
+  if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) == 0) return {};
+  const CsvTable csv = ReadCsvTable(path);
+  const auto col = [&csv](const char* name) { return csv.Column(name); };
   const int c_id = col("id"), c_q = col("query_frame"), c_m = col("match_frame"),
             c_created = col("created_frame"), c_score = col("descriptor_score"), c_yaw = col("yaw_guess_deg"),
             c_fit = col("fitness"), c_rmse = col("rmse_m"), c_status = col("status"),
@@ -177,12 +148,9 @@ std::vector<LoopRecord> ReadLoopsCsv(const fs::path& path) {
         fmt::format("{}:1: expected columns query_frame, match_frame and status", path.string()));
   }
   std::vector<LoopRecord> loops;
-  int line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty()) continue;
-    const std::vector<std::string> f = SplitCsv(line);
-    auto get = [&f](int c) { return c >= 0 && c < static_cast<int>(f.size()) ? f[c] : std::string(); };
+  for (std::size_t k = 0; k < csv.rows.size(); ++k) {
+    const int line_no = csv.line_numbers[k];
+    auto get = [&csv, k](int c) { return csv.Field(k, c); };
     LoopRecord r;
     r.id = c_id >= 0 ? ParseLong(get(c_id)) : static_cast<long>(loops.size());
     r.query_frame = ParseLong(get(c_q));

@@ -16,6 +16,7 @@
 #include "commands.h"
 #include "eval_run.h"
 #include "pgff/common/error.h"
+#include "pgff/common/csv.h"
 #include "pgff/eval/association.h"
 #include "pgff/eval/loop_metrics.h"
 #include "pgff/eval/trajectory_io.h"
@@ -28,43 +29,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Rows of a CSV with a header, as strings (no quoted fields: the files read here have none).
-std::vector<std::vector<std::string>> ReadCsvRows(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::vector<std::string> fields;
-    std::stringstream ss(line);
-    std::string f;
-    while (std::getline(ss, f, ',')) fields.push_back(f);
-    rows.push_back(std::move(fields));
-  }
-  return rows;
-}
-
-double Number(const std::vector<std::string>& row, std::size_t col, const fs::path& path, std::size_t line) {
-  try {
-    return std::stod(row.at(col));
-  } catch (const std::exception&) {
-    throw InputError(fmt::format("{}: line {}: column {} is not a number", path.string(), line + 2, col + 1));
-  }
-}
-
 // frames.csv: frame index -> scan end stamp.
 std::vector<TimeNs> FrameStamps(const fs::path& dir) {
   const fs::path path = dir / "frames.csv";
   if (!fs::is_regular_file(path))
     throw InputError(fmt::format("{}: not a results folder of `pgff run` (no frames.csv)", dir.string()));
   std::vector<TimeNs> stamps;
-  const auto rows = ReadCsvRows(path);
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    const auto index = static_cast<std::size_t>(Number(rows[k], 0, path, k));
+  const CsvTable csv = ReadCsvTable(path);
+  for (std::size_t k = 0; k < csv.rows.size(); ++k) {
+    const auto index = static_cast<std::size_t>(csv.Integer(k, 0));
     if (stamps.size() <= index) stamps.resize(index + 1, -1);
-    stamps[index] = std::stoll(rows[k].at(1));
+    stamps[index] = csv.Integer(k, 1);
   }
   return stamps;
 }
@@ -121,11 +96,11 @@ std::vector<eval::LoopTruth> TrueRevisits(const GroundTruth& gt, const EvalRunAr
                                           const std::vector<TimeNs>& stamps) {
   std::vector<eval::LoopTruth> truth;
   if (!gt.loops_gt.empty()) {
-    const auto rows = ReadCsvRows(gt.loops_gt);
-    for (std::size_t k = 0; k < rows.size(); ++k) {
+    const CsvTable csv = ReadCsvTable(gt.loops_gt);
+    for (std::size_t k = 0; k < csv.rows.size(); ++k) {
       eval::LoopTruth t;
-      t.query = static_cast<std::size_t>(Number(rows[k], 0, gt.loops_gt, k));
-      t.match = static_cast<std::size_t>(Number(rows[k], 1, gt.loops_gt, k));
+      t.query = static_cast<std::size_t>(csv.Integer(k, 0));
+      t.match = static_cast<std::size_t>(csv.Integer(k, 1));
       truth.push_back(t);
     }
     return truth;
@@ -151,18 +126,16 @@ std::vector<eval::LoopTruth> TrueRevisits(const GroundTruth& gt, const EvalRunAr
 std::vector<eval::CommittedLoop> ReadLoopEdges(const fs::path& path) {
   std::vector<eval::CommittedLoop> loops;
   if (!fs::exists(path)) return loops;
-  const auto rows = ReadCsvRows(path);
-  for (std::size_t k = 0; k < rows.size(); ++k) {
-    const auto& r = rows[k];
+  const CsvTable csv = ReadCsvTable(path);
+  for (std::size_t k = 0; k < csv.rows.size(); ++k) {
+    const auto number = [&](int column) { return csv.Number(k, column); };
     eval::CommittedLoop l;
-    l.hypothesis_id = static_cast<int>(Number(r, 0, path, k));
-    l.query_frame = static_cast<std::size_t>(Number(r, 1, path, k));
-    l.match_frame = static_cast<std::size_t>(Number(r, 2, path, k));
-    const Eigen::Quaterniond q(Number(r, 12, path, k), Number(r, 9, path, k), Number(r, 10, path, k),
-                               Number(r, 11, path, k));
+    l.hypothesis_id = static_cast<int>(csv.Integer(k, 0));
+    l.query_frame = static_cast<std::size_t>(csv.Integer(k, 1));
+    l.match_frame = static_cast<std::size_t>(csv.Integer(k, 2));
+    const Eigen::Quaterniond q(number(12), number(9), number(10), number(11));
     l.T_match_query.linear() = q.normalized().toRotationMatrix();
-    l.T_match_query.translation() =
-        Eigen::Vector3d(Number(r, 6, path, k), Number(r, 7, path, k), Number(r, 8, path, k));
+    l.T_match_query.translation() = Eigen::Vector3d(number(6), number(7), number(8));
     loops.push_back(l);
   }
   return loops;

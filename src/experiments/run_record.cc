@@ -4,8 +4,9 @@
 
 #include <cmath>
 #include <fstream>
-#include <map>
 #include <sstream>
+
+#include "pgff/common/csv.h"
 
 namespace pgff::experiments {
 
@@ -40,39 +41,30 @@ double ToDouble(const std::string& s) {
   }
 }
 
-// frames.csv by column name; frames without an IEKF update (initialisation) are left out.
+// frames.csv by column name; frames without an IEKF update (initialisation) are left out. A missing or
+// empty file gives no frames (the run record says why elsewhere); a field that is not a number is NaN.
 FrameSeries ReadFrames(const fs::path& path, std::size_t* num_frames) {
   FrameSeries f;
-  std::ifstream in(path);
-  std::string line;
-  if (!std::getline(in, line)) return f;
-  std::map<std::string, std::size_t> col;
-  {
-    std::stringstream ss(line);
-    std::string name;
-    for (std::size_t k = 0; std::getline(ss, name, ','); ++k) col[name] = k;
-  }
-  const auto get = [&col](const std::vector<std::string>& row, const char* name) {
-    const auto it = col.find(name);
-    return it == col.end() || it->second >= row.size() ? kNaN : ToDouble(row[it->second]);
-  };
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    ++*num_frames;
-    std::vector<std::string> row;
-    std::stringstream ss(line);
-    std::string field;
-    while (std::getline(ss, field, ',')) row.push_back(field);
-    const double iterations = get(row, "iterations");
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec) || fs::file_size(path, ec) == 0) return f;
+  const CsvTable csv = ReadCsvTable(path);
+  *num_frames += csv.rows.size();
+  const auto column = [&csv](const char* name) { return csv.Column(name); };
+  const int c_iterations = column("iterations"), c_condition = column("condition_number"),
+            c_imu = column("ms_imu"), c_preprocess = column("ms_preprocess"), c_weights = column("ms_weights"),
+            c_update = column("ms_update"), c_map = column("ms_map"), c_total = column("ms_total");
+  for (std::size_t k = 0; k < csv.rows.size(); ++k) {
+    const auto get = [&](int c) { return ToDouble(csv.Field(k, c)); };
+    const double iterations = get(c_iterations);
     if (!(iterations > 0)) continue;
     f.iterations.push_back(iterations);
-    f.condition_number.push_back(get(row, "condition_number"));
-    f.ms_imu.push_back(get(row, "ms_imu"));
-    f.ms_preprocess.push_back(get(row, "ms_preprocess"));
-    f.ms_weights.push_back(get(row, "ms_weights"));
-    f.ms_update.push_back(get(row, "ms_update"));
-    f.ms_map.push_back(get(row, "ms_map"));
-    f.ms_total.push_back(get(row, "ms_total"));
+    f.condition_number.push_back(get(c_condition));
+    f.ms_imu.push_back(get(c_imu));
+    f.ms_preprocess.push_back(get(c_preprocess));
+    f.ms_weights.push_back(get(c_weights));
+    f.ms_update.push_back(get(c_update));
+    f.ms_map.push_back(get(c_map));
+    f.ms_total.push_back(get(c_total));
   }
   return f;
 }

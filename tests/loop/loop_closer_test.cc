@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "pgff/common/csv.h"
 #include "pgff/common/error.h"
 #include "synthetic_scene.h"
 
@@ -122,21 +123,6 @@ Eigen::Isometry3d TrueRelative(const RunResult& run, const LoopConstraint& c) {
 bool InAlias(const RunResult& run, int keyframe) {
   const int f = run.keyframe_frame[keyframe];
   return f >= kFramesPerPass && f < 2 * kFramesPerPass;
-}
-
-std::vector<std::string> SplitCsvLine(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (char c : line) {
-    if (c == '"') {
-      quoted = !quoted;
-    } else if (c == ',' && !quoted) {
-      fields.emplace_back();
-    } else {
-      fields.back() += c;
-    }
-  }
-  return fields;
 }
 
 // loops.csv: the exact header, one row per record, 14 fields, statuses from the documented set, histories
