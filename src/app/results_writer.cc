@@ -14,7 +14,8 @@ namespace fs = std::filesystem;
 const char* FramesCsvHeader() {
   return "index,stamp_ns,points_in,points_used,correspondences,iterations,converged,condition_number,"
          "degenerate,deskewed,n_eff,max_particle_weight,resampled,num_particles,share_evaluated,mean_surprise,"
-         "mean_consensus,mean_weight,ms_imu,ms_preprocess,ms_weights,ms_update,ms_map,ms_total,note";
+         "mean_consensus,mean_weight,prior_sigma_pos_m,prior_sigma_rot_deg,sigma_pos_m,sigma_rot_deg,ms_imu,"
+         "ms_preprocess,ms_weights,ms_update,ms_map,ms_total,note";
 }
 
 namespace {
@@ -37,12 +38,14 @@ ResultsWriter::ResultsWriter(const fs::path& dir, const PgffConfig& config) : di
 }
 
 void ResultsWriter::WriteFrame(const FrameDiagnostics& f) {
-  frames_csv_ << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{}\n",
+  frames_csv_ << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{}\n",
                              f.index, f.stamp_ns, f.points_in, f.points_used, f.correspondences, f.iterations,
                              f.converged ? 1 : 0, Number(f.condition_number), f.degenerate ? 1 : 0,
                              f.deskewed ? 1 : 0, Number(f.n_eff), Number(f.max_particle_weight),
                              f.resampled ? 1 : 0, f.num_particles, Number(f.share_evaluated),
-                             Number(f.mean_surprise), Number(f.mean_consensus), Number(f.mean_weight), f.ms.imu,
+                             Number(f.mean_surprise), Number(f.mean_consensus), Number(f.mean_weight),
+                             Number(f.prior_sigma_pos_m), Number(f.prior_sigma_rot_deg), Number(f.sigma_pos_m),
+                             Number(f.sigma_rot_deg), f.ms.imu,
                              f.ms.preprocess, f.ms.weights, f.ms.update, f.ms.map, f.ms.total, f.note);
   frames_csv_.flush();
 }

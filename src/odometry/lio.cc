@@ -1,6 +1,7 @@
 #include "pgff/odometry/lio.h"
 
 #include <chrono>
+#include <cmath>
 
 #include "pgff/common/error.h"
 #include "pgff/imu/deskew.h"
@@ -23,6 +24,12 @@ class Stopwatch {
  private:
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
+
+// FrameDiagnostics' pose sigmas: sqrt(trace / 3) of the position block (m) and the rotation block (deg).
+void SetPoseSigmas(const state::Cov& P, double& sigma_pos_m, double& sigma_rot_deg) {
+  sigma_pos_m = std::sqrt(P.block<3, 3>(state::kPos, state::kPos).trace() / 3.0);
+  sigma_rot_deg = std::sqrt(P.block<3, 3>(state::kRot, state::kRot).trace() / 3.0) * 180.0 / M_PI;
+}
 
 }  // namespace
 
@@ -147,6 +154,8 @@ LioFrameOutput LioOdometry::ProcessFrame(const Scan& scan, const ImuSamples& imu
     d.condition_number = result.condition_number;
     d.degenerate = result.degenerate;
   }
+  SetPoseSigmas(prop.P, d.prior_sigma_pos_m, d.prior_sigma_rot_deg);
+  SetPoseSigmas(P_, d.sigma_pos_m, d.sigma_rot_deg);
   if (params_.lidar_only) motion_model_.Correct(state_);
   InsertIntoMap(points_imu, state_);
   d.ms.map = watch.LapMs();

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "pgff/eval/metrics.h"
 #include "pgff/sim/sequence.h"
 
@@ -13,6 +16,7 @@ struct RunResult {
   Trajectory estimate, truth;
   int frames_with_pose = 0;
   double mean_iterations = 0;
+  std::vector<FrameDiagnostics> diagnostics;  ///< of the frames with a pose
 };
 
 RunResult RunSimulated(const std::string& world, double duration_s, bool deskew, std::uint64_t seed,
@@ -43,6 +47,7 @@ RunResult RunSimulated(const std::string& world, double duration_s, bool deskew,
     r.truth.Add(gt.stamps_ns[i], gt.poses[i]);
     ++r.frames_with_pose;
     iterations += out.diagnostics.iterations;
+    r.diagnostics.push_back(out.diagnostics);
   }
   r.mean_iterations = static_cast<double>(iterations) / std::max(1, r.frames_with_pose);
   return r;
@@ -57,6 +62,24 @@ TEST(LioTest, TracksASimulatedOpenSequence) {
             << " m, mean iterations " << r.mean_iterations << "\n";
   EXPECT_LT(ate.statistics.rmse, 0.15);
   EXPECT_LT(r.mean_iterations, 4.5);
+
+  // frames.csv's pose sigmas: finite and positive on every frame with a pose; an update only adds
+  // information, so the posterior is never wider than the prior (up to the iterate's tangent-space
+  // correction of the rotation block), and the LiDAR narrows the position on most frames.
+  std::vector<double> position_ratio;
+  for (const FrameDiagnostics& d : r.diagnostics) {
+    ASSERT_TRUE(std::isfinite(d.sigma_pos_m) && std::isfinite(d.prior_sigma_pos_m)) << "frame " << d.index;
+    ASSERT_TRUE(std::isfinite(d.sigma_rot_deg) && std::isfinite(d.prior_sigma_rot_deg)) << "frame " << d.index;
+    EXPECT_GT(d.sigma_pos_m, 0.0);
+    EXPECT_LE(d.sigma_pos_m, d.prior_sigma_pos_m * (1 + 1e-9)) << "frame " << d.index;
+    EXPECT_LE(d.sigma_rot_deg, d.prior_sigma_rot_deg * 1.001) << "frame " << d.index;
+    if (d.iterations > 0) position_ratio.push_back(d.sigma_pos_m / d.prior_sigma_pos_m);
+  }
+  ASSERT_FALSE(position_ratio.empty());
+  std::nth_element(position_ratio.begin(), position_ratio.begin() + position_ratio.size() / 2, position_ratio.end());
+  const double median_ratio = position_ratio[position_ratio.size() / 2];
+  std::cout << "median posterior / prior position sigma " << median_ratio << "\n";
+  EXPECT_LT(median_ratio, 0.9);
 }
 
 // LiDAR-only mode (issue 10): the same sequence without its IMU, on the constant-velocity model.

@@ -39,6 +39,12 @@ struct FrameDiagnostics {
   double mean_surprise = kNotApplicable;
   double mean_consensus = kNotApplicable;
   double mean_weight = kNotApplicable;
+  // The filter's own pose uncertainty: sqrt(trace / 3) of the position (m) and rotation (deg) blocks of
+  // the IEKF prior (the IMU prediction, what the PGFF particles are drawn from) and posterior covariance.
+  double prior_sigma_pos_m = kNotApplicable;
+  double prior_sigma_rot_deg = kNotApplicable;
+  double sigma_pos_m = kNotApplicable;
+  double sigma_rot_deg = kNotApplicable;
   ModuleTimesMs ms;
   /// Why a frame produced no update (e.g. "imu initialisation"), empty otherwise.
   const char* note = "";
