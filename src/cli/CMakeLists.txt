@@ -8,6 +8,6 @@ pgff_set_warnings(pgff)
 set_target_properties(pgff PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # `pgff bench` (issue 9): the experiment suite; the tables come from the experiments module.
-target_sources(pgff PRIVATE cmd_bench.cc bench_runner.cc bench_sequences.cc)
+target_sources(pgff PRIVATE cmd_bench.cc bench_runner.cc bench_sequences.cc subprocess.cc)
 target_link_libraries(pgff PRIVATE pgff::experiments)
 target_compile_definitions(pgff PRIVATE PGFF_SHARED_DATA_DIR_DEFAULT="${PGFF_SHARED_DATA_DIR}")

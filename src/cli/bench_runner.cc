@@ -16,6 +16,7 @@
 #include "pgff/experiments/tables.h"
 #include "pgff/render/report.h"
 #include "run_command.h"
+#include "subprocess.h"
 
 #ifndef PGFF_SHARED_DATA_DIR_DEFAULT
 #define PGFF_SHARED_DATA_DIR_DEFAULT ""
@@ -118,8 +119,12 @@ class BenchRunner {
  private:
   void Execute(const std::vector<RunSpec>& plan);
   bool EnsureSequence(const SequenceSpec& s, std::string* failure);
-  void ExecuteRun(const Pending& p, std::size_t index, std::size_t total,
-                  const std::vector<Pending>& pending);
+  void ExecuteRun(const Pending& p, std::size_t index, const std::vector<Pending>& pending);
+  void ExecuteInChildren(const std::vector<Pending>& pending);
+  std::vector<std::string> RunArguments(const Pending& p) const;
+  std::string Summarise(const Pending& p, const nlohmann::json& manifest, std::string* failure);
+  void FinishRun(const Pending& p, double t0, const std::string& failure, const std::string& result,
+                 std::size_t index, const std::vector<Pending>& pending);
   void WriteMarker(const fs::path& run_dir, const nlohmann::json& identity, const std::string& failure,
                    double seconds);
   double EtaSeconds(const std::vector<Pending>& pending, std::size_t next) const;
@@ -196,8 +201,60 @@ double BenchRunner::EtaSeconds(const std::vector<Pending>& pending, std::size_t 
   return eta;
 }
 
-void BenchRunner::ExecuteRun(const Pending& p, std::size_t index, std::size_t total,
-                             const std::vector<Pending>& pending) {
+// The `pgff run` arguments of a run, as ExecuteRun passes them in-process and a child gets them.
+std::vector<std::string> BenchRunner::RunArguments(const Pending& p) const {
+  std::vector<std::string> args = {"--quiet", "run", SequenceDir(p.sequence->name).string(),
+                                   "--method", p.method->method, "--loop", p.method->loop,
+                                   "--seed", std::to_string(p.spec.seed), "--threads", std::to_string(o_.threads),
+                                   "--out", RunDir(p.spec).string()};
+  const fs::path config = MethodConfig(out_, *p.method);
+  if (!config.empty()) {
+    args.push_back("--config");
+    args.push_back(config.string());
+  }
+  return args;
+}
+
+// The progress line's result from a finished run's run.json; counts its time and frames. Sets *failure
+// when the run has no ATE. Drops the run's map.ply unless it is kept.
+std::string BenchRunner::Summarise(const Pending& p, const nlohmann::json& manifest, std::string* failure) {
+  const fs::path run_dir = RunDir(p.spec);
+  const bool report_run = p.spec.sequence == suite_.report_sequence &&
+                          p.spec.method == suite_.reference_method && p.spec.run == 0;
+  if (!o_.keep_maps && !report_run) fs::remove(run_dir / "map.ply");
+  const std::size_t frames = manifest["counts"]["frames"].get<std::size_t>();
+  const double seconds = manifest["wall_time_s"].get<double>();
+  speed_[p.method->name].first += seconds;
+  speed_[p.method->name].second += frames;
+  run_seconds_ += seconds;
+  const nlohmann::json& m =
+      manifest.contains("metrics_odometry") ? manifest["metrics_odometry"] : nlohmann::json();
+  if (!m.contains("ate_se3_m")) *failure = m.value("failure", std::string("no ATE in run.json"));
+  return fmt::format("{} frames in {:.1f} s ({:.1f} frames/s), ATE {}", frames, seconds,
+                     frames / std::max(seconds, 1e-9),
+                     m.contains("ate_se3_m") ? fmt::format("{:.3f} m", m["ate_se3_m"]["rmse"].get<double>())
+                                             : "-");
+}
+
+void BenchRunner::FinishRun(const Pending& p, double t0, const std::string& failure, const std::string& result,
+                            std::size_t index, const std::vector<Pending>& pending) {
+  WriteMarker(RunDir(p.spec), p.identity, failure, Now() - t0);
+  if (failure.empty()) {
+    ++made_;
+  } else {
+    ++failed_;
+  }
+  // With --jobs N the remaining runs share N processes; the estimate divides by N.
+  double eta = EtaSeconds(pending, index + 1);
+  if (eta > 0) eta /= std::max(1, o_.jobs);
+  fmt::print("bench [{}/{}] {}: {} | elapsed {}, ETA {}\n", index + 1, pending.size(), p.spec.Key(),
+             failure.empty() ? "ok, " + result : "FAILED: " + failure, FormatDuration(Now() - start_s_),
+             eta < 0 ? std::string("?") : FormatDuration(eta));
+  std::fflush(stdout);
+  WriteTablesAndSummary("", false);  // after every run: nothing computed is lost on Ctrl-C
+}
+
+void BenchRunner::ExecuteRun(const Pending& p, std::size_t index, const std::vector<Pending>& pending) {
   const fs::path run_dir = RunDir(p.spec);
   const double t0 = Now();
   std::string failure, result;
@@ -216,36 +273,78 @@ void BenchRunner::ExecuteRun(const Pending& p, std::size_t index, std::size_t to
       run_ctx.quiet = ctx_.quiet || isatty(fileno(stderr)) == 0;  // per-frame progress only on a terminal
       const nlohmann::json manifest = RunCommand(run, run_ctx);
       if (p.method->purpose == "loops") EvaluateRunFolder({run_dir.string(), run.input, "", 5.0, 30.0});
-      const bool report_run = p.spec.sequence == suite_.report_sequence &&
-                              p.spec.method == suite_.reference_method && p.spec.run == 0;
-      if (!o_.keep_maps && !report_run) fs::remove(run_dir / "map.ply");
-      const std::size_t frames = manifest["counts"]["frames"].get<std::size_t>();
-      const double seconds = manifest["wall_time_s"].get<double>();
-      speed_[p.method->name].first += seconds;
-      speed_[p.method->name].second += frames;
-      run_seconds_ += seconds;
-      const nlohmann::json& m =
-          manifest.contains("metrics_odometry") ? manifest["metrics_odometry"] : nlohmann::json();
-      result = fmt::format(
-          "{} frames in {:.1f} s ({:.1f} frames/s), ATE {}", frames, seconds,
-          frames / std::max(seconds, 1e-9),
-          m.contains("ate_se3_m") ? fmt::format("{:.3f} m", m["ate_se3_m"]["rmse"].get<double>()) : "-");
-      if (!m.contains("ate_se3_m")) failure = m.value("failure", std::string("no ATE in run.json"));
+      result = Summarise(p, manifest, &failure);
     } catch (const std::exception& e) {
       failure = e.what();
     }
   }
-  WriteMarker(run_dir, p.identity, failure, Now() - t0);
-  if (failure.empty()) {
-    ++made_;
-  } else {
-    ++failed_;
+  FinishRun(p, t0, failure, result, index, pending);
+}
+
+// --jobs N > 1: up to N runs at a time, each `pgff run` (then `pgff eval run` for loop runs) in a child
+// process of this executable with the same arguments as ExecuteRun, its output in runs/.../run<r>.log.
+// Sequences are generated here, one at a time, before their first run starts. The tables read only the
+// run folders, so they do not depend on N.
+void BenchRunner::ExecuteInChildren(const std::vector<Pending>& pending) {
+  const fs::path self = SelfExecutable();
+  struct Child {
+    std::size_t k;
+    double t0;
+    bool evaluating;
+  };
+  std::map<pid_t, Child> children;
+  std::size_t next = 0, finished = 0;
+  const auto log_of = [&](const Pending& p) {
+    const fs::path run_dir = RunDir(p.spec);
+    return run_dir.parent_path() / (run_dir.filename().string() + ".log");
+  };
+  const auto start = [&](std::size_t k) {
+    const Pending& p = pending[k];
+    const double t0 = Now();
+    std::string failure;
+    if (EnsureSequence(*p.sequence, &failure)) {
+      try {
+        fs::remove_all(RunDir(p.spec));
+        fs::create_directories(RunDir(p.spec).parent_path());
+        fs::remove(log_of(p));
+        children[SpawnLogged(self, RunArguments(p), log_of(p))] = {k, t0, false};
+        return;
+      } catch (const std::exception& e) {
+        failure = e.what();
+      }
+    }
+    FinishRun(p, t0, failure, "", finished++, pending);
+  };
+  while (next < pending.size() || !children.empty()) {
+    while (children.size() < static_cast<std::size_t>(o_.jobs) && next < pending.size()) start(next++);
+    if (children.empty()) continue;
+    const ChildExit exit = WaitForAnyChild();
+    const auto it = children.find(exit.pid);
+    if (it == children.end()) continue;  // not a run of ours
+    const Child child = it->second;
+    children.erase(it);
+    const Pending& p = pending[child.k];
+    std::string failure, result;
+    if (!exit.ok) {
+      failure = fmt::format("{} ({}; log {})", ErrorLine(log_of(p)), exit.description, log_of(p).string());
+    } else if (!child.evaluating && p.method->purpose == "loops") {
+      try {
+        const std::vector<std::string> args = {"--quiet", "eval", "run", RunDir(p.spec).string(), "--gt",
+                                               SequenceDir(p.sequence->name).string()};
+        children[SpawnLogged(self, args, log_of(p))] = {child.k, child.t0, true};
+        continue;
+      } catch (const std::exception& e) {
+        failure = e.what();
+      }
+    } else {
+      try {
+        result = Summarise(p, ReadJson(RunDir(p.spec) / "run.json"), &failure);
+      } catch (const std::exception& e) {
+        failure = fmt::format("{}: unreadable run.json: {}", RunDir(p.spec).string(), e.what());
+      }
+    }
+    FinishRun(p, child.t0, failure, result, finished++, pending);
   }
-  const double eta = EtaSeconds(pending, index + 1);
-  fmt::print("bench [{}/{}] {}: {} | elapsed {}, ETA {}\n", index + 1, total, p.spec.Key(),
-             failure.empty() ? "ok, " + result : "FAILED: " + failure, FormatDuration(Now() - start_s_),
-             eta < 0 ? std::string("?") : FormatDuration(eta));
-  std::fflush(stdout);
 }
 
 void BenchRunner::Execute(const std::vector<RunSpec>& plan) {
@@ -271,9 +370,10 @@ void BenchRunner::Execute(const std::vector<RunSpec>& plan) {
       suite_.name, suite_.sequences.size(), suite_.methods.size(), suite_.runs, plan.size(), reused,
       pending.size());
   std::fflush(stdout);
-  for (std::size_t k = 0; k < pending.size(); ++k) {
-    ExecuteRun(pending[k], k, pending.size(), pending);
-    WriteTablesAndSummary("", false);  // after every run: nothing computed is lost on Ctrl-C
+  if (o_.jobs > 1) {
+    ExecuteInChildren(pending);
+  } else {
+    for (std::size_t k = 0; k < pending.size(); ++k) ExecuteRun(pending[k], k, pending);
   }
 }
 

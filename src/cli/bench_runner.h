@@ -12,6 +12,7 @@
 //                                   bench_run.json, written last: a folder without it is run again, so
 //                                   the suite resumes after Ctrl-C; a failure is recorded there with its
 //                                   reason and the suite goes on
+//   runs/<sequence>/<method>/run<r>.log  with --jobs N > 1: the child processes' output
 //   tables.md, tables/<id>.csv|json, bench.json (wall time, counts)
 #pragma once
 
@@ -29,6 +30,10 @@ struct BenchOptions {
   std::vector<std::string> methods;    ///< empty: the suite's
   std::vector<std::string> sequences;  ///< names or types; empty: all
   int threads = 1;                     ///< per run and for the ray caster (results do not depend on it)
+  /// Runs at a time. 1: one after the other in this process; N > 1: N child processes of this executable
+  /// (`pgff run`, `pgff eval run`), each run's output in runs/<sequence>/<method>/run<r>.log. The tables
+  /// do not depend on it.
+  int jobs = 1;
   double duration_s = 0.0;             ///< > 0: every sequence is this long (smoke tests)
   std::string shared_data;             ///< empty: $PGFF_SHARED_DATA_DIR, else the build's default
   /// Keep map.ply of every run. Without it only the report run keeps its map: the tables do not read

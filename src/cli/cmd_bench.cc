@@ -32,6 +32,11 @@ void AddBenchCommand(CLI::App& app, Context& ctx) {
   sub->add_option("--threads", o->threads,
                   "threads of each run and of the ray caster (results do not depend on it)")
       ->capture_default_str();
+  sub->add_option("--jobs", o->jobs,
+                  "runs at a time, each in its own process (with --threads 1, one per core); tables do not "
+                  "depend on it")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
   sub->add_option("--duration", o->duration_s, "shorten every sequence to this many seconds (smoke tests)");
   sub->add_option(
       "--shared-data", o->shared_data,

@@ -102,11 +102,12 @@ TEST(BenchE2e, MinimalSuiteRunsResumesAndRecordsFailures) {
   EXPECT_NEAR(resumed["wall_time_s_all_invocations"].get<double>(),
               bench["wall_time_s"].get<double>() + resumed["wall_time_s"].get<double>(), 1e-9);
 
-  // A failing run (a scan of the sequence broken) is recorded with its reason; the others are kept.
+  // A failing run (a scan of the sequence broken) is recorded with its reason; the others are kept. With
+  // --jobs 2 the run is a child process: its error message comes from its log.
   fs::resize_file(seq / "scans" / "000030.bin", 0);
   fs::remove(runs / "pgff/run1/bench_run.json");
   const std::string uniform_marker = Read(runs / "uniform/run0/bench_run.json");
-  EXPECT_EQ(Pgff(MinimalBench(out), &log), 1) << log;
+  EXPECT_EQ(Pgff(MinimalBench(out) + " --jobs 2", &log), 1) << log;
   EXPECT_NE(log.find("3 complete (reused), 1 to run"), std::string::npos) << log;
   EXPECT_NE(log.find("FAILED: "), std::string::npos) << log;
   const nlohmann::json marker = ReadJson(runs / "pgff/run1/bench_run.json");
@@ -114,14 +115,23 @@ TEST(BenchE2e, MinimalSuiteRunsResumesAndRecordsFailures) {
   EXPECT_NE(marker["failure"].get<std::string>().find("000030.bin"), std::string::npos) << marker.dump();
   EXPECT_EQ(Read(runs / "uniform/run0/bench_run.json"), uniform_marker);
   EXPECT_NE(Read(out / "tables.md").find("failed: corridor-s1-15s/pgff/run1"), std::string::npos);
+  EXPECT_NE(Read(runs / "pgff/run1.log").find("000030.bin"), std::string::npos);
   if (!HasFailure()) fs::remove_all(out);  // ~50 MB of sequence
 }
 
+// The second suite runs its runs two at a time in child processes (--jobs 2): the tables are the same.
 TEST(BenchE2e, TwoRunsOfTheSameSuiteGiveIdenticalTables) {
   const fs::path a = test::MakeTempDir("bench_e2e_a"), b = test::MakeTempDir("bench_e2e_b");
   std::string log;
   ASSERT_EQ(Pgff(MinimalBench(a), &log), 0) << log;
-  ASSERT_EQ(Pgff(MinimalBench(b), &log), 0) << log;
+  ASSERT_EQ(Pgff(MinimalBench(b) + " --jobs 2", &log), 0) << log;
+  EXPECT_NE(log.find("bench [4/4]"), std::string::npos) << log;
+  for (const char* run : {"uniform/run0", "uniform/run1", "pgff/run0", "pgff/run1"}) {
+    EXPECT_EQ(Read(a / "runs/corridor-s1-15s" / run / "trajectory_tum.txt"),
+              Read(b / "runs/corridor-s1-15s" / run / "trajectory_tum.txt"))
+        << run;
+    EXPECT_TRUE(fs::is_regular_file(b / "runs/corridor-s1-15s" / (std::string(run) + ".log"))) << run;
+  }
   // Every table but Table 8 (timing) is byte-identical; Table 8's non-timing columns are compared below.
   for (const auto& entry : fs::directory_iterator(a / "tables")) {
     const std::string name = entry.path().filename().string();
