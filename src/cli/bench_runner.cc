@@ -1,7 +1,12 @@
 #include "bench_runner.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/file.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <chrono>
 #include <cstdlib>
@@ -101,6 +106,32 @@ bool RunComplete(const fs::path& run_dir, const nlohmann::json& identity) {
   const nlohmann::json marker = ReadJson(run_dir / experiments::kRunMarker);
   return marker.is_object() && marker.value("status", "") == "ok" && marker["identity"] == identity;
 }
+
+// One `pgff bench` per output folder at a time: two would rewrite each other's suite.json and tables (a
+// second invocation on a folder in use read the first's suite.json and failed on its missing runs).
+// flock on OUT/bench.lock, released when the process ends, so a killed bench leaves no stale lock; not
+// inherited by the --jobs children (O_CLOEXEC).
+class FolderLock {
+ public:
+  explicit FolderLock(const fs::path& out) {
+    fs::create_directories(out);
+    const fs::path path = out / "bench.lock";
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw RuntimeError(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw InputError(fmt::format("{} is in use by another pgff bench (it holds {}): wait for it to end or "
+                                   "use another --out",
+                                   out.string(), path.string()));
+    }
+  }
+  ~FolderLock() { ::close(fd_); }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 struct Pending {
   RunSpec spec;
@@ -502,7 +533,9 @@ void BenchRunner::Run() {
 }  // namespace
 
 void RunBench(const BenchOptions& options, Context& ctx) {
-  BenchRunner(options, ctx, PrepareSuite(options)).Run();
+  SuiteSpec suite = PrepareSuite(options);  // bad names fail before the folder is touched
+  const FolderLock lock(options.out);
+  BenchRunner(options, ctx, std::move(suite)).Run();
 }
 
 }  // namespace pgff::cli

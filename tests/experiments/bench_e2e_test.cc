@@ -1,7 +1,10 @@
 // `pgff bench` end to end on a tiny selection of the quick suite (one 5 s corridor walk, uniform and pgff,
 // 2 runs): the outputs exist and agree with the run folders, a second invocation resumes without running
 // anything, a failing run is recorded and the rest kept, and two suites give identical tables.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -185,6 +188,20 @@ TEST(BenchE2e, BadSuiteAndMethodNamesListWhatIsAllowed) {
       << log;
   EXPECT_EQ(Pgff("bench --suite quick --sequences tunnel --out " + out.string(), &log), 2);
   EXPECT_NE(log.find("'tunnel' is not a sequence or type of suite quick"), std::string::npos) << log;
+  fs::remove_all(out);
+}
+
+// A folder another pgff bench holds (here: this test holds its lock) is refused before anything is written.
+TEST(BenchE2e, AFolderInUseIsRefused) {
+  const fs::path out = test::MakeTempDir("bench_e2e_lock");
+  const int fd = ::open((out / "bench.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  std::string log;
+  EXPECT_EQ(Pgff(MinimalBench(out), &log), 2) << log;
+  EXPECT_NE(log.find("is in use by another pgff bench"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(out / "suite.json"));
+  ::close(fd);  // released: the folder can be used again (not run here: the other tests do)
   fs::remove_all(out);
 }
 
