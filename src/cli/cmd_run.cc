@@ -196,10 +196,15 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
   if (manifest.contains("metrics") && manifest["metrics"].contains("ate_se3_m")) {
     const auto& m = manifest["metrics"];
     const auto& mo = manifest["metrics_odometry"];
-    fmt::print("pgff run: ATE {:.3f} m (SE(3); odometry only {:.3f} m), drift {:.2f} % over {} m, pose NEES {:.2f}\n",
+    const auto number = [](const nlohmann::json& j, const char* key) {  // NaN is stored as null
+      return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
+    };
+    const nlohmann::json inc = mo.value("increment_sigma_ratio", nlohmann::json::object());
+    fmt::print("pgff run: ATE {:.3f} m (SE(3); odometry only {:.3f} m), drift {:.2f} % over {} m, pose NEES {:.2f}, "
+               "frame-to-frame error / sigma {:.2f} (position) {:.2f} (rotation)\n",
                m["ate_se3_m"]["rmse"].get<double>(), mo.contains("ate_se3_m") ? mo["ate_se3_m"]["rmse"].get<double>() : std::nan(""),
-               m.value("drift_percent", std::nan("")), m.value("rpe_delta_m", 0.0),
-               mo.value("nees_pose_mean", std::nan("")));
+               number(m, "drift_percent"), m.value("rpe_delta_m", 0.0), number(mo, "nees_pose_mean"),
+               number(inc, "position"), number(inc, "rotation"));
   }
   if (!stopped.is_null()) throw InputError(stopped["error"].get<std::string>() + " (results so far were written)");
   ctx.exit_code = 0;

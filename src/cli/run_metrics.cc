@@ -61,6 +61,9 @@ nlohmann::json ComputeRunMetrics(const Trajectory& gt_all, const Trajectory& est
     const eval::NeesResult nees = eval::ComputeAnchoredPoseNees(gt, est, pose_covariances);
     m["nees_pose_mean"] = nees.mean;  // 6 for a consistent filter (chi-square with 6 degrees of freedom)
     m["nees_pose_median"] = nees.median;
+    // Frame to frame (eval/nees.h): whether P describes the per-frame error, which drift hides from NEES.
+    const eval::IncrementSigmaRatios inc = eval::ComputeIncrementSigmaRatios(gt, est, pose_covariances);
+    m["increment_sigma_ratio"] = {{"position", inc.position}, {"rotation", inc.rotation}, {"pairs", inc.n}};
   }
   return m;
 }

@@ -53,4 +53,39 @@ NeesResult ComputeAnchoredPoseNees(const Trajectory& ref, const Trajectory& est,
   return r;
 }
 
+namespace {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const std::size_t h = v.size() / 2;
+  return v.size() % 2 == 1 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+}
+
+}  // namespace
+
+IncrementSigmaRatios ComputeIncrementSigmaRatios(const Trajectory& ref, const Trajectory& est,
+                                                 const std::vector<PoseCovariance6>& covariances) {
+  PGFF_CHECK(ref.Size() == est.Size() && est.Size() == covariances.size(),
+             "increment ratios need aligned inputs: {} reference poses, {} estimates, {} covariances",
+             ref.Size(), est.Size(), covariances.size());
+  std::vector<double> position, rotation;
+  for (std::size_t k = 1; k < ref.Size(); ++k) {
+    const double sigma_rot = std::sqrt(covariances[k].block<3, 3>(0, 0).trace() / 3.0);
+    const double sigma_pos = std::sqrt(covariances[k].block<3, 3>(3, 3).trace() / 3.0);
+    if (!(sigma_rot > 0.0) || !(sigma_pos > 0.0)) continue;
+    const Eigen::Isometry3d d_ref = ref.poses[k - 1].inverse(Eigen::Isometry) * ref.poses[k];
+    const Eigen::Isometry3d d_est = est.poses[k - 1].inverse(Eigen::Isometry) * est.poses[k];
+    const Eigen::Isometry3d E = d_ref.inverse(Eigen::Isometry) * d_est;
+    const double angle = Eigen::AngleAxisd(E.linear()).angle();
+    position.push_back(E.translation().norm() / std::sqrt(3.0) / sigma_pos);
+    rotation.push_back(angle / std::sqrt(3.0) / sigma_rot);
+  }
+  IncrementSigmaRatios r;
+  r.n = position.size();
+  r.position = Median(position);
+  r.rotation = Median(rotation);
+  return r;
+}
+
 }  // namespace pgff::eval

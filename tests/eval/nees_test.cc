@@ -77,5 +77,37 @@ TEST(AnchoredPoseNees, SingularCovariancesAreSkippedAndCounted) {
   EXPECT_TRUE(std::isnan(empty.mean));
 }
 
+// Increments with a known error (0.03 m along x and 0.02 rad about x at every step after the first): the
+// ratios are those sizes per axis over the sigmas, whatever gauge the estimate is in.
+TEST(IncrementSigmaRatios, KnownIncrementErrorsGiveTheirRatio) {
+  Trajectory ref, est;
+  std::vector<PoseCovariance6> covariances;
+  const Eigen::Isometry3d gauge = Pose(0.7, 0.1, Eigen::Vector3d(3.0, -2.0, 0.5));
+  Eigen::Isometry3d T_est = gauge;
+  for (int k = 0; k < 12; ++k) {
+    const Eigen::Isometry3d T_ref =
+        Pose(0.1 * k, 0.02 * std::sin(k), Eigen::Vector3d(k, 0.3 * k * k / 20.0, 0.1 * k));
+    if (k > 0) {
+      const Eigen::Isometry3d d_ref = ref.poses.back().inverse(Eigen::Isometry) * T_ref;
+      T_est = T_est * d_ref * Pose(0.0, 0.02, Eigen::Vector3d(0.03, 0.0, 0.0));
+    }
+    ref.Add(1000 * k, T_ref);
+    est.Add(1000 * k, T_est);
+    PoseCovariance6 P = PoseCovariance6::Zero();
+    P.diagonal() << 1e-4, 1e-4, 1e-4, 4e-4, 4e-4, 4e-4;  // sigma_rot 0.01 rad, sigma_pos 0.02 m
+    covariances.push_back(P);
+  }
+  const IncrementSigmaRatios r = ComputeIncrementSigmaRatios(ref, est, covariances);
+  EXPECT_EQ(r.n, 11u);
+  EXPECT_NEAR(r.position, 0.03 / std::sqrt(3.0) / 0.02, 1e-9);
+  EXPECT_NEAR(r.rotation, 0.02 / std::sqrt(3.0) / 0.01, 1e-9);
+  // A perfect estimate gives 0; a zero covariance is skipped.
+  covariances[5].setZero();
+  const IncrementSigmaRatios perfect = ComputeIncrementSigmaRatios(ref, ref, covariances);
+  EXPECT_EQ(perfect.n, 10u);
+  EXPECT_NEAR(perfect.position, 0.0, 1e-9);
+  EXPECT_NEAR(perfect.rotation, 0.0, 1e-5);  // acos near 1: the angle of a rounded identity is ~1e-8
+}
+
 }  // namespace
 }  // namespace pgff::eval

@@ -27,4 +27,20 @@ struct NeesResult {
 NeesResult ComputeAnchoredPoseNees(const Trajectory& ref, const Trajectory& est,
                                    const std::vector<PoseCovariance6>& covariances);
 
+struct IncrementSigmaRatios {
+  double position = 0.0;  ///< median over frames of position error per axis / sigma_pos
+  double rotation = 0.0;  ///< median over frames of rotation error per axis / sigma_rot
+  std::size_t n = 0;      ///< frame pairs used
+};
+
+/// How well a filter's covariance describes its frame-to-frame error, which the anchored NEES cannot show
+/// once the filter drifts with its own map: for consecutive index-aligned poses k-1, k, the increment
+/// error E = (T_ref,k-1^-1 T_ref,k)^-1 (T_est,k-1^-1 T_est,k); its position error per axis |t_E| / sqrt 3
+/// over sigma_pos = sqrt(tr P_pp / 3) of pose k, and its rotation angle per axis angle(E) / sqrt 3 over
+/// sigma_rot = sqrt(tr P_rr / 3). If each increment error were N(0, P_k) the medians would be about 0.89
+/// (the median of a chi with 3 degrees of freedom over sqrt 3); far above 1 is overconfident. Pairs whose
+/// sigma is not positive are skipped. Fewer than 2 poses: n = 0 and NaN medians.
+IncrementSigmaRatios ComputeIncrementSigmaRatios(const Trajectory& ref, const Trajectory& est,
+                                                 const std::vector<PoseCovariance6>& covariances);
+
 }  // namespace pgff::eval
