@@ -6,10 +6,9 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstring>
-
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -152,6 +151,7 @@ class BenchRunner {
   bool EnsureSequence(const SequenceSpec& s, std::string* failure);
   void ExecuteRun(const Pending& p, std::size_t index, const std::vector<Pending>& pending);
   void ExecuteInChildren(const std::vector<Pending>& pending);
+  RunOptions RunOptionsFor(const Pending& p) const;
   std::vector<std::string> RunArguments(const Pending& p) const;
   std::string Summarise(const Pending& p, const nlohmann::json& manifest, std::string* failure);
   void FinishRun(const Pending& p, double t0, const std::string& failure, const std::string& result,
@@ -232,16 +232,28 @@ double BenchRunner::EtaSeconds(const std::vector<Pending>& pending, std::size_t 
   return eta;
 }
 
-// The `pgff run` arguments of a run, as ExecuteRun passes them in-process and a child gets them.
+// One run's `pgff run` options: ExecuteRun passes them in-process, RunArguments turns them into a child's
+// command line.
+RunOptions BenchRunner::RunOptionsFor(const Pending& p) const {
+  RunOptions run;
+  run.input = SequenceDir(p.sequence->name).string();
+  run.method = p.method->method;
+  run.loop = p.method->loop;
+  run.config_file = MethodConfig(out_, *p.method).string();
+  run.seed = p.spec.seed;
+  run.threads = o_.threads;
+  run.out = RunDir(p.spec).string();
+  return run;
+}
+
 std::vector<std::string> BenchRunner::RunArguments(const Pending& p) const {
-  std::vector<std::string> args = {"--quiet", "run", SequenceDir(p.sequence->name).string(),
-                                   "--method", p.method->method, "--loop", p.method->loop,
-                                   "--seed", std::to_string(p.spec.seed), "--threads", std::to_string(o_.threads),
-                                   "--out", RunDir(p.spec).string()};
-  const fs::path config = MethodConfig(out_, *p.method);
-  if (!config.empty()) {
+  const RunOptions run = RunOptionsFor(p);
+  std::vector<std::string> args = {"--quiet",       "run",    run.input, "--method", run.method, "--loop",
+                                   run.loop,        "--seed", std::to_string(run.seed), "--threads",
+                                   std::to_string(run.threads), "--out", run.out};
+  if (!run.config_file.empty()) {
     args.push_back("--config");
-    args.push_back(config.string());
+    args.push_back(run.config_file);
   }
   return args;
 }
@@ -292,14 +304,7 @@ void BenchRunner::ExecuteRun(const Pending& p, std::size_t index, const std::vec
   if (EnsureSequence(*p.sequence, &failure)) {
     try {
       fs::remove_all(run_dir);
-      RunOptions run;
-      run.input = SequenceDir(p.sequence->name).string();
-      run.method = p.method->method;
-      run.loop = p.method->loop;
-      run.config_file = MethodConfig(out_, *p.method).string();
-      run.seed = p.spec.seed;
-      run.threads = o_.threads;
-      run.out = run_dir.string();
+      const RunOptions run = RunOptionsFor(p);
       Context run_ctx = ctx_;
       run_ctx.quiet = ctx_.quiet || isatty(fileno(stderr)) == 0;  // per-frame progress only on a terminal
       const nlohmann::json manifest = RunCommand(run, run_ctx);
