@@ -2,11 +2,12 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
-#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "pgff/common/error.h"
+#include "pgff/eval/metrics.h"
 
 namespace pgff::eval {
 
@@ -44,25 +45,11 @@ NeesResult ComputeAnchoredPoseNees(const Trajectory& ref, const Trajectory& est,
   }
   r.n = values.size();
   if (values.empty()) return r;
-  double sum = 0.0;
-  for (double v : values) sum += v;
-  r.mean = sum / static_cast<double>(values.size());
-  std::sort(values.begin(), values.end());
-  const std::size_t h = values.size() / 2;
-  r.median = values.size() % 2 == 1 ? values[h] : 0.5 * (values[h - 1] + values[h]);
+  const Statistics stats = ComputeStatistics(std::move(values));
+  r.mean = stats.mean;
+  r.median = stats.median;
   return r;
 }
-
-namespace {
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const std::size_t h = v.size() / 2;
-  return v.size() % 2 == 1 ? v[h] : 0.5 * (v[h - 1] + v[h]);
-}
-
-}  // namespace
 
 IncrementSigmaRatios ComputeIncrementSigmaRatios(const Trajectory& ref, const Trajectory& est,
                                                  const std::vector<PoseCovariance6>& covariances) {
@@ -77,14 +64,17 @@ IncrementSigmaRatios ComputeIncrementSigmaRatios(const Trajectory& ref, const Tr
     const Eigen::Isometry3d d_ref = ref.poses[k - 1].inverse(Eigen::Isometry) * ref.poses[k];
     const Eigen::Isometry3d d_est = est.poses[k - 1].inverse(Eigen::Isometry) * est.poses[k];
     const Eigen::Isometry3d E = d_ref.inverse(Eigen::Isometry) * d_est;
-    const double angle = Eigen::AngleAxisd(E.linear()).angle();
     position.push_back(E.translation().norm() / std::sqrt(3.0) / sigma_pos);
-    rotation.push_back(angle / std::sqrt(3.0) / sigma_rot);
+    rotation.push_back(RotationAngleRad(E.linear()) / std::sqrt(3.0) / sigma_rot);
   }
   IncrementSigmaRatios r;
   r.n = position.size();
-  r.position = Median(position);
-  r.rotation = Median(rotation);
+  if (r.n == 0) {
+    r.position = r.rotation = std::numeric_limits<double>::quiet_NaN();
+    return r;
+  }
+  r.position = ComputeStatistics(std::move(position)).median;
+  r.rotation = ComputeStatistics(std::move(rotation)).median;
   return r;
 }
 

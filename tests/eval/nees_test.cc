@@ -106,7 +106,7 @@ TEST(IncrementSigmaRatios, KnownIncrementErrorsGiveTheirRatio) {
   const IncrementSigmaRatios perfect = ComputeIncrementSigmaRatios(ref, ref, covariances);
   EXPECT_EQ(perfect.n, 10u);
   EXPECT_NEAR(perfect.position, 0.0, 1e-9);
-  EXPECT_NEAR(perfect.rotation, 0.0, 1e-5);  // acos near 1: the angle of a rounded identity is ~1e-8
+  EXPECT_NEAR(perfect.rotation, 0.0, 1e-9);
 }
 
 }  // namespace
