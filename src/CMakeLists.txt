@@ -60,7 +60,8 @@ pgff_add_module(NAME lie SOURCES lie/so3.cc lie/se3.cc DEPS pgff::common)
 pgff_add_module(NAME eval
   SOURCES eval/align.cc eval/association.cc eval/kitti.cc eval/kitti_io.cc eval/metrics.cc eval/pairs.cc
           eval/text_lines.cc eval/trajectory_io.cc eval/tum_io.cc eval/loop_metrics.cc eval/nees.cc
-  DEPS pgff::common)
+          eval/drift_covariance.cc eval/pose_covariance_io.cc
+  DEPS pgff::common pgff::lie)
 # --- sim: LiDAR models, Embree ray casting, scan simulation ---
 pgff_add_module(NAME sim
   SOURCES sim/lidar_model.cc sim/raycaster.cc sim/lidar_sim.cc sim/revisits.cc sim/sequence.cc

@@ -21,7 +21,8 @@ endif()
 pgff_add_test(NAME test_eval
   SOURCES eval/align_test.cc eval/association_test.cc eval/golden_evo_test.cc eval/golden_kitti_test.cc
           eval/kitti_test.cc eval/metrics_test.cc eval/trajectory_io_test.cc eval/nees_test.cc
-  DEPS pgff::eval)
+          eval/drift_covariance_test.cc
+  DEPS pgff::eval pgff::lie)
 
 pgff_add_test(NAME test_sim_lidar SOURCES sim/lidar_sim_test.cc sim/sequence_test.cc sim/sequence_path_test.cc
   DEPS pgff::sim pgff::eval nlohmann_json::nlohmann_json)

@@ -254,6 +254,7 @@ void AddEvalCommand(CLI::App& app, Context& ctx) {
   AddMetricCommand(*eval_app, ctx, "kitti", "KITTI devkit segment drift (t_err %, r_err deg/100 m) and ATE",
                    "sim3", RunKitti);
   AddEvalRunCommand(*eval_app, ctx);
+  AddEvalDriftFitCommand(*eval_app, ctx);
 }
 
 }  // namespace pgff::cli

@@ -15,10 +15,12 @@
 
 #include "commands.h"
 #include "eval_run.h"
+#include "pgff/app/config.h"
 #include "pgff/common/error.h"
 #include "pgff/common/csv.h"
 #include "pgff/eval/association.h"
 #include "pgff/eval/loop_metrics.h"
+#include "pgff/eval/pose_covariance_io.h"
 #include "pgff/eval/trajectory_io.h"
 #include "pgff/sim/revisits.h"
 #include "run_metrics.h"
@@ -141,6 +143,35 @@ std::vector<eval::CommittedLoop> ReadLoopEdges(const fs::path& path) {
   return loops;
 }
 
+// The drift model the run was made with (its config_resolved.yaml), else the defaults.
+eval::DriftModelParams RunDriftModel(const fs::path& dir) {
+  PgffConfig config;
+  const fs::path path = dir / "config_resolved.yaml";
+  if (fs::is_regular_file(path)) ApplyConfigFile(path, config);
+  return config.drift_model;
+}
+
+// The odometry of a results folder with its filter covariances (odometry_covariance.csv, index-aligned
+// with odometry_tum.txt); covariances is empty for folders written before the file existed.
+struct OdometryWithCovariance {
+  Trajectory poses;
+  std::vector<eval::PoseCovariance6> covariances;
+};
+
+OdometryWithCovariance ReadOdometry(const fs::path& dir) {
+  OdometryWithCovariance o;
+  o.poses = eval::ReadTum(dir / "odometry_tum.txt");
+  const fs::path path = dir / "odometry_covariance.csv";
+  if (!fs::is_regular_file(path)) return o;
+  eval::StampedPoseCovariances c = eval::ReadPoseCovariancesCsv(path);
+  if (c.stamps_ns != o.poses.stamps_ns) {
+    throw InputError(fmt::format("{}: {} rows whose stamps are not those of the {} poses of odometry_tum.txt",
+                                 path.string(), c.stamps_ns.size(), o.poses.Size()));
+  }
+  o.covariances = std::move(c.covariances);
+  return o;
+}
+
 nlohmann::json LoopJson(const eval::LoopMetrics& m) {
   nlohmann::json j = {{"committed", m.committed},
                       {"true_positives", m.true_positives},
@@ -189,7 +220,8 @@ nlohmann::json EvaluateRunFolder(const EvalRunArgs& a) {
   const auto gt_by_frame = GtByFrame(gt.poses, stamps);
   nlohmann::json out;
   out["ground_truth"] = gt.description;
-  out["odometry"] = ComputeRunMetrics(gt.poses, eval::ReadTum(dir / "odometry_tum.txt"), {});
+  const OdometryWithCovariance odometry = ReadOdometry(dir);
+  out["odometry"] = ComputeRunMetrics(gt.poses, odometry.poses, odometry.covariances, RunDriftModel(dir));
   out["final"] = ComputeRunMetrics(gt.poses, eval::ReadTum(dir / "trajectory_tum.txt"), {});
   const auto truth = TrueRevisits(gt, a, gt_by_frame, stamps);
   const eval::LoopMetrics loops =
@@ -199,6 +231,72 @@ nlohmann::json EvaluateRunFolder(const EvalRunArgs& a) {
       gt.loops_gt.empty() ? "computed from ground-truth poses" : gt.loops_gt.string();
   std::ofstream(dir / "eval.json") << out.dump(2) << "\n";
   return out;
+}
+
+namespace {
+
+// One results folder for the drift fit: its odometry and covariances matched to its ground truth by stamp.
+eval::DriftFitRun FitRunOf(const std::string& dir) {
+  EvalRunArgs a;
+  a.dir = dir;
+  const GroundTruth gt = ResolveGroundTruth(a, FrameStamps(dir));
+  const OdometryWithCovariance odometry = ReadOdometry(dir);
+  if (odometry.covariances.empty()) {
+    throw InputError(fmt::format("{}: no odometry_covariance.csv (written by `pgff run` since the drift model)",
+                                 dir));
+  }
+  const eval::Association association = eval::AssociateByStamps(gt.poses, odometry.poses, 1'000'000);
+  if (!association.Ok()) throw InputError(fmt::format("{}: {}", dir, association.failure));
+  eval::DriftFitRun run;
+  run.ref = eval::Subset(gt.poses, association.ref_indices);
+  run.est = eval::Subset(odometry.poses, association.est_indices);
+  for (std::size_t i : association.est_indices) run.filter.push_back(odometry.covariances[i]);
+  return run;
+}
+
+struct DriftFitArgs {
+  std::vector<std::string> train, test;
+};
+
+double WorldNees(const eval::DriftFitRun& r, const eval::DriftModelParams& rates) {
+  return eval::ComputeAnchoredPoseNees(r.ref, r.est,
+                                       eval::WorldCovariances(r.filter, eval::AccumulateDriftBasis(r.est), rates))
+      .mean;
+}
+
+void RunDriftFit(const DriftFitArgs& a, Context& ctx) {
+  std::vector<eval::DriftFitRun> train, test;
+  for (const std::string& d : a.train) train.push_back(FitRunOf(d));
+  for (const std::string& d : a.test) test.push_back(FitRunOf(d));
+  const eval::DriftFit fit = eval::FitDriftModel(train);
+  fmt::print("drift fit over {} runs, {} poses: rot_sigma_deg_per_sqrt_m {:.4g}, pos_sigma_m_per_sqrt_m {:.4g} "
+             "(log-likelihood {:.1f})\n",
+             train.size(), fit.poses, fit.rates.rot_sigma_deg_per_sqrt_m, fit.rates.pos_sigma_m_per_sqrt_m,
+             fit.log_likelihood);
+  const auto print = [&](const char* role, const std::string& dir, const eval::DriftFitRun& r) {
+    fmt::print("  {} {}: NEES filter P {:.1f}, P + drift (fitted) {:.2f}, P + drift (run's config) {:.2f}\n", role,
+               dir, eval::ComputeAnchoredPoseNees(r.ref, r.est, r.filter).mean, WorldNees(r, fit.rates),
+               WorldNees(r, RunDriftModel(dir)));
+  };
+  for (std::size_t k = 0; k < train.size(); ++k) print("train", a.train[k], train[k]);
+  for (std::size_t k = 0; k < test.size(); ++k) print("test ", a.test[k], test[k]);
+  fmt::print("config:\ndrift_model:\n  rot_sigma_deg_per_sqrt_m: {:.4g}\n  pos_sigma_m_per_sqrt_m: {:.4g}\n",
+             fit.rates.rot_sigma_deg_per_sqrt_m, fit.rates.pos_sigma_m_per_sqrt_m);
+  ctx.exit_code = 0;
+}
+
+}  // namespace
+
+void AddEvalDriftFitCommand(CLI::App& eval_app, Context& ctx) {
+  auto a = std::make_shared<DriftFitArgs>();
+  CLI::App* fit = eval_app.add_subcommand(
+      "drift-fit", "fit the odometry drift model (NEES in the world frame) to results folders with ground truth");
+  fit->add_option("dirs", a->train, "results folders of `pgff run` to fit on (their inputs give the ground truth)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  fit->add_option("--test", a->test, "held-out results folders: their NEES with the fitted rates")
+      ->check(CLI::ExistingDirectory);
+  fit->callback([a, &ctx] { RunDriftFit(*a, ctx); });
 }
 
 void AddEvalRunCommand(CLI::App& eval_app, Context& ctx) {

@@ -16,6 +16,7 @@
 #include "pgff/app/results_writer.h"
 #include "pgff/common/error.h"
 #include "pgff/common/version.h"
+#include "pgff/eval/pose_covariance_io.h"
 #include "pgff/loaders/open_sequence.h"
 #include "pgff/mapping/ply_io.h"
 #include "pgff/odometry/lio.h"
@@ -137,7 +138,7 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
   progress_options.enabled = !ctx.quiet;
   ProgressReporter progress("run", info.num_frames.value_or(0), progress_options);
   Trajectory ground_truth;
-  std::vector<state::Cov> covariances;
+  std::vector<eval::PoseCovariance6> covariances;  // the filter pose block, one per odometry pose
   std::size_t frames = 0, without_pose = 0;
   nlohmann::json stopped;
   try {
@@ -145,7 +146,7 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
       const LioFrameOutput out = odometry.ProcessFrame(frame->scan, frame->imu, frame->index);
       writer.WriteFrame(out.diagnostics);
       if (out.has_pose) {
-        covariances.push_back(out.covariance);
+        covariances.push_back(out.covariance.topLeftCorner<6, 6>());
         for (const LoopEvent& e : session.AddFrame(out)) {
           if (ctx.verbose) {
             fmt::print(stderr, "pgff run: frame {}: loop committed, keyframe {} -> {} (hypothesis {})\n",
@@ -168,6 +169,9 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
   nlohmann::json map_stats;
   const Trajectory estimate = WriteMappingOutputs(session, writer, map_stats);
   const Trajectory& odometry_poses = session.odometry();
+  PGFF_CHECK(odometry_poses.Size() == covariances.size(), "{} odometry poses but {} covariances",
+             odometry_poses.Size(), covariances.size());
+  eval::WritePoseCovariancesCsv(writer.dir() / "odometry_covariance.csv", {odometry_poses.stamps_ns, covariances});
   nlohmann::json manifest;
   manifest["pgff_version"] = VersionString();
   manifest["command_line"] = ctx.argv;
@@ -183,7 +187,7 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
   manifest["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!ground_truth.Empty()) {
     // NEES belongs to the filter: it is computed on the odometry, whose poses the covariances describe.
-    manifest["metrics_odometry"] = ComputeRunMetrics(ground_truth, odometry_poses, covariances);
+    manifest["metrics_odometry"] = ComputeRunMetrics(ground_truth, odometry_poses, covariances, config.drift_model);
     manifest["metrics"] = session.loop_events().empty() ? manifest["metrics_odometry"]
                                                         : ComputeRunMetrics(ground_truth, estimate, {});
   }
@@ -200,11 +204,11 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
       return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
     };
     const nlohmann::json inc = mo.value("increment_sigma_ratio", nlohmann::json::object());
-    fmt::print("pgff run: ATE {:.3f} m (SE(3); odometry only {:.3f} m), drift {:.2f} % over {} m, pose NEES {:.2f}, "
+    fmt::print("pgff run: ATE {:.3f} m (SE(3); odometry only {:.3f} m), drift {:.2f} % over {} m, pose NEES {:.2f} (filter P) {:.2f} (P + drift model), "
                "frame-to-frame error / sigma {:.2f} (position) {:.2f} (rotation)\n",
                m["ate_se3_m"]["rmse"].get<double>(), mo.contains("ate_se3_m") ? mo["ate_se3_m"]["rmse"].get<double>() : std::nan(""),
                number(m, "drift_percent"), m.value("rpe_delta_m", 0.0), number(mo, "nees_pose_mean"),
-               number(inc, "position"), number(inc, "rotation"));
+               number(mo, "nees_world_mean"), number(inc, "position"), number(inc, "rotation"));
   }
   if (!stopped.is_null()) throw InputError(stopped["error"].get<std::string>() + " (results so far were written)");
   ctx.exit_code = 0;

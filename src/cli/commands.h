@@ -21,6 +21,8 @@ void AddSimulateCommand(CLI::App& app, Context& ctx);
 void AddEvalCommand(CLI::App& app, Context& ctx);
 /// `eval run` under the eval subcommand (cmd_eval_run.cc).
 void AddEvalRunCommand(CLI::App& eval_app, Context& ctx);
+/// `pgff eval drift-fit DIR... [--test DIR...]` (cmd_eval_run.cc).
+void AddEvalDriftFitCommand(CLI::App& eval_app, Context& ctx);
 void AddInspectCommand(CLI::App& app, Context& ctx);
 void AddRenderCommand(CLI::App& app, Context& ctx);
 void AddReportCommand(CLI::App& app, Context& ctx);

@@ -23,7 +23,8 @@ nlohmann::json StatsJson(const eval::Statistics& s) {
 }  // namespace
 
 nlohmann::json ComputeRunMetrics(const Trajectory& gt_all, const Trajectory& est_all,
-                                 const std::vector<state::Cov>& covariances) {
+                                 const std::vector<eval::PoseCovariance6>& covariances,
+                                 const eval::DriftModelParams& drift) {
   nlohmann::json m;
   const eval::Association association = eval::AssociateByStamps(gt_all, est_all, 1'000'000);  // 1 ms
   if (!association.Ok() || association.Size() < 3) {
@@ -56,11 +57,17 @@ nlohmann::json ComputeRunMetrics(const Trajectory& gt_all, const Trajectory& est
     // Anchored at the first matched pose by the filter's gauge (eval/nees.h): the filter's world is
     // gravity-aligned with yaw 0 and the origin at its start (imu/initializer.h).
     std::vector<eval::PoseCovariance6> pose_covariances;
-    for (std::size_t i : association.est_indices)
-      pose_covariances.push_back(covariances[i].topLeftCorner<6, 6>());
+    for (std::size_t i : association.est_indices) pose_covariances.push_back(covariances.at(i));
     const eval::NeesResult nees = eval::ComputeAnchoredPoseNees(gt, est, pose_covariances);
     m["nees_pose_mean"] = nees.mean;  // 6 for a consistent filter (chi-square with 6 degrees of freedom)
     m["nees_pose_median"] = nees.median;
+    // The drift of the map the filter registers against (eval/drift_covariance.h), accumulated along est.
+    const eval::NeesResult world = eval::ComputeAnchoredPoseNees(
+        gt, est, eval::WorldCovariances(pose_covariances, eval::AccumulateDriftBasis(est), drift));
+    m["nees_world_mean"] = world.mean;
+    m["nees_world_median"] = world.median;
+    m["drift_model"] = {{"rot_sigma_deg_per_sqrt_m", drift.rot_sigma_deg_per_sqrt_m},
+                        {"pos_sigma_m_per_sqrt_m", drift.pos_sigma_m_per_sqrt_m}};
     // Frame to frame (eval/nees.h): whether P describes the per-frame error, which drift hides from NEES.
     const eval::IncrementSigmaRatios inc = eval::ComputeIncrementSigmaRatios(gt, est, pose_covariances);
     m["increment_sigma_ratio"] = {{"position", inc.position}, {"rotation", inc.rotation}, {"pairs", inc.n}};

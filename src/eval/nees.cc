@@ -11,6 +11,37 @@
 
 namespace pgff::eval {
 
+AnchoredPoseErrors ComputeAnchoredPoseErrors(const Trajectory& ref, const Trajectory& est) {
+  PGFF_CHECK(ref.Size() == est.Size(), "anchored errors need aligned inputs: {} reference poses, {} estimates",
+             ref.Size(), est.Size());
+  AnchoredPoseErrors out;
+  if (ref.Size() == 0) return out;
+  // Anchor: the yaw of R_ref0 R_est0^T about world z, and the translation that puts est 0 on ref 0.
+  const Eigen::Matrix3d dR = ref.poses[0].linear() * est.poses[0].linear().transpose();
+  const double yaw = std::atan2(dR(1, 0) - dR(0, 1), dR(0, 0) + dR(1, 1));
+  out.R_align = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d t_align = ref.poses[0].translation() - out.R_align * est.poses[0].translation();
+  out.errors.reserve(ref.Size());
+  for (std::size_t k = 0; k < ref.Size(); ++k) {
+    // The rotation error is in the body frame, so the anchor leaves it as it is.
+    const Eigen::AngleAxisd rotation_error(ref.poses[k].linear().transpose() *
+                                           (out.R_align * est.poses[k].linear()));
+    Eigen::Matrix<double, 6, 1> e;
+    e.head<3>() = rotation_error.angle() * rotation_error.axis();
+    e.tail<3>() = out.R_align * est.poses[k].translation() + t_align - ref.poses[k].translation();
+    out.errors.push_back(e);
+  }
+  return out;
+}
+
+PoseCovariance6 AnchorCovariance(const PoseCovariance6& P, const Eigen::Matrix3d& R_align) {
+  PoseCovariance6 S = P;
+  S.block<3, 3>(3, 3) = R_align * P.block<3, 3>(3, 3) * R_align.transpose();
+  S.block<3, 3>(0, 3) = P.block<3, 3>(0, 3) * R_align.transpose();
+  S.block<3, 3>(3, 0) = S.block<3, 3>(0, 3).transpose();
+  return S;
+}
+
 NeesResult ComputeAnchoredPoseNees(const Trajectory& ref, const Trajectory& est,
                                    const std::vector<PoseCovariance6>& covariances) {
   PGFF_CHECK(ref.Size() == est.Size() && est.Size() == covariances.size(),
@@ -18,30 +49,15 @@ NeesResult ComputeAnchoredPoseNees(const Trajectory& ref, const Trajectory& est,
              est.Size(), covariances.size());
   NeesResult r;
   r.mean = r.median = std::numeric_limits<double>::quiet_NaN();
-  if (ref.Size() == 0) return r;
-  // Anchor: the yaw of R_ref0 R_est0^T about world z, and the translation that puts est 0 on ref 0.
-  const Eigen::Matrix3d dR = ref.poses[0].linear() * est.poses[0].linear().transpose();
-  const double yaw = std::atan2(dR(1, 0) - dR(0, 1), dR(0, 0) + dR(1, 1));
-  const Eigen::Matrix3d R_align = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Vector3d t_align = ref.poses[0].translation() - R_align * est.poses[0].translation();
+  const AnchoredPoseErrors anchored = ComputeAnchoredPoseErrors(ref, est);
   std::vector<double> values;
-  for (std::size_t k = 0; k < ref.Size(); ++k) {
-    // The rotation error is in the body frame (unchanged by the anchor); the position block turns with it.
-    PoseCovariance6 S = covariances[k];
-    S.block<3, 3>(3, 3) = R_align * S.block<3, 3>(3, 3) * R_align.transpose();
-    S.block<3, 3>(0, 3) = S.block<3, 3>(0, 3) * R_align.transpose();
-    S.block<3, 3>(3, 0) = S.block<3, 3>(0, 3).transpose();
-    const Eigen::AngleAxisd rotation_error(ref.poses[k].linear().transpose() *
-                                           (R_align * est.poses[k].linear()));
-    Eigen::Matrix<double, 6, 1> e;
-    e.head<3>() = rotation_error.angle() * rotation_error.axis();
-    e.tail<3>() = R_align * est.poses[k].translation() + t_align - ref.poses[k].translation();
-    const Eigen::LDLT<PoseCovariance6> ldlt(S);
+  for (std::size_t k = 0; k < anchored.errors.size(); ++k) {
+    const Eigen::LDLT<PoseCovariance6> ldlt(AnchorCovariance(covariances[k], anchored.R_align));
     if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().array() > 0).all()) {
       ++r.skipped;
       continue;
     }
-    values.push_back(e.dot(ldlt.solve(e)));
+    values.push_back(anchored.errors[k].dot(ldlt.solve(anchored.errors[k])));
   }
   r.n = values.size();
   if (values.empty()) return r;

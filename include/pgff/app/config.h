@@ -8,6 +8,7 @@
 
 #include "pgff/common/params.h"
 #include "pgff/common/sensor_params.h"
+#include "pgff/eval/drift_covariance.h"
 #include "pgff/features/params.h"
 #include "pgff/graph/params.h"
 #include "pgff/imu/params.h"
@@ -55,6 +56,7 @@ struct PgffConfig {
   KeyframeParams keyframes;
   PoseGraphParams pose_graph;
   GlobalMapParams global_map;
+  eval::DriftModelParams drift_model;
 
   /// Calls v(section_name, section_struct) for every section, in dump order.
   template <class V>
@@ -75,6 +77,7 @@ struct PgffConfig {
     v("keyframes", keyframes);
     v("pose_graph", pose_graph);
     v("global_map", global_map);
+    v("drift_model", drift_model);
   }
 
   /// Every problem of every section as "section.field: what is wrong".

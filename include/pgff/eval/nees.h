@@ -27,6 +27,17 @@ struct NeesResult {
 NeesResult ComputeAnchoredPoseNees(const Trajectory& ref, const Trajectory& est,
                                    const std::vector<PoseCovariance6>& covariances);
 
+/// The errors behind ComputeAnchoredPoseNees: e_k = [Log(R_ref^T R_align R_est); R_align p_est + t_align -
+/// p_ref] for every pose, and the anchor rotation R_align (about world z) that AnchorCovariance() applies.
+struct AnchoredPoseErrors {
+  std::vector<Eigen::Matrix<double, 6, 1>> errors;
+  Eigen::Matrix3d R_align = Eigen::Matrix3d::Identity();
+};
+AnchoredPoseErrors ComputeAnchoredPoseErrors(const Trajectory& ref, const Trajectory& est);
+
+/// A covariance of the estimate, [dtheta body; dp world], in the anchored world: the position block turns.
+PoseCovariance6 AnchorCovariance(const PoseCovariance6& P, const Eigen::Matrix3d& R_align);
+
 struct IncrementSigmaRatios {
   double position = 0.0;  ///< median over frames of position error per axis / sigma_pos
   double rotation = 0.0;  ///< median over frames of rotation error per axis / sigma_rot

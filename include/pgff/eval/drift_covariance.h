@@ -1,0 +1,80 @@
+// The world-frame uncertainty of an odometry that drifts with its own map (issue 4, paper eq 29).
+//
+// A map-relative filter (FAST-LIO2 and ours) reports P, the covariance of its pose against its local map,
+// and treats that map as exact. The map was built from the filter's own earlier poses, so it carries their
+// error, and the error of the pose in the world is the map's drift plus the error against the map. P alone
+// therefore cannot be compared with the error against the ground truth from the start (the anchored NEES
+// grows without bound: 10^4 - 10^7 on our 60 - 120 s sequences). We model the drift as a random walk in the
+// distance travelled, composed along the estimated trajectory:
+//
+//   dtheta_k = dR^T dtheta_{k-1} + n_theta,      n_theta ~ N(0, q_rot ds I)   (body frame, rad)
+//   dp_k     = dp_{k-1} - R_{k-1} [dp]x dtheta_{k-1} + n_p,   n_p ~ N(0, q_pos ds I)   (world frame, m)
+//
+// with dR, dp the estimated increment from pose k-1 to k and ds = |dp|. So a heading error turns into a
+// growing position error (the lever arm), as odometry drift does. D_k is linear in (q_rot, q_pos), so we
+// keep the two unit-rate accumulations and scale them. The world-frame covariance is P_k + D_k (the error
+// against the map and the map's drift are taken as independent).
+//
+// q_rot, q_pos are a property of sensor, estimator and environment, like a drift percentage; the paper gives
+// none. FitDriftModel() estimates them by maximum likelihood from runs with ground truth (`pgff eval
+// drift-fit`), to be applied to other runs (held out); the defaults are that fit on our simulated training
+// sequences (see DriftModelParams).
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "pgff/common/params.h"
+#include "pgff/common/trajectory.h"
+#include "pgff/eval/nees.h"
+
+namespace pgff::eval {
+
+/// Drift random-walk rates (section `drift_model`). Defaults: the fit of `pgff eval drift-fit` over
+/// `uniform` runs of the simulated corridor-s1, open-s1 and mixed-s1 sequences (README, "NEES").
+struct DriftModelParams {
+  double rot_sigma_deg_per_sqrt_m = 0.01;  ///< heading/attitude random walk, deg per sqrt(m) travelled
+  double pos_sigma_m_per_sqrt_m = 0.0005;  ///< position random walk, m per sqrt(m) travelled
+
+  ValidationErrors Validate() const;
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v("rot_sigma_deg_per_sqrt_m", rot_sigma_deg_per_sqrt_m, "deg/sqrt(m)",
+      "odometry drift model (NEES in the world frame): attitude random walk per distance travelled");
+    v("pos_sigma_m_per_sqrt_m", pos_sigma_m_per_sqrt_m, "m/sqrt(m)",
+      "odometry drift model: position random walk per distance travelled");
+  }
+};
+
+/// D_k for unit rates along est (index-aligned with its poses): rotation[k] for q_rot = 1 rad^2/m, q_pos = 0,
+/// position[k] for q_rot = 0, q_pos = 1 m^2/m. D_0 = 0.
+struct DriftBasis {
+  std::vector<PoseCovariance6> rotation, position;
+};
+DriftBasis AccumulateDriftBasis(const Trajectory& est);
+
+/// P_k + D_k for the given rates.
+std::vector<PoseCovariance6> WorldCovariances(const std::vector<PoseCovariance6>& filter, const DriftBasis& basis,
+                                              const DriftModelParams& rates);
+
+/// One run for the fit: index-aligned reference, estimate and filter covariances.
+struct DriftFitRun {
+  Trajectory ref, est;
+  std::vector<PoseCovariance6> filter;
+};
+
+struct DriftFit {
+  DriftModelParams rates;
+  double log_likelihood = 0.0;    ///< at the optimum, summed over runs and poses
+  std::vector<double> nees_mean;  ///< per run, with the fitted rates
+  std::size_t poses = 0;
+};
+
+/// Maximum likelihood rates: maximises sum over runs and poses of log N(e_k; 0, P_k + D_k) (e_k the anchored
+/// error of eval/nees.h; poses treated as independent, which they are not, so this fixes the scale of D and
+/// not a confidence in it). Searched on a log grid of both rates (1e-5 .. 1 deg/sqrt(m), 1e-6 .. 0.1
+/// m/sqrt(m)), then refined around the best cell. Throws InputError when no run has two or more poses.
+DriftFit FitDriftModel(const std::vector<DriftFitRun>& runs);
+
+}  // namespace pgff::eval

@@ -1,0 +1,50 @@
+#include "pgff/eval/pose_covariance_io.h"
+
+#include <fmt/format.h>
+
+#include <fstream>
+
+#include "pgff/common/csv.h"
+#include "pgff/common/error.h"
+
+namespace pgff::eval {
+
+void WritePoseCovariancesCsv(const std::filesystem::path& path, const StampedPoseCovariances& c) {
+  PGFF_CHECK(c.stamps_ns.size() == c.covariances.size(), "{} stamps but {} covariances", c.stamps_ns.size(),
+             c.covariances.size());
+  std::ofstream out(path);
+  if (!out) throw InputError(fmt::format("{}: cannot write", path.string()));
+  out << "stamp_ns";
+  for (int r = 0; r < 6; ++r)
+    for (int col = r; col < 6; ++col) out << fmt::format(",c_{}_{}", r, col);
+  out << '\n';
+  for (std::size_t k = 0; k < c.stamps_ns.size(); ++k) {
+    out << c.stamps_ns[k];
+    for (int r = 0; r < 6; ++r)
+      for (int col = r; col < 6; ++col) out << fmt::format(",{:.9g}", c.covariances[k](r, col));
+    out << '\n';
+  }
+  if (!out) throw InputError(fmt::format("{}: write failed", path.string()));
+}
+
+StampedPoseCovariances ReadPoseCovariancesCsv(const std::filesystem::path& path) {
+  const CsvTable csv = ReadCsvTable(path);
+  constexpr std::size_t kFields = 1 + 21;
+  StampedPoseCovariances c;
+  for (std::size_t k = 0; k < csv.rows.size(); ++k) {
+    if (csv.rows[k].size() != kFields) {
+      throw InputError(fmt::format("{}:{}: expected {} fields (stamp_ns and 21 covariance entries), got {}",
+                                   path.string(), csv.line_numbers[k], kFields, csv.rows[k].size()));
+    }
+    c.stamps_ns.push_back(csv.Integer(k, 0));
+    PoseCovariance6 P;
+    int column = 1;
+    for (int r = 0; r < 6; ++r) {
+      for (int col = r; col < 6; ++col) P(r, col) = P(col, r) = csv.Number(k, column++);
+    }
+    c.covariances.push_back(P);
+  }
+  return c;
+}
+
+}  // namespace pgff::eval
