@@ -260,7 +260,7 @@ struct DriftFitArgs {
 
 double WorldNees(const eval::DriftFitRun& r, const eval::DriftModelParams& rates) {
   return eval::ComputeAnchoredPoseNees(r.ref, r.est,
-                                       eval::WorldCovariances(r.filter, eval::AccumulateDriftBasis(r.est), rates))
+                                       eval::WorldCovariances(r.est, r.filter, rates))
       .mean;
 }
 
@@ -277,6 +277,16 @@ void RunDriftFit(const DriftFitArgs& a, Context& ctx) {
     fmt::print("  {} {}: NEES filter P {:.1f}, P + drift (fitted) {:.2f}, P + drift (run's config) {:.2f}\n", role,
                dir, eval::ComputeAnchoredPoseNees(r.ref, r.est, r.filter).mean, WorldNees(r, fit.rates),
                WorldNees(r, RunDriftModel(dir)));
+    // The last pose: error per axis against the fitted model's sigma per axis.
+    const Eigen::Matrix<double, 6, 1> e = eval::ComputeAnchoredPoseErrors(r.ref, r.est).errors.back();
+    const eval::PoseCovariance6 S =
+        eval::WorldCovariances(r.est, r.filter, fit.rates).back();
+    const Eigen::Matrix<double, 6, 1> sigma = S.diagonal().cwiseSqrt();
+    constexpr double kDeg = 180.0 / M_PI;
+    fmt::print("      last pose: rotation error ({:.3f}, {:.3f}, {:.3f}) deg, sigma ({:.3f}, {:.3f}, {:.3f}); position "
+               "error ({:.4f}, {:.4f}, {:.4f}) m, sigma ({:.4f}, {:.4f}, {:.4f}) (anchored world before the yaw turn)\n",
+               e(0) * kDeg, e(1) * kDeg, e(2) * kDeg, sigma(0) * kDeg, sigma(1) * kDeg, sigma(2) * kDeg, e(3), e(4),
+               e(5), sigma(3), sigma(4), sigma(5));
   };
   for (std::size_t k = 0; k < train.size(); ++k) print("train", a.train[k], train[k]);
   for (std::size_t k = 0; k < test.size(); ++k) print("test ", a.test[k], test[k]);

@@ -34,11 +34,11 @@ PreparedRun Prepare(const DriftFitRun& run) {
              "drift fit needs aligned inputs: {} reference poses, {} estimates, {} covariances", run.ref.Size(),
              run.est.Size(), run.filter.size());
   const AnchoredPoseErrors anchored = ComputeAnchoredPoseErrors(run.ref, run.est);
-  const DriftBasis basis = AccumulateDriftBasis(run.est);
+  const DriftBasis basis = AccumulateDriftBasis(run.est, run.filter.front());
   PreparedRun p;
   p.errors = anchored.errors;
   for (std::size_t k = 0; k < run.filter.size(); ++k) {
-    p.P.push_back(AnchorCovariance(run.filter[k], anchored.R_align));
+    p.P.push_back(AnchorCovariance(run.filter[k] + basis.initial[k], anchored.R_align));
     p.A.push_back(AnchorCovariance(basis.rotation[k], anchored.R_align));
     p.B.push_back(AnchorCovariance(basis.position[k], anchored.R_align));
   }
@@ -66,9 +66,19 @@ ValidationErrors DriftModelParams::Validate() const {
   return e;
 }
 
-DriftBasis AccumulateDriftBasis(const Trajectory& est) {
+PoseCovariance6 TiltCovariance(const PoseCovariance6& P, const Eigen::Matrix3d& R_world_body) {
+  // Body-frame rotation error d -> world R d; keep the world x, y components, back to the body frame.
+  const Eigen::Matrix3d tilt_world = Eigen::Vector3d(1.0, 1.0, 0.0).asDiagonal();
+  const Eigen::Matrix3d Pi = R_world_body.transpose() * tilt_world * R_world_body;
+  PoseCovariance6 C = PoseCovariance6::Zero();
+  C.block<3, 3>(0, 0) = Pi * P.block<3, 3>(0, 0) * Pi.transpose();
+  return C;
+}
+
+DriftBasis AccumulateDriftBasis(const Trajectory& est, const PoseCovariance6& P_first) {
   DriftBasis basis;
-  PoseCovariance6 A = PoseCovariance6::Zero(), B = PoseCovariance6::Zero();
+  PoseCovariance6 A = PoseCovariance6::Zero(), B = PoseCovariance6::Zero(), C = PoseCovariance6::Zero();
+  if (est.Size() > 0) C = TiltCovariance(P_first, est.poses[0].linear());
   for (std::size_t k = 0; k < est.Size(); ++k) {
     if (k > 0) {
       const Eigen::Isometry3d& T_prev = est.poses[k - 1];
@@ -80,9 +90,11 @@ DriftBasis AccumulateDriftBasis(const Trajectory& est) {
       F.block<3, 3>(3, 0) = -T_prev.linear() * lie::Hat(dT.translation());
       A = F * A * F.transpose();
       B = F * B * F.transpose();
+      C = F * C * F.transpose();
       A.block<3, 3>(0, 0) += ds_m * Eigen::Matrix3d::Identity();
       B.block<3, 3>(3, 3) += ds_m * Eigen::Matrix3d::Identity();
     }
+    basis.initial.push_back(C);
     basis.rotation.push_back(A);
     basis.position.push_back(B);
   }
@@ -99,9 +111,15 @@ std::vector<PoseCovariance6> WorldCovariances(const std::vector<PoseCovariance6>
   std::vector<PoseCovariance6> out;
   out.reserve(filter.size());
   for (std::size_t k = 0; k < filter.size(); ++k) {
-    out.push_back(filter[k] + q_rot * basis.rotation[k] + q_pos * basis.position[k]);
+    out.push_back(filter[k] + basis.initial[k] + q_rot * basis.rotation[k] + q_pos * basis.position[k]);
   }
   return out;
+}
+
+std::vector<PoseCovariance6> WorldCovariances(const Trajectory& est, const std::vector<PoseCovariance6>& filter,
+                                              const DriftModelParams& rates) {
+  if (filter.empty()) return {};
+  return WorldCovariances(filter, AccumulateDriftBasis(est, filter.front()), rates);
 }
 
 DriftFit FitDriftModel(const std::vector<DriftFitRun>& runs) {
@@ -145,8 +163,7 @@ DriftFit FitDriftModel(const std::vector<DriftFitRun>& runs) {
       fit.nees_mean.push_back(std::numeric_limits<double>::quiet_NaN());
       continue;
     }
-    const std::vector<PoseCovariance6> world =
-        WorldCovariances(run.filter, AccumulateDriftBasis(run.est), fit.rates);
+    const std::vector<PoseCovariance6> world = WorldCovariances(run.est, run.filter, fit.rates);
     fit.nees_mean.push_back(ComputeAnchoredPoseNees(run.ref, run.est, world).mean);
   }
   return fit;

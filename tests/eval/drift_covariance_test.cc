@@ -64,7 +64,7 @@ Trajectory Perturbed(const Trajectory& ref, double q_rot, double q_pos, Rng& rng
 TEST(DriftBasis, StraightLineHasTheClosedForm) {
   // Unit steps along x: the position walk gives var = k per axis; a heading walk theta_j = sum of j unit
   // steps moves y_k = sum_{j<k} theta_z,j, so var(y_k) = sum_{m=1}^{k-1} m^2 = (k-1) k (2k-1) / 6.
-  const DriftBasis b = AccumulateDriftBasis(StraightLine(11, 1.0));
+  const DriftBasis b = AccumulateDriftBasis(StraightLine(11, 1.0), PoseCovariance6::Zero());
   ASSERT_EQ(b.rotation.size(), 11u);
   EXPECT_TRUE(b.rotation[0].isZero(0.0));
   EXPECT_TRUE(b.position[0].isZero(0.0));
@@ -80,7 +80,7 @@ TEST(DriftBasis, StraightLineHasTheClosedForm) {
 
 TEST(DriftBasis, WorldCovariancesAddTheScaledDrift) {
   const Trajectory t = StraightLine(5, 2.0);
-  const DriftBasis b = AccumulateDriftBasis(t);
+  const DriftBasis b = AccumulateDriftBasis(t, PoseCovariance6::Zero());
   std::vector<PoseCovariance6> filter(5, 1e-6 * PoseCovariance6::Identity());
   DriftModelParams rates;
   rates.rot_sigma_deg_per_sqrt_m = 0.5;
@@ -106,7 +106,7 @@ TEST(DriftBasis, MonteCarloErrorsHaveTheModelledCovariance) {
   double nees_last = 0.0, nees_mid = 0.0;
   for (int r = 0; r < kRuns; ++r) {
     const Trajectory est = Perturbed(ref, q_rot, q_pos, rng);
-    const std::vector<PoseCovariance6> world = WorldCovariances(filter, AccumulateDriftBasis(est), rates);
+    const std::vector<PoseCovariance6> world = WorldCovariances(est, filter, rates);
     const AnchoredPoseErrors a = ComputeAnchoredPoseErrors(ref, est);
     for (std::size_t k : {std::size_t{30}, ref.Size() - 1}) {
       const PoseCovariance6 S = AnchorCovariance(world[k], a.R_align);
@@ -117,6 +117,47 @@ TEST(DriftBasis, MonteCarloErrorsHaveTheModelledCovariance) {
   // Standard error of the mean: sqrt(12 / 1500) = 0.09; the anchor's yaw removal takes up to 1 dof.
   EXPECT_NEAR(nees_mid, 6.0, 0.6);
   EXPECT_NEAR(nees_last, 6.0, 0.6);
+}
+
+TEST(DriftBasis, TheFirstPosesTiltIsCarriedRigidly) {
+  // est = E ref with E a tilt (and a yaw, which the anchor removes) about the start: the errors are a
+  // rank-2 Gaussian, so their NEES against P + C (C from the first pose's covariance, no random walk) is a
+  // chi-square with 2 degrees of freedom, mean 2, at every pose however far from the start.
+  const Trajectory ref = Curve(50);
+  constexpr double kTiltSigmaRad = 0.005, kYawSigmaRad = 0.05;
+  // A floor well under the tilt's effect (0.005 rad, 0.2 m at 40 m) but over its second-order terms.
+  PoseCovariance6 floor = PoseCovariance6::Zero();
+  floor.diagonal() << Eigen::Vector3d::Constant(1e-8), Eigen::Vector3d::Constant(1e-4);
+  PoseCovariance6 P_first = floor;
+  // Rotation block in the body frame of pose 0, which is the world frame here (ref starts at identity).
+  P_first.diagonal().head<3>() << kTiltSigmaRad * kTiltSigmaRad, kTiltSigmaRad * kTiltSigmaRad,
+      kYawSigmaRad * kYawSigmaRad;
+  std::vector<PoseCovariance6> filter(ref.Size(), floor);
+  filter[0] = P_first;
+  DriftModelParams no_walk;
+  no_walk.rot_sigma_deg_per_sqrt_m = no_walk.pos_sigma_m_per_sqrt_m = 0.0;
+  Rng rng(3);
+  constexpr int kRuns = 2000;
+  double nees_last = 0.0;
+  for (int r = 0; r < kRuns; ++r) {
+    Eigen::Isometry3d E = Eigen::Isometry3d::Identity();
+    E.linear() = Eigen::AngleAxisd(kYawSigmaRad * rng.Gaussian(), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                 lie::ExpSO3(Eigen::Vector3d(kTiltSigmaRad * rng.Gaussian(), kTiltSigmaRad * rng.Gaussian(), 0.0));
+    Trajectory est;
+    for (std::size_t k = 0; k < ref.Size(); ++k) est.Add(ref.stamps_ns[k], E * ref.poses[k]);
+    const std::vector<PoseCovariance6> world = WorldCovariances(est, filter, no_walk);
+    const AnchoredPoseErrors a = ComputeAnchoredPoseErrors(ref, est);
+    const PoseCovariance6 S = AnchorCovariance(world.back(), a.R_align);
+    nees_last += a.errors.back().dot(S.ldlt().solve(a.errors.back())) / kRuns;
+  }
+  EXPECT_NEAR(nees_last, 2.0, 0.3);  // standard error sqrt(4 / 2000) = 0.045; the floor adds < 0.1
+  // Without C the same errors are hopelessly overconfident.
+  Trajectory est;
+  Eigen::Isometry3d E = Eigen::Isometry3d::Identity();
+  E.linear() = lie::ExpSO3(Eigen::Vector3d(kTiltSigmaRad, 0.0, 0.0));
+  for (std::size_t k = 0; k < ref.Size(); ++k) est.Add(ref.stamps_ns[k], E * ref.poses[k]);
+  const std::vector<PoseCovariance6> tiny(ref.Size(), floor);
+  EXPECT_GT(ComputeAnchoredPoseNees(ref, est, WorldCovariances(est, tiny, no_walk)).mean, 1e3);
 }
 
 TEST(DriftFit, RecoversTheRatesThatMadeTheErrors) {

@@ -4,16 +4,24 @@
 // and treats that map as exact. The map was built from the filter's own earlier poses, so it carries their
 // error, and the error of the pose in the world is the map's drift plus the error against the map. P alone
 // therefore cannot be compared with the error against the ground truth from the start (the anchored NEES
-// grows without bound: 10^4 - 10^7 on our 60 - 120 s sequences). We model the drift as a random walk in the
-// distance travelled, composed along the estimated trajectory:
+// grows without bound: 10^4 - 10^7 on our 60 - 120 s sequences). Two sources of map error are modelled.
+//
+// 1. The map frame's initial tilt. The first scan is put into the map at the initialised pose, whose roll and
+//    pitch come from the accelerometer at rest and are uncertain by about b_a / g (0.3 deg for a 0.05 m/s^2
+//    bias, imu/initializer.cc). Every later pose is registered against that map and inherits the tilt,
+//    which then moves positions by (tilt x distance from the start): on our walks this is most of the error
+//    against the ground truth (0.2 - 0.5 deg, 0.06 - 0.29 m of height over 80 m). The filter's own
+//    covariance of the first pose gives its size: C_0 = its roll/pitch part (the yaw and the position are
+//    the anchor's, eval/nees.h), carried rigidly along the trajectory (the recursion below without noise).
+// 2. Drift as a random walk in the distance travelled, composed along the estimated trajectory:
 //
 //   dtheta_k = dR^T dtheta_{k-1} + n_theta,      n_theta ~ N(0, q_rot ds I)   (body frame, rad)
 //   dp_k     = dp_{k-1} - R_{k-1} [dp]x dtheta_{k-1} + n_p,   n_p ~ N(0, q_pos ds I)   (world frame, m)
 //
 // with dR, dp the estimated increment from pose k-1 to k and ds = |dp|. So a heading error turns into a
 // growing position error (the lever arm), as odometry drift does. D_k is linear in (q_rot, q_pos), so we
-// keep the two unit-rate accumulations and scale them. The world-frame covariance is P_k + D_k (the error
-// against the map and the map's drift are taken as independent).
+// keep the two unit-rate accumulations and scale them. The world-frame covariance is P_k + C_k + D_k (the
+// error against the map and the map's errors taken as independent).
 //
 // q_rot, q_pos are a property of sensor, estimator and environment, like a drift percentage; the paper gives
 // none. FitDriftModel() estimates them by maximum likelihood from runs with ground truth (`pgff eval
@@ -31,10 +39,11 @@
 namespace pgff::eval {
 
 /// Drift random-walk rates (section `drift_model`). Defaults: the fit of `pgff eval drift-fit` over
-/// `uniform` runs of the simulated corridor-s1, open-s1 and mixed-s1 sequences (README, "NEES").
+/// `uniform` runs of the simulated corridor-s1, open-s1 and mixed-s1 sequences of `pgff bench --suite
+/// paper-sim` (HDL-32E, 3DM-GX3-25, walking; README, "NEES"). Fit your own for other sensors and platforms.
 struct DriftModelParams {
-  double rot_sigma_deg_per_sqrt_m = 0.01;  ///< heading/attitude random walk, deg per sqrt(m) travelled
-  double pos_sigma_m_per_sqrt_m = 0.0005;  ///< position random walk, m per sqrt(m) travelled
+  double rot_sigma_deg_per_sqrt_m = 0.021;  ///< attitude random walk, deg per sqrt(m) travelled
+  double pos_sigma_m_per_sqrt_m = 0.0052;   ///< position random walk, m per sqrt(m) travelled
 
   ValidationErrors Validate() const;
 
@@ -47,15 +56,23 @@ struct DriftModelParams {
   }
 };
 
-/// D_k for unit rates along est (index-aligned with its poses): rotation[k] for q_rot = 1 rad^2/m, q_pos = 0,
-/// position[k] for q_rot = 0, q_pos = 1 m^2/m. D_0 = 0.
+/// Along est (index-aligned with its poses): initial[k] = C_k, the first pose's tilt covariance carried to
+/// pose k; rotation[k] = D_k for q_rot = 1 rad^2/m, q_pos = 0; position[k] = D_k for q_rot = 0, q_pos = 1
+/// m^2/m. D_0 = 0. P_first is the filter's covariance of est's first pose.
 struct DriftBasis {
-  std::vector<PoseCovariance6> rotation, position;
+  std::vector<PoseCovariance6> initial, rotation, position;
 };
-DriftBasis AccumulateDriftBasis(const Trajectory& est);
+DriftBasis AccumulateDriftBasis(const Trajectory& est, const PoseCovariance6& P_first);
 
-/// P_k + D_k for the given rates.
+/// The roll/pitch part of a pose covariance: its rotation block with the world-z (yaw) component removed,
+/// the rest zero. R_world_body is the pose's rotation.
+PoseCovariance6 TiltCovariance(const PoseCovariance6& P, const Eigen::Matrix3d& R_world_body);
+
+/// P_k + C_k + D_k for the given rates.
 std::vector<PoseCovariance6> WorldCovariances(const std::vector<PoseCovariance6>& filter, const DriftBasis& basis,
+                                              const DriftModelParams& rates);
+/// The same, with the basis accumulated along est from filter.front() (empty filter: empty result).
+std::vector<PoseCovariance6> WorldCovariances(const Trajectory& est, const std::vector<PoseCovariance6>& filter,
                                               const DriftModelParams& rates);
 
 /// One run for the fit: index-aligned reference, estimate and filter covariances.
