@@ -199,6 +199,12 @@ void RunEvalRun(const EvalRunArgs& a, Context& ctx) {
   };
   fmt::print("ATE (SE(3) rmse): odometry {:.4f} m, after loop closure {:.4f} m\n", ate(out["odometry"]),
              ate(out["final"]));
+  const nlohmann::json& o = out["odometry"];
+  if (o.contains("nees_world_mean") && o["nees_world_mean"].is_number()) {
+    fmt::print("pose NEES of the odometry (6 is consistent): {:.2f} against P + the map's drift (drift_model), "
+               "{:.1f} against the filter P alone\n",
+               o["nees_world_mean"].get<double>(), o.value("nees_pose_mean", std::nan("")));
+  }
   const nlohmann::json& loops = out["loops"];
   fmt::print(
       "loops: {} committed, TP {} FP {}, revisit events {} (found {}, FN {}), precision {:.3f} recall {:.3f} "

@@ -109,6 +109,7 @@ RunRecord LoadRunRecord(const fs::path& dir) {
   r.rpe_translation_percent = At(odometry, "drift_percent");
   r.rpe_rotation_deg_per_100m = At(odometry, "rpe_rotation_deg/mean") / r.rpe_delta_m * 100.0;
   r.nees = At(odometry, "nees_pose_mean");
+  r.nees_world = At(odometry, "nees_world_mean");
   r.path_length_m = At(odometry, "path_length_m");
   r.ate_final_m = At(run, "metrics/ate_se3_m/rmse");
   r.rpe_translation_final_percent = At(run, "metrics/drift_percent");

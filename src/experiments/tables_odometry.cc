@@ -242,7 +242,7 @@ Table BuildTable7(const BenchData& data) {
 Table BuildTable9(const BenchData& data) {
   Table t;
   t.id = "table9_nees";
-  t.title = "Table 9. Pose NEES (ideal 6.0 for a 6-DoF pose)";
+  t.title = "Table 9. Pose NEES in the world frame (ideal 6.0 for a 6-DoF pose)";
   t.columns = {TextColumn("method", "Method")};
   std::vector<std::string> types;
   for (const std::string& type : OdometryTypes()) {
@@ -255,25 +255,35 @@ Table BuildTable9(const BenchData& data) {
   t.columns.push_back(NumberColumn("all_mean", "all (mean)", 1));
   t.columns.push_back(NumberColumn("all_median", "all (median)", 1));
   t.columns.push_back(NumberColumn("abs_mean_minus_6", "|mean - 6|", 1));
+  t.columns.push_back(NumberColumn("filter_all_mean", "filter P alone, all (mean)", 0));
   std::vector<std::string> problems;
   for (const MethodSpec* m : MethodsOfPurpose(data.suite, "odometry")) {
     nlohmann::json row = nlohmann::json::object({{"method", m->name}});  // one pair: not an array
     for (const std::string& type : types) {
-      const Cells c = Collect(data, m->name, SequencesOfTypes(data.suite, {type}), &RunRecord::nees);
+      const Cells c = Collect(data, m->name, SequencesOfTypes(data.suite, {type}), &RunRecord::nees_world);
       row[type] = c.values.empty() ? nlohmann::json(NoValueText(c)) : Num(Mean(c.values));
     }
-    const Cells all = Collect(data, m->name, SequencesOfTypes(data.suite, types), &RunRecord::nees);
+    const Cells all = Collect(data, m->name, SequencesOfTypes(data.suite, types), &RunRecord::nees_world);
     row["all_mean"] = Num(Mean(all.values));
     row["all_median"] = Num(Median(all.values));
     row["abs_mean_minus_6"] = Num(std::abs(Mean(all.values) - 6.0));
+    const Cells filter = Collect(data, m->name, SequencesOfTypes(data.suite, types), &RunRecord::nees);
+    row["filter_all_mean"] = Num(Mean(filter.values));
     problems.insert(problems.end(), all.problems.begin(), all.problems.end());
     t.rows.push_back(row);
   }
   t.notes = {
-      "NEES: run.json's nees_pose_mean, the mean over the frames of e^T P^-1 e with e the 6-DoF pose error "
-      "of the odometry and P the filter's pose covariance (`pgff run` computes it, src/cli/run_metrics.cc); "
-      "each cell is the mean over the (sequence, run) cells of that type; the median column shows how far a "
-      "few runs pull the mean."};
+      "NEES: run.json's nees_world_mean, the mean over the frames of e^T W^-1 e with e the 6-DoF pose error "
+      "of the odometry from its start and W = P + C + D: the filter's pose covariance P plus the error of "
+      "the map it registers against, the first pose's tilt C and a random-walk drift D per distance "
+      "(section drift_model, src/eval/drift_covariance.h; `pgff run` computes it, src/cli/run_metrics.cc). "
+      "Each cell is the mean over the (sequence, run) cells of that type; the median column shows how far a "
+      "few runs pull the mean.",
+      "The drift_model rates are fitted (`pgff eval drift-fit`) on the uniform runs of corridor-s1, open-s1 "
+      "and mixed-s1 of this suite: those three are training data, the other sequences held out.",
+      "\"filter P alone\" is run.json's nees_pose_mean, against P only, as FAST-LIO2 reports it: a "
+      "map-relative filter's P does not include the map's own error, so it is far above 6 whatever the "
+      "weighting."};
   for (const std::string& n : ProblemNotes(problems)) t.notes.push_back(n);
   return t;
 }

@@ -58,7 +58,11 @@ pgff_cli_test(NAME pipeline_run
   COMMAND run ${PGFF_E2E_DIR}/seq --method pgff --loop deferred --out ${PGFF_E2E_DIR}/res --quiet
   CODE 0 REGEX "80 frames" "keyframes, 0 loops committed, map [1-9][0-9]+ points" "ATE 0\\.0[0-9]+ m")
 pgff_cli_test(NAME pipeline_eval_run COMMAND eval run ${PGFF_E2E_DIR}/res
-  CODE 0 REGEX "odometry 0\\.0[0-9]+ m" "0 committed" "eval.json")
+  CODE 0 REGEX "odometry 0\\.0[0-9]+ m" "0 committed" "eval.json"
+  "pose NEES of the odometry \\(6 is consistent\\): [0-9]+\\.[0-9]+ against P \\+ the map's drift")
+pgff_cli_test(NAME pipeline_drift_fit COMMAND eval drift-fit ${PGFF_E2E_DIR}/res --test ${PGFF_E2E_DIR}/res_lo
+  CODE 0 REGEX "drift fit over 1 runs, [1-9][0-9]+ poses: rot_sigma_deg_per_sqrt_m [0-9.e-]+"
+  "test  .*res_lo: NEES filter P" "drift_model:")
 pgff_cli_test(NAME pipeline_report COMMAND report ${PGFF_E2E_DIR}/res
   CODE 0 REGEX "report.html")
 pgff_cli_test(NAME pipeline_lidar_only
@@ -68,3 +72,5 @@ set_tests_properties(cli.pipeline_simulate PROPERTIES FIXTURES_SETUP pgff_e2e_se
 set_tests_properties(cli.pipeline_run PROPERTIES FIXTURES_REQUIRED pgff_e2e_seq FIXTURES_SETUP pgff_e2e_res)
 set_tests_properties(cli.pipeline_lidar_only PROPERTIES FIXTURES_REQUIRED pgff_e2e_seq)
 set_tests_properties(cli.pipeline_eval_run cli.pipeline_report PROPERTIES FIXTURES_REQUIRED pgff_e2e_res)
+set_tests_properties(cli.pipeline_lidar_only PROPERTIES FIXTURES_SETUP pgff_e2e_res_lo)
+set_tests_properties(cli.pipeline_drift_fit PROPERTIES FIXTURES_REQUIRED "pgff_e2e_res;pgff_e2e_res_lo")

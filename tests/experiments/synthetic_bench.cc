@@ -37,7 +37,8 @@ void WriteFakeRun(const fs::path& out, const std::string& sequence, const std::s
   const nlohmann::json odometry = {
       {"ate_se3_m", {{"rmse", v.ate_m}}}, {"drift_percent", v.drift_percent},
       {"rpe_delta_m", v.rpe_delta_m},     {"rpe_rotation_deg", {{"mean", v.rpe_rotation_deg}}},
-      {"nees_pose_mean", v.nees},         {"path_length_m", v.path_length_m}};
+      {"nees_pose_mean", v.nees},         {"nees_world_mean", v.nees_world},
+      {"path_length_m", v.path_length_m}};
   nlohmann::json final_metrics = odometry;
   final_metrics["ate_se3_m"]["rmse"] = v.ate_final_m < 0 ? v.ate_m : v.ate_final_m;
   nlohmann::json run_json = {{"metrics_odometry", odometry},

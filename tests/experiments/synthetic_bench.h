@@ -18,7 +18,7 @@ struct FakeFrame {
 
 struct FakeRun {
   double ate_m = 1.0, ate_final_m = -1.0;  ///< ate_final_m < 0: same as ate_m
-  double drift_percent = 1.0, rpe_rotation_deg = 0.5, rpe_delta_m = 20.0, nees = 6.0, path_length_m = 80.0;
+  double drift_percent = 1.0, rpe_rotation_deg = 0.5, rpe_delta_m = 20.0, nees = 6.0, nees_world = 6.5, path_length_m = 80.0;
   std::vector<FakeFrame> frames = {FakeFrame{}};
   std::string trajectory = "1 0 0 0 0 0 0 1\n";  ///< content of both trajectory files
   bool loops = false;                            ///< write eval.json and the loop summary

@@ -67,7 +67,8 @@ FakeRun Ate(double ate, double drift = 1.0, double nees = 7.0) {
   FakeRun r;
   r.ate_m = ate;
   r.drift_percent = drift;
-  r.nees = nees;
+  r.nees_world = nees;
+  r.nees = 1000.0 * nees;
   r.trajectory = "traj " + std::to_string(ate) + "\n";
   return r;
 }
@@ -211,6 +212,7 @@ TEST(BenchTables, Table9MeanNeesPerType) {
   EXPECT_NEAR(Row(t, "method", "uniform")["corridor"].get<double>(), 12.0, kTol);
   EXPECT_NEAR(Row(t, "method", "pgff")["all_mean"].get<double>(), 7.0, kTol);
   EXPECT_NEAR(Row(t, "method", "pgff")["abs_mean_minus_6"].get<double>(), 1.0, kTol);
+  EXPECT_NEAR(Row(t, "method", "pgff")["filter_all_mean"].get<double>(), 7000.0, kTol);
 }
 
 TEST(BenchTables, FailedAndMissingRunsAreShownWithTheirReason) {

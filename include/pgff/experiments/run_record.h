@@ -39,7 +39,8 @@ struct RunRecord {
   double rpe_translation_percent = kNaN;    ///< mean RPE translation over rpe_delta_m, % of it
   double rpe_rotation_deg_per_100m = kNaN;  ///< mean RPE rotation over rpe_delta_m, per 100 m
   double rpe_delta_m = kNaN;
-  double nees = kNaN;  ///< mean 6-DoF pose NEES
+  double nees = kNaN;        ///< mean 6-DoF pose NEES of the filter covariance P (map-relative)
+  double nees_world = kNaN;  ///< the same against P + the map's drift (eval/drift_covariance.h)
   double path_length_m = kNaN;
   double ate_final_m = kNaN;  ///< metrics of run.json: after loop closure
   double rpe_translation_final_percent = kNaN, rpe_rotation_final_deg_per_100m = kNaN;
