@@ -284,13 +284,14 @@ void RunDriftFit(const DriftFitArgs& a, Context& ctx) {
                dir, eval::ComputeAnchoredPoseNees(r.ref, r.est, r.filter).mean, WorldNees(r, fit.rates),
                WorldNees(r, RunDriftModel(dir)));
     // The last pose: error per axis against the fitted model's sigma per axis.
-    const Eigen::Matrix<double, 6, 1> e = eval::ComputeAnchoredPoseErrors(r.ref, r.est).errors.back();
+    const eval::AnchoredPoseErrors anchored = eval::ComputeAnchoredPoseErrors(r.ref, r.est);
+    const Eigen::Matrix<double, 6, 1>& e = anchored.errors.back();
     const eval::PoseCovariance6 S =
-        eval::WorldCovariances(r.est, r.filter, fit.rates).back();
+        eval::AnchorCovariance(eval::WorldCovariances(r.est, r.filter, fit.rates).back(), anchored.R_align);
     const Eigen::Matrix<double, 6, 1> sigma = S.diagonal().cwiseSqrt();
     constexpr double kDeg = 180.0 / M_PI;
-    fmt::print("      last pose: rotation error ({:.3f}, {:.3f}, {:.3f}) deg, sigma ({:.3f}, {:.3f}, {:.3f}); position "
-               "error ({:.4f}, {:.4f}, {:.4f}) m, sigma ({:.4f}, {:.4f}, {:.4f}) (anchored world before the yaw turn)\n",
+    fmt::print("      last pose: rotation error ({:.3f}, {:.3f}, {:.3f}) deg (body), sigma ({:.3f}, {:.3f}, {:.3f}); position "
+               "error ({:.4f}, {:.4f}, {:.4f}) m (world), sigma ({:.4f}, {:.4f}, {:.4f})\n",
                e(0) * kDeg, e(1) * kDeg, e(2) * kDeg, sigma(0) * kDeg, sigma(1) * kDeg, sigma(2) * kDeg, e(3), e(4),
                e(5), sigma(3), sigma(4), sigma(5));
   };

@@ -10,7 +10,8 @@
 //    pitch come from the accelerometer at rest and are uncertain by about b_a / g (0.3 deg for a 0.05 m/s^2
 //    bias, imu/initializer.cc). Every later pose is registered against that map and inherits the tilt,
 //    which then moves positions by (tilt x distance from the start): on our walks this is most of the error
-//    against the ground truth (0.2 - 0.5 deg, 0.06 - 0.29 m of height over 80 m). The filter's own
+//    against the ground truth (up to 0.65 deg of roll or pitch and 0.33 m of height after 70 - 80 m, with x
+//    and y within 6 cm). The filter's own
 //    covariance of the first pose gives its size: C_0 = its roll/pitch part (the yaw and the position are
 //    the anchor's, eval/nees.h), carried rigidly along the trajectory (the recursion below without noise).
 // 2. Drift as a random walk in the distance travelled, composed along the estimated trajectory:
