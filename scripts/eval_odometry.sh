@@ -14,8 +14,8 @@ pgff=${PGFF:-$(dirname "$0")/../build/pgff}
 mkdir -p "$out"
 nodeskew="$out/nodeskew.yaml"
 printf 'preprocess:\n  deskew: "none"\n' > "$nodeskew"
-echo "| world | seed | method | path m | ATE m | drift % | NEES | frames/s | mean iters |"
-echo "|---|---|---|---|---|---|---|---|---|"
+echo "| world | seed | method | path m | ATE m | drift % | NEES (P + map drift) | NEES (filter P) | frames/s | mean iters |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
 for world in ${WORLDS:-corridor open mixed}; do
   for seed in $seeds; do
     seq="$out/seq_${world}_${seed}"
@@ -34,7 +34,7 @@ rows = [r for r in csv.DictReader(open(res + "/frames.csv")) if r["iterations"] 
 iters = statistics.mean(int(r["iterations"]) for r in rows) if rows else float("nan")
 fps = j["counts"]["frames"] / j["wall_time_s"]
 print(f"| {world} | {seed} | {method} | {m.get('path_length_m', float('nan')):.0f} | {m['ate_se3_m']['rmse']:.3f} | "
-      f"{m.get('drift_percent', float('nan')):.2f} | {m.get('nees_pose_mean', float('nan')):.0f} | {fps:.1f} | {iters:.2f} |")
+      f"{m.get('drift_percent', float('nan')):.2f} | {m.get('nees_world_mean', float('nan')):.1f} | {m.get('nees_pose_mean', float('nan')):.0f} | {fps:.1f} | {iters:.2f} |")
 PY
     done
   done
