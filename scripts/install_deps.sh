@@ -21,6 +21,7 @@ PACKAGES=(
   nlohmann-json3-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  python3                  # the table printing of scripts/eval_odometry.sh and scripts/prior_width_study.sh
 )
 
 SUDO=""
