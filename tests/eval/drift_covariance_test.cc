@@ -214,6 +214,14 @@ TEST(PoseCovariancesCsv, RoundTripsAndNamesABrokenLine) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cov.csv:5"), std::string::npos) << e.what();
   }
+  std::ofstream(dir / "other.csv") << "1,2,3\n";
+  try {
+    ReadPoseCovariancesCsv(dir / "other.csv");
+    FAIL() << "a file without the header was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("other.csv:1: expected the header stamp_ns"), std::string::npos)
+        << e.what();
+  }
   std::filesystem::remove_all(dir);
 }
 
