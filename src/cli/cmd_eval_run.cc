@@ -16,8 +16,8 @@
 #include "commands.h"
 #include "eval_run.h"
 #include "pgff/app/config.h"
-#include "pgff/common/error.h"
 #include "pgff/common/csv.h"
+#include "pgff/common/error.h"
 #include "pgff/eval/association.h"
 #include "pgff/eval/loop_metrics.h"
 #include "pgff/eval/pose_covariance_io.h"
@@ -201,9 +201,10 @@ void RunEvalRun(const EvalRunArgs& a, Context& ctx) {
              ate(out["final"]));
   const nlohmann::json& o = out["odometry"];
   if (o.contains("nees_world_mean") && o["nees_world_mean"].is_number()) {
-    fmt::print("pose NEES of the odometry (6 is consistent): {:.2f} against P + the map's drift (drift_model), "
-               "{:.1f} against the filter P alone\n",
-               o["nees_world_mean"].get<double>(), o.value("nees_pose_mean", std::nan("")));
+    fmt::print(
+        "pose NEES of the odometry (6 is consistent): {:.2f} against P + the map's drift (drift_model), "
+        "{:.1f} against the filter P alone\n",
+        o["nees_world_mean"].get<double>(), o.value("nees_pose_mean", std::nan("")));
   }
   const nlohmann::json& loops = out["loops"];
   fmt::print(
@@ -248,8 +249,8 @@ eval::DriftFitRun FitRunOf(const std::string& dir) {
   const GroundTruth gt = ResolveGroundTruth(a, FrameStamps(dir));
   const OdometryWithCovariance odometry = ReadOdometry(dir);
   if (odometry.covariances.empty()) {
-    throw InputError(fmt::format("{}: no odometry_covariance.csv (written by `pgff run` since the drift model)",
-                                 dir));
+    throw InputError(
+        fmt::format("{}: no odometry_covariance.csv (written by `pgff run` since the drift model)", dir));
   }
   const eval::Association association = eval::AssociateByStamps(gt.poses, odometry.poses, 1'000'000);
   if (!association.Ok()) throw InputError(fmt::format("{}: {}", dir, association.failure));
@@ -265,9 +266,7 @@ struct DriftFitArgs {
 };
 
 double WorldNees(const eval::DriftFitRun& r, const eval::DriftModelParams& rates) {
-  return eval::ComputeAnchoredPoseNees(r.ref, r.est,
-                                       eval::WorldCovariances(r.est, r.filter, rates))
-      .mean;
+  return eval::ComputeAnchoredPoseNees(r.ref, r.est, eval::WorldCovariances(r.est, r.filter, rates)).mean;
 }
 
 void RunDriftFit(const DriftFitArgs& a, Context& ctx) {
@@ -275,13 +274,14 @@ void RunDriftFit(const DriftFitArgs& a, Context& ctx) {
   for (const std::string& d : a.train) train.push_back(FitRunOf(d));
   for (const std::string& d : a.test) test.push_back(FitRunOf(d));
   const eval::DriftFit fit = eval::FitDriftModel(train);
-  fmt::print("drift fit over {} runs, {} poses: rot_sigma_deg_per_sqrt_m {:.4g}, pos_sigma_m_per_sqrt_m {:.4g} "
-             "(log-likelihood {:.1f})\n",
-             train.size(), fit.poses, fit.rates.rot_sigma_deg_per_sqrt_m, fit.rates.pos_sigma_m_per_sqrt_m,
-             fit.log_likelihood);
+  fmt::print(
+      "drift fit over {} runs, {} poses: rot_sigma_deg_per_sqrt_m {:.4g}, pos_sigma_m_per_sqrt_m {:.4g} "
+      "(log-likelihood {:.1f})\n",
+      train.size(), fit.poses, fit.rates.rot_sigma_deg_per_sqrt_m, fit.rates.pos_sigma_m_per_sqrt_m,
+      fit.log_likelihood);
   const auto print = [&](const char* role, const std::string& dir, const eval::DriftFitRun& r) {
-    fmt::print("  {} {}: NEES filter P {:.1f}, P + drift (fitted) {:.2f}, P + drift (run's config) {:.2f}\n", role,
-               dir, eval::ComputeAnchoredPoseNees(r.ref, r.est, r.filter).mean, WorldNees(r, fit.rates),
+    fmt::print("  {} {}: NEES filter P {:.1f}, P + drift (fitted) {:.2f}, P + drift (run's config) {:.2f}\n",
+               role, dir, eval::ComputeAnchoredPoseNees(r.ref, r.est, r.filter).mean, WorldNees(r, fit.rates),
                WorldNees(r, RunDriftModel(dir)));
     // The last pose: error per axis against the fitted model's sigma per axis.
     const eval::AnchoredPoseErrors anchored = eval::ComputeAnchoredPoseErrors(r.ref, r.est);
@@ -290,10 +290,12 @@ void RunDriftFit(const DriftFitArgs& a, Context& ctx) {
         eval::AnchorCovariance(eval::WorldCovariances(r.est, r.filter, fit.rates).back(), anchored.R_align);
     const Eigen::Matrix<double, 6, 1> sigma = S.diagonal().cwiseSqrt();
     constexpr double kDeg = 180.0 / M_PI;
-    fmt::print("      last pose: rotation error ({:.3f}, {:.3f}, {:.3f}) deg (body), sigma ({:.3f}, {:.3f}, {:.3f}); position "
-               "error ({:.4f}, {:.4f}, {:.4f}) m (world), sigma ({:.4f}, {:.4f}, {:.4f})\n",
-               e(0) * kDeg, e(1) * kDeg, e(2) * kDeg, sigma(0) * kDeg, sigma(1) * kDeg, sigma(2) * kDeg, e(3), e(4),
-               e(5), sigma(3), sigma(4), sigma(5));
+    fmt::print(
+        "      last pose: rotation error ({:.3f}, {:.3f}, {:.3f}) deg (body), sigma ({:.3f}, {:.3f}, "
+        "{:.3f}); position "
+        "error ({:.4f}, {:.4f}, {:.4f}) m (world), sigma ({:.4f}, {:.4f}, {:.4f})\n",
+        e(0) * kDeg, e(1) * kDeg, e(2) * kDeg, sigma(0) * kDeg, sigma(1) * kDeg, sigma(2) * kDeg, e(3), e(4),
+        e(5), sigma(3), sigma(4), sigma(5));
   };
   for (std::size_t k = 0; k < train.size(); ++k) print("train", a.train[k], train[k]);
   for (std::size_t k = 0; k < test.size(); ++k) print("test ", a.test[k], test[k]);
@@ -307,8 +309,10 @@ void RunDriftFit(const DriftFitArgs& a, Context& ctx) {
 void AddEvalDriftFitCommand(CLI::App& eval_app, Context& ctx) {
   auto a = std::make_shared<DriftFitArgs>();
   CLI::App* fit = eval_app.add_subcommand(
-      "drift-fit", "fit the odometry drift model (NEES in the world frame) to results folders with ground truth");
-  fit->add_option("dirs", a->train, "results folders of `pgff run` to fit on (their inputs give the ground truth)")
+      "drift-fit",
+      "fit the odometry drift model (NEES in the world frame) to results folders with ground truth");
+  fit->add_option("dirs", a->train,
+                  "results folders of `pgff run` to fit on (their inputs give the ground truth)")
       ->required()
       ->check(CLI::ExistingDirectory);
   fit->add_option("--test", a->test, "held-out results folders: their NEES with the fitted rates")

@@ -171,7 +171,8 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
   const Trajectory& odometry_poses = session.odometry();
   PGFF_CHECK(odometry_poses.Size() == covariances.size(), "{} odometry poses but {} covariances",
              odometry_poses.Size(), covariances.size());
-  eval::WritePoseCovariancesCsv(writer.dir() / "odometry_covariance.csv", {odometry_poses.stamps_ns, covariances});
+  eval::WritePoseCovariancesCsv(writer.dir() / "odometry_covariance.csv",
+                                {odometry_poses.stamps_ns, covariances});
   nlohmann::json manifest;
   manifest["pgff_version"] = VersionString();
   manifest["command_line"] = ctx.argv;
@@ -187,7 +188,8 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
   manifest["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!ground_truth.Empty()) {
     // NEES belongs to the filter: it is computed on the odometry, whose poses the covariances describe.
-    manifest["metrics_odometry"] = ComputeRunMetrics(ground_truth, odometry_poses, covariances, config.drift_model);
+    manifest["metrics_odometry"] =
+        ComputeRunMetrics(ground_truth, odometry_poses, covariances, config.drift_model);
     manifest["metrics"] = session.loop_events().empty() ? manifest["metrics_odometry"]
                                                         : ComputeRunMetrics(ground_truth, estimate, {});
   }
@@ -204,7 +206,8 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
       return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
     };
     const nlohmann::json inc = mo.value("increment_sigma_ratio", nlohmann::json::object());
-    fmt::print("pgff run: ATE {:.3f} m (SE(3); odometry only {:.3f} m), drift {:.2f} % over {} m, pose NEES {:.2f} (filter P) {:.2f} (P + drift model), "
+    fmt::print("pgff run: ATE {:.3f} m (SE(3); odometry only {:.3f} m), drift {:.2f} % over {} m, "
+               "pose NEES {:.2f} (filter P) {:.2f} (P + drift model), "
                "frame-to-frame error / sigma {:.2f} (position) {:.2f} (rotation)\n",
                m["ate_se3_m"]["rmse"].get<double>(), mo.contains("ate_se3_m") ? mo["ate_se3_m"]["rmse"].get<double>() : std::nan(""),
                number(m, "drift_percent"), m.value("rpe_delta_m", 0.0), number(mo, "nees_pose_mean"),

@@ -31,8 +31,8 @@ struct PreparedRun {
 
 PreparedRun Prepare(const DriftFitRun& run) {
   PGFF_CHECK(run.ref.Size() == run.est.Size() && run.est.Size() == run.filter.size(),
-             "drift fit needs aligned inputs: {} reference poses, {} estimates, {} covariances", run.ref.Size(),
-             run.est.Size(), run.filter.size());
+             "drift fit needs aligned inputs: {} reference poses, {} estimates, {} covariances",
+             run.ref.Size(), run.est.Size(), run.filter.size());
   const AnchoredPoseErrors anchored = ComputeAnchoredPoseErrors(run.ref, run.est);
   const DriftBasis basis = AccumulateDriftBasis(run.est, run.filter.front());
   PreparedRun p;
@@ -101,8 +101,8 @@ DriftBasis AccumulateDriftBasis(const Trajectory& est, const PoseCovariance6& P_
   return basis;
 }
 
-std::vector<PoseCovariance6> WorldCovariances(const std::vector<PoseCovariance6>& filter, const DriftBasis& basis,
-                                              const DriftModelParams& rates) {
+std::vector<PoseCovariance6> WorldCovariances(const std::vector<PoseCovariance6>& filter,
+                                              const DriftBasis& basis, const DriftModelParams& rates) {
   PGFF_CHECK(filter.size() == basis.rotation.size(), "{} covariances but a drift basis of {} poses",
              filter.size(), basis.rotation.size());
   const double sigma_rot_rad = rates.rot_sigma_deg_per_sqrt_m * kDegToRad;
@@ -116,7 +116,8 @@ std::vector<PoseCovariance6> WorldCovariances(const std::vector<PoseCovariance6>
   return out;
 }
 
-std::vector<PoseCovariance6> WorldCovariances(const Trajectory& est, const std::vector<PoseCovariance6>& filter,
+std::vector<PoseCovariance6> WorldCovariances(const Trajectory& est,
+                                              const std::vector<PoseCovariance6>& filter,
                                               const DriftModelParams& rates) {
   if (filter.empty()) return {};
   return WorldCovariances(filter, AccumulateDriftBasis(est, filter.front()), rates);
@@ -130,7 +131,8 @@ DriftFit FitDriftModel(const std::vector<DriftFitRun>& runs) {
     prepared.push_back(Prepare(run));
     poses += run.est.Size() - 1;
   }
-  if (prepared.empty()) throw InputError("drift fit: no run has two or more poses matched to the ground truth");
+  if (prepared.empty())
+    throw InputError("drift fit: no run has two or more poses matched to the ground truth");
   // Log grid over the sigmas (deg/sqrt(m) and m/sqrt(m)), then a finer grid around the best cell.
   double best_log_rot = -5.0, best_log_pos = -6.0, step = 0.25;
   double best = -std::numeric_limits<double>::infinity();

@@ -12,8 +12,8 @@
 namespace pgff::eval {
 
 AnchoredPoseErrors ComputeAnchoredPoseErrors(const Trajectory& ref, const Trajectory& est) {
-  PGFF_CHECK(ref.Size() == est.Size(), "anchored errors need aligned inputs: {} reference poses, {} estimates",
-             ref.Size(), est.Size());
+  PGFF_CHECK(ref.Size() == est.Size(),
+             "anchored errors need aligned inputs: {} reference poses, {} estimates", ref.Size(), est.Size());
   AnchoredPoseErrors out;
   if (ref.Size() == 0) return out;
   // Anchor: the yaw of R_ref0 R_est0^T about world z, and the translation that puts est 0 on ref 0.

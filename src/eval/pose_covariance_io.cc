@@ -31,10 +31,10 @@ StampedPoseCovariances ReadPoseCovariancesCsv(const std::filesystem::path& path)
   const CsvTable csv = ReadCsvTable(path);
   constexpr std::size_t kFields = 1 + 21;
   if (csv.header.size() != kFields || csv.header[0] != "stamp_ns") {
-    throw InputError(fmt::format("{}:1: expected the header stamp_ns,c_0_0,...,c_5_5 ({} columns), got {} columns "
-                                 "starting '{}'",
-                                 path.string(), kFields, csv.header.size(),
-                                 csv.header.empty() ? "" : csv.header[0]));
+    throw InputError(
+        fmt::format("{}:1: expected the header stamp_ns,c_0_0,...,c_5_5 ({} columns), got {} columns "
+                    "starting '{}'",
+                    path.string(), kFields, csv.header.size(), csv.header.empty() ? "" : csv.header[0]));
   }
   StampedPoseCovariances c;
   for (std::size_t k = 0; k < csv.rows.size(); ++k) {

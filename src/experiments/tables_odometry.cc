@@ -279,7 +279,8 @@ Table BuildTable9(const BenchData& data) {
       "(section drift_model, src/eval/drift_covariance.h; `pgff run` computes it, src/cli/run_metrics.cc). "
       "Each cell is the mean over the (sequence, run) cells of that type; the median column shows how far a "
       "few runs pull the mean.",
-      "The default drift_model rates were fitted (`pgff eval drift-fit`) on the uniform runs of the paper-sim "
+      "The default drift_model rates were fitted (`pgff eval drift-fit`) on the uniform runs of the "
+      "paper-sim "
       "suite's corridor-s1, open-s1 and mixed-s1: in that suite those three are training data, the other "
       "sequences held out.",
       "\"filter P alone\" is run.json's nees_pose_mean, against P only, as FAST-LIO2 reports it: a "

@@ -53,8 +53,10 @@ Trajectory Perturbed(const Trajectory& ref, double q_rot, double q_pos, Rng& rng
   for (std::size_t k = 1; k < ref.Size(); ++k) {
     Eigen::Isometry3d dT = ref.poses[k - 1].inverse(Eigen::Isometry) * ref.poses[k];
     const double ds = dT.translation().norm();
-    dT.linear() = dT.linear() * lie::ExpSO3(std::sqrt(q_rot * ds) * Eigen::Vector3d(rng.Gaussian(), rng.Gaussian(), rng.Gaussian()));
-    dT.translation() += std::sqrt(q_pos * ds) * Eigen::Vector3d(rng.Gaussian(), rng.Gaussian(), rng.Gaussian());
+    dT.linear() = dT.linear() * lie::ExpSO3(std::sqrt(q_rot * ds) *
+                                            Eigen::Vector3d(rng.Gaussian(), rng.Gaussian(), rng.Gaussian()));
+    dT.translation() +=
+        std::sqrt(q_pos * ds) * Eigen::Vector3d(rng.Gaussian(), rng.Gaussian(), rng.Gaussian());
     T = T * dT;
     est.Add(ref.stamps_ns[k], T);
   }
@@ -75,7 +77,7 @@ TEST(DriftBasis, StraightLineHasTheClosedForm) {
   EXPECT_NEAR(b.rotation[k](2, 2), k, 1e-12);
   EXPECT_NEAR(b.rotation[k](4, 4), (k - 1) * k * (2 * k - 1) / 6.0, 1e-9);  // y from yaw
   EXPECT_NEAR(b.rotation[k](5, 5), (k - 1) * k * (2 * k - 1) / 6.0, 1e-9);  // z from pitch
-  EXPECT_NEAR(b.rotation[k](3, 3), 0.0, 1e-12);                          // x: no lever arm along the path
+  EXPECT_NEAR(b.rotation[k](3, 3), 0.0, 1e-12);                             // x: no lever arm along the path
 }
 
 TEST(DriftBasis, WorldCovariancesAddTheScaledDrift) {
@@ -141,8 +143,9 @@ TEST(DriftBasis, TheFirstPosesTiltIsCarriedRigidly) {
   double nees_last = 0.0;
   for (int r = 0; r < kRuns; ++r) {
     Eigen::Isometry3d E = Eigen::Isometry3d::Identity();
-    E.linear() = Eigen::AngleAxisd(kYawSigmaRad * rng.Gaussian(), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-                 lie::ExpSO3(Eigen::Vector3d(kTiltSigmaRad * rng.Gaussian(), kTiltSigmaRad * rng.Gaussian(), 0.0));
+    E.linear() =
+        Eigen::AngleAxisd(kYawSigmaRad * rng.Gaussian(), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+        lie::ExpSO3(Eigen::Vector3d(kTiltSigmaRad * rng.Gaussian(), kTiltSigmaRad * rng.Gaussian(), 0.0));
     Trajectory est;
     for (std::size_t k = 0; k < ref.Size(); ++k) est.Add(ref.stamps_ns[k], E * ref.poses[k]);
     const std::vector<PoseCovariance6> world = WorldCovariances(est, filter, no_walk);
@@ -205,9 +208,7 @@ TEST(PoseCovariancesCsv, RoundTripsAndNamesABrokenLine) {
   const StampedPoseCovariances back = ReadPoseCovariancesCsv(dir / "cov.csv");
   ASSERT_EQ(back.stamps_ns, c.stamps_ns);
   for (int k = 0; k < 3; ++k) EXPECT_TRUE(back.covariances[k].isApprox(c.covariances[k], 1e-8));
-  {
-    std::ofstream(dir / "cov.csv", std::ios::app) << "5,1,2,3\n";
-  }
+  { std::ofstream(dir / "cov.csv", std::ios::app) << "5,1,2,3\n"; }
   try {
     ReadPoseCovariancesCsv(dir / "cov.csv");
     FAIL() << "a short row was accepted";

@@ -70,10 +70,11 @@ DriftBasis AccumulateDriftBasis(const Trajectory& est, const PoseCovariance6& P_
 PoseCovariance6 TiltCovariance(const PoseCovariance6& P, const Eigen::Matrix3d& R_world_body);
 
 /// P_k + C_k + D_k for the given rates.
-std::vector<PoseCovariance6> WorldCovariances(const std::vector<PoseCovariance6>& filter, const DriftBasis& basis,
-                                              const DriftModelParams& rates);
+std::vector<PoseCovariance6> WorldCovariances(const std::vector<PoseCovariance6>& filter,
+                                              const DriftBasis& basis, const DriftModelParams& rates);
 /// The same, with the basis accumulated along est from filter.front() (empty filter: empty result).
-std::vector<PoseCovariance6> WorldCovariances(const Trajectory& est, const std::vector<PoseCovariance6>& filter,
+std::vector<PoseCovariance6> WorldCovariances(const Trajectory& est,
+                                              const std::vector<PoseCovariance6>& filter,
                                               const DriftModelParams& rates);
 
 /// One run for the fit: index-aligned reference, estimate and filter covariances.
