@@ -312,7 +312,7 @@ void AddEvalDriftFitCommand(CLI::App& eval_app, Context& ctx) {
       "drift-fit",
       "fit the odometry drift model (NEES in the world frame) to results folders with ground truth");
   fit->add_option("dirs", a->train,
-                  "results folders of `pgff run` to fit on (their inputs give the ground truth)")
+                  "results folders of `pgff run` to fit on (their simulator inputs give the ground truth)")
       ->required()
       ->check(CLI::ExistingDirectory);
   fit->add_option("--test", a->test, "held-out results folders: their NEES with the fitted rates")
