@@ -243,9 +243,11 @@ nlohmann::json EvaluateRunFolder(const EvalRunArgs& a) {
 namespace {
 
 // One results folder for the drift fit: its odometry and covariances matched to its ground truth by stamp.
-eval::DriftFitRun FitRunOf(const std::string& dir) {
+// gt: as `pgff eval run --gt` (a TUM or KITTI file or a simulator folder); empty: the run's input.
+eval::DriftFitRun FitRunOf(const std::string& dir, const std::string& gt_path) {
   EvalRunArgs a;
   a.dir = dir;
+  a.gt = gt_path;
   const GroundTruth gt = ResolveGroundTruth(a, FrameStamps(dir));
   const OdometryWithCovariance odometry = ReadOdometry(dir);
   if (odometry.covariances.empty()) {
@@ -263,6 +265,7 @@ eval::DriftFitRun FitRunOf(const std::string& dir) {
 
 struct DriftFitArgs {
   std::vector<std::string> train, test;
+  std::vector<std::string> gt;  ///< empty, or one per folder: the training folders first, then --test's
 };
 
 double WorldNees(const eval::DriftFitRun& r, const eval::DriftModelParams& rates) {
@@ -271,8 +274,17 @@ double WorldNees(const eval::DriftFitRun& r, const eval::DriftModelParams& rates
 
 void RunDriftFit(const DriftFitArgs& a, Context& ctx) {
   std::vector<eval::DriftFitRun> train, test;
-  for (const std::string& d : a.train) train.push_back(FitRunOf(d));
-  for (const std::string& d : a.test) test.push_back(FitRunOf(d));
+  const std::size_t folders = a.train.size() + a.test.size();
+  if (!a.gt.empty() && a.gt.size() != folders) {
+    throw InputError(
+        fmt::format("--gt: {} files for {} results folders (give one per folder, training folders "
+                    "first, or none to read the truth from simulator inputs)",
+                    a.gt.size(), folders));
+  }
+  const auto gt_of = [&](std::size_t k) { return a.gt.empty() ? std::string() : a.gt[k]; };
+  for (std::size_t k = 0; k < a.train.size(); ++k) train.push_back(FitRunOf(a.train[k], gt_of(k)));
+  for (std::size_t k = 0; k < a.test.size(); ++k)
+    test.push_back(FitRunOf(a.test[k], gt_of(a.train.size() + k)));
   const eval::DriftFit fit = eval::FitDriftModel(train);
   fmt::print(
       "drift fit over {} runs, {} poses: rot_sigma_deg_per_sqrt_m {:.4g}, pos_sigma_m_per_sqrt_m {:.4g} "
@@ -311,12 +323,15 @@ void AddEvalDriftFitCommand(CLI::App& eval_app, Context& ctx) {
   CLI::App* fit = eval_app.add_subcommand(
       "drift-fit",
       "fit the odometry drift model (NEES in the world frame) to results folders with ground truth");
-  fit->add_option("dirs", a->train,
-                  "results folders of `pgff run` to fit on (their simulator inputs give the ground truth)")
+  fit->add_option("dirs", a->train, "results folders of `pgff run` to fit on")
       ->required()
       ->check(CLI::ExistingDirectory);
   fit->add_option("--test", a->test, "held-out results folders: their NEES with the fitted rates")
       ->check(CLI::ExistingDirectory);
+  fit->add_option("--gt", a->gt,
+                  "ground truth per folder, training folders first (TUM or KITTI poses, or a simulator "
+                  "folder); default: each run's input when it is a simulator folder")
+      ->check(CLI::ExistingPath);
   fit->callback([a, &ctx] { RunDriftFit(*a, ctx); });
 }
 

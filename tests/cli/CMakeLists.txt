@@ -63,6 +63,10 @@ pgff_cli_test(NAME pipeline_eval_run COMMAND eval run ${PGFF_E2E_DIR}/res
 pgff_cli_test(NAME pipeline_drift_fit COMMAND eval drift-fit ${PGFF_E2E_DIR}/res --test ${PGFF_E2E_DIR}/res_lo
   CODE 0 REGEX "drift fit over 1 runs, [1-9][0-9]+ poses: rot_sigma_deg_per_sqrt_m [0-9.e-]+"
   "test  .*res_lo: NEES filter P" "drift_model:")
+pgff_cli_test(NAME pipeline_drift_fit_gt_count COMMAND eval drift-fit ${PGFF_E2E_DIR}/res --test ${PGFF_E2E_DIR}/res_lo
+  --gt ${PGFF_E2E_DIR}/seq/gt_scan_end_tum.txt CODE 2 REGEX "--gt: 1 files for 2 results folders")
+pgff_cli_test(NAME pipeline_drift_fit_tum_gt COMMAND eval drift-fit ${PGFF_E2E_DIR}/res
+  --gt ${PGFF_E2E_DIR}/seq/gt_scan_end_tum.txt CODE 0 REGEX "drift fit over 1 runs, [1-9][0-9]+ poses")
 pgff_cli_test(NAME pipeline_report COMMAND report ${PGFF_E2E_DIR}/res
   CODE 0 REGEX "report.html")
 pgff_cli_test(NAME pipeline_lidar_only
@@ -73,4 +77,6 @@ set_tests_properties(cli.pipeline_run PROPERTIES FIXTURES_REQUIRED pgff_e2e_seq 
 set_tests_properties(cli.pipeline_lidar_only PROPERTIES FIXTURES_REQUIRED pgff_e2e_seq)
 set_tests_properties(cli.pipeline_eval_run cli.pipeline_report PROPERTIES FIXTURES_REQUIRED pgff_e2e_res)
 set_tests_properties(cli.pipeline_lidar_only PROPERTIES FIXTURES_SETUP pgff_e2e_res_lo)
-set_tests_properties(cli.pipeline_drift_fit PROPERTIES FIXTURES_REQUIRED "pgff_e2e_res;pgff_e2e_res_lo")
+set_tests_properties(cli.pipeline_drift_fit cli.pipeline_drift_fit_gt_count PROPERTIES
+  FIXTURES_REQUIRED "pgff_e2e_res;pgff_e2e_res_lo")
+set_tests_properties(cli.pipeline_drift_fit_tum_gt PROPERTIES FIXTURES_REQUIRED pgff_e2e_res)
