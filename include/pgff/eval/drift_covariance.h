@@ -22,7 +22,8 @@
 // with dR, dp the estimated increment from pose k-1 to k and ds = |dp|. So a heading error turns into a
 // growing position error (the lever arm), as odometry drift does. D_k is linear in (q_rot, q_pos), so we
 // keep the two unit-rate accumulations and scale them. The world-frame covariance is P_k + C_k + D_k (the
-// error against the map and the map's errors taken as independent).
+// error against the map and the map's errors taken as independent; at pose 0 P_0 and C_0 are the same tilt,
+// counted twice for that one pose, where the filter's P has not yet collapsed onto the map).
 //
 // q_rot, q_pos are a property of sensor, estimator and environment, like a drift percentage; the paper gives
 // none. FitDriftModel() estimates them by maximum likelihood from runs with ground truth (`pgff eval
