@@ -254,12 +254,12 @@ eval::DriftFitRun FitRunOf(const std::string& dir, const std::string& gt_path) {
     throw InputError(
         fmt::format("{}: no odometry_covariance.csv (written by `pgff run` since the drift model)", dir));
   }
-  const eval::Association association = eval::AssociateByStamps(gt.poses, odometry.poses, 1'000'000);
-  if (!association.Ok()) throw InputError(fmt::format("{}: {}", dir, association.failure));
+  MatchedPoses matched = MatchByStamp(gt.poses, odometry.poses, odometry.covariances);
+  if (!matched.failure.empty()) throw InputError(fmt::format("{}: {}", dir, matched.failure));
   eval::DriftFitRun run;
-  run.ref = eval::Subset(gt.poses, association.ref_indices);
-  run.est = eval::Subset(odometry.poses, association.est_indices);
-  for (std::size_t i : association.est_indices) run.filter.push_back(odometry.covariances[i]);
+  run.ref = std::move(matched.gt);
+  run.est = std::move(matched.est);
+  run.filter = std::move(matched.covariances);
   return run;
 }
 
@@ -292,14 +292,14 @@ void RunDriftFit(const DriftFitArgs& a, Context& ctx) {
       train.size(), fit.poses, fit.rates.rot_sigma_deg_per_sqrt_m, fit.rates.pos_sigma_m_per_sqrt_m,
       fit.log_likelihood);
   const auto print = [&](const char* role, const std::string& dir, const eval::DriftFitRun& r) {
+    const std::vector<eval::PoseCovariance6> world = eval::WorldCovariances(r.est, r.filter, fit.rates);
     fmt::print("  {} {}: NEES filter P {:.1f}, P + drift (fitted) {:.2f}, P + drift (run's config) {:.2f}\n",
-               role, dir, eval::ComputeAnchoredPoseNees(r.ref, r.est, r.filter).mean, WorldNees(r, fit.rates),
-               WorldNees(r, RunDriftModel(dir)));
+               role, dir, eval::ComputeAnchoredPoseNees(r.ref, r.est, r.filter).mean,
+               eval::ComputeAnchoredPoseNees(r.ref, r.est, world).mean, WorldNees(r, RunDriftModel(dir)));
     // The last pose: error per axis against the fitted model's sigma per axis.
     const eval::AnchoredPoseErrors anchored = eval::ComputeAnchoredPoseErrors(r.ref, r.est);
     const Eigen::Matrix<double, 6, 1>& e = anchored.errors.back();
-    const eval::PoseCovariance6 S =
-        eval::AnchorCovariance(eval::WorldCovariances(r.est, r.filter, fit.rates).back(), anchored.R_align);
+    const eval::PoseCovariance6 S = eval::AnchorCovariance(world.back(), anchored.R_align);
     const Eigen::Matrix<double, 6, 1> sigma = S.diagonal().cwiseSqrt();
     constexpr double kDeg = 180.0 / M_PI;
     fmt::print(

@@ -22,19 +22,35 @@ nlohmann::json StatsJson(const eval::Statistics& s) {
 
 }  // namespace
 
+MatchedPoses MatchByStamp(const Trajectory& gt, const Trajectory& est,
+                          const std::vector<eval::PoseCovariance6>& covariances) {
+  MatchedPoses out;
+  const eval::Association association = eval::AssociateByStamps(gt, est, 1'000'000);  // 1 ms
+  if (!association.Ok()) {
+    out.failure = association.failure;
+    return out;
+  }
+  out.gt = eval::Subset(gt, association.ref_indices);
+  out.est = eval::Subset(est, association.est_indices);
+  if (!covariances.empty()) {
+    for (std::size_t i : association.est_indices) out.covariances.push_back(covariances.at(i));
+  }
+  return out;
+}
+
 nlohmann::json ComputeRunMetrics(const Trajectory& gt_all, const Trajectory& est_all,
                                  const std::vector<eval::PoseCovariance6>& covariances,
                                  const eval::DriftModelParams& drift) {
   nlohmann::json m;
-  const eval::Association association = eval::AssociateByStamps(gt_all, est_all, 1'000'000);  // 1 ms
-  if (!association.Ok() || association.Size() < 3) {
-    m["failure"] = association.Ok() ? "fewer than 3 poses matched the ground truth" : association.failure;
+  const MatchedPoses matched = MatchByStamp(gt_all, est_all, covariances);
+  if (!matched.failure.empty() || matched.est.Size() < 3) {
+    m["failure"] = matched.failure.empty() ? "fewer than 3 poses matched the ground truth" : matched.failure;
     return m;
   }
-  const Trajectory gt = eval::Subset(gt_all, association.ref_indices);
-  const Trajectory est = eval::Subset(est_all, association.est_indices);
+  const Trajectory& gt = matched.gt;
+  const Trajectory& est = matched.est;
   const eval::AteResult ate = eval::ComputeAte(gt, est, eval::Alignment::kSe3);
-  m["poses_matched"] = association.Size();
+  m["poses_matched"] = est.Size();
   m["path_length_m"] = gt.PathLengthM();
   if (!ate.failure.empty()) {
     m["failure"] = ate.failure;
@@ -53,11 +69,10 @@ nlohmann::json ComputeRunMetrics(const Trajectory& gt_all, const Trajectory& est
     m["rpe_rotation_deg"] = StatsJson(rpe.rotation);
     m["drift_percent"] = 100.0 * rpe.translation.mean / delta_m;
   }
-  if (!covariances.empty()) {
+  if (!matched.covariances.empty()) {
     // Anchored at the first matched pose by the filter's gauge (eval/nees.h): the filter's world is
     // gravity-aligned with yaw 0 and the origin at its start (imu/initializer.h).
-    std::vector<eval::PoseCovariance6> pose_covariances;
-    for (std::size_t i : association.est_indices) pose_covariances.push_back(covariances.at(i));
+    const std::vector<eval::PoseCovariance6>& pose_covariances = matched.covariances;
     const eval::NeesResult nees = eval::ComputeAnchoredPoseNees(gt, est, pose_covariances);
     m["nees_pose_mean"] = nees.mean;  // 6 for a consistent filter (chi-square with 6 degrees of freedom)
     m["nees_pose_median"] = nees.median;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "pgff/common/trajectory.h"
@@ -10,6 +11,16 @@
 #include "pgff/eval/nees.h"
 
 namespace pgff::cli {
+
+/// gt and est reduced to their poses matched by stamp (within 1 ms), with est's covariances (may be
+/// empty) reduced alike. failure is non-empty when the stamps cannot be associated.
+struct MatchedPoses {
+  Trajectory gt, est;
+  std::vector<eval::PoseCovariance6> covariances;
+  std::string failure;
+};
+MatchedPoses MatchByStamp(const Trajectory& gt, const Trajectory& est,
+                          const std::vector<eval::PoseCovariance6>& covariances);
 
 /// est and gt: T_world_imu at the same stamps (associated by stamp); covariances (the filter's, may be
 /// empty: no NEES) index-aligned with est. NEES twice: of the filter covariance alone (nees_pose_*) and of
