@@ -93,3 +93,8 @@ if(TARGET pgff)
   target_compile_definitions(test_experiments_e2e PRIVATE PGFF_BINARY="$<TARGET_FILE:pgff>")
   add_dependencies(test_experiments_e2e pgff)
 endif()
+
+# --- pipeline: the loop-closure path of MappingSession on synthetic revisits (tests/pipeline) ---
+pgff_add_test(NAME test_mapping_session
+  SOURCES pipeline/mapping_session_test.cc pipeline/revisit_fixture.cc loop/synthetic_scene.cc
+  DEPS pgff::pipeline pgff::eval LABELS e2e)

@@ -316,14 +316,4 @@ void LoopCloser::DropResolvedRegions() {
   });
 }
 
-void LoopCloser::UpdateKeyframePoses(const std::map<int, Eigen::Isometry3d>& T_world_body_by_keyframe) {
-  for (const auto& [id, T_world_body] : T_world_body_by_keyframe) {
-    const auto it = keyframe_index_.find(id);
-    PGFF_CHECK(it != keyframe_index_.end(), "UpdateKeyframePoses: unknown keyframe {}", id);
-    StoredKeyframe& stored = keyframes_[it->second];
-    stored.keyframe.T_world_body = T_world_body;
-    stored.R_G_body = GravityAlignedRotation(T_world_body.rotation());
-  }
-}
-
 }  // namespace pgff

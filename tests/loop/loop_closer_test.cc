@@ -213,20 +213,6 @@ TEST(LoopCloserTest, ImmediateModeCommitsAtVerificationAliasIncluded) {
   EXPECT_EQ(closer.Stats().mean_active_hypotheses, 0.0);
 }
 
-TEST(LoopCloserTest, UpdateKeyframePosesMovesTheSubmap) {
-  LoopCloser closer(TestParams("deferred"));
-  const std::vector<Eigen::Vector3f> points = {{1.0f, 0.0f, 0.0f}};
-  closer.AddKeyframe({0, 0, 0, PlanarPose(0.0, 0.0, 0.0), points});
-  closer.AddKeyframe({1, 1, 0, PlanarPose(1.0, 0.0, 0.0), points});
-  // Keyframe 1's point, seen from keyframe 0: 1 m ahead of it, so 2 m ahead of keyframe 0.
-  EXPECT_NEAR((closer.BuildSubmap(0).points_match[1] - Eigen::Vector3f(2.0f, 0.0f, 0.0f)).norm(), 0.0f,
-              1e-5f);
-  closer.UpdateKeyframePoses({{1, PlanarPose(0.0, 3.0, std::numbers::pi / 2)}});
-  const LoopCloser::Submap submap = closer.BuildSubmap(0);
-  EXPECT_NEAR((submap.points_match[1] - Eigen::Vector3f(0.0f, 4.0f, 0.0f)).norm(), 0.0f, 1e-5f);
-  EXPECT_NEAR((submap.origins_match[1] - Eigen::Vector3d(0.0, 3.0, 0.0)).norm(), 0.0, 1e-9);
-}
-
 TEST(LoopCloserTest, OffModeDoesNothing) {
   LoopCloser closer(TestParams("off"));
   const RunResult run = RunRevisit(closer);

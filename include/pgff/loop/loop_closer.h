@@ -3,9 +3,12 @@
 //                hypotheses (eq 20); returns loops committed at once (mode immediate)
 //   OnFrame      on every frame (keyframes too, after AddKeyframe): evidence (eq 21) -> Bayes update
 //                (eq 22) -> commit / reject / expire (eqs 23-24); returns newly committed loops
-//   UpdateKeyframePoses after a pose graph optimisation.
-// Poses: Keyframe::T_world_body and OnFrame's T_world_body must come from the same source (odometry, or the
-// corrected trajectory consistently); hypotheses only use poses relative to their query keyframe.
+// Poses: Keyframe::T_world_body and OnFrame's T_world_body come from one source, the odometry, for the whole
+// run. Hypotheses (eq 21's projection), the odometry gate and the submaps only use poses relative to other
+// stored keyframes, and a committed loop is a relative edge for the pose graph, so a pose-graph correction
+// never needs to be fed back: replacing stored poses by corrected ones mid-run would mix corrected keyframes
+// with odometry frames in those relative poses. (tests/pipeline/mapping_session_test.cc: loops created after
+// a correction are still found and right.)
 // Every candidate that reached tau_init is kept as an audit record (loops.csv).
 #pragma once
 
@@ -90,8 +93,6 @@ class LoopCloser {
   /// stamp_ns < 0: unknown (time to commit is then counted in frames only).
   std::vector<LoopConstraint> OnFrame(int frame_index, const Eigen::Isometry3d& T_world_body,
                                       const std::vector<Eigen::Vector3f>& points_body, TimeNs stamp_ns = -1);
-  /// Replaces stored keyframe poses (ids must exist), e.g. with the optimised graph.
-  void UpdateKeyframePoses(const std::map<int, Eigen::Isometry3d>& T_world_body_by_keyframe);
 
   const std::vector<LoopCandidateRecord>& Records() const { return records_; }
   const HypothesisManager& Hypotheses() const { return manager_; }
