@@ -2,11 +2,16 @@
 find_package(Open3D REQUIRED)
 
 pgff_add_module(NAME loaders
-  SOURCES src/binary_io.cc src/cloud_file.cc src/csv.cc src/file_list.cc src/frame_range.cc src/inspect.cc
-          src/inspect_report.cc src/kitti_bin.cc src/kitti_export.cc src/kitti_odometry_source.cc src/kitti_raw.cc
-          src/kitti_raw_source.cc src/nclt_decode.cc src/nclt_export.cc src/nclt_source.cc src/nclt_streams.cc
-          src/open_sequence.cc src/partial_read.cc src/point_cloud_folder_source.cc src/point_time.cc
-          src/sim_format.cc src/sim_source.cc src/sim_writer.cc src/streams.cc src/text_table.cc
+  SOURCES src/open_sequence.cc src/inspect.cc src/inspect_report.cc src/csv.cc src/text_table.cc
+          src/common/binary_io.cc src/common/file_list.cc src/common/frame_range.cc src/common/partial_read.cc
+          src/common/point_time.cc src/common/streams.cc
+          src/kitti/kitti_bin.cc src/kitti/kitti_export.cc src/kitti/kitti_odometry_source.cc
+          src/kitti/kitti_raw.cc src/kitti/kitti_raw_source.cc
+          src/nclt/nclt_decode.cc src/nclt/nclt_export.cc src/nclt/nclt_source.cc src/nclt/nclt_streams.cc
+          src/sim/sim_format.cc src/sim/sim_source.cc src/sim/sim_writer.cc
+          src/cloud_folder/cloud_file.cc src/cloud_folder/point_cloud_folder_source.cc
   DEPS pgff::common pgff::eval pgff::lie pgff::sim nlohmann_json::nlohmann_json
   PRIVATE_DEPS Open3D::Open3D)
 target_include_directories(pgff_loaders PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Private headers are named from src/, by format folder: "common/streams.h", "nclt/nclt_streams.h".
+target_include_directories(pgff_loaders PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

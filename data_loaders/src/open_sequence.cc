@@ -6,14 +6,14 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "file_list.h"
+#include "common/file_list.h"
 #include "pgff/common/error.h"
 #include "pgff/loaders/kitti.h"
 #include "pgff/loaders/kitti_raw.h"
 #include "pgff/loaders/nclt.h"
 #include "pgff/loaders/point_cloud_folder.h"
 #include "pgff/loaders/sim_format.h"
-#include "source_base.h"
+#include "common/source_base.h"
 
 namespace pgff::loaders {
 

@@ -2,13 +2,13 @@
 // (a few kB), keeping the stamps before a bad line.
 #include <fmt/format.h>
 
-#include "file_list.h"
-#include "partial_read.h"
+#include "common/file_list.h"
+#include "common/partial_read.h"
 #include "pgff/common/error.h"
 #include "pgff/loaders/kitti.h"
 #include "pgff/loaders/kitti_raw.h"
-#include "source_base.h"
-#include "streams.h"
+#include "common/source_base.h"
+#include "common/streams.h"
 #include "text_table.h"
 
 namespace pgff::loaders {

@@ -3,16 +3,16 @@
 
 #include <algorithm>
 
-#include "cloud_file.h"
+#include "cloud_folder/cloud_file.h"
 #include "csv.h"
-#include "file_list.h"
-#include "partial_read.h"
+#include "common/file_list.h"
+#include "common/partial_read.h"
 #include "pgff/common/error.h"
 #include "pgff/eval/trajectory_io.h"
 #include "pgff/loaders/kitti.h"
 #include "pgff/loaders/point_cloud_folder.h"
-#include "source_base.h"
-#include "streams.h"
+#include "common/source_base.h"
+#include "common/streams.h"
 
 namespace pgff::loaders {
 

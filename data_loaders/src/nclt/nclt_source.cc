@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "file_list.h"
-#include "nclt_streams.h"
+#include "common/file_list.h"
+#include "nclt/nclt_streams.h"
 #include "pgff/common/error.h"
 #include "pgff/loaders/nclt.h"
-#include "source_base.h"
+#include "common/source_base.h"
 
 namespace pgff::loaders {
 

@@ -8,7 +8,7 @@
 
 #include "csv.h"
 #include "pgff/loaders/sequence_source.h"
-#include "streams.h"
+#include "common/streams.h"
 
 namespace pgff::loaders {
 

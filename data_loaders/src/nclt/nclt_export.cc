@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "binary_io.h"
+#include "common/binary_io.h"
 #include "pgff/common/error.h"
 #include "pgff/lie/so3.h"
 #include "pgff/loaders/nclt.h"

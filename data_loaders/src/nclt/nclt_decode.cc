@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "binary_io.h"
+#include "common/binary_io.h"
 #include "pgff/common/error.h"
 #include "pgff/lie/so3.h"
 #include "pgff/loaders/nclt.h"

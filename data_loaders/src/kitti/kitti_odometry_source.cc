@@ -2,14 +2,14 @@
 // small tables (times, poses) up front, with frames before a bad line still delivered (partial_read.h).
 #include <fmt/format.h>
 
-#include "binary_io.h"
-#include "file_list.h"
-#include "partial_read.h"
+#include "common/binary_io.h"
+#include "common/file_list.h"
+#include "common/partial_read.h"
 #include "pgff/common/error.h"
 #include "pgff/eval/trajectory_io.h"
 #include "pgff/loaders/kitti.h"
-#include "source_base.h"
-#include "streams.h"
+#include "common/source_base.h"
+#include "common/streams.h"
 #include "text_table.h"
 
 namespace pgff::loaders {

@@ -1,4 +1,4 @@
-#include "binary_io.h"
+#include "common/binary_io.h"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "streams.h"
+#include "common/streams.h"
 
 #include <fmt/format.h>
 

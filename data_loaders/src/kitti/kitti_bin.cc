@@ -4,7 +4,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "binary_io.h"
+#include "common/binary_io.h"
 #include "pgff/common/error.h"
 #include "pgff/loaders/kitti.h"
 #include "text_table.h"

@@ -1,4 +1,4 @@
-#include "partial_read.h"
+#include "common/partial_read.h"
 
 #include <fmt/format.h>
 #include <unistd.h>

@@ -1,10 +1,10 @@
-#include "nclt_streams.h"
+#include "nclt/nclt_streams.h"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "file_list.h"
+#include "common/file_list.h"
 #include "pgff/loaders/nclt.h"
 
 namespace pgff::loaders {

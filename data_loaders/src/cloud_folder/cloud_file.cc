@@ -1,4 +1,4 @@
-#include "cloud_file.h"
+#include "cloud_folder/cloud_file.h"
 
 #include <fmt/format.h>
 #include <open3d/t/geometry/PointCloud.h>
