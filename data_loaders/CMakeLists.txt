@@ -2,11 +2,11 @@
 find_package(Open3D REQUIRED)
 
 pgff_add_module(NAME loaders
-  SOURCES src/open_sequence.cc src/inspect.cc src/inspect_report.cc src/csv.cc src/text_table.cc
+  SOURCES src/open_sequence.cc src/inspect.cc src/inspect_report.cc
           src/common/binary_io.cc src/common/file_list.cc src/common/frame_range.cc src/common/partial_read.cc
           src/common/point_time.cc src/common/streams.cc
-          src/kitti/kitti_bin.cc src/kitti/kitti_export.cc src/kitti/kitti_odometry_source.cc
-          src/kitti/kitti_raw.cc src/kitti/kitti_raw_source.cc
+          src/kitti/kitti_bin.cc src/kitti/kitti_calib.cc src/kitti/kitti_export.cc
+          src/kitti/kitti_odometry_source.cc src/kitti/kitti_raw.cc src/kitti/kitti_raw_source.cc
           src/nclt/nclt_decode.cc src/nclt/nclt_export.cc src/nclt/nclt_source.cc src/nclt/nclt_streams.cc
           src/sim/sim_format.cc src/sim/sim_source.cc src/sim/sim_writer.cc
           src/cloud_folder/cloud_file.cc src/cloud_folder/point_cloud_folder_source.cc

@@ -1,8 +1,8 @@
 configure_file(common/version.cc.in ${CMAKE_CURRENT_BINARY_DIR}/common/version.cc @ONLY)
 
 pgff_add_module(NAME common
-  SOURCES common/csv.cc common/error.cc common/rng.cc common/scan.cc common/sensor_params.cc common/time.cc
-          common/trajectory.cc ${CMAKE_CURRENT_BINARY_DIR}/common/version.cc
+  SOURCES common/csv.cc common/error.cc common/rng.cc common/scan.cc common/sensor_params.cc common/text_table.cc
+          common/time.cc common/trajectory.cc ${CMAKE_CURRENT_BINARY_DIR}/common/version.cc
   DEPS Eigen3::Eigen fmt::fmt)
 
 # Modules whose algorithms come with later issues; today they hold their parameter structs.

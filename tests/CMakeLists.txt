@@ -3,7 +3,7 @@ target_include_directories(pgff_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(pgff_test_support PUBLIC GTest::gtest)
 
 pgff_add_test(NAME test_common
-  SOURCES common/csv_test.cc common/time_test.cc common/rng_test.cc common/scan_test.cc
+  SOURCES common/csv_test.cc common/text_table_test.cc common/time_test.cc common/rng_test.cc common/scan_test.cc
   DEPS pgff::common)
 
 # Module test executables are added below, one per module (tests/<module>/).

@@ -1,17 +1,20 @@
 // Line-oriented reading of whitespace-separated text files (trajectory and times files), private to the
-// eval module. Blank lines and lines whose first non-blank character is '#' are skipped and counted.
-// Every error is an InputError "file:line: expected ..., found ...".
+// eval module: the eval modules' view of pgff::TextTable (pgff/common/text_table.h), which skips and counts
+// blank and '#' lines and makes every error an InputError "file:line: expected ..., found ...".
 #pragma once
 
 #include <cstddef>
 #include <filesystem>
-#include <fstream>
-#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "pgff/common/text_table.h"
+
 namespace pgff::eval::detail {
+
+using ::pgff::Ordinal;
+using ::pgff::ParseDouble;
 
 /// One data line: its 1-based number in the file and its fields (views into the reader's buffer, valid
 /// until the next call of Next).
@@ -23,34 +26,27 @@ struct DataLine {
 class LineReader {
  public:
   /// Opens the file; throws InputError naming it when it cannot be read.
-  explicit LineReader(const std::filesystem::path& path);
+  explicit LineReader(const std::filesystem::path& path) : table_(path), name_(path.string()) {}
 
   /// Reads the next data line; false at the end of the file.
   bool Next(DataLine& line);
 
   /// Throws InputError "<file>:<line>: <what>".
-  [[noreturn]] void Fail(std::size_t line_number, std::string_view what) const;
+  [[noreturn]] void Fail(std::size_t line_number, std::string_view what) const {
+    table_.Fail(line_number, what);
+  }
 
   /// The number in field `index` of `line`; throws naming the field and the token when it is not a finite
   /// number.
   double Number(const DataLine& line, std::size_t index) const;
 
   const std::string& Name() const { return name_; }
-  std::size_t SkippedLines() const { return skipped_lines_; }
+  std::size_t SkippedLines() const { return table_.SkippedLines(); }
 
  private:
+  TextTable table_;
   std::string name_;
-  std::ifstream stream_;
-  std::string buffer_;
-  std::size_t line_number_ = 0;
-  std::size_t skipped_lines_ = 0;
 };
-
-/// A finite decimal or scientific number (a leading '+' is accepted); nullopt otherwise.
-std::optional<double> ParseDouble(std::string_view text);
-
-/// "1st", "2nd", "3rd", "4th", ... for messages that name a field.
-std::string Ordinal(std::size_t n);
 
 /// Appends `value` in the shortest form that reads back to the same double.
 void AppendNumber(std::string& out, double value);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "pgff/common/error.h"
@@ -56,6 +57,71 @@ TEST(CsvTest, ErrorsNameFileLineAndColumn) {
   EXPECT_THROW(ReadCsvTable(path), InputError);  // cannot open
   const fs::path empty = WriteFile("empty.csv", "");
   EXPECT_THROW(ReadCsvTable(empty), InputError);
+  fs::remove(empty);
+}
+
+// Returns the InputError message of f, or "" when it throws nothing.
+template <class F>
+std::string ErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CsvReaderTest, StreamsTypedRowsWithLineNumbers) {
+  const fs::path path = WriteFile("stream.csv", "stamp_ns,x,index\r\n100,-1.25e-3,7\r\n\n200,+2,0\n");
+  CsvReader csv(path, {"stamp_ns", "x", "index"});
+  ASSERT_TRUE(csv.NextRow());
+  EXPECT_EQ(csv.line(), 2u);
+  EXPECT_EQ(csv.Int64(0), 100);
+  EXPECT_EQ(csv.Double(1), -1.25e-3);
+  EXPECT_EQ(csv.Index(2), 7u);
+  ASSERT_TRUE(csv.NextRow());
+  EXPECT_EQ(csv.line(), 4u);  // the empty line 3 is skipped
+  EXPECT_EQ(csv.Int64(0), 200);
+  EXPECT_EQ(csv.Double(1), 2.0);
+  EXPECT_FALSE(csv.NextRow());
+  fs::remove(path);
+}
+
+TEST(CsvReaderTest, ErrorsNameFileLineColumnAndWhatWasExpected) {
+  const fs::path path = WriteFile("strict.csv", "t,v\n1,abc\n-2,1\n1.5,2\n3,inf\n4\n");
+  CsvReader csv(path, {"t", "v"});
+  ASSERT_TRUE(csv.NextRow());
+  EXPECT_EQ(ErrorOf([&] { csv.Double(1); }),
+            fmt::format("{}:2: column 'v': expected a finite number, found 'abc'", path.string()));
+  ASSERT_TRUE(csv.NextRow());
+  EXPECT_EQ(csv.Int64(0), -2);
+  EXPECT_EQ(ErrorOf([&] { csv.Index(0); }),
+            fmt::format("{}:3: column 't': expected a non-negative integer, found '-2'", path.string()));
+  ASSERT_TRUE(csv.NextRow());
+  EXPECT_EQ(ErrorOf([&] { csv.Int64(0); }),
+            fmt::format("{}:4: column 't': expected an integer, found '1.5'", path.string()));
+  ASSERT_TRUE(csv.NextRow());
+  EXPECT_NE(ErrorOf([&] { csv.Double(1); }), "");  // infinity is not a finite number
+  EXPECT_EQ(ErrorOf([&] { csv.NextRow(); }),
+            fmt::format("{}:6: expected 2 comma-separated fields (t,v), found 1", path.string()));
+  fs::remove(path);
+}
+
+TEST(CsvReaderTest, HeaderMustMatchUnlessThereIsNone) {
+  const fs::path path = WriteFile("header.csv", "a,c\n1,nan\n");
+  EXPECT_EQ(ErrorOf([&] { CsvReader(path, {"a", "b"}); }),
+            fmt::format("{}:1: expected the header 'a,b', found 'a,c'", path.string()));
+  CsvReader none(path, {"a", "b"}, CsvHeader::kNone);
+  ASSERT_TRUE(none.NextRow());  // the header line is data here
+  EXPECT_EQ(none.line(), 1u);
+  ASSERT_TRUE(none.NextRow());
+  EXPECT_TRUE(std::isnan(none.DoubleOrNan(1)));
+  EXPECT_NE(ErrorOf([&] { none.Double(1); }), "");
+  fs::remove(path);
+  EXPECT_EQ(ErrorOf([&] { CsvReader(path, {"a"}); }), fmt::format("{}: cannot open", path.string()));
+  const fs::path empty = WriteFile("empty_stream.csv", "");
+  EXPECT_EQ(ErrorOf([&] { CsvReader(empty, {"a"}); }),
+            fmt::format("{}:1: empty file, expected a header", empty.string()));
   fs::remove(empty);
 }
 

@@ -4,7 +4,7 @@
 #include <algorithm>
 
 #include "cloud_folder/cloud_file.h"
-#include "csv.h"
+#include "pgff/common/csv.h"
 #include "common/file_list.h"
 #include "common/partial_read.h"
 #include "pgff/common/error.h"

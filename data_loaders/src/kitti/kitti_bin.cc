@@ -7,7 +7,8 @@
 #include "common/binary_io.h"
 #include "pgff/common/error.h"
 #include "pgff/loaders/kitti.h"
-#include "text_table.h"
+#include "kitti/kitti_calib.h"
+#include "pgff/common/text_table.h"
 
 namespace pgff::loaders {
 

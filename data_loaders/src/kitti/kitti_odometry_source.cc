@@ -10,7 +10,7 @@
 #include "pgff/loaders/kitti.h"
 #include "common/source_base.h"
 #include "common/streams.h"
-#include "text_table.h"
+#include "pgff/common/text_table.h"
 
 namespace pgff::loaders {
 

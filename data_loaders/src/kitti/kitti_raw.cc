@@ -8,7 +8,8 @@
 
 #include "pgff/common/error.h"
 #include "pgff/lie/so3.h"
-#include "text_table.h"
+#include "kitti/kitti_calib.h"
+#include "pgff/common/text_table.h"
 
 namespace pgff::loaders {
 

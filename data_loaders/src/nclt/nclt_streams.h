@@ -6,7 +6,7 @@
 #include <memory>
 #include <optional>
 
-#include "csv.h"
+#include "pgff/common/csv.h"
 #include "pgff/loaders/sequence_source.h"
 #include "common/streams.h"
 

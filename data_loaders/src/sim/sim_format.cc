@@ -5,7 +5,7 @@
 #include <cstring>
 #include <sstream>
 
-#include "csv.h"
+#include "pgff/common/csv.h"
 #include "pgff/common/error.h"
 #include "pgff/eval/trajectory_io.h"
 

@@ -4,7 +4,7 @@
 
 #include <optional>
 
-#include "csv.h"
+#include "pgff/common/csv.h"
 #include "pgff/common/error.h"
 #include "pgff/eval/trajectory_io.h"
 #include "pgff/loaders/sim_format.h"
