@@ -1,7 +1,7 @@
 # Writes OUTPUT, a C++ source holding the text of each preset YAML, so presets work wherever pgff runs.
 # Called at build time: cmake -DOUTPUT=... -DPRESETS="a.yaml|b.yaml" -P EmbedPresets.cmake
 string(REPLACE "|" ";" PRESETS "${PRESETS}")
-set(content "// Generated from examples/config/*.yaml by cmake/EmbedPresets.cmake. Do not edit.\n")
+set(content "// Generated from src/app/presets/*.yaml by cmake/EmbedPresets.cmake. Do not edit.\n")
 string(APPEND content "#include <string_view>\n#include <utility>\nnamespace pgff::presets {\n")
 string(APPEND content "extern const std::pair<std::string_view, std::string_view> kPresets[];\n")
 string(APPEND content "extern const int kNumPresets;\n")

@@ -36,10 +36,10 @@ pgff_add_module(NAME pipeline SOURCES pipeline/mapping_session.cc
 
 # App layer (DESIGN.md 1.1): config loading with the embedded sensor presets, progress reporting.
 set(PGFF_PRESET_FILES
-  ${PROJECT_SOURCE_DIR}/examples/config/hdl32.yaml
-  ${PROJECT_SOURCE_DIR}/examples/config/hdl64.yaml
-  ${PROJECT_SOURCE_DIR}/examples/config/vlp16.yaml
-  ${PROJECT_SOURCE_DIR}/examples/config/os1-64.yaml)
+  ${CMAKE_CURRENT_SOURCE_DIR}/app/presets/hdl32.yaml
+  ${CMAKE_CURRENT_SOURCE_DIR}/app/presets/hdl64.yaml
+  ${CMAKE_CURRENT_SOURCE_DIR}/app/presets/vlp16.yaml
+  ${CMAKE_CURRENT_SOURCE_DIR}/app/presets/os1-64.yaml)
 set(PGFF_PRESETS_CC ${CMAKE_CURRENT_BINARY_DIR}/app/presets_embedded.cc)
 string(REPLACE ";" "|" PGFF_PRESET_ARG "${PGFF_PRESET_FILES}")
 add_custom_command(OUTPUT ${PGFF_PRESETS_CC}

@@ -22,7 +22,7 @@ std::vector<std::string> PresetNames() {
 void ApplyPreset(const std::string& name, PgffConfig& config) {
   for (int i = 0; i < presets::kNumPresets; ++i) {
     if (presets::kPresets[i].first == name) {
-      ApplyConfigText(std::string(presets::kPresets[i].second), fmt::format("examples/config/{}.yaml (built-in preset)", name), config);
+      ApplyConfigText(std::string(presets::kPresets[i].second), fmt::format("src/app/presets/{}.yaml (built-in preset)", name), config);
       return;
     }
   }

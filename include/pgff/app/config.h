@@ -84,7 +84,7 @@ struct PgffConfig {
   ValidationErrors Validate() const;
 };
 
-/// Names of the built-in sensor presets (examples/config/*.yaml, embedded at build time).
+/// Names of the built-in sensor presets (src/app/presets/*.yaml, embedded at build time).
 std::vector<std::string> PresetNames();
 
 /// Applies the preset's keys onto config. Throws InputError for an unknown preset name.

@@ -1,4 +1,4 @@
-// The LiDAR and its mounting (sensor presets in examples/config/ set these).
+// The LiDAR and its mounting (the sensor presets in src/app/presets/ set these).
 #pragma once
 
 #include <Eigen/Core>
