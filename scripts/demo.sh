@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Quick start 1: install, build, and run the embedded default job (`pgff demo`).
+# Quick start 1: install, build only the pgff binary (no tests, no benchmarks), and run the embedded
+# default job (`pgff demo`). Arguments go to `pgff demo` (e.g. --out DIR).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh
+bash scripts/build.sh -DPGFF_BUILD_TESTS=OFF -DPGFF_BUILD_BENCHMARKS=OFF -- --target pgff
 exec "${PGFF_BUILD_DIR:-build}/pgff" demo "$@"
