@@ -1,7 +1,7 @@
 #!/bin/bash
-# The NEES study of README "Pose uncertainty and NEES": uniform and pgff on the 14 odometry sequences of a
-# `pgff bench --suite paper-sim` folder, then the drift model fitted on the uniform runs of corridor-s1,
-# open-s1 and mixed-s1 and applied to every other run (held out).
+# The NEES study of docs/RESULTS.md "Pose NEES on held-out sequences": uniform and pgff on the 14 odometry
+# sequences of a `pgff bench --suite paper-sim` folder, then the drift model fitted on the uniform runs of
+# corridor-s1, open-s1 and mixed-s1 and applied to every other run (held out).
 #
 #   scripts/nees_study.sh BENCH_DIR OUT_DIR [PGFF_BINARY]
 #

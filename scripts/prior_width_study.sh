@@ -1,5 +1,5 @@
 #!/bin/bash
-# Does PGFF help when the prior is wider? README "Results on paper-sim", last list. Two experiments:
+# Does PGFF help when the prior is wider? docs/RESULTS.md "Results on paper-sim", last list. Two experiments:
 #  1. LiDAR-only (constant-velocity prior, about 32 mm instead of 0.6 mm): uniform, pgff and gnc on the
 #     corridor, open and mixed walks s1-s4 of a `pgff bench --suite paper-sim` folder.
 #  2. A consumer MEMS IMU (bmi088 preset) instead of the 3DM-GX3-25: the corridor and mixed walks s1-s4

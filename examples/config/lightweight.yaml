@@ -2,7 +2,7 @@
 # machines; use it with --config. pgff adds the cells neighbourhood of the surprise (include/pgff/features/
 # params.h: the covariance of the 3 x 3 x 3 cells around a point instead of its k = 20 nearest neighbours),
 # which cuts the surprise from 13.6 to 5.4 ms per HDL-64E frame (bench_odometry BM_SurpriseOneFrame, one
-# thread). Measured accuracy against the default: see the README's PGFF section.
+# thread). Measured cost against the default: docs/RESULTS.md, "Speed and the cost of the PGFF weighting".
 surprise:
   neighbourhood: "cells"
 consensus:

@@ -42,7 +42,8 @@ namespace pgff::eval {
 
 /// Drift random-walk rates (section `drift_model`). Defaults: the fit of `pgff eval drift-fit` over
 /// `uniform` runs of the simulated corridor-s1, open-s1 and mixed-s1 sequences of `pgff bench --suite
-/// paper-sim` (HDL-32E, 3DM-GX3-25, walking; README, "NEES"). Fit your own for other sensors and platforms.
+/// paper-sim` (HDL-32E, 3DM-GX3-25, walking; docs/RESULTS.md, "Pose NEES"). Fit your own for other sensors
+/// and platforms.
 struct DriftModelParams {
   double rot_sigma_deg_per_sqrt_m = 0.021;  ///< attitude random walk, deg per sqrt(m) travelled
   double pos_sigma_m_per_sqrt_m = 0.0052;   ///< position random walk, m per sqrt(m) travelled
