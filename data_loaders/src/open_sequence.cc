@@ -7,13 +7,13 @@
 #include <nlohmann/json.hpp>
 
 #include "common/file_list.h"
+#include "common/source_base.h"
 #include "pgff/common/error.h"
 #include "pgff/loaders/kitti.h"
 #include "pgff/loaders/kitti_raw.h"
 #include "pgff/loaders/nclt.h"
 #include "pgff/loaders/point_cloud_folder.h"
 #include "pgff/loaders/sim_format.h"
-#include "common/source_base.h"
 
 namespace pgff::loaders {
 

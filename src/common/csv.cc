@@ -37,7 +37,8 @@ int CsvTable::Column(const std::string& name) const {
 const std::string& CsvTable::Field(std::size_t row, int column) const {
   static const std::string kEmpty;
   const std::vector<std::string>& r = rows.at(row);
-  return column >= 0 && static_cast<std::size_t>(column) < r.size() ? r[static_cast<std::size_t>(column)] : kEmpty;
+  return column >= 0 && static_cast<std::size_t>(column) < r.size() ? r[static_cast<std::size_t>(column)]
+                                                                    : kEmpty;
 }
 
 namespace {

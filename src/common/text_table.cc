@@ -65,7 +65,9 @@ double TextTable::Number(std::size_t i) const {
   Fail(fmt::format("field {} of '{}': expected a finite number, found '{}'", i + 1, layout_, fields_[i]));
 }
 
-void TextTable::Fail(std::string_view what) const { Fail(line_, what); }
+void TextTable::Fail(std::string_view what) const {
+  Fail(line_, what);
+}
 
 void TextTable::Fail(std::size_t line_number, std::string_view what) const {
   throw InputError(fmt::format("{}:{}: {}", path_.string(), line_number, what));

@@ -49,7 +49,8 @@ TEST(CsvTest, ErrorsNameFileLineAndColumn) {
     t.Number(1, 1);
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), fmt::format("{}:3: column x is 'abc', expected a number", path.string()));
+    EXPECT_EQ(std::string(e.what()),
+              fmt::format("{}:3: column x is 'abc', expected a number", path.string()));
   }
   EXPECT_THROW(t.Number(2, 1), InputError);  // trailing characters are not a number either
   EXPECT_THROW(t.Number(0, 5), InputError);  // an empty field is not a number
@@ -109,7 +110,9 @@ TEST(CsvReaderTest, ErrorsNameFileLineColumnAndWhatWasExpected) {
 
 TEST(CsvReaderTest, HeaderMustMatchUnlessThereIsNone) {
   const fs::path path = WriteFile("header.csv", "a,c\n1,nan\n");
-  EXPECT_EQ(ErrorOf([&] { CsvReader(path, {"a", "b"}); }),
+  EXPECT_EQ(ErrorOf([&] {
+              CsvReader reader(path, {"a", "b"});
+            }),
             fmt::format("{}:1: expected the header 'a,b', found 'a,c'", path.string()));
   CsvReader none(path, {"a", "b"}, CsvHeader::kNone);
   ASSERT_TRUE(none.NextRow());  // the header line is data here
@@ -118,9 +121,9 @@ TEST(CsvReaderTest, HeaderMustMatchUnlessThereIsNone) {
   EXPECT_TRUE(std::isnan(none.DoubleOrNan(1)));
   EXPECT_NE(ErrorOf([&] { none.Double(1); }), "");
   fs::remove(path);
-  EXPECT_EQ(ErrorOf([&] { CsvReader(path, {"a"}); }), fmt::format("{}: cannot open", path.string()));
+  EXPECT_EQ(ErrorOf([&] { CsvReader reader(path, {"a"}); }), fmt::format("{}: cannot open", path.string()));
   const fs::path empty = WriteFile("empty_stream.csv", "");
-  EXPECT_EQ(ErrorOf([&] { CsvReader(empty, {"a"}); }),
+  EXPECT_EQ(ErrorOf([&] { CsvReader reader(empty, {"a"}); }),
             fmt::format("{}:1: empty file, expected a header", empty.string()));
   fs::remove(empty);
 }

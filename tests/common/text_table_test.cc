@@ -13,7 +13,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path WriteFile(const std::string& name, const std::string& text) {
-  const fs::path path = fs::temp_directory_path() / fmt::format("pgff_text_table_test_{}_{}", ::getpid(), name);
+  const fs::path path =
+      fs::temp_directory_path() / fmt::format("pgff_text_table_test_{}_{}", ::getpid(), name);
   std::ofstream(path) << text;
   return path;
 }
@@ -43,7 +44,7 @@ TEST(TextTableTest, SkipsBlankAndCommentLinesAndCountsThem) {
   EXPECT_EQ(table.line(), 6u);
   EXPECT_EQ(table.Number(2), 5.0);
   EXPECT_FALSE(table.Next());
-  EXPECT_EQ(table.SkippedLines(), 3u);
+  EXPECT_EQ(table.SkippedLines(), 4u);  // lines 1, 2, 4 and 5
   fs::remove(path);
 }
 
@@ -69,7 +70,7 @@ TEST(TextTableTest, ErrorsNameFileLineAndWhatWasExpected) {
 
 TEST(TextTableTest, RefusesMissingFilesAndFoldersByName) {
   const fs::path absent = fs::temp_directory_path() / "pgff_text_table_test_absent.txt";
-  EXPECT_EQ(ErrorOf([&] { TextTable(absent, 7, "t wx wy wz ax ay az"); }),
+  EXPECT_EQ(ErrorOf([&] { TextTable t(absent, 7, "t wx wy wz ax ay az"); }),
             fmt::format("{}: cannot open (expected t wx wy wz ax ay az)", absent.string()));
   EXPECT_EQ(ErrorOf([&] { TextTable t(absent); }),
             fmt::format("{}: cannot open the file for reading", absent.string()));

@@ -4,15 +4,15 @@
 #include <algorithm>
 
 #include "cloud_folder/cloud_file.h"
-#include "pgff/common/csv.h"
 #include "common/file_list.h"
 #include "common/partial_read.h"
+#include "common/source_base.h"
+#include "common/streams.h"
+#include "pgff/common/csv.h"
 #include "pgff/common/error.h"
 #include "pgff/eval/trajectory_io.h"
 #include "pgff/loaders/kitti.h"
 #include "pgff/loaders/point_cloud_folder.h"
-#include "common/source_base.h"
-#include "common/streams.h"
 
 namespace pgff::loaders {
 

@@ -5,10 +5,10 @@
 #include <fstream>
 
 #include "common/binary_io.h"
-#include "pgff/common/error.h"
-#include "pgff/loaders/kitti.h"
 #include "kitti/kitti_calib.h"
+#include "pgff/common/error.h"
 #include "pgff/common/text_table.h"
+#include "pgff/loaders/kitti.h"
 
 namespace pgff::loaders {
 

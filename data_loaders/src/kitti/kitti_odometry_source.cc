@@ -5,12 +5,12 @@
 #include "common/binary_io.h"
 #include "common/file_list.h"
 #include "common/partial_read.h"
-#include "pgff/common/error.h"
-#include "pgff/eval/trajectory_io.h"
-#include "pgff/loaders/kitti.h"
 #include "common/source_base.h"
 #include "common/streams.h"
+#include "pgff/common/error.h"
 #include "pgff/common/text_table.h"
+#include "pgff/eval/trajectory_io.h"
+#include "pgff/loaders/kitti.h"
 
 namespace pgff::loaders {
 

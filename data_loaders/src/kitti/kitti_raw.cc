@@ -6,10 +6,10 @@
 #include <charconv>
 #include <cmath>
 
-#include "pgff/common/error.h"
-#include "pgff/lie/so3.h"
 #include "kitti/kitti_calib.h"
+#include "pgff/common/error.h"
 #include "pgff/common/text_table.h"
+#include "pgff/lie/so3.h"
 
 namespace pgff::loaders {
 

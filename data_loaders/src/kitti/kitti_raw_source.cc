@@ -4,12 +4,12 @@
 
 #include "common/file_list.h"
 #include "common/partial_read.h"
-#include "pgff/common/error.h"
-#include "pgff/loaders/kitti.h"
-#include "pgff/loaders/kitti_raw.h"
 #include "common/source_base.h"
 #include "common/streams.h"
+#include "pgff/common/error.h"
 #include "pgff/common/text_table.h"
+#include "pgff/loaders/kitti.h"
+#include "pgff/loaders/kitti_raw.h"
 
 namespace pgff::loaders {
 

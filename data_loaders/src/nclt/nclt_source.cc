@@ -6,10 +6,10 @@
 #include <cmath>
 
 #include "common/file_list.h"
+#include "common/source_base.h"
 #include "nclt/nclt_streams.h"
 #include "pgff/common/error.h"
 #include "pgff/loaders/nclt.h"
-#include "common/source_base.h"
 
 namespace pgff::loaders {
 

@@ -6,9 +6,9 @@
 #include <memory>
 #include <optional>
 
+#include "common/streams.h"
 #include "pgff/common/csv.h"
 #include "pgff/loaders/sequence_source.h"
-#include "common/streams.h"
 
 namespace pgff::loaders {
 
