@@ -80,3 +80,6 @@ set_tests_properties(cli.pipeline_lidar_only PROPERTIES FIXTURES_SETUP pgff_e2e_
 set_tests_properties(cli.pipeline_drift_fit cli.pipeline_drift_fit_gt_count PROPERTIES
   FIXTURES_REQUIRED "pgff_e2e_res;pgff_e2e_res_lo")
 set_tests_properties(cli.pipeline_drift_fit_tum_gt PROPERTIES FIXTURES_REQUIRED pgff_e2e_res)
+
+# examples/config against `pgff config dump` (tests/cli/example_configs.cmake).
+include(${CMAKE_CURRENT_SOURCE_DIR}/example_configs.cmake)
