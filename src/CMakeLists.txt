@@ -1,8 +1,8 @@
 configure_file(common/version.cc.in ${CMAKE_CURRENT_BINARY_DIR}/common/version.cc @ONLY)
 
 pgff_add_module(NAME common
-  SOURCES common/csv.cc common/error.cc common/rng.cc common/scan.cc common/sensor_params.cc common/time.cc
-          common/trajectory.cc ${CMAKE_CURRENT_BINARY_DIR}/common/version.cc
+  SOURCES common/csv.cc common/error.cc common/rng.cc common/scan.cc common/sensor_params.cc common/text_table.cc
+          common/time.cc common/trajectory.cc ${CMAKE_CURRENT_BINARY_DIR}/common/version.cc
   DEPS Eigen3::Eigen fmt::fmt)
 
 # Modules whose algorithms come with later issues; today they hold their parameter structs.
@@ -36,10 +36,10 @@ pgff_add_module(NAME pipeline SOURCES pipeline/mapping_session.cc
 
 # App layer (DESIGN.md 1.1): config loading with the embedded sensor presets, progress reporting.
 set(PGFF_PRESET_FILES
-  ${PROJECT_SOURCE_DIR}/examples/config/hdl32.yaml
-  ${PROJECT_SOURCE_DIR}/examples/config/hdl64.yaml
-  ${PROJECT_SOURCE_DIR}/examples/config/vlp16.yaml
-  ${PROJECT_SOURCE_DIR}/examples/config/os1-64.yaml)
+  ${CMAKE_CURRENT_SOURCE_DIR}/app/presets/hdl32.yaml
+  ${CMAKE_CURRENT_SOURCE_DIR}/app/presets/hdl64.yaml
+  ${CMAKE_CURRENT_SOURCE_DIR}/app/presets/vlp16.yaml
+  ${CMAKE_CURRENT_SOURCE_DIR}/app/presets/os1-64.yaml)
 set(PGFF_PRESETS_CC ${CMAKE_CURRENT_BINARY_DIR}/app/presets_embedded.cc)
 string(REPLACE ";" "|" PGFF_PRESET_ARG "${PGFF_PRESET_FILES}")
 add_custom_command(OUTPUT ${PGFF_PRESETS_CC}

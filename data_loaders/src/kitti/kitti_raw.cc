@@ -6,9 +6,10 @@
 #include <charconv>
 #include <cmath>
 
+#include "kitti/kitti_calib.h"
 #include "pgff/common/error.h"
+#include "pgff/common/text_table.h"
 #include "pgff/lie/so3.h"
-#include "text_table.h"
 
 namespace pgff::loaders {
 

@@ -4,10 +4,11 @@
 #include <cmath>
 #include <fstream>
 
-#include "binary_io.h"
+#include "common/binary_io.h"
+#include "kitti/kitti_calib.h"
 #include "pgff/common/error.h"
+#include "pgff/common/text_table.h"
 #include "pgff/loaders/kitti.h"
-#include "text_table.h"
 
 namespace pgff::loaders {
 
