@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "pgff/app/config.h"
-#include "pgff/app/odometry_setup.h"
+#include "pgff/app/config_loader.h"
+#include "pgff/pipeline/odometry_setup.h"
 #include "pgff/features/consensus.h"
 #include "pgff/features/pgff_weighting.h"
 #include "pgff/features/surprise.h"

@@ -7,6 +7,6 @@ pgff_add_module(NAME loaders
           src/kitti_raw_source.cc src/nclt_decode.cc src/nclt_export.cc src/nclt_source.cc src/nclt_streams.cc
           src/open_sequence.cc src/partial_read.cc src/point_cloud_folder_source.cc src/point_time.cc
           src/sim_format.cc src/sim_source.cc src/sim_writer.cc src/streams.cc src/text_table.cc
-  DEPS pgff::common pgff::eval pgff::lie pgff::sim nlohmann_json::nlohmann_json
+  DEPS pgff::common pgff::eval pgff::lie pgff::sim pgff::pipeline nlohmann_json::nlohmann_json
   PRIVATE_DEPS Open3D::Open3D)
 target_include_directories(pgff_loaders PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -31,8 +31,12 @@ pgff_add_module(NAME mapping
   SOURCES mapping/params.cc mapping/attributed_cloud.cc mapping/voxel_accumulator.cc mapping/global_map.cc
           mapping/ply_writer.cc mapping/ply_reader.cc
   DEPS pgff::common pgff::lie pgff::graph)
-pgff_add_module(NAME pipeline SOURCES pipeline/mapping_session.cc
-  DEPS pgff::odometry pgff::loop pgff::graph pgff::mapping nlohmann_json::nlohmann_json)
+# A whole run as a library call (MapSequence) into a ResultsSink; the config struct and SequenceSource.
+pgff_add_module(NAME pipeline
+  SOURCES pipeline/mapping_session.cc pipeline/odometry_setup.cc pipeline/run_plan.cc pipeline/map_sequence.cc
+  DEPS pgff::common pgff::features pgff::odometry pgff::loop pgff::graph pgff::mapping pgff::eval
+       nlohmann_json::nlohmann_json
+  PRIVATE_DEPS TBB::tbb)
 
 # App layer (DESIGN.md 1.1): config loading with the embedded sensor presets, progress reporting.
 set(PGFF_PRESET_FILES
@@ -48,10 +52,10 @@ add_custom_command(OUTPUT ${PGFF_PRESETS_CC}
   DEPENDS ${PGFF_PRESET_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedPresets.cmake
   COMMENT "Embedding sensor presets" VERBATIM)
 pgff_add_module(NAME app
-  SOURCES app/config.cc app/config_yaml.cc app/presets.cc app/progress.cc app/results_writer.cc app/odometry_setup.cc
-          ${PGFF_PRESETS_CC}
+  SOURCES app/config.cc app/config_yaml.cc app/presets.cc app/progress.cc app/results_writer.cc
+          app/folder_sink.cc app/run_folder.cc ${PGFF_PRESETS_CC}
   DEPS pgff::common pgff::imu pgff::map pgff::features pgff::odometry pgff::loop pgff::graph
-       pgff::mapping pgff::eval nlohmann_json::nlohmann_json
+       pgff::mapping pgff::eval pgff::pipeline pgff::loaders nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp)
 
 # --- lie module (appended by its author) ---
@@ -60,8 +64,8 @@ pgff_add_module(NAME lie SOURCES lie/so3.cc lie/se3.cc DEPS pgff::common)
 pgff_add_module(NAME eval
   SOURCES eval/align.cc eval/association.cc eval/kitti.cc eval/kitti_io.cc eval/metrics.cc eval/pairs.cc
           eval/text_lines.cc eval/trajectory_io.cc eval/tum_io.cc eval/loop_metrics.cc eval/nees.cc
-          eval/drift_covariance.cc eval/pose_covariance_io.cc
-  DEPS pgff::common pgff::lie)
+          eval/drift_covariance.cc eval/pose_covariance_io.cc eval/run_metrics.cc
+  DEPS pgff::common pgff::lie nlohmann_json::nlohmann_json)
 # --- sim: LiDAR models, Embree ray casting, scan simulation ---
 pgff_add_module(NAME sim
   SOURCES sim/lidar_model.cc sim/raycaster.cc sim/lidar_sim.cc sim/revisits.cc sim/sequence.cc
@@ -85,4 +89,9 @@ pgff_add_module(NAME experiments
   SOURCES experiments/suite.cc experiments/wilcoxon.cc experiments/table.cc experiments/run_record.cc
           experiments/bench_data.cc experiments/tables_odometry.cc experiments/tables_loops.cc
           experiments/tables_runtime.cc
-  DEPS pgff::common nlohmann_json::nlohmann_json fmt::fmt)
+          experiments/bench_folder.cc experiments/bench_runner.cc experiments/bench_summary.cc
+          experiments/bench_sequences.cc experiments/subprocess.cc
+  DEPS pgff::common pgff::app nlohmann_json::nlohmann_json fmt::fmt
+  PRIVATE_DEPS pgff::loaders pgff::sim pgff::render)
+# The suite's kitti_gt trajectories when neither --shared-data nor $PGFF_SHARED_DATA_DIR is given.
+target_compile_definitions(pgff_experiments PRIVATE PGFF_SHARED_DATA_DIR_DEFAULT="${PGFF_SHARED_DATA_DIR}")

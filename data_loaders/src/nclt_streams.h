@@ -7,7 +7,7 @@
 #include <optional>
 
 #include "csv.h"
-#include "pgff/loaders/sequence_source.h"
+#include "pgff/pipeline/sequence_source.h"
 #include "streams.h"
 
 namespace pgff::loaders {

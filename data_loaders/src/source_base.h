@@ -4,7 +4,7 @@
 
 #include <cstddef>
 
-#include "pgff/loaders/sequence_source.h"
+#include "pgff/pipeline/sequence_source.h"
 
 namespace pgff::loaders {
 

@@ -1,4 +1,4 @@
-#include "pgff/app/config.h"
+#include "pgff/app/config_loader.h"
 
 #include <fmt/format.h>
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "pgff/app/config.h"
+#include "pgff/app/config_loader.h"
 #include "pgff/common/error.h"
 
 namespace pgff {

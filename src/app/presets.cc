@@ -3,7 +3,7 @@
 #include <string_view>
 #include <utility>
 
-#include "pgff/app/config.h"
+#include "pgff/app/config_loader.h"
 #include "pgff/common/error.h"
 
 namespace pgff {

@@ -1,13 +1,12 @@
 # The one `pgff` binary (DESIGN.md section 4).
 add_executable(pgff
   main.cc cmd_config.cc cmd_demo.cc cmd_eval.cc cmd_inspect.cc cmd_run.cc cmd_simulate.cc
-  run_metrics.cc cmd_eval_run.cc cmd_render.cc cmd_report.cc)
+  cmd_eval_run.cc cmd_render.cc cmd_report.cc)
 target_link_libraries(pgff PRIVATE pgff::app pgff::eval pgff::loaders pgff::sim pgff::odometry pgff::pipeline CLI11::CLI11 TBB::tbb
                                    nlohmann_json::nlohmann_json pgff::render)
 pgff_set_warnings(pgff)
 set_target_properties(pgff PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-# `pgff bench` (issue 9): the experiment suite; the tables come from the experiments module.
-target_sources(pgff PRIVATE cmd_bench.cc bench_runner.cc bench_sequences.cc subprocess.cc)
+# `pgff bench` (issue 9): the experiment suite; its runner and tables are the experiments module's.
+target_sources(pgff PRIVATE cmd_bench.cc)
 target_link_libraries(pgff PRIVATE pgff::experiments)
-target_compile_definitions(pgff PRIVATE PGFF_SHARED_DATA_DIR_DEFAULT="${PGFF_SHARED_DATA_DIR}")

@@ -1,20 +1,22 @@
 // `pgff bench --suite paper-sim|quick --out DIR [--runs N] [--methods LIST] [--sequences LIST] [--threads
 // N]`: the experiment suite of the paper's tables on simulated sequences (issue 9; suites in
-// include/pgff/experiments/suite.h, the folder layout in bench_runner.h, the tables in
+// include/pgff/experiments/suite.h, the folder layout in pgff/experiments/bench_runner.h, the tables in
 // include/pgff/experiments/tables.h). Resumable: run the same command again after an interruption.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include <memory>
 
-#include "bench_runner.h"
 #include "commands.h"
+#include "eval_run.h"
+#include "pgff/experiments/bench_runner.h"
 #include "pgff/experiments/suite.h"
+#include "run_command.h"
 
 namespace pgff::cli {
 
 void AddBenchCommand(CLI::App& app, Context& ctx) {
-  auto o = std::make_shared<BenchOptions>();
+  auto o = std::make_shared<experiments::BenchOptions>();
   CLI::App* sub =
       app.add_subcommand("bench", "the experiment suite of the paper's tables on simulated sequences");
   std::vector<std::string> methods;
@@ -42,7 +44,19 @@ void AddBenchCommand(CLI::App& app, Context& ctx) {
       "--shared-data", o->shared_data,
       "folder with trajectories/kitti_gt/NN.txt (default: $PGFF_SHARED_DATA_DIR, else the build's)");
   sub->add_flag("--keep-maps", o->keep_maps, "keep map.ply of every run (default: only the report run's)");
-  sub->callback([o, &ctx] { RunBench(*o, ctx); });
+  sub->callback([o, &ctx] {
+    o->quiet = ctx.quiet;
+    // In-process runs print what `pgff run` prints and are evaluated as `pgff eval run` does.
+    o->run = [&ctx](const RunRequest& request, bool quiet) {
+      Context run_ctx = ctx;
+      run_ctx.quiet = quiet;
+      return RunCommand(request, run_ctx);
+    };
+    o->evaluate = [](const std::string& run_dir, const std::string& sequence_dir) {
+      EvaluateRunFolder({run_dir, sequence_dir, "", 5.0, 30.0});
+    };
+    ctx.exit_code = experiments::RunBench(*o) > 0 ? 1 : 0;
+  });
 }
 
 }  // namespace pgff::cli

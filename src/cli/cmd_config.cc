@@ -2,7 +2,7 @@
 #include <fmt/format.h>
 
 #include "commands.h"
-#include "pgff/app/config.h"
+#include "pgff/app/config_loader.h"
 
 namespace pgff::cli {
 

@@ -74,7 +74,7 @@ void RunDemo(const std::string& out, Context& ctx) {
     loaders::WriteSimulation(simulator, dir / "sequence", write_options,
                              [&progress](std::size_t done) { progress.Update(done); });
   }
-  RunOptions run;
+  RunRequest run;
   run.input = (dir / "sequence").string();
   run.method = "pgff";
   run.loop = "deferred";

@@ -15,7 +15,7 @@
 
 #include "commands.h"
 #include "eval_run.h"
-#include "pgff/app/config.h"
+#include "pgff/app/config_loader.h"
 #include "pgff/common/csv.h"
 #include "pgff/common/error.h"
 #include "pgff/eval/association.h"

@@ -47,6 +47,12 @@ struct LoopEvent {
   PoseGraphSummary optimisation;
 };
 
+/// The text of loop_edges.csv: one row per committed loop edge with its relative pose, for `pgff eval run`
+/// and the trajectory figure: hypothesis_id,query_frame,match_frame,query_keyframe,match_keyframe,
+/// commit_frame,tx,ty,tz,qx,qy,qz,qw (T_match_query: the query keyframe's body in the match keyframe's
+/// body frame).
+std::string LoopEdgesCsv(const std::vector<LoopEvent>& events);
+
 class MappingSession {
  public:
   /// T_body_lidar: where the LiDAR sits in the odometry's body frame (LioOdometry's T_imu_lidar).
@@ -63,12 +69,8 @@ class MappingSession {
   Trajectory CorrectedTrajectory() const;
   /// Keyframe scans at corrected poses, voxelised (GlobalMapParams).
   AttributedCloud BuildGlobalMap(nlohmann::json* stats = nullptr) const;
-  /// loops.csv (LoopCloser::LoopsCsv); writes the header only when loop closure is off.
-  void WriteLoopsCsv(const std::string& path) const;
-  /// loop_edges.csv: one row per committed loop edge with its relative pose, for `pgff eval run` and the
-  /// trajectory figure: hypothesis_id,query_frame,match_frame,query_keyframe,match_keyframe,commit_frame,
-  /// tx,ty,tz,qx,qy,qz,qw (T_match_query: the query keyframe's body in the match keyframe's body frame).
-  void WriteLoopEdgesCsv(const std::string& path) const;
+  /// The text of loops.csv (LoopCloser::LoopsCsv); the header only when loop closure is off.
+  std::string LoopsCsv() const;
   /// Counts and timings for run.json.
   nlohmann::json Summary() const;
   const std::vector<LoopEvent>& loop_events() const { return events_; }

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "pgff/loaders/sequence_source.h"
+#include "pgff/pipeline/sequence_source.h"
 
 namespace pgff::loaders {
 

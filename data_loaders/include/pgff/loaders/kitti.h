@@ -25,7 +25,7 @@
 
 #include "pgff/common/scan.h"
 #include "pgff/loaders/open_sequence.h"
-#include "pgff/loaders/sequence_source.h"
+#include "pgff/pipeline/sequence_source.h"
 
 namespace pgff::loaders {
 

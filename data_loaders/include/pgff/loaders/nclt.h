@@ -41,7 +41,7 @@
 #include <vector>
 
 #include "pgff/common/scan.h"
-#include "pgff/loaders/sequence_source.h"
+#include "pgff/pipeline/sequence_source.h"
 
 namespace pgff::loaders {
 

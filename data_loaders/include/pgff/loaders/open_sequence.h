@@ -20,7 +20,7 @@
 #include <string_view>
 #include <vector>
 
-#include "pgff/loaders/sequence_source.h"
+#include "pgff/pipeline/sequence_source.h"
 
 namespace pgff::loaders {
 

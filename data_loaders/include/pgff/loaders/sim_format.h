@@ -23,7 +23,7 @@
 #include "pgff/common/imu.h"
 #include "pgff/common/scan.h"
 #include "pgff/eval/loop_truth.h"
-#include "pgff/loaders/sequence_source.h"
+#include "pgff/pipeline/sequence_source.h"
 
 namespace pgff::loaders {
 

@@ -1,5 +1,5 @@
 // `pgff bench` (issue 9): generates a suite's sequences, runs every (sequence, method, run) with the same
-// code as `pgff run` and `pgff eval run`, and writes the paper's tables (experiments/tables.h).
+// code as `pgff run` (RunToFolder) and `pgff eval run`, and writes the paper's tables (experiments/tables.h).
 //
 // OUT/ layout:
 //   suite.json                      the suite actually run (sequences, methods, runs); the tables read it
@@ -16,12 +16,15 @@
 //   tables.md, tables/<id>.csv|json, bench.json (wall time, counts)
 #pragma once
 
+#include <cstddef>
+#include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include "commands.h"
+#include "pgff/app/run_folder.h"
 
-namespace pgff::cli {
+namespace pgff::experiments {
 
 struct BenchOptions {
   std::string suite;
@@ -39,9 +42,16 @@ struct BenchOptions {
   /// Keep map.ply of every run. Without it only the report run keeps its map: the tables do not read
   /// maps, and paper-sim's would take ~5 GB next to its ~27 GB of sequences.
   bool keep_maps = false;
+  bool quiet = false;  ///< no progress lines (the per-run result lines are printed regardless)
+  /// With jobs == 1: one run in this process, returning its run.json manifest and throwing on failure.
+  /// quiet is set off a terminal (per-frame progress only there). Empty: RunToFolder + ThrowIfStopped.
+  std::function<nlohmann::json(const RunRequest& request, bool quiet)> run;
+  /// With jobs == 1: `pgff eval run` of a loop run's folder against its sequence (writes eval.json);
+  /// required for suites with loop methods. With jobs > 1 the children run `pgff eval run` themselves.
+  std::function<void(const std::string& run_dir, const std::string& sequence_dir)> evaluate;
 };
 
-/// Runs the suite; sets ctx.exit_code to 1 when some run failed (everything else is still written).
-void RunBench(const BenchOptions& options, Context& ctx);
+/// Runs the suite (everything is written even when some runs fail); returns the number of failed runs.
+std::size_t RunBench(const BenchOptions& options);
 
-}  // namespace pgff::cli
+}  // namespace pgff::experiments

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace pgff::cli {
+namespace pgff::experiments {
 
 /// The running executable (/proc/self/exe); RuntimeError when it cannot be read.
 std::filesystem::path SelfExecutable();
@@ -31,4 +31,4 @@ ChildExit WaitForAnyChild();
 /// stderr reaches the log before buffered stdout), else the last non-empty line, else "".
 std::string ErrorLine(const std::filesystem::path& log_path);
 
-}  // namespace pgff::cli
+}  // namespace pgff::experiments

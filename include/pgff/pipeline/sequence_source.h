@@ -1,5 +1,6 @@
 // One interface for every recorded or simulated sequence (DESIGN.md section 3): frames are streamed one
-// at a time, never the whole sequence in memory.
+// at a time, never the whole sequence in memory. The pipeline's input (MapSequence); the readers in
+// data_loaders implement it (namespace loaders, where they live).
 #pragma once
 
 #include <Eigen/Geometry>

@@ -1,4 +1,4 @@
-#include "pgff/app/odometry_setup.h"
+#include "pgff/pipeline/odometry_setup.h"
 
 #include <cmath>
 

@@ -8,21 +8,21 @@
 
 #include "pgff/experiments/suite.h"
 
-namespace pgff::cli {
+namespace pgff::experiments {
 
 /// Everything the sequence depends on (not its name or table group), with the generator version and, for
 /// a poses file, its size.
-nlohmann::json SequenceParams(const experiments::SequenceSpec& spec);
+nlohmann::json SequenceParams(const SequenceSpec& spec);
 
 /// Whether dir holds a complete sequence generated with these parameters.
 bool SequenceReady(const std::filesystem::path& dir, const nlohmann::json& params);
 
 /// (Re)generates the sequence; the parameters file is written last. Throws on failure.
-void GenerateSequence(const experiments::SequenceSpec& spec, const std::filesystem::path& dir,
+void GenerateSequence(const SequenceSpec& spec, const std::filesystem::path& dir,
                       const nlohmann::json& params, int threads, bool quiet);
 
 /// Frames of the sequence: its manifest's count, or an estimate (10 Hz x duration; the campus route's
 /// ~3600 frames for a whole route) before it exists.
-std::size_t SequenceFrames(const std::filesystem::path& dir, const experiments::SequenceSpec& spec);
+std::size_t SequenceFrames(const std::filesystem::path& dir, const SequenceSpec& spec);
 
-}  // namespace pgff::cli
+}  // namespace pgff::experiments

@@ -1,11 +1,11 @@
-// From the resolved configuration to the odometry's objects: what `pgff run`, `pgff bench` and the
+// From the resolved configuration to the odometry's objects: what MapSequence, `pgff bench` and the
 // benchmarks construct the same way.
 #pragma once
 
 #include <Eigen/Geometry>
 #include <memory>
 
-#include "pgff/app/config.h"
+#include "pgff/pipeline/config.h"
 #include "pgff/features/point_weighting.h"
 #include "pgff/odometry/lio.h"
 

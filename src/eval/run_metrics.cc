@@ -1,4 +1,4 @@
-#include "run_metrics.h"
+#include "pgff/eval/run_metrics.h"
 
 #include <fmt/format.h>
 
@@ -11,11 +11,11 @@
 #include "pgff/eval/metrics.h"
 #include "pgff/eval/nees.h"
 
-namespace pgff::cli {
+namespace pgff::eval {
 
 namespace {
 
-nlohmann::json StatsJson(const eval::Statistics& s) {
+nlohmann::json StatsJson(const Statistics& s) {
   return {{"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median}, {"std", s.std}, {"min", s.min},
           {"max", s.max},   {"n", s.n}};
 }
@@ -23,15 +23,15 @@ nlohmann::json StatsJson(const eval::Statistics& s) {
 }  // namespace
 
 MatchedPoses MatchByStamp(const Trajectory& gt, const Trajectory& est,
-                          const std::vector<eval::PoseCovariance6>& covariances) {
+                          const std::vector<PoseCovariance6>& covariances) {
   MatchedPoses out;
-  const eval::Association association = eval::AssociateByStamps(gt, est, 1'000'000);  // 1 ms
+  const Association association = AssociateByStamps(gt, est, 1'000'000);  // 1 ms
   if (!association.Ok()) {
     out.failure = association.failure;
     return out;
   }
-  out.gt = eval::Subset(gt, association.ref_indices);
-  out.est = eval::Subset(est, association.est_indices);
+  out.gt = Subset(gt, association.ref_indices);
+  out.est = Subset(est, association.est_indices);
   if (!covariances.empty()) {
     for (std::size_t i : association.est_indices) out.covariances.push_back(covariances.at(i));
   }
@@ -39,8 +39,8 @@ MatchedPoses MatchByStamp(const Trajectory& gt, const Trajectory& est,
 }
 
 nlohmann::json ComputeRunMetrics(const Trajectory& gt_all, const Trajectory& est_all,
-                                 const std::vector<eval::PoseCovariance6>& covariances,
-                                 const eval::DriftModelParams& drift) {
+                                 const std::vector<PoseCovariance6>& covariances,
+                                 const DriftModelParams& drift) {
   nlohmann::json m;
   const MatchedPoses matched = MatchByStamp(gt_all, est_all, covariances);
   if (!matched.failure.empty() || matched.est.Size() < 3) {
@@ -49,7 +49,7 @@ nlohmann::json ComputeRunMetrics(const Trajectory& gt_all, const Trajectory& est
   }
   const Trajectory& gt = matched.gt;
   const Trajectory& est = matched.est;
-  const eval::AteResult ate = eval::ComputeAte(gt, est, eval::Alignment::kSe3);
+  const AteResult ate = ComputeAte(gt, est, Alignment::kSe3);
   m["poses_matched"] = est.Size();
   m["path_length_m"] = gt.PathLengthM();
   if (!ate.failure.empty()) {
@@ -58,11 +58,11 @@ nlohmann::json ComputeRunMetrics(const Trajectory& gt_all, const Trajectory& est
   }
   m["ate_se3_m"] = StatsJson(ate.statistics);
   const double delta_m = std::clamp(std::floor(gt.PathLengthM() / 4.0), 1.0, 100.0);
-  eval::RpeOptions rpe_options;
+  RpeOptions rpe_options;
   rpe_options.delta = delta_m;
-  rpe_options.delta_unit = eval::DeltaUnit::kMeters;
+  rpe_options.delta_unit = DeltaUnit::kMeters;
   rpe_options.pairs_from_reference = true;  // the estimate may wander while static; walk the truth
-  const eval::RpeResult rpe = eval::ComputeRpe(gt, est, rpe_options);
+  const RpeResult rpe = ComputeRpe(gt, est, rpe_options);
   if (!rpe.pairs.empty()) {
     m["rpe_delta_m"] = delta_m;
     m["rpe_translation_m"] = StatsJson(rpe.translation);
@@ -72,22 +72,22 @@ nlohmann::json ComputeRunMetrics(const Trajectory& gt_all, const Trajectory& est
   if (!matched.covariances.empty()) {
     // Anchored at the first matched pose by the filter's gauge (eval/nees.h): the filter's world is
     // gravity-aligned with yaw 0 and the origin at its start (imu/initializer.h).
-    const std::vector<eval::PoseCovariance6>& pose_covariances = matched.covariances;
-    const eval::NeesResult nees = eval::ComputeAnchoredPoseNees(gt, est, pose_covariances);
+    const std::vector<PoseCovariance6>& pose_covariances = matched.covariances;
+    const NeesResult nees = ComputeAnchoredPoseNees(gt, est, pose_covariances);
     m["nees_pose_mean"] = nees.mean;  // 6 for a consistent filter (chi-square with 6 degrees of freedom)
     m["nees_pose_median"] = nees.median;
     // The drift of the map the filter registers against (eval/drift_covariance.h), accumulated along est.
-    const eval::NeesResult world =
-        eval::ComputeAnchoredPoseNees(gt, est, eval::WorldCovariances(est, pose_covariances, drift));
+    const NeesResult world =
+        ComputeAnchoredPoseNees(gt, est, WorldCovariances(est, pose_covariances, drift));
     m["nees_world_mean"] = world.mean;
     m["nees_world_median"] = world.median;
     m["drift_model"] = {{"rot_sigma_deg_per_sqrt_m", drift.rot_sigma_deg_per_sqrt_m},
                         {"pos_sigma_m_per_sqrt_m", drift.pos_sigma_m_per_sqrt_m}};
     // Frame to frame (eval/nees.h): whether P describes the per-frame error, which drift hides from NEES.
-    const eval::IncrementSigmaRatios inc = eval::ComputeIncrementSigmaRatios(gt, est, pose_covariances);
+    const IncrementSigmaRatios inc = ComputeIncrementSigmaRatios(gt, est, pose_covariances);
     m["increment_sigma_ratio"] = {{"position", inc.position}, {"rotation", inc.rotation}, {"pairs", inc.n}};
   }
   return m;
 }
 
-}  // namespace pgff::cli
+}  // namespace pgff::eval

@@ -1,4 +1,4 @@
-#include "subprocess.h"
+#include "pgff/experiments/subprocess.h"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -13,7 +13,7 @@
 
 extern char** environ;
 
-namespace pgff::cli {
+namespace pgff::experiments {
 
 namespace fs = std::filesystem;
 
@@ -74,4 +74,4 @@ std::string ErrorLine(const fs::path& log_path) {
   return last_error.empty() ? last : last_error;
 }
 
-}  // namespace pgff::cli
+}  // namespace pgff::experiments

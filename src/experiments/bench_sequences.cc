@@ -1,4 +1,4 @@
-#include "bench_sequences.h"
+#include "pgff/experiments/bench_sequences.h"
 
 #include <fmt/format.h>
 
@@ -11,7 +11,7 @@
 #include "pgff/loaders/sim_writer.h"
 #include "pgff/sim/sequence.h"
 
-namespace pgff::cli {
+namespace pgff::experiments {
 
 namespace fs = std::filesystem;
 
@@ -27,7 +27,7 @@ bool IsMotionKind(const std::string& trajectory) {
 
 // The poses file the simulator follows: the suite's file, or its lines from trajectory_first_pose on
 // (written next to the sequence).
-fs::path PosesFile(const experiments::SequenceSpec& s, const fs::path& dir) {
+fs::path PosesFile(const SequenceSpec& s, const fs::path& dir) {
   if (s.trajectory_first_pose <= 0) return s.trajectory;
   const fs::path trimmed = dir.parent_path() / (dir.filename().string() + ".poses.txt");
   fs::create_directories(dir.parent_path());
@@ -41,7 +41,7 @@ fs::path PosesFile(const experiments::SequenceSpec& s, const fs::path& dir) {
   return trimmed;
 }
 
-sim::SimulationParams SimulationParamsOf(const experiments::SequenceSpec& s, const fs::path& dir,
+sim::SimulationParams SimulationParamsOf(const SequenceSpec& s, const fs::path& dir,
                                          int threads) {
   sim::SimulationParams p;
   p.world = s.world;
@@ -62,8 +62,8 @@ sim::SimulationParams SimulationParamsOf(const experiments::SequenceSpec& s, con
 
 }  // namespace
 
-nlohmann::json SequenceParams(const experiments::SequenceSpec& spec) {
-  nlohmann::json j = experiments::ToJson(spec);
+nlohmann::json SequenceParams(const SequenceSpec& spec) {
+  nlohmann::json j = ToJson(spec);
   j.erase("name");
   j.erase("type");
   j.erase("purpose");
@@ -83,7 +83,7 @@ bool SequenceReady(const fs::path& dir, const nlohmann::json& params) {
   return stored == params;
 }
 
-void GenerateSequence(const experiments::SequenceSpec& spec, const fs::path& dir,
+void GenerateSequence(const SequenceSpec& spec, const fs::path& dir,
                       const nlohmann::json& params, int threads, bool quiet) {
   fs::remove(ParamsFile(dir));
   fs::remove_all(dir);
@@ -103,7 +103,7 @@ void GenerateSequence(const experiments::SequenceSpec& spec, const fs::path& dir
   if (!out) throw RuntimeError(fmt::format("{}: cannot write", ParamsFile(dir).string()));
 }
 
-std::size_t SequenceFrames(const fs::path& dir, const experiments::SequenceSpec& spec) {
+std::size_t SequenceFrames(const fs::path& dir, const SequenceSpec& spec) {
   std::ifstream in(dir / "manifest.json");
   if (in) {
     const nlohmann::json m = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
@@ -114,4 +114,4 @@ std::size_t SequenceFrames(const fs::path& dir, const experiments::SequenceSpec&
                              : kWholeCampusRouteFrames;
 }
 
-}  // namespace pgff::cli
+}  // namespace pgff::experiments

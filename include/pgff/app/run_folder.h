@@ -1,0 +1,41 @@
+// `pgff run` as a library call shared by `pgff run`, `pgff demo` and `pgff bench`: open the input, resolve
+// the configuration, map the sequence (pipeline::MapSequence) into a results folder (FolderSink).
+#pragma once
+
+#include <string>
+
+#include "pgff/pipeline/config.h"
+#include "pgff/pipeline/map_sequence.h"
+#include "pgff/pipeline/sequence_source.h"
+
+namespace pgff {
+
+/// What a run is asked for: the input and how to read it, the configuration layers and flags, the folder.
+struct RunRequest {
+  std::string input;
+  std::string format = "auto";
+  std::string config_file;
+  std::string preset;  ///< empty: the preset the source names, if there is one
+  std::string method;  ///< empty: the config's (run.method); likewise loop, mode
+  std::string loop;
+  std::string mode;
+  std::string frames;                    ///< "A:B", half-open; empty: all
+  std::string point_time_unit = "auto";  ///< LoaderOptions: PLY/PCD time field unit
+  std::string kitti_raw_imu = "xyz";     ///< LoaderOptions: KITTI raw OXTS axes
+  std::string out = "pgff_results";
+  int seed = -1;    ///< < 0: the config's
+  int threads = 0;  ///< 0: the config's
+};
+
+/// defaults <- preset <- config file <- the request's flags, validated (InputError naming what is wrong).
+PgffConfig ResolveRunConfig(const RunRequest& request, const loaders::SequenceInfo& info);
+
+/// Opens request.input (once to learn its sensor, then with the loader options the configuration asks
+/// for), resolves the configuration and maps the sequence into the folder request.out. options'
+/// input_path defaults to request.input. Input that breaks mid-way is in the summary's `stopped`.
+pipeline::RunSummary RunToFolder(const RunRequest& request, pipeline::RunOptions options = {});
+
+/// Throws InputError "<reason> (results so far were written)" when the run stopped on bad input.
+void ThrowIfStopped(const pipeline::RunSummary& summary);
+
+}  // namespace pgff

@@ -1,0 +1,49 @@
+#include "pgff/app/run_folder.h"
+
+#include <algorithm>
+#include <vector>
+
+#include "pgff/app/config_loader.h"
+#include "pgff/app/folder_sink.h"
+#include "pgff/common/error.h"
+#include "pgff/loaders/open_sequence.h"
+
+namespace pgff {
+
+PgffConfig ResolveRunConfig(const RunRequest& r, const loaders::SequenceInfo& info) {
+  PgffConfig config;
+  const std::vector<std::string> presets = PresetNames();
+  std::string preset = r.preset;
+  if (preset.empty() && std::find(presets.begin(), presets.end(), info.lidar_model) != presets.end()) {
+    preset = info.lidar_model;  // the source names its sensor
+  }
+  if (!preset.empty()) ApplyPreset(preset, config);
+  if (!r.config_file.empty()) ApplyConfigFile(r.config_file, config);
+  if (!r.method.empty()) config.run.method = r.method;
+  if (!r.mode.empty()) config.run.mode = r.mode;
+  if (!r.loop.empty()) config.hypotheses.mode = r.loop;
+  if (r.seed >= 0) config.run.seed = r.seed;
+  if (r.threads > 0) config.run.threads = r.threads;
+  ValidateOrThrow(config, r.config_file.empty() ? "defaults and flags" : r.config_file);
+  return config;
+}
+
+pipeline::RunSummary RunToFolder(const RunRequest& r, pipeline::RunOptions options) {
+  const loaders::FrameRange range = loaders::FrameRange::Parse(r.frames);
+  // Opened once to learn the sensor (the preset), then with the loader options the config asks for.
+  const PgffConfig config = ResolveRunConfig(r, loaders::OpenSequence(r.input, r.format, range)->Info());
+  loaders::LoaderOptions loader_options;
+  loader_options.synthesize_point_time = config.preprocess.missing_time == "azimuth";
+  loader_options.point_time_unit = r.point_time_unit;
+  loader_options.kitti_raw_imu_axes = r.kitti_raw_imu;
+  const auto source = loaders::OpenSequence(r.input, r.format, range, loader_options);
+  if (options.input_path.empty()) options.input_path = r.input;
+  FolderSink sink(r.out);
+  return pipeline::MapSequence(*source, config, sink, options);
+}
+
+void ThrowIfStopped(const pipeline::RunSummary& summary) {
+  if (!summary.stopped.empty()) throw InputError(summary.stopped + " (results so far were written)");
+}
+
+}  // namespace pgff

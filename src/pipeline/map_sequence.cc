@@ -1,0 +1,166 @@
+// MapSequence: the frame loop of a run and its end-of-run outputs (DESIGN.md section 3).
+#include "pgff/pipeline/map_sequence.h"
+
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <optional>
+
+#include "pgff/common/error.h"
+#include "pgff/common/version.h"
+#include "pgff/eval/run_metrics.h"
+#include "pgff/odometry/lio.h"
+#include "pgff/pipeline/odometry_setup.h"
+#include "run_steps.h"
+
+namespace pgff::pipeline {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// One run's state from the first frame to the outputs.
+class SequenceRun {
+ public:
+  SequenceRun(const PgffConfig& config, const loaders::SequenceInfo& info, const RunPlan& plan,
+              ResultsSink& sink, const RunOptions& options)
+      : config_(config),
+        info_(info),
+        plan_(plan),
+        sink_(sink),
+        options_(options),
+        odometry_(LioParamsFor(config, plan), plan.T_imu_lidar, MakeWeighting(config)),
+        session_(MakeSessionParams(config), plan.T_imu_lidar) {}
+
+  /// Every frame of the source; an InputError stops the loop and is kept as the stop reason.
+  void ProcessFrames(loaders::SequenceSource& source);
+  /// Final optimisation, outputs to the sink, the summary.
+  RunSummary Finish(Clock::time_point t0);
+
+ private:
+  static LioParams LioParamsFor(const PgffConfig& config, const RunPlan& plan) {
+    LioParams p = MakeLioParams(config);
+    p.lidar_only = plan.lidar_only;
+    return p;
+  }
+  void ProcessFrame(const loaders::Frame& frame);
+  nlohmann::json Manifest(const RunOutputs& outputs, const nlohmann::json& map_stats, double wall_time_s) const;
+
+  const PgffConfig& config_;
+  const loaders::SequenceInfo& info_;
+  const RunPlan plan_;
+  ResultsSink& sink_;
+  const RunOptions& options_;
+  LioOdometry odometry_;
+  MappingSession session_;
+  Trajectory ground_truth_;
+  std::vector<eval::PoseCovariance6> covariances_;  // the filter pose block, one per odometry pose
+  std::size_t frames_ = 0, without_pose_ = 0;
+  std::string stopped_;
+};
+
+void SequenceRun::ProcessFrame(const loaders::Frame& frame) {
+  const LioFrameOutput out = odometry_.ProcessFrame(frame.scan, frame.imu, frame.index);
+  sink_.OnFrame(out.diagnostics);
+  if (out.has_pose) {
+    covariances_.push_back(out.covariance.topLeftCorner<6, 6>());
+    for (const LoopEvent& e : session_.AddFrame(out)) {
+      if (options_.on_loop_committed) options_.on_loop_committed(e);
+    }
+    if (IsSnapshotFrame(frame.index, info_.num_frames) && !out.weights.weight.empty()) {
+      sink_.OnSnapshot(out.diagnostics.index, SnapshotCloud(out, plan_.T_imu_lidar));
+    }
+  } else {
+    ++without_pose_;
+  }
+  if (frame.T_world_body_gt) ground_truth_.Add(frame.scan.EndStampNs(), *frame.T_world_body_gt);
+  ++frames_;
+  if (options_.on_progress) options_.on_progress(frames_);
+}
+
+void SequenceRun::ProcessFrames(loaders::SequenceSource& source) {
+  try {
+    while (auto frame = source.Next()) ProcessFrame(*frame);
+  } catch (const InputError& e) {
+    stopped_ = e.what();  // keep what was computed (DESIGN.md 1.6)
+  }
+  if (options_.on_input_end) options_.on_input_end();
+}
+
+nlohmann::json SequenceRun::Manifest(const RunOutputs& outputs, const nlohmann::json& map_stats,
+                                     double wall_time_s) const {
+  nlohmann::json manifest;
+  manifest["pgff_version"] = VersionString();
+  manifest["command_line"] = options_.command_line;
+  manifest["input"] = {{"path", options_.input_path.empty() ? info_.path : options_.input_path},
+                       {"format", info_.format},
+                       {"frames_total", info_.num_frames.value_or(0)}};
+  manifest["method"] = config_.run.method;
+  manifest["ablation"] = config_.consensus.ablation;
+  manifest["loop"] = session_.Summary();
+  manifest["map"] = map_stats;
+  manifest["seed"] = config_.run.seed;
+  manifest["threads"] = config_.run.threads;
+  manifest["mode"] = plan_.lidar_only ? "lidar-only" : "lidar-inertial";
+  manifest["counts"] = {
+      {"frames", frames_}, {"frames_without_pose", without_pose_}, {"poses", outputs.corrected.Size()}};
+  manifest["wall_time_s"] = wall_time_s;
+  if (!ground_truth_.Empty()) {
+    // NEES belongs to the filter: it is computed on the odometry, whose poses the covariances describe.
+    manifest["metrics_odometry"] =
+        eval::ComputeRunMetrics(ground_truth_, outputs.odometry, covariances_, config_.drift_model);
+    manifest["metrics"] = outputs.loop_events.empty()
+                              ? manifest["metrics_odometry"]
+                              : eval::ComputeRunMetrics(ground_truth_, outputs.corrected, {});
+  }
+  if (!stopped_.empty()) manifest["stopped"] = {{"error", stopped_}, {"after_frames", frames_}};
+  return manifest;
+}
+
+RunSummary SequenceRun::Finish(Clock::time_point t0) {
+  session_.Finish();
+  RunOutputs outputs;
+  outputs.corrected = session_.CorrectedTrajectory();
+  outputs.odometry = session_.odometry();
+  PGFF_CHECK(outputs.odometry.Size() == covariances_.size(), "{} odometry poses but {} covariances",
+             outputs.odometry.Size(), covariances_.size());
+  outputs.odometry_covariances = covariances_;
+  outputs.loops_csv = session_.LoopsCsv();
+  outputs.loop_events = session_.loop_events();
+  nlohmann::json map_stats;
+  outputs.map = session_.BuildGlobalMap(&map_stats);
+  RunSummary summary;
+  summary.plan = plan_;
+  summary.frames = frames_;
+  summary.frames_without_pose = without_pose_;
+  summary.keyframes = session_.num_keyframes();
+  summary.loops_committed = outputs.loop_events.size();
+  summary.map_points = map_stats.value("points", std::size_t{0});
+  summary.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  summary.stopped = stopped_;
+  outputs.manifest = Manifest(outputs, map_stats, summary.wall_time_s);
+  summary.manifest = outputs.manifest;
+  sink_.EndRun(outputs);
+  return summary;
+}
+
+}  // namespace
+
+RunSummary MapSequence(loaders::SequenceSource& source, const PgffConfig& config, ResultsSink& sink,
+                       const RunOptions& options) {
+  const Clock::time_point t0 = Clock::now();
+  const loaders::SequenceInfo& info = source.Info();
+  const RunPlan plan = PlanRun(config, info, options.input_path.empty() ? info.path : options.input_path);
+  if (options.on_start) options.on_start(plan, info);
+  // run.threads bounds every parallel loop of the run (TBB); 0 leaves TBB its default, all cores.
+  std::optional<tbb::global_control> thread_limit;
+  if (config.run.threads > 0) {
+    thread_limit.emplace(tbb::global_control::max_allowed_parallelism, config.run.threads);
+  }
+  SequenceRun run(config, info, plan, sink, options);
+  sink.BeginRun(config);
+  run.ProcessFrames(source);
+  return run.Finish(t0);
+}
+
+}  // namespace pgff::pipeline
