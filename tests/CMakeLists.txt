@@ -93,3 +93,6 @@ if(TARGET pgff)
   target_compile_definitions(test_experiments_e2e PRIVATE PGFF_BINARY="$<TARGET_FILE:pgff>")
   add_dependencies(test_experiments_e2e pgff)
 endif()
+
+# --- pipeline: MapSequence on a simulated walk held in memory (bad input mid-way, determinism) ---
+pgff_add_test(NAME test_pipeline SOURCES pipeline/map_sequence_test.cc DEPS pgff::pipeline pgff::sim)
