@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "pgff/pipeline/config.h"
+#include "pgff/app/config_loader.h"
 #include "pgff/common/trajectory.h"
 #include "pgff/odometry/frame_diagnostics.h"
 
