@@ -32,9 +32,13 @@ ResultsWriter& FolderSink::writer() {
   return *writer_;
 }
 
-void FolderSink::BeginRun(const PgffConfig& config) { writer_ = std::make_unique<ResultsWriter>(dir_, config); }
+void FolderSink::BeginRun(const PgffConfig& config) {
+  writer_ = std::make_unique<ResultsWriter>(dir_, config);
+}
 
-void FolderSink::OnFrame(const FrameDiagnostics& frame) { writer().WriteFrame(frame); }
+void FolderSink::OnFrame(const FrameDiagnostics& frame) {
+  writer().WriteFrame(frame);
+}
 
 void FolderSink::OnSnapshot(std::size_t frame_index, const AttributedCloud& cloud) {
   const fs::path snapshots = dir_ / "snapshots";

@@ -1,6 +1,7 @@
 // `pgff run INPUT`: odometry over a recorded or simulated sequence into the results folder (DESIGN.md
 // section 5), with the methods uniform (FAST-LIO2-equivalent), gnc, pgff and pgff-gnc, in LiDAR-inertial
-// or LiDAR-only mode; then keyframes, deferred loop closure, pose graph and global map (MappingSession).
+// or LiDAR-only mode; then keyframes, deferred loop closure, pose graph and global map. The run itself is
+// the library's (RunToFolder -> pipeline::MapSequence); this file parses the arguments and prints.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -26,13 +27,14 @@ void PrintMetrics(const nlohmann::json& manifest) {
     return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
   };
   const nlohmann::json inc = mo.value("increment_sigma_ratio", nlohmann::json::object());
-  fmt::print("pgff run: ATE {:.3f} m (SE(3); odometry only {:.3f} m), drift {:.2f} % over {} m, "
-             "pose NEES {:.2f} (filter P) {:.2f} (P + drift model), "
-             "frame-to-frame error / sigma {:.2f} (position) {:.2f} (rotation)\n",
-             m["ate_se3_m"]["rmse"].get<double>(),
-             mo.contains("ate_se3_m") ? mo["ate_se3_m"]["rmse"].get<double>() : std::nan(""),
-             number(m, "drift_percent"), m.value("rpe_delta_m", 0.0), number(mo, "nees_pose_mean"),
-             number(mo, "nees_world_mean"), number(inc, "position"), number(inc, "rotation"));
+  fmt::print(
+      "pgff run: ATE {:.3f} m (SE(3); odometry only {:.3f} m), drift {:.2f} % over {} m, "
+      "pose NEES {:.2f} (filter P) {:.2f} (P + drift model), "
+      "frame-to-frame error / sigma {:.2f} (position) {:.2f} (rotation)\n",
+      m["ate_se3_m"]["rmse"].get<double>(),
+      mo.contains("ate_se3_m") ? mo["ate_se3_m"]["rmse"].get<double>() : std::nan(""),
+      number(m, "drift_percent"), m.value("rpe_delta_m", 0.0), number(mo, "nees_pose_mean"),
+      number(mo, "nees_world_mean"), number(inc, "position"), number(inc, "rotation"));
 }
 
 }  // namespace
@@ -60,10 +62,11 @@ nlohmann::json RunCommand(const RunRequest& request, Context& ctx) {
                e.commit_frame, e.query_keyframe, e.match_keyframe, e.hypothesis_id);
   };
   const pipeline::RunSummary s = RunToFolder(request, options);
-  fmt::print("pgff run: {} frames in {:.1f} s ({:.1f} frames/s), {} keyframes, {} loops committed, map {} "
-             "points; results in {}\n",
-             s.frames, s.wall_time_s, s.frames / std::max(s.wall_time_s, 1e-9), s.keyframes,
-             s.loops_committed, s.map_points, request.out);
+  fmt::print(
+      "pgff run: {} frames in {:.1f} s ({:.1f} frames/s), {} keyframes, {} loops committed, map {} "
+      "points; results in {}\n",
+      s.frames, s.wall_time_s, s.frames / std::max(s.wall_time_s, 1e-9), s.keyframes, s.loops_committed,
+      s.map_points, request.out);
   PrintMetrics(s.manifest);
   ThrowIfStopped(s);
   ctx.exit_code = 0;
@@ -74,16 +77,20 @@ void AddRunCommand(CLI::App& app, Context& ctx) {
   auto o = std::make_shared<RunRequest>();
   CLI::App* sub = app.add_subcommand("run", "map a recorded or simulated sequence into a results folder");
   sub->add_option("input", o->input, "sequence folder or file")->required();
-  sub->add_option("--format", o->format, "auto|sim|kitti|kitti-raw|nclt|ply-dir|pcd-dir|...")->capture_default_str();
-  sub->add_option("--config", o->config_file, "YAML config applied after the preset")->check(CLI::ExistingFile);
+  sub->add_option("--format", o->format, "auto|sim|kitti|kitti-raw|nclt|ply-dir|pcd-dir|...")
+      ->capture_default_str();
+  sub->add_option("--config", o->config_file, "YAML config applied after the preset")
+      ->check(CLI::ExistingFile);
   sub->add_option("--preset", o->preset, "sensor preset (default: the one the input names, if any)");
   sub->add_option("--method", o->method, "pgff|uniform|gnc|pgff-gnc (default from the config: pgff)")
       ->check(CLI::IsMember({"pgff", "uniform", "gnc", "pgff-gnc"}));
-  sub->add_option("--loop", o->loop, "deferred|immediate|off")->check(CLI::IsMember({"deferred", "immediate", "off"}));
+  sub->add_option("--loop", o->loop, "deferred|immediate|off")
+      ->check(CLI::IsMember({"deferred", "immediate", "off"}));
   sub->add_option("--mode", o->mode, "auto|lidar-inertial|lidar-only (auto: lidar-only when there is no IMU)")
       ->check(CLI::IsMember({"auto", "lidar-inertial", "lidar-only"}));
   sub->add_option("--frames", o->frames, "A:B, half-open frame range");
-  sub->add_option("--point-time-unit", o->point_time_unit, "PLY/PCD folders: unit of the per-point time field")
+  sub->add_option("--point-time-unit", o->point_time_unit,
+                  "PLY/PCD folders: unit of the per-point time field")
       ->check(CLI::IsMember({"auto", "s", "ms", "us", "ns"}))
       ->capture_default_str();
   sub->add_option("--kitti-raw-imu", o->kitti_raw_imu, "KITTI raw IMU axes: xyz (body) or flu")

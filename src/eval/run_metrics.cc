@@ -77,8 +77,7 @@ nlohmann::json ComputeRunMetrics(const Trajectory& gt_all, const Trajectory& est
     m["nees_pose_mean"] = nees.mean;  // 6 for a consistent filter (chi-square with 6 degrees of freedom)
     m["nees_pose_median"] = nees.median;
     // The drift of the map the filter registers against (eval/drift_covariance.h), accumulated along est.
-    const NeesResult world =
-        ComputeAnchoredPoseNees(gt, est, WorldCovariances(est, pose_covariances, drift));
+    const NeesResult world = ComputeAnchoredPoseNees(gt, est, WorldCovariances(est, pose_covariances, drift));
     m["nees_world_mean"] = world.mean;
     m["nees_world_median"] = world.median;
     m["drift_model"] = {{"rot_sigma_deg_per_sqrt_m", drift.rot_sigma_deg_per_sqrt_m},

@@ -47,8 +47,7 @@ nlohmann::json ReadJson(const fs::path& path) {
 
 SuiteSpec PrepareSuite(const BenchOptions& o) {
   const fs::path shared = SharedDataDir(o);
-  SuiteSpec suite =
-      MakeSuite(o.suite, shared.empty() ? fs::path() : shared / "trajectories" / "kitti_gt");
+  SuiteSpec suite = MakeSuite(o.suite, shared.empty() ? fs::path() : shared / "trajectories" / "kitti_gt");
   SelectInSuite(suite, o.methods, o.sequences, o.runs);
   if (o.duration_s > 0) {
     for (SequenceSpec& s : suite.sequences) s.duration_s = o.duration_s;
@@ -101,12 +100,15 @@ FolderLock::FolderLock(const fs::path& out) {
   if (fd_ < 0) throw RuntimeError(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd_);
-    throw InputError(fmt::format("{} is in use by another pgff bench (it holds {}): wait for it to end or "
-                                 "use another --out",
-                                 out.string(), path.string()));
+    throw InputError(
+        fmt::format("{} is in use by another pgff bench (it holds {}): wait for it to end or "
+                    "use another --out",
+                    out.string(), path.string()));
   }
 }
 
-FolderLock::~FolderLock() { ::close(fd_); }
+FolderLock::~FolderLock() {
+  ::close(fd_);
+}
 
 }  // namespace pgff::experiments::bench

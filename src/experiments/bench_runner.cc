@@ -99,9 +99,19 @@ nlohmann::json BenchRunner::RunInProcess(const Pending& p, const RunRequest& req
 
 std::vector<std::string> BenchRunner::RunArguments(const Pending& p) const {
   const RunRequest run = RequestFor(p);
-  std::vector<std::string> args = {"--quiet",       "run",    run.input, "--method", run.method, "--loop",
-                                   run.loop,        "--seed", std::to_string(run.seed), "--threads",
-                                   std::to_string(run.threads), "--out", run.out};
+  std::vector<std::string> args = {"--quiet",
+                                   "run",
+                                   run.input,
+                                   "--method",
+                                   run.method,
+                                   "--loop",
+                                   run.loop,
+                                   "--seed",
+                                   std::to_string(run.seed),
+                                   "--threads",
+                                   std::to_string(run.threads),
+                                   "--out",
+                                   run.out};
   if (!run.config_file.empty()) {
     args.push_back("--config");
     args.push_back(run.config_file);
@@ -124,14 +134,14 @@ std::string BenchRunner::Summarise(const Pending& p, const nlohmann::json& manif
   const nlohmann::json& m =
       manifest.contains("metrics_odometry") ? manifest["metrics_odometry"] : nlohmann::json();
   if (!m.contains("ate_se3_m")) *failure = m.value("failure", std::string("no ATE in run.json"));
-  return fmt::format("{} frames in {:.1f} s ({:.1f} frames/s), ATE {}", frames, seconds,
-                     frames / std::max(seconds, 1e-9),
-                     m.contains("ate_se3_m") ? fmt::format("{:.3f} m", m["ate_se3_m"]["rmse"].get<double>())
-                                             : "-");
+  return fmt::format(
+      "{} frames in {:.1f} s ({:.1f} frames/s), ATE {}", frames, seconds, frames / std::max(seconds, 1e-9),
+      m.contains("ate_se3_m") ? fmt::format("{:.3f} m", m["ate_se3_m"]["rmse"].get<double>()) : "-");
 }
 
-void BenchRunner::FinishRun(const Pending& p, double t0, const std::string& failure, const std::string& result,
-                            std::size_t index, const std::vector<Pending>& pending) {
+void BenchRunner::FinishRun(const Pending& p, double t0, const std::string& failure,
+                            const std::string& result, std::size_t index,
+                            const std::vector<Pending>& pending) {
   WriteMarker(RunDir(p.spec), p.identity, failure, Now() - t0);
   if (failure.empty()) {
     ++made_;
@@ -211,8 +221,9 @@ void BenchRunner::ExecuteInChildren(const std::vector<Pending>& pending) {
       failure = fmt::format("{} ({}; log {})", ErrorLine(log_of(p)), exit.description, log_of(p).string());
     } else if (!child.evaluating && p.method->purpose == "loops") {
       try {
-        const std::vector<std::string> args = {"--quiet", "eval", "run", RunDir(p.spec).string(), "--gt",
-                                               SequenceDir(p.sequence->name).string()};
+        const std::vector<std::string> args = {"--quiet", "eval",
+                                               "run",     RunDir(p.spec).string(),
+                                               "--gt",    SequenceDir(p.sequence->name).string()};
         children[SpawnLogged(self, args, log_of(p))] = {child.k, child.t0, true};
         continue;
       } catch (const std::exception& e) {
@@ -233,10 +244,7 @@ void BenchRunner::Execute(const std::vector<RunSpec>& plan) {
   std::vector<Pending> pending;
   std::size_t reused = 0;
   for (const RunSpec& spec : plan) {
-    Pending p{spec,
-              FindMethod(suite_, spec.method),
-              FindSequence(suite_, spec.sequence),
-              {}};
+    Pending p{spec, FindMethod(suite_, spec.method), FindSequence(suite_, spec.sequence), {}};
     p.identity = RunIdentity(spec, *p.method, SequenceParams(*p.sequence));
     if (RunComplete(RunDir(spec), p.identity)) {
       ++reused;

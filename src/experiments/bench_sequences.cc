@@ -41,8 +41,7 @@ fs::path PosesFile(const SequenceSpec& s, const fs::path& dir) {
   return trimmed;
 }
 
-sim::SimulationParams SimulationParamsOf(const SequenceSpec& s, const fs::path& dir,
-                                         int threads) {
+sim::SimulationParams SimulationParamsOf(const SequenceSpec& s, const fs::path& dir, int threads) {
   sim::SimulationParams p;
   p.world = s.world;
   p.sensor = s.sensor;
@@ -83,8 +82,8 @@ bool SequenceReady(const fs::path& dir, const nlohmann::json& params) {
   return stored == params;
 }
 
-void GenerateSequence(const SequenceSpec& spec, const fs::path& dir,
-                      const nlohmann::json& params, int threads, bool quiet) {
+void GenerateSequence(const SequenceSpec& spec, const fs::path& dir, const nlohmann::json& params,
+                      int threads, bool quiet) {
   fs::remove(ParamsFile(dir));
   fs::remove_all(dir);
   if (!IsMotionKind(spec.trajectory) && !fs::is_regular_file(spec.trajectory))

@@ -18,8 +18,7 @@ bool BenchRunner::ReviseDeterministicMethods() {
   bool revised = false;
   for (MethodSpec& m : suite_.methods) {
     const auto it = data.repeats.find(m.name);
-    if (!m.deterministic || it == data.repeats.end() ||
-        it->second.result != RepeatCheck::Result::kDifferent)
+    if (!m.deterministic || it == data.repeats.end() || it->second.result != RepeatCheck::Result::kDifferent)
       continue;
     fmt::print(stderr,
                "bench: warning: {} was expected to be deterministic but its repeat on {} differed; running "

@@ -20,7 +20,8 @@ namespace fs = std::filesystem;
 fs::path SelfExecutable() {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw RuntimeError(fmt::format("cannot find the pgff executable (/proc/self/exe): {}", ec.message()));
+  if (ec)
+    throw RuntimeError(fmt::format("cannot find the pgff executable (/proc/self/exe): {}", ec.message()));
   return self;
 }
 

@@ -44,7 +44,8 @@ class SequenceRun {
     return p;
   }
   void ProcessFrame(const loaders::Frame& frame);
-  nlohmann::json Manifest(const RunOutputs& outputs, const nlohmann::json& map_stats, double wall_time_s) const;
+  nlohmann::json Manifest(const RunOutputs& outputs, const nlohmann::json& map_stats,
+                          double wall_time_s) const;
 
   const PgffConfig& config_;
   const loaders::SequenceInfo& info_;

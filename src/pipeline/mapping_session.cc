@@ -173,9 +173,9 @@ std::string LoopEdgesCsv(const std::vector<LoopEvent>& events) {
   for (const LoopEvent& e : events) {
     const Eigen::Vector3d t = e.T_match_query.translation();
     const Eigen::Quaterniond q(e.T_match_query.linear());
-    csv += fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.9f},{:.9f},{:.9f},{:.9f}\n", e.hypothesis_id,
-                       e.query_frame, e.match_frame, e.query_keyframe, e.match_keyframe, e.commit_frame,
-                       t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+    csv += fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.9f},{:.9f},{:.9f},{:.9f}\n",
+                       e.hypothesis_id, e.query_frame, e.match_frame, e.query_keyframe, e.match_keyframe,
+                       e.commit_frame, t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
   }
   return csv;
 }

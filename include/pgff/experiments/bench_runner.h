@@ -37,8 +37,8 @@ struct BenchOptions {
   /// (`pgff run`, `pgff eval run`), each run's output in runs/<sequence>/<method>/run<r>.log. The tables
   /// do not depend on it.
   int jobs = 1;
-  double duration_s = 0.0;             ///< > 0: every sequence is this long (smoke tests)
-  std::string shared_data;             ///< empty: $PGFF_SHARED_DATA_DIR, else the build's default
+  double duration_s = 0.0;  ///< > 0: every sequence is this long (smoke tests)
+  std::string shared_data;  ///< empty: $PGFF_SHARED_DATA_DIR, else the build's default
   /// Keep map.ply of every run. Without it only the report run keeps its map: the tables do not read
   /// maps, and paper-sim's would take ~5 GB next to its ~27 GB of sequences.
   bool keep_maps = false;

@@ -5,9 +5,9 @@
 #include <Eigen/Geometry>
 #include <memory>
 
-#include "pgff/pipeline/config.h"
 #include "pgff/features/point_weighting.h"
 #include "pgff/odometry/lio.h"
+#include "pgff/pipeline/config.h"
 
 namespace pgff {
 
