@@ -10,7 +10,7 @@ pgff_add_module(NAME loaders
           src/nclt/nclt_decode.cc src/nclt/nclt_export.cc src/nclt/nclt_source.cc src/nclt/nclt_streams.cc
           src/sim/sim_format.cc src/sim/sim_source.cc src/sim/sim_writer.cc
           src/cloud_folder/cloud_file.cc src/cloud_folder/point_cloud_folder_source.cc
-  DEPS pgff::common pgff::eval pgff::lie pgff::sim nlohmann_json::nlohmann_json
+  DEPS pgff::common pgff::eval pgff::lie pgff::sim pgff::pipeline nlohmann_json::nlohmann_json
   PRIVATE_DEPS Open3D::Open3D)
 target_include_directories(pgff_loaders PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Private headers are named from src/, by format folder: "common/streams.h", "nclt/nclt_streams.h".

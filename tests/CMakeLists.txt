@@ -98,3 +98,6 @@ endif()
 pgff_add_test(NAME test_mapping_session
   SOURCES pipeline/mapping_session_test.cc pipeline/revisit_fixture.cc loop/synthetic_scene.cc
   DEPS pgff::pipeline pgff::eval LABELS e2e)
+
+# --- pipeline: MapSequence on a simulated walk held in memory (bad input mid-way, determinism) ---
+pgff_add_test(NAME test_pipeline SOURCES pipeline/map_sequence_test.cc DEPS pgff::pipeline pgff::sim)

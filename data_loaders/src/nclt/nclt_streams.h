@@ -8,7 +8,7 @@
 
 #include "common/streams.h"
 #include "pgff/common/csv.h"
-#include "pgff/loaders/sequence_source.h"
+#include "pgff/pipeline/sequence_source.h"
 
 namespace pgff::loaders {
 

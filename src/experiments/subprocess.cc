@@ -1,4 +1,4 @@
-#include "subprocess.h"
+#include "pgff/experiments/subprocess.h"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -13,14 +13,15 @@
 
 extern char** environ;
 
-namespace pgff::cli {
+namespace pgff::experiments {
 
 namespace fs = std::filesystem;
 
 fs::path SelfExecutable() {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw RuntimeError(fmt::format("cannot find the pgff executable (/proc/self/exe): {}", ec.message()));
+  if (ec)
+    throw RuntimeError(fmt::format("cannot find the pgff executable (/proc/self/exe): {}", ec.message()));
   return self;
 }
 
@@ -74,4 +75,4 @@ std::string ErrorLine(const fs::path& log_path) {
   return last_error.empty() ? last : last_error;
 }
 
-}  // namespace pgff::cli
+}  // namespace pgff::experiments
