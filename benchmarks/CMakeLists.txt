@@ -29,7 +29,7 @@ pgff_set_warnings(bench_loaders)
 
 # --- mapping: global map build and PLY export ---
 add_executable(bench_mapping bench_mapping.cc)
-target_link_libraries(bench_mapping PRIVATE pgff::mapping benchmark::benchmark)
+target_link_libraries(bench_mapping PRIVATE pgff::mapping pgff::results benchmark::benchmark)
 pgff_set_warnings(bench_mapping)
 
 # --- render (issue 8): OSMesa map rendering and a full report; the synthetic results folder of the tests ---

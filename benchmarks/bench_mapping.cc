@@ -16,7 +16,7 @@
 
 #include "pgff/graph/keyframes.h"
 #include "pgff/mapping/global_map.h"
-#include "pgff/mapping/ply_io.h"
+#include "pgff/results/ply.h"
 
 namespace {
 
@@ -108,12 +108,12 @@ void BM_PlyWriteRead(benchmark::State& state) {
   const pgff::AttributedCloud cloud = map.ToCloud();
   const std::string path = (std::filesystem::temp_directory_path() / "pgff_bench_map.ply").string();
   const bool read = state.range(0) != 0;
-  if (read) pgff::WritePly(path, cloud);
+  if (read) pgff::results::WritePly(path, cloud);
   for (auto _ : state) {
     if (read) {
-      benchmark::DoNotOptimize(pgff::ReadPly(path));
+      benchmark::DoNotOptimize(pgff::results::ReadPly(path));
     } else {
-      pgff::WritePly(path, cloud);
+      pgff::results::WritePly(path, cloud);
     }
   }
   const double mb = static_cast<double>(std::filesystem::file_size(path)) / 1e6;

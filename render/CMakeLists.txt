@@ -4,10 +4,10 @@ pkg_check_modules(PGFF_OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(PGFF_CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 pgff_add_module(NAME render
-  SOURCES src/image.cc src/colormap.cc src/camera.cc src/gl_renderer.cc src/ply.cc src/canvas.cc src/plot.cc
-          src/results_folder.cc src/figure_common.cc src/fig_weights.cc src/fig_trajectory.cc
+  SOURCES src/image.cc src/colormap.cc src/camera.cc src/gl_renderer.cc src/canvas.cc src/plot.cc
+          src/figure_common.cc src/fig_weights.cc src/fig_trajectory.cc
           src/fig_failure.cc src/fig_neff.cc src/fig_hypotheses.cc src/fig_runtime.cc src/fig_map.cc
           src/figures.cc src/report.cc
-  DEPS pgff::common pgff::eval Eigen3::Eigen nlohmann_json::nlohmann_json
+  DEPS pgff::common pgff::eval pgff::results Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE_DEPS PkgConfig::PGFF_OSMESA PkgConfig::PGFF_CAIRO fmt::fmt)
 target_include_directories(pgff_render PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

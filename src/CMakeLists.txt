@@ -29,8 +29,13 @@ pgff_add_module(NAME graph
   DEPS pgff::common pgff::lie PRIVATE_DEPS Ceres::ceres)
 pgff_add_module(NAME mapping
   SOURCES mapping/params.cc mapping/attributed_cloud.cc mapping/voxel_accumulator.cc mapping/global_map.cc
-          mapping/ply_writer.cc mapping/ply_reader.cc
   DEPS pgff::common pgff::lie pgff::graph)
+# The results folder (DESIGN.md 5 and 8): file names, writers (atomic), the one PLY codec, the one reader.
+pgff_add_module(NAME results
+  SOURCES results/layout.cc results/atomic_file.cc results/ply_writer.cc results/ply_reader.cc
+          results/loops_csv.cc results/pose_covariance_csv.cc results/results_writer.cc results/folder.cc
+  DEPS pgff::common pgff::lie pgff::eval pgff::odometry pgff::loop pgff::mapping nlohmann_json::nlohmann_json
+       fmt::fmt)
 pgff_add_module(NAME pipeline SOURCES pipeline/mapping_session.cc
   DEPS pgff::odometry pgff::loop pgff::graph pgff::mapping nlohmann_json::nlohmann_json)
 
@@ -48,10 +53,10 @@ add_custom_command(OUTPUT ${PGFF_PRESETS_CC}
   DEPENDS ${PGFF_PRESET_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedPresets.cmake
   COMMENT "Embedding sensor presets" VERBATIM)
 pgff_add_module(NAME app
-  SOURCES app/config.cc app/config_yaml.cc app/presets.cc app/progress.cc app/results_writer.cc app/odometry_setup.cc
-          ${PGFF_PRESETS_CC}
+  SOURCES app/config.cc app/config_yaml.cc app/presets.cc app/progress.cc app/odometry_setup.cc app/run_metrics.cc
+          app/evaluate_run.cc app/drift_fit.cc ${PGFF_PRESETS_CC}
   DEPS pgff::common pgff::imu pgff::map pgff::features pgff::odometry pgff::loop pgff::graph
-       pgff::mapping pgff::eval nlohmann_json::nlohmann_json
+       pgff::mapping pgff::eval pgff::results pgff::sim nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp)
 
 # --- lie module (appended by its author) ---
@@ -60,7 +65,7 @@ pgff_add_module(NAME lie SOURCES lie/so3.cc lie/se3.cc DEPS pgff::common)
 pgff_add_module(NAME eval
   SOURCES eval/align.cc eval/association.cc eval/kitti.cc eval/kitti_io.cc eval/metrics.cc eval/pairs.cc
           eval/text_lines.cc eval/trajectory_io.cc eval/tum_io.cc eval/loop_metrics.cc eval/nees.cc
-          eval/drift_covariance.cc eval/pose_covariance_io.cc
+          eval/drift_covariance.cc
   DEPS pgff::common pgff::lie)
 # --- sim: LiDAR models, Embree ray casting, scan simulation ---
 pgff_add_module(NAME sim
@@ -85,4 +90,4 @@ pgff_add_module(NAME experiments
   SOURCES experiments/suite.cc experiments/wilcoxon.cc experiments/table.cc experiments/run_record.cc
           experiments/bench_data.cc experiments/tables_odometry.cc experiments/tables_loops.cc
           experiments/tables_runtime.cc
-  DEPS pgff::common nlohmann_json::nlohmann_json fmt::fmt)
+  DEPS pgff::common pgff::results nlohmann_json::nlohmann_json fmt::fmt)

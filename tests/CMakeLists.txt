@@ -24,6 +24,13 @@ pgff_add_test(NAME test_eval
           eval/drift_covariance_test.cc
   DEPS pgff::eval pgff::lie)
 
+# --- results: the results folder's names, atomic writes, PLY codec, writers and the one reader ---
+# Open3D only here: it proves that other tools read our map.ply with its attributes.
+pgff_add_test(NAME test_results
+  SOURCES results/atomic_file_test.cc results/ply_test.cc results/pose_covariance_csv_test.cc
+          results/folder_test.cc
+  DEPS pgff::results Open3D::Open3D)
+
 pgff_add_test(NAME test_sim_lidar SOURCES sim/lidar_sim_test.cc sim/sequence_test.cc sim/sequence_path_test.cc
   DEPS pgff::sim pgff::eval nlohmann_json::nlohmann_json)
 
@@ -64,14 +71,13 @@ pgff_add_test(NAME test_graph
   DEPS pgff::graph Ceres::ceres)
 # White-box: the Ceres residual functor is private to the module.
 target_include_directories(test_graph PRIVATE ${PROJECT_SOURCE_DIR}/src/graph)
-# Open3D only here: it proves that other tools read our map.ply with its attributes.
 pgff_add_test(NAME test_mapping
-  SOURCES mapping/global_map_test.cc mapping/ply_io_test.cc mapping/loop_map_test.cc
-  DEPS pgff::mapping Open3D::Open3D)
+  SOURCES mapping/global_map_test.cc mapping/loop_map_test.cc
+  DEPS pgff::mapping)
 
 # --- render (issue 8): run with DISPLAY unset; OSMesa needs no display ---
 pgff_add_test(NAME test_render
-  SOURCES render/renderer_test.cc render/colormap_test.cc render/ply_test.cc render/figures_test.cc
+  SOURCES render/renderer_test.cc render/colormap_test.cc render/figures_test.cc
           render/synthetic_results.cc
   DEPS pgff::render pgff::eval fmt::fmt)
 pgff_add_test(NAME test_render_e2e SOURCES render/browser_test.cc render/synthetic_results.cc
@@ -81,7 +87,7 @@ pgff_add_test(NAME test_render_e2e SOURCES render/browser_test.cc render/synthet
 pgff_add_test(NAME test_loop
   SOURCES loop/synthetic_scene.cc loop/scan_context_test.cc loop/hypothesis_manager_test.cc
           loop/verification_test.cc loop/evidence_test.cc loop/loop_closer_test.cc
-  DEPS pgff::loop OpenMP::OpenMP_CXX)
+  DEPS pgff::loop pgff::results OpenMP::OpenMP_CXX)
 
 # --- experiments (issue 9): Wilcoxon, suites, tables of `pgff bench`; the e2e test runs the binary ---
 pgff_add_test(NAME test_experiments

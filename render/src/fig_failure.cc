@@ -9,9 +9,9 @@
 
 namespace pgff::render::detail {
 
-FigureResult RenderFailure(const ResultsFolder& folder, const std::filesystem::path& out,
+FigureResult RenderFailure(const results::ResultsFolder& folder, const std::filesystem::path& out,
                            const FigureOptions& o) {
-  const FramesTable& f = *folder.frames;
+  const results::FramesTable& f = *folder.frames;
   const std::vector<double> index = f.Column("index");
   const std::vector<double> degenerate = f.Column("degenerate");
   const std::vector<double> t = FrameTimesS(f);

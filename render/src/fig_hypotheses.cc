@@ -25,31 +25,31 @@ constexpr const char* kStatuses[] = {"committed", "rejected", "pruned", "expired
 
 }  // namespace
 
-FigureResult RenderHypotheses(const ResultsFolder& folder, const std::filesystem::path& out,
+FigureResult RenderHypotheses(const results::ResultsFolder& folder, const std::filesystem::path& out,
                               const FigureOptions&) {
-  const std::vector<LoopRecord>& loops = *folder.loops;
+  const std::vector<results::LoopRecord>& loops = *folder.loops;
   const double tau_commit = folder.ConfigNumber("hypotheses", "tau_commit").value_or(50.0);
   const double tau_reject = folder.ConfigNumber("hypotheses", "tau_reject").value_or(0.01);
   // The hypotheses with the longest evidence, committed ones first, at most 24 lines.
-  std::vector<const LoopRecord*> shown;
-  for (const LoopRecord& r : loops) {
+  std::vector<const results::LoopRecord*> shown;
+  for (const results::LoopRecord& r : loops) {
     if (!r.posterior_history.empty()) shown.push_back(&r);
   }
-  std::stable_sort(shown.begin(), shown.end(), [](const LoopRecord* a, const LoopRecord* b) {
+  std::stable_sort(shown.begin(), shown.end(), [](const results::LoopRecord* a, const results::LoopRecord* b) {
     const bool ca = a->status == "committed", cb = b->status == "committed";
     if (ca != cb) return ca;
     return a->posterior_history.size() > b->posterior_history.size();
   });
   if (shown.size() > 24) shown.resize(24);
   std::vector<double> frames, posteriors;
-  for (const LoopRecord* r : shown) {
+  for (const results::LoopRecord* r : shown) {
     for (const auto& [fr, p] : r->posterior_history) {
       frames.push_back(static_cast<double>(fr));
       posteriors.push_back(p);
     }
   }
   std::map<std::string, int> counts;
-  for (const LoopRecord& r : loops) ++counts[r.status];
+  for (const results::LoopRecord& r : loops) ++counts[r.status];
 
   const int width = 1300, height = 950;
   Canvas canvas(width, height, out);
@@ -72,7 +72,7 @@ FigureResult RenderHypotheses(const ResultsFolder& folder, const std::filesystem
           {.size = 11, .color = {44, 130, 44, 255}});
   pa.Text(fr.min, tau_reject, fmt::format("  tau_reject = {:g}", tau_reject),
           {.size = 11, .color = {190, 30, 30, 255}});
-  for (const LoopRecord* r : shown) {
+  for (const results::LoopRecord* r : shown) {
     std::vector<double> x, y;
     for (const auto& [f, p] : r->posterior_history) {
       x.push_back(static_cast<double>(f));

@@ -9,17 +9,17 @@
 
 namespace pgff::render::detail {
 
-FigureResult RenderMap(const ResultsFolder& folder, const std::filesystem::path& out,
+FigureResult RenderMap(const results::ResultsFolder& folder, const std::filesystem::path& out,
                        const FigureOptions& o) {
-  PlyCloud cloud = ReadPly(folder.map_ply);
+  AttributedCloud cloud = results::ReadPly(folder.map_ply);
   const std::string by = o.color_by.empty() ? "height" : o.color_by;
   std::vector<float> values;
   std::string label;
   if (by == "height" || by == "z") {
     values.reserve(cloud.Size());
-    for (const Eigen::Vector3f& p : cloud.positions) values.push_back(p.z());
+    for (const Eigen::Vector3f& p : cloud.points) values.push_back(p.z());
     label = "height z [m]";
-  } else if (const std::vector<float>* a = cloud.Attribute(by)) {
+  } else if (const std::vector<float>* a = cloud.Find(by)) {
     values = *a;
     label = by == "intensity" ? "intensity" : by;
   } else {
@@ -32,7 +32,7 @@ FigureResult RenderMap(const ResultsFolder& folder, const std::filesystem::path&
   // Draw low points first so that high ones win where the depth test ties (it does not for a top view).
   const std::vector<Rgba8> colors = ColorizeValues(values, Colormap::kViridis, range);
   const std::vector<Eigen::Vector3f> path = Positions3f(folder.trajectory);
-  const Bounds3 bounds = BoundsOf(cloud.positions);
+  const Bounds3 bounds = BoundsOf(cloud.points);
   const int width = 1400, height = 1150;
   Canvas canvas(width, height, out);
   const double top = canvas.Title("Global map, top view",
@@ -47,7 +47,7 @@ FigureResult RenderMap(const ResultsFolder& folder, const std::filesystem::path&
   // About one pixel per point at the figure's scale, at least 1 px.
   const float size = static_cast<float>(std::clamp(0.12 / m_per_px, 1.0, 3.0));
   DrawTopViewPanel(canvas, axes, o.supersample, [&](OffscreenRenderer& r) {
-    r.DrawPoints(cloud.positions, colors, size);
+    r.DrawPoints(cloud.points, colors, size);
     if (!path.empty()) r.DrawLineStrip(path, {230, 30, 30, 230}, 1.8f);
   });
   axes.DrawFrame(false);

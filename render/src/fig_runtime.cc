@@ -44,9 +44,9 @@ double Mean(const std::vector<double>& v) {
 
 }  // namespace
 
-FigureResult RenderRuntime(const ResultsFolder& folder, const std::filesystem::path& out,
+FigureResult RenderRuntime(const results::ResultsFolder& folder, const std::filesystem::path& out,
                            const FigureOptions&) {
-  const FramesTable& f = *folder.frames;
+  const results::FramesTable& f = *folder.frames;
   const std::vector<double> index = f.Column("index");
   const std::vector<double> total = f.Column("ms_total");
   // Frames binned so that bars stay at least 3 px wide.

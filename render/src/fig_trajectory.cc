@@ -62,7 +62,7 @@ double Rmse(const std::vector<double>& errors) {
 
 }  // namespace
 
-FigureResult RenderTrajectory(const ResultsFolder& folder, const std::filesystem::path& out,
+FigureResult RenderTrajectory(const results::ResultsFolder& folder, const std::filesystem::path& out,
                               const FigureOptions& o) {
   const AlignedEstimate main = AlignToGroundTruth(folder.trajectory, folder.ground_truth);
   const bool by_error = o.color_by == "error" && main.aligned;
@@ -83,7 +83,7 @@ FigureResult RenderTrajectory(const ResultsFolder& folder, const std::filesystem
   series.push_back(
       {o.compare.empty() ? "estimate" : folder.name, Positions3f(main.trajectory), kEstimateColor});
   for (std::size_t i = 0; i < o.compare.size(); ++i) {
-    const ResultsFolder other = LoadResultsFolder(
+    const results::ResultsFolder other = results::LoadResultsFolder(
         o.compare[i], folder.ground_truth ? std::optional(folder.ground_truth_path) : std::nullopt);
     const AlignedEstimate a = AlignToGroundTruth(other.trajectory, folder.ground_truth);
     series.push_back({other.name, Positions3f(a.trajectory), SeriesColor(i + 1)});
@@ -93,7 +93,7 @@ FigureResult RenderTrajectory(const ResultsFolder& folder, const std::filesystem
   // Loop edges of committed hypotheses, between the two frames' positions.
   std::vector<Eigen::Vector3f> loop_edges;
   if (folder.loops) {
-    for (const LoopRecord& r : *folder.loops) {
+    for (const results::LoopRecord& r : *folder.loops) {
       if (r.status != "committed") continue;
       const auto a = folder.FramePosition(r.query_frame), b = folder.FramePosition(r.match_frame);
       if (!a || !b) continue;
@@ -101,10 +101,10 @@ FigureResult RenderTrajectory(const ResultsFolder& folder, const std::filesystem
       loop_edges.push_back((main.transform * *b).cast<float>());
     }
   }
-  PlyCloud map;
+  AttributedCloud map;
   if (!folder.map_ply.empty()) {
-    map = Subsample(ReadPly(folder.map_ply), 400'000);
-    map.positions = Transform(map.positions, main.transform);
+    map = Subsample(results::ReadPly(folder.map_ply), 400'000);
+    map.points = Transform(map.points, main.transform);
   }
 
   std::vector<const std::vector<Eigen::Vector3f>*> sets;
@@ -132,7 +132,7 @@ FigureResult RenderTrajectory(const ResultsFolder& folder, const std::filesystem
   }
   const double m_per_px = (axes.x_range().max - axes.x_range().min) / axes.data_rect().w;
   DrawTopViewPanel(canvas, axes, o.supersample, [&](OffscreenRenderer& r) {
-    if (map.Size() > 0) r.DrawPoints(map.positions, {kMapColor}, 1.5f);
+    if (map.Size() > 0) r.DrawPoints(map.points, {kMapColor}, 1.5f);
     for (std::size_t i = 0; i < series.size(); ++i) {
       const Series& s = series[i];
       if (i == main_index && by_error) {

@@ -11,9 +11,9 @@ namespace pgff::render::detail {
 
 namespace {
 
-std::filesystem::path PickSnapshot(const ResultsFolder& folder, const FigureOptions& o) {
+std::filesystem::path PickSnapshot(const results::ResultsFolder& folder, const FigureOptions& o) {
   if (o.frame) {
-    const auto want = folder.dir / "snapshots" / fmt::format("frame_{:06d}.ply", *o.frame);
+    const auto want = folder.dir / results::kSnapshotsDir / results::SnapshotFileName(static_cast<std::size_t>(*o.frame));
     if (std::find(folder.snapshots.begin(), folder.snapshots.end(), want) == folder.snapshots.end()) {
       throw InputError(fmt::format("{}: no snapshot of frame {} ({} snapshots)", want.string(), *o.frame,
                                    folder.snapshots.size()));
@@ -33,15 +33,15 @@ struct Panel {
 
 }  // namespace
 
-FigureResult RenderWeights(const ResultsFolder& folder, const std::filesystem::path& out,
+FigureResult RenderWeights(const results::ResultsFolder& folder, const std::filesystem::path& out,
                            const FigureOptions& o) {
   const std::filesystem::path path = PickSnapshot(folder, o);
-  const PlyCloud cloud = ReadPly(path);
+  const AttributedCloud cloud = results::ReadPly(path);
   std::vector<Panel> panels;
   panels.push_back({"raw scan", {{25, 25, 30, 255}}, std::nullopt, {}, ""});
   auto add = [&](const char* attribute, const std::string& caption, Colormap cmap,
                  std::optional<ValueRange> fixed, const std::string& unit) {
-    const std::vector<float>* v = cloud.Attribute(attribute);
+    const std::vector<float>* v = cloud.Find(attribute);
     if (v == nullptr) {
       panels.push_back({caption + " (not in snapshot)", {{200, 200, 200, 255}}, std::nullopt, {}, ""});
       return;
@@ -53,7 +53,7 @@ FigureResult RenderWeights(const ResultsFolder& folder, const std::filesystem::p
   add("consensus", "particle consensus C", Colormap::kViridis, ValueRange{0.0, 1.0}, "C [-]");
   // w around 1 (unweighted): a diverging map centred on 1 shows up- and down-weighting.
   std::optional<ValueRange> w_range;
-  if (const std::vector<float>* w = cloud.Attribute("weight")) {
+  if (const std::vector<float>* w = cloud.Find("weight")) {
     const double hi = std::max(1.5, PercentileRange(*w, 2.0, 98.0).max);
     w_range = ValueRange{2.0 - hi, hi};
   }
@@ -66,7 +66,7 @@ FigureResult RenderWeights(const ResultsFolder& folder, const std::filesystem::p
                                   fmt::format("{}: {} points (world frame)", frame_name, cloud.Size()));
   const double pw = (width - 60) / 2.0, ph = (height - top - 90) / 2.0;
   const Camera camera_preset =
-      FitPerspective(PercentileBounds(cloud.positions, 2.0, 98.0), static_cast<int>(pw - 110),
+      FitPerspective(PercentileBounds(cloud.points, 2.0, 98.0), static_cast<int>(pw - 110),
                      static_cast<int>(ph), {.azimuth_deg = -30, .elevation_deg = 50});
   const float size = cloud.Size() > 200'000 ? 1.5f : 2.5f;
   for (std::size_t i = 0; i < panels.size(); ++i) {
@@ -79,7 +79,7 @@ FigureResult RenderWeights(const ResultsFolder& folder, const std::filesystem::p
                          .background = {150, 150, 155, 255}});  // both ends of every colormap show
     r.SetCamera(camera_preset);
     r.Clear();
-    r.DrawPoints(cloud.positions, panels[i].colors, size);
+    r.DrawPoints(cloud.points, panels[i].colors, size);
     canvas.DrawImage(r.Read(), view);
     canvas.StrokeRect(view, {200, 200, 200, 255}, 1.0);
     if (panels[i].colormap) {
@@ -89,7 +89,7 @@ FigureResult RenderWeights(const ResultsFolder& folder, const std::filesystem::p
   }
   canvas.Finish();
   auto mean_of = [&cloud](const char* name) {
-    const std::vector<float>* v = cloud.Attribute(name);
+    const std::vector<float>* v = cloud.Find(name);
     if (!v || v->empty()) return std::nan("");
     double s = 0;
     for (float x : *v) s += x;

@@ -29,15 +29,15 @@ std::vector<Eigen::Vector3f> Positions3f(const Trajectory& trajectory) {
   return points;
 }
 
-PlyCloud Subsample(const PlyCloud& cloud, std::size_t max_points) {
+AttributedCloud Subsample(const AttributedCloud& cloud, std::size_t max_points) {
   if (cloud.Size() <= max_points || max_points == 0) return cloud;
   const std::size_t step = (cloud.Size() + max_points - 1) / max_points;
-  PlyCloud out;
+  AttributedCloud out;
   for (const auto& [name, values] : cloud.attributes) out.attributes.push_back({name, {}});
   for (std::size_t i = 0; i < cloud.Size(); i += step) {
-    out.positions.push_back(cloud.positions[i]);
+    out.points.push_back(cloud.points[i]);
     for (std::size_t a = 0; a < cloud.attributes.size(); ++a) {
-      out.attributes[a].second.push_back(cloud.attributes[a].second[i]);
+      out.attributes[a].values.push_back(cloud.attributes[a].values[i]);
     }
   }
   return out;
@@ -79,7 +79,7 @@ void DrawTopViewPanel(Canvas& canvas, const PlotAxes& axes, int supersample,
   canvas.DrawImage(renderer.Read(), r);
 }
 
-std::vector<double> FrameTimesS(const FramesTable& frames) {
+std::vector<double> FrameTimesS(const results::FramesTable& frames) {
   std::vector<double> t = frames.Column("stamp_ns");
   if (t.empty() || !std::isfinite(t.front())) return frames.Column("index");
   const double t0 = t.front();

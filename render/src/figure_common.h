@@ -14,8 +14,9 @@
 #include "pgff/render/figures.h"
 #include "pgff/render/gl_renderer.h"
 #include "pgff/render/plot.h"
-#include "pgff/render/ply.h"
-#include "pgff/render/results_folder.h"
+#include "pgff/results/folder.h"
+#include "pgff/results/layout.h"
+#include "pgff/results/ply.h"
 
 namespace pgff::render::detail {
 
@@ -31,7 +32,7 @@ Rgba8 WithAlpha(Rgba8 c, std::uint8_t a);
 
 std::vector<Eigen::Vector3f> Positions3f(const Trajectory& trajectory);
 /// Every k-th point so that at most max_points remain (for map backgrounds).
-PlyCloud Subsample(const PlyCloud& cloud, std::size_t max_points);
+AttributedCloud Subsample(const AttributedCloud& cloud, std::size_t max_points);
 
 /// The estimate moved into the ground truth's frame (SE(3) Umeyama on stamp-associated poses) and its
 /// per-pose position error after alignment (NaN for poses without a ground-truth partner).
@@ -48,7 +49,7 @@ void DrawTopViewPanel(Canvas& canvas, const PlotAxes& axes, int supersample,
                       const std::function<void(OffscreenRenderer&)>& draw);
 
 /// x values for per-frame plots: seconds since the first frame (stamp_ns), else frame indices.
-std::vector<double> FrameTimesS(const FramesTable& frames);
+std::vector<double> FrameTimesS(const results::FramesTable& frames);
 
 /// Per-axis [lower, upper] percentile box of the points: camera fits that ignore a few far outliers.
 Bounds3 PercentileBounds(const std::vector<Eigen::Vector3f>& points, double lower_percent,
@@ -59,18 +60,18 @@ Bounds3 BoundsOfAll(const std::vector<const std::vector<Eigen::Vector3f>*>& sets
 
 std::string FormatMetres(double m);
 
-FigureResult RenderWeights(const ResultsFolder& folder, const std::filesystem::path& out,
+FigureResult RenderWeights(const results::ResultsFolder& folder, const std::filesystem::path& out,
                            const FigureOptions& o);
-FigureResult RenderTrajectory(const ResultsFolder& folder, const std::filesystem::path& out,
+FigureResult RenderTrajectory(const results::ResultsFolder& folder, const std::filesystem::path& out,
                               const FigureOptions& o);
-FigureResult RenderFailure(const ResultsFolder& folder, const std::filesystem::path& out,
+FigureResult RenderFailure(const results::ResultsFolder& folder, const std::filesystem::path& out,
                            const FigureOptions& o);
-FigureResult RenderNeff(const ResultsFolder& folder, const std::filesystem::path& out,
+FigureResult RenderNeff(const results::ResultsFolder& folder, const std::filesystem::path& out,
                         const FigureOptions& o);
-FigureResult RenderHypotheses(const ResultsFolder& folder, const std::filesystem::path& out,
+FigureResult RenderHypotheses(const results::ResultsFolder& folder, const std::filesystem::path& out,
                               const FigureOptions& o);
-FigureResult RenderRuntime(const ResultsFolder& folder, const std::filesystem::path& out,
+FigureResult RenderRuntime(const results::ResultsFolder& folder, const std::filesystem::path& out,
                            const FigureOptions& o);
-FigureResult RenderMap(const ResultsFolder& folder, const std::filesystem::path& out, const FigureOptions& o);
+FigureResult RenderMap(const results::ResultsFolder& folder, const std::filesystem::path& out, const FigureOptions& o);
 
 }  // namespace pgff::render::detail

@@ -25,7 +25,7 @@ bool IsFigure(const std::string& name) {
   return std::any_of(f.begin(), f.end(), [&name](const FigureInfo& i) { return i.name == name; });
 }
 
-std::string MissingData(const std::string& figure, const ResultsFolder& folder) {
+std::string MissingData(const std::string& figure, const results::ResultsFolder& folder) {
   const bool frames = folder.frames.has_value() && folder.frames->rows > 0;
   if (figure == "trajectory") {
     return folder.trajectory.Empty() ? "no trajectory_tum.txt" : "";
@@ -56,7 +56,7 @@ std::string MissingData(const std::string& figure, const ResultsFolder& folder) 
   return fmt::format("unknown figure '{}'", figure);
 }
 
-FigureResult RenderFigure(const std::string& figure, const ResultsFolder& folder,
+FigureResult RenderFigure(const std::string& figure, const results::ResultsFolder& folder,
                           const std::filesystem::path& out, const FigureOptions& options) {
   if (!IsFigure(figure)) {
     std::string names;

@@ -58,7 +58,7 @@ std::string Text(const nlohmann::json* v) {
 
 using Rows = std::vector<std::pair<std::string, std::string>>;
 
-Rows SummaryRows(const ResultsFolder& f) {
+Rows SummaryRows(const results::ResultsFolder& f) {
   Rows rows;
   auto add = [&rows](const std::string& k, const std::string& v) {
     if (!v.empty()) rows.emplace_back(k, v);
@@ -118,7 +118,7 @@ Rows SummaryRows(const ResultsFolder& f) {
   if (!f.ground_truth_path.empty()) add("ground truth", f.ground_truth_path.string());
   if (f.loops) {
     std::map<std::string, int> counts;
-    for (const LoopRecord& r : *f.loops) ++counts[r.status];
+    for (const results::LoopRecord& r : *f.loops) ++counts[r.status];
     std::string s = fmt::format("{} hypotheses", f.loops->size());
     for (const auto& [status, n] : counts) s += fmt::format(", {} {}", n, status);
     add("loop closure", s);
@@ -137,8 +137,8 @@ Rows SummaryRows(const ResultsFolder& f) {
 }  // namespace
 
 ReportSummary WriteReport(const fs::path& run_dir, const ReportOptions& options) {
-  const ResultsFolder folder = LoadResultsFolder(run_dir, options.gt);
-  const fs::path out_dir = options.out_dir.empty() ? run_dir / "report" : options.out_dir;
+  const results::ResultsFolder folder = results::LoadResultsFolder(run_dir, options.gt);
+  const fs::path out_dir = options.out_dir.empty() ? run_dir / results::kReportDir : options.out_dir;
   fs::create_directories(out_dir);
   ReportSummary summary;
   std::vector<std::pair<FigureInfo, FigureResult>> drawn;
@@ -198,7 +198,7 @@ figcaption { margin-top: 0.4em; line-height: 1.4; }
     html += "</ul>\n";
   }
   html += "</body></html>\n";
-  summary.html = out_dir / "report.html";
+  summary.html = out_dir / results::kReportHtml;
   std::ofstream out(summary.html);
   out << html;
   if (!out) throw RuntimeError(fmt::format("{}: cannot write", summary.html.string()));

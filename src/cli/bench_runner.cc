@@ -14,11 +14,12 @@
 #include <map>
 
 #include "bench_sequences.h"
-#include "eval_run.h"
+#include "pgff/app/evaluate_run.h"
 #include "pgff/app/progress.h"
 #include "pgff/common/error.h"
 #include "pgff/experiments/tables.h"
 #include "pgff/render/report.h"
+#include "pgff/results/layout.h"
 #include "run_command.h"
 #include "subprocess.h"
 
@@ -264,7 +265,7 @@ std::string BenchRunner::Summarise(const Pending& p, const nlohmann::json& manif
   const fs::path run_dir = RunDir(p.spec);
   const bool report_run = p.spec.sequence == suite_.report_sequence &&
                           p.spec.method == suite_.reference_method && p.spec.run == 0;
-  if (!o_.keep_maps && !report_run) fs::remove(run_dir / "map.ply");
+  if (!o_.keep_maps && !report_run) fs::remove(run_dir / results::kMapPly);
   const std::size_t frames = manifest["counts"]["frames"].get<std::size_t>();
   const double seconds = manifest["wall_time_s"].get<double>();
   speed_[p.method->name].first += seconds;
@@ -374,7 +375,7 @@ void BenchRunner::ExecuteInChildren(const std::vector<Pending>& pending) {
       }
     } else {
       try {
-        result = Summarise(p, ReadJson(RunDir(p.spec) / "run.json"), &failure);
+        result = Summarise(p, ReadJson(RunDir(p.spec) / results::kRunJson), &failure);
       } catch (const std::exception& e) {
         failure = fmt::format("{}: unreadable run.json: {}", RunDir(p.spec).string(), e.what());
       }
@@ -447,7 +448,7 @@ std::string BenchRunner::WriteReport() {
   }
   if (candidates.empty()) return {};
   const fs::path run_dir = out_ / "runs" / candidates.front();
-  if (!fs::is_regular_file(run_dir / "report" / "report.html")) {
+  if (!fs::is_regular_file(run_dir / results::kReportDir / results::kReportHtml)) {
     render::ReportOptions options;
     options.quiet = true;
     try {
@@ -457,7 +458,7 @@ std::string BenchRunner::WriteReport() {
       return {};
     }
   }
-  return (fs::path("runs") / candidates.front() / "report" / "report.html").string();
+  return (fs::path("runs") / candidates.front() / results::kReportDir / results::kReportHtml).string();
 }
 
 std::vector<std::string> BenchRunner::TablesHeader(const std::string& report, bool final_write) const {

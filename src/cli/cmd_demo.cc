@@ -12,7 +12,7 @@
 #include <filesystem>
 
 #include "commands.h"
-#include "eval_run.h"
+#include "pgff/app/evaluate_run.h"
 #include "pgff/app/progress.h"
 #include "pgff/common/version.h"
 #include "pgff/loaders/sim_writer.h"

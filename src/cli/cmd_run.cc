@@ -13,16 +13,14 @@
 #include "pgff/app/config.h"
 #include "pgff/app/odometry_setup.h"
 #include "pgff/app/progress.h"
-#include "pgff/app/results_writer.h"
+#include "pgff/app/run_metrics.h"
 #include "pgff/common/error.h"
 #include "pgff/common/version.h"
-#include "pgff/eval/pose_covariance_io.h"
 #include "pgff/loaders/open_sequence.h"
-#include "pgff/mapping/ply_io.h"
 #include "pgff/odometry/lio.h"
 #include "pgff/pipeline/mapping_session.h"
+#include "pgff/results/results_writer.h"
 #include "run_command.h"
-#include "run_metrics.h"
 
 namespace pgff::cli {
 
@@ -68,9 +66,8 @@ bool IsSnapshotFrame(std::size_t index, std::optional<std::size_t> num_frames) {
 }
 
 // The registration points of a frame in the world frame with their S, C, w (method pgff).
-void WriteSnapshot(const std::filesystem::path& dir, const LioFrameOutput& out, const Eigen::Isometry3d& T_imu_lidar) {
+void WriteSnapshot(results::ResultsWriter& writer, const LioFrameOutput& out, const Eigen::Isometry3d& T_imu_lidar) {
   if (out.weights.weight.empty()) return;
-  std::filesystem::create_directories(dir);
   AttributedCloud cloud;
   PointAttribute intensity{"intensity", {}}, surprise{"surprise", {}}, consensus{"consensus", {}}, weight{"weight", {}};
   const Eigen::Isometry3f T_world_lidar = (out.state.T_world_imu() * T_imu_lidar).cast<float>();
@@ -84,19 +81,27 @@ void WriteSnapshot(const std::filesystem::path& dir, const LioFrameOutput& out, 
     weight.values.push_back(out.weights.weight[k]);
   }
   cloud.attributes = {intensity, surprise, consensus, weight};
-  WritePly((dir / fmt::format("frame_{:06d}.ply", out.diagnostics.index)).string(), cloud);
+  writer.WriteSnapshot(out.diagnostics.index, cloud);
+}
+
+std::vector<results::LoopEdgeRecord> LoopEdges(const std::vector<LoopEvent>& events) {
+  std::vector<results::LoopEdgeRecord> edges;
+  for (const LoopEvent& e : events) {
+    edges.push_back({e.hypothesis_id, e.query_keyframe, e.match_keyframe, e.query_frame, e.match_frame,
+                     e.commit_frame, e.T_match_query});
+  }
+  return edges;
 }
 
 // After the last frame: final optimisation, trajectories (corrected and odometry), loops.csv,
 // loop_edges.csv and map.ply. Returns the corrected trajectory; map_stats gets the map's counts.
-Trajectory WriteMappingOutputs(MappingSession& session, ResultsWriter& writer, nlohmann::json& map_stats) {
+Trajectory WriteMappingOutputs(MappingSession& session, results::ResultsWriter& writer, nlohmann::json& map_stats) {
   session.Finish();
   Trajectory estimate = session.CorrectedTrajectory();
   writer.WriteTrajectories(estimate, session.odometry());
-  session.WriteLoopsCsv((writer.dir() / "loops.csv").string());
-  session.WriteLoopEdgesCsv((writer.dir() / "loop_edges.csv").string());
-  const AttributedCloud map_cloud = session.BuildGlobalMap(&map_stats);
-  WritePly((writer.dir() / "map.ply").string(), map_cloud);
+  writer.WriteLoopsCsv(session.loop_closer());
+  writer.WriteLoopEdgesCsv(LoopEdges(session.loop_events()));
+  writer.WriteMap(session.BuildGlobalMap(&map_stats));
   return estimate;
 }
 
@@ -133,7 +138,7 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
   lio_params.lidar_only = lidar_only;
   LioOdometry odometry(lio_params, T_imu_lidar, MakeWeighting(config));
   MappingSession session(MakeSessionParams(config), T_imu_lidar);
-  ResultsWriter writer(o.out, config);
+  results::ResultsWriter writer(o.out, DumpConfigYaml(config));
   ProgressOptions progress_options;
   progress_options.enabled = !ctx.quiet;
   ProgressReporter progress("run", info.num_frames.value_or(0), progress_options);
@@ -153,7 +158,7 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
                        e.commit_frame, e.query_keyframe, e.match_keyframe, e.hypothesis_id);
           }
         }
-        if (IsSnapshotFrame(frame->index, info.num_frames)) WriteSnapshot(writer.dir() / "snapshots", out, T_imu_lidar);
+        if (IsSnapshotFrame(frame->index, info.num_frames)) WriteSnapshot(writer, out, T_imu_lidar);
       } else {
         ++without_pose;
       }
@@ -171,8 +176,7 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
   const Trajectory& odometry_poses = session.odometry();
   PGFF_CHECK(odometry_poses.Size() == covariances.size(), "{} odometry poses but {} covariances",
              odometry_poses.Size(), covariances.size());
-  eval::WritePoseCovariancesCsv(writer.dir() / "odometry_covariance.csv",
-                                {odometry_poses.stamps_ns, covariances});
+  writer.WriteOdometryCovariances({odometry_poses.stamps_ns, covariances});
   nlohmann::json manifest;
   manifest["pgff_version"] = VersionString();
   manifest["command_line"] = ctx.argv;

@@ -6,19 +6,15 @@
 #include <fstream>
 #include <sstream>
 
-#include "pgff/common/csv.h"
+#include "pgff/common/error.h"
+#include "pgff/results/folder.h"
+#include "pgff/results/layout.h"
 
 namespace pgff::experiments {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-nlohmann::json ReadJson(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  return nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-}
 
 // A number at a JSON path ("a/b/c"), NaN when absent or not a number (nlohmann writes NaN as null).
 double At(const nlohmann::json& j, const std::string& path) {
@@ -32,39 +28,29 @@ double At(const nlohmann::json& j, const std::string& path) {
   return node->is_number() ? node->get<double>() : kNaN;
 }
 
-double ToDouble(const std::string& s) {
-  if (s.empty()) return kNaN;
-  try {
-    return std::stod(s);
-  } catch (const std::exception&) {
-    return kNaN;
-  }
-}
-
 // frames.csv by column name; frames without an IEKF update (initialisation) are left out. A missing or
 // empty file gives no frames (the run record says why elsewhere); a field that is not a number is NaN.
-FrameSeries ReadFrames(const fs::path& path, std::size_t* num_frames) {
+FrameSeries ReadFrames(const fs::path& dir, std::size_t* num_frames) {
   FrameSeries f;
+  const fs::path path = dir / results::kFramesCsv;
   std::error_code ec;
   if (!fs::is_regular_file(path, ec) || fs::file_size(path, ec) == 0) return f;
-  const CsvTable csv = ReadCsvTable(path);
-  *num_frames += csv.rows.size();
-  const auto column = [&csv](const char* name) { return csv.Column(name); };
-  const int c_iterations = column("iterations"), c_condition = column("condition_number"),
-            c_imu = column("ms_imu"), c_preprocess = column("ms_preprocess"), c_weights = column("ms_weights"),
-            c_update = column("ms_update"), c_map = column("ms_map"), c_total = column("ms_total");
-  for (std::size_t k = 0; k < csv.rows.size(); ++k) {
-    const auto get = [&](int c) { return ToDouble(csv.Field(k, c)); };
-    const double iterations = get(c_iterations);
-    if (!(iterations > 0)) continue;
-    f.iterations.push_back(iterations);
-    f.condition_number.push_back(get(c_condition));
-    f.ms_imu.push_back(get(c_imu));
-    f.ms_preprocess.push_back(get(c_preprocess));
-    f.ms_weights.push_back(get(c_weights));
-    f.ms_update.push_back(get(c_update));
-    f.ms_map.push_back(get(c_map));
-    f.ms_total.push_back(get(c_total));
+  const results::FramesTable table = results::ReadFramesCsv(path);
+  *num_frames += table.rows;
+  const std::vector<double> iterations = table.Column("iterations"), condition = table.Column("condition_number"),
+                            imu = table.Column("ms_imu"), preprocess = table.Column("ms_preprocess"),
+                            weights = table.Column("ms_weights"), update = table.Column("ms_update"),
+                            map = table.Column("ms_map"), total = table.Column("ms_total");
+  for (std::size_t k = 0; k < table.rows; ++k) {
+    if (!(iterations[k] > 0)) continue;
+    f.iterations.push_back(iterations[k]);
+    f.condition_number.push_back(condition[k]);
+    f.ms_imu.push_back(imu[k]);
+    f.ms_preprocess.push_back(preprocess[k]);
+    f.ms_weights.push_back(weights[k]);
+    f.ms_update.push_back(update[k]);
+    f.ms_map.push_back(map[k]);
+    f.ms_total.push_back(total[k]);
   }
   return f;
 }
@@ -92,11 +78,11 @@ std::uint64_t HashFile(const fs::path& path, std::uint64_t hash) {
 }
 
 RunRecord LoadRunRecord(const fs::path& dir) {
-  const nlohmann::json marker = ReadJson(dir / kRunMarker);
+  const nlohmann::json marker = results::ReadJsonFile(dir / results::kBenchRunJson);
   if (!marker.is_object()) return RunRecord{};
   if (marker.value("status", "") != "ok")
     return Failed(marker.value("failure", std::string("unknown failure")));
-  const nlohmann::json run = ReadJson(dir / "run.json");
+  const nlohmann::json run = results::ReadJsonFile(dir / results::kRunJson);
   if (!run.is_object()) return Failed("run.json missing or unreadable");
   const nlohmann::json& odometry =
       run.contains("metrics_odometry") ? run["metrics_odometry"] : nlohmann::json();
@@ -129,7 +115,7 @@ RunRecord LoadRunRecord(const fs::path& dir) {
                           or_zero(At(run, "loop/pose_graph_ms_total")) / frames;
   }
   r.wall_time_s = At(run, "wall_time_s");
-  const nlohmann::json eval = ReadJson(dir / "eval.json");
+  const nlohmann::json eval = results::ReadJsonFile(dir / results::kEvalJson);
   if (eval.is_object() && eval.contains("loops")) {
     r.loops.present = true;
     r.loops.committed = At(eval, "loops/committed");
@@ -138,8 +124,13 @@ RunRecord LoadRunRecord(const fs::path& dir) {
     r.loops.events = At(eval, "loops/revisit_events");
     r.loops.events_found = At(eval, "loops/events_found");
   }
-  r.frames = ReadFrames(dir / "frames.csv", &r.num_frames);
-  r.trajectory_digest = HashFile(dir / "trajectory_tum.txt", HashFile(dir / "odometry_tum.txt"));
+  try {
+    r.frames = ReadFrames(dir, &r.num_frames);
+  } catch (const InputError& e) {
+    return Failed(e.what());
+  }
+  r.trajectory_digest =
+      HashFile(dir / results::kTrajectoryTum, HashFile(dir / results::kOdometryTum));
   return r;
 }
 

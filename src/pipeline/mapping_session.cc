@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 
 #include "pgff/common/error.h"
 #include "pgff/graph/frame_correction.h"
@@ -159,32 +158,6 @@ AttributedCloud MappingSession::BuildGlobalMap(nlohmann::json* stats) const {
               {"keyframe_store_bytes", store_.BytesUsed()}};
   }
   return map.ToCloud();
-}
-
-void MappingSession::WriteLoopsCsv(const std::string& path) const {
-  if (loop_closer_) {
-    loop_closer_->WriteLoopsCsv(path);
-    return;
-  }
-  std::ofstream out(path);
-  if (!out) throw RuntimeError(fmt::format("{}: cannot open for writing", path));
-  out << "id,query_frame,match_frame,query_keyframe,match_keyframe,created_frame,descriptor_score,"
-         "yaw_guess_deg,fitness,rmse_m,status,reason,resolved_frame,posterior_history\n";
-}
-
-void MappingSession::WriteLoopEdgesCsv(const std::string& path) const {
-  std::ofstream out(path);
-  if (!out) throw RuntimeError(fmt::format("{}: cannot open for writing", path));
-  out << "hypothesis_id,query_frame,match_frame,query_keyframe,match_keyframe,commit_frame,tx,ty,tz,qx,qy,qz,"
-         "qw\n";
-  for (const LoopEvent& e : events_) {
-    const Eigen::Vector3d t = e.T_match_query.translation();
-    const Eigen::Quaterniond q(e.T_match_query.linear());
-    out << fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.9f},{:.9f},{:.9f},{:.9f}\n",
-                       e.hypothesis_id, e.query_frame, e.match_frame, e.query_keyframe, e.match_keyframe,
-                       e.commit_frame, t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
-  }
-  if (!out) throw RuntimeError(fmt::format("{}: write failed", path));
 }
 
 nlohmann::json MappingSession::Summary() const {

@@ -9,7 +9,6 @@
 
 #include "pgff/common/error.h"
 #include "pgff/common/rng.h"
-#include "pgff/eval/pose_covariance_io.h"
 #include "pgff/lie/so3.h"
 
 namespace pgff::eval {
@@ -193,37 +192,6 @@ TEST(DriftModelParams, NegativeRatesAreRejected) {
   p.rot_sigma_deg_per_sqrt_m = -1.0;
   ASSERT_EQ(p.Validate().size(), 1u);
   EXPECT_NE(p.Validate()[0].find("rot_sigma_deg_per_sqrt_m"), std::string::npos);
-}
-
-TEST(PoseCovariancesCsv, RoundTripsAndNamesABrokenLine) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "pgff_pose_cov_csv_test";
-  std::filesystem::create_directories(dir);
-  StampedPoseCovariances c;
-  for (int k = 0; k < 3; ++k) {
-    Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Random();
-    c.stamps_ns.push_back(1'600'000'000'123'456'789LL + k);
-    c.covariances.push_back(A * A.transpose() * 1e-4);
-  }
-  WritePoseCovariancesCsv(dir / "cov.csv", c);
-  const StampedPoseCovariances back = ReadPoseCovariancesCsv(dir / "cov.csv");
-  ASSERT_EQ(back.stamps_ns, c.stamps_ns);
-  for (int k = 0; k < 3; ++k) EXPECT_TRUE(back.covariances[k].isApprox(c.covariances[k], 1e-8));
-  { std::ofstream(dir / "cov.csv", std::ios::app) << "5,1,2,3\n"; }
-  try {
-    ReadPoseCovariancesCsv(dir / "cov.csv");
-    FAIL() << "a short row was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("cov.csv:5"), std::string::npos) << e.what();
-  }
-  std::ofstream(dir / "other.csv") << "1,2,3\n";
-  try {
-    ReadPoseCovariancesCsv(dir / "other.csv");
-    FAIL() << "a file without the header was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("other.csv:1: expected the header stamp_ns"), std::string::npos)
-        << e.what();
-  }
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "pgff/common/csv.h"
 #include "pgff/common/error.h"
+#include "pgff/results/loops_csv.h"
 #include "synthetic_scene.h"
 
 namespace pgff {
@@ -125,10 +126,10 @@ bool InAlias(const RunResult& run, int keyframe) {
   return f >= kFramesPerPass && f < 2 * kFramesPerPass;
 }
 
-// loops.csv: the exact header, one row per record, 14 fields, statuses from the documented set, histories
+// loops.csv (results/loops_csv.h): the exact header, one row per record, 14 fields, statuses from the documented set, histories
 // of pending/resolved hypotheses as frame:posterior pairs; WriteLoopsCsv writes the same text.
 void ExpectLoopsCsvIsComplete(const LoopCloser& closer) {
-  const std::string csv = closer.LoopsCsv();
+  const std::string csv = results::LoopsCsv(&closer);
   std::istringstream in(csv);
   std::string line;
   std::getline(in, line);
@@ -154,18 +155,18 @@ void ExpectLoopsCsvIsComplete(const LoopCloser& closer) {
   EXPECT_EQ(rows, closer.Records().size());
   const std::filesystem::path path =
       std::filesystem::temp_directory_path() / ("pgff_loops_test_" + std::to_string(::getpid()) + ".csv");
-  closer.WriteLoopsCsv(path.string());
+  results::WriteLoopsCsv(path, &closer);
   std::ifstream file(path);
   const std::string written((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
   EXPECT_EQ(written, csv);
   std::filesystem::remove(path);
-  EXPECT_THROW(closer.WriteLoopsCsv("/nonexistent_dir_pgff/loops.csv"), RuntimeError);
+  EXPECT_THROW(results::WriteLoopsCsv("/nonexistent_dir_pgff/loops.csv", &closer), RuntimeError);
 }
 
 TEST(LoopCloserTest, DeferredCommitsTheTrueRevisitAndNotTheAlias) {
   LoopCloser closer(TestParams("deferred"));
   const RunResult run = RunRevisit(closer);
-  std::printf("%s", closer.LoopsCsv().c_str());
+  std::printf("%s", results::LoopsCsv(&closer).c_str());
   const LoopCloserStats s = closer.Stats();
   std::printf(
       "hypotheses %d committed %d rejected %d expired %d pending %d; mean active %.2f, frames to commit "

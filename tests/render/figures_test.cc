@@ -48,7 +48,7 @@ std::string Slurp(const fs::path& p) {
 }
 
 TEST_F(FiguresTest, FolderIsReadCompletely) {
-  const ResultsFolder f = LoadResultsFolder(*dir_);
+  const results::ResultsFolder f = results::LoadResultsFolder(*dir_);
   ASSERT_TRUE(f.frames.has_value());
   EXPECT_EQ(f.frames->rows, 200u);
   EXPECT_EQ(f.trajectory.Size(), 198u);
@@ -66,7 +66,7 @@ TEST_F(FiguresTest, FolderIsReadCompletely) {
 }
 
 TEST_F(FiguresTest, EveryFigureRendersAtItsSizeAndIsNotBlank) {
-  const ResultsFolder folder = LoadResultsFolder(*dir_);
+  const results::ResultsFolder folder = results::LoadResultsFolder(*dir_);
   const std::map<std::string, std::pair<int, int>> sizes = {
       {"trajectory", {1300, 1100}}, {"map", {1400, 1150}},     {"weights", {1500, 1150}},
       {"neff", {1300, 950}},        {"failure", {1400, 1000}}, {"hypotheses", {1300, 950}},
@@ -90,7 +90,7 @@ TEST_F(FiguresTest, EveryFigureRendersAtItsSizeAndIsNotBlank) {
 TEST_F(FiguresTest, TrajectoryColouredByErrorAndComparedRuns) {
   const fs::path other = testing::FreshDir("figures_other");
   testing::WriteSyntheticResults(other, {.map = false, .snapshots = false, .loops = false, .drift = 0.2});
-  const ResultsFolder folder = LoadResultsFolder(*dir_);
+  const results::ResultsFolder folder = results::LoadResultsFolder(*dir_);
   const FigureResult r = RenderFigure("trajectory", folder, *dir_ / "cmp.png", Options(1, "error", {other}));
   EXPECT_NE(r.caption.find("ATE RMSE"), std::string::npos) << r.caption;
   EXPECT_NE(r.caption.find("2 committed loop edges"), std::string::npos) << r.caption;
@@ -98,7 +98,7 @@ TEST_F(FiguresTest, TrajectoryColouredByErrorAndComparedRuns) {
 }
 
 TEST_F(FiguresTest, PlotsAlsoWritePdfAndSvg) {
-  const ResultsFolder folder = LoadResultsFolder(*dir_);
+  const results::ResultsFolder folder = results::LoadResultsFolder(*dir_);
   RenderFigure("neff", folder, *dir_ / "neff.pdf");
   RenderFigure("runtime", folder, *dir_ / "runtime.svg");
   EXPECT_EQ(Slurp(*dir_ / "neff.pdf").substr(0, 5), "%PDF-");
@@ -106,7 +106,7 @@ TEST_F(FiguresTest, PlotsAlsoWritePdfAndSvg) {
 }
 
 TEST_F(FiguresTest, MapColouredByIntensityAndUnknownAttributeIsAnError) {
-  const ResultsFolder folder = LoadResultsFolder(*dir_);
+  const results::ResultsFolder folder = results::LoadResultsFolder(*dir_);
   EXPECT_NO_THROW(RenderFigure("map", folder, *dir_ / "map_i.png", Options(1, "intensity")));
   EXPECT_THROW(RenderFigure("map", folder, *dir_ / "map_x.png", Options(1, "nope")), InputError);
 }
@@ -114,14 +114,14 @@ TEST_F(FiguresTest, MapColouredByIntensityAndUnknownAttributeIsAnError) {
 TEST(Figures, MissingDataIsSaidAndNotDrawn) {
   const fs::path dir = testing::FreshDir("figures_partial");
   testing::WriteSyntheticResults(dir, {.map = false, .snapshots = false, .loops = false});
-  const ResultsFolder folder = LoadResultsFolder(dir);
+  const results::ResultsFolder folder = results::LoadResultsFolder(dir);
   EXPECT_EQ(MissingData("map", folder), "no map.ply");
   EXPECT_NE(MissingData("weights", folder).find("snapshots"), std::string::npos);
   EXPECT_EQ(MissingData("hypotheses", folder), "no loops.csv");
   EXPECT_THROW(RenderFigure("map", folder, dir / "map.png"), InputError);
   EXPECT_FALSE(fs::exists(dir / "map.png"));
   EXPECT_THROW(RenderFigure("nope", folder, dir / "x.png"), InputError);
-  EXPECT_THROW(LoadResultsFolder(dir / "absent"), InputError);
+  EXPECT_THROW(results::LoadResultsFolder(dir / "absent"), InputError);
 }
 
 TEST(Report, WritesEveryFigureAndAnOfflineHtml) {

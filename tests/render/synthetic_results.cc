@@ -10,7 +10,7 @@
 
 #include "pgff/common/trajectory.h"
 #include "pgff/eval/trajectory_io.h"
-#include "pgff/render/ply.h"
+#include "pgff/results/ply.h"
 
 namespace pgff::render::testing {
 
@@ -107,8 +107,8 @@ void WriteLoops(const fs::path& path) {
   }
 }
 
-PlyCloud MakeCloud(int n, double radius, unsigned seed) {
-  PlyCloud cloud;
+AttributedCloud MakeCloud(int n, double radius, unsigned seed) {
+  AttributedCloud cloud;
   std::vector<float> intensity, time, weight, surprise, consensus;
   unsigned state = seed;
   auto uniform = [&state] {
@@ -121,7 +121,7 @@ PlyCloud MakeCloud(int n, double radius, unsigned seed) {
     const double x = wall ? radius * std::cos(a) : r * std::cos(a),
                  y = wall ? 0.5 * radius * std::sin(a) : 0.5 * r * std::sin(a);
     const double z = wall ? 3.0 * uniform() : 0.05 * uniform();
-    cloud.positions.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
+    cloud.points.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
     const float s = static_cast<float>(wall ? 0.2 * uniform() : 0.6 + 0.4 * uniform());
     const float c = static_cast<float>(wall ? 0.9 + 0.1 * uniform() : 0.3 + 0.4 * uniform());
     intensity.push_back(static_cast<float>(100 * uniform()));
@@ -156,10 +156,10 @@ void WriteSyntheticResults(const fs::path& dir, const SyntheticOptions& o) {
   if (o.ground_truth) eval::WriteTum(dir / "ground_truth_tum.txt", gt);
   WriteFrames(dir / "frames.csv", o.frames);
   if (o.loops) WriteLoops(dir / "loops.csv");
-  if (o.map) WritePly(dir / "map.ply", MakeCloud(o.map_points, 22.0, 7));
+  if (o.map) results::WritePly(dir / "map.ply", MakeCloud(o.map_points, 22.0, 7));
   if (o.snapshots) {
     fs::create_directories(dir / "snapshots");
-    WritePly(dir / "snapshots" / "frame_000100.ply", MakeCloud(o.snapshot_points, 15.0, 11));
+    results::WritePly(dir / "snapshots" / "frame_000100.ply", MakeCloud(o.snapshot_points, 15.0, 11));
   }
   std::ofstream(dir / "run.json") << R"({"method": "pgff", "mode": "lidar-inertial", "seed": 1, "threads": 1,
   "counts": {"frames": )" << o.frames

@@ -11,10 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "pgff/results/layout.h"
+
 namespace pgff::experiments {
 
 /// Written last into a run folder; a folder without it is not complete and is run again.
-inline constexpr const char* kRunMarker = "bench_run.json";
+inline constexpr const char* kRunMarker = results::kBenchRunJson;
 
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -60,7 +62,8 @@ struct RunRecord {
   std::uint64_t trajectory_digest = 0;
 };
 
-/// Reads a run folder. Never throws for a broken folder: the record is then kFailed with the reason.
+/// Reads a run folder through the results reader (results/folder.h). Never throws for a broken folder:
+/// the record is then kFailed with the reason.
 RunRecord LoadRunRecord(const std::filesystem::path& run_dir);
 
 /// FNV-1a 64-bit hash of a file's bytes, continuing from `hash` (0 if the file cannot be read).

@@ -6,7 +6,8 @@
 //   UpdateKeyframePoses after a pose graph optimisation.
 // Poses: Keyframe::T_world_body and OnFrame's T_world_body must come from the same source (odometry, or the
 // corrected trajectory consistently); hypotheses only use poses relative to their query keyframe.
-// Every candidate that reached tau_init is kept as an audit record (loops.csv).
+// Every candidate that reached tau_init is kept as an audit record (Records(), with Hypotheses(): the
+// results module writes them as loops.csv).
 #pragma once
 
 #include <Eigen/Core>
@@ -97,11 +98,6 @@ class LoopCloser {
   const HypothesisManager& Hypotheses() const { return manager_; }
   const std::vector<LoopConstraint>& Committed() const { return committed_; }
   LoopCloserStats Stats() const;
-  /// loops.csv: id,query_frame,match_frame,query_keyframe,match_keyframe,created_frame,descriptor_score,
-  /// yaw_guess_deg,fitness,rmse_m,status,reason,resolved_frame,posterior_history
-  std::string LoopsCsv() const;
-  /// Writes LoopsCsv(); throws RuntimeError naming the path when it cannot.
-  void WriteLoopsCsv(const std::string& path) const;
 
   struct Submap {
     std::vector<Eigen::Vector3f> points_match;   ///< keyframes match +- submap_radius_keyframes

@@ -63,14 +63,11 @@ class MappingSession {
   Trajectory CorrectedTrajectory() const;
   /// Keyframe scans at corrected poses, voxelised (GlobalMapParams).
   AttributedCloud BuildGlobalMap(nlohmann::json* stats = nullptr) const;
-  /// loops.csv (LoopCloser::LoopsCsv); writes the header only when loop closure is off.
-  void WriteLoopsCsv(const std::string& path) const;
-  /// loop_edges.csv: one row per committed loop edge with its relative pose, for `pgff eval run` and the
-  /// trajectory figure: hypothesis_id,query_frame,match_frame,query_keyframe,match_keyframe,commit_frame,
-  /// tx,ty,tz,qx,qy,qz,qw (T_match_query: the query keyframe's body in the match keyframe's body frame).
-  void WriteLoopEdgesCsv(const std::string& path) const;
+  /// The loop closer's audit trail (loops.csv), nullptr when loop closure is off.
+  const LoopCloser* loop_closer() const { return loop_closer_.get(); }
   /// Counts and timings for run.json.
   nlohmann::json Summary() const;
+  /// The committed loop edges in commit order (loop_edges.csv).
   const std::vector<LoopEvent>& loop_events() const { return events_; }
   std::size_t num_keyframes() const { return store_.Size(); }
 

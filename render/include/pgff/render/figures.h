@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "pgff/render/results_folder.h"
+#include "pgff/results/folder.h"
 
 namespace pgff::render {
 
@@ -34,7 +34,7 @@ const std::vector<FigureInfo>& Figures();
 bool IsFigure(const std::string& name);
 
 /// Empty when `folder` has the data the figure needs; otherwise what is missing, in words.
-std::string MissingData(const std::string& figure, const ResultsFolder& folder);
+std::string MissingData(const std::string& figure, const results::ResultsFolder& folder);
 
 struct FigureResult {
   std::filesystem::path path;
@@ -43,7 +43,7 @@ struct FigureResult {
 
 /// Renders one figure to `out` (.png, or .pdf / .svg). Throws pgff::InputError when the data is missing
 /// (the message is MissingData's) and pgff::RuntimeError when the file cannot be written.
-FigureResult RenderFigure(const std::string& figure, const ResultsFolder& folder,
+FigureResult RenderFigure(const std::string& figure, const results::ResultsFolder& folder,
                           const std::filesystem::path& out, const FigureOptions& options = {});
 
 }  // namespace pgff::render

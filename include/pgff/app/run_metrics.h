@@ -10,7 +10,7 @@
 #include "pgff/eval/drift_covariance.h"
 #include "pgff/eval/nees.h"
 
-namespace pgff::cli {
+namespace pgff {
 
 /// gt and est reduced to their poses matched by stamp (within 1 ms), with est's covariances (may be
 /// empty) reduced alike. failure is non-empty when the stamps cannot be associated.
@@ -29,4 +29,4 @@ nlohmann::json ComputeRunMetrics(const Trajectory& gt, const Trajectory& est,
                                  const std::vector<eval::PoseCovariance6>& covariances,
                                  const eval::DriftModelParams& drift = {});
 
-}  // namespace pgff::cli
+}  // namespace pgff

@@ -13,16 +13,16 @@
 #include "pgff/common/time.h"
 #include "pgff/eval/nees.h"
 
-namespace pgff::eval {
+namespace pgff::results {
 
 struct StampedPoseCovariances {
   std::vector<TimeNs> stamps_ns;
-  std::vector<PoseCovariance6> covariances;
+  std::vector<eval::PoseCovariance6> covariances;
 };
 
-/// Throws InputError naming the file when it cannot be written.
+/// Writes atomically (atomic_file.h); throws RuntimeError naming the file when it cannot.
 void WritePoseCovariancesCsv(const std::filesystem::path& path, const StampedPoseCovariances& c);
 /// Throws InputError naming the file and line for a missing file, a short row or a non-number.
 StampedPoseCovariances ReadPoseCovariancesCsv(const std::filesystem::path& path);
 
-}  // namespace pgff::eval
+}  // namespace pgff::results

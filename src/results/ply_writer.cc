@@ -1,3 +1,5 @@
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <bit>
 #include <cerrno>
@@ -6,13 +8,15 @@
 #include <vector>
 
 #include "pgff/common/error.h"
-#include "pgff/mapping/ply_io.h"
+#include "pgff/results/atomic_file.h"
+#include "pgff/results/ply.h"
 
-namespace pgff {
+namespace pgff::results {
 namespace {
 
-static_assert(std::endian::native == std::endian::little,
-              "the PLY writer stores floats as they are in memory");
+namespace fs = std::filesystem;
+
+static_assert(std::endian::native == std::endian::little, "the PLY writer stores floats as they are in memory");
 
 bool IsPlyWord(const std::string& name) {
   if (name.empty()) return false;
@@ -31,20 +35,11 @@ std::string Header(const AttributedCloud& cloud) {
   return h;
 }
 
-}  // namespace
-
-void WritePly(const std::string& path, const AttributedCloud& cloud) {
-  const std::string problem = cloud.CheckConsistent();
-  PGFF_CHECK(problem.empty(), "WritePly({}): {}", path, problem);
-  for (const PointAttribute& a : cloud.attributes) {
-    PGFF_CHECK(IsPlyWord(a.name) && a.name != "x" && a.name != "y" && a.name != "z",
-               "WritePly({}): attribute name '{}' is not a PLY property name", path, a.name);
-  }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw RuntimeError(fmt::format("{}: cannot open for writing ({})", path, std::strerror(errno)));
+void WriteRows(const fs::path& path, const fs::path& temporary, const AttributedCloud& cloud) {
+  std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+  if (!out) throw RuntimeError(fmt::format("{}: cannot open for writing ({})", path.string(), std::strerror(errno)));
   const std::string header = Header(cloud);
   out.write(header.data(), static_cast<std::streamsize>(header.size()));
-
   // Interleaved rows, written in blocks so that a large map never needs a second full copy.
   const std::size_t row_floats = 3 + cloud.attributes.size();
   constexpr std::size_t kBlockRows = 1 << 16;
@@ -57,11 +52,22 @@ void WritePly(const std::string& path, const AttributedCloud& cloud) {
       block.insert(block.end(), {cloud.points[i].x(), cloud.points[i].y(), cloud.points[i].z()});
       for (const PointAttribute& a : cloud.attributes) block.push_back(a.values[i]);
     }
-    out.write(reinterpret_cast<const char*>(block.data()),
-              static_cast<std::streamsize>(block.size() * sizeof(float)));
+    out.write(reinterpret_cast<const char*>(block.data()), static_cast<std::streamsize>(block.size() * sizeof(float)));
   }
-  out.flush();
-  if (!out) throw RuntimeError(fmt::format("{}: write failed ({})", path, std::strerror(errno)));
+  out.close();
+  if (!out) throw RuntimeError(fmt::format("{}: write failed ({})", path.string(), std::strerror(errno)));
 }
 
-}  // namespace pgff
+}  // namespace
+
+void WritePly(const fs::path& path, const AttributedCloud& cloud) {
+  const std::string problem = cloud.CheckConsistent();
+  PGFF_CHECK(problem.empty(), "WritePly({}): {}", path.string(), problem);
+  for (const PointAttribute& a : cloud.attributes) {
+    PGFF_CHECK(IsPlyWord(a.name) && a.name != "x" && a.name != "y" && a.name != "z",
+               "WritePly({}): attribute name '{}' is not a PLY property name", path.string(), a.name);
+  }
+  CommitAtomically(path, [&](const fs::path& temporary) { WriteRows(path, temporary, cloud); });
+}
+
+}  // namespace pgff::results

@@ -1,16 +1,18 @@
-#include "pgff/mapping/ply_io.h"
+#include "pgff/results/ply.h"
 
 #include <gtest/gtest.h>
 #include <open3d/t/geometry/PointCloud.h>
 #include <open3d/t/io/PointCloudIO.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "pgff/common/error.h"
 #include "shared_data.h"
 
-namespace pgff {
+namespace pgff::results {
 namespace {
 
 AttributedCloud SampleCloud() {
@@ -71,6 +73,46 @@ TEST(Ply, Open3dReadsOurFileWithItsAttributes) {
   std::filesystem::remove_all(dir);
 }
 
+// The exact bytes of map.ply (DESIGN.md 5): the header pgff has always written, then little-endian float
+// rows x y z attributes... Other tools and old folders depend on them.
+TEST(Ply, WritesTheDocumentedBinaryLayout) {
+  const auto dir = test::MakeTempDir("ply_bytes");
+  AttributedCloud cloud;
+  cloud.points = {{1.0f, 2.0f, 3.0f}, {-0.5f, 0.25f, 1e6f}};
+  cloud.attributes = {{"intensity", {7.0f, 8.0f}}, {"weight", {0.5f, 0.125f}}};
+  WritePly(dir / "map.ply", cloud);
+  std::ifstream in(dir / "map.ply", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string header =
+      "ply\nformat binary_little_endian 1.0\ncomment written by pgff\nelement vertex 2\n"
+      "property float x\nproperty float y\nproperty float z\nproperty float intensity\n"
+      "property float weight\nend_header\n";
+  const float rows[10] = {1.0f, 2.0f, 3.0f, 7.0f, 0.5f, -0.5f, 0.25f, 1e6f, 8.0f, 0.125f};
+  std::string expected = header;
+  expected.append(reinterpret_cast<const char*>(rows), sizeof(rows));
+  EXPECT_EQ(bytes, expected);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 1)
+      << "the temporary file was left behind";
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Ply, ReadsAsciiWithMixedTypesAndSkipsElementsAroundTheVertices) {
+  const auto dir = test::MakeTempDir("ply_ascii");
+  std::ofstream(dir / "a.ply") << "ply\nformat ascii 1.0\ncomment other tool\nobj_info x\nelement camera 2\n"
+                                  "property list uchar int ids\nelement vertex 2\nproperty double x\n"
+                                  "property double y\nproperty double z\nproperty uchar red\nelement face 0\n"
+                                  "property list uchar int vertex_indices\nend_header\n"
+                                  "2 1 2\n0\n1 2 3 255\n4 5 6.5 7\n";
+  const AttributedCloud cloud = ReadPly(dir / "a.ply");
+  ASSERT_EQ(cloud.Size(), 2u);
+  EXPECT_EQ(cloud.points[0], Eigen::Vector3f(1, 2, 3));
+  EXPECT_EQ(cloud.points[1], Eigen::Vector3f(4, 5, 6.5f));
+  ASSERT_EQ(cloud.attributes.size(), 1u);
+  EXPECT_EQ(cloud.attributes[0].name, "red");
+  EXPECT_EQ(cloud.attributes[0].values, (std::vector<float>{255.f, 7.f}));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Ply, ReadsOtherScalarTypesAndSkipsLeadingElements) {
   const auto dir = test::MakeTempDir("ply_types");
   const std::string path = (dir / "typed.ply").string();
@@ -119,8 +161,16 @@ TEST(Ply, BadFilesGiveInputErrorsNamingFileAndExpectation) {
   ExpectInputError((dir / "missing.ply").string(), "cannot open");
   ExpectInputError(write("text.ply", "hello\n"), "expected the first line 'ply'");
   ExpectInputError(
-      write("ascii.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n"),
-      "expected binary_little_endian");
+      write("big.ply", "ply\nformat binary_big_endian 1.0\nelement vertex 0\nproperty float x\nend_header\n"),
+      "expected binary_little_endian or ascii");
+  ExpectInputError(write("list.ply",
+                         "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
+                         "property float y\nproperty float z\nproperty list uchar int idx\nend_header\n"),
+                   "expected a scalar type");
+  ExpectInputError(write("ascii_short.ply",
+                         "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                         "property float z\nend_header\n1 2 3\n4 5\n"),
+                   "vertex 1: expected 3 numbers");
   ExpectInputError(write("noz.ply",
                          "ply\nformat binary_little_endian 1.0\nelement vertex 0\nproperty float x\n"
                          "property float y\nend_header\n"),
@@ -135,4 +185,4 @@ TEST(Ply, BadFilesGiveInputErrorsNamingFileAndExpectation) {
 }
 
 }  // namespace
-}  // namespace pgff
+}  // namespace pgff::results

@@ -1,30 +1,27 @@
-#include "pgff/eval/pose_covariance_io.h"
+#include "pgff/results/pose_covariance_csv.h"
 
 #include <fmt/format.h>
 
-#include <fstream>
-
 #include "pgff/common/csv.h"
 #include "pgff/common/error.h"
+#include "pgff/results/atomic_file.h"
 
-namespace pgff::eval {
+namespace pgff::results {
 
 void WritePoseCovariancesCsv(const std::filesystem::path& path, const StampedPoseCovariances& c) {
   PGFF_CHECK(c.stamps_ns.size() == c.covariances.size(), "{} stamps but {} covariances", c.stamps_ns.size(),
              c.covariances.size());
-  std::ofstream out(path);
-  if (!out) throw InputError(fmt::format("{}: cannot write", path.string()));
-  out << "stamp_ns";
+  std::string out = "stamp_ns";
   for (int r = 0; r < 6; ++r)
-    for (int col = r; col < 6; ++col) out << fmt::format(",c_{}_{}", r, col);
-  out << '\n';
+    for (int col = r; col < 6; ++col) out += fmt::format(",c_{}_{}", r, col);
+  out += '\n';
   for (std::size_t k = 0; k < c.stamps_ns.size(); ++k) {
-    out << c.stamps_ns[k];
+    out += fmt::format("{}", c.stamps_ns[k]);
     for (int r = 0; r < 6; ++r)
-      for (int col = r; col < 6; ++col) out << fmt::format(",{:.9g}", c.covariances[k](r, col));
-    out << '\n';
+      for (int col = r; col < 6; ++col) out += fmt::format(",{:.9g}", c.covariances[k](r, col));
+    out += '\n';
   }
-  if (!out) throw InputError(fmt::format("{}: write failed", path.string()));
+  WriteFileAtomic(path, out);
 }
 
 StampedPoseCovariances ReadPoseCovariancesCsv(const std::filesystem::path& path) {
@@ -43,7 +40,7 @@ StampedPoseCovariances ReadPoseCovariancesCsv(const std::filesystem::path& path)
                                    path.string(), csv.line_numbers[k], kFields, csv.rows[k].size()));
     }
     c.stamps_ns.push_back(csv.Integer(k, 0));
-    PoseCovariance6 P;
+    eval::PoseCovariance6 P;
     int column = 1;
     for (int r = 0; r < 6; ++r) {
       for (int col = r; col < 6; ++col) P(r, col) = P(col, r) = csv.Number(k, column++);
@@ -53,4 +50,4 @@ StampedPoseCovariances ReadPoseCovariancesCsv(const std::filesystem::path& path)
   return c;
 }
 
-}  // namespace pgff::eval
+}  // namespace pgff::results

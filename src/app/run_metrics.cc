@@ -1,4 +1,4 @@
-#include "run_metrics.h"
+#include "pgff/app/run_metrics.h"
 
 #include <fmt/format.h>
 
@@ -11,7 +11,7 @@
 #include "pgff/eval/metrics.h"
 #include "pgff/eval/nees.h"
 
-namespace pgff::cli {
+namespace pgff {
 
 namespace {
 
@@ -90,4 +90,4 @@ nlohmann::json ComputeRunMetrics(const Trajectory& gt_all, const Trajectory& est
   return m;
 }
 
-}  // namespace pgff::cli
+}  // namespace pgff
