@@ -8,7 +8,7 @@
 #include "pgff/common/csv.h"
 #include "pgff/common/error.h"
 #include "pgff/results/atomic_file.h"
-#include "pgff/results/text_fields.h"
+#include "text_fields.h"
 
 namespace pgff::results {
 

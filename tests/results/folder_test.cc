@@ -11,6 +11,7 @@
 
 #include "pgff/common/error.h"
 #include "pgff/loop/hypothesis_manager.h"
+#include "pgff/results/atomic_file.h"
 #include "pgff/results/layout.h"
 #include "pgff/results/loops_csv.h"
 #include "pgff/results/ply.h"
@@ -21,11 +22,6 @@ namespace pgff::results {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 constexpr TimeNs kT0 = 1'600'000'000'123'456'789LL;  // beyond a double's exact integers
 
