@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "pgff/common/error.h"
 #include "pgff/render/figures.h"
+#include "pgff/results/layout.h"
 
 namespace pgff::cli {
 
@@ -34,7 +35,7 @@ void RunRender(const RenderArgs& args, Context& ctx) {
   if (args.supersample < 1 || args.supersample > 4) {
     throw InputError(fmt::format("--supersample: expected 1 to 4, found {}", args.supersample));
   }
-  const render::ResultsFolder folder = render::LoadResultsFolder(
+  const results::ResultsFolder folder = results::LoadResultsFolder(
       args.dir, args.gt.empty() ? std::nullopt : std::optional<std::filesystem::path>(args.gt));
   render::FigureOptions options;
   options.supersample = args.supersample;
@@ -42,7 +43,7 @@ void RunRender(const RenderArgs& args, Context& ctx) {
   for (const std::string& c : args.compare) options.compare.emplace_back(c);
   if (args.frame >= 0) options.frame = args.frame;
   const std::filesystem::path out = args.out.empty()
-                                        ? std::filesystem::path(args.dir) / "report" / (args.figure + ".png")
+                                        ? std::filesystem::path(args.dir) / results::kReportDir / (args.figure + ".png")
                                         : std::filesystem::path(args.out);
   const render::FigureResult result = render::RenderFigure(args.figure, folder, out, options);
   if (!ctx.quiet)
