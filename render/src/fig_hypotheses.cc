@@ -35,11 +35,12 @@ FigureResult RenderHypotheses(const results::ResultsFolder& folder, const std::f
   for (const results::LoopRecord& r : loops) {
     if (!r.posterior_history.empty()) shown.push_back(&r);
   }
-  std::stable_sort(shown.begin(), shown.end(), [](const results::LoopRecord* a, const results::LoopRecord* b) {
-    const bool ca = a->status == "committed", cb = b->status == "committed";
-    if (ca != cb) return ca;
-    return a->posterior_history.size() > b->posterior_history.size();
-  });
+  std::stable_sort(shown.begin(), shown.end(),
+                   [](const results::LoopRecord* a, const results::LoopRecord* b) {
+                     const bool ca = a->status == "committed", cb = b->status == "committed";
+                     if (ca != cb) return ca;
+                     return a->posterior_history.size() > b->posterior_history.size();
+                   });
   if (shown.size() > 24) shown.resize(24);
   std::vector<double> frames, posteriors;
   for (const results::LoopRecord* r : shown) {

@@ -9,7 +9,8 @@
 
 namespace pgff::render::detail {
 
-FigureResult RenderNeff(const results::ResultsFolder& folder, const std::filesystem::path& out, const FigureOptions&) {
+FigureResult RenderNeff(const results::ResultsFolder& folder, const std::filesystem::path& out,
+                        const FigureOptions&) {
   const results::FramesTable& f = *folder.frames;
   const std::vector<double> t = FrameTimesS(f);
   const std::vector<double> n_eff = f.Column("n_eff");

@@ -13,7 +13,8 @@ namespace {
 
 std::filesystem::path PickSnapshot(const results::ResultsFolder& folder, const FigureOptions& o) {
   if (o.frame) {
-    const auto want = folder.dir / results::kSnapshotsDir / results::SnapshotFileName(static_cast<std::size_t>(*o.frame));
+    const auto want =
+        folder.dir / results::kSnapshotsDir / results::SnapshotFileName(static_cast<std::size_t>(*o.frame));
     if (std::find(folder.snapshots.begin(), folder.snapshots.end(), want) == folder.snapshots.end()) {
       throw InputError(fmt::format("{}: no snapshot of frame {} ({} snapshots)", want.string(), *o.frame,
                                    folder.snapshots.size()));

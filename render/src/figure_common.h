@@ -72,6 +72,7 @@ FigureResult RenderHypotheses(const results::ResultsFolder& folder, const std::f
                               const FigureOptions& o);
 FigureResult RenderRuntime(const results::ResultsFolder& folder, const std::filesystem::path& out,
                            const FigureOptions& o);
-FigureResult RenderMap(const results::ResultsFolder& folder, const std::filesystem::path& out, const FigureOptions& o);
+FigureResult RenderMap(const results::ResultsFolder& folder, const std::filesystem::path& out,
+                       const FigureOptions& o);
 
 }  // namespace pgff::render::detail

@@ -17,7 +17,8 @@ eval::DriftFitRun FitRunOf(const std::string& dir, const std::string& gt_path) {
   const detail::GroundTruth gt = detail::ResolveGroundTruth(dir, gt_path, "", results::ReadFrameStamps(dir));
   const results::OdometryWithCovariance odometry = results::ReadOdometryWithCovariance(dir);
   if (odometry.covariances.empty()) {
-    throw InputError(fmt::format("{}: no odometry_covariance.csv (written by `pgff run` since the drift model)", dir));
+    throw InputError(
+        fmt::format("{}: no odometry_covariance.csv (written by `pgff run` since the drift model)", dir));
   }
   MatchedPoses matched = MatchByStamp(gt.poses, odometry.poses, odometry.covariances);
   if (!matched.failure.empty()) throw InputError(fmt::format("{}: {}", dir, matched.failure));
@@ -32,7 +33,8 @@ double WorldNees(const eval::DriftFitRun& r, const eval::DriftModelParams& rates
   return eval::ComputeAnchoredPoseNees(r.ref, r.est, eval::WorldCovariances(r.est, r.filter, rates)).mean;
 }
 
-DriftFitFolderResult Evaluate(const std::string& dir, const eval::DriftFitRun& r, const eval::DriftModelParams& fitted) {
+DriftFitFolderResult Evaluate(const std::string& dir, const eval::DriftFitRun& r,
+                              const eval::DriftModelParams& fitted) {
   const std::vector<eval::PoseCovariance6> world = eval::WorldCovariances(r.est, r.filter, fitted);
   DriftFitFolderResult out;
   out.dir = dir;
@@ -60,11 +62,14 @@ DriftFitReport FitDriftModelToFolders(const DriftFitFolders& a) {
   const auto gt_of = [&](std::size_t k) { return a.gt.empty() ? std::string() : a.gt[k]; };
   std::vector<eval::DriftFitRun> train, test;
   for (std::size_t k = 0; k < a.train.size(); ++k) train.push_back(FitRunOf(a.train[k], gt_of(k)));
-  for (std::size_t k = 0; k < a.test.size(); ++k) test.push_back(FitRunOf(a.test[k], gt_of(a.train.size() + k)));
+  for (std::size_t k = 0; k < a.test.size(); ++k)
+    test.push_back(FitRunOf(a.test[k], gt_of(a.train.size() + k)));
   DriftFitReport report;
   report.fit = eval::FitDriftModel(train);
-  for (std::size_t k = 0; k < train.size(); ++k) report.train.push_back(Evaluate(a.train[k], train[k], report.fit.rates));
-  for (std::size_t k = 0; k < test.size(); ++k) report.test.push_back(Evaluate(a.test[k], test[k], report.fit.rates));
+  for (std::size_t k = 0; k < train.size(); ++k)
+    report.train.push_back(Evaluate(a.train[k], train[k], report.fit.rates));
+  for (std::size_t k = 0; k < test.size(); ++k)
+    report.test.push_back(Evaluate(a.test[k], test[k], report.fit.rates));
   return report;
 }
 

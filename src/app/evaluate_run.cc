@@ -63,7 +63,8 @@ eval::DriftModelParams RunDriftModel(const fs::path& dir) {
 namespace {
 
 // Ground-truth pose of every frame, by stamp (within 1 ms).
-std::vector<std::optional<Eigen::Isometry3d>> GtByFrame(const Trajectory& gt, const std::vector<TimeNs>& stamps) {
+std::vector<std::optional<Eigen::Isometry3d>> GtByFrame(const Trajectory& gt,
+                                                        const std::vector<TimeNs>& stamps) {
   Trajectory frames;
   for (TimeNs t : stamps) frames.Add(t, Eigen::Isometry3d::Identity());
   std::vector<std::optional<Eigen::Isometry3d>> out(stamps.size());
@@ -148,12 +149,14 @@ nlohmann::json EvaluateRunFolder(const EvalRunArgs& a) {
   nlohmann::json out;
   out["ground_truth"] = gt.description;
   const results::OdometryWithCovariance odometry = results::ReadOdometryWithCovariance(dir);
-  out["odometry"] = ComputeRunMetrics(gt.poses, odometry.poses, odometry.covariances, detail::RunDriftModel(dir));
+  out["odometry"] =
+      ComputeRunMetrics(gt.poses, odometry.poses, odometry.covariances, detail::RunDriftModel(dir));
   out["final"] = ComputeRunMetrics(gt.poses, results::ReadFinalTrajectory(dir), {});
   const auto truth = TrueRevisits(gt, a, gt_by_frame, stamps);
   const eval::LoopMetrics loops = eval::EvaluateLoops(CommittedLoops(dir), truth, gt_by_frame);
   out["loops"] = LoopJson(loops);
-  out["loops"]["truth_source"] = gt.loops_gt.empty() ? "computed from ground-truth poses" : gt.loops_gt.string();
+  out["loops"]["truth_source"] =
+      gt.loops_gt.empty() ? "computed from ground-truth poses" : gt.loops_gt.string();
   results::WriteEvalJson(dir, out);
   return out;
 }

@@ -20,8 +20,8 @@ struct GroundTruth {
 
 /// gt: a TUM or KITTI file or a simulator folder; empty: the run's input when it is a simulator folder.
 /// loops_gt: overrides the simulator folder's loops_gt.csv. KITTI poses get the stamps of frame_stamps.
-GroundTruth ResolveGroundTruth(const std::filesystem::path& dir, const std::string& gt, const std::string& loops_gt,
-                               const std::vector<TimeNs>& frame_stamps);
+GroundTruth ResolveGroundTruth(const std::filesystem::path& dir, const std::string& gt,
+                               const std::string& loops_gt, const std::vector<TimeNs>& frame_stamps);
 
 /// The drift model the run was made with (its config_resolved.yaml), else the defaults.
 eval::DriftModelParams RunDriftModel(const std::filesystem::path& dir);

@@ -34,15 +34,16 @@ void RunEvalRun(const EvalRunArgs& a, Context& ctx) {
       "loops: {} committed, TP {} FP {}, revisit events {} (found {}, FN {}), precision {:.3f} recall {:.3f} "
       "F1 {:.3f}\n",
       loops["committed"].get<int>(), loops["true_positives"].get<int>(), loops["false_positives"].get<int>(),
-      loops["revisit_events"].get<int>(), loops["events_found"].get<int>(), loops["false_negatives"].get<int>(),
-      loops["precision"].get<double>(), loops["recall"].get<double>(), loops["f1"].get<double>());
+      loops["revisit_events"].get<int>(), loops["events_found"].get<int>(),
+      loops["false_negatives"].get<int>(), loops["precision"].get<double>(), loops["recall"].get<double>(),
+      loops["f1"].get<double>());
   fmt::print("written: {}\n", (std::filesystem::path(a.dir) / results::kEvalJson).string());
   ctx.exit_code = 0;
 }
 
 void PrintFolder(const char* role, const DriftFitFolderResult& r) {
-  fmt::print("  {} {}: NEES filter P {:.1f}, P + drift (fitted) {:.2f}, P + drift (run's config) {:.2f}\n", role,
-             r.dir, r.nees_filter, r.nees_fitted, r.nees_config);
+  fmt::print("  {} {}: NEES filter P {:.1f}, P + drift (fitted) {:.2f}, P + drift (run's config) {:.2f}\n",
+             role, r.dir, r.nees_filter, r.nees_fitted, r.nees_config);
   constexpr double kDeg = 180.0 / M_PI;
   const Eigen::Matrix<double, 6, 1>& e = r.last_error;
   const Eigen::Matrix<double, 6, 1>& sigma = r.last_sigma;
@@ -50,8 +51,8 @@ void PrintFolder(const char* role, const DriftFitFolderResult& r) {
       "      last pose: rotation error ({:.3f}, {:.3f}, {:.3f}) deg (body), sigma ({:.3f}, {:.3f}, "
       "{:.3f}); position "
       "error ({:.4f}, {:.4f}, {:.4f}) m (world), sigma ({:.4f}, {:.4f}, {:.4f})\n",
-      e(0) * kDeg, e(1) * kDeg, e(2) * kDeg, sigma(0) * kDeg, sigma(1) * kDeg, sigma(2) * kDeg, e(3), e(4), e(5),
-      sigma(3), sigma(4), sigma(5));
+      e(0) * kDeg, e(1) * kDeg, e(2) * kDeg, sigma(0) * kDeg, sigma(1) * kDeg, sigma(2) * kDeg, e(3), e(4),
+      e(5), sigma(3), sigma(4), sigma(5));
 }
 
 void RunDriftFit(const DriftFitFolders& a, Context& ctx) {

@@ -42,9 +42,9 @@ void RunRender(const RenderArgs& args, Context& ctx) {
   options.color_by = args.color_by;
   for (const std::string& c : args.compare) options.compare.emplace_back(c);
   if (args.frame >= 0) options.frame = args.frame;
-  const std::filesystem::path out = args.out.empty()
-                                        ? std::filesystem::path(args.dir) / results::kReportDir / (args.figure + ".png")
-                                        : std::filesystem::path(args.out);
+  const std::filesystem::path out =
+      args.out.empty() ? std::filesystem::path(args.dir) / results::kReportDir / (args.figure + ".png")
+                       : std::filesystem::path(args.out);
   const render::FigureResult result = render::RenderFigure(args.figure, folder, out, options);
   if (!ctx.quiet)
     fmt::print("pgff render: {} -> {}\n  {}\n", args.figure, result.path.string(), result.caption);

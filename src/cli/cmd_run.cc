@@ -66,7 +66,8 @@ bool IsSnapshotFrame(std::size_t index, std::optional<std::size_t> num_frames) {
 }
 
 // The registration points of a frame in the world frame with their S, C, w (method pgff).
-void WriteSnapshot(results::ResultsWriter& writer, const LioFrameOutput& out, const Eigen::Isometry3d& T_imu_lidar) {
+void WriteSnapshot(results::ResultsWriter& writer, const LioFrameOutput& out,
+                   const Eigen::Isometry3d& T_imu_lidar) {
   if (out.weights.weight.empty()) return;
   AttributedCloud cloud;
   PointAttribute intensity{"intensity", {}}, surprise{"surprise", {}}, consensus{"consensus", {}}, weight{"weight", {}};
@@ -95,7 +96,8 @@ std::vector<results::LoopEdgeRecord> LoopEdges(const std::vector<LoopEvent>& eve
 
 // After the last frame: final optimisation, trajectories (corrected and odometry), loops.csv,
 // loop_edges.csv and map.ply. Returns the corrected trajectory; map_stats gets the map's counts.
-Trajectory WriteMappingOutputs(MappingSession& session, results::ResultsWriter& writer, nlohmann::json& map_stats) {
+Trajectory WriteMappingOutputs(MappingSession& session, results::ResultsWriter& writer,
+                               nlohmann::json& map_stats) {
   session.Finish();
   Trajectory estimate = session.CorrectedTrajectory();
   writer.WriteTrajectories(estimate, session.odometry());

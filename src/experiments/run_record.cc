@@ -37,10 +37,11 @@ FrameSeries ReadFrames(const fs::path& dir, std::size_t* num_frames) {
   if (!fs::is_regular_file(path, ec) || fs::file_size(path, ec) == 0) return f;
   const results::FramesTable table = results::ReadFramesCsv(path);
   *num_frames += table.rows;
-  const std::vector<double> iterations = table.Column("iterations"), condition = table.Column("condition_number"),
-                            imu = table.Column("ms_imu"), preprocess = table.Column("ms_preprocess"),
-                            weights = table.Column("ms_weights"), update = table.Column("ms_update"),
-                            map = table.Column("ms_map"), total = table.Column("ms_total");
+  const std::vector<double> iterations = table.Column("iterations"),
+                            condition = table.Column("condition_number"), imu = table.Column("ms_imu"),
+                            preprocess = table.Column("ms_preprocess"), weights = table.Column("ms_weights"),
+                            update = table.Column("ms_update"), map = table.Column("ms_map"),
+                            total = table.Column("ms_total");
   for (std::size_t k = 0; k < table.rows; ++k) {
     if (!(iterations[k] > 0)) continue;
     f.iterations.push_back(iterations[k]);
@@ -129,8 +130,7 @@ RunRecord LoadRunRecord(const fs::path& dir) {
   } catch (const InputError& e) {
     return Failed(e.what());
   }
-  r.trajectory_digest =
-      HashFile(dir / results::kTrajectoryTum, HashFile(dir / results::kOdometryTum));
+  r.trajectory_digest = HashFile(dir / results::kTrajectoryTum, HashFile(dir / results::kOdometryTum));
   return r;
 }
 

@@ -32,14 +32,17 @@ void CommitAtomically(const fs::path& path, const std::function<void(const fs::p
   fs::rename(temporary, path, ec);  // rename(2): atomic within one file system
   if (ec) {
     fs::remove(temporary, ec);
-    throw RuntimeError(fmt::format("{}: cannot replace with the written file ({})", path.string(), ec.message()));
+    throw RuntimeError(
+        fmt::format("{}: cannot replace with the written file ({})", path.string(), ec.message()));
   }
 }
 
 void WriteFileAtomic(const fs::path& path, std::string_view content) {
   CommitAtomically(path, [&path, content](const fs::path& temporary) {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw RuntimeError(fmt::format("{}: cannot open for writing ({})", path.string(), std::strerror(errno)));
+    if (!out)
+      throw RuntimeError(
+          fmt::format("{}: cannot open for writing ({})", path.string(), std::strerror(errno)));
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
     out.close();
     if (!out) throw RuntimeError(fmt::format("{}: write failed ({})", path.string(), std::strerror(errno)));

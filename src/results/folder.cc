@@ -69,8 +69,8 @@ FramesTable ReadFramesCsv(const fs::path& path) {
   for (std::size_t k = 0; k < csv.rows.size(); ++k) {
     const std::vector<std::string>& fields = csv.rows[k];
     if (fields.size() + 1 < table.columns.size()) {  // the last column (note) may be left off
-      throw InputError(fmt::format("{}:{}: {} fields, expected {} (header)", path.string(), csv.line_numbers[k],
-                                   fields.size(), table.columns.size()));
+      throw InputError(fmt::format("{}:{}: {} fields, expected {} (header)", path.string(),
+                                   csv.line_numbers[k], fields.size(), table.columns.size()));
     }
     for (std::size_t i = 0; i < table.columns.size(); ++i) {
       const std::string& cell = csv.Field(k, static_cast<int>(i));
@@ -115,7 +115,8 @@ ConfigScalars ReadConfigScalars(const fs::path& path) {
     std::string value = line.substr(colon + 1);
     value.erase(0, value.find_first_not_of(' '));
     while (!value.empty() && (value.back() == ' ' || value.back() == '\r')) value.pop_back();
-    if (value.size() >= 2 && value.front() == '"' && value.back() == '"') value = value.substr(1, value.size() - 2);
+    if (value.size() >= 2 && value.front() == '"' && value.back() == '"')
+      value = value.substr(1, value.size() - 2);
     if (top) {
       section = key;
       if (!value.empty()) config[""][key] = value;
@@ -152,7 +153,10 @@ std::optional<fs::path> FindGroundTruth(const fs::path& dir, const nlohmann::jso
     return std::nullopt;
   };
   std::vector<fs::path> candidates;
-  for (auto keys : {std::initializer_list<const char*>{"ground_truth"}, {"gt"}, {"input", "ground_truth"}, {"input", "gt"}}) {
+  for (auto keys : {std::initializer_list<const char*>{"ground_truth"},
+                    {"gt"},
+                    {"input", "ground_truth"},
+                    {"input", "gt"}}) {
     if (auto p = from_json(keys)) candidates.push_back(p->is_relative() ? dir / *p : *p);
   }
   candidates.push_back(dir / kGroundTruthTum);
@@ -164,7 +168,9 @@ std::optional<fs::path> FindGroundTruth(const fs::path& dir, const nlohmann::jso
   return std::nullopt;
 }
 
-Trajectory ReadFinalTrajectory(const fs::path& dir) { return eval::ReadTum(dir / kTrajectoryTum); }
+Trajectory ReadFinalTrajectory(const fs::path& dir) {
+  return eval::ReadTum(dir / kTrajectoryTum);
+}
 
 OdometryWithCovariance ReadOdometryWithCovariance(const fs::path& dir) {
   OdometryWithCovariance o;
@@ -173,8 +179,8 @@ OdometryWithCovariance ReadOdometryWithCovariance(const fs::path& dir) {
   if (!IsFile(path)) return o;
   StampedPoseCovariances c = ReadPoseCovariancesCsv(path);
   if (c.stamps_ns != o.poses.stamps_ns) {
-    throw InputError(fmt::format("{}: {} rows whose stamps are not those of the {} poses of {}", path.string(),
-                                 c.stamps_ns.size(), o.poses.Size(), kOdometryTum));
+    throw InputError(fmt::format("{}: {} rows whose stamps are not those of the {} poses of {}",
+                                 path.string(), c.stamps_ns.size(), o.poses.Size(), kOdometryTum));
   }
   o.covariances = std::move(c.covariances);
   return o;
@@ -229,8 +235,8 @@ ResultsFolder LoadResultsFolder(const fs::path& dir, const std::optional<fs::pat
   if (has(kConfigResolved)) f.config = ReadConfigScalars(dir / kConfigResolved);
   f.snapshots = Snapshots(dir);
   if (!f.frames && f.trajectory.Empty() && !f.loops && f.map_ply.empty() && f.snapshots.empty()) {
-    throw InputError(fmt::format("{}: not a results folder (none of {}, {}, {}, {}, {}/)", dir.string(), kFramesCsv,
-                                 kTrajectoryTum, kLoopsCsv, kMapPly, kSnapshotsDir));
+    throw InputError(fmt::format("{}: not a results folder (none of {}, {}, {}, {}, {}/)", dir.string(),
+                                 kFramesCsv, kTrajectoryTum, kLoopsCsv, kMapPly, kSnapshotsDir));
   }
   const std::optional<fs::path> gt = gt_override ? gt_override : FindGroundTruth(dir, f.run);
   if (gt) {

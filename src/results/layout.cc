@@ -4,6 +4,8 @@
 
 namespace pgff::results {
 
-std::string SnapshotFileName(std::size_t index) { return fmt::format("frame_{:06d}.ply", index); }
+std::string SnapshotFileName(std::size_t index) {
+  return fmt::format("frame_{:06d}.ply", index);
+}
 
 }  // namespace pgff::results

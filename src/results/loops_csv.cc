@@ -54,8 +54,8 @@ std::string LoopsRow(const LoopCandidateRecord& r, const HypothesisManager& hypo
   }
   return fmt::format("{},{},{},{},{},{},{:.4f},{:.2f},{:.4f},{:.4f},{},{},{},{}\n", r.id, r.query_frame,
                      r.match_frame, r.query_keyframe, r.match_keyframe, r.created_frame, r.descriptor_score,
-                     r.yaw_guess_rad * 180.0 / std::numbers::pi, r.fitness, r.rmse_m, status, CsvField(reason),
-                     resolved, history);
+                     r.yaw_guess_rad * 180.0 / std::numbers::pi, r.fitness, r.rmse_m, status,
+                     CsvField(reason), resolved, history);
 }
 
 std::vector<std::pair<long, double>> ParseHistory(const std::string& text) {
@@ -86,19 +86,23 @@ std::string LoopsCsv(const LoopCloser* closer) {
   return closer == nullptr ? std::string(kLoopsHeader) : LoopsCsv(closer->Records(), closer->Hypotheses());
 }
 
-void WriteLoopsCsv(const fs::path& path, const LoopCloser* closer) { WriteFileAtomic(path, LoopsCsv(closer)); }
+void WriteLoopsCsv(const fs::path& path, const LoopCloser* closer) {
+  WriteFileAtomic(path, LoopsCsv(closer));
+}
 
 std::vector<LoopRecord> ReadLoopsCsv(const fs::path& path) {
   std::error_code ec;
   if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) == 0) return {};
   const CsvTable csv = ReadCsvTable(path);
   const auto col = [&csv](const char* name) { return csv.Column(name); };
-  const int c_id = col("id"), c_q = col("query_frame"), c_m = col("match_frame"), c_created = col("created_frame"),
-            c_score = col("descriptor_score"), c_yaw = col("yaw_guess_deg"), c_fit = col("fitness"),
-            c_rmse = col("rmse_m"), c_status = col("status"), c_reason = col("reason"),
-            c_resolved = col("resolved_frame"), c_history = col("posterior_history");
+  const int c_id = col("id"), c_q = col("query_frame"), c_m = col("match_frame"),
+            c_created = col("created_frame"), c_score = col("descriptor_score"), c_yaw = col("yaw_guess_deg"),
+            c_fit = col("fitness"), c_rmse = col("rmse_m"), c_status = col("status"),
+            c_reason = col("reason"), c_resolved = col("resolved_frame"),
+            c_history = col("posterior_history");
   if (c_q < 0 || c_m < 0 || c_status < 0)
-    throw InputError(fmt::format("{}:1: expected columns query_frame, match_frame and status", path.string()));
+    throw InputError(
+        fmt::format("{}:1: expected columns query_frame, match_frame and status", path.string()));
   std::vector<LoopRecord> loops;
   for (std::size_t k = 0; k < csv.rows.size(); ++k) {
     auto get = [&csv, k](int c) { return csv.Field(k, c); };
@@ -129,9 +133,9 @@ std::string LoopEdgesCsv(const std::vector<LoopEdgeRecord>& edges) {
   for (const LoopEdgeRecord& e : edges) {
     const Eigen::Vector3d t = e.T_match_query.translation();
     const Eigen::Quaterniond q(e.T_match_query.linear());
-    csv += fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.9f},{:.9f},{:.9f},{:.9f}\n", e.hypothesis_id,
-                       e.query_frame, e.match_frame, e.query_keyframe, e.match_keyframe, e.commit_frame, t.x(),
-                       t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+    csv += fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.9f},{:.9f},{:.9f},{:.9f}\n",
+                       e.hypothesis_id, e.query_frame, e.match_frame, e.query_keyframe, e.match_keyframe,
+                       e.commit_frame, t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
   }
   return csv;
 }

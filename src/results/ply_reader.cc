@@ -112,7 +112,8 @@ void DecodeColumn(PlyType type, const char* rows, std::size_t row, std::size_t o
 }
 
 void ParseProperty(const fs::path& path, int line_no, std::istringstream& words, PlyHeader& header) {
-  if (header.elements.empty()) Fail(path, fmt::format("PLY header line {}: 'property' before any 'element'", line_no));
+  if (header.elements.empty())
+    Fail(path, fmt::format("PLY header line {}: 'property' before any 'element'", line_no));
   PlyProperty property;
   words >> property.type_word;
   if (property.type_word == "list") {
@@ -150,16 +151,18 @@ PlyHeader ReadHeader(const fs::path& path, std::istream& in) {
       if (format == "ascii") {
         header.binary = false;
       } else if (format != "binary_little_endian") {
-        Fail(path, fmt::format("PLY header line {}: format '{}' is not supported (expected binary_little_endian "
-                               "or ascii)",
-                               line_no, format));
+        Fail(path,
+             fmt::format("PLY header line {}: format '{}' is not supported (expected binary_little_endian "
+                         "or ascii)",
+                         line_no, format));
       }
       format_seen = true;
     } else if (keyword == "element") {
       PlyElement element;
       long long count = -1;
       words >> element.name >> count;
-      if (!words || count < 0) Fail(path, fmt::format("PLY header line {}: bad element line '{}'", line_no, line));
+      if (!words || count < 0)
+        Fail(path, fmt::format("PLY header line {}: bad element line '{}'", line_no, line));
       element.count = static_cast<std::size_t>(count);
       header.elements.push_back(element);
     } else if (keyword == "property") {
@@ -271,8 +274,9 @@ void SkipElement(const fs::path& path, const PlyHeader& header, const PlyElement
   }
   std::string line;
   for (std::size_t i = 0; i < element.count; ++i) {
-    if (!std::getline(in, line)) Fail(path, fmt::format("truncated PLY: element '{}' has fewer than {} rows",
-                                                        element.name, element.count));
+    if (!std::getline(in, line))
+      Fail(path,
+           fmt::format("truncated PLY: element '{}' has fewer than {} rows", element.name, element.count));
   }
 }
 
@@ -284,8 +288,8 @@ void CheckBinarySize(const fs::path& path, const PlyElement& vertex, std::istrea
   const std::streamoff available = in.tellg() - here;
   in.seekg(here);
   if (here < 0 || available < 0 || static_cast<std::size_t>(available) < row * vertex.count) {
-    Fail(path, fmt::format("truncated PLY: expected {} vertices of {} bytes ({} bytes), found {}", vertex.count,
-                           row, row * vertex.count, std::max<std::streamoff>(available, 0)));
+    Fail(path, fmt::format("truncated PLY: expected {} vertices of {} bytes ({} bytes), found {}",
+                           vertex.count, row, row * vertex.count, std::max<std::streamoff>(available, 0)));
   }
 }
 

@@ -16,7 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-static_assert(std::endian::native == std::endian::little, "the PLY writer stores floats as they are in memory");
+static_assert(std::endian::native == std::endian::little,
+              "the PLY writer stores floats as they are in memory");
 
 bool IsPlyWord(const std::string& name) {
   if (name.empty()) return false;
@@ -37,7 +38,8 @@ std::string Header(const AttributedCloud& cloud) {
 
 void WriteRows(const fs::path& path, const fs::path& temporary, const AttributedCloud& cloud) {
   std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-  if (!out) throw RuntimeError(fmt::format("{}: cannot open for writing ({})", path.string(), std::strerror(errno)));
+  if (!out)
+    throw RuntimeError(fmt::format("{}: cannot open for writing ({})", path.string(), std::strerror(errno)));
   const std::string header = Header(cloud);
   out.write(header.data(), static_cast<std::streamsize>(header.size()));
   // Interleaved rows, written in blocks so that a large map never needs a second full copy.
@@ -52,7 +54,8 @@ void WriteRows(const fs::path& path, const fs::path& temporary, const Attributed
       block.insert(block.end(), {cloud.points[i].x(), cloud.points[i].y(), cloud.points[i].z()});
       for (const PointAttribute& a : cloud.attributes) block.push_back(a.values[i]);
     }
-    out.write(reinterpret_cast<const char*>(block.data()), static_cast<std::streamsize>(block.size() * sizeof(float)));
+    out.write(reinterpret_cast<const char*>(block.data()),
+              static_cast<std::streamsize>(block.size() * sizeof(float)));
   }
   out.close();
   if (!out) throw RuntimeError(fmt::format("{}: write failed ({})", path.string(), std::strerror(errno)));

@@ -16,14 +16,17 @@ namespace fs = std::filesystem;
 
 const char* FramesCsvHeader() {
   return "index,stamp_ns,points_in,points_used,correspondences,iterations,converged,condition_number,"
-         "degenerate,deskewed,n_eff,max_particle_weight,resampled,num_particles,share_evaluated,mean_surprise,"
+         "degenerate,deskewed,n_eff,max_particle_weight,resampled,num_particles,share_evaluated,mean_"
+         "surprise,"
          "mean_consensus,mean_weight,prior_sigma_pos_m,prior_sigma_rot_deg,sigma_pos_m,sigma_rot_deg,ms_imu,"
          "ms_preprocess,ms_weights,ms_update,ms_map,ms_total,note";
 }
 
 namespace {
 
-std::string Number(double v) { return std::isnan(v) ? std::string() : fmt::format("{:.6g}", v); }
+std::string Number(double v) {
+  return std::isnan(v) ? std::string() : fmt::format("{:.6g}", v);
+}
 
 std::ofstream OpenText(const fs::path& path) {
   std::ofstream out(path);
@@ -42,13 +45,14 @@ ResultsWriter::ResultsWriter(const fs::path& dir, const std::string& config_reso
 
 void ResultsWriter::WriteFrame(const FrameDiagnostics& f) {
   frames_csv_ << fmt::format(
-      "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{}\n",
+      "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{"
+      ":.3f},{}\n",
       f.index, f.stamp_ns, f.points_in, f.points_used, f.correspondences, f.iterations, f.converged ? 1 : 0,
       Number(f.condition_number), f.degenerate ? 1 : 0, f.deskewed ? 1 : 0, Number(f.n_eff),
       Number(f.max_particle_weight), f.resampled ? 1 : 0, f.num_particles, Number(f.share_evaluated),
       Number(f.mean_surprise), Number(f.mean_consensus), Number(f.mean_weight), Number(f.prior_sigma_pos_m),
-      Number(f.prior_sigma_rot_deg), Number(f.sigma_pos_m), Number(f.sigma_rot_deg), f.ms.imu, f.ms.preprocess,
-      f.ms.weights, f.ms.update, f.ms.map, f.ms.total, f.note);
+      Number(f.prior_sigma_rot_deg), Number(f.sigma_pos_m), Number(f.sigma_rot_deg), f.ms.imu,
+      f.ms.preprocess, f.ms.weights, f.ms.update, f.ms.map, f.ms.total, f.note);
   frames_csv_.flush();
 }
 
@@ -58,7 +62,9 @@ void ResultsWriter::WriteTrajectories(const Trajectory& final_poses, const Traje
   CommitAtomically(dir_ / kOdometryTum, [&](const fs::path& tmp) { eval::WriteTum(tmp, odometry_poses); });
 }
 
-void ResultsWriter::WriteLoopsCsv(const LoopCloser* closer) { results::WriteLoopsCsv(dir_ / kLoopsCsv, closer); }
+void ResultsWriter::WriteLoopsCsv(const LoopCloser* closer) {
+  results::WriteLoopsCsv(dir_ / kLoopsCsv, closer);
+}
 
 void ResultsWriter::WriteLoopEdgesCsv(const std::vector<LoopEdgeRecord>& edges) {
   results::WriteLoopEdgesCsv(dir_ / kLoopEdgesCsv, edges);
@@ -68,7 +74,9 @@ void ResultsWriter::WriteOdometryCovariances(const StampedPoseCovariances& covar
   WritePoseCovariancesCsv(dir_ / kOdometryCovarianceCsv, covariances);
 }
 
-void ResultsWriter::WriteMap(const AttributedCloud& map) { WritePly(dir_ / kMapPly, map); }
+void ResultsWriter::WriteMap(const AttributedCloud& map) {
+  WritePly(dir_ / kMapPly, map);
+}
 
 void ResultsWriter::WriteSnapshot(std::size_t frame_index, const AttributedCloud& cloud) {
   fs::create_directories(dir_ / kSnapshotsDir);

@@ -126,8 +126,9 @@ bool InAlias(const RunResult& run, int keyframe) {
   return f >= kFramesPerPass && f < 2 * kFramesPerPass;
 }
 
-// loops.csv (results/loops_csv.h): the exact header, one row per record, 14 fields, statuses from the documented set, histories
-// of pending/resolved hypotheses as frame:posterior pairs; WriteLoopsCsv writes the same text.
+// loops.csv (results/loops_csv.h): the exact header, one row per record, 14 fields, statuses from the
+// documented set, histories of pending/resolved hypotheses as frame:posterior pairs; WriteLoopsCsv writes the
+// same text.
 void ExpectLoopsCsvIsComplete(const LoopCloser& closer) {
   const std::string csv = results::LoopsCsv(&closer);
   std::istringstream in(csv);

@@ -88,8 +88,9 @@ fs::path WriteFolder(const std::string& name) {
 
 TEST(ResultsFolder, ReadsBackEveryFileTheWriterWrote) {
   const fs::path dir = WriteFolder("folder_all");
-  for (const char* name : {kTrajectoryTum, kTrajectoryKitti, kOdometryTum, kFramesCsv, kLoopsCsv, kLoopEdgesCsv,
-                           kOdometryCovarianceCsv, kRunJson, kEvalJson, kMapPly, kConfigResolved}) {
+  for (const char* name :
+       {kTrajectoryTum, kTrajectoryKitti, kOdometryTum, kFramesCsv, kLoopsCsv, kLoopEdgesCsv,
+        kOdometryCovarianceCsv, kRunJson, kEvalJson, kMapPly, kConfigResolved}) {
     EXPECT_TRUE(fs::is_regular_file(dir / name)) << name;
   }
   const ResultsFolder f = LoadResultsFolder(dir);
@@ -148,9 +149,10 @@ TEST(ResultsFolder, RunJsonCarriesTheFormatVersion) {
 }
 
 TEST(ResultsFolder, LoopEdgesCsvHasTheDocumentedBytes) {
-  EXPECT_EQ(LoopEdgesCsv({Edge()}),
-            "hypothesis_id,query_frame,match_frame,query_keyframe,match_keyframe,commit_frame,tx,ty,tz,qx,qy,qz,"
-            "qw\n3,3,0,9,1,3,0.500000,-0.250000,0.125000,0.000000000,0.000000000,0.049979169,0.998750260\n");
+  EXPECT_EQ(
+      LoopEdgesCsv({Edge()}),
+      "hypothesis_id,query_frame,match_frame,query_keyframe,match_keyframe,commit_frame,tx,ty,tz,qx,qy,qz,"
+      "qw\n3,3,0,9,1,3,0.500000,-0.250000,0.125000,0.000000000,0.000000000,0.049979169,0.998750260\n");
 }
 
 TEST(ResultsFolder, LoopsCsvHasTheDocumentedBytes) {
@@ -181,12 +183,13 @@ TEST(ResultsFolder, LoopsCsvHasTheDocumentedBytes) {
   with_hypothesis.has_hypothesis = true;
   ASSERT_EQ(h.history.size(), 1u);
   const std::string history = fmt::format("120:{:.6g}", h.history[0].posterior);
-  EXPECT_EQ(LoopsCsv({unverified, with_hypothesis}, manager),
-            "id,query_frame,match_frame,query_keyframe,match_keyframe,created_frame,descriptor_score,yaw_guess_deg,"
-            "fitness,rmse_m,status,reason,resolved_frame,posterior_history\n"
-            "3,110,10,11,1,110,0.6123,90.00,0.0000,0.0000,unverified,\"fitness 0.2 < 0.5, \"\"weak\"\"\",110,\n"
-            "4,120,20,12,2,120,0.7000,-0.57,0.8100,0.1235,pending,,-1," +
-                history + "\n");
+  EXPECT_EQ(
+      LoopsCsv({unverified, with_hypothesis}, manager),
+      "id,query_frame,match_frame,query_keyframe,match_keyframe,created_frame,descriptor_score,yaw_guess_deg,"
+      "fitness,rmse_m,status,reason,resolved_frame,posterior_history\n"
+      "3,110,10,11,1,110,0.6123,90.00,0.0000,0.0000,unverified,\"fitness 0.2 < 0.5, \"\"weak\"\"\",110,\n"
+      "4,120,20,12,2,120,0.7000,-0.57,0.8100,0.1235,pending,,-1," +
+          history + "\n");
   // And read back as the figures see it.
   const fs::path dir = test::MakeTempDir("loops_bytes");
   WriteFileAtomic(dir / kLoopsCsv, LoopsCsv({unverified, with_hypothesis}, manager));

@@ -21,9 +21,9 @@ struct DriftFitFolders {
 
 struct DriftFitFolderResult {
   std::string dir;
-  double nees_filter = 0.0;   ///< against the filter P alone
-  double nees_fitted = 0.0;   ///< against P + the drift with the fitted rates
-  double nees_config = 0.0;   ///< against P + the drift with the rates of the run's config_resolved.yaml
+  double nees_filter = 0.0;  ///< against the filter P alone
+  double nees_fitted = 0.0;  ///< against P + the drift with the fitted rates
+  double nees_config = 0.0;  ///< against P + the drift with the rates of the run's config_resolved.yaml
   /// The last pose: error (rotation body frame rad, position world frame m) and the fitted model's sigma.
   Eigen::Matrix<double, 6, 1> last_error = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 1> last_sigma = Eigen::Matrix<double, 6, 1>::Zero();

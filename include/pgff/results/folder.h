@@ -67,7 +67,8 @@ ResultsFolder LoadResultsFolder(const std::filesystem::path& dir,
 /// A path named in run.json ("ground_truth", "gt", "input.ground_truth", "input.gt"; relative to the
 /// folder), else ground_truth_tum.txt / gt_tum.txt in the folder, else gt_scan_end_tum.txt of the
 /// simulator input (run.json input.path): the first that is a file.
-std::optional<std::filesystem::path> FindGroundTruth(const std::filesystem::path& dir, const nlohmann::json& run);
+std::optional<std::filesystem::path> FindGroundTruth(const std::filesystem::path& dir,
+                                                     const nlohmann::json& run);
 
 /// Reads frames.csv. Throws InputError naming the line of a row with too few fields.
 FramesTable ReadFramesCsv(const std::filesystem::path& path);

@@ -24,13 +24,13 @@ inline constexpr const char* kFramesCsv = "frames.csv";                  ///< st
 inline constexpr const char* kLoopsCsv = "loops.csv";                    ///< every loop candidate
 inline constexpr const char* kLoopEdgesCsv = "loop_edges.csv";           ///< committed loop edges
 inline constexpr const char* kOdometryCovarianceCsv = "odometry_covariance.csv";
-inline constexpr const char* kRunJson = "run.json";                ///< manifest
-inline constexpr const char* kEvalJson = "eval.json";              ///< `pgff eval run`
-inline constexpr const char* kMapPly = "map.ply";                  ///< global map
+inline constexpr const char* kRunJson = "run.json";    ///< manifest
+inline constexpr const char* kEvalJson = "eval.json";  ///< `pgff eval run`
+inline constexpr const char* kMapPly = "map.ply";      ///< global map
 inline constexpr const char* kConfigResolved = "config_resolved.yaml";
-inline constexpr const char* kSnapshotsDir = "snapshots";          ///< snapshots/frame_NNNNNN.ply
-inline constexpr const char* kReportDir = "report";                ///< `pgff report`
-inline constexpr const char* kReportHtml = "report.html";          ///< report/report.html
+inline constexpr const char* kSnapshotsDir = "snapshots";  ///< snapshots/frame_NNNNNN.ply
+inline constexpr const char* kReportDir = "report";        ///< `pgff report`
+inline constexpr const char* kReportHtml = "report.html";  ///< report/report.html
 /// Written last into a run folder of `pgff bench`; a folder without it is not complete.
 inline constexpr const char* kBenchRunJson = "bench_run.json";
 
