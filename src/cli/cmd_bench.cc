@@ -8,7 +8,7 @@
 #include <memory>
 
 #include "commands.h"
-#include "eval_run.h"
+#include "pgff/app/evaluate_run.h"
 #include "pgff/experiments/bench_runner.h"
 #include "pgff/experiments/suite.h"
 #include "run_command.h"

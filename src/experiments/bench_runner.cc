@@ -11,6 +11,7 @@
 #include "pgff/experiments/bench_sequences.h"
 #include "pgff/experiments/run_record.h"
 #include "pgff/experiments/subprocess.h"
+#include "pgff/results/layout.h"
 
 namespace pgff::experiments::bench {
 
@@ -125,7 +126,7 @@ std::string BenchRunner::Summarise(const Pending& p, const nlohmann::json& manif
   const fs::path run_dir = RunDir(p.spec);
   const bool report_run = p.spec.sequence == suite_.report_sequence &&
                           p.spec.method == suite_.reference_method && p.spec.run == 0;
-  if (!o_.keep_maps && !report_run) fs::remove(run_dir / "map.ply");
+  if (!o_.keep_maps && !report_run) fs::remove(run_dir / results::kMapPly);
   const std::size_t frames = manifest["counts"]["frames"].get<std::size_t>();
   const double seconds = manifest["wall_time_s"].get<double>();
   speed_[p.method->name].first += seconds;
@@ -231,7 +232,7 @@ void BenchRunner::ExecuteInChildren(const std::vector<Pending>& pending) {
       }
     } else {
       try {
-        result = Summarise(p, ReadJson(RunDir(p.spec) / "run.json"), &failure);
+        result = Summarise(p, ReadJson(RunDir(p.spec) / results::kRunJson), &failure);
       } catch (const std::exception& e) {
         failure = fmt::format("{}: unreadable run.json: {}", RunDir(p.spec).string(), e.what());
       }

@@ -6,6 +6,7 @@
 #include "pgff/app/progress.h"
 #include "pgff/common/error.h"
 #include "pgff/experiments/tables.h"
+#include "pgff/results/layout.h"
 #include "pgff/render/report.h"
 
 namespace pgff::experiments {
@@ -45,7 +46,7 @@ std::string BenchRunner::WriteReport() {
   }
   if (candidates.empty()) return {};
   const fs::path run_dir = out_ / "runs" / candidates.front();
-  if (!fs::is_regular_file(run_dir / "report" / "report.html")) {
+  if (!fs::is_regular_file(run_dir / results::kReportDir / results::kReportHtml)) {
     render::ReportOptions options;
     options.quiet = true;
     try {
@@ -55,7 +56,7 @@ std::string BenchRunner::WriteReport() {
       return {};
     }
   }
-  return (fs::path("runs") / candidates.front() / "report" / "report.html").string();
+  return (fs::path("runs") / candidates.front() / results::kReportDir / results::kReportHtml).string();
 }
 
 std::vector<std::string> BenchRunner::TablesHeader(const std::string& report, bool final_write) const {

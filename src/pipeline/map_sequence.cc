@@ -126,7 +126,7 @@ RunSummary SequenceRun::Finish(Clock::time_point t0) {
   PGFF_CHECK(outputs.odometry.Size() == covariances_.size(), "{} odometry poses but {} covariances",
              outputs.odometry.Size(), covariances_.size());
   outputs.odometry_covariances = covariances_;
-  outputs.loops_csv = session_.LoopsCsv();
+  outputs.loop_audit = session_.loop_closer();
   outputs.loop_events = session_.loop_events();
   nlohmann::json map_stats;
   outputs.map = session_.BuildGlobalMap(&map_stats);

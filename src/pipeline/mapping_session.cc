@@ -160,26 +160,6 @@ AttributedCloud MappingSession::BuildGlobalMap(nlohmann::json* stats) const {
   return map.ToCloud();
 }
 
-std::string MappingSession::LoopsCsv() const {
-  if (loop_closer_) return loop_closer_->LoopsCsv();
-  return "id,query_frame,match_frame,query_keyframe,match_keyframe,created_frame,descriptor_score,"
-         "yaw_guess_deg,fitness,rmse_m,status,reason,resolved_frame,posterior_history\n";
-}
-
-std::string LoopEdgesCsv(const std::vector<LoopEvent>& events) {
-  std::string csv =
-      "hypothesis_id,query_frame,match_frame,query_keyframe,match_keyframe,commit_frame,tx,ty,tz,qx,qy,qz,"
-      "qw\n";
-  for (const LoopEvent& e : events) {
-    const Eigen::Vector3d t = e.T_match_query.translation();
-    const Eigen::Quaterniond q(e.T_match_query.linear());
-    csv += fmt::format("{},{},{},{},{},{},{:.6f},{:.6f},{:.6f},{:.9f},{:.9f},{:.9f},{:.9f}\n",
-                       e.hypothesis_id, e.query_frame, e.match_frame, e.query_keyframe, e.match_keyframe,
-                       e.commit_frame, t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
-  }
-  return csv;
-}
-
 nlohmann::json MappingSession::Summary() const {
   nlohmann::json j;
   j["mode"] = params_.loop.hypotheses.mode;

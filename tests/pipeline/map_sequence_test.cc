@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pgff/common/error.h"
+#include "pgff/results/loops_csv.h"
 #include "pgff/sim/sequence.h"
 
 namespace pgff::pipeline {
@@ -90,12 +91,15 @@ class MemorySink : public ResultsSink {
   void EndRun(const RunOutputs& out) override {
     ++end_calls;
     outputs = out;
+    outputs.loop_audit = nullptr;  // valid during EndRun only: keep its text
+    loops_csv = results::LoopsCsv(out.loop_audit);
   }
 
   int begin_calls = 0, end_calls = 0, seed = -1;
   std::vector<FrameDiagnostics> frames;
   std::vector<std::size_t> snapshot_frames, snapshot_points;
   RunOutputs outputs;
+  std::string loops_csv;
 };
 
 PgffConfig TestConfig() {
@@ -127,7 +131,7 @@ TEST(MapSequenceTest, SameSeedGivesIdenticalTrajectories) {
   ExpectSamePoses(sink_a.outputs.odometry, sink_b.outputs.odometry, sink_a.outputs.odometry.Size());
   ExpectSamePoses(sink_a.outputs.corrected, sink_b.outputs.corrected, sink_a.outputs.corrected.Size());
   EXPECT_EQ(sink_a.outputs.map.Size(), sink_b.outputs.map.Size());
-  EXPECT_EQ(sink_a.outputs.loops_csv, sink_b.outputs.loops_csv);
+  EXPECT_EQ(sink_a.loops_csv, sink_b.loops_csv);
   EXPECT_EQ(a.manifest["metrics"], b.manifest["metrics"]);
   // Ground truth came with every frame: the odometry is scored, and is good on a 3 s corridor walk.
   ASSERT_TRUE(a.manifest["metrics"].contains("ate_se3_m")) << a.manifest.dump();

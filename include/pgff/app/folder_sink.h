@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <memory>
 
-#include "pgff/app/results_writer.h"
 #include "pgff/pipeline/results_sink.h"
+#include "pgff/results/results_writer.h"
 
 namespace pgff {
 
@@ -25,10 +25,10 @@ class FolderSink : public pipeline::ResultsSink {
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
-  ResultsWriter& writer();
+  results::ResultsWriter& writer();
 
   std::filesystem::path dir_;
-  std::unique_ptr<ResultsWriter> writer_;
+  std::unique_ptr<results::ResultsWriter> writer_;
 };
 
 }  // namespace pgff

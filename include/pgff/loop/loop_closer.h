@@ -9,7 +9,8 @@
 // never needs to be fed back: replacing stored poses by corrected ones mid-run would mix corrected keyframes
 // with odometry frames in those relative poses. (tests/pipeline/mapping_session_test.cc: loops created after
 // a correction are still found and right.)
-// Every candidate that reached tau_init is kept as an audit record (loops.csv).
+// Every candidate that reached tau_init is kept as an audit record (Records(), with Hypotheses(): the
+// results module writes them as loops.csv).
 #pragma once
 
 #include <Eigen/Core>
@@ -98,11 +99,6 @@ class LoopCloser {
   const HypothesisManager& Hypotheses() const { return manager_; }
   const std::vector<LoopConstraint>& Committed() const { return committed_; }
   LoopCloserStats Stats() const;
-  /// loops.csv: id,query_frame,match_frame,query_keyframe,match_keyframe,created_frame,descriptor_score,
-  /// yaw_guess_deg,fitness,rmse_m,status,reason,resolved_frame,posterior_history
-  std::string LoopsCsv() const;
-  /// Writes LoopsCsv(); throws RuntimeError naming the path when it cannot.
-  void WriteLoopsCsv(const std::string& path) const;
 
   struct Submap {
     std::vector<Eigen::Vector3f> points_match;   ///< keyframes match +- submap_radius_keyframes

@@ -25,7 +25,9 @@ struct RunOutputs {
   Trajectory odometry;   ///< before loop closure
   /// The filter's pose block of each odometry pose, index-aligned with odometry.
   std::vector<eval::PoseCovariance6> odometry_covariances;
-  std::string loops_csv;               ///< every loop hypothesis (LoopCloser::LoopsCsv; header only when off)
+  /// Every loop hypothesis and candidate (the audit trail of loops.csv); valid during EndRun only,
+  /// nullptr when loop closure is off.
+  const LoopCloser* loop_audit = nullptr;
   std::vector<LoopEvent> loop_events;  ///< the committed loops, in commit order
   AttributedCloud map;                 ///< the global map at the corrected poses
   nlohmann::json manifest;             ///< run.json, without the command line's provenance if none was given
