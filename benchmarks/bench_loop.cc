@@ -98,7 +98,7 @@ void BM_VerifyCandidate(benchmark::State& state, const std::string& method) {
     for (const Eigen::Vector3f& p : BenchScan(T_world_k, 50 + k)) submap.push_back(T_match_k * p);
   }
   LoopVerificationParams params;
-  params.method = method;
+  params.method = ParseSpellingOrThrow<RegistrationMethod>(method, "method");
   Eigen::Isometry3d guess = Eigen::Isometry3d::Identity();
   guess.linear() = Eigen::AngleAxisd(-0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   for (auto _ : state) benchmark::DoNotOptimize(VerifyCandidate(query, submap, guess, params));

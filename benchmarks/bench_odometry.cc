@@ -77,10 +77,11 @@ void BM_OdometryFrame(benchmark::State& state, const std::string& sensor, const 
   const Recording& recording = SimulatedWalk(sensor);
   PgffConfig config;
   ApplyPreset(sensor, config);
-  config.run.method = method;
   if (method == "pgff-lightweight") {  // the shipped preset file, as `--config` would apply it
     ApplyConfigFile(PGFF_SOURCE_DIR "/examples/config/lightweight.yaml", config);
-    config.run.method = "pgff";
+    config.run.method = OdometryMethod::kPgff;
+  } else {
+    config.run.method = ParseSpellingOrThrow<OdometryMethod>(method, "method");
   }
   const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
   std::map<std::string, std::vector<double>> module_ms;
@@ -124,7 +125,7 @@ void BM_FitPlanesOneFrame(benchmark::State& state) {
   const Recording& recording = SimulatedWalk("hdl64");
   PgffConfig config;
   ApplyPreset("hdl64", config);
-  config.run.method = "uniform";
+  config.run.method = OdometryMethod::kUniform;
   LioOdometry lio(MakeLioParams(config), recording.T_imu_lidar, nullptr);
   std::vector<Eigen::Vector3d> queries_world;
   for (std::size_t i = 0; i <= 30 && i < recording.frames.size(); ++i) {
@@ -172,7 +173,7 @@ const WeightingFrame& Frame30() {
     const Recording& recording = SimulatedWalk("hdl64");
     PgffConfig config;
     ApplyPreset("hdl64", config);
-    config.run.method = "uniform";
+    config.run.method = OdometryMethod::kUniform;
     WeightingFrame f;
     f.lio = std::make_unique<LioOdometry>(MakeLioParams(config), recording.T_imu_lidar, nullptr);
     LioFrameOutput out;
@@ -200,7 +201,7 @@ void BM_SurpriseOneFrame(benchmark::State& state) {
   const WeightingFrame& f = Frame30();
   const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
   SurpriseParams params;
-  params.neighbourhood = state.range(1) == 0 ? "knn" : "cells";
+  params.neighbourhood = state.range(1) == 0 ? SurpriseNeighbourhood::kKnn : SurpriseNeighbourhood::kCells;
   for (auto _ : state) benchmark::DoNotOptimize(ComputeSurprise(f.points_imu, params));
   state.counters["points"] = static_cast<double>(f.points_imu.size());
 }

@@ -9,7 +9,7 @@ pgff_add_test(NAME test_common
 # Module test executables are added below, one per module (tests/<module>/).
 
 pgff_add_test(NAME test_app
-  SOURCES app/config_test.cc app/progress_test.cc
+  SOURCES app/config_test.cc app/config_enums_test.cc app/progress_test.cc
   DEPS pgff::app)
 
 pgff_add_test(NAME test_lie SOURCES lie/so3_test.cc lie/se3_test.cc DEPS pgff::lie)

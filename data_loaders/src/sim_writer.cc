@@ -33,7 +33,7 @@ nlohmann::json MakeManifest(const sim::SequenceSimulator& simulator, const SimWr
               {"gravity_mps2", 9.81}};
   m["seed"] = p.seed;
   m["noise"] = p.noise;
-  m["motion"] = p.motion;
+  m["motion"] = std::string(Spelling(p.motion));
   if (!p.trajectory_file.empty()) m["trajectory_file"] = p.trajectory_file;
   m["vehicle_scale"] = simulator.vehicle();
   m["dynamic_objects"] = simulator.world().dynamic_objects.size();

@@ -13,8 +13,8 @@ namespace pgff {
 
 ValidationErrors RunParams::Validate() const {
   ValidationErrors e;
-  RequireOneOf(e, method, {"pgff", "uniform", "gnc", "pgff-gnc"}, "method");
-  RequireOneOf(e, mode, {"auto", "lidar-inertial", "lidar-only"}, "mode");
+  RequireSpelled(e, method, "method");
+  RequireSpelled(e, mode, "mode");
   Require(e, seed >= 0, "seed", fmt::format("must be >= 0 (got {})", seed));
   RequireInRange(e, threads, 0, 256, "threads");
   return e;
@@ -45,6 +45,10 @@ std::string FormatValue(double value) {
   return text;
 }
 std::string FormatValue(const std::string& value) { return fmt::format("\"{}\"", value); }
+template <SpelledEnum E>
+std::string FormatValue(E value) {
+  return FormatValue(std::string(Spelling(value)));  // spelled as the string it replaced
+}
 std::string FormatValue(const Eigen::Vector3d& value) {
   return fmt::format("[{}, {}, {}]", FormatValue(value.x()), FormatValue(value.y()), FormatValue(value.z()));
 }

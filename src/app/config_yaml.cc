@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -57,6 +58,15 @@ void ReadValue(const YAML::Node& node, double& value, const std::string& key, co
 }
 void ReadValue(const YAML::Node& node, std::string& value, const std::string& key, const Source& src) {
   ReadScalar(node, value, key, src);
+}
+// A closed choice: one of the spellings of its table, else an error naming the key and the spellings.
+template <SpelledEnum E>
+void ReadValue(const YAML::Node& node, E& value, const std::string& key, const Source& src) {
+  std::string text;
+  ReadScalar(node, text, key, src);
+  const std::optional<E> parsed = ParseSpelling<E>(text);
+  if (!parsed) throw InputError(fmt::format("{}: {}", src.Where(node), UnknownSpellingMessage<E>(key, text)));
+  value = *parsed;
 }
 void ReadValue(const YAML::Node& node, Eigen::Vector3d& value, const std::string& key, const Source& src) {
   if (!node.IsSequence() || node.size() != 3) {

@@ -15,7 +15,7 @@ LioParams MakeLioParams(const PgffConfig& c) {
   p.map = c.local_map;
   p.iekf = c.iekf;
   p.gnc = c.gnc;
-  p.use_gnc = c.run.method == "gnc" || c.run.method == "pgff-gnc";
+  p.use_gnc = c.run.method == OdometryMethod::kGnc || c.run.method == OdometryMethod::kPgffGnc;
   p.motion_model = c.motion_model;
   p.blind_m = c.sensor.blind_m;
   p.max_range_m = c.sensor.max_range_m;
@@ -27,7 +27,8 @@ Eigen::Isometry3d ConfigExtrinsic(const SensorParams& s) {
 }
 
 std::unique_ptr<PointWeighting> MakeWeighting(const PgffConfig& config) {
-  if (config.run.method != "pgff" && config.run.method != "pgff-gnc") return nullptr;
+  if (config.run.method != OdometryMethod::kPgff && config.run.method != OdometryMethod::kPgffGnc)
+    return nullptr;
   const std::uint64_t seed = Rng(static_cast<std::uint64_t>(config.run.seed)).Split(0x9FF).NextU64();
   return std::make_unique<PgffWeighting>(config.surprise, config.consensus, seed);
 }

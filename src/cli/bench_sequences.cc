@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 
 #include "pgff/app/progress.h"
 #include "pgff/common/error.h"
@@ -19,10 +20,6 @@ namespace {
 
 fs::path ParamsFile(const fs::path& dir) {
   return dir.parent_path() / (dir.filename().string() + ".params.json");
-}
-
-bool IsMotionKind(const std::string& trajectory) {
-  return trajectory == "walking" || trajectory == "vehicle";
 }
 
 // The poses file the simulator follows: the suite's file, or its lines from trajectory_first_pose on
@@ -50,8 +47,9 @@ sim::SimulationParams SimulationParamsOf(const experiments::SequenceSpec& s, con
   p.duration_s = s.duration_s;
   p.seed = s.seed;
   p.world_params.vehicle_mode = s.vehicle_scale;
-  if (IsMotionKind(s.trajectory)) {
-    p.motion = s.trajectory;
+  const std::optional<sim::MotionKind> motion = ParseSpelling<sim::MotionKind>(s.trajectory);
+  if (motion && *motion != sim::MotionKind::kAuto) {
+    p.motion = *motion;
   } else {
     p.trajectory_file =
         PosesFile(s, dir).string();  // `pgff simulate --trajectory FILE`: the scale follows it

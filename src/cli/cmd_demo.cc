@@ -59,7 +59,7 @@ void RunDemo(const std::string& out, Context& ctx) {
   // blocks are the corridor-like, aliased part where deferred commitment matters. Same sequence as the
   // quick bench suite's campus-v1-65s.
   params.world = "campus";
-  params.motion = "vehicle";
+  params.motion = sim::MotionKind::kVehicle;
   params.world_params.vehicle_mode = true;
   params.sensor = "hdl32";
   params.duration_s = 65.0;

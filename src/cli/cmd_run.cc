@@ -37,9 +37,9 @@ PgffConfig ResolveConfig(const RunOptions& o, const loaders::SequenceInfo& info)
   }
   if (!preset.empty()) ApplyPreset(preset, config);
   if (!o.config_file.empty()) ApplyConfigFile(o.config_file, config);
-  if (!o.method.empty()) config.run.method = o.method;
-  if (!o.mode.empty()) config.run.mode = o.mode;
-  if (!o.loop.empty()) config.hypotheses.mode = o.loop;
+  if (!o.method.empty()) config.run.method = ParseSpellingOrThrow<OdometryMethod>(o.method, "--method");
+  if (!o.mode.empty()) config.run.mode = ParseSpellingOrThrow<RunMode>(o.mode, "--mode");
+  if (!o.loop.empty()) config.hypotheses.mode = ParseSpellingOrThrow<LoopMode>(o.loop, "--loop");
   if (o.seed >= 0) config.run.seed = o.seed;
   if (o.threads > 0) config.run.threads = o.threads;
   ValidateOrThrow(config, o.config_file.empty() ? "defaults and flags" : o.config_file);
@@ -108,12 +108,13 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
   // Opened once to learn the sensor (the preset), then with the loader options the config asks for.
   const PgffConfig config = ResolveConfig(o, loaders::OpenSequence(o.input, o.format, range)->Info());
   loaders::LoaderOptions loader_options;
-  loader_options.synthesize_point_time = config.preprocess.missing_time == "azimuth";
+  loader_options.synthesize_point_time = config.preprocess.missing_time == MissingTimePolicy::kAzimuth;
   loader_options.point_time_unit = o.point_time_unit;
   loader_options.kitti_raw_imu_axes = o.kitti_raw_imu;
   auto source = loaders::OpenSequence(o.input, o.format, range, loader_options);
   const loaders::SequenceInfo& info = source->Info();
-  const bool lidar_only = config.run.mode == "lidar-only" || (config.run.mode == "auto" && !info.has_imu);
+  const bool lidar_only =
+      config.run.mode == RunMode::kLidarOnly || (config.run.mode == RunMode::kAuto && !info.has_imu);
   if (!lidar_only && !info.has_imu) {
     throw InputError(fmt::format("{}: no IMU stream, but --mode lidar-inertial was asked for", o.input));
   }
@@ -177,13 +178,13 @@ nlohmann::json RunCommand(const RunOptions& o, Context& ctx) {
   manifest["pgff_version"] = VersionString();
   manifest["command_line"] = ctx.argv;
   manifest["input"] = {{"path", o.input}, {"format", info.format}, {"frames_total", info.num_frames.value_or(0)}};
-  manifest["method"] = config.run.method;
-  manifest["ablation"] = config.consensus.ablation;
+  manifest["method"] = std::string(Spelling(config.run.method));
+  manifest["ablation"] = std::string(Spelling(config.consensus.ablation));
   manifest["loop"] = session.Summary();
   manifest["map"] = map_stats;
   manifest["seed"] = config.run.seed;
   manifest["threads"] = config.run.threads;
-  manifest["mode"] = lidar_only ? "lidar-only" : "lidar-inertial";
+  manifest["mode"] = std::string(Spelling(lidar_only ? RunMode::kLidarOnly : RunMode::kLidarInertial));
   manifest["counts"] = {{"frames", frames}, {"frames_without_pose", without_pose}, {"poses", estimate.Size()}};
   manifest["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!ground_truth.Empty()) {
@@ -225,11 +226,14 @@ void AddRunCommand(CLI::App& app, Context& ctx) {
   sub->add_option("--format", o->format, "auto|sim|kitti|kitti-raw|nclt|ply-dir|pcd-dir|...")->capture_default_str();
   sub->add_option("--config", o->config_file, "YAML config applied after the preset")->check(CLI::ExistingFile);
   sub->add_option("--preset", o->preset, "sensor preset (default: the one the input names, if any)");
-  sub->add_option("--method", o->method, "pgff|uniform|gnc|pgff-gnc (default from the config: pgff)")
-      ->check(CLI::IsMember({"pgff", "uniform", "gnc", "pgff-gnc"}));
-  sub->add_option("--loop", o->loop, "deferred|immediate|off")->check(CLI::IsMember({"deferred", "immediate", "off"}));
-  sub->add_option("--mode", o->mode, "auto|lidar-inertial|lidar-only (auto: lidar-only when there is no IMU)")
-      ->check(CLI::IsMember({"auto", "lidar-inertial", "lidar-only"}));
+  sub->add_option("--method", o->method,
+                  fmt::format("{} (default from the config: pgff)", JoinedSpellings<OdometryMethod>()))
+      ->check(CLI::IsMember(SpellingList<OdometryMethod>()));
+  sub->add_option("--loop", o->loop, JoinedSpellings<LoopMode>())
+      ->check(CLI::IsMember(SpellingList<LoopMode>()));
+  sub->add_option("--mode", o->mode,
+                  fmt::format("{} (auto: lidar-only when there is no IMU)", JoinedSpellings<RunMode>()))
+      ->check(CLI::IsMember(SpellingList<RunMode>()));
   sub->add_option("--frames", o->frames, "A:B, half-open frame range");
   sub->add_option("--point-time-unit", o->point_time_unit, "PLY/PCD folders: unit of the per-point time field")
       ->check(CLI::IsMember({"auto", "s", "ms", "us", "ns"}))

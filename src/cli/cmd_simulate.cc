@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "commands.h"
@@ -31,16 +32,16 @@ struct SimulateOptions {
 
 // --trajectory: a procedural motion (auto|walking|vehicle) or a poses file to follow.
 void SetTrajectory(const std::string& trajectory, sim::SimulationParams& params) {
-  if (trajectory == "auto" || trajectory == "walking" || trajectory == "vehicle") {
-    params.motion = trajectory;
+  if (const std::optional<sim::MotionKind> motion = ParseSpelling<sim::MotionKind>(trajectory)) {
+    params.motion = *motion;
     return;
   }
   if (!std::filesystem::is_regular_file(trajectory)) {
-    throw InputError(fmt::format(
-        "--trajectory: '{}' is neither auto|walking|vehicle nor an existing poses file", trajectory));
+    throw InputError(fmt::format("--trajectory: '{}' is neither {} nor an existing poses file", trajectory,
+                                 JoinedSpellings<sim::MotionKind>()));
   }
   params.trajectory_file = trajectory;
-  params.motion = "auto";
+  params.motion = sim::MotionKind::kAuto;
 }
 
 void RunSimulate(const SimulateOptions& options, Context& ctx) {

@@ -4,7 +4,7 @@ namespace pgff {
 
 ValidationErrors SensorParams::Validate() const {
   ValidationErrors e;
-  RequireOneOf(e, lidar_model, {"hdl32", "hdl64", "vlp16", "os1-64", "generic"}, "lidar_model");
+  RequireSpelled(e, lidar_model, "lidar_model");
   RequireInRange(e, num_rings, 1, 256, "num_rings");
   RequireInRange(e, scan_rate_hz, 1.0, 50.0, "scan_rate_hz");
   Require(e, blind_m >= 0.0, "blind_m", fmt::format("must be >= 0 (got {})", blind_m));

@@ -99,7 +99,8 @@ ParticleConsensus::ParticleConsensus(const ConsensusParams& params, std::uint64_
     : params_(params), rng_(seed) {}
 
 int ParticleConsensus::ParticleCount(const PoseCovariance& Sigma_pose) const {
-  if (!params_.adaptive_count || params_.ablation == "no-coupling") return params_.num_particles;
+  if (!params_.adaptive_count || params_.ablation == ConsensusAblation::kNoCoupling)
+    return params_.num_particles;
   const double extra = std::floor(params_.kappa * Sigma_pose.trace());
   return static_cast<int>(std::min<double>(params_.m_max, params_.m_min + std::max(0.0, extra)));
 }
@@ -146,7 +147,7 @@ ConsensusResult ParticleConsensus::Evaluate(const std::vector<Eigen::Vector3d>& 
   r.n_eff = r.n_eff_after = EffectiveSampleSize(set.weights);
   if (r.n_eff < params_.gamma * r.num_particles) {  // eqs 16-17
     PoseCovariance jitter = params_.eta * Sigma_pose;
-    if (params_.ablation == "no-coupling") {
+    if (params_.ablation == ConsensusAblation::kNoCoupling) {
       jitter.setZero();
       jitter.diagonal() << Eigen::Vector3d::Constant(params_.fixed_jitter_rot_rad *
                                                      params_.fixed_jitter_rot_rad),

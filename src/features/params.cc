@@ -11,8 +11,7 @@ ValidationErrors SurpriseParams::Validate() const {
   RequirePositive(e, sigma_r_voxels, "sigma_r_voxels");
   RequireInRange(e, epsilon, 1e-15, 1e-1, "epsilon");
   RequirePositive(e, neighbour_radius_m, "neighbour_radius_m");
-  Require(e, neighbourhood == "knn" || neighbourhood == "cells", "neighbourhood",
-          fmt::format("must be knn or cells (got '{}')", neighbourhood));
+  RequireSpelled(e, neighbourhood, "neighbourhood");
   RequireInRange(e, cell_size_m, 0.01, 10.0, "cell_size_m");
   return e;
 }
@@ -30,9 +29,9 @@ ValidationErrors ConsensusParams::Validate() const {
   Require(e, m_max >= m_min, "m_max", fmt::format("must be >= m_min = {} (got {})", m_min, m_max));
   Require(e, kappa >= 0.0, "kappa", fmt::format("must be >= 0 (got {})", kappa));
   RequireInRange(e, lazy_fraction, 0.0, 1.0, "lazy_fraction");
-  RequireOneOf(e, skipped_consensus, {"mean", "one"}, "skipped_consensus");
+  RequireSpelled(e, skipped_consensus, "skipped_consensus");
   RequireInRange(e, min_frame_consensus, 0.0, 1.0, "min_frame_consensus");
-  RequireOneOf(e, ablation, {"none", "no-surprise", "no-particles", "no-coupling"}, "ablation");
+  RequireSpelled(e, ablation, "ablation");
   RequirePositive(e, fixed_jitter_rot_rad, "fixed_jitter_rot_rad");
   RequirePositive(e, fixed_jitter_pos_m, "fixed_jitter_pos_m");
   return e;

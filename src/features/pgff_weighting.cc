@@ -13,7 +13,7 @@ std::vector<bool> PgffWeighting::LazyMask(const std::vector<double>& surprise) c
   const std::size_t n = surprise.size();
   const auto count = static_cast<std::size_t>(std::llround(consensus_params_.lazy_fraction * n));
   std::vector<bool> mask(n, false);
-  if (consensus_params_.ablation == "no-surprise") {
+  if (consensus_params_.ablation == ConsensusAblation::kNoSurprise) {
     for (std::size_t k = 0; k < count; ++k) mask[k * n / count] = true;  // evenly strided, same share
     return mask;
   }
@@ -30,23 +30,24 @@ std::vector<bool> PgffWeighting::LazyMask(const std::vector<double>& surprise) c
 std::vector<double> PgffWeighting::Compute(const std::vector<Eigen::Vector3d>& points_imu, const NavState& prior,
                                            const state::Cov& P_prior, const LocalMap& map, FrameDiagnostics& diag) {
   const std::size_t n = points_imu.size();
-  const std::string& ablation = consensus_params_.ablation;
+  const ConsensusAblation ablation = consensus_params_.ablation;
   std::vector<double> S(n, 0.0), w_S(n, 1.0);
-  if (ablation != "no-surprise") {
+  if (ablation != ConsensusAblation::kNoSurprise) {
     SurpriseResult surprise = ComputeSurprise(points_imu, surprise_params_);
     S = std::move(surprise.surprise);
     w_S = std::move(surprise.weight);
   }
   std::vector<double> C(n, 1.0);
   std::vector<bool> evaluated(n, false);
-  if (ablation != "no-particles") {
+  if (ablation != ConsensusAblation::kNoParticles) {
     evaluated = LazyMask(S);
     const PoseCovariance Sigma_pose = P_prior.topLeftCorner<6, 6>();  // the prior: causality (eq 2)
     const ConsensusResult cr = consensus_.Evaluate(points_imu, evaluated, prior, Sigma_pose, map);
     double sum = 0.0;
     for (std::size_t i = 0; i < n; ++i) sum += evaluated[i] ? cr.consensus[i] : 0.0;
     const double mean_evaluated = cr.evaluated > 0 ? sum / cr.evaluated : 1.0;
-    const double skipped = consensus_params_.skipped_consensus == "one" ? 1.0 : mean_evaluated;
+    const double skipped =
+        consensus_params_.skipped_consensus == SkippedConsensus::kOne ? 1.0 : mean_evaluated;
     if (cr.evaluated > 0 && mean_evaluated < consensus_params_.min_frame_consensus) {
       diag.note = "consensus fallback";  // the particles say nothing this frame (ConsensusParams)
     } else {

@@ -234,8 +234,8 @@ std::vector<Descriptor> CellDescriptors(const std::vector<Eigen::Vector3d>& poin
 SurpriseResult ComputeSurprise(const std::vector<Eigen::Vector3d>& points, const SurpriseParams& p) {
   SurpriseResult r;
   std::vector<std::uint8_t> isolated(points.size(), 0);
-  r.descriptors =
-      p.neighbourhood == "cells" ? CellDescriptors(points, p, isolated) : Descriptors(points, p, isolated);
+  r.descriptors = p.neighbourhood == SurpriseNeighbourhood::kCells ? CellDescriptors(points, p, isolated)
+                                                                   : Descriptors(points, p, isolated);
   r.points_without_neighbours = static_cast<std::size_t>(std::count(isolated.begin(), isolated.end(), 1));
   VoxelDescriptorTable table;
   std::vector<std::uint32_t> slot_of(points.size(), VoxelBlockIndex::kNotFound);

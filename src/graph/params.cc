@@ -12,7 +12,7 @@ ValidationErrors KeyframeParams::Validate() const {
 
 ValidationErrors PoseGraphParams::Validate() const {
   ValidationErrors e;
-  RequireOneOf(e, loop_loss, {"cauchy", "huber", "none"}, "loop_loss");
+  RequireSpelled(e, loop_loss, "loop_loss");
   RequirePositive(e, loop_loss_scale, "loop_loss_scale");
   RequireInRange(e, max_iterations, 1, 10000, "max_iterations");
   RequireInRange(e, loss_continuation_steps, 1, 20, "loss_continuation_steps");

@@ -22,10 +22,16 @@ lie::Matrix6d SqrtInformation(const lie::Matrix6d& information) {
 }
 
 /// The robust loss of loop edges at a scale; nullptr is Ceres' plain squared loss.
-ceres::LossFunction* MakeLoopLoss(const std::string& kind, double scale) {
-  if (kind == "cauchy") return new ceres::CauchyLoss(scale);
-  if (kind == "huber") return new ceres::HuberLoss(scale);
-  PGFF_CHECK(kind == "none", "unknown loop_loss '{}' (Validate first)", kind);
+ceres::LossFunction* MakeLoopLoss(LoopLoss kind, double scale) {
+  switch (kind) {
+    case LoopLoss::kCauchy:
+      return new ceres::CauchyLoss(scale);
+    case LoopLoss::kHuber:
+      return new ceres::HuberLoss(scale);
+    case LoopLoss::kNone:
+      return nullptr;
+  }
+  PGFF_CHECK(false, "loop_loss {} has no loss (Validate first)", static_cast<int>(kind));
   return nullptr;
 }
 
@@ -147,7 +153,7 @@ PoseGraphSummary PoseGraph::Optimize() {
   ceres::Problem problem;
   std::vector<ceres::LossFunctionWrapper*> loop_losses;  // owned by the problem
   BuildProblem(problem, loop_losses);
-  const bool robust = params_.loop_loss != "none" && !loop_losses.empty();
+  const bool robust = params_.loop_loss != LoopLoss::kNone && !loop_losses.empty();
   const auto set_scale = [&](double scale) {
     for (auto* loss : loop_losses) loss->Reset(MakeLoopLoss(params_.loop_loss, scale), ceres::TAKE_OWNERSHIP);
   };
@@ -182,7 +188,7 @@ void PoseGraph::BuildProblem(ceres::Problem& problem, std::vector<ceres::LossFun
     auto* cost = new ceres::AutoDiffCostFunction<graph_internal::RelativePoseResidual, 6, 4, 3, 4, 3>(
         new graph_internal::RelativePoseResidual(e.T_i_j, SqrtInformation(e.information)));
     ceres::LossFunctionWrapper* loss = nullptr;
-    if (e.is_loop && params_.loop_loss != "none") {
+    if (e.is_loop && params_.loop_loss != LoopLoss::kNone) {
       loss = new ceres::LossFunctionWrapper(MakeLoopLoss(params_.loop_loss, params_.loop_loss_scale),
                                             ceres::TAKE_OWNERSHIP);
       loop_losses.push_back(loss);

@@ -87,9 +87,9 @@ const Hypothesis& HypothesisManager::Add(int id, int frame_index, int query_keyf
   h.created_frame = frame_index;
   h.log_posterior = std::log(prior);
   h.history.push_back({frame_index, prior, 0.0});
-  if (params_.mode == "immediate") {
+  if (params_.mode == LoopMode::kImmediate) {
     Resolve(id, HypothesisStatus::kCommitted, frame_index, "immediate mode: committed once verified");
-  } else if (params_.mode == "off") {
+  } else if (params_.mode == LoopMode::kOff) {
     Resolve(id, HypothesisStatus::kRejected, frame_index, "loop closure off");
   } else {
     // The new mass comes from h_0 and the active hypotheses in proportion: P_k <- (1 - prior) P_k.

@@ -70,7 +70,7 @@ std::vector<LoopConstraint> LoopCloser::AddKeyframe(Keyframe keyframe) {
   keyframe_index_[stored.keyframe.id] = keyframes_.size();
   keyframes_.push_back(std::move(stored));
   ++counts_.keyframes;
-  if (params_.hypotheses.mode == "off") {
+  if (params_.hypotheses.mode == LoopMode::kOff) {
     keyframes_.back().keyframe.points_body = {};  // never needed: keep the pose only
     return {};
   }

@@ -16,7 +16,7 @@ ValidationErrors ScanContextParams::Validate() const {
 
 ValidationErrors LoopVerificationParams::Validate() const {
   ValidationErrors e;
-  RequireOneOf(e, method, {"gicp", "icp"}, "method");
+  RequireSpelled(e, method, "method");
   RequirePositive(e, max_correspondence_m, "max_correspondence_m");
   RequireInRange(e, min_fitness, 0.0, 1.0, "min_fitness");
   RequirePositive(e, max_rmse_m, "max_rmse_m");
@@ -37,7 +37,7 @@ ValidationErrors LoopVerificationParams::Validate() const {
 
 ValidationErrors HypothesisParams::Validate() const {
   ValidationErrors e;
-  RequireOneOf(e, mode, {"deferred", "immediate", "off"}, "mode");
+  RequireSpelled(e, mode, "mode");
   Require(e, tau_commit > 1.0, "tau_commit", fmt::format("must be > 1 (got {})", tau_commit));
   RequireInRange(e, tau_reject, 0.0, 0.5, "tau_reject");
   RequireInRange(e, h_max, 1, 1000, "h_max");

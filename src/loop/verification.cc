@@ -53,7 +53,7 @@ reg::RegistrationResult Register(const PointCloud& source, const PointCloud& tar
                                  const LoopVerificationParams& params) {
   // Stops when fitness and RMSE change by less than 1e-5 between iterations (Open3D's criteria).
   const reg::ICPConvergenceCriteria criteria(1e-5, 1e-5, iterations);
-  if (params.method == "gicp") {
+  if (params.method == RegistrationMethod::kGicp) {
     return reg::RegistrationGeneralizedICP(source, target, max_distance_m, init,
                                            reg::TransformationEstimationForGeneralizedICP(), criteria);
   }

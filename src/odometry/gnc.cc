@@ -26,7 +26,7 @@ void GncReweighting::Reset(const std::vector<double>& residuals_m) {
   double r_max = 0.0;
   for (double r : residuals_m) r_max = std::max(r_max, std::abs(r));
   const double c = params_.noise_bound_m;
-  if (params_.loss == "tls") {
+  if (params_.loss == GncLoss::kTls) {
     const double denominator = 2.0 * r_max * r_max - c * c;
     mu_ = denominator > 0 ? std::max(1e-3, c * c / denominator) : kTlsMuConverged;
   } else {
@@ -37,7 +37,7 @@ void GncReweighting::Reset(const std::vector<double>& residuals_m) {
 std::vector<double> GncReweighting::WeightsAndStep(const std::vector<double>& residuals_m) {
   std::vector<double> weights(residuals_m.size());
   const double c = params_.noise_bound_m;
-  const bool tls = params_.loss == "tls";
+  const bool tls = params_.loss == GncLoss::kTls;
   for (std::size_t i = 0; i < residuals_m.size(); ++i) {
     weights[i] = tls ? TlsWeight(residuals_m[i], c, mu_) : GemanMcClureWeight(residuals_m[i], c, mu_);
   }
@@ -46,7 +46,7 @@ std::vector<double> GncReweighting::WeightsAndStep(const std::vector<double>& re
 }
 
 bool GncReweighting::Converged() const {
-  return params_.loss == "tls" ? mu_ >= kTlsMuConverged : mu_ <= 1.0;
+  return params_.loss == GncLoss::kTls ? mu_ >= kTlsMuConverged : mu_ <= 1.0;
 }
 
 }  // namespace pgff

@@ -6,8 +6,8 @@ ValidationErrors PreprocessParams::Validate() const {
   ValidationErrors e;
   RequireInRange(e, voxel_size_m, 0.0, 10.0, "voxel_size_m");
   RequireInRange(e, point_stride, 1, 100, "point_stride");
-  RequireOneOf(e, deskew, {"auto", "imu", "none"}, "deskew");
-  RequireOneOf(e, missing_time, {"azimuth", "none"}, "missing_time");
+  RequireSpelled(e, deskew, "deskew");
+  RequireSpelled(e, missing_time, "missing_time");
   return e;
 }
 
@@ -23,7 +23,7 @@ ValidationErrors IekfParams::Validate() const {
 
 ValidationErrors GncParams::Validate() const {
   ValidationErrors e;
-  RequireOneOf(e, loss, {"tls", "geman-mcclure"}, "loss");
+  RequireSpelled(e, loss, "loss");
   RequirePositive(e, noise_bound_m, "noise_bound_m");
   Require(e, mu_step > 1.0, "mu_step", fmt::format("must be > 1 (got {})", mu_step));
   RequireInRange(e, max_steps, 1, 100, "max_steps");

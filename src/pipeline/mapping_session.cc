@@ -25,7 +25,7 @@ double MsSince(std::chrono::steady_clock::time_point t0) {
 MappingSession::MappingSession(const MappingSessionParams& params, const Eigen::Isometry3d& T_body_lidar)
     : params_(params),
       T_body_lidar_(T_body_lidar),
-      loops_on_(params.loop.hypotheses.mode != "off"),
+      loops_on_(params.loop.hypotheses.mode != LoopMode::kOff),
       selector_(params.keyframes),
       store_(params.keyframes),
       graph_(params.pose_graph) {
@@ -189,7 +189,7 @@ void MappingSession::WriteLoopEdgesCsv(const std::string& path) const {
 
 nlohmann::json MappingSession::Summary() const {
   nlohmann::json j;
-  j["mode"] = params_.loop.hypotheses.mode;
+  j["mode"] = std::string(Spelling(params_.loop.hypotheses.mode));
   j["keyframes"] = store_.Size();
   j["loop_edges"] = events_.size();
   j["pose_graph_ms_total"] = graph_ms_;

@@ -21,7 +21,8 @@ namespace {
 enum Stream : std::uint64_t { kWorldStream = 1, kMotionStream = 2, kImuStream = 3, kLidarStream = 4 };
 
 RouteTrajectoryParams MotionParams(const SimulationParams& p) {
-  const bool vehicle = p.motion == "vehicle" || (p.motion == "auto" && p.world_params.vehicle_mode);
+  const bool vehicle =
+      p.motion == MotionKind::kVehicle || (p.motion == MotionKind::kAuto && p.world_params.vehicle_mode);
   return vehicle ? RouteTrajectoryParams::Vehicle() : RouteTrajectoryParams::Walking();
 }
 
@@ -97,7 +98,7 @@ ValidationErrors SimulationParams::Validate() const {
   const auto models = LidarModelNames();
   Require(e, std::find(models.begin(), models.end(), sensor) != models.end(), "sensor",
           fmt::format("must be one of {} (got '{}')", fmt::join(models, "|"), sensor));
-  RequireOneOf(e, motion, {"auto", "walking", "vehicle"}, "motion");
+  RequireSpelled(e, motion, "motion");
   Require(e, duration_s >= 0.0, "duration_s", fmt::format("must be >= 0 (got {})", duration_s));
   RequireInRange(e, imu_rate_hz, 50.0, 2000.0, "imu_rate_hz");
   RequirePositive(e, loop_radius_m, "loop_radius_m");
@@ -158,9 +159,10 @@ void SequenceSimulator::SetUpFromPosesFile(const Rng& root) {
   const double t0 = trajectory_->StartTime();
   const double t1 = params_.duration_s > 0.0 ? std::min(trajectory_->EndTime(), t0 + params_.duration_s)
                                              : trajectory_->EndTime();
-  vehicle_ = params_.motion == "vehicle" ||
-             (params_.motion == "auto" && (params_.world_params.vehicle_mode || body.kitti ||
-                                           SpeedPercentile(*trajectory_, t0, t1, 0.9) > kVehicleSpeedMps));
+  vehicle_ = params_.motion == MotionKind::kVehicle ||
+             (params_.motion == MotionKind::kAuto &&
+              (params_.world_params.vehicle_mode || body.kitti ||
+               SpeedPercentile(*trajectory_, t0, t1, 0.9) > kVehicleSpeedMps));
   const double lidar_height = params_.trajectory_lidar_height_m > 0.0 ? params_.trajectory_lidar_height_m
                               : vehicle_                              ? 1.73
                                                                       : 1.2;

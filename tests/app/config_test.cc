@@ -48,7 +48,7 @@ TEST(ConfigTest, AppliesKeysOfKnownSections) {
   EXPECT_EQ(config.surprise.k, 30);
   EXPECT_DOUBLE_EQ(config.surprise.alpha_s, 1.5);
   EXPECT_DOUBLE_EQ(config.sensor.t_imu_lidar_m.y(), -0.2);
-  EXPECT_EQ(config.run.method, "uniform");
+  EXPECT_EQ(config.run.method, OdometryMethod::kUniform);
   EXPECT_EQ(config.consensus.num_particles, 50);  // untouched
 }
 
@@ -79,10 +79,10 @@ TEST(ConfigTest, SyntaxErrorNamesTheLine) {
 TEST(ConfigTest, ValidateReportsEveryProblemWithItsKey) {
   PgffConfig config;
   config.consensus.gamma = 1.5;
-  config.run.method = "magic";
+  config.run.method = static_cast<OdometryMethod>(9);  // a YAML spelling cannot be wrong here (enums test)
   const ValidationErrors errors = config.Validate();
   ASSERT_EQ(errors.size(), 2u);
-  EXPECT_THAT(errors[0], HasSubstr("run.method: must be one of pgff|uniform|gnc|pgff-gnc (got 'magic')"));
+  EXPECT_THAT(errors[0], HasSubstr("run.method: must be one of pgff|uniform|gnc|pgff-gnc (got 9)"));
   EXPECT_THAT(errors[1], HasSubstr("consensus.gamma: must be in [0, 1] (got 1.5)"));
   EXPECT_THROW(ValidateOrThrow(config, "test"), InputError);
 }
@@ -108,7 +108,7 @@ TEST(ConfigTest, EveryPresetLoadsAndValidates) {
     PgffConfig config;
     ApplyPreset(name, config);
     EXPECT_TRUE(config.Validate().empty()) << name;
-    EXPECT_EQ(config.sensor.lidar_model, name);
+    EXPECT_EQ(Spelling(config.sensor.lidar_model), name);
   }
   PgffConfig hdl64;
   ApplyPreset("hdl64", hdl64);

@@ -62,7 +62,7 @@ TEST(SurpriseTest, APoleInAPlanarRegionIsMoreSurprisingThanTheFloor) {
 // cells around the point's own (brute force here), and the pole must still stand out of the floor.
 TEST(SurpriseTest, CellsNeighbourhoodIsTheCovarianceOfThe27CellsAndFindsThePole) {
   SurpriseParams params;
-  params.neighbourhood = "cells";
+  params.neighbourhood = SurpriseNeighbourhood::kCells;
   params.cell_size_m = 0.5;
   std::vector<Eigen::Vector3d> cloud;
   std::uint64_t state = 12345;
@@ -203,7 +203,7 @@ TEST(ConsensusTest, AdaptiveParticleCountFollowsTheTrace) {
   PoseCovariance S = PoseCovariance::Identity() * 0.005;  // trace 0.03 -> 50 + 30
   EXPECT_EQ(consensus.ParticleCount(S), 80);
   EXPECT_EQ(consensus.ParticleCount(PoseCovariance::Identity()), params.m_max);
-  params.ablation = "no-coupling";
+  params.ablation = ConsensusAblation::kNoCoupling;
   EXPECT_EQ(ParticleConsensus(params, 1).ParticleCount(S), params.num_particles);
 }
 
@@ -225,7 +225,7 @@ TEST(PgffWeightingTest, SameSeedSameWeightsAndLazyShare) {
   for (double w : wa) EXPECT_GE(w, 0.0);
   const std::vector<double> w_only_surprise = [&] {
     ConsensusParams p;
-    p.ablation = "no-particles";
+    p.ablation = ConsensusAblation::kNoParticles;
     FrameDiagnostics d;
     return PgffWeighting(SurpriseParams{}, p, 5).Compute(s.points, NavState{}, P, s.map, d);
   }();

@@ -65,7 +65,7 @@ TEST(PoseGraph, LoopEdgeCorrectsDriftedSquare) {
 TEST(PoseGraph, CauchyLossResistsAWrongLoopEdge) {
   // Nearly perfect odometry, and a loop edge claiming the far corner (node 20) sits on the start.
   const test::SquareLoop s = test::MakeSquareLoop(10.0, 10, 0.0, 1.0, 0.002, 0.0002, 3);
-  const auto shift_with = [&](const std::string& loss) {
+  const auto shift_with = [&](LoopLoss loss) {
     PoseGraphParams params;
     params.loop_loss = loss;
     PoseGraph graph = MakeOdometryGraph(s, params);
@@ -74,8 +74,8 @@ TEST(PoseGraph, CauchyLossResistsAWrongLoopEdge) {
     graph.Optimize();
     return test::MaxPositionError(graph.PosesInIdOrder(), s.odometry);
   };
-  const double shift_none = shift_with("none");
-  const double shift_cauchy = shift_with("cauchy");
+  const double shift_none = shift_with(LoopLoss::kNone);
+  const double shift_cauchy = shift_with(LoopLoss::kCauchy);
   EXPECT_GT(shift_none, 3.0);
   EXPECT_LT(shift_cauchy, 0.05 * shift_none) << "none " << shift_none << " cauchy " << shift_cauchy;
   EXPECT_LT(shift_cauchy, 0.2);

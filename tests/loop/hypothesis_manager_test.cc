@@ -140,7 +140,7 @@ TEST(HypothesisManagerTest, TMaxExpiresUndecidedHypotheses) {
 
 TEST(HypothesisManagerTest, ImmediateModeCommitsAtCreation) {
   HypothesisParams params;
-  params.mode = "immediate";
+  params.mode = LoopMode::kImmediate;
   HypothesisManager m{params};
   const Hypothesis& h = m.Add(1, 7, 10, 2, kIdentity, 0.1);
   EXPECT_EQ(h.status, HypothesisStatus::kCommitted);
@@ -151,7 +151,7 @@ TEST(HypothesisManagerTest, ImmediateModeCommitsAtCreation) {
 
 TEST(HypothesisManagerTest, OffModeNeverCommits) {
   HypothesisParams params;
-  params.mode = "off";
+  params.mode = LoopMode::kOff;
   HypothesisManager m{params};
   EXPECT_EQ(m.Add(1, 7, 10, 2, kIdentity, 0.9 - 1e-9).status, HypothesisStatus::kRejected);
   EXPECT_TRUE(m.ActiveIds().empty());

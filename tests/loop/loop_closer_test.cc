@@ -77,7 +77,7 @@ LoopCloserParams TestParams(const std::string& mode) {
   LoopCloserParams p;
   p.scan_context.exclude_recent_keyframes = 10;
   p.verification.max_verifications = 2;
-  p.hypotheses.mode = mode;
+  p.hypotheses.mode = ParseSpellingOrThrow<LoopMode>(mode, "hypotheses.mode");
   // The alias here sits where odometry could never put it; these tests are about the paper's evidence,
   // so the odometry gate (a pgff addition, tested below) is off.
   p.verification.odometry_gate_fraction = 0.0;
@@ -199,7 +199,8 @@ TEST(LoopCloserTest, DeferredCommitsTheTrueRevisitAndNotTheAlias) {
 TEST(LoopCloserTest, ImmediateModeCommitsAtVerificationAliasIncluded) {
   LoopCloserParams params = TestParams("immediate");
   params.verification.max_verifications = 1;
-  params.verification.method = "icp";  // the cheaper registration keeps the test fast; the mode is under test
+  params.verification.method =
+      RegistrationMethod::kIcp;  // the cheaper registration keeps the test fast; the mode is under test
   LoopCloser closer(params);
   const RunResult run = RunRevisit(closer, kFramesPerPass + 20);  // A, then the first half of its alias B
   ASSERT_FALSE(run.constraints.empty());

@@ -46,7 +46,7 @@ TEST_P(VerificationTest, RecoversAKnownTransformFromAYawGuess) {
   const auto query = scene.ScanFrom(T_world_query, 40.0, rng, 0.7, 0.02);
   const auto submap = scene.ScanFrom(T_world_match, 40.0, rng, 0.7, 0.02);
   LoopVerificationParams params;
-  params.method = GetParam();
+  params.method = ParseSpellingOrThrow<RegistrationMethod>(GetParam(), "method");
   const auto start = std::chrono::steady_clock::now();
   const VerificationResult r =
       VerifyCandidate(query, submap, YawOnlyGuess(T_match_query_true, 4.0 * kDeg), params);
@@ -76,7 +76,7 @@ TEST_P(VerificationTest, RepeatsAreBitwiseIdenticalWithSeveralOpenMpThreads) {
   const auto query = scene.ScanFrom(Eigen::Isometry3d::Identity(), 40.0, rng, 0.7, 0.02);
   const auto submap = scene.ScanFrom(T_world_match, 40.0, rng, 0.7, 0.02);
   LoopVerificationParams params;
-  params.method = GetParam();
+  params.method = ParseSpellingOrThrow<RegistrationMethod>(GetParam(), "method");
   omp_set_num_threads(4);  // more threads than cores: the finishing order varies most
   const VerificationResult first =
       VerifyCandidate(query, submap, YawOnlyGuess(T_match_query_true, 4.0 * kDeg), params);
@@ -96,7 +96,7 @@ TEST_P(VerificationTest, RejectsAWrongPlacePair) {
   const auto query = BoxScene(8).ScanFrom(PlanarPose(0, 0, 0), 40.0, rng, 0.7, 0.02);
   const auto submap = BoxScene(9).ScanFrom(PlanarPose(0, 0, 0), 40.0, rng, 0.7, 0.02);
   LoopVerificationParams params;
-  params.method = GetParam();
+  params.method = ParseSpellingOrThrow<RegistrationMethod>(GetParam(), "method");
   const VerificationResult r = VerifyCandidate(query, submap, Eigen::Isometry3d::Identity(), params);
   std::printf("%s wrong place: fitness %.3f rmse %.3f reason %s\n", GetParam().c_str(), r.fitness,
               r.inlier_rmse_m, r.reason.c_str());

@@ -24,7 +24,7 @@ KeyframeScan Patch() {
   return s;
 }
 
-std::vector<Eigen::Isometry3d> Optimise(const test::SquareLoop& s, const std::string& loss) {
+std::vector<Eigen::Isometry3d> Optimise(const test::SquareLoop& s, LoopLoss loss) {
   PoseGraphParams params;
   params.loop_loss = loss;
   PoseGraph graph(params);
@@ -63,12 +63,12 @@ TEST(LoopMap, WrongLoopEdgeUnderCauchyLeavesTheMapIntact) {
   map.Build(scans, s.odometry);
   const AttributedCloud before = map.ToCloud();
 
-  map.Build(scans, Optimise(s, "cauchy"));
+  map.Build(scans, Optimise(s, LoopLoss::kCauchy));
   const AttributedCloud robust = map.ToCloud();
   EXPECT_LT(Hausdorff(robust, before), 0.1);
 
   // Without the robust loss the same edge drags keyframes metres away: the map changes shape.
-  map.Build(scans, Optimise(s, "none"));
+  map.Build(scans, Optimise(s, LoopLoss::kNone));
   EXPECT_GT(Hausdorff(map.ToCloud(), before), 3.0);
 }
 

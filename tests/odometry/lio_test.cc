@@ -28,7 +28,7 @@ RunResult RunSimulated(const std::string& world, double duration_s, bool deskew,
   sp.seed = seed;
   sim::SequenceSimulator simulator(sp);
   LioParams lp;
-  lp.preprocess.deskew = deskew ? "auto" : "none";
+  lp.preprocess.deskew = deskew ? DeskewMode::kAuto : DeskewMode::kNone;
   lp.blind_m = 0.5;
   lp.lidar_only = lidar_only;
   LioOdometry lio(lp, sp.T_imu_lidar());

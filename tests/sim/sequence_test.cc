@@ -84,5 +84,19 @@ TEST(SequenceTest, InvalidParametersNameTheField) {
   }
 }
 
+TEST(SequenceTest, MotionKindsSpellAndParseBack) {
+  EXPECT_EQ(JoinedSpellings<MotionKind>(), "auto|walking|vehicle");
+  for (const EnumSpelling<MotionKind>& s : SpellingTable<MotionKind>()) {
+    EXPECT_EQ(ParseSpelling<MotionKind>(s.spelling), s.value) << s.spelling;
+    EXPECT_EQ(Spelling(s.value), s.spelling);
+  }
+  EXPECT_FALSE(ParseSpelling<MotionKind>("driving").has_value());
+  SimulationParams p = Params("corridor", 1.0);
+  p.motion = static_cast<MotionKind>(3);
+  const ValidationErrors errors = p.Validate();
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0], "motion: must be one of auto|walking|vehicle (got 3)");
+}
+
 }  // namespace
 }  // namespace pgff::sim

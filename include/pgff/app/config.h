@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -20,11 +21,33 @@
 
 namespace pgff {
 
+/// Point weighting of the odometry: PGFF, uniform (FAST-LIO2-equivalent), GNC, or PGFF with GNC.
+enum class OdometryMethod { kPgff, kUniform, kGnc, kPgffGnc };
+inline constexpr EnumSpelling<OdometryMethod> kOdometryMethodSpellings[] = {
+    {OdometryMethod::kPgff, "pgff"},
+    {OdometryMethod::kUniform, "uniform"},
+    {OdometryMethod::kGnc, "gnc"},
+    {OdometryMethod::kPgffGnc, "pgff-gnc"},
+};
+constexpr auto Spellings(OdometryMethod) {
+  return std::span(kOdometryMethodSpellings);
+}
+
+/// Whether the IMU is used; auto = lidar-inertial when the source has an IMU (DESIGN.md 3).
+enum class RunMode { kAuto, kLidarInertial, kLidarOnly };
+inline constexpr EnumSpelling<RunMode> kRunModeSpellings[] = {
+    {RunMode::kAuto, "auto"},
+    {RunMode::kLidarInertial, "lidar-inertial"},
+    {RunMode::kLidarOnly, "lidar-only"},
+};
+constexpr auto Spellings(RunMode) {
+  return std::span(kRunModeSpellings);
+}
+
 /// Run-level choices that are not a module's.
 struct RunParams {
-  std::string method = "pgff";       ///< pgff | uniform | gnc | pgff-gnc
-  /// auto | lidar-inertial | lidar-only: auto = lidar-inertial when the source has an IMU (DESIGN.md 3)
-  std::string mode = "auto";
+  OdometryMethod method = OdometryMethod::kPgff;  ///< pgff | uniform | gnc | pgff-gnc
+  RunMode mode = RunMode::kAuto;                  ///< auto | lidar-inertial | lidar-only
   int seed = 1;                      ///< the one seed of the run (DESIGN.md 1.4)
   int threads = 0;                   ///< worker threads (0: all cores); results do not depend on it
 

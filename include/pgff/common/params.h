@@ -3,15 +3,17 @@
 //   std::vector<std::string> Validate() const;   // empty when valid, else "field: what is wrong" lines
 //   template <class V> void VisitFields(V&& v);  // v(key, member, unit, description) for every field
 // VisitFields is what the YAML loader, `pgff config dump` and config_resolved.yaml are built on, so a field
-// is declared once. Supported member types: bool, int, double, std::string, Eigen::Vector3d.
+// is declared once. Supported member types: bool, int, double, std::string, Eigen::Vector3d, and closed
+// choices: an enum class with a spelling table (enum_spelling.h), read and written as its spellings.
 #pragma once
 
 #include <fmt/format.h>
 
-#include <initializer_list>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "pgff/common/enum_spelling.h"
 
 namespace pgff {
 
@@ -34,13 +36,11 @@ void RequirePositive(ValidationErrors& errors, T value, std::string_view field) 
   Require(errors, value > T{0}, field, fmt::format("must be > 0 (got {})", value));
 }
 
-/// Requires value to be one of the allowed strings, listing them.
-inline void RequireOneOf(ValidationErrors& errors, const std::string& value,
-                         std::initializer_list<std::string_view> allowed, std::string_view field) {
-  for (std::string_view a : allowed) {
-    if (value == a) return;
-  }
-  errors.push_back(fmt::format("{}: must be one of {} (got '{}')", field, fmt::join(allowed, "|"), value));
+/// Requires a closed choice to be one of its table's values (only a static_cast can make another).
+template <SpelledEnum E>
+void RequireSpelled(ValidationErrors& errors, E value, std::string_view field) {
+  Require(errors, IsSpelled(value), field,
+          fmt::format("must be one of {} (got {})", JoinedSpellings<E>(), static_cast<long long>(value)));
 }
 
 /// Prefixes every error with "section." so messages name the full key.

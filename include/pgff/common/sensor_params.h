@@ -2,14 +2,24 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <string>
+#include <span>
 
 #include "pgff/common/params.h"
 
 namespace pgff {
 
+/// LiDAR models the sensor presets name.
+enum class LidarKind { kHdl32, kHdl64, kVlp16, kOs1_64, kGeneric };
+inline constexpr EnumSpelling<LidarKind> kLidarKindSpellings[] = {
+    {LidarKind::kHdl32, "hdl32"},   {LidarKind::kHdl64, "hdl64"},     {LidarKind::kVlp16, "vlp16"},
+    {LidarKind::kOs1_64, "os1-64"}, {LidarKind::kGeneric, "generic"},
+};
+constexpr auto Spellings(LidarKind) {
+  return std::span(kLidarKindSpellings);
+}
+
 struct SensorParams {
-  std::string lidar_model = "hdl32";      ///< hdl32 | hdl64 | vlp16 | os1-64 | generic
+  LidarKind lidar_model = LidarKind::kHdl32;  ///< hdl32 | hdl64 | vlp16 | os1-64 | generic
   int num_rings = 32;                     ///< beams
   double scan_rate_hz = 10.0;             ///< sweeps per second
   double blind_m = 1.0;                   ///< points closer than this are dropped (vehicle body)

@@ -3,11 +3,43 @@
 // next to the code that uses them, in the PGFF weighting module.
 #pragma once
 
-#include <string>
+#include <span>
 
 #include "pgff/common/params.h"
 
 namespace pgff {
+
+/// Where the local covariance of eq 3 comes from (SurpriseParams::neighbourhood).
+enum class SurpriseNeighbourhood { kKnn, kCells };
+inline constexpr EnumSpelling<SurpriseNeighbourhood> kSurpriseNeighbourhoodSpellings[] = {
+    {SurpriseNeighbourhood::kKnn, "knn"},
+    {SurpriseNeighbourhood::kCells, "cells"},
+};
+constexpr auto Spellings(SurpriseNeighbourhood) {
+  return std::span(kSurpriseNeighbourhoodSpellings);
+}
+
+/// The consensus C of points lazy evaluation skips.
+enum class SkippedConsensus { kMean, kOne };
+inline constexpr EnumSpelling<SkippedConsensus> kSkippedConsensusSpellings[] = {
+    {SkippedConsensus::kMean, "mean"},
+    {SkippedConsensus::kOne, "one"},
+};
+constexpr auto Spellings(SkippedConsensus) {
+  return std::span(kSkippedConsensusSpellings);
+}
+
+/// The ablations of paper Table 7.
+enum class ConsensusAblation { kNone, kNoSurprise, kNoParticles, kNoCoupling };
+inline constexpr EnumSpelling<ConsensusAblation> kConsensusAblationSpellings[] = {
+    {ConsensusAblation::kNone, "none"},
+    {ConsensusAblation::kNoSurprise, "no-surprise"},
+    {ConsensusAblation::kNoParticles, "no-particles"},
+    {ConsensusAblation::kNoCoupling, "no-coupling"},
+};
+constexpr auto Spellings(ConsensusAblation) {
+  return std::span(kConsensusAblationSpellings);
+}
 
 /// Geometric surprise prior, section 3.2 (eqs 3-10).
 struct SurpriseParams {
@@ -23,7 +55,7 @@ struct SurpriseParams {
   /// points in the 3 x 3 x 3 cells of cell_size_m around the point's cell from per-cell moments: O(27)
   /// per occupied cell instead of a k-NN search per point, with a neighbourhood of comparable size
   /// (a 1.5 m cube at 0.5 m holds ~10-30 points of a 0.5 m-downsampled scan, k = 20 reaches ~1.2 m).
-  std::string neighbourhood = "knn";
+  SurpriseNeighbourhood neighbourhood = SurpriseNeighbourhood::kKnn;
   double cell_size_m = 0.5;  ///< cells mode: the cell edge (m)
 
   ValidationErrors Validate() const;
@@ -56,13 +88,14 @@ struct ConsensusParams {
   double kappa = 1000.0;       ///< particles per unit trace of the pose covariance (open; provisional)
   bool adaptive_count = true;  ///< false fixes M = num_particles (ablation w/o coupling)
   double lazy_fraction = 0.3;  ///< share of points (highest S) evaluated by the particles (sec 3.6.2)
-  std::string skipped_consensus = "mean";  ///< mean | one: C of points lazy evaluation skips
+  SkippedConsensus skipped_consensus = SkippedConsensus::kMean;  ///< mean | one: C of skipped points
   /// When the particles agree on (almost) nothing - the prior is far broader than tau_c, as on the first
   /// motion of LiDAR-only mode - eq 19 would give every point w ~ 0 and the update no information. Below
   /// this mean consensus (over the evaluated points) the frame uses C = 1 (surprise-only weights) and its
   /// frames.csv note says "consensus fallback". Not in the paper, whose IMU prior is always narrow.
   double min_frame_consensus = 0.05;
-  std::string ablation = "none";        ///< none | no-surprise | no-particles | no-coupling (Table 7)
+  /// none | no-surprise | no-particles | no-coupling (Table 7)
+  ConsensusAblation ablation = ConsensusAblation::kNone;
   double fixed_jitter_rot_rad = 0.005;  ///< no-coupling ablation: jitter std that ignores Sigma
   double fixed_jitter_pos_m = 0.02;
 

@@ -1,11 +1,22 @@
 // Keyframes and the pose graph (Ceres).
 #pragma once
 
-#include <string>
+#include <span>
 
 #include "pgff/common/params.h"
 
 namespace pgff {
+
+/// Robust loss of the loop edges.
+enum class LoopLoss { kCauchy, kHuber, kNone };
+inline constexpr EnumSpelling<LoopLoss> kLoopLossSpellings[] = {
+    {LoopLoss::kCauchy, "cauchy"},
+    {LoopLoss::kHuber, "huber"},
+    {LoopLoss::kNone, "none"},
+};
+constexpr auto Spellings(LoopLoss) {
+  return std::span(kLoopLossSpellings);
+}
 
 struct KeyframeParams {
   double distance_m = 1.0;           ///< new keyframe after this much translation
@@ -23,7 +34,7 @@ struct KeyframeParams {
 };
 
 struct PoseGraphParams {
-  std::string loop_loss = "cauchy";  ///< cauchy | huber | none: robust loss on loop edges
+  LoopLoss loop_loss = LoopLoss::kCauchy;  ///< cauchy | huber | none: robust loss on loop edges
   /// Scale of the robust loss in whitened residual units (sigmas of the loop edge's own information).
   /// 5, not 1: with a single loop against a chain of odometry edges, Cauchy at 1 sigma makes opening a
   /// correct loop cheaper (its cost grows only as log) than the odometry strain of closing it; at 5 a

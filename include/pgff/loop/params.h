@@ -2,11 +2,32 @@
 // section 3.4 (eqs 20-24; Table 1 values).
 #pragma once
 
-#include <string>
+#include <span>
 
 #include "pgff/common/params.h"
 
 namespace pgff {
+
+/// Registration of a loop candidate (Open3D).
+enum class RegistrationMethod { kGicp, kIcp };
+inline constexpr EnumSpelling<RegistrationMethod> kRegistrationMethodSpellings[] = {
+    {RegistrationMethod::kGicp, "gicp"},
+    {RegistrationMethod::kIcp, "icp"},
+};
+constexpr auto Spellings(RegistrationMethod) {
+  return std::span(kRegistrationMethodSpellings);
+}
+
+/// When a loop hypothesis is committed: deferred (eqs 20-24), at creation, or never.
+enum class LoopMode { kDeferred, kImmediate, kOff };
+inline constexpr EnumSpelling<LoopMode> kLoopModeSpellings[] = {
+    {LoopMode::kDeferred, "deferred"},
+    {LoopMode::kImmediate, "immediate"},
+    {LoopMode::kOff, "off"},
+};
+constexpr auto Spellings(LoopMode) {
+  return std::span(kLoopModeSpellings);
+}
 
 struct ScanContextParams {
   int num_rings = 20;                 ///< radial bins (Kim and Kim 2018)
@@ -34,7 +55,7 @@ struct ScanContextParams {
 };
 
 struct LoopVerificationParams {
-  std::string method = "gicp";        ///< gicp | icp (Open3D)
+  RegistrationMethod method = RegistrationMethod::kGicp;  ///< gicp | icp (Open3D)
   double max_correspondence_m = 0.6;  ///< fine-stage correspondence distance (fitness and RMSE use it)
   double min_fitness = 0.5;           ///< share of query points with a correspondence needed to pass
   double max_rmse_m = 0.35;         ///< inlier RMSE allowed (point-to-point, bounded by max_correspondence_m)
@@ -85,7 +106,7 @@ struct LoopVerificationParams {
 };
 
 struct HypothesisParams {
-  std::string mode = "deferred";  ///< deferred | immediate | off
+  LoopMode mode = LoopMode::kDeferred;  ///< deferred | immediate | off
   double tau_commit = 50.0;       ///< Table 1: posterior ratio needed to commit (eq 23)
   double tau_reject = 0.01;       ///< Table 1: posterior below which a hypothesis is rejected (eq 24)
   int h_max = 20;                 ///< Table 1: maximum active hypotheses

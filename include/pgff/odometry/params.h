@@ -1,19 +1,50 @@
 // Preprocessing, the iterated EKF update (eqs 25/26) and GNC reweighting (Yang et al. 2020).
 #pragma once
 
-#include <string>
+#include <span>
 
 #include "pgff/common/params.h"
 
 namespace pgff {
 
+/// Per-point motion compensation; auto = imu when per-point time exists.
+enum class DeskewMode { kAuto, kImu, kNone };
+inline constexpr EnumSpelling<DeskewMode> kDeskewModeSpellings[] = {
+    {DeskewMode::kAuto, "auto"},
+    {DeskewMode::kImu, "imu"},
+    {DeskewMode::kNone, "none"},
+};
+constexpr auto Spellings(DeskewMode) {
+  return std::span(kDeskewModeSpellings);
+}
+
+/// What scans without per-point time get.
+enum class MissingTimePolicy { kAzimuth, kNone };
+inline constexpr EnumSpelling<MissingTimePolicy> kMissingTimePolicySpellings[] = {
+    {MissingTimePolicy::kAzimuth, "azimuth"},
+    {MissingTimePolicy::kNone, "none"},
+};
+constexpr auto Spellings(MissingTimePolicy) {
+  return std::span(kMissingTimePolicySpellings);
+}
+
+/// The non-convex loss GNC graduates towards (Yang et al. 2020).
+enum class GncLoss { kTls, kGemanMcClure };
+inline constexpr EnumSpelling<GncLoss> kGncLossSpellings[] = {
+    {GncLoss::kTls, "tls"},
+    {GncLoss::kGemanMcClure, "geman-mcclure"},
+};
+constexpr auto Spellings(GncLoss) {
+  return std::span(kGncLossSpellings);
+}
+
 struct PreprocessParams {
   double voxel_size_m = 0.5;      ///< registration downsampling (FAST-LIO2 filter_size_surf)
   int point_stride = 1;           ///< keep every n-th point before downsampling (FAST-LIO2 point_filter_num)
-  std::string deskew = "auto";    ///< auto | imu | none; auto = imu when per-point time exists
+  DeskewMode deskew = DeskewMode::kAuto;  ///< auto | imu | none; auto = imu when per-point time exists
   /// azimuth | none: per-point time for scans without it (KITTI, bin folders): `pgff run` asks the loader
   /// to synthesize it from the azimuth (loaders::LoaderOptions::synthesize_point_time) or leaves it out.
-  std::string missing_time = "azimuth";
+  MissingTimePolicy missing_time = MissingTimePolicy::kAzimuth;
 
   ValidationErrors Validate() const;
 
@@ -46,7 +77,7 @@ struct IekfParams {
 };
 
 struct GncParams {
-  std::string loss = "tls";           ///< tls | geman-mcclure
+  GncLoss loss = GncLoss::kTls;       ///< tls | geman-mcclure
   double noise_bound_m = 0.1;         ///< c-bar: inlier residual bound
   double mu_step = 1.4;               ///< factor by which mu moves towards the non-convex loss per iteration
   int max_steps = 10;                 ///< GNC steps (each one IEKF iteration)

@@ -25,6 +25,7 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,17 @@
 
 namespace pgff::sim {
 
+/// The scale of the motion and scenery (SimulationParams::motion).
+enum class MotionKind { kAuto, kWalking, kVehicle };
+inline constexpr EnumSpelling<MotionKind> kMotionKindSpellings[] = {
+    {MotionKind::kAuto, "auto"},
+    {MotionKind::kWalking, "walking"},
+    {MotionKind::kVehicle, "vehicle"},
+};
+constexpr auto Spellings(MotionKind) {
+  return std::span(kMotionKindSpellings);
+}
+
 struct SimulationParams {
   std::string world = "corridor";        ///< corridor | open | mixed | campus
   std::string sensor = "hdl32";          ///< hdl32 | hdl64 | vlp16 | os1-64
@@ -49,7 +61,7 @@ struct SimulationParams {
   /// auto | walking | vehicle. Procedural: auto = vehicle if world_params.vehicle_mode. Poses file: the scale
   /// of the scenery; auto = vehicle if world_params.vehicle_mode, for KITTI files, or when the path's 90th
   /// percentile speed exceeds 3 m/s.
-  std::string motion = "auto";
+  MotionKind motion = MotionKind::kAuto;
   /// KITTI ground truth or TUM poses the trajectory follows (see the top of this file); empty: procedural.
   std::string trajectory_file;
   /// LiDAR height above the ground along a poses file, m; 0: 1.73 (vehicle: KITTI's mount) or 1.2 (walking).
