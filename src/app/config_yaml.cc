@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "pgff/app/config.h"
@@ -47,16 +48,12 @@ void ReadScalar(const YAML::Node& node, T& value, const std::string& key, const 
   }
 }
 
-void ReadValue(const YAML::Node& node, bool& value, const std::string& key, const Source& src) {
-  ReadScalar(node, value, key, src);
-}
-void ReadValue(const YAML::Node& node, int& value, const std::string& key, const Source& src) {
-  ReadScalar(node, value, key, src);
-}
-void ReadValue(const YAML::Node& node, double& value, const std::string& key, const Source& src) {
-  ReadScalar(node, value, key, src);
-}
-void ReadValue(const YAML::Node& node, std::string& value, const std::string& key, const Source& src) {
+template <typename T>
+concept PlainScalar = std::is_same_v<T, bool> || std::is_same_v<T, int> || std::is_same_v<T, double> ||
+    std::is_same_v<T, std::string>;
+
+template <PlainScalar T>
+void ReadValue(const YAML::Node& node, T& value, const std::string& key, const Source& src) {
   ReadScalar(node, value, key, src);
 }
 // A closed choice: one of the spellings of its table, else an error naming the key and the spellings.

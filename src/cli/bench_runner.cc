@@ -18,6 +18,7 @@
 #include "pgff/app/progress.h"
 #include "pgff/common/error.h"
 #include "pgff/experiments/tables.h"
+#include "pgff/features/params.h"
 #include "pgff/render/report.h"
 #include "run_command.h"
 #include "subprocess.h"
@@ -85,7 +86,8 @@ void WriteSuiteJson(const fs::path& out, const SuiteSpec& suite) {
 
 // The ablations' config overrides (the other methods need none).
 fs::path MethodConfig(const fs::path& out, const MethodSpec& m) {
-  if (m.ablation == "none") return {};
+  const std::string field = fmt::format("method '{}': ablation", m.name);
+  if (ParseSpellingOrThrow<ConsensusAblation>(m.ablation, field) == ConsensusAblation::kNone) return {};
   const fs::path path = out / "configs" / (m.name + ".yaml");
   fs::create_directories(path.parent_path());
   std::ofstream(path) << fmt::format("# pgff bench: {}\nconsensus:\n  ablation: \"{}\"\n", m.label,

@@ -22,6 +22,12 @@ fs::path ParamsFile(const fs::path& dir) {
   return dir.parent_path() / (dir.filename().string() + ".params.json");
 }
 
+// SequenceSpec::trajectory: walking | vehicle, else a poses file (a suite has no "auto" motion).
+std::optional<sim::MotionKind> SuiteMotion(const std::string& trajectory) {
+  const std::optional<sim::MotionKind> motion = ParseSpelling<sim::MotionKind>(trajectory);
+  return motion == sim::MotionKind::kAuto ? std::nullopt : motion;
+}
+
 // The poses file the simulator follows: the suite's file, or its lines from trajectory_first_pose on
 // (written next to the sequence).
 fs::path PosesFile(const experiments::SequenceSpec& s, const fs::path& dir) {
@@ -47,8 +53,7 @@ sim::SimulationParams SimulationParamsOf(const experiments::SequenceSpec& s, con
   p.duration_s = s.duration_s;
   p.seed = s.seed;
   p.world_params.vehicle_mode = s.vehicle_scale;
-  const std::optional<sim::MotionKind> motion = ParseSpelling<sim::MotionKind>(s.trajectory);
-  if (motion && *motion != sim::MotionKind::kAuto) {
+  if (const std::optional<sim::MotionKind> motion = SuiteMotion(s.trajectory)) {
     p.motion = *motion;
   } else {
     p.trajectory_file =
@@ -66,7 +71,7 @@ nlohmann::json SequenceParams(const experiments::SequenceSpec& spec) {
   j.erase("type");
   j.erase("purpose");
   j["generator"] = fmt::format("pgff {}", VersionString());
-  if (!IsMotionKind(spec.trajectory)) {
+  if (!SuiteMotion(spec.trajectory)) {
     std::error_code ec;
     const auto bytes = fs::file_size(spec.trajectory, ec);
     j["trajectory_file_bytes"] = ec ? -1 : static_cast<long long>(bytes);
@@ -85,7 +90,7 @@ void GenerateSequence(const experiments::SequenceSpec& spec, const fs::path& dir
                       const nlohmann::json& params, int threads, bool quiet) {
   fs::remove(ParamsFile(dir));
   fs::remove_all(dir);
-  if (!IsMotionKind(spec.trajectory) && !fs::is_regular_file(spec.trajectory))
+  if (!SuiteMotion(spec.trajectory) && !fs::is_regular_file(spec.trajectory))
     throw InputError(fmt::format("{}: trajectory file not found", spec.trajectory));
   sim::SequenceSimulator simulator(SimulationParamsOf(spec, dir, threads));
   ProgressOptions progress_options;
