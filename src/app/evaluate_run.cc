@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "evaluate_run_internal.h"
-#include "pgff/app/config.h"
+#include "pgff/app/config_loader.h"
 #include "pgff/eval/run_metrics.h"
 #include "pgff/common/csv.h"
 #include "pgff/common/error.h"

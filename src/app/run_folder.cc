@@ -19,9 +19,9 @@ PgffConfig ResolveRunConfig(const RunRequest& r, const loaders::SequenceInfo& in
   }
   if (!preset.empty()) ApplyPreset(preset, config);
   if (!r.config_file.empty()) ApplyConfigFile(r.config_file, config);
-  if (!r.method.empty()) config.run.method = r.method;
-  if (!r.mode.empty()) config.run.mode = r.mode;
-  if (!r.loop.empty()) config.hypotheses.mode = r.loop;
+  if (!r.method.empty()) config.run.method = ParseSpellingOrThrow<OdometryMethod>(r.method, "--method");
+  if (!r.mode.empty()) config.run.mode = ParseSpellingOrThrow<RunMode>(r.mode, "--mode");
+  if (!r.loop.empty()) config.hypotheses.mode = ParseSpellingOrThrow<LoopMode>(r.loop, "--loop");
   if (r.seed >= 0) config.run.seed = r.seed;
   if (r.threads > 0) config.run.threads = r.threads;
   ValidateOrThrow(config, r.config_file.empty() ? "defaults and flags" : r.config_file);
@@ -33,7 +33,7 @@ pipeline::RunSummary RunToFolder(const RunRequest& r, pipeline::RunOptions optio
   // Opened once to learn the sensor (the preset), then with the loader options the config asks for.
   const PgffConfig config = ResolveRunConfig(r, loaders::OpenSequence(r.input, r.format, range)->Info());
   loaders::LoaderOptions loader_options;
-  loader_options.synthesize_point_time = config.preprocess.missing_time == "azimuth";
+  loader_options.synthesize_point_time = config.preprocess.missing_time == MissingTimePolicy::kAzimuth;
   loader_options.point_time_unit = r.point_time_unit;
   loader_options.kitti_raw_imu_axes = r.kitti_raw_imu;
   const auto source = loaders::OpenSequence(r.input, r.format, range, loader_options);

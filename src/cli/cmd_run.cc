@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "pgff/app/progress.h"
 #include "pgff/app/run_folder.h"
+#include "pgff/pipeline/config.h"
 #include "run_command.h"
 
 namespace pgff::cli {
@@ -82,12 +83,14 @@ void AddRunCommand(CLI::App& app, Context& ctx) {
   sub->add_option("--config", o->config_file, "YAML config applied after the preset")
       ->check(CLI::ExistingFile);
   sub->add_option("--preset", o->preset, "sensor preset (default: the one the input names, if any)");
-  sub->add_option("--method", o->method, "pgff|uniform|gnc|pgff-gnc (default from the config: pgff)")
-      ->check(CLI::IsMember({"pgff", "uniform", "gnc", "pgff-gnc"}));
-  sub->add_option("--loop", o->loop, "deferred|immediate|off")
-      ->check(CLI::IsMember({"deferred", "immediate", "off"}));
-  sub->add_option("--mode", o->mode, "auto|lidar-inertial|lidar-only (auto: lidar-only when there is no IMU)")
-      ->check(CLI::IsMember({"auto", "lidar-inertial", "lidar-only"}));
+  sub->add_option("--method", o->method,
+                  fmt::format("{} (default from the config: pgff)", JoinedSpellings<OdometryMethod>()))
+      ->check(CLI::IsMember(SpellingList<OdometryMethod>()));
+  sub->add_option("--loop", o->loop, JoinedSpellings<LoopMode>())
+      ->check(CLI::IsMember(SpellingList<LoopMode>()));
+  sub->add_option("--mode", o->mode,
+                  fmt::format("{} (auto: lidar-only when there is no IMU)", JoinedSpellings<RunMode>()))
+      ->check(CLI::IsMember(SpellingList<RunMode>()));
   sub->add_option("--frames", o->frames, "A:B, half-open frame range");
   sub->add_option("--point-time-unit", o->point_time_unit,
                   "PLY/PCD folders: unit of the per-point time field")

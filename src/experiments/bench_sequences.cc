@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 
 #include "pgff/app/progress.h"
 #include "pgff/common/error.h"
@@ -21,8 +22,10 @@ fs::path ParamsFile(const fs::path& dir) {
   return dir.parent_path() / (dir.filename().string() + ".params.json");
 }
 
-bool IsMotionKind(const std::string& trajectory) {
-  return trajectory == "walking" || trajectory == "vehicle";
+// SequenceSpec::trajectory: walking | vehicle, else a poses file (a suite has no "auto" motion).
+std::optional<sim::MotionKind> SuiteMotion(const std::string& trajectory) {
+  const std::optional<sim::MotionKind> motion = ParseSpelling<sim::MotionKind>(trajectory);
+  return motion == sim::MotionKind::kAuto ? std::nullopt : motion;
 }
 
 // The poses file the simulator follows: the suite's file, or its lines from trajectory_first_pose on
@@ -49,8 +52,8 @@ sim::SimulationParams SimulationParamsOf(const SequenceSpec& s, const fs::path& 
   p.duration_s = s.duration_s;
   p.seed = s.seed;
   p.world_params.vehicle_mode = s.vehicle_scale;
-  if (IsMotionKind(s.trajectory)) {
-    p.motion = s.trajectory;
+  if (const std::optional<sim::MotionKind> motion = SuiteMotion(s.trajectory)) {
+    p.motion = *motion;
   } else {
     p.trajectory_file =
         PosesFile(s, dir).string();  // `pgff simulate --trajectory FILE`: the scale follows it
@@ -67,7 +70,7 @@ nlohmann::json SequenceParams(const SequenceSpec& spec) {
   j.erase("type");
   j.erase("purpose");
   j["generator"] = fmt::format("pgff {}", VersionString());
-  if (!IsMotionKind(spec.trajectory)) {
+  if (!SuiteMotion(spec.trajectory)) {
     std::error_code ec;
     const auto bytes = fs::file_size(spec.trajectory, ec);
     j["trajectory_file_bytes"] = ec ? -1 : static_cast<long long>(bytes);
@@ -86,7 +89,7 @@ void GenerateSequence(const SequenceSpec& spec, const fs::path& dir, const nlohm
                       int threads, bool quiet) {
   fs::remove(ParamsFile(dir));
   fs::remove_all(dir);
-  if (!IsMotionKind(spec.trajectory) && !fs::is_regular_file(spec.trajectory))
+  if (!SuiteMotion(spec.trajectory) && !fs::is_regular_file(spec.trajectory))
     throw InputError(fmt::format("{}: trajectory file not found", spec.trajectory));
   sim::SequenceSimulator simulator(SimulationParamsOf(spec, dir, threads));
   ProgressOptions progress_options;

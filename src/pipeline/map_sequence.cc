@@ -96,13 +96,13 @@ nlohmann::json SequenceRun::Manifest(const RunOutputs& outputs, const nlohmann::
   manifest["input"] = {{"path", options_.input_path.empty() ? info_.path : options_.input_path},
                        {"format", info_.format},
                        {"frames_total", info_.num_frames.value_or(0)}};
-  manifest["method"] = config_.run.method;
-  manifest["ablation"] = config_.consensus.ablation;
+  manifest["method"] = std::string(Spelling(config_.run.method));
+  manifest["ablation"] = std::string(Spelling(config_.consensus.ablation));
   manifest["loop"] = session_.Summary();
   manifest["map"] = map_stats;
   manifest["seed"] = config_.run.seed;
   manifest["threads"] = config_.run.threads;
-  manifest["mode"] = plan_.lidar_only ? "lidar-only" : "lidar-inertial";
+  manifest["mode"] = std::string(Spelling(plan_.lidar_only ? RunMode::kLidarOnly : RunMode::kLidarInertial));
   manifest["counts"] = {
       {"frames", frames_}, {"frames_without_pose", without_pose_}, {"poses", outputs.corrected.Size()}};
   manifest["wall_time_s"] = wall_time_s;

@@ -11,7 +11,7 @@ namespace pgff::pipeline {
 
 RunPlan PlanRun(const PgffConfig& config, const loaders::SequenceInfo& info, const std::string& input_name) {
   RunPlan plan;
-  plan.lidar_only = config.run.mode == "lidar-only" || (config.run.mode == "auto" && !info.has_imu);
+  plan.lidar_only = config.run.mode == RunMode::kLidarOnly || (config.run.mode == RunMode::kAuto && !info.has_imu);
   if (!plan.lidar_only && !info.has_imu) {
     throw InputError(fmt::format("{}: no IMU stream, but --mode lidar-inertial was asked for", input_name));
   }
