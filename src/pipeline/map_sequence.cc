@@ -114,6 +114,8 @@ nlohmann::json SequenceRun::Manifest(const RunOutputs& outputs, const nlohmann::
                               ? manifest["metrics_odometry"]
                               : eval::ComputeRunMetrics(ground_truth_, outputs.corrected, {});
   }
+  // "status": complete (the source ran to its end) or stopped (bad input mid-way; "stopped" says where).
+  manifest["status"] = stopped_.empty() ? "complete" : "stopped";
   if (!stopped_.empty()) manifest["stopped"] = {{"error", stopped_}, {"after_frames", frames_}};
   return manifest;
 }

@@ -171,6 +171,7 @@ TEST(MapSequenceTest, BadInputMidWayHandsOverTheFramesBefore) {
   for (const eval::PoseCovariance6& P : out.odometry_covariances) EXPECT_GT(P.trace(), 0.0);
 
   const nlohmann::json& m = out.manifest;
+  EXPECT_EQ(m["status"], "stopped");
   EXPECT_EQ(m["stopped"]["error"], s.stopped);
   EXPECT_EQ(m["stopped"]["after_frames"], kFailAt);
   EXPECT_EQ(m["counts"]["frames"], kFailAt);
@@ -180,6 +181,7 @@ TEST(MapSequenceTest, BadInputMidWayHandsOverTheFramesBefore) {
   EXPECT_EQ(m["mode"], "lidar-inertial");
   EXPECT_EQ(s.manifest, m);
   EXPECT_FALSE(full.outputs.manifest.contains("stopped"));
+  EXPECT_EQ(full.outputs.manifest["status"], "complete");
 }
 
 TEST(MapSequenceTest, SnapshotsAreFiveFramesSpreadOverAKnownLength) {
