@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "figure_common.h"
 
@@ -23,14 +25,13 @@ Rgba8 StatusColor(const std::string& status) {
 
 constexpr const char* kStatuses[] = {"committed", "rejected", "pruned", "expired", "pending", "unverified"};
 
-}  // namespace
+struct Thresholds {
+  double tau_commit = 50.0;
+  double tau_reject = 0.01;
+};
 
-FigureResult RenderHypotheses(const results::ResultsFolder& folder, const std::filesystem::path& out,
-                              const FigureOptions&) {
-  const std::vector<results::LoopRecord>& loops = *folder.loops;
-  const double tau_commit = folder.ConfigNumber("hypotheses", "tau_commit").value_or(50.0);
-  const double tau_reject = folder.ConfigNumber("hypotheses", "tau_reject").value_or(0.01);
-  // The hypotheses with the longest evidence, committed ones first, at most 24 lines.
+// The hypotheses with the longest evidence, committed ones first, at most 24 lines.
+std::vector<const results::LoopRecord*> ShownHypotheses(const std::vector<results::LoopRecord>& loops) {
   std::vector<const results::LoopRecord*> shown;
   for (const results::LoopRecord& r : loops) {
     if (!r.posterior_history.empty()) shown.push_back(&r);
@@ -42,6 +43,12 @@ FigureResult RenderHypotheses(const results::ResultsFolder& folder, const std::f
                      return a->posterior_history.size() > b->posterior_history.size();
                    });
   if (shown.size() > 24) shown.resize(24);
+  return shown;
+}
+
+// Frame range of the shown histories; the posterior range spans both thresholds and every value (log y).
+PlotAxes PosteriorAxes(Canvas& canvas, const Rect& a, const std::vector<const results::LoopRecord*>& shown,
+                       const Thresholds& tau) {
   std::vector<double> frames, posteriors;
   for (const results::LoopRecord* r : shown) {
     for (const auto& [fr, p] : r->posterior_history) {
@@ -49,29 +56,25 @@ FigureResult RenderHypotheses(const results::ResultsFolder& folder, const std::f
       posteriors.push_back(p);
     }
   }
-  std::map<std::string, int> counts;
-  for (const results::LoopRecord& r : loops) ++counts[r.status];
-
-  const int width = 1300, height = 950;
-  Canvas canvas(width, height, out);
-  const double top = canvas.Title("Loop closure hypotheses",
-                                  fmt::format("{} hypotheses, {} committed, {} rejected", loops.size(),
-                                              counts["committed"], counts["rejected"]));
-  const Rect a{20, top + 30, width - 40.0, 520};
-  canvas.PanelLabel(
-      a, 0, fmt::format("posterior over frames ({} of {} hypotheses shown)", shown.size(), loops.size()));
-  AxisRange pr{tau_reject / 10, tau_commit * 10};
+  AxisRange pr{tau.tau_reject / 10, tau.tau_commit * 10};
   for (double p : posteriors) {
     if (p > 0) pr = {std::min(pr.min, p / 2), std::max(pr.max, p * 2)};
   }
-  AxisRange fr = RangeOf(frames, 0.03);
-  PlotAxes pa(canvas, a, fr, pr, "frame", "posterior ratio", true);
+  return PlotAxes(canvas, a, RangeOf(frames, 0.03), pr, "frame", "posterior ratio", true);
+}
+
+// (a) the posterior of each shown hypothesis over frames, with the thresholds and a legend of the counts.
+void DrawPosteriorPanel(Canvas& canvas, const Rect& a, const std::vector<const results::LoopRecord*>& shown,
+                        std::size_t total, const Thresholds& tau, std::map<std::string, int>& counts) {
+  canvas.PanelLabel(a, 0,
+                    fmt::format("posterior over frames ({} of {} hypotheses shown)", shown.size(), total));
+  PlotAxes pa = PosteriorAxes(canvas, a, shown, tau);
   pa.DrawFrame();
-  pa.HLine(tau_commit, {44, 160, 44, 255});
-  pa.HLine(tau_reject, {214, 39, 40, 255});
-  pa.Text(fr.min, tau_commit, fmt::format("  tau_commit = {:g}", tau_commit),
+  pa.HLine(tau.tau_commit, {44, 160, 44, 255});
+  pa.HLine(tau.tau_reject, {214, 39, 40, 255});
+  pa.Text(pa.x_range().min, tau.tau_commit, fmt::format("  tau_commit = {:g}", tau.tau_commit),
           {.size = 11, .color = {44, 130, 44, 255}});
-  pa.Text(fr.min, tau_reject, fmt::format("  tau_reject = {:g}", tau_reject),
+  pa.Text(pa.x_range().min, tau.tau_reject, fmt::format("  tau_reject = {:g}", tau.tau_reject),
           {.size = 11, .color = {190, 30, 30, 255}});
   for (const results::LoopRecord* r : shown) {
     std::vector<double> x, y;
@@ -89,8 +92,10 @@ FigureResult RenderHypotheses(const results::ResultsFolder& folder, const std::f
     if (counts.count(s)) legend.push_back({fmt::format("{} ({})", s, counts[s]), StatusColor(s)});
   }
   canvas.Legend(pa.data_rect().Right() - 190, pa.data_rect().y + 10, legend);
+}
 
-  const Rect b{20, a.Bottom() + 50, width - 40.0, height - a.Bottom() - 70};
+// (b) one bar per status, labelled underneath and with its count on top.
+void DrawOutcomePanel(Canvas& canvas, const Rect& b, std::map<std::string, int>& counts) {
   canvas.PanelLabel(b, 1, "hypotheses per outcome");
   double cmax = 1;
   for (const auto& [s, n] : counts) cmax = std::max(cmax, static_cast<double>(n));
@@ -105,13 +110,36 @@ FigureResult RenderHypotheses(const results::ResultsFolder& folder, const std::f
     canvas.Text(pb.X(i + 0.5), pb.data_rect().Bottom() + 34, kStatuses[i],
                 {.size = 12, .align = Align::kCenter});
   }
+}
+
+}  // namespace
+
+FigureResult RenderHypotheses(const results::ResultsFolder& folder, const std::filesystem::path& out,
+                              const FigureOptions&) {
+  const std::vector<results::LoopRecord>& loops = *folder.loops;
+  const Thresholds tau{folder.ConfigNumber("hypotheses", "tau_commit").value_or(50.0),
+                       folder.ConfigNumber("hypotheses", "tau_reject").value_or(0.01)};
+  const std::vector<const results::LoopRecord*> shown = ShownHypotheses(loops);
+  // counts[...] inserts absent statuses with 0: the title's committed and rejected then also show in the
+  // panel (a) legend, so the title is drawn before the panels.
+  std::map<std::string, int> counts;
+  for (const results::LoopRecord& r : loops) ++counts[r.status];
+
+  const int width = 1300, height = 950;
+  Canvas canvas(width, height, out);
+  const double top = canvas.Title("Loop closure hypotheses",
+                                  fmt::format("{} hypotheses, {} committed, {} rejected", loops.size(),
+                                              counts["committed"], counts["rejected"]));
+  const Rect a{20, top + 30, width - 40.0, 520};
+  DrawPosteriorPanel(canvas, a, shown, loops.size(), tau, counts);
+  DrawOutcomePanel(canvas, {20, a.Bottom() + 50, width - 40.0, height - a.Bottom() - 70}, counts);
   canvas.Finish();
   return {out, fmt::format(
                    "Posterior ratio of the {} longest-lived loop hypotheses (of {}) over frames, coloured by "
                    "outcome, with the commitment threshold tau_commit = {:g} and the rejection threshold "
                    "tau_reject = {:g}; dots mark commits and rejections. {} committed, {} rejected, {} "
                    "pruned, {} expired, {} pending.",
-                   shown.size(), loops.size(), tau_commit, tau_reject, counts["committed"],
+                   shown.size(), loops.size(), tau.tau_commit, tau.tau_reject, counts["committed"],
                    counts["rejected"], counts["pruned"], counts["expired"], counts["pending"])};
 }
 

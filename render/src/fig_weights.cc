@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "figure_common.h"
 
@@ -32,12 +35,8 @@ struct Panel {
   std::string unit;
 };
 
-}  // namespace
-
-FigureResult RenderWeights(const results::ResultsFolder& folder, const std::filesystem::path& out,
-                           const FigureOptions& o) {
-  const std::filesystem::path path = PickSnapshot(folder, o);
-  const AttributedCloud cloud = results::ReadPly(path);
+// (a) raw points, then S, C and w, each coloured by its own map and range.
+std::vector<Panel> WeightPanels(const AttributedCloud& cloud) {
   std::vector<Panel> panels;
   panels.push_back({"raw scan", {{25, 25, 30, 255}}, std::nullopt, {}, ""});
   auto add = [&](const char* attribute, const std::string& caption, Colormap cmap,
@@ -59,7 +58,45 @@ FigureResult RenderWeights(const results::ResultsFolder& folder, const std::file
     w_range = ValueRange{2.0 - hi, hi};
   }
   add("weight", "combined weight w", Colormap::kCoolWarm, w_range, "w [-] (1 = uniform)");
+  return panels;
+}
 
+// One panel of the 2 x 2 grid: the cloud in a perspective view with its colour bar on the right.
+void DrawCloudPanel(Canvas& canvas, const Rect& cell, int number, const Panel& panel,
+                    const AttributedCloud& cloud, const Camera& camera, float point_size_px,
+                    int supersample) {
+  const Rect view{cell.x, cell.y, cell.w - 110, cell.h};
+  canvas.PanelLabel(cell, number, panel.caption);
+  OffscreenRenderer r({.width_px = static_cast<int>(view.w),
+                       .height_px = static_cast<int>(view.h),
+                       .supersample = supersample,
+                       .background = {150, 150, 155, 255}});  // both ends of every colormap show
+  r.SetCamera(camera);
+  r.Clear();
+  r.DrawPoints(cloud.points, panel.colors, point_size_px);
+  canvas.DrawImage(r.Read(), view);
+  canvas.StrokeRect(view, {200, 200, 200, 255}, 1.0);
+  if (panel.colormap) {
+    canvas.Colorbar({view.Right() + 18, view.y + 20, 18, view.h - 40}, *panel.colormap, panel.range,
+                    panel.unit);
+  }
+}
+
+double MeanOf(const AttributedCloud& cloud, const char* name) {
+  const std::vector<float>* v = cloud.Find(name);
+  if (!v || v->empty()) return std::nan("");
+  double s = 0;
+  for (float x : *v) s += x;
+  return s / v->size();
+}
+
+}  // namespace
+
+FigureResult RenderWeights(const results::ResultsFolder& folder, const std::filesystem::path& out,
+                           const FigureOptions& o) {
+  const std::filesystem::path path = PickSnapshot(folder, o);
+  const AttributedCloud cloud = results::ReadPly(path);
+  const std::vector<Panel> panels = WeightPanels(cloud);
   const int width = 1500, height = 1150;
   Canvas canvas(width, height, out);
   const std::string frame_name = path.stem().string();
@@ -72,35 +109,15 @@ FigureResult RenderWeights(const results::ResultsFolder& folder, const std::file
   const float size = cloud.Size() > 200'000 ? 1.5f : 2.5f;
   for (std::size_t i = 0; i < panels.size(); ++i) {
     const Rect cell{20 + (i % 2) * (pw + 20), top + 40 + (i / 2) * (ph + 40), pw, ph};
-    const Rect view{cell.x, cell.y, cell.w - 110, cell.h};
-    canvas.PanelLabel(cell, static_cast<int>(i), panels[i].caption);
-    OffscreenRenderer r({.width_px = static_cast<int>(view.w),
-                         .height_px = static_cast<int>(view.h),
-                         .supersample = o.supersample,
-                         .background = {150, 150, 155, 255}});  // both ends of every colormap show
-    r.SetCamera(camera_preset);
-    r.Clear();
-    r.DrawPoints(cloud.points, panels[i].colors, size);
-    canvas.DrawImage(r.Read(), view);
-    canvas.StrokeRect(view, {200, 200, 200, 255}, 1.0);
-    if (panels[i].colormap) {
-      canvas.Colorbar({view.Right() + 18, view.y + 20, 18, view.h - 40}, *panels[i].colormap, panels[i].range,
-                      panels[i].unit);
-    }
+    DrawCloudPanel(canvas, cell, static_cast<int>(i), panels[i], cloud, camera_preset, size, o.supersample);
   }
   canvas.Finish();
-  auto mean_of = [&cloud](const char* name) {
-    const std::vector<float>* v = cloud.Find(name);
-    if (!v || v->empty()) return std::nan("");
-    double s = 0;
-    for (float x : *v) s += x;
-    return s / v->size();
-  };
-  return {out, fmt::format(
-                   "One processed scan ({}, {} points) shown as (a) raw points, (b) geometric surprise S "
-                   "(mean {:.3g}), (c) particle consensus C (mean {:.3g}) and (d) the combined weight "
-                   "w = (1 + alpha_S S) C^beta (mean {:.3g}; blue below 1, red above).",
-                   frame_name, cloud.Size(), mean_of("surprise"), mean_of("consensus"), mean_of("weight"))};
+  return {out,
+          fmt::format("One processed scan ({}, {} points) shown as (a) raw points, (b) geometric surprise S "
+                      "(mean {:.3g}), (c) particle consensus C (mean {:.3g}) and (d) the combined weight "
+                      "w = (1 + alpha_S S) C^beta (mean {:.3g}; blue below 1, red above).",
+                      frame_name, cloud.Size(), MeanOf(cloud, "surprise"), MeanOf(cloud, "consensus"),
+                      MeanOf(cloud, "weight"))};
 }
 
 }  // namespace pgff::render::detail

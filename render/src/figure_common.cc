@@ -119,4 +119,16 @@ std::string FormatMetres(double m) {
   return fmt::format("{:.3f} m", m);
 }
 
+double Rmse(const std::vector<double>& errors) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (double e : errors) {
+    if (std::isfinite(e)) {
+      sum += e * e;
+      ++n;
+    }
+  }
+  return n ? std::sqrt(sum / n) : std::nan("");
+}
+
 }  // namespace pgff::render::detail

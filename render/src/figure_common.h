@@ -59,6 +59,8 @@ Bounds3 PercentileBounds(const std::vector<Eigen::Vector3f>& points, double lowe
 Bounds3 BoundsOfAll(const std::vector<const std::vector<Eigen::Vector3f>*>& sets);
 
 std::string FormatMetres(double m);
+/// Root mean square of the finite values (NaN when there are none), e.g. ATE RMSE from AlignedEstimate.
+double Rmse(const std::vector<double>& errors);
 
 FigureResult RenderWeights(const results::ResultsFolder& folder, const std::filesystem::path& out,
                            const FigureOptions& o);

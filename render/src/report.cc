@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -58,90 +59,103 @@ std::string Text(const nlohmann::json* v) {
 
 using Rows = std::vector<std::pair<std::string, std::string>>;
 
-Rows SummaryRows(const results::ResultsFolder& f) {
+// Rows of the summary table; a row without a value is left out.
+struct SummaryTable {
   Rows rows;
-  auto add = [&rows](const std::string& k, const std::string& v) {
-    if (!v.empty()) rows.emplace_back(k, v);
-  };
+  void Add(const std::string& key, const std::string& value) {
+    if (!value.empty()) rows.emplace_back(key, value);
+  }
+};
+
+// What was run on what: input, method, frame counts, distance, duration, speed, seed, threads.
+void AddRunRows(const results::ResultsFolder& f, SummaryTable& t) {
   const nlohmann::json& run = f.run;
   const std::string format = Text(Find(run, {"input", "format"}));
-  add("input", format.empty() ? Text(Find(run, {"input", "path"}))
-                              : fmt::format("{} ({})", Text(Find(run, {"input", "path"})), format));
-  add("method", Text(Find(run, {"method"})));
-  add("mode", Text(Find(run, {"mode"})));
-  add("ablation", Text(Find(run, {"ablation"})));
+  t.Add("input", format.empty() ? Text(Find(run, {"input", "path"}))
+                                : fmt::format("{} ({})", Text(Find(run, {"input", "path"})), format));
+  t.Add("method", Text(Find(run, {"method"})));
+  t.Add("mode", Text(Find(run, {"mode"})));
+  t.Add("ablation", Text(Find(run, {"ablation"})));
   const std::string frames = Text(Find(run, {"counts", "frames"}));
   const std::string no_pose = Text(Find(run, {"counts", "frames_without_pose"}));
   if (!frames.empty()) {
-    add("frames",
-        frames + (no_pose.empty() || no_pose == "0" ? "" : fmt::format(" ({} without a pose)", no_pose)));
+    t.Add("frames",
+          frames + (no_pose.empty() || no_pose == "0" ? "" : fmt::format(" ({} without a pose)", no_pose)));
   } else if (f.frames) {
-    add("frames", std::to_string(f.frames->rows));
+    t.Add("frames", std::to_string(f.frames->rows));
   }
   if (!f.trajectory.Empty()) {
-    add("distance", detail::FormatMetres(f.trajectory.PathLengthM()));
+    t.Add("distance", detail::FormatMetres(f.trajectory.PathLengthM()));
     if (f.trajectory.HasStamps()) {
-      add("sequence duration",
-          fmt::format("{:.1f} s", (f.trajectory.stamps_ns.back() - f.trajectory.stamps_ns.front()) * 1e-9));
+      t.Add("sequence duration",
+            fmt::format("{:.1f} s", (f.trajectory.stamps_ns.back() - f.trajectory.stamps_ns.front()) * 1e-9));
     }
   }
   if (const nlohmann::json* wall = Find(run, {"wall_time_s"}); wall && wall->is_number()) {
     std::string s = fmt::format("{:.1f} s", wall->get<double>());
     if (f.frames && wall->get<double>() > 0)
       s += fmt::format(" ({:.1f} frames/s)", f.frames->rows / wall->get<double>());
-    add("processing time", s);
+    t.Add("processing time", s);
   }
-  add("seed", Text(Find(run, {"seed"})));
-  add("threads", Text(Find(run, {"threads"})));
+  t.Add("seed", Text(Find(run, {"seed"})));
+  t.Add("threads", Text(Find(run, {"threads"})));
+}
+
+// Accuracy: the run's metrics, else an ATE the report computes itself when there is ground truth.
+void AddMetricRows(const results::ResultsFolder& f, SummaryTable& t) {
+  const nlohmann::json& run = f.run;
   if (const nlohmann::json* ate = Find(run, {"metrics", "ate_se3_m", "rmse"})) {
-    add("ATE RMSE (SE(3))", detail::FormatMetres(ate->get<double>()));
+    t.Add("ATE RMSE (SE(3))", detail::FormatMetres(ate->get<double>()));
   } else if (f.ground_truth) {
     const detail::AlignedEstimate a = detail::AlignToGroundTruth(f.trajectory, f.ground_truth);
-    double s = 0;
-    std::size_t n = 0;
-    for (double e : a.error_m) {
-      if (std::isfinite(e)) {
-        s += e * e;
-        ++n;
-      }
-    }
-    if (n) add("ATE RMSE (SE(3))", detail::FormatMetres(std::sqrt(s / n)) + " (computed by the report)");
+    if (std::any_of(a.error_m.begin(), a.error_m.end(), [](double e) { return std::isfinite(e); }))
+      t.Add("ATE RMSE (SE(3))", detail::FormatMetres(detail::Rmse(a.error_m)) + " (computed by the report)");
   }
   if (const nlohmann::json* rpe = Find(run, {"metrics", "rpe_translation_m", "rmse"})) {
-    add("RPE translation RMSE", fmt::format("{} per {} m", detail::FormatMetres(rpe->get<double>()),
-                                            Text(Find(run, {"metrics", "rpe_delta_m"}))));
+    t.Add("RPE translation RMSE", fmt::format("{} per {} m", detail::FormatMetres(rpe->get<double>()),
+                                              Text(Find(run, {"metrics", "rpe_delta_m"}))));
   }
   if (const nlohmann::json* d = Find(run, {"metrics", "drift_percent"}))
-    add("drift", fmt::format("{:.3f} %", d->get<double>()));
+    t.Add("drift", fmt::format("{:.3f} %", d->get<double>()));
   if (const nlohmann::json* n = Find(run, {"metrics", "nees_pose_mean"}))
-    add("pose NEES (mean)", fmt::format("{:.2f}", n->get<double>()));
-  if (!f.ground_truth_path.empty()) add("ground truth", f.ground_truth_path.string());
+    t.Add("pose NEES (mean)", fmt::format("{:.2f}", n->get<double>()));
+  if (!f.ground_truth_path.empty()) t.Add("ground truth", f.ground_truth_path.string());
+}
+
+// Loop closure outcomes, then the version and command line that made the folder.
+void AddLoopAndProvenanceRows(const results::ResultsFolder& f, SummaryTable& t) {
+  const nlohmann::json& run = f.run;
   if (f.loops) {
     std::map<std::string, int> counts;
     for (const results::LoopRecord& r : *f.loops) ++counts[r.status];
     std::string s = fmt::format("{} hypotheses", f.loops->size());
     for (const auto& [status, n] : counts) s += fmt::format(", {} {}", n, status);
-    add("loop closure", s);
+    t.Add("loop closure", s);
   } else {
-    add("loop closure", Text(Find(run, {"loop"})));
+    t.Add("loop closure", Text(Find(run, {"loop"})));
   }
-  add("pgff version", Text(Find(run, {"pgff_version"})));
+  t.Add("pgff version", Text(Find(run, {"pgff_version"})));
   if (const nlohmann::json* cl = Find(run, {"command_line"}); cl && cl->is_array()) {
     std::vector<std::string> words;
     for (const auto& a : *cl) words.push_back(Text(&a));
-    add("command line", fmt::format("{}", fmt::join(words, " ")));
+    t.Add("command line", fmt::format("{}", fmt::join(words, " ")));
   }
-  return rows;
 }
 
-}  // namespace
+Rows SummaryRows(const results::ResultsFolder& f) {
+  SummaryTable table;
+  AddRunRows(f, table);
+  AddMetricRows(f, table);
+  AddLoopAndProvenanceRows(f, table);
+  return table.rows;
+}
 
-ReportSummary WriteReport(const fs::path& run_dir, const ReportOptions& options) {
-  const results::ResultsFolder folder = results::LoadResultsFolder(run_dir, options.gt);
-  const fs::path out_dir = options.out_dir.empty() ? run_dir / results::kReportDir : options.out_dir;
-  fs::create_directories(out_dir);
-  ReportSummary summary;
-  std::vector<std::pair<FigureInfo, FigureResult>> drawn;
+using DrawnFigures = std::vector<std::pair<FigureInfo, FigureResult>>;
+
+// Every figure the folder has the data for; the others (and any that failed) go to summary.skipped.
+DrawnFigures DrawFigures(const results::ResultsFolder& folder, const fs::path& out_dir,
+                         const ReportOptions& options, ReportSummary& summary) {
+  DrawnFigures drawn;
   FigureOptions figure_options;
   figure_options.supersample = options.supersample;
   for (const FigureInfo& info : Figures()) {
@@ -163,8 +177,10 @@ ReportSummary WriteReport(const fs::path& run_dir, const ReportOptions& options)
       summary.skipped.emplace_back(info.name, fmt::format("failed: {}", e.what()));
     }
   }
+  return drawn;
+}
 
-  std::string html = R"(<!DOCTYPE html>
+constexpr const char* kReportHead = R"(<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>pgff report</title>
 <style>
 body { font-family: "DejaVu Sans", sans-serif; max-width: 1100px; margin: 2em auto; color: #222; }
@@ -177,6 +193,11 @@ figcaption { margin-top: 0.4em; line-height: 1.4; }
 .skipped { color: #777; }
 </style></head><body>
 )";
+
+// The page: summary table, the folder's warnings, the figures with numbered captions, what was not drawn.
+std::string ReportHtml(const results::ResultsFolder& folder, const DrawnFigures& drawn,
+                       const ReportSummary& summary) {
+  std::string html = kReportHead;
   html += fmt::format("<h1>pgff report: {}</h1>\n<table id=\"summary\">\n", Escape(folder.name));
   for (const auto& [k, v] : SummaryRows(folder)) {
     html += fmt::format("<tr><th>{}</th><td>{}</td></tr>\n", Escape(k), Escape(v));
@@ -198,6 +219,18 @@ figcaption { margin-top: 0.4em; line-height: 1.4; }
     html += "</ul>\n";
   }
   html += "</body></html>\n";
+  return html;
+}
+
+}  // namespace
+
+ReportSummary WriteReport(const fs::path& run_dir, const ReportOptions& options) {
+  const results::ResultsFolder folder = results::LoadResultsFolder(run_dir, options.gt);
+  const fs::path out_dir = options.out_dir.empty() ? run_dir / results::kReportDir : options.out_dir;
+  fs::create_directories(out_dir);
+  ReportSummary summary;
+  const DrawnFigures drawn = DrawFigures(folder, out_dir, options, summary);
+  const std::string html = ReportHtml(folder, drawn, summary);
   summary.html = out_dir / results::kReportHtml;
   std::ofstream out(summary.html);
   out << html;
