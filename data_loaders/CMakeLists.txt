@@ -9,4 +9,3 @@ pgff_add_module(NAME loaders
           src/sim_format.cc src/sim_source.cc src/sim_writer.cc src/streams.cc src/text_table.cc
   DEPS pgff::common pgff::eval pgff::lie pgff::sim nlohmann_json::nlohmann_json
   PRIVATE_DEPS Open3D::Open3D)
-target_include_directories(pgff_loaders PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

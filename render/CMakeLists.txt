@@ -10,4 +10,3 @@ pgff_add_module(NAME render
           src/figures.cc src/report.cc
   DEPS pgff::common pgff::eval Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE_DEPS PkgConfig::PGFF_OSMESA PkgConfig::PGFF_CAIRO fmt::fmt)
-target_include_directories(pgff_render PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -3,6 +3,7 @@ configure_file(common/version.cc.in ${CMAKE_CURRENT_BINARY_DIR}/common/version.c
 pgff_add_module(NAME common
   SOURCES common/csv.cc common/error.cc common/rng.cc common/scan.cc common/sensor_params.cc common/time.cc
           common/trajectory.cc ${CMAKE_CURRENT_BINARY_DIR}/common/version.cc
+          common/text_lines.cc common/trajectory_io.cc common/tum_io.cc common/kitti_io.cc
   DEPS Eigen3::Eigen fmt::fmt)
 
 # Modules whose algorithms come with later issues; today they hold their parameter structs.
@@ -58,23 +59,22 @@ pgff_add_module(NAME app
 pgff_add_module(NAME lie SOURCES lie/so3.cc lie/se3.cc DEPS pgff::common)
 # --- eval module (appended by its author) ---
 pgff_add_module(NAME eval
-  SOURCES eval/align.cc eval/association.cc eval/kitti.cc eval/kitti_io.cc eval/metrics.cc eval/pairs.cc
-          eval/text_lines.cc eval/trajectory_io.cc eval/tum_io.cc eval/loop_metrics.cc eval/nees.cc
+  SOURCES eval/align.cc eval/association.cc eval/kitti.cc eval/metrics.cc eval/pairs.cc
+          eval/loop_metrics.cc eval/nees.cc
           eval/drift_covariance.cc eval/pose_covariance_io.cc
   DEPS pgff::common pgff::lie)
 # --- sim: LiDAR models, Embree ray casting, scan simulation ---
 pgff_add_module(NAME sim
   SOURCES sim/lidar_model.cc sim/raycaster.cc sim/lidar_sim.cc sim/revisits.cc sim/sequence.cc
   DEPS pgff::common pgff::lie pgff_sim_worlds pgff_sim_motion
-  PRIVATE_DEPS embree TBB::tbb pgff::eval)
+  PRIVATE_DEPS embree TBB::tbb)
 # --- sim_motion: C2 trajectories (route, poses) and IMU synthesis (appended by its author) ---
-pgff_add_module(NAME sim_motion
+pgff_add_module(NAME sim_motion MODULE sim
   SOURCES sim/cubic_bspline.cc sim/imu_synth.cc sim/kitti_trajectory.cc sim/route_params.cc sim/route_path.cc
           sim/route_profile.cc sim/route_trajectory.cc sim/spline_trajectory.cc
-  DEPS pgff::common pgff::lie
-  PRIVATE_DEPS pgff::eval)
+  DEPS pgff::common pgff::lie)
 # --- sim_worlds module (appended by its author) ---
-pgff_add_module(NAME sim_worlds
+pgff_add_module(NAME sim_worlds MODULE sim
   SOURCES sim/world.cc sim/mesh_builder.cc sim/mesh_ground.cc sim/worlds_common.cc sim/worlds_route.cc
           sim/worlds_clearance.cc sim/worlds_outdoor.cc sim/worlds_streets.cc sim/worlds_corridor.cc
           sim/worlds_open.cc sim/worlds_mixed.cc sim/worlds_campus.cc sim/worlds_dynamic.cc

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "pgff/common/error.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 
 namespace pgff::sim {
 
@@ -49,7 +49,7 @@ Trajectory KittiPosesToZUpWorld(const Trajectory& kitti_poses, const KittiGround
 }
 
 Trajectory ReadKittiGroundTruth(const std::filesystem::path& path, const KittiGroundTruthOptions& options) {
-  const Trajectory kitti_poses = eval::ReadKitti(path);
+  const Trajectory kitti_poses = ReadKitti(path);
   if (!kitti_poses.frame_ids.empty()) {
     throw InputError(
         fmt::format("{}: ground truth has frame indices; expected 12 numbers per line", path.string()));

@@ -7,12 +7,12 @@
 
 namespace pgff::sim {
 
-std::vector<eval::LoopTruth> FindTrueRevisits(const std::vector<Eigen::Isometry3d>& T_world_body,
+std::vector<LoopTruth> FindTrueRevisits(const std::vector<Eigen::Isometry3d>& T_world_body,
                                               const std::vector<double>& times_s, double radius_m,
                                               double min_gap_s) {
   PGFF_CHECK(T_world_body.size() == times_s.size(), "{} poses for {} times", T_world_body.size(),
              times_s.size());
-  std::vector<eval::LoopTruth> loops;
+  std::vector<LoopTruth> loops;
   std::size_t oldest_allowed = 0;  // frames [0, oldest_allowed) are at least min_gap_s older than j
   for (std::size_t j = 0; j < T_world_body.size(); ++j) {
     while (oldest_allowed < j && times_s[j] - times_s[oldest_allowed] >= min_gap_s) ++oldest_allowed;

@@ -8,7 +8,7 @@
 
 #include "pgff/common/error.h"
 #include "pgff/common/rng.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 #include "pgff/lie/se3.h"
 #include "pgff/sim/kitti_trajectory.h"
 #include "pgff/sim/revisits.h"
@@ -40,13 +40,13 @@ BodyPoses ReadBodyPoses(const std::string& file, const Eigen::Isometry3d& T_imu_
   if (!std::filesystem::is_regular_file(path))
     throw InputError(fmt::format("{}: trajectory file not found", file));
   BodyPoses out;
-  if (eval::GuessFormat(path) == eval::TrajectoryFormat::kKitti) {
+  if (GuessFormat(path) == TrajectoryFormat::kKitti) {
     KittiGroundTruthOptions options;
     options.T_velo_body = T_imu_lidar.inverse();
     out.poses = ReadKittiGroundTruth(path, options);
     out.kitti = true;
   } else {
-    out.poses = eval::ReadTum(path);
+    out.poses = ReadTum(path);
   }
   return out;
 }
@@ -213,7 +213,7 @@ Trajectory SequenceSimulator::GroundTruthAtImuRate() const {
   return gt;
 }
 
-std::vector<eval::LoopTruth> SequenceSimulator::TrueRevisits() const {
+std::vector<LoopTruth> SequenceSimulator::TrueRevisits() const {
   const Trajectory gt = GroundTruthAtScanEnds();
   std::vector<double> times(gt.Size());
   for (std::size_t i = 0; i < gt.Size(); ++i) times[i] = ScanStartTime(i + 1);

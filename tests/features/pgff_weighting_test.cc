@@ -214,19 +214,19 @@ TEST(PgffWeightingTest, SameSeedSameWeightsAndLazyShare) {
   ConsensusParams no_floor;
   no_floor.s_min = 0.0;  // then exactly lazy_fraction of the points are evaluated
   PgffWeighting a(SurpriseParams{}, no_floor, 5), b(SurpriseParams{}, no_floor, 5);
-  FrameDiagnostics da, db;
+  WeightingDiagnostics da, db;
   const std::vector<double> wa = a.Compute(s.points, NavState{}, P, s.map, da);
   const std::vector<double> wb = b.Compute(s.points, NavState{}, P, s.map, db);
   EXPECT_EQ(wa, wb);
   EXPECT_NEAR(da.share_evaluated, 0.3, 0.01);
-  FrameDiagnostics dc;
+  WeightingDiagnostics dc;
   PgffWeighting(SurpriseParams{}, ConsensusParams{}, 5).Compute(s.points, NavState{}, P, s.map, dc);
   EXPECT_LT(dc.share_evaluated, da.share_evaluated);  // S_min = 0.05 leaves out the unsurprising wall
   for (double w : wa) EXPECT_GE(w, 0.0);
   const std::vector<double> w_only_surprise = [&] {
     ConsensusParams p;
     p.ablation = "no-particles";
-    FrameDiagnostics d;
+    WeightingDiagnostics d;
     return PgffWeighting(SurpriseParams{}, p, 5).Compute(s.points, NavState{}, P, s.map, d);
   }();
   EXPECT_NE(wa, w_only_surprise);

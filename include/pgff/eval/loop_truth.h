@@ -1,16 +1,10 @@
-// Ground-truth loop closures: frame `query` revisits the place of the earlier frame `match`.
+// eval's name of the ground-truth loop record, which lives in common (the simulator writes it too).
 #pragma once
 
-#include <cstddef>
+#include "pgff/common/loop_truth.h"
 
 namespace pgff::eval {
 
-struct LoopTruth {
-  std::size_t query = 0;
-  std::size_t match = 0;
-  double distance_m = 0.0;    ///< distance between the two frames' true positions
-  double yaw_diff_deg = 0.0;  ///< heading difference (any heading counts as a revisit)
-  double time_gap_s = 0.0;    ///< time between the two frames
-};
+using LoopTruth = pgff::LoopTruth;
 
 }  // namespace pgff::eval

@@ -3,22 +3,41 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 #include "pgff/common/nav_state.h"
 #include "pgff/common/scan.h"
 #include "pgff/imu/state_layout.h"
 #include "pgff/map/local_map.h"
-#include "pgff/odometry/frame_diagnostics.h"
 
 namespace pgff {
+
+/// What a weighting reports about one frame. The odometry copies it into its FrameDiagnostics (the frames.csv
+/// row), so the fields and their defaults are the PGFF columns of FrameDiagnostics; features stays below
+/// odometry in the module graph.
+struct WeightingDiagnostics {
+  static constexpr double kNotApplicable = std::numeric_limits<double>::quiet_NaN();
+
+  double n_eff = kNotApplicable;
+  double max_particle_weight = kNotApplicable;
+  bool resampled = false;
+  int num_particles = 0;
+  double share_evaluated = kNotApplicable;
+  double mean_surprise = kNotApplicable;
+  double mean_consensus = kNotApplicable;
+  double mean_weight = kNotApplicable;
+  /// Why the weights fell back (e.g. "consensus fallback"), empty otherwise.
+  const char* note = "";
+};
 
 class PointWeighting {
  public:
   virtual ~PointWeighting() = default;
-  /// Weights index-aligned with points_imu (IMU frame at the scan end); fills the PGFF diagnostics.
+  /// Weights index-aligned with points_imu (IMU frame at the scan end); fills diag.
   virtual std::vector<double> Compute(const std::vector<Eigen::Vector3d>& points_imu, const NavState& prior,
-                                      const state::Cov& P_prior, const LocalMap& map, FrameDiagnostics& diag) = 0;
+                                      const state::Cov& P_prior, const LocalMap& map,
+                                      WeightingDiagnostics& diag) = 0;
   /// S, C, w of the last Compute (for figures and the map).
   virtual const PointWeights& LastWeights() const = 0;
 };

@@ -31,7 +31,7 @@
 #include "pgff/common/params.h"
 #include "pgff/common/scan.h"
 #include "pgff/common/trajectory.h"
-#include "pgff/eval/loop_truth.h"
+#include "pgff/common/loop_truth.h"
 #include "pgff/sim/imu_synth.h"
 #include "pgff/sim/lidar_model.h"
 #include "pgff/sim/lidar_sim.h"
@@ -90,7 +90,7 @@ class SequenceSimulator {
   /// True T_world_imu at every scan end stamp, and at every IMU stamp.
   Trajectory GroundTruthAtScanEnds() const;
   Trajectory GroundTruthAtImuRate() const;
-  std::vector<eval::LoopTruth> TrueRevisits() const;
+  std::vector<LoopTruth> TrueRevisits() const;
   /// Route segments ("degenerate", "corridor", ...) as frame ranges [first, last].
   struct FrameSegment {
     std::string label;

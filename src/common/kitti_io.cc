@@ -8,10 +8,10 @@
 #include <string>
 
 #include "pgff/common/error.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 #include "text_lines.h"
 
-namespace pgff::eval {
+namespace pgff {
 
 namespace {
 
@@ -116,4 +116,4 @@ void WriteKitti(const std::filesystem::path& path, const Trajectory& trajectory)
   detail::WriteTextFile(path, text);
 }
 
-}  // namespace pgff::eval
+}  // namespace pgff

@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-namespace pgff::eval::detail {
+namespace pgff::detail {
 
 /// One data line: its 1-based number in the file and its fields (views into the reader's buffer, valid
 /// until the next call of Next).
@@ -58,4 +58,4 @@ void AppendNumber(std::string& out, double value);
 /// Writes `content` to `path`, replacing the file; throws RuntimeError naming the file on failure.
 void WriteTextFile(const std::filesystem::path& path, std::string_view content);
 
-}  // namespace pgff::eval::detail
+}  // namespace pgff::detail

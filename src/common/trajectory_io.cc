@@ -1,12 +1,12 @@
 // Format names and guessing, KITTI times.txt.
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 
 #include <fmt/format.h>
 
 #include "pgff/common/error.h"
 #include "text_lines.h"
 
-namespace pgff::eval {
+namespace pgff {
 
 std::string_view FormatName(TrajectoryFormat format) {
   return format == TrajectoryFormat::kTum ? "tum" : "kitti";
@@ -70,4 +70,4 @@ Trajectory ReadTrajectory(const std::filesystem::path& path, TrajectoryFormat fo
   return format == TrajectoryFormat::kTum ? ReadTum(path, report) : ReadKitti(path, report);
 }
 
-}  // namespace pgff::eval
+}  // namespace pgff

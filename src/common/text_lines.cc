@@ -8,7 +8,7 @@
 
 #include "pgff/common/error.h"
 
-namespace pgff::eval::detail {
+namespace pgff::detail {
 
 namespace {
 
@@ -93,4 +93,4 @@ void WriteTextFile(const std::filesystem::path& path, std::string_view content) 
   if (!stream) throw RuntimeError(fmt::format("{}: write failed (disk full?)", path.string()));
 }
 
-}  // namespace pgff::eval::detail
+}  // namespace pgff::detail

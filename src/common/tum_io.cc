@@ -7,10 +7,10 @@
 #include <string>
 
 #include "pgff/common/error.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 #include "text_lines.h"
 
-namespace pgff::eval {
+namespace pgff {
 
 namespace {
 
@@ -97,4 +97,4 @@ void WriteTum(const std::filesystem::path& path, const Trajectory& trajectory) {
   detail::WriteTextFile(path, text);
 }
 
-}  // namespace pgff::eval
+}  // namespace pgff
