@@ -93,3 +93,13 @@ if(TARGET pgff)
   target_compile_definitions(test_experiments_e2e PRIVATE PGFF_BINARY="$<TARGET_FILE:pgff>")
   add_dependencies(test_experiments_e2e pgff)
 endif()
+
+# --- architecture: every #include "pgff/<module>/..." follows cmake/module_graph.txt (no compile needed) ---
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME architecture.module_graph
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_module_graph.py
+          --root ${PROJECT_SOURCE_DIR})
+add_test(NAME architecture.checker
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_module_graph_test.py)
+set_tests_properties(architecture.module_graph architecture.checker PROPERTIES LABELS unit)
+# --- end architecture ---

@@ -27,8 +27,9 @@ std::vector<bool> PgffWeighting::LazyMask(const std::vector<double>& surprise) c
   return mask;
 }
 
-std::vector<double> PgffWeighting::Compute(const std::vector<Eigen::Vector3d>& points_imu, const NavState& prior,
-                                           const state::Cov& P_prior, const LocalMap& map, WeightingDiagnostics& diag) {
+std::vector<double> PgffWeighting::Compute(const std::vector<Eigen::Vector3d>& points_imu,
+                                           const NavState& prior, const state::Cov& P_prior,
+                                           const LocalMap& map, WeightingDiagnostics& diag) {
   const std::size_t n = points_imu.size();
   const std::string& ablation = consensus_params_.ablation;
   std::vector<double> S(n, 0.0), w_S(n, 1.0);

@@ -8,8 +8,8 @@
 namespace pgff::sim {
 
 std::vector<LoopTruth> FindTrueRevisits(const std::vector<Eigen::Isometry3d>& T_world_body,
-                                              const std::vector<double>& times_s, double radius_m,
-                                              double min_gap_s) {
+                                        const std::vector<double>& times_s, double radius_m,
+                                        double min_gap_s) {
   PGFF_CHECK(T_world_body.size() == times_s.size(), "{} poses for {} times", T_world_body.size(),
              times_s.size());
   std::vector<LoopTruth> loops;

@@ -23,7 +23,8 @@ class PgffWeighting : public PointWeighting {
   PgffWeighting(const SurpriseParams& surprise, const ConsensusParams& consensus, std::uint64_t seed);
 
   std::vector<double> Compute(const std::vector<Eigen::Vector3d>& points_imu, const NavState& prior,
-                              const state::Cov& P_prior, const LocalMap& map, WeightingDiagnostics& diag) override;
+                              const state::Cov& P_prior, const LocalMap& map,
+                              WeightingDiagnostics& diag) override;
   const PointWeights& LastWeights() const override { return last_; }
 
   /// The lazy-evaluation mask for surprise values S (see the header comment).

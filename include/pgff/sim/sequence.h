@@ -28,10 +28,10 @@
 #include <string>
 #include <vector>
 
+#include "pgff/common/loop_truth.h"
 #include "pgff/common/params.h"
 #include "pgff/common/scan.h"
 #include "pgff/common/trajectory.h"
-#include "pgff/common/loop_truth.h"
 #include "pgff/sim/imu_synth.h"
 #include "pgff/sim/lidar_model.h"
 #include "pgff/sim/lidar_sim.h"
