@@ -111,3 +111,13 @@ pgff_add_test(NAME test_pipeline SOURCES pipeline/map_sequence_test.cc DEPS pgff
 # --- pipeline: RunToFolder on a simulated sequence on disk, clean and truncated mid-way (results folder) ---
 pgff_add_test(NAME test_pipeline_folder SOURCES pipeline/interrupted_folder_test.cc
   DEPS pgff::app pgff::results pgff::loaders pgff::sim)
+
+# --- architecture: every #include "pgff/<module>/..." follows cmake/module_graph.txt (no compile needed) ---
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME architecture.module_graph
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_module_graph.py
+          --root ${PROJECT_SOURCE_DIR})
+add_test(NAME architecture.checker
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_module_graph_test.py)
+set_tests_properties(architecture.module_graph architecture.checker PROPERTIES LABELS unit)
+# --- end architecture ---

@@ -7,7 +7,7 @@
 
 #include "pgff/common/error.h"
 
-namespace pgff::eval::detail {
+namespace pgff::detail {
 
 bool LineReader::Next(DataLine& line) {
   if (!table_.Next()) return false;
@@ -35,4 +35,4 @@ void WriteTextFile(const std::filesystem::path& path, std::string_view content) 
   if (!stream) throw RuntimeError(fmt::format("{}: write failed (disk full?)", path.string()));
 }
 
-}  // namespace pgff::eval::detail
+}  // namespace pgff::detail

@@ -11,7 +11,7 @@
 
 #include "pgff/common/text_table.h"
 
-namespace pgff::eval::detail {
+namespace pgff::detail {
 
 using ::pgff::Ordinal;
 using ::pgff::ParseDouble;
@@ -54,4 +54,4 @@ void AppendNumber(std::string& out, double value);
 /// Writes `content` to `path`, replacing the file; throws RuntimeError naming the file on failure.
 void WriteTextFile(const std::filesystem::path& path, std::string_view content);
 
-}  // namespace pgff::eval::detail
+}  // namespace pgff::detail
