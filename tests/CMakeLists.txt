@@ -106,7 +106,7 @@ pgff_add_test(NAME test_mapping_session
   DEPS pgff::pipeline pgff::eval LABELS e2e)
 
 # --- pipeline: MapSequence on a simulated walk held in memory (bad input mid-way, determinism) ---
-pgff_add_test(NAME test_pipeline SOURCES pipeline/map_sequence_test.cc DEPS pgff::pipeline pgff::sim)
+pgff_add_test(NAME test_pipeline SOURCES pipeline/map_sequence_test.cc DEPS pgff::pipeline pgff::results pgff::sim)
 
 # --- pipeline: RunToFolder on a simulated sequence on disk, clean and truncated mid-way (results folder) ---
 pgff_add_test(NAME test_pipeline_folder SOURCES pipeline/interrupted_folder_test.cc

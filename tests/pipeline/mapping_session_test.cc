@@ -24,7 +24,7 @@ using pipeline_test::Route;
 constexpr double kLoopTolM = 0.1;
 constexpr double kLoopTolDeg = 1.0;
 
-MappingSessionParams SessionParams(const std::string& mode) {
+MappingSessionParams SessionParams(LoopMode mode) {
   MappingSessionParams p;
   p.keyframes.distance_m = 3.0;                       // 42 keyframes per lap of the circuit
   p.loop.scan_context.exclude_recent_keyframes = 15;  // 45 m back: beyond the 30 m scan range
@@ -79,7 +79,8 @@ const CircuitRun& DeferredCircuit() {
     CircuitRun r;
     r.route = pipeline_test::CircuitRoute(kCircuitOverlapM, DriftModel{});
     r.lap_frames = r.route.Size() - static_cast<std::size_t>(kCircuitOverlapM);
-    r.session = std::make_unique<MappingSession>(SessionParams("deferred"), pipeline_test::TestBodyLidar());
+    r.session =
+        std::make_unique<MappingSession>(SessionParams(LoopMode::kDeferred), pipeline_test::TestBodyLidar());
     pipeline_test::Drive(*r.session, pipeline_test::CircuitWorld(), r.route, pipeline_test::TestBodyLidar(),
                          7);
     r.corrected = r.session->CorrectedTrajectory();
@@ -164,12 +165,13 @@ StreetRun RunStreet(MappingSessionParams params) {
   pipeline_test::Drive(*run.session, pipeline_test::AliasedStreetWorld(), run.route,
                        pipeline_test::TestBodyLidar(), 7);
   run.summary = run.session->Summary();
-  std::printf("street (%s): %zu loops; summary %s\n", params.loop.hypotheses.mode.c_str(),
-              run.session->loop_events().size(), run.summary.dump().c_str());
+  std::printf("street (%s): %zu loops; summary %s\n",
+              std::string(Spelling(params.loop.hypotheses.mode)).c_str(), run.session->loop_events().size(),
+              run.summary.dump().c_str());
   return run;
 }
 
-MappingSessionParams WithoutOdometryGate(const std::string& mode) {
+MappingSessionParams WithoutOdometryGate(LoopMode mode) {
   MappingSessionParams p = SessionParams(mode);
   p.loop.verification.odometry_gate_fraction = 0.0;
   return p;
@@ -178,7 +180,7 @@ MappingSessionParams WithoutOdometryGate(const std::string& mode) {
 // Default parameters: B's keyframes are 200 m from A's by odometry after 200 m of driving, far beyond
 // what the gate allows (5 % of the path + 10 m), so the alias is never even registered.
 TEST(MappingSessionLoops, OdometryGateKeepsTheAliasOut) {
-  const StreetRun run = RunStreet(SessionParams("deferred"));
+  const StreetRun run = RunStreet(SessionParams(LoopMode::kDeferred));
   EXPECT_GT(run.summary.at("odometry_gated").get<int>(), 0);
   EXPECT_EQ(HypothesisCount(run.summary, "created"), 0);
   EXPECT_TRUE(run.session->loop_events().empty());
@@ -191,7 +193,7 @@ TEST(MappingSessionLoops, OdometryGateKeepsTheAliasOut) {
 // commit. (The margin depends on how far the alias stays aliased; that is why the odometry gate is on by
 // default.)
 TEST(MappingSessionLoops, DeferredModeDoesNotCommitTheAlias) {
-  const StreetRun run = RunStreet(WithoutOdometryGate("deferred"));
+  const StreetRun run = RunStreet(WithoutOdometryGate(LoopMode::kDeferred));
   const int created = HypothesisCount(run.summary, "created");
   EXPECT_GT(created, 0);
   EXPECT_EQ(HypothesisCount(run.summary, "committed"), 0);
@@ -206,7 +208,7 @@ TEST(MappingSessionLoops, DeferredModeDoesNotCommitTheAlias) {
 // The same alias in immediate mode (the paper's baseline): committed at verification, so the graph pulls
 // the graph towards a place 200 m away (the Cauchy loss on loop edges keeps the damage to decimetres).
 TEST(MappingSessionLoops, ImmediateModeCommitsTheAlias) {
-  const StreetRun run = RunStreet(WithoutOdometryGate("immediate"));
+  const StreetRun run = RunStreet(WithoutOdometryGate(LoopMode::kImmediate));
   const std::vector<LoopEvent>& events = run.session->loop_events();
   ASSERT_FALSE(events.empty());
   for (const LoopEvent& e : events) {
