@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "pgff/app/config.h"
+#include "pgff/app/config_loader.h"
 #include "pgff/common/error.h"
 
 namespace pgff {
