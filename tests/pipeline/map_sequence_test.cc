@@ -104,7 +104,7 @@ class MemorySink : public ResultsSink {
 
 PgffConfig TestConfig() {
   PgffConfig config;
-  config.run.method = "pgff";  // the particles draw random numbers: determinism is not trivial
+  config.run.method = OdometryMethod::kPgff;  // the particles draw random numbers: determinism is not trivial
   config.run.seed = 7;
   config.sensor.blind_m = 0.5;
   return config;
@@ -206,12 +206,12 @@ TEST(MapSequenceTest, PlanFollowsModeAndExtrinsic) {
   info.has_imu = false;
   PgffConfig config;
   config.sensor.t_imu_lidar_m = Eigen::Vector3d(0.1, 0.0, 0.3);
-  config.run.mode = "auto";
+  config.run.mode = RunMode::kAuto;
   RunPlan plan = PlanRun(config, info, "in.bag");
   EXPECT_TRUE(plan.lidar_only);
   EXPECT_FALSE(plan.imu_ignored);
   EXPECT_TRUE(plan.T_imu_lidar.isApprox(Eigen::Isometry3d::Identity()));  // body = LiDAR
-  config.run.mode = "lidar-inertial";
+  config.run.mode = RunMode::kLidarInertial;
   try {
     PlanRun(config, info, "in.bag");
     FAIL() << "lidar-inertial without an IMU was accepted";
@@ -222,7 +222,7 @@ TEST(MapSequenceTest, PlanFollowsModeAndExtrinsic) {
   plan = PlanRun(config, info, "in.bag");
   EXPECT_FALSE(plan.lidar_only);
   EXPECT_NEAR(plan.T_imu_lidar.translation().z(), 0.3, 1e-12);  // the config's extrinsic
-  config.run.mode = "lidar-only";
+  config.run.mode = RunMode::kLidarOnly;
   plan = PlanRun(config, info, "in.bag");
   EXPECT_TRUE(plan.lidar_only);
   EXPECT_TRUE(plan.imu_ignored);
