@@ -31,21 +31,6 @@ void SetPoseSigmas(const state::Cov& P, double& sigma_pos_m, double& sigma_rot_d
   sigma_rot_deg = std::sqrt(P.block<3, 3>(state::kRot, state::kRot).trace() / 3.0) * 180.0 / M_PI;
 }
 
-// The weighting's report into the frame's row. The PGFF fields are still at their defaults here (the same
-// as WeightingDiagnostics'), so copying them all changes nothing a weighting left unset; the note only when
-// the weighting gave one, so it cannot erase an earlier one.
-void CopyWeightingDiagnostics(const WeightingDiagnostics& w, FrameDiagnostics& d) {
-  d.n_eff = w.n_eff;
-  d.max_particle_weight = w.max_particle_weight;
-  d.resampled = w.resampled;
-  d.num_particles = w.num_particles;
-  d.share_evaluated = w.share_evaluated;
-  d.mean_surprise = w.mean_surprise;
-  d.mean_consensus = w.mean_consensus;
-  d.mean_weight = w.mean_weight;
-  if (*w.note != '\0') d.note = w.note;
-}
-
 }  // namespace
 
 LioOdometry::LioOdometry(const LioParams& params, const Eigen::Isometry3d& T_imu_lidar,
@@ -155,9 +140,9 @@ LioFrameOutput LioOdometry::ProcessFrame(const Scan& scan, const ImuSamples& imu
   } else {
     std::vector<double> weights;
     if (weighting_) {
-      WeightingDiagnostics weighting_diag;
-      weights = weighting_->Compute(points_imu, prop.state, prop.P, map_, weighting_diag);
-      CopyWeightingDiagnostics(weighting_diag, d);
+      weights = weighting_->Compute(points_imu, prop.state, prop.P, map_, d.weighting);
+      // The frame has one note: the weighting's (e.g. a consensus fallback) when it gives one.
+      if (*d.weighting.note != '\0') d.note = d.weighting.note;
       out.weights = weighting_->LastWeights();
     }
     d.ms.weights = watch.LapMs();

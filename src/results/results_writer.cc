@@ -48,18 +48,19 @@ void ResultsWriter::WriteFrame(const FrameDiagnostics& f) {
       "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{"
       ":.3f},{}\n",
       f.index, f.stamp_ns, f.points_in, f.points_used, f.correspondences, f.iterations, f.converged ? 1 : 0,
-      Number(f.condition_number), f.degenerate ? 1 : 0, f.deskewed ? 1 : 0, Number(f.n_eff),
-      Number(f.max_particle_weight), f.resampled ? 1 : 0, f.num_particles, Number(f.share_evaluated),
-      Number(f.mean_surprise), Number(f.mean_consensus), Number(f.mean_weight), Number(f.prior_sigma_pos_m),
+      Number(f.condition_number), f.degenerate ? 1 : 0, f.deskewed ? 1 : 0, Number(f.weighting.n_eff),
+      Number(f.weighting.max_particle_weight), f.weighting.resampled ? 1 : 0, f.weighting.num_particles,
+      Number(f.weighting.share_evaluated), Number(f.weighting.mean_surprise),
+      Number(f.weighting.mean_consensus), Number(f.weighting.mean_weight), Number(f.prior_sigma_pos_m),
       Number(f.prior_sigma_rot_deg), Number(f.sigma_pos_m), Number(f.sigma_rot_deg), f.ms.imu,
       f.ms.preprocess, f.ms.weights, f.ms.update, f.ms.map, f.ms.total, f.note);
   frames_csv_.flush();
 }
 
 void ResultsWriter::WriteTrajectories(const Trajectory& final_poses, const Trajectory& odometry_poses) {
-  CommitAtomically(dir_ / kTrajectoryTum, [&](const fs::path& tmp) { eval::WriteTum(tmp, final_poses); });
-  CommitAtomically(dir_ / kTrajectoryKitti, [&](const fs::path& tmp) { eval::WriteKitti(tmp, final_poses); });
-  CommitAtomically(dir_ / kOdometryTum, [&](const fs::path& tmp) { eval::WriteTum(tmp, odometry_poses); });
+  CommitAtomically(dir_ / kTrajectoryTum, [&](const fs::path& tmp) { pgff::WriteTum(tmp, final_poses); });
+  CommitAtomically(dir_ / kTrajectoryKitti, [&](const fs::path& tmp) { pgff::WriteKitti(tmp, final_poses); });
+  CommitAtomically(dir_ / kOdometryTum, [&](const fs::path& tmp) { pgff::WriteTum(tmp, odometry_poses); });
 }
 
 void ResultsWriter::WriteLoopsCsv(const LoopCloser* closer) {

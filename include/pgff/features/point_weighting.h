@@ -3,33 +3,15 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <limits>
 #include <vector>
 
 #include "pgff/common/nav_state.h"
 #include "pgff/common/scan.h"
+#include "pgff/features/weighting_diagnostics.h"
 #include "pgff/imu/state_layout.h"
 #include "pgff/map/local_map.h"
 
 namespace pgff {
-
-/// What a weighting reports about one frame. The odometry copies it into its FrameDiagnostics (the frames.csv
-/// row), so the fields and their defaults are the PGFF columns of FrameDiagnostics; features stays below
-/// odometry in the module graph.
-struct WeightingDiagnostics {
-  static constexpr double kNotApplicable = std::numeric_limits<double>::quiet_NaN();
-
-  double n_eff = kNotApplicable;
-  double max_particle_weight = kNotApplicable;
-  bool resampled = false;
-  int num_particles = 0;
-  double share_evaluated = kNotApplicable;
-  double mean_surprise = kNotApplicable;
-  double mean_consensus = kNotApplicable;
-  double mean_weight = kNotApplicable;
-  /// Why the weights fell back (e.g. "consensus fallback"), empty otherwise.
-  const char* note = "";
-};
 
 class PointWeighting {
  public:

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "pgff/common/time.h"
+#include "pgff/features/weighting_diagnostics.h"
 
 namespace pgff {
 
@@ -30,15 +31,8 @@ struct FrameDiagnostics {
   double condition_number = kNotApplicable;
   bool degenerate = false;          ///< update skipped or badly conditioned
   bool deskewed = false;
-  // PGFF (NaN when the method has no particles / surprise).
-  double n_eff = kNotApplicable;
-  double max_particle_weight = kNotApplicable;
-  bool resampled = false;
-  int num_particles = 0;
-  double share_evaluated = kNotApplicable;
-  double mean_surprise = kNotApplicable;
-  double mean_consensus = kNotApplicable;
-  double mean_weight = kNotApplicable;
+  /// PGFF (NaN when the method has no particles / surprise), filled by the weighting itself.
+  WeightingDiagnostics weighting;
   // The filter's own pose uncertainty: sqrt(trace / 3) of the position (m) and rotation (deg) blocks of
   // the IEKF prior (the IMU prediction, what the PGFF particles are drawn from) and posterior covariance.
   double prior_sigma_pos_m = kNotApplicable;
