@@ -11,6 +11,7 @@
 #include "pgff/experiments/bench_sequences.h"
 #include "pgff/experiments/run_record.h"
 #include "pgff/experiments/subprocess.h"
+#include "pgff/results/folder.h"
 #include "pgff/results/layout.h"
 
 namespace pgff::experiments::bench {
@@ -231,8 +232,11 @@ void BenchRunner::ExecuteInChildren(const std::vector<Pending>& pending) {
         failure = e.what();
       }
     } else {
+      std::string error;
+      const nlohmann::json manifest = results::ReadJsonFile(RunDir(p.spec) / results::kRunJson, &error);
       try {
-        result = Summarise(p, ReadJson(RunDir(p.spec) / results::kRunJson), &failure);
+        if (!manifest.is_object()) throw RuntimeError(error.empty() ? "absent or not an object" : error);
+        result = Summarise(p, manifest, &failure);
       } catch (const std::exception& e) {
         failure = fmt::format("{}: unreadable run.json: {}", RunDir(p.spec).string(), e.what());
       }
