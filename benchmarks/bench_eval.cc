@@ -9,11 +9,12 @@
 #include "pgff/eval/association.h"
 #include "pgff/eval/kitti.h"
 #include "pgff/eval/metrics.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 
 namespace {
 
 using namespace pgff::eval;
+using pgff::ReadKitti;
 
 struct Data {
   pgff::Trajectory gt;

@@ -11,7 +11,7 @@
 #include "pgff/common/error.h"
 #include "pgff/eval/association.h"
 #include "pgff/eval/loop_metrics.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 #include "pgff/results/folder.h"
 #include "pgff/results/layout.h"
 #include "pgff/results/results_writer.h"
@@ -35,16 +35,16 @@ GroundTruth ResolveGroundTruth(const fs::path& dir, const std::string& gt_arg, c
     throw InputError(fmt::format("{}: no --gt given and the run's input has no ground truth", dir.string()));
   GroundTruth out;
   if (fs::is_directory(gt)) {
-    out.poses = eval::ReadTum(gt / results::kSimGroundTruthTum);
+    out.poses = pgff::ReadTum(gt / results::kSimGroundTruthTum);
     if (fs::is_regular_file(gt / results::kSimLoopsGtCsv)) out.loops_gt = gt / results::kSimLoopsGtCsv;
-  } else if (eval::GuessFormat(gt) == eval::TrajectoryFormat::kKitti) {
-    out.poses = eval::ReadKitti(gt);  // pose k is frame k
+  } else if (pgff::GuessFormat(gt) == pgff::TrajectoryFormat::kKitti) {
+    out.poses = pgff::ReadKitti(gt);  // pose k is frame k
     out.poses.stamps_ns.clear();
     for (std::size_t k = 0; k < out.poses.Size(); ++k) {
       out.poses.stamps_ns.push_back(k < frame_stamps.size() ? frame_stamps[k] : -1);
     }
   } else {
-    out.poses = eval::ReadTum(gt);
+    out.poses = pgff::ReadTum(gt);
   }
   if (!loops_gt.empty()) out.loops_gt = loops_gt;
   out.description = gt.string();
@@ -74,14 +74,14 @@ std::vector<std::optional<Eigen::Isometry3d>> GtByFrame(const Trajectory& gt,
   return out;
 }
 
-std::vector<eval::LoopTruth> TrueRevisits(const detail::GroundTruth& gt, const EvalRunArgs& a,
+std::vector<pgff::LoopTruth> TrueRevisits(const detail::GroundTruth& gt, const EvalRunArgs& a,
                                           const std::vector<std::optional<Eigen::Isometry3d>>& gt_by_frame,
                                           const std::vector<TimeNs>& stamps) {
-  std::vector<eval::LoopTruth> truth;
+  std::vector<pgff::LoopTruth> truth;
   if (!gt.loops_gt.empty()) {
     const CsvTable csv = ReadCsvTable(gt.loops_gt);
     for (std::size_t k = 0; k < csv.rows.size(); ++k) {
-      eval::LoopTruth t;
+      pgff::LoopTruth t;
       t.query = static_cast<std::size_t>(csv.Integer(k, 0));
       t.match = static_cast<std::size_t>(csv.Integer(k, 1));
       truth.push_back(t);
@@ -98,7 +98,7 @@ std::vector<eval::LoopTruth> TrueRevisits(const detail::GroundTruth& gt, const E
     times.push_back(NsToSeconds(stamps[f] - stamps.front()));
     frame_of.push_back(f);
   }
-  for (eval::LoopTruth t : sim::FindTrueRevisits(poses, times, a.loop_radius_m, a.loop_min_gap_s)) {
+  for (pgff::LoopTruth t : sim::FindTrueRevisits(poses, times, a.loop_radius_m, a.loop_min_gap_s)) {
     t.query = frame_of[t.query];
     t.match = frame_of[t.match];
     truth.push_back(t);

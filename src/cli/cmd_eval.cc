@@ -12,7 +12,7 @@
 #include "pgff/eval/association.h"
 #include "pgff/eval/kitti.h"
 #include "pgff/eval/metrics.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 
 namespace pgff::cli {
 
@@ -33,16 +33,16 @@ struct EvalArgs {
 
 /// Reads one trajectory; notes repairs on stderr (stdout stays clean for --json).
 Trajectory Load(const std::string& path, const std::string& format_name, const Context& ctx) {
-  eval::TrajectoryFormat format;
+  pgff::TrajectoryFormat format;
   if (format_name.empty()) {
-    format = eval::GuessFormat(path);
-  } else if (const auto parsed = eval::ParseFormat(format_name)) {
+    format = pgff::GuessFormat(path);
+  } else if (const auto parsed = pgff::ParseFormat(format_name)) {
     format = *parsed;
   } else {
     throw InputError(fmt::format("--format: expected tum or kitti, found '{}'", format_name));
   }
-  eval::ReadReport report;
-  Trajectory trajectory = eval::ReadTrajectory(path, format, &report);
+  pgff::ReadReport report;
+  Trajectory trajectory = pgff::ReadTrajectory(path, format, &report);
   if (trajectory.Empty()) throw InputError(fmt::format("{}: expected pose lines, found none", path));
   const std::size_t repaired = report.rotations_reorthonormalised + report.quaternions_renormalised;
   if (repaired > 0 && !ctx.quiet) {

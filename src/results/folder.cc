@@ -9,7 +9,7 @@
 
 #include "pgff/common/csv.h"
 #include "pgff/common/error.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 #include "pgff/results/layout.h"
 #include "pgff/results/pose_covariance_csv.h"
 #include "text_fields.h"
@@ -169,12 +169,12 @@ std::optional<fs::path> FindGroundTruth(const fs::path& dir, const nlohmann::jso
 }
 
 Trajectory ReadFinalTrajectory(const fs::path& dir) {
-  return eval::ReadTum(dir / kTrajectoryTum);
+  return pgff::ReadTum(dir / kTrajectoryTum);
 }
 
 OdometryWithCovariance ReadOdometryWithCovariance(const fs::path& dir) {
   OdometryWithCovariance o;
-  o.poses = eval::ReadTum(dir / kOdometryTum);
+  o.poses = pgff::ReadTum(dir / kOdometryTum);
   const fs::path path = dir / kOdometryCovarianceCsv;
   if (!IsFile(path)) return o;
   StampedPoseCovariances c = ReadPoseCovariancesCsv(path);
@@ -228,8 +228,8 @@ ResultsFolder LoadResultsFolder(const fs::path& dir, const std::optional<fs::pat
     if (!run.is_null()) f.run = run;
   }
   if (has(kFramesCsv)) f.frames = ReadFramesCsv(dir / kFramesCsv);
-  if (has(kTrajectoryTum)) f.trajectory = eval::ReadTum(dir / kTrajectoryTum);
-  if (has(kOdometryTum)) f.odometry = eval::ReadTum(dir / kOdometryTum);
+  if (has(kTrajectoryTum)) f.trajectory = pgff::ReadTum(dir / kTrajectoryTum);
+  if (has(kOdometryTum)) f.odometry = pgff::ReadTum(dir / kOdometryTum);
   if (has(kLoopsCsv)) f.loops = ReadLoopsCsv(dir / kLoopsCsv);
   if (has(kMapPly)) f.map_ply = dir / kMapPly;
   if (has(kConfigResolved)) f.config = ReadConfigScalars(dir / kConfigResolved);
@@ -242,7 +242,7 @@ ResultsFolder LoadResultsFolder(const fs::path& dir, const std::optional<fs::pat
   if (gt) {
     if (gt_override && !fs::is_regular_file(*gt, ec))
       throw InputError(fmt::format("{}: ground truth file not found", gt->string()));
-    f.ground_truth = eval::ReadTrajectory(*gt, eval::GuessFormat(*gt));
+    f.ground_truth = pgff::ReadTrajectory(*gt, pgff::GuessFormat(*gt));
     f.ground_truth_path = *gt;
   }
   f.name = Label(dir, f.run);

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "pgff/common/error.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 #include "pgff/results/atomic_file.h"
 #include "pgff/results/layout.h"
 #include "pgff/results/ply.h"

@@ -6,7 +6,7 @@
 #include "pgff/eval/align.h"
 #include "pgff/eval/association.h"
 #include "pgff/eval/metrics.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 #include "shared_data.h"
 
 namespace pgff::eval {

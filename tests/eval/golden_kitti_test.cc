@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "pgff/eval/kitti.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 #include "shared_data.h"
 
 namespace pgff::eval {

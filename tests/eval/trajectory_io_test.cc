@@ -1,4 +1,4 @@
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -8,7 +8,7 @@
 
 #include "loader_fixtures.h"
 #include "pgff/common/error.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 #include "pgff/loaders/open_sequence.h"
 #include "shared_data.h"
 
@@ -94,7 +94,7 @@ TEST(PointCloudFolderTest, BinFolderFallsBackTo10HzWithAWarningAndReadsImuAndPos
     T.translation().x() = k;
     poses.Add(k * 100'000'000LL, T);
   }
-  eval::WriteTum(dir / "poses_tum.txt", poses);
+  pgff::WriteTum(dir / "poses_tum.txt", poses);
   test::WriteText(dir / "imu.csv",
                   "stamp_ns,gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z\n0,0,0,0,0,0,9.8\n"
                   "50000000,0,0,1,0,0,9.8\n150000000,0,0,0,0,0,9.8\n");

@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "pgff/common/error.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 #include "shared_data.h"
 
 namespace pgff::loaders {
@@ -46,7 +46,7 @@ std::filesystem::path WriteSample(const std::string& name) {
   for (int k = 0; k <= 30; ++k) imu.push_back({t0 + k * 10'000'000, Eigen::Vector3d(k, 0, 0), Eigen::Vector3d(0, 0, 9.81)});
   writer.WriteImu(imu, {});
   writer.WriteLoops({{2, 0, 1.5, 10.0, 0.2}});
-  eval::WriteTum(dir / "gt_scan_end_tum.txt", gt);
+  pgff::WriteTum(dir / "gt_scan_end_tum.txt", gt);
   nlohmann::json manifest;
   manifest["lidar_model"] = "hdl32";
   manifest["T_imu_lidar"] = {1, 0, 0, 0.1, 0, 1, 0, 0, 0, 0, 1, 0.2, 0, 0, 0, 1};

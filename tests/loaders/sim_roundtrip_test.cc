@@ -3,7 +3,7 @@
 
 #include <fstream>
 
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 #include "pgff/loaders/sim_format.h"
 #include "pgff/loaders/sim_writer.h"
 #include "shared_data.h"
@@ -42,7 +42,7 @@ TEST(SimRoundTripTest, SimFormatAndKittiExportReadBackToTheSimulatedData) {
   auto source = OpenSimSequence(dir);
   EXPECT_TRUE(source->Info().T_imu_lidar.isApprox(ShortCorridor().T_imu_lidar(), 1e-12));
   const Eigen::Isometry3d T_lidar0_world = (gt.poses[0] * ShortCorridor().T_imu_lidar()).inverse();
-  const Trajectory kitti_poses = eval::ReadKitti(dir / "kitti" / "poses.txt");
+  const Trajectory kitti_poses = pgff::ReadKitti(dir / "kitti" / "poses.txt");
   ASSERT_EQ(kitti_poses.Size(), 15u);
   std::size_t imu_samples = 0;
   for (std::size_t i = 0; i < summary.frames; ++i) {

@@ -9,7 +9,7 @@
 #include <numbers>
 
 #include "pgff/common/trajectory.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 #include "pgff/results/ply.h"
 
 namespace pgff::render::testing {
@@ -151,9 +151,9 @@ void WriteSyntheticResults(const fs::path& dir, const SyntheticOptions& o) {
     t.poses.erase(t.poses.begin(), t.poses.begin() + 2);
     return t;
   };
-  eval::WriteTum(dir / "trajectory_tum.txt", drop2(estimate));
-  eval::WriteTum(dir / "odometry_tum.txt", drop2(odometry));
-  if (o.ground_truth) eval::WriteTum(dir / "ground_truth_tum.txt", gt);
+  pgff::WriteTum(dir / "trajectory_tum.txt", drop2(estimate));
+  pgff::WriteTum(dir / "odometry_tum.txt", drop2(odometry));
+  if (o.ground_truth) pgff::WriteTum(dir / "ground_truth_tum.txt", gt);
   WriteFrames(dir / "frames.csv", o.frames);
   if (o.loops) WriteLoops(dir / "loops.csv");
   if (o.map) results::WritePly(dir / "map.ply", MakeCloud(o.map_points, 22.0, 7));

@@ -8,7 +8,7 @@
 
 #include "pgff/common/error.h"
 #include "pgff/eval/align.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 #include "pgff/lie/so3.h"
 #include "pgff/sim/kitti_trajectory.h"
 #include "pgff/sim/sequence.h"
@@ -45,7 +45,7 @@ TEST(SequenceFromPosesTest, KittiGroundTruthBecomesTheLidarTrajectory) {
   SequenceSimulator simulator(params);
   ASSERT_EQ(simulator.NumFrames(), 100u);
   EXPECT_TRUE(simulator.vehicle());
-  const Trajectory camera = eval::ReadKitti(path);
+  const Trajectory camera = pgff::ReadKitti(path);
   const Eigen::Isometry3d Tr = KittiVeloToCam0Seq00To02();
   const Trajectory gt = simulator.GroundTruthAtScanEnds();
   std::vector<Eigen::Vector3d> lidar_sim, lidar_kitti;
@@ -167,7 +167,7 @@ TEST(SequenceFromPosesTest, TumBodyPosesAreFollowedAsTheyAre) {
   params.duration_s = 8.0;
   SequenceSimulator kitti(params);
   const auto dir = pgff::test::MakeTempDir("simtum");
-  eval::WriteTum(dir / "body.txt", kitti.GroundTruthAtImuRate());
+  pgff::WriteTum(dir / "body.txt", kitti.GroundTruthAtImuRate());
   params.trajectory_file = (dir / "body.txt").string();
   params.duration_s = 6.0;
   SequenceSimulator tum(params);

@@ -10,7 +10,7 @@
 #include "common/streams.h"
 #include "pgff/common/csv.h"
 #include "pgff/common/error.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 #include "pgff/loaders/kitti.h"
 #include "pgff/loaders/point_cloud_folder.h"
 
@@ -93,7 +93,7 @@ class PointCloudFolderSource : public SkippableSource {
           fmt::format("{}: the stamps in the file names do not increase in name order", dir_.string()));
     }
     if (name_stamps_.empty() && fs::exists(dir_ / "times.txt")) {
-      times_ = ReadPartially(dir_ / "times.txt", [](const fs::path& p) { return eval::ReadTimes(p); });
+      times_ = ReadPartially(dir_ / "times.txt", [](const fs::path& p) { return pgff::ReadTimes(p); });
     }
     const std::vector<TimeNs>& stamps = name_stamps_.empty() && times_ ? times_->value : name_stamps_;
     period_ns_ = MedianPeriod(stamps).value_or(kFallbackPeriodNs);
@@ -139,8 +139,8 @@ class PointCloudFolderSource : public SkippableSource {
   void SetUpGroundTruth() {
     const auto path = FirstExisting({dir_ / "poses_tum.txt", dir_ / "poses.txt"});
     if (!path) return;
-    tum_ = eval::GuessFormat(*path) == eval::TrajectoryFormat::kTum;
-    gt_ = tum_ ? eval::ReadTum(*path) : eval::ReadKitti(*path);
+    tum_ = pgff::GuessFormat(*path) == pgff::TrajectoryFormat::kTum;
+    gt_ = tum_ ? pgff::ReadTum(*path) : pgff::ReadKitti(*path);
     gt_path_ = *path;
     if (tum_) {
       track_.emplace([this]() -> std::optional<StampedPose> {

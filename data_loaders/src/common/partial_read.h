@@ -24,7 +24,7 @@ std::optional<std::size_t> ErrorLine(const std::filesystem::path& path, const st
 std::filesystem::path CopyFirstLines(const std::filesystem::path& path, std::size_t lines);
 }  // namespace detail
 
-/// `read(path)` (e.g. eval::ReadTimes); on an InputError that names a line, the prefix before that line.
+/// `read(path)` (e.g. pgff::ReadTimes); on an InputError that names a line, the prefix before that line.
 template <typename Reader>
 auto ReadPartially(const std::filesystem::path& path, Reader read) -> PartialRead<decltype(read(path))> {
   try {

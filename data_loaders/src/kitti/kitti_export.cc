@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "pgff/common/error.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 
 namespace pgff::loaders {
 
@@ -70,7 +70,7 @@ void KittiExportWriter::WriteImu(const ImuSamples& samples) {
 }
 
 void KittiExportWriter::Finish() {
-  eval::WriteKitti(dir_ / "poses.txt", poses_lidar0_);
+  pgff::WriteKitti(dir_ / "poses.txt", poses_lidar0_);
   std::ofstream calib = OpenText(dir_ / "calib.txt");
   const char* identity34 = "1 0 0 0 0 1 0 0 0 0 1 0";
   for (const char* name : {"P0", "P1", "P2", "P3"}) calib << name << ": " << identity34 << '\n';

@@ -9,7 +9,7 @@
 #include "common/streams.h"
 #include "pgff/common/error.h"
 #include "pgff/common/text_table.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 #include "pgff/loaders/kitti.h"
 
 namespace pgff::loaders {
@@ -101,7 +101,7 @@ class KittiOdometrySource : public SkippableSource {
           fmt::format("{}: missing: KITTI odometry needs one stamp in seconds per scan (line k = scan k)",
                       times_path.string()));
     }
-    times_ = ReadPartially(times_path, [](const fs::path& p) { return eval::ReadTimes(p); });
+    times_ = ReadPartially(times_path, [](const fs::path& p) { return pgff::ReadTimes(p); });
     period_ns_ = MedianPeriod(times_.value).value_or(kDefaultPeriodNs);
   }
 
@@ -137,7 +137,7 @@ class KittiOdometrySource : public SkippableSource {
     const auto path =
         FirstExisting({dir_ / "poses.txt", dir_.parent_path().parent_path() / "poses" / (name + ".txt")});
     if (!path) return;
-    poses_ = ReadPartially(*path, [](const fs::path& p) { return eval::ReadKitti(p); });
+    poses_ = ReadPartially(*path, [](const fs::path& p) { return pgff::ReadKitti(p); });
     if (!sim_export_) Tr_ = ReadKittiCalibTr(dir_ / "calib.txt");
     info_.has_ground_truth = true;
     info_.ground_truth_note =

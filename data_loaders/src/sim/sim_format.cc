@@ -7,7 +7,7 @@
 
 #include "pgff/common/csv.h"
 #include "pgff/common/error.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 
 namespace pgff::loaders {
 

@@ -6,7 +6,7 @@
 
 #include "pgff/common/csv.h"
 #include "pgff/common/error.h"
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 #include "pgff/loaders/sim_format.h"
 
 namespace pgff::loaders {
@@ -71,7 +71,7 @@ class SimSource : public SequenceSource {
       info_.has_imu = true;
     }
     if (fs::exists(dir / "gt_scan_end_tum.txt")) {
-      gt_ = eval::ReadTum(dir / "gt_scan_end_tum.txt");
+      gt_ = pgff::ReadTum(dir / "gt_scan_end_tum.txt");
       info_.has_ground_truth = true;
       info_.ground_truth_note = "gt_scan_end_tum.txt: true T_world_imu at each sweep end";
     }

@@ -4,7 +4,7 @@
 
 #include <memory>
 
-#include "pgff/eval/trajectory_io.h"
+#include "pgff/common/trajectory_io.h"
 #include "pgff/loaders/kitti_export.h"
 #include "pgff/loaders/nclt_export.h"
 #include "pgff/loaders/sim_format.h"
@@ -75,8 +75,8 @@ SimWriteSummary WriteSimulation(sim::SequenceSimulator& simulator, const std::fi
     nclt = std::make_unique<NcltExportWriter>(dir / "nclt", simulator.params().T_imu_lidar());
   sim::WriteMeshPly((dir / "world.ply").string(), simulator.world().mesh);
   const Trajectory gt = simulator.GroundTruthAtScanEnds();
-  eval::WriteTum(dir / "gt_scan_end_tum.txt", gt);
-  eval::WriteTum(dir / "gt_imu_rate_tum.txt", simulator.GroundTruthAtImuRate());
+  pgff::WriteTum(dir / "gt_scan_end_tum.txt", gt);
+  pgff::WriteTum(dir / "gt_imu_rate_tum.txt", simulator.GroundTruthAtImuRate());
   writer.WriteImu(simulator.imu().samples, StackBiases(simulator.imu()));
   writer.WriteLoops(simulator.TrueRevisits());
   SimWriteSummary summary;

@@ -2,7 +2,7 @@
 // positive when its relative pose T_match_query is within 2 m and 5 deg of the ground truth's.
 //
 // Recall is counted over revisit events, not frames: the ground truth lists one row per revisiting query
-// frame (eval/loop_truth.h), and a stretch of consecutive query frames (gaps of at most max_event_gap
+// frame (common/loop_truth.h), and a stretch of consecutive query frames (gaps of at most max_event_gap
 // frames) is one event, found when a true-positive loop's query frame falls inside it. A closure commits
 // one keyframe pair per place, so counting frames would make recall depend on the keyframe spacing.
 #pragma once
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "pgff/eval/loop_truth.h"
+#include "pgff/common/loop_truth.h"
 
 namespace pgff::eval {
 

@@ -22,7 +22,7 @@
 
 #include "pgff/common/imu.h"
 #include "pgff/common/scan.h"
-#include "pgff/eval/loop_truth.h"
+#include "pgff/common/loop_truth.h"
 #include "pgff/pipeline/sequence_source.h"
 
 namespace pgff::loaders {
@@ -30,7 +30,7 @@ namespace pgff::loaders {
 inline constexpr int kSimFormatVersion = 1;
 inline constexpr std::size_t kSimPointRecordBytes = 24;
 
-using eval::LoopTruth;
+using pgff::LoopTruth;
 
 /// Writes a sim-format folder frame by frame (streaming). Call Finish() to write the manifest last, so an
 /// interrupted run leaves a folder without manifest, which the reader rejects clearly.
