@@ -1,5 +1,11 @@
 # Sequence readers (and writers of the formats pgff exports) behind one SequenceSource interface.
 find_package(Open3D REQUIRED)
+# Logs: ROS 2 sqlite3 bags, chunk compression of ROS 1 bags (bz2, lz4) and MCAP (lz4, zstd).
+find_package(SQLite3 REQUIRED)
+find_package(BZip2 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 
 pgff_add_module(NAME loaders
   SOURCES src/open_sequence.cc src/inspect.cc src/inspect_report.cc
@@ -10,7 +16,8 @@ pgff_add_module(NAME loaders
           src/nclt/nclt_decode.cc src/nclt/nclt_export.cc src/nclt/nclt_source.cc src/nclt/nclt_streams.cc
           src/sim/sim_format.cc src/sim/sim_source.cc src/sim/sim_writer.cc
           src/cloud_folder/cloud_file.cc src/cloud_folder/point_cloud_folder_source.cc
+          src/bag/decompress.cc
   DEPS pgff::common pgff::eval pgff::lie pgff::sim pgff::pipeline nlohmann_json::nlohmann_json
-  PRIVATE_DEPS Open3D::Open3D)
+  PRIVATE_DEPS Open3D::Open3D SQLite::SQLite3 BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4)
 # Private headers are named from src/, by format folder: "common/streams.h", "nclt/nclt_streams.h".
 target_include_directories(pgff_loaders PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -17,7 +17,10 @@ PACKAGES=(
   libcairo2-dev            # 2D figure composition
   fonts-dejavu-core
   chromium                 # headless browser: the report's e2e test (skipped without it)
-  libpcap-dev
+  libpcap-dev              # Velodyne / Ouster pcaps
+  libsqlite3-dev           # ROS 2 bags (sqlite3 storage)
+  libzstd-dev liblz4-dev   # MCAP chunks, ROS 1 lz4 chunks
+  libbz2-dev               # ROS 1 bz2 chunks
   nlohmann-json3-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
