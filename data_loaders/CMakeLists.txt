@@ -17,6 +17,9 @@ pgff_add_module(NAME loaders
           src/sim/sim_format.cc src/sim/sim_source.cc src/sim/sim_writer.cc
           src/cloud_folder/cloud_file.cc src/cloud_folder/point_cloud_folder_source.cc
           src/bag/decompress.cc src/packets/pcap_reader.cc
+          src/bag/log_reader.cc src/msgs/decode.cc src/msgs/tf_encode.cc src/packets/pcap_sensor.cc
+          src/logs/frame_assembler.cc src/logs/log_streams.cc src/logs/log_topics_report.cc src/logs/log_source.cc
+          src/logs/lidar_messages.cc src/logs/lidar_packets.cc src/logs/log_trajectory.cc src/logs/log_export.cc
   DEPS pgff::common pgff::eval pgff::lie pgff::sim pgff::pipeline nlohmann_json::nlohmann_json
   PRIVATE_DEPS Open3D::Open3D SQLite::SQLite3 BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4)
 # Private headers are named from src/, by format folder: "common/streams.h", "nclt/nclt_streams.h".

@@ -121,3 +121,9 @@ add_test(NAME architecture.checker
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_module_graph_test.py)
 set_tests_properties(architecture.module_graph architecture.checker PROPERTIES LABELS unit)
 # --- end architecture ---
+
+# --- loaders: logs (issue 18): topic choice, frame assembly, and the export -> read -> run round trip ---
+pgff_add_test(NAME test_log_frames SOURCES loaders/log_frames_test.cc DEPS pgff::loaders)
+target_include_directories(test_log_frames PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
+pgff_add_test(NAME test_log_export SOURCES loaders/log_export_test.cc loaders/loader_fixtures.cc
+  DEPS pgff::app pgff::loaders pgff::sim pgff::results pgff::lie)

@@ -28,6 +28,7 @@ std::string FormatInspectText(const InspectReport& r) {
   };
   line("input:", i.path);
   line("format:", i.lidar_model.empty() ? i.format : fmt::format("{} ({})", i.format, i.lidar_model));
+  for (const std::string& stream : i.streams) line("stream:", stream);
   line("frames:", fmt::format("{}{}", r.frames, r.stopped.empty() ? "" : " (stopped early, see below)"));
   line("duration:", fmt::format("{:.3f} s", r.duration_s));
   line("scan rate:", r.frames < 2 ? std::string("n/a (one frame)")
@@ -44,8 +45,10 @@ std::string FormatInspectText(const InspectReport& r) {
          fmt::format("mean ({:.3f}, {:.3f}, {:.3f}) m/s^2, norm {:.3f}", a.x(), a.y(), a.z(), a.norm()));
   }
   const Eigen::Matrix4d& T = i.T_imu_lidar.matrix();
-  line("T_imu_lidar:", fmt::format("t = ({:.4f}, {:.4f}, {:.4f}) m{}", T(0, 3), T(1, 3), T(2, 3),
-                                   i.T_imu_lidar.linear().isIdentity(1e-12) ? ", R = I" : ""));
+  line("T_imu_lidar:", fmt::format("t = ({:.4f}, {:.4f}, {:.4f}) m{}; {}", T(0, 3), T(1, 3), T(2, 3),
+                                   i.T_imu_lidar.linear().isIdentity(1e-12) ? ", R = I" : "",
+                                   i.extrinsic_known ? "from the input"
+                                                     : "not in the input: the preset / config's is used"));
   line("ground truth:", i.has_ground_truth
                             ? fmt::format("{} of {} frames, path {:.1f} m", r.frames_with_ground_truth,
                                           r.frames, r.ground_truth_path_m)
@@ -88,6 +91,8 @@ nlohmann::json InspectToJson(const InspectReport& r) {
     for (int col = 0; col < 4; ++col) T.push_back(i.T_imu_lidar.matrix()(row, col));
   }
   j["T_imu_lidar"] = T;
+  j["extrinsic_from_input"] = i.extrinsic_known;
+  j["streams"] = i.streams;
   j["ground_truth"] = {{"present", i.has_ground_truth},
                        {"frames", r.frames_with_ground_truth},
                        {"path_length_m", r.ground_truth_path_m},

@@ -7,7 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include "common/file_list.h"
+#include "bag/log_reader.h"
 #include "common/source_base.h"
+#include "logs/log_source.h"
+#include "packets/pcap_sensor.h"
 #include "pgff/common/error.h"
 #include "pgff/loaders/kitti.h"
 #include "pgff/loaders/kitti_raw.h"
@@ -24,7 +27,8 @@ namespace {
 constexpr const char* kLayouts =
     "manifest.json with \"format\": \"pgff-sim\" (sim); velodyne_points/ + oxts/ (kitti-raw); velodyne/ + "
     "times.txt or sequences/NN/velodyne/ (kitti); velodyne_sync/ or velodyne_hits.bin (nclt); *.ply files "
-    "(ply-dir); *.pcd files (pcd-dir); *.bin files (bin-dir)";
+    "(ply-dir); *.pcd files (pcd-dir); *.bin files (bin-dir); a ROS 1 bag (rosbag1), a ROS 2 bag folder with "
+    "metadata.yaml (ros2), an MCAP file (mcap), a Velodyne or Ouster pcap (velodyne-pcap, ouster-pcap)";
 
 bool IsSimFolder(const fs::path& dir) {
   std::ifstream in(dir / "manifest.json");
@@ -101,6 +105,9 @@ std::unique_ptr<SequenceSource> OpenFormat(const fs::path& path, const std::stri
   if (format == "nclt" || format == "nclt-hits") return OpenNclt(path, format == "nclt-hits");
   if (format == "ply-dir" || format == "pcd-dir" || format == "bin-dir")
     return OpenPointCloudFolder(path, format, options);
+  if (format == "rosbag1" || format == "ros2" || format == "mcap") return OpenLogSequence(path, format, options);
+  if (format == "velodyne-pcap") return OpenVelodynePcapSequence(path, options);
+  if (format == "ouster-pcap") return OpenOusterPcapSequence(path, options);
   throw InputError(
       fmt::format("--format '{}': unknown; expected one of {}", format, fmt::join(SequenceFormats(), ", ")));
 }
@@ -120,14 +127,20 @@ fs::path SequenceFolder(const fs::path& path) {
 
 const std::vector<std::string>& SequenceFormats() {
   static const std::vector<std::string> formats = {"auto",      "sim",     "kitti",   "kitti-raw", "nclt",
-                                                   "nclt-hits", "ply-dir", "pcd-dir", "bin-dir"};
+                                                   "nclt-hits", "ply-dir", "pcd-dir", "bin-dir",
+                                                   "rosbag1",   "ros2",    "mcap",    "velodyne-pcap", "ouster-pcap"};
   return formats;
 }
 
 std::string DetectFormat(const fs::path& path) {
   if (!fs::exists(path)) throw InputError(fmt::format("{}: does not exist", path.string()));
+  const std::string log_format = DetectLogFormat(path);
+  if (log_format == "ros1") return "rosbag1";
+  if (log_format == "ros2-sqlite") return "ros2";
+  if (log_format == "mcap") return fs::is_directory(path) ? "ros2" : "mcap";
   if (!fs::is_directory(path)) {
-    throw InputError(fmt::format("{}: expected a sequence folder; looked for: {}", path.string(), kLayouts));
+    if (IsPcapFile(path)) return DetectPcapSensor(path);
+    throw InputError(fmt::format("{}: expected a sequence folder or a log file; looked for: {}", path.string(), kLayouts));
   }
   if (IsSimFolder(path)) return "sim";
   if (fs::is_directory(path / "velodyne_points") && fs::is_directory(path / "oxts")) return "kitti-raw";

@@ -31,11 +31,11 @@ PgffConfig ResolveRunConfig(const RunRequest& r, const loaders::SequenceInfo& in
 pipeline::RunSummary RunToFolder(const RunRequest& r, pipeline::RunOptions options) {
   const loaders::FrameRange range = loaders::FrameRange::Parse(r.frames);
   // Opened once to learn the sensor (the preset), then with the loader options the config asks for.
-  const PgffConfig config = ResolveRunConfig(r, loaders::OpenSequence(r.input, r.format, range)->Info());
-  loaders::LoaderOptions loader_options;
+  loaders::LoaderOptions loader_options = r.loader;
+  loader_options.synthesize_point_time = false;
+  const PgffConfig config =
+      ResolveRunConfig(r, loaders::OpenSequence(r.input, r.format, range, loader_options)->Info());
   loader_options.synthesize_point_time = config.preprocess.missing_time == MissingTimePolicy::kAzimuth;
-  loader_options.point_time_unit = r.point_time_unit;
-  loader_options.kitti_raw_imu_axes = r.kitti_raw_imu;
   const auto source = loaders::OpenSequence(r.input, r.format, range, loader_options);
   if (options.input_path.empty()) options.input_path = r.input;
   FolderSink sink(r.out);

@@ -1,6 +1,6 @@
 # The one `pgff` binary (DESIGN.md section 4).
 add_executable(pgff
-  main.cc cmd_config.cc cmd_demo.cc cmd_eval.cc cmd_inspect.cc cmd_run.cc cmd_simulate.cc
+  main.cc cmd_config.cc cmd_demo.cc cmd_eval.cc cmd_inspect.cc cmd_run.cc cmd_simulate.cc loader_flags.cc
   cmd_eval_run.cc cmd_render.cc cmd_report.cc)
 target_link_libraries(pgff PRIVATE pgff::app pgff::results pgff::eval pgff::loaders pgff::sim pgff::odometry pgff::pipeline CLI11::CLI11 TBB::tbb
                                    nlohmann_json::nlohmann_json pgff::render)

@@ -13,6 +13,7 @@
 #include "pgff/eval/kitti.h"
 #include "pgff/eval/metrics.h"
 #include "pgff/common/trajectory_io.h"
+#include "pgff/loaders/log_trajectory.h"
 
 namespace pgff::cli {
 
@@ -29,6 +30,7 @@ struct EvalArgs {
   double t_max_diff_s = 0.01;
   bool rotation = false;
   bool json = false;
+  std::string bag;  ///< a log holding both trajectories (evo's bag mode): ref and est are topics
 };
 
 /// Reads one trajectory; notes repairs on stderr (stdout stays clean for --json).
@@ -70,8 +72,11 @@ Associated LoadAssociated(const EvalArgs& args, const Context& ctx) {
   if (!options.Validate().empty()) {
     throw InputError(fmt::format("--t-max-diff: expected seconds >= 0, found {}", args.t_max_diff_s));
   }
-  const Trajectory ref = Load(args.gt_path, args.format, ctx);
-  const Trajectory est = Load(args.est_path, args.format, ctx);
+  const bool from_log = !args.bag.empty();
+  const Trajectory ref =
+      from_log ? loaders::ReadLogTrajectory(args.bag, args.gt_path) : Load(args.gt_path, args.format, ctx);
+  const Trajectory est =
+      from_log ? loaders::ReadLogTrajectory(args.bag, args.est_path) : Load(args.est_path, args.format, ctx);
   eval::Association association = eval::Associate(ref, est, options);
   if (!association.Ok()) {
     throw InputError(fmt::format("{} and {}: {}", args.gt_path, args.est_path, association.failure));
@@ -223,8 +228,16 @@ void AddMetricCommand(CLI::App& eval_app, Context& ctx, const std::string& name,
   CLI::App* sub = eval_app.add_subcommand(name, description);
   auto args = std::make_shared<EvalArgs>();
   args->align = default_align;
-  sub->add_option("gt", args->gt_path, "reference (ground-truth) trajectory file")->required();
-  sub->add_option("est", args->est_path, "estimated trajectory file")->required();
+  sub->add_option("gt", args->gt_path, "reference (ground-truth) trajectory file (with --bag: its topic)");
+  sub->add_option("est", args->est_path, "estimated trajectory file (with --bag: its topic)");
+  if (name != "kitti") {
+    sub->add_option("--bag", args->bag,
+                    "read both trajectories from this log (ROS 1 / ROS 2 bag, MCAP), from the topics --ref and "
+                    "--est (PoseStamped, Odometry, TransformStamped, or /tf:PARENT.CHILD)")
+        ->check(CLI::ExistingPath);
+    sub->add_option("--ref", args->gt_path, "with --bag: the reference trajectory's topic");
+    sub->add_option("--est", args->est_path, "with --bag: the estimated trajectory's topic");
+  }
   sub->add_option("--format", args->format,
                   "tum|kitti (default: guessed from the first line: 8 fields tum, 12/13 kitti)");
   sub->add_option("--align", args->align, "se3|sim3|none (Umeyama on positions)")->capture_default_str();
@@ -240,7 +253,13 @@ void AddMetricCommand(CLI::App& eval_app, Context& ctx, const std::string& name,
     sub->add_flag("--all-pairs", args->all_pairs, "every pose starts a pair (default: consecutive pairs)");
     sub->add_flag("--rot", args->rotation, "rotation part in degrees instead of translation part in metres");
   }
-  sub->callback([&ctx, args, run] { run(*args, ctx); });
+  sub->callback([&ctx, args, run] {
+    if (args->gt_path.empty() || args->est_path.empty()) {
+      throw InputError(args->bag.empty() ? "expected two trajectory files: GT EST"
+                                         : "--bag: expected the topics of both trajectories: --ref TOPIC --est TOPIC");
+    }
+    run(*args, ctx);
+  });
 }
 
 }  // namespace

@@ -1,15 +1,19 @@
-// `pgff inspect INPUT [--format F] [--frames A:B] [--json]`: what a loader sees before any processing
+// `pgff inspect INPUT [--format F] [--frames A:B] [--json]`: what a loader sees before any processing; for a
+// log, first every topic it holds (inspect_log.h)
 // (data_loaders/include/pgff/loaders/inspect.h). When a bad record stops the reading, the report of the
 // frames before it is still printed, then the error, and the exit code is 2.
 #include <fmt/format.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "commands.h"
+#include "loader_flags.h"
 #include "pgff/app/progress.h"
 #include "pgff/common/error.h"
 #include "pgff/loaders/inspect.h"
+#include "pgff/loaders/inspect_log.h"
 #include "pgff/loaders/open_sequence.h"
 
 namespace pgff::cli {
@@ -21,18 +25,26 @@ struct InspectArgs {
   std::string format = "auto";
   std::string frames;
   bool json = false;
-  bool synthesize_time = false;
-  std::string kitti_raw_imu = "xyz";
-  std::string point_time_unit = "auto";
+  loaders::LoaderOptions loader;
 };
 
+// Logs: every topic, whatever its type, before the frames pgff makes of the chosen ones.
+std::optional<loaders::LogTopicsReport> InspectTopics(const InspectArgs& args, const Context& ctx) {
+  if (!loaders::IsLog(args.input)) return std::nullopt;
+  ProgressOptions progress_options;
+  progress_options.enabled = !ctx.quiet;
+  ProgressReporter progress("inspect topics", 0, progress_options);
+  loaders::LogTopicsReport report =
+      loaders::InspectLogTopics(args.input, [&progress](std::size_t done) { progress.Update(done); });
+  progress.Finish();
+  return report;
+}
+
 void RunInspect(const InspectArgs& args, Context& ctx) {
-  loaders::LoaderOptions options;
-  options.synthesize_point_time = args.synthesize_time;
-  options.kitti_raw_imu_axes = args.kitti_raw_imu;
-  options.point_time_unit = args.point_time_unit;
+  const std::optional<loaders::LogTopicsReport> topics = InspectTopics(args, ctx);
+  if (topics && !args.json) fmt::print("{}", loaders::FormatLogTopicsText(*topics));
   auto source =
-      loaders::OpenSequence(args.input, args.format, loaders::FrameRange::Parse(args.frames), options);
+      loaders::OpenSequence(args.input, args.format, loaders::FrameRange::Parse(args.frames), args.loader);
   ProgressOptions progress_options;
   progress_options.enabled = !ctx.quiet;
   ProgressReporter progress("inspect", source->Info().num_frames.value_or(0), progress_options);
@@ -40,10 +52,14 @@ void RunInspect(const InspectArgs& args, Context& ctx) {
       loaders::InspectSequence(*source, [&progress](std::size_t done) { progress.Update(done); });
   progress.Finish();
   if (args.json) {
-    fmt::print("{}\n", loaders::InspectToJson(report).dump(2));
+    nlohmann::json json = loaders::InspectToJson(report);
+    if (topics) json["log"] = loaders::LogTopicsToJson(*topics);
+    // Names from the input may hold bytes that are not UTF-8: replaced, never a failed dump.
+    fmt::print("{}\n", json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
   } else {
     fmt::print("{}", loaders::FormatInspectText(report));
   }
+  if (topics && !topics->stopped.empty()) throw InputError(topics->stopped);
   if (!report.stopped.empty()) throw InputError(report.stopped);
   ctx.exit_code = 0;
 }
@@ -54,20 +70,15 @@ void AddInspectCommand(CLI::App& app, Context& ctx) {
   auto args = std::make_shared<InspectArgs>();
   CLI::App* sub =
       app.add_subcommand("inspect", "show what a loader sees in an input, and what to check before mapping");
-  sub->add_option("INPUT", args->input, "sequence folder")->required();
+  sub->add_option("INPUT", args->input, "sequence folder, log (.bag, .mcap, ROS 2 bag folder) or pcap")->required();
   sub->add_option("--format", args->format, "input format")
       ->check(CLI::IsMember(loaders::SequenceFormats()))
       ->capture_default_str();
   sub->add_option("--frames", args->frames, "frames A:B (half-open; either side may be left out)");
   sub->add_flag("--json", args->json, "print the report as JSON");
-  sub->add_flag("--synthesize-time", args->synthesize_time,
+  sub->add_flag("--synthesize-time", args->loader.synthesize_point_time,
                 "KITTI / bin-dir: per-point time from the azimuth (clockwise spin)");
-  sub->add_option("--kitti-raw-imu", args->kitti_raw_imu, "KITTI raw IMU axes: xyz (body) or flu")
-      ->check(CLI::IsMember({"xyz", "flu"}))
-      ->capture_default_str();
-  sub->add_option("--point-time-unit", args->point_time_unit, "PLY/PCD per-point time unit: auto|s|ms|us|ns")
-      ->check(CLI::IsMember({"auto", "s", "ms", "us", "ns"}))
-      ->capture_default_str();
+  AddLoaderFlags(*sub, args->loader);
   sub->callback([args, &ctx] { RunInspect(*args, ctx); });
 }
 

@@ -13,6 +13,7 @@
 #include "pgff/app/progress.h"
 #include "pgff/app/run_folder.h"
 #include "pgff/pipeline/config.h"
+#include "loader_flags.h"
 #include "run_command.h"
 
 namespace pgff::cli {
@@ -77,8 +78,8 @@ nlohmann::json RunCommand(const RunRequest& request, Context& ctx) {
 void AddRunCommand(CLI::App& app, Context& ctx) {
   auto o = std::make_shared<RunRequest>();
   CLI::App* sub = app.add_subcommand("run", "map a recorded or simulated sequence into a results folder");
-  sub->add_option("input", o->input, "sequence folder or file")->required();
-  sub->add_option("--format", o->format, "auto|sim|kitti|kitti-raw|nclt|ply-dir|pcd-dir|...")
+  sub->add_option("input", o->input, "sequence folder, log (.bag, .mcap, ROS 2 bag folder) or pcap")->required();
+  sub->add_option("--format", o->format, fmt::format("{}", fmt::join(loaders::SequenceFormats(), "|")))
       ->capture_default_str();
   sub->add_option("--config", o->config_file, "YAML config applied after the preset")
       ->check(CLI::ExistingFile);
@@ -92,13 +93,7 @@ void AddRunCommand(CLI::App& app, Context& ctx) {
                   fmt::format("{} (auto: lidar-only when there is no IMU)", JoinedSpellings<RunMode>()))
       ->check(CLI::IsMember(SpellingList<RunMode>()));
   sub->add_option("--frames", o->frames, "A:B, half-open frame range");
-  sub->add_option("--point-time-unit", o->point_time_unit,
-                  "PLY/PCD folders: unit of the per-point time field")
-      ->check(CLI::IsMember({"auto", "s", "ms", "us", "ns"}))
-      ->capture_default_str();
-  sub->add_option("--kitti-raw-imu", o->kitti_raw_imu, "KITTI raw IMU axes: xyz (body) or flu")
-      ->check(CLI::IsMember({"xyz", "flu"}))
-      ->capture_default_str();
+  AddLoaderFlags(*sub, o->loader);
   sub->add_option("--seed", o->seed, "random seed (default from the config)");
   sub->add_option("--threads", o->threads, "worker threads, 0 = all cores (results do not depend on it)");
   sub->add_option("--out", o->out, "results folder")->capture_default_str();

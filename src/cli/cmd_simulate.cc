@@ -62,6 +62,8 @@ void RunSimulate(const SimulateOptions& options, Context& ctx) {
   loaders::SimWriteOptions write_options;
   write_options.export_kitti = options.export_format == "kitti";
   write_options.export_nclt = options.export_format == "nclt";
+  if (options.export_format == "mcap") write_options.export_log = loaders::LogExportFormat::kMcap;
+  if (options.export_format == "rosbag1") write_options.export_log = loaders::LogExportFormat::kRosbag1;
   write_options.generator = fmt::format("pgff {}", VersionString());
   const loaders::SimWriteSummary summary = loaders::WriteSimulation(
       simulator, dir, write_options, [&progress](std::size_t done) { progress.Update(done); });
@@ -111,8 +113,9 @@ void AddSimulateCommand(CLI::App& app, Context& ctx) {
       ->capture_default_str();
   sub->add_flag("--no-noise", options->no_noise, "exact LiDAR ranges and a perfect IMU");
   sub->add_option("--export", options->export_format,
-                  "also write the KITTI layout in OUT/kitti or the NCLT one in OUT/nclt")
-      ->check(CLI::IsMember({"kitti", "nclt"}));
+                  "also write the KITTI layout in OUT/kitti, the NCLT one in OUT/nclt, or a ROS log: OUT/log.mcap "
+                  "(ROS 2) or OUT/log.bag (ROS 1) with /points, /imu, /tf_static and /ground_truth")
+      ->check(CLI::IsMember({"kitti", "nclt", "mcap", "rosbag1"}));
   sub->add_option("--out", options->out, "output folder")->required();
   sub->callback([options, &ctx] { RunSimulate(*options, ctx); });
 }

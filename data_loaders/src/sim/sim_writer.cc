@@ -73,6 +73,13 @@ SimWriteSummary WriteSimulation(sim::SequenceSimulator& simulator, const std::fi
   std::unique_ptr<NcltExportWriter> nclt;
   if (options.export_nclt)
     nclt = std::make_unique<NcltExportWriter>(dir / "nclt", simulator.params().T_imu_lidar());
+  std::unique_ptr<LogExportWriter> log;
+  if (options.export_log) {
+    const bool mcap = *options.export_log == LogExportFormat::kMcap;
+    log = std::make_unique<LogExportWriter>(dir / (mcap ? "log.mcap" : "log.bag"), *options.export_log,
+                                            simulator.params().T_imu_lidar());
+    log->SetImu(simulator.imu().samples);
+  }
   sim::WriteMeshPly((dir / "world.ply").string(), simulator.world().mesh);
   const Trajectory gt = simulator.GroundTruthAtScanEnds();
   pgff::WriteTum(dir / "gt_scan_end_tum.txt", gt);
@@ -86,6 +93,7 @@ SimWriteSummary WriteSimulation(sim::SequenceSimulator& simulator, const std::fi
     writer.WriteFrame(i, scan, truth.dynamic);
     if (kitti) kitti->WriteFrame(i, scan, gt.poses[i]);
     if (nclt) nclt->WriteFrame(scan);
+    if (log) log->WriteFrame(scan);
     summary.points += scan.Size();
     if (on_frame) on_frame(i + 1);
   }
@@ -97,6 +105,10 @@ SimWriteSummary WriteSimulation(sim::SequenceSimulator& simulator, const std::fi
     nclt->WriteImu(simulator.imu().samples);
     nclt->WriteGroundTruth(simulator.GroundTruthAtImuRate());
     summary.nclt_dropped_points = nclt->dropped_points();
+  }
+  if (log) {
+    log->WriteGroundTruth(simulator.GroundTruthAtImuRate());
+    log->Close();
   }
   writer.Finish(MakeManifest(simulator, options, summary.points));
   summary.frames = simulator.NumFrames();

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "pgff/loaders/open_sequence.h"
 #include "pgff/pipeline/config.h"
 #include "pgff/pipeline/map_sequence.h"
 #include "pgff/pipeline/sequence_source.h"
@@ -20,8 +21,9 @@ struct RunRequest {
   std::string loop;
   std::string mode;
   std::string frames;                    ///< "A:B", half-open; empty: all
-  std::string point_time_unit = "auto";  ///< LoaderOptions: PLY/PCD time field unit
-  std::string kitti_raw_imu = "xyz";     ///< LoaderOptions: KITTI raw OXTS axes
+  /// How to read the input (topics, time fields, calibration, ...). synthesize_point_time is set from
+  /// the configuration (preprocess.missing_time), whatever it holds here.
+  loaders::LoaderOptions loader;
   std::string out = "pgff_results";
   int seed = -1;    ///< < 0: the config's
   int threads = 0;  ///< 0: the config's

@@ -37,6 +37,8 @@ struct SequenceInfo {
   std::string point_time_note;
   /// What the ground truth is and in which frames ("T_world_lidar from poses/00.txt, Tr^-1 T Tr").
   std::string ground_truth_note;
+  /// Logs and pcaps: which topics / streams were read and why ("lidar: /points (the only PointCloud2 topic)").
+  std::vector<std::string> streams;
   /// Things the loader assumed or repaired that a user must know before mapping (fallback stamps, ...).
   std::vector<std::string> warnings;
 };

@@ -10,6 +10,10 @@
 //   ply-dir    a folder of .ply files                                             (point_cloud_folder.h)
 //   pcd-dir    a folder of .pcd files
 //   bin-dir    a folder of KITTI-style .bin files without the KITTI layout
+//   rosbag1    a ROS 1 bag v2.0 file                                              (logs/log_source.h)
+//   ros2       a ROS 2 bag: a folder with metadata.yaml and .db3 (sqlite3) or .mcap files, or a .db3 file
+//   mcap       an MCAP file
+//   velodyne-pcap / ouster-pcap   a pcap of Velodyne (UDP 2368/8308) or Ouster (7502/7503) packets
 #pragma once
 
 #include <cstddef>
@@ -47,6 +51,24 @@ struct LoaderOptions {
   /// PLY / PCD folders: unit of the per-point time field, "auto" (detected, point_cloud_folder.h) or
   /// "s", "ms", "us", "ns".
   std::string point_time_unit = "auto";
+
+  // Logs (ROS 1 / ROS 2 bags, MCAP, pcaps).
+  /// The topics to map; empty = automatic (the one topic of each kind); imu_topic "none" = LiDAR only.
+  std::string lidar_topic;
+  std::string imu_topic;
+  /// The ground-truth pose topic (PoseStamped, Odometry, TransformStamped or /tf:PARENT.CHILD); empty = a
+  /// pose topic named /ground_truth or /groundtruth when there is one.
+  std::string gt_topic;
+  /// PointCloud2: the per-point time field to use ("" = detected by name, type and range) and its unit
+  /// (point_time_unit applies: "auto" = detected).
+  std::string point_time_field;
+  /// Velodyne (pcap or VelodyneScan topics): calibration file, VeloView XML or ROS YAML; empty = the
+  /// built-in table of the model the packets name.
+  std::string calibration_file;
+  /// Ouster pcap: the sensor metadata JSON; empty = <pcap name without .pcap>.json beside it.
+  std::string metadata_file;
+  /// Velodyne dual-return packets: "strongest", "last" or "both".
+  std::string return_mode = "strongest";
 };
 
 /// The format names OpenSequence accepts ("auto" first).

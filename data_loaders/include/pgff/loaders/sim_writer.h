@@ -1,11 +1,14 @@
 // Writes a whole simulated sequence to disk: the sim format (sim_format.h) and, optionally, the KITTI
-// layout (kitti_export.h) in DIR/kitti and the NCLT layout (nclt_export.h) in DIR/nclt. Frames are
+// layout (kitti_export.h) in DIR/kitti, the NCLT layout (nclt_export.h) in DIR/nclt, and a ROS log
+// (log_export.h) in DIR/log.mcap or DIR/log.bag. Frames are
 // streamed: memory does not grow with the sequence.
 #pragma once
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 
+#include "pgff/loaders/log_export.h"
 #include "pgff/sim/sequence.h"
 
 namespace pgff::loaders {
@@ -14,6 +17,8 @@ struct SimWriteOptions {
   bool export_kitti = false;
   /// Needs the simulation's T_imu_lidar to be NCLT's (NcltImuLidar()); WriteSimulation throws otherwise.
   bool export_nclt = false;
+  /// Also as a log (log_export.h): DIR/log.mcap (ROS 2, MCAP) or DIR/log.bag (ROS 1).
+  std::optional<LogExportFormat> export_log;
   std::string generator;  ///< written to the manifest, e.g. "pgff 0.1.0"
 };
 

@@ -1,0 +1,45 @@
+// Sweeps + IMU samples -> frames (frame_assembler.h).
+#include "logs/frame_assembler.h"
+
+#include <utility>
+
+namespace pgff::loaders {
+
+void FrameAssembler::AddSweep(Scan sweep) {
+  // A sweep that ends before the previous one (a reordered or repeated message) cannot be a frame: the
+  // pipeline needs increasing stamps.
+  if (last_sweep_end_ns_ && sweep.EndStampNs() <= *last_sweep_end_ns_) {
+    ++dropped_sweeps_;
+    return;
+  }
+  last_sweep_end_ns_ = sweep.EndStampNs();
+  sweeps_.push_back(std::move(sweep));
+}
+
+void FrameAssembler::AddImu(const ImuSample& sample) {
+  if (last_imu_ns_ && sample.stamp_ns <= *last_imu_ns_) {
+    ++dropped_imu_;
+    return;
+  }
+  last_imu_ns_ = sample.stamp_ns;
+  ++imu_samples_;
+  imu_.push_back(sample);
+}
+
+std::optional<Frame> FrameAssembler::Pop() {
+  if (sweeps_.empty()) return std::nullopt;
+  const TimeNs end_ns = sweeps_.front().EndStampNs();
+  const bool imu_complete = !expect_imu_ || (last_imu_ns_ && *last_imu_ns_ > end_ns);
+  if (!imu_complete && !finished_ && sweeps_.size() < kMaxHeldSweeps) return std::nullopt;
+  Frame frame;
+  frame.index = next_index_++;
+  frame.scan = std::move(sweeps_.front());
+  sweeps_.pop_front();
+  while (!imu_.empty() && imu_.front().stamp_ns <= end_ns) {
+    frame.imu.push_back(imu_.front());
+    imu_.pop_front();
+  }
+  return frame;
+}
+
+}  // namespace pgff::loaders
