@@ -27,8 +27,8 @@ void AddLoaderFlags(CLI::App& sub, loaders::LoaderOptions& o) {
   sub.add_option("--metadata", o.metadata_file,
                  "Ouster pcap: the sensor metadata JSON (default: the .json beside the pcap, same name)")
       ->check(CLI::ExistingFile);
-  sub.add_option("--return-mode", o.return_mode, "Velodyne dual-return packets: strongest|last|both")
-      ->check(CLI::IsMember({"strongest", "last", "both"}))
+  sub.add_option("--return-mode", o.return_mode, "Velodyne dual-return packets: both|strongest|last")
+      ->check(CLI::IsMember({"both", "strongest", "last"}))
       ->capture_default_str();
 }
 

@@ -67,8 +67,9 @@ struct LoaderOptions {
   std::string calibration_file;
   /// Ouster pcap: the sensor metadata JSON; empty = <pcap name without .pcap>.json beside it.
   std::string metadata_file;
-  /// Velodyne dual-return packets: "strongest", "last" or "both".
-  std::string return_mode = "strongest";
+  /// Velodyne dual-return packets: "both" (as the sensor sends them, VeloView's default), "strongest" or
+  /// "last".
+  std::string return_mode = "both";
 };
 
 /// The format names OpenSequence accepts ("auto" first).
