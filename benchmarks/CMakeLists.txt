@@ -48,3 +48,10 @@ add_executable(bench_odometry bench_odometry.cc)
 target_link_libraries(bench_odometry PRIVATE pgff::app pgff::odometry pgff::sim TBB::tbb benchmark::benchmark)
 target_compile_definitions(bench_odometry PRIVATE PGFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 pgff_set_warnings(bench_odometry)
+
+# --- loaders: log readers (issue 18), MB/s and frames/s of bags, MCAP and pcaps ---
+add_executable(bench_logs bench_logs.cc)
+target_link_libraries(bench_logs PRIVATE pgff::loaders benchmark::benchmark fmt::fmt)
+target_include_directories(bench_logs PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
+target_compile_definitions(bench_logs PRIVATE PGFF_SHARED_DATA_DIR="${PGFF_SHARED_DATA_DIR}")
+pgff_set_warnings(bench_logs)
