@@ -17,7 +17,8 @@ pgff_add_module(NAME loaders
           src/sim/sim_format.cc src/sim/sim_source.cc src/sim/sim_writer.cc
           src/cloud_folder/cloud_file.cc src/cloud_folder/point_cloud_folder_source.cc
           src/bag/decompress.cc
+          src/bag/crc32.cc src/bag/mcap_records.cc src/bag/mcap_scan.cc src/bag/mcap_summary.cc src/bag/mcap_reader.cc src/bag/mcap_writer.cc src/bag/sqlite_db.cc src/bag/ros2_sqlite_reader.cc src/msgs/cdr_stream.cc src/msgs/cdr.cc src/msgs/cdr_definitions.cc
   DEPS pgff::common pgff::eval pgff::lie pgff::sim pgff::pipeline nlohmann_json::nlohmann_json
-  PRIVATE_DEPS Open3D::Open3D SQLite::SQLite3 BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4)
+  PRIVATE_DEPS Open3D::Open3D SQLite::SQLite3 yaml-cpp BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4)
 # Private headers are named from src/, by format folder: "common/streams.h", "nclt/nclt_streams.h".
 target_include_directories(pgff_loaders PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
