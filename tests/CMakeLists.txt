@@ -121,3 +121,10 @@ add_test(NAME architecture.checker
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_module_graph_test.py)
 set_tests_properties(architecture.module_graph architecture.checker PROPERTIES LABELS unit)
 # --- end architecture ---
+
+# ROS 2 bags (sqlite3, MCAP) and CDR (issue 18). sqlite3 directly too: the tests build broken .db3 files.
+find_package(SQLite3 REQUIRED)
+pgff_add_test(NAME test_ros2_bag
+  SOURCES loaders/ros2_bag_test.cc loaders/mcap_test.cc loaders/cdr_test.cc
+  DEPS pgff::loaders SQLite::SQLite3)
+target_include_directories(test_ros2_bag PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
