@@ -48,3 +48,9 @@ add_executable(bench_odometry bench_odometry.cc)
 target_link_libraries(bench_odometry PRIVATE pgff::app pgff::odometry pgff::sim TBB::tbb benchmark::benchmark)
 target_compile_definitions(bench_odometry PRIVATE PGFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 pgff_set_warnings(bench_odometry)
+
+# --- ROS 2 logs (issue 18): MCAP reading speed; private loader headers ---
+add_executable(bench_mcap bench_mcap.cc)
+target_link_libraries(bench_mcap PRIVATE pgff::loaders benchmark::benchmark fmt::fmt)
+target_include_directories(bench_mcap PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
+pgff_set_warnings(bench_mcap)
