@@ -45,8 +45,9 @@ pgff::loaders::msgs::PointCloud2 MakeScan(int scan) {
 }
 
 fs::path WrittenFile(Compression compression) {
-  const fs::path path = fs::temp_directory_path() /
-                        fmt::format("pgff_bench_mcap_{}.mcap", compression == Compression::kNone ? "none" : "zstd");
+  const fs::path path =
+      fs::temp_directory_path() /
+      fmt::format("pgff_bench_mcap_{}.mcap", compression == Compression::kNone ? "none" : "zstd");
   if (fs::exists(path)) return path;
   pgff::loaders::McapWriter writer(path, {compression, 4 << 20});
   const std::uint16_t channel = writer.AddRos2Topic("/points", "sensor_msgs/msg/PointCloud2");
@@ -78,15 +79,20 @@ void ReadMcap(benchmark::State& state, Compression compression, bool decode) {
 }
 
 void Cleanup() {
-  for (const char* name : {"none", "zstd"}) fs::remove(fs::temp_directory_path() / fmt::format("pgff_bench_mcap_{}.mcap", name));
+  for (const char* name : {"none", "zstd"})
+    fs::remove(fs::temp_directory_path() / fmt::format("pgff_bench_mcap_{}.mcap", name));
 }
 
 }  // namespace
 
 BENCHMARK_CAPTURE(ReadMcap, none, Compression::kNone, false)->Unit(benchmark::kMillisecond)->Repetitions(3);
 BENCHMARK_CAPTURE(ReadMcap, zstd, Compression::kZstd, false)->Unit(benchmark::kMillisecond)->Repetitions(3);
-BENCHMARK_CAPTURE(ReadMcap, none_decode, Compression::kNone, true)->Unit(benchmark::kMillisecond)->Repetitions(3);
-BENCHMARK_CAPTURE(ReadMcap, zstd_decode, Compression::kZstd, true)->Unit(benchmark::kMillisecond)->Repetitions(3);
+BENCHMARK_CAPTURE(ReadMcap, none_decode, Compression::kNone, true)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(3);
+BENCHMARK_CAPTURE(ReadMcap, zstd_decode, Compression::kZstd, true)
+    ->Unit(benchmark::kMillisecond)
+    ->Repetitions(3);
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);

@@ -1,11 +1,12 @@
 // CDR (XCDR1) encoders and decoders: round trips, a big-endian buffer built by hand, truncated and
 // corrupt buffers.
+#include "msgs/cdr.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <bit>
 
-#include "msgs/cdr.h"
 #include "msgs/cdr_stream.h"
 #include "pgff/common/error.h"
 
@@ -29,7 +30,8 @@ PointCloud2 MakeCloud() {
   cloud.header.frame_id = "lidar";  // 6 bytes with the NUL: what follows needs padding
   cloud.height = 1;
   cloud.width = 3;
-  cloud.fields = {{"x", 0, 7, 1}, {"y", 4, 7, 1}, {"z", 8, 7, 1}, {"intensity", 12, 7, 1}, {"ring", 16, 4, 1}};
+  cloud.fields = {
+      {"x", 0, 7, 1}, {"y", 4, 7, 1}, {"z", 8, 7, 1}, {"intensity", 12, 7, 1}, {"ring", 16, 4, 1}};
   cloud.point_step = 18;
   cloud.row_step = 54;
   cloud.data.resize(54);
@@ -86,7 +88,8 @@ TEST(CdrTest, PoseStampedRoundTripKeepsThePose) {
   StampedPose pose;
   pose.header.stamp_ns = -1'500'000'000;  // before the epoch: sec -2, nanosec 500000000
   pose.header.frame_id = "map";
-  pose.pose = Eigen::Translation3d(1.0, -2.0, 3.5) * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
+  pose.pose =
+      Eigen::Translation3d(1.0, -2.0, 3.5) * Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized());
   const StampedPose decoded = cdr::DecodePoseStamped(cdr::EncodePoseStamped(pose), "pose");
   EXPECT_EQ(decoded.header.stamp_ns, -1'500'000'000);
   EXPECT_EQ(decoded.header.frame_id, "map");
@@ -109,7 +112,8 @@ TEST(CdrTest, BigEndianPoseStampedBuiltByHandDecodes) {
   bytes.push_back(0);
   bytes.insert(bytes.end(), 7, 0);  // body offset 17 -> 24: doubles align to 8 after the header
   for (const double value : {1.25, -4.0, 100.5}) PutBigEndian(bytes, value);
-  for (const double value : {0.0, 0.0, std::sqrt(0.5), std::sqrt(0.5)}) PutBigEndian(bytes, value);  // 90 deg about z
+  for (const double value : {0.0, 0.0, std::sqrt(0.5), std::sqrt(0.5)})
+    PutBigEndian(bytes, value);  // 90 deg about z
 
   const StampedPose pose = cdr::DecodePoseStamped(bytes, "big-endian pose");
   EXPECT_EQ(pose.header.stamp_ns, 17'250'000'000);
@@ -181,7 +185,8 @@ TEST(CdrTest, ZeroQuaternionPoseIsAnInputError) {
   writer.WriteTime(0);
   writer.WriteString("map");
   for (int i = 0; i < 7; ++i) writer.Write(0.0);
-  EXPECT_THAT(InputErrorOf([&] { cdr::DecodePoseStamped(writer.Finish(), "pose"); }), HasSubstr("not a valid pose"));
+  EXPECT_THAT(InputErrorOf([&] { cdr::DecodePoseStamped(writer.Finish(), "pose"); }),
+              HasSubstr("not a valid pose"));
 }
 
 TEST(CdrTest, DefinitionListsTheTypeAndItsDependencies) {

@@ -26,15 +26,16 @@ struct Written {
   std::vector<std::uint8_t> data;
 };
 
-const std::vector<std::pair<std::string, std::string>> kTopics = {
-    {"/points", "sensor_msgs/msg/PointCloud2"}, {"/imu", "sensor_msgs/msg/Imu"},
-    {"/pose", "geometry_msgs/msg/PoseStamped"}};
+const std::vector<std::pair<std::string, std::string>> kTopics = {{"/points", "sensor_msgs/msg/PointCloud2"},
+                                                                  {"/imu", "sensor_msgs/msg/Imu"},
+                                                                  {"/pose", "geometry_msgs/msg/PoseStamped"}};
 
 // 300 messages over the three topics with sizes 1..~1500 bytes and stamps that are not all in order.
 std::vector<Written> MakeMessages() {
   std::vector<Written> messages;
   for (int i = 0; i < 300; ++i) {
-    Written m{static_cast<std::uint16_t>(i % 3), 1'700'000'000'000'000'000 + i * 1'000'003 - (i % 7) * 10, {}};
+    Written m{
+        static_cast<std::uint16_t>(i % 3), 1'700'000'000'000'000'000 + i * 1'000'003 - (i % 7) * 10, {}};
     m.data.resize(1 + (i * 37) % 1500);
     for (std::size_t k = 0; k < m.data.size(); ++k) m.data[k] = static_cast<std::uint8_t>(i * 31 + k * 7);
     messages.push_back(std::move(m));
@@ -166,7 +167,8 @@ TEST(McapReaderTest, FileCutInAChunkReturnsTheMessagesBeforeThenNamesTheChunkOff
   ASSERT_GE(index.chunk_channels.size(), 3u);
   const std::uint64_t third_chunk = std::next(index.chunk_channels.begin(), 2)->first;
   std::size_t before_cut = 0;  // messages of the first two chunks
-  for (auto reader = OpenMcap(path); auto message = reader->Next();) before_cut += message->file_offset < third_chunk;
+  for (auto reader = OpenMcap(path); auto message = reader->Next();)
+    before_cut += message->file_offset < third_chunk;
   ASSERT_GT(before_cut, 0u);
   WriteBytes(path, ReadBytes(path), third_chunk + 100);
 
@@ -195,7 +197,8 @@ TEST(McapReaderTest, UnknownChunkCompressionIsAnInputErrorNamingIt) {
   const std::uint64_t first_chunk = IndexOf(path).chunk_channels.begin()->first;
   std::vector<std::uint8_t> bytes = ReadBytes(path);
   ASSERT_EQ(std::string(bytes.begin() + first_chunk + kChunkCompressionOffset,
-                        bytes.begin() + first_chunk + kChunkCompressionOffset + 4), "zstd");
+                        bytes.begin() + first_chunk + kChunkCompressionOffset + 4),
+            "zstd");
   bytes[first_chunk + kChunkCompressionOffset + 1] = 'q';  // "zqtd"
   WriteBytes(path, bytes, bytes.size());
   const auto reader = OpenMcap(path);
@@ -232,6 +235,33 @@ TEST(McapReaderTest, ChunkLargerThanTheCeilingIsRejectedBeforeAllocating) {
   const fs::path path = WriteMcap("ceiling", {Compression::kZstd, 16 * 1024}, MakeMessages());
   const auto reader = OpenMcap(path, McapReaderOptions{1024});
   EXPECT_THAT(InputErrorOf([&] { reader->Next(); }), HasSubstr("exceeds the limit of 1024 bytes"));
+}
+
+TEST(McapReaderTest, Ros1ChannelsAreReadAsRos1AndOtherEncodingsAreLeftOutWithAWarning) {
+  const fs::path path = test::MakeTempDir("mcap_encodings") / "test.mcap";
+  {
+    McapWriter writer(path, {Compression::kLz4, 1024});
+    const std::uint16_t schema = writer.AddSchema("std_msgs/String", "ros1msg", "string data\n");
+    const std::uint16_t ros1 = writer.AddChannel(schema, "/chatter", "ros1");
+    const std::uint16_t json = writer.AddChannel(0, "/diagnostics", "json");
+    const std::vector<std::uint8_t> ros1_text = {2, 0, 0, 0, 'h', 'i'}, json_text = {'{', '}'};
+    writer.Write(json, 5, json_text);
+    writer.Write(ros1, 10, ros1_text);
+    writer.Close();
+  }
+  const auto reader = OpenMcap(path);
+  ASSERT_EQ(reader->Topics().size(), 1u);
+  EXPECT_EQ(reader->Topics()[0].name, "/chatter");
+  EXPECT_EQ(reader->Topics()[0].type, "std_msgs/String");
+  EXPECT_EQ(reader->Topics()[0].definition, "string data\n");
+  EXPECT_EQ(reader->Topics()[0].serialization, Serialization::kRos1);
+  ASSERT_EQ(reader->Warnings().size(), 1u);
+  EXPECT_THAT(reader->Warnings()[0], HasSubstr("\"json\""));
+  const auto message = reader->Next();
+  ASSERT_TRUE(message.has_value());
+  EXPECT_EQ(message->log_stamp_ns, 10);
+  EXPECT_EQ(message->data, (std::vector<std::uint8_t>{2, 0, 0, 0, 'h', 'i'}));
+  EXPECT_FALSE(reader->Next().has_value());
 }
 
 }  // namespace

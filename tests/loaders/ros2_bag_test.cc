@@ -31,12 +31,23 @@ struct ExpectedBag {
   TimeNs first_header_ns, first_last_packet_ns;   // header stamp and last packet stamp of message 0
 };
 
-const ExpectedBag kVlp16{"bags/ros2_velodyne/nebula_velodyne_vlp16/1673400471837873222", "/velodyne_packets",
-                         "velodyne", {151, 151, 151, 150}, 1673400471837873222, 1673400472138016708, 300143486,
-                         1673400471737763166, 1673400471837293386};
+const ExpectedBag kVlp16{"bags/ros2_velodyne/nebula_velodyne_vlp16/1673400471837873222",
+                         "/velodyne_packets",
+                         "velodyne",
+                         {151, 151, 151, 150},
+                         1673400471837873222,
+                         1673400472138016708,
+                         300143486,
+                         1673400471737763166,
+                         1673400471837293386};
 const ExpectedBag kVlp32{"bags/ros2_velodyne/nebula_velodyne_vlp32/1713492677464078412",
-                         "/sensing/lidar/front/velodyne_packets", "velodyne_front", {76, 76, 76, 75, 76},
-                         1713492677464078412, 1713492677841065510, 376987098, 1713492677327771785,
+                         "/sensing/lidar/front/velodyne_packets",
+                         "velodyne_front",
+                         {76, 76, 76, 75, 76},
+                         1713492677464078412,
+                         1713492677841065510,
+                         376987098,
+                         1713492677327771785,
                          1713492677427229135};
 
 void ExpectBagReadsAsRecorded(const fs::path& folder, const ExpectedBag& expected) {
@@ -119,10 +130,13 @@ class Db3Builder {
     sqlite3_free(error);
   }
   void Tables() {
-    Exec("CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL, type TEXT NOT NULL, "
-         "serialization_format TEXT NOT NULL, offered_qos_profiles TEXT NOT NULL)");
-    Exec("CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL, timestamp INTEGER NOT NULL, "
-         "data BLOB NOT NULL)");
+    Exec(
+        "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL, type TEXT NOT NULL, "
+        "serialization_format TEXT NOT NULL, offered_qos_profiles TEXT NOT NULL)");
+    Exec(
+        "CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL, timestamp INTEGER NOT "
+        "NULL, "
+        "data BLOB NOT NULL)");
   }
   // A std_msgs/String message "text" (CDR little-endian) as an SQL blob literal.
   static std::string StringBlob(const std::string& text) {
@@ -141,7 +155,8 @@ class Db3Builder {
   sqlite3* db_ = nullptr;
 };
 
-void WriteStringBag(const fs::path& path, const std::string& topic, std::vector<std::pair<TimeNs, std::string>> rows) {
+void WriteStringBag(const fs::path& path, const std::string& topic,
+                    std::vector<std::pair<TimeNs, std::string>> rows) {
   Db3Builder db(path);
   db.Tables();
   db.Exec(fmt::format("INSERT INTO topics VALUES (1, '{}', 'std_msgs/msg/String', 'cdr', '')", topic));
@@ -165,7 +180,8 @@ TEST(Ros2SqliteReaderTest, SplitBagIsReadInTheOrderMetadataListsItsFilesAndByTim
   std::vector<std::pair<TimeNs, std::string>> read;
   while (auto message = reader->Next())
     read.emplace_back(message->log_stamp_ns, msgs::cdr::DecodeString(message->data, "test").data);
-  const std::vector<std::pair<TimeNs, std::string>> expected = {{50, "z"}, {100, "a"}, {200, "b"}, {300, "c"}};
+  const std::vector<std::pair<TimeNs, std::string>> expected = {
+      {50, "z"}, {100, "a"}, {200, "b"}, {300, "c"}};
   EXPECT_EQ(read, expected);
 }
 
@@ -190,8 +206,9 @@ TEST(Ros2SqliteReaderTest, MissingMessagesTableIsAnInputError) {
   const fs::path path = test::MakeTempDir("ros2_no_messages") / "bag.db3";
   {
     Db3Builder db(path);
-    db.Exec("CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT, type TEXT, serialization_format TEXT, "
-            "offered_qos_profiles TEXT)");
+    db.Exec(
+        "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT, type TEXT, serialization_format TEXT, "
+        "offered_qos_profiles TEXT)");
   }
   try {
     OpenRos2Sqlite(path);

@@ -47,8 +47,10 @@ McapReader::McapReader(const std::filesystem::path& path, McapReaderOptions opti
   std::string why_not;
   std::optional<mcap::FileIndex> index = mcap::ReadSummary(file_, data_start, why_not);
   if (!index) {
-    warnings_.push_back(fmt::format("{}: no summary section because {}; topics and counts come from a scan of "
-                                    "the whole file", path_.string(), why_not));
+    warnings_.push_back(
+        fmt::format("{}: no summary section because {}; topics and counts come from a scan of "
+                    "the whole file",
+                    path_.string(), why_not));
     index = mcap::ScanIndex(file_, data_start, options_.max_chunk_bytes);
   }
   warnings_.insert(warnings_.end(), index->warnings.begin(), index->warnings.end());
@@ -69,9 +71,10 @@ void McapReader::BuildTopics(const mcap::FileIndex& index) {
     } else if (channel.message_encoding == "ros1") {
       topic.serialization = Serialization::kRos1;
     } else {
-      warnings_.push_back(fmt::format("{}: channel {} ({}) has message encoding \"{}\" (not cdr or ros1); its "
-                                      "messages are passed over", path_.string(), channel.id, channel.topic,
-                                      channel.message_encoding));
+      warnings_.push_back(
+          fmt::format("{}: channel {} ({}) has message encoding \"{}\" (not cdr or ros1); its "
+                      "messages are passed over",
+                      path_.string(), channel.id, channel.topic, channel.message_encoding));
       channel_unsupported_[channel.id] = true;
       continue;
     }
@@ -110,17 +113,17 @@ std::optional<LogMessage> McapReader::Next() {
   mcap::RecordView record;
   while (walker_->Next(record)) {
     if (record.opcode != Opcode::kMessage) continue;  // schemas and channels are known from the index
-    const std::string where =
-        record.in_chunk ? fmt::format("{}: chunk at byte {}, message at byte {} of its records", path_.string(),
-                                      record.file_offset, record.offset_in_chunk)
-                        : fmt::format("{}: message at byte {}", path_.string(), record.file_offset);
+    const std::string where = record.in_chunk
+                                  ? fmt::format("{}: chunk at byte {}, message at byte {} of its records",
+                                                path_.string(), record.file_offset, record.offset_in_chunk)
+                                  : fmt::format("{}: message at byte {}", path_.string(), record.file_offset);
     ByteCursor cursor(record.content, where);
     const mcap::MessageHeader header = mcap::ParseMessageHeader(cursor);
     const auto topic = topic_of_channel_.find(header.channel_id);
     if (topic == topic_of_channel_.end()) {
       if (channel_unsupported_.count(header.channel_id)) continue;
-      throw InputError(fmt::format("{}: channel id {} was not defined by a channel record", where,
-                                   header.channel_id));
+      throw InputError(
+          fmt::format("{}: channel id {} was not defined by a channel record", where, header.channel_id));
     }
     if (!selected_[topic->second]) continue;
     if (header.log_time_ns > static_cast<std::uint64_t>(INT64_MAX))

@@ -9,7 +9,8 @@ namespace {
 ByteCursor TakeSized(ByteCursor& content, std::string_view field) {
   const auto size = content.Read<std::uint32_t>(field);
   const std::size_t start = content.Position();
-  return ByteCursor(content.Take(size, field), fmt::format("{} ({} at byte {})", content.What(), field, start));
+  return ByteCursor(content.Take(size, field),
+                    fmt::format("{} ({} at byte {})", content.What(), field, start));
 }
 
 std::map<std::uint16_t, std::uint64_t> ReadIdCountMap(ByteCursor& content, std::string_view field) {
@@ -142,7 +143,9 @@ void RecordWriter::PutString(std::string_view text) {
   out_.insert(out_.end(), text.begin(), text.end());
 }
 
-void RecordWriter::PutBytes(ByteSpan bytes) { out_.insert(out_.end(), bytes.begin(), bytes.end()); }
+void RecordWriter::PutBytes(ByteSpan bytes) {
+  out_.insert(out_.end(), bytes.begin(), bytes.end());
+}
 
 void RecordWriter::Header(const mcap::Header& header) {
   Begin(Opcode::kHeader);

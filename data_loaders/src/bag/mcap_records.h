@@ -15,14 +15,26 @@
 namespace pgff::loaders::mcap {
 
 inline constexpr std::array<std::uint8_t, 8> kMagic = {0x89, 'M', 'C', 'A', 'P', 0x30, '\r', '\n'};
-inline constexpr std::size_t kRecordPrefixBytes = 1 + 8;   // opcode + content length
+inline constexpr std::size_t kRecordPrefixBytes = 1 + 8;  // opcode + content length
 inline constexpr std::size_t kFooterContentBytes = 8 + 8 + 4;
 inline constexpr std::size_t kFooterRecordBytes = kRecordPrefixBytes + kFooterContentBytes;
 
 enum class Opcode : std::uint8_t {
-  kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05, kChunk = 0x06,
-  kMessageIndex = 0x07, kChunkIndex = 0x08, kAttachment = 0x09, kAttachmentIndex = 0x0A,
-  kStatistics = 0x0B, kMetadata = 0x0C, kMetadataIndex = 0x0D, kSummaryOffset = 0x0E, kDataEnd = 0x0F
+  kHeader = 0x01,
+  kFooter = 0x02,
+  kSchema = 0x03,
+  kChannel = 0x04,
+  kMessage = 0x05,
+  kChunk = 0x06,
+  kMessageIndex = 0x07,
+  kChunkIndex = 0x08,
+  kAttachment = 0x09,
+  kAttachmentIndex = 0x0A,
+  kStatistics = 0x0B,
+  kMetadata = 0x0C,
+  kMetadataIndex = 0x0D,
+  kSummaryOffset = 0x0E,
+  kDataEnd = 0x0F
 };
 
 struct Header {
@@ -92,7 +104,8 @@ class RecordWriter {
   void Channel(const mcap::Channel& channel);
   void Message(const MessageHeader& header, ByteSpan data);
   void Chunk(const ChunkHeader& header, ByteSpan compressed_records);
-  void MessageIndex(std::uint16_t channel_id, const std::vector<std::pair<std::uint64_t, std::uint64_t>>& entries);
+  void MessageIndex(std::uint16_t channel_id,
+                    const std::vector<std::pair<std::uint64_t, std::uint64_t>>& entries);
   void ChunkIndex(const mcap::ChunkIndex& index);
   void Statistics(const mcap::Statistics& statistics);
   void SummaryOffset(Opcode group, std::uint64_t group_start, std::uint64_t group_length);

@@ -46,8 +46,10 @@ bool DataWalker::Next(RecordView& out) {
     const auto opcode = static_cast<Opcode>(cursor.Read<std::uint8_t>("opcode"));
     const auto length = cursor.Read<std::uint64_t>("length");
     if (length > file_.Size() - offset - kRecordPrefixBytes)
-      throw InputError(fmt::format("{} (opcode 0x{:02x}) declares {} content bytes but the file ends at byte {} "
-                                   "(truncated?)", Where(offset), static_cast<int>(opcode), length, file_.Size()));
+      throw InputError(
+          fmt::format("{} (opcode 0x{:02x}) declares {} content bytes but the file ends at byte {} "
+                      "(truncated?)",
+                      Where(offset), static_cast<int>(opcode), length, file_.Size()));
     pos_ = offset + kRecordPrefixBytes + length;
     if (opcode == Opcode::kDataEnd || opcode == Opcode::kFooter) {
       pos_ = options_.end;
@@ -55,6 +57,11 @@ bool DataWalker::Next(RecordView& out) {
     }
     if (opcode == Opcode::kChunk) {
       if (options_.skip_chunk && options_.skip_chunk(offset)) continue;
+      // lz4 and zstd expand incompressible data by well under 1/16, so a larger record cannot hold a chunk
+      // within the ceiling: rejected before its bytes are allocated.
+      if (length > options_.max_chunk_bytes + options_.max_chunk_bytes / 16 + 65536)
+        throw InputError(fmt::format("{}: chunk of {} bytes exceeds the limit of {} bytes", Where(offset),
+                                     length, options_.max_chunk_bytes));
       file_.ReadAt(offset + kRecordPrefixBytes, length, record_, "chunk");
       OpenChunk(offset);
       continue;
@@ -71,10 +78,11 @@ void DataWalker::OpenChunk(std::uint64_t chunk_offset) {
   ByteCursor cursor(record_, what);
   const ChunkHeader header = ParseChunkHeader(cursor);
   const ByteSpan compressed = cursor.Take(header.records_size, "chunk.records");
-  const Compression compression = header.compression.empty() ? Compression::kNone
-                                                             : ParseCompression(header.compression, what);
+  const Compression compression =
+      header.compression.empty() ? Compression::kNone : ParseCompression(header.compression, what);
   if (compression == Compression::kBz2)
-    throw InputError(fmt::format("{}: compression \"bz2\" is not an MCAP chunk compression (\"\", lz4, zstd)", what));
+    throw InputError(
+        fmt::format("{}: compression \"bz2\" is not an MCAP chunk compression (\"\", lz4, zstd)", what));
   if (header.uncompressed_size > options_.max_chunk_bytes)
     throw InputError(fmt::format("{}: uncompressed size {} bytes exceeds the limit of {} bytes", what,
                                  header.uncompressed_size, options_.max_chunk_bytes));
@@ -100,8 +108,8 @@ void DataWalker::OpenChunk(std::uint64_t chunk_offset) {
 bool DataWalker::NextInChunk(RecordView& out) {
   const std::size_t offset = chunk_pos_;
   ByteCursor cursor(chunk_records_.subspan(offset),
-                    fmt::format("{}: chunk at byte {}, record at byte {} of its records", file_.Path().string(),
-                                chunk_offset_, offset));
+                    fmt::format("{}: chunk at byte {}, record at byte {} of its records",
+                                file_.Path().string(), chunk_offset_, offset));
   const auto opcode = static_cast<Opcode>(cursor.Read<std::uint8_t>("opcode"));
   const auto length = cursor.Read<std::uint64_t>("length");
   const ByteSpan content = cursor.Take(length, "record content");

@@ -32,23 +32,24 @@ class McapFile {
 
 struct RecordView {
   Opcode opcode = Opcode::kHeader;
-  ByteSpan content;                 ///< valid until the next call of Next()
-  std::uint64_t file_offset = 0;    ///< of the record, or of the chunk holding it
+  ByteSpan content;               ///< valid until the next call of Next()
+  std::uint64_t file_offset = 0;  ///< of the record, or of the chunk holding it
   bool in_chunk = false;
   std::uint64_t offset_in_chunk = 0;  ///< of the record in the chunk's uncompressed records
 };
 
 struct WalkOptions {
-  std::uint64_t start = 0;                 ///< first record (after the header)
-  std::uint64_t end = 0;                   ///< the data section ends here at the latest
-  std::uint64_t max_chunk_bytes = 0;       ///< ceiling of a chunk's uncompressed size
+  std::uint64_t start = 0;            ///< first record (after the header)
+  std::uint64_t end = 0;              ///< the data section ends here at the latest
+  std::uint64_t max_chunk_bytes = 0;  ///< ceiling of a chunk's uncompressed size
   /// True for chunks (by file offset) that hold none of the wanted messages: passed over unread.
   std::function<bool(std::uint64_t)> skip_chunk;
 };
 
 class DataWalker {
  public:
-  DataWalker(McapFile& file, WalkOptions options) : file_(file), options_(std::move(options)), pos_(options_.start) {}
+  DataWalker(McapFile& file, WalkOptions options)
+      : file_(file), options_(std::move(options)), pos_(options_.start) {}
   /// The next Schema, Channel or Message record (others are passed over); false at the Data End record,
   /// the footer, options.end or a clean end of the file. Throws InputError at a truncated or corrupt record.
   bool Next(RecordView& out);

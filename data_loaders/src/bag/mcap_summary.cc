@@ -10,7 +10,9 @@
 namespace pgff::loaders::mcap {
 namespace {
 
-bool IsMagic(ByteSpan bytes) { return std::equal(kMagic.begin(), kMagic.end(), bytes.begin(), bytes.end()); }
+bool IsMagic(ByteSpan bytes) {
+  return std::equal(kMagic.begin(), kMagic.end(), bytes.begin(), bytes.end());
+}
 
 void AddChannel(FileIndex& index, Channel channel) {
   const bool known = std::any_of(index.channels.begin(), index.channels.end(),
@@ -48,12 +50,14 @@ void ParseSummaryRecords(ByteSpan records, const std::string& what, FileIndex& i
 std::uint64_t ReadStart(McapFile& file, Header& header) {
   std::vector<std::uint8_t> start;
   if (file.Size() < kMagic.size() + kRecordPrefixBytes)
-    throw InputError(fmt::format("{}: {} bytes is too short for an MCAP file", file.Path().string(), file.Size()));
+    throw InputError(
+        fmt::format("{}: {} bytes is too short for an MCAP file", file.Path().string(), file.Size()));
   file.ReadAt(0, kMagic.size() + kRecordPrefixBytes, start, "magic and header");
   if (!IsMagic(ByteSpan(start).first(kMagic.size())))
-    throw InputError(fmt::format("{}: not an MCAP file (expected the magic 89 4D 43 41 50 30 0D 0A at byte 0)",
-                                 file.Path().string()));
-  ByteCursor prefix(ByteSpan(start).subspan(kMagic.size()), file.Path().string() + ": header record at byte 8");
+    throw InputError(fmt::format(
+        "{}: not an MCAP file (expected the magic 89 4D 43 41 50 30 0D 0A at byte 0)", file.Path().string()));
+  ByteCursor prefix(ByteSpan(start).subspan(kMagic.size()),
+                    file.Path().string() + ": header record at byte 8");
   const auto opcode = prefix.Read<std::uint8_t>("opcode");
   const auto length = prefix.Read<std::uint64_t>("length");
   if (opcode != static_cast<std::uint8_t>(Opcode::kHeader))
@@ -88,17 +92,20 @@ std::optional<FileIndex> ReadSummary(McapFile& file, std::uint64_t data_start, s
     why_not = "its footer says it has no summary section";
     return std::nullopt;
   }
-  const std::uint64_t summary_end = footer.summary_offset_start != 0 ? footer.summary_offset_start : footer_offset;
+  const std::uint64_t summary_end =
+      footer.summary_offset_start != 0 ? footer.summary_offset_start : footer_offset;
   if (footer.summary_start < data_start || summary_end < footer.summary_start || summary_end > footer_offset)
-    throw InputError(fmt::format("{}: footer at byte {}: summary [{}, {}) lies outside the file's records [{}, {})",
-                                 name, footer_offset, footer.summary_start, summary_end, data_start, footer_offset));
+    throw InputError(
+        fmt::format("{}: footer at byte {}: summary [{}, {}) lies outside the file's records [{}, {})", name,
+                    footer_offset, footer.summary_start, summary_end, data_start, footer_offset));
   // The summary CRC covers the summary up to and including the footer's summary_offset_start field.
   std::vector<std::uint8_t> summary;
   const std::uint64_t crc_end = footer_offset + kRecordPrefixBytes + 16;
   file.ReadAt(footer.summary_start, crc_end - footer.summary_start, summary, "summary section");
   if (footer.summary_crc != 0 && Crc32(summary) != footer.summary_crc)
-    throw InputError(fmt::format("{}: summary section at byte {}: CRC mismatch (0x{:08x}, footer says 0x{:08x})",
-                                 name, footer.summary_start, Crc32(summary), footer.summary_crc));
+    throw InputError(
+        fmt::format("{}: summary section at byte {}: CRC mismatch (0x{:08x}, footer says 0x{:08x})", name,
+                    footer.summary_start, Crc32(summary), footer.summary_crc));
   FileIndex index;
   index.data_end = footer.summary_start;
   ParseSummaryRecords(ByteSpan(summary).first(summary_end - footer.summary_start),
@@ -114,8 +121,8 @@ FileIndex ScanIndex(McapFile& file, std::uint64_t data_start, std::uint64_t max_
   RecordView record;
   try {
     while (walker.Next(record)) {
-      ByteCursor content(record.content, fmt::format("{}: record in/at byte {}", file.Path().string(),
-                                                     record.file_offset));
+      ByteCursor content(record.content,
+                         fmt::format("{}: record in/at byte {}", file.Path().string(), record.file_offset));
       if (record.opcode == Opcode::kSchema) {
         Schema schema = ParseSchema(content);
         index.schemas[schema.id] = std::move(schema);

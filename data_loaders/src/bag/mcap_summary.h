@@ -15,7 +15,7 @@ namespace pgff::loaders::mcap {
 
 struct FileIndex {
   std::map<std::uint16_t, Schema> schemas;
-  std::vector<Channel> channels;  ///< in the order they appear
+  std::vector<Channel> channels;                          ///< in the order they appear
   std::map<std::uint16_t, std::uint64_t> message_counts;  ///< per channel, when known
   bool counts_known = false;
   /// Per chunk (by file offset): the channels with messages in it (from the chunk indexes).

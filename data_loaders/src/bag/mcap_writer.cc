@@ -14,10 +14,14 @@ namespace {
 
 std::string CompressionName(Compression compression) {
   switch (compression) {
-    case Compression::kNone: return "";
-    case Compression::kLz4: return "lz4";
-    case Compression::kZstd: return "zstd";
-    case Compression::kBz2: break;
+    case Compression::kNone:
+      return "";
+    case Compression::kLz4:
+      return "lz4";
+    case Compression::kZstd:
+      return "zstd";
+    case Compression::kBz2:
+      break;
   }
   PGFF_CHECK(false, "MCAP chunks are not compressed with bz2");
   return "";
@@ -87,7 +91,8 @@ void McapWriter::Write(std::uint16_t channel_id, TimeNs log_time_ns, TimeNs publ
       .Message({channel_id, static_cast<std::uint32_t>(sequence), log_time,
                 static_cast<std::uint64_t>(publish_time_ns)},
                data);
-  if (statistics_.message_count == 0) statistics_.message_start_time_ns = statistics_.message_end_time_ns = log_time;
+  if (statistics_.message_count == 0)
+    statistics_.message_start_time_ns = statistics_.message_end_time_ns = log_time;
   statistics_.message_start_time_ns = std::min(statistics_.message_start_time_ns, log_time);
   statistics_.message_end_time_ns = std::max(statistics_.message_end_time_ns, log_time);
   ++statistics_.message_count;
@@ -103,10 +108,14 @@ void McapWriter::Emit(ByteSpan bytes, bool data_section) {
 
 void McapWriter::FlushChunk() {
   if (chunk_records_.empty()) return;
-  mcap::ChunkHeader header{chunk_start_ns_, chunk_end_ns_, chunk_records_.size(), Crc32(chunk_records_),
-                           CompressionName(options_.compression), 0};
+  mcap::ChunkHeader header{chunk_start_ns_,
+                           chunk_end_ns_,
+                           chunk_records_.size(),
+                           Crc32(chunk_records_),
+                           CompressionName(options_.compression),
+                           0};
   const std::vector<std::uint8_t> compressed = Compress(options_.compression, chunk_records_);
-  mcap::ChunkIndex index{chunk_start_ns_, chunk_end_ns_, position_, 0, {}, 0, header.compression,
+  mcap::ChunkIndex index{chunk_start_ns_,   chunk_end_ns_,        position_, 0, {}, 0, header.compression,
                          compressed.size(), chunk_records_.size()};
   std::vector<std::uint8_t> records;
   mcap::RecordWriter writer(records);
@@ -134,12 +143,19 @@ std::vector<std::uint8_t> McapWriter::SummarySection(std::uint64_t summary_start
     write_all();
     if (summary.size() > start) groups.emplace_back(opcode, start, summary.size() - start);
   };
-  group(mcap::Opcode::kSchema, [&] { for (const auto& s : schemas_) writer.Schema(s); });
-  group(mcap::Opcode::kChannel, [&] { for (const auto& c : channels_) writer.Channel(c); });
+  group(mcap::Opcode::kSchema, [&] {
+    for (const auto& s : schemas_) writer.Schema(s);
+  });
+  group(mcap::Opcode::kChannel, [&] {
+    for (const auto& c : channels_) writer.Channel(c);
+  });
   group(mcap::Opcode::kStatistics, [&] { writer.Statistics(statistics_); });
-  group(mcap::Opcode::kChunkIndex, [&] { for (const auto& i : chunk_indexes_) writer.ChunkIndex(i); });
+  group(mcap::Opcode::kChunkIndex, [&] {
+    for (const auto& i : chunk_indexes_) writer.ChunkIndex(i);
+  });
   const std::uint64_t summary_offset_start = summary_start + summary.size();
-  for (const auto& [opcode, start, length] : groups) writer.SummaryOffset(opcode, summary_start + start, length);
+  for (const auto& [opcode, start, length] : groups)
+    writer.SummaryOffset(opcode, summary_start + start, length);
   writer.Footer({summary_start, summary_offset_start, 0});
   // The summary CRC covers the summary up to and including the footer's summary_offset_start field.
   const std::size_t crc_end = summary.size() - 4;

@@ -29,16 +29,21 @@ BagMetadata ReadMetadata(const fs::path& folder) {
     if (!info) throw InputError(fmt::format("{}: no rosbag2_bagfile_information", yaml_path.string()));
     const std::string storage = info["storage_identifier"].as<std::string>("sqlite3");
     if (storage != "sqlite3")
-      throw InputError(fmt::format("{}: storage_identifier is \"{}\", this reader reads sqlite3 bags (open the "
-                                   ".mcap file itself for an MCAP bag)", yaml_path.string(), storage));
+      throw InputError(
+          fmt::format("{}: storage_identifier is \"{}\", this reader reads sqlite3 bags (open the "
+                      ".mcap file itself for an MCAP bag)",
+                      yaml_path.string(), storage));
     const std::string compression = info["compression_format"].as<std::string>("");
     if (!compression.empty())
-      throw InputError(fmt::format("{}: compressed bags (compression_format \"{}\") are not supported; "
-                                   "decompress it with `ros2 bag convert` first", yaml_path.string(), compression));
+      throw InputError(
+          fmt::format("{}: compressed bags (compression_format \"{}\") are not supported; "
+                      "decompress it with `ros2 bag convert` first",
+                      yaml_path.string(), compression));
     for (const YAML::Node& file : info["relative_file_paths"]) {
       const fs::path relative = file.as<std::string>();
       // Old rosbag2 versions listed paths with the bag folder's name in front.
-      metadata.files.push_back(fs::exists(folder / relative) ? folder / relative : folder / relative.filename());
+      metadata.files.push_back(fs::exists(folder / relative) ? folder / relative
+                                                             : folder / relative.filename());
     }
     for (const YAML::Node& topic : info["topics_with_message_count"])
       metadata.message_counts[topic["topic_metadata"]["name"].as<std::string>()] =
@@ -56,13 +61,15 @@ std::vector<fs::path> Db3FilesIn(const fs::path& folder) {
   for (const auto& entry : fs::directory_iterator(folder))
     if (entry.path().extension() == ".db3") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
-  if (files.empty()) throw InputError(fmt::format("{}: holds neither metadata.yaml nor .db3 files", folder.string()));
+  if (files.empty())
+    throw InputError(fmt::format("{}: holds neither metadata.yaml nor .db3 files", folder.string()));
   return files;
 }
 
 void RequireTables(const sqlite::Database& db) {
   for (const char* table : {"topics", "messages"}) {
-    sqlite::Statement query(db, fmt::format("SELECT 1 FROM sqlite_master WHERE type='table' AND name='{}'", table));
+    sqlite::Statement query(
+        db, fmt::format("SELECT 1 FROM sqlite_master WHERE type='table' AND name='{}'", table));
     if (!query.Step())
       throw InputError(fmt::format("{}: has no table \"{}\" (not a ROS 2 bag)", db.Path().string(), table));
   }
@@ -107,7 +114,8 @@ Ros2SqliteReader::Ros2SqliteReader(const fs::path& path) : path_(path) {
     paths = metadata->files;
   } else if (fs::is_directory(path)) {
     paths = Db3FilesIn(path);
-    warnings_.push_back(fmt::format("{}: no metadata.yaml; read the .db3 files in name order", path.string()));
+    warnings_.push_back(
+        fmt::format("{}: no metadata.yaml; read the .db3 files in name order", path.string()));
   } else {
     paths = {path};
   }
@@ -132,13 +140,14 @@ void Ros2SqliteReader::ReadTopics(DbFile& file, std::map<std::string, std::size_
     if (format != "cdr")
       throw InputError(fmt::format("{}: topic {} ({}) has serialization format \"{}\", expected \"cdr\"",
                                    file.path.string(), query.Int(0), name, format));
-    auto known = std::find_if(topics_.begin(), topics_.end(), [&](const LogTopic& t) { return t.name == name; });
+    auto known =
+        std::find_if(topics_.begin(), topics_.end(), [&](const LogTopic& t) { return t.name == name; });
     if (known == topics_.end()) {
       topics_.push_back(LogTopic{name, type, "", "", Serialization::kCdr, std::nullopt});
       known = topics_.end() - 1;
     } else if (known->type != type) {
-      throw InputError(fmt::format("{}: topic {} has type {} here but {} in an earlier file", file.path.string(),
-                                   name, type, known->type));
+      throw InputError(fmt::format("{}: topic {} has type {} here but {} in an earlier file",
+                                   file.path.string(), name, type, known->type));
     }
     file.topic_of_id[query.Int(0)] = static_cast<std::size_t>(known - topics_.begin());
   }

@@ -23,15 +23,20 @@ std::string ReadOnlyUri(const std::filesystem::path& path) {
 }  // namespace
 
 Database::Database(const std::filesystem::path& path) : path_(path) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(fmt::format("{}: no such file", path.string()));
-  const int rc = sqlite3_open_v2(ReadOnlyUri(path).c_str(), &db_, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
+  if (!std::filesystem::is_regular_file(path))
+    throw InputError(fmt::format("{}: no such file", path.string()));
+  const int rc =
+      sqlite3_open_v2(ReadOnlyUri(path).c_str(), &db_, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
   if (rc != SQLITE_OK) Fail("cannot be opened as an sqlite3 database");
 }
 
-Database::~Database() { sqlite3_close(db_); }
+Database::~Database() {
+  sqlite3_close(db_);
+}
 
 void Database::Fail(const std::string& context) const {
-  throw InputError(fmt::format("{}: {}: {}", path_.string(), context, db_ ? sqlite3_errmsg(db_) : "out of memory"));
+  throw InputError(
+      fmt::format("{}: {}: {}", path_.string(), context, db_ ? sqlite3_errmsg(db_) : "out of memory"));
 }
 
 Statement::Statement(const Database& db, const std::string& sql) : db_(db), sql_(sql) {
@@ -39,7 +44,9 @@ Statement::Statement(const Database& db, const std::string& sql) : db_(db), sql_
     db.Fail(fmt::format("\"{}\" failed (not a ROS 2 bag, or a corrupt database)", sql));
 }
 
-Statement::~Statement() { sqlite3_finalize(statement_); }
+Statement::~Statement() {
+  sqlite3_finalize(statement_);
+}
 
 bool Statement::Step() {
   const int rc = sqlite3_step(statement_);
@@ -48,7 +55,9 @@ bool Statement::Step() {
   db_.Fail(fmt::format("reading \"{}\" failed (corrupt database?)", sql_));
 }
 
-std::int64_t Statement::Int(int column) const { return sqlite3_column_int64(statement_, column); }
+std::int64_t Statement::Int(int column) const {
+  return sqlite3_column_int64(statement_, column);
+}
 
 std::string Statement::Text(int column) const {
   const unsigned char* text = sqlite3_column_text(statement_, column);

@@ -14,7 +14,7 @@ namespace {
 
 constexpr std::size_t kVelodynePacketBytes = 1206;
 // Smallest encodings, for checking sequence counts against the bytes left.
-constexpr std::size_t kMinPointFieldBytes = 4 + 4 + 1 + 4;           // "" name, offset, datatype, count
+constexpr std::size_t kMinPointFieldBytes = 4 + 4 + 1 + 4;  // "" name, offset, datatype, count
 constexpr std::size_t kMinVelodynePacketBytes = 8 + kVelodynePacketBytes;
 constexpr std::size_t kMinTransformStampedBytes = 8 + 4 + 4 + 7 * 8;  // stamp, 2 strings, 7 doubles
 

@@ -29,7 +29,8 @@ const std::map<std::string_view, std::string_view>& Bodies() {
        "uint8 UINT32  = 6\nuint8 FLOAT32 = 7\nuint8 FLOAT64 = 8\n\n"
        "string name\nuint32 offset\nuint8  datatype\nuint32 count\n"},
       {"sensor_msgs/PointCloud2",
-       "std_msgs/Header header\n\nuint32 height\nuint32 width\n\nPointField[] fields\n\nbool    is_bigendian\n"
+       "std_msgs/Header header\n\nuint32 height\nuint32 width\n\nPointField[] fields\n\nbool    "
+       "is_bigendian\n"
        "uint32  point_step\nuint32  row_step\nuint8[] data\n\nbool is_dense\n"},
       {"sensor_msgs/Imu",
        "std_msgs/Header header\n\ngeometry_msgs/Quaternion orientation\nfloat64[9] orientation_covariance\n\n"
@@ -42,8 +43,7 @@ const std::map<std::string_view, std::string_view>& Bodies() {
 // Dependencies in the order they first appear (depth first), as the ROS tools list them.
 const std::map<std::string_view, std::vector<std::string_view>>& Dependencies() {
   static const std::map<std::string_view, std::vector<std::string_view>> dependencies = {
-      {"sensor_msgs/PointCloud2",
-       {"std_msgs/Header", "builtin_interfaces/Time", "sensor_msgs/PointField"}},
+      {"sensor_msgs/PointCloud2", {"std_msgs/Header", "builtin_interfaces/Time", "sensor_msgs/PointField"}},
       {"sensor_msgs/Imu",
        {"std_msgs/Header", "builtin_interfaces/Time", "geometry_msgs/Quaternion", "geometry_msgs/Vector3"}},
       {"geometry_msgs/PoseStamped",
@@ -65,8 +65,10 @@ std::string Definition(const std::string& type) {
   const std::string name = WithoutMsg(type);
   const auto dependencies = Dependencies().find(name);
   if (dependencies == Dependencies().end())
-    throw InputError(fmt::format("no ros2msg definition for type \"{}\" (known: sensor_msgs/msg/PointCloud2, "
-                                 "sensor_msgs/msg/Imu, geometry_msgs/msg/PoseStamped)", type));
+    throw InputError(
+        fmt::format("no ros2msg definition for type \"{}\" (known: sensor_msgs/msg/PointCloud2, "
+                    "sensor_msgs/msg/Imu, geometry_msgs/msg/PoseStamped)",
+                    type));
   std::string text(Bodies().at(name));
   for (const std::string_view dependency : dependencies->second)
     text += fmt::format("{}MSG: {}\n{}", kSeparator, dependency, Bodies().at(dependency));

@@ -13,8 +13,9 @@ CdrReader::CdrReader(ByteSpan bytes, const std::string& what) : cursor_(bytes, w
   // Representation identifiers (DDS-XTypes 7.6.3.1.2): 0x0000 CDR_BE, 0x0001 CDR_LE; PL_CDR and XCDR2 are
   // not what ROS 2 messages are written in.
   if (header[0] != 0x00 || header[1] > 0x01)
-    throw InputError(fmt::format("{}: CDR encapsulation {:02x} {:02x} is not plain CDR (expected 00 00 or 00 01)",
-                                 what, header[0], header[1]));
+    throw InputError(
+        fmt::format("{}: CDR encapsulation {:02x} {:02x} is not plain CDR (expected 00 00 or 00 01)", what,
+                    header[0], header[1]));
   big_endian_ = header[1] == 0x00;
 }
 
@@ -36,9 +37,9 @@ std::string CdrReader::ReadString(std::string_view field) {
 std::uint32_t CdrReader::ReadSequenceLength(std::string_view field, std::size_t min_element_bytes) {
   const auto count = Read<std::uint32_t>(field);
   if (min_element_bytes > 0 && count > cursor_.Remaining() / min_element_bytes)
-    throw InputError(fmt::format("{}: {} holds {} elements of at least {} bytes but only {} bytes remain at byte {}",
-                                 cursor_.What(), field, count, min_element_bytes, cursor_.Remaining(),
-                                 cursor_.Position()));
+    throw InputError(fmt::format(
+        "{}: {} holds {} elements of at least {} bytes but only {} bytes remain at byte {}", cursor_.What(),
+        field, count, min_element_bytes, cursor_.Remaining(), cursor_.Position()));
   return count;
 }
 
@@ -51,8 +52,8 @@ TimeNs CdrReader::ReadTime(std::string_view field) {
   const auto sec = Read<std::int32_t>(field);
   const auto nanosec = Read<std::uint32_t>(field);
   if (nanosec >= kNsPerSecond)
-    throw InputError(fmt::format("{}: {} has nanosec {} (expected < 1e9) at byte {}", cursor_.What(), field, nanosec,
-                                 cursor_.Position() - 4));
+    throw InputError(fmt::format("{}: {} has nanosec {} (expected < 1e9) at byte {}", cursor_.What(), field,
+                                 nanosec, cursor_.Position() - 4));
   return static_cast<TimeNs>(sec) * kNsPerSecond + nanosec;
 }
 

@@ -1,6 +1,7 @@
-// Primitive CDR reading and writing (XCDR1, OMG DDS-XTypes 1.3 section 7.4.3, as rmw_fastrtps / rmw_cyclonedds
-// write ROS 2 messages): a 4-byte encapsulation header (00 00 = CDR big-endian, 00 01 = CDR little-endian,
-// then two option bytes), then each primitive aligned to min(its size, 8) counted from the end of that header.
+// Primitive CDR reading and writing (XCDR1, OMG DDS-XTypes 1.3 section 7.4.3, as rmw_fastrtps /
+// rmw_cyclonedds write ROS 2 messages): a 4-byte encapsulation header (00 00 = CDR big-endian, 00 01 = CDR
+// little-endian, then two option bytes), then each primitive aligned to min(its size, 8) counted from the end
+// of that header.
 #pragma once
 
 #include <bit>
