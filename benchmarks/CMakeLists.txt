@@ -55,3 +55,8 @@ target_link_libraries(bench_logs PRIVATE pgff::loaders benchmark::benchmark fmt:
 target_include_directories(bench_logs PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
 target_compile_definitions(bench_logs PRIVATE PGFF_SHARED_DATA_DIR="${PGFF_SHARED_DATA_DIR}")
 pgff_set_warnings(bench_logs)
+# --- ROS 2 logs (issue 18): MCAP reading speed; private loader headers ---
+add_executable(bench_mcap bench_mcap.cc)
+target_link_libraries(bench_mcap PRIVATE pgff::loaders benchmark::benchmark fmt::fmt)
+target_include_directories(bench_mcap PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
+pgff_set_warnings(bench_mcap)

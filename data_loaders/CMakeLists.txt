@@ -20,7 +20,8 @@ pgff_add_module(NAME loaders
           src/bag/log_reader.cc src/msgs/decode.cc src/msgs/tf_encode.cc src/packets/pcap_sensor.cc
           src/logs/frame_assembler.cc src/logs/log_streams.cc src/logs/log_topics_report.cc src/logs/log_source.cc
           src/logs/lidar_messages.cc src/logs/lidar_packets.cc src/logs/log_trajectory.cc src/logs/log_export.cc
+          src/bag/crc32.cc src/bag/mcap_records.cc src/bag/mcap_scan.cc src/bag/mcap_summary.cc src/bag/mcap_reader.cc src/bag/mcap_writer.cc src/bag/sqlite_db.cc src/bag/ros2_sqlite_reader.cc src/msgs/cdr_stream.cc src/msgs/cdr.cc src/msgs/cdr_definitions.cc
   DEPS pgff::common pgff::eval pgff::lie pgff::sim pgff::pipeline nlohmann_json::nlohmann_json
-  PRIVATE_DEPS Open3D::Open3D SQLite::SQLite3 BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4)
+  PRIVATE_DEPS Open3D::Open3D SQLite::SQLite3 yaml-cpp BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4)
 # Private headers are named from src/, by format folder: "common/streams.h", "nclt/nclt_streams.h".
 target_include_directories(pgff_loaders PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -127,3 +127,9 @@ pgff_add_test(NAME test_log_frames SOURCES loaders/log_frames_test.cc DEPS pgff:
 target_include_directories(test_log_frames PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
 pgff_add_test(NAME test_log_export SOURCES loaders/log_export_test.cc loaders/loader_fixtures.cc
   DEPS pgff::app pgff::loaders pgff::sim pgff::results pgff::lie)
+# ROS 2 bags (sqlite3, MCAP) and CDR (issue 18). sqlite3 directly too: the tests build broken .db3 files.
+find_package(SQLite3 REQUIRED)
+pgff_add_test(NAME test_ros2_bag
+  SOURCES loaders/ros2_bag_test.cc loaders/mcap_test.cc loaders/cdr_test.cc
+  DEPS pgff::loaders SQLite::SQLite3)
+target_include_directories(test_ros2_bag PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
