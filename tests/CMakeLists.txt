@@ -121,3 +121,6 @@ add_test(NAME architecture.checker
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_module_graph_test.py)
 set_tests_properties(architecture.module_graph architecture.checker PROPERTIES LABELS unit)
 # --- end architecture ---
+
+pgff_add_test(NAME test_velodyne SOURCES loaders/velodyne_test.cc loaders/velodyne_synthetic_test.cc DEPS pgff::loaders)
+target_include_directories(test_velodyne PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)

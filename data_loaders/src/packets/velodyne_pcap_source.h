@@ -1,0 +1,31 @@
+// SequenceSource over a Velodyne pcap (VeloView / tcpdump capture): data packets (UDP 2368) decoded into
+// sweeps by VelodyneDecoder, HDL-32E position packets (UDP 8308) as the IMU stream.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <memory>
+
+#include "packets/velodyne_decoder.h"
+#include "pgff/pipeline/sequence_source.h"
+
+namespace pgff::loaders {
+
+struct VelodynePcapOptions {
+  /// VeloView .xml or ROS .yaml; empty: the model's built-in table (not available for the HDL-64E).
+  std::filesystem::path calibration_path;
+  VelodyneReturns returns = VelodyneReturns::kAll;
+  double min_range_m = 0.0;
+  double max_range_m = std::numeric_limits<double>::infinity();
+  std::uint16_t data_port = 2368;      ///< Velodyne default
+  std::uint16_t position_port = 8308;  ///< Velodyne default
+};
+
+/// Frames are the sweeps (split at the azimuth wrap, the first and last partial ones included, as
+/// VeloView counts them) with the IMU samples stamped in (previous sweep end, sweep end]. Throws
+/// InputError naming the file and the pcap packet index for a bad packet, or a bad calibration file.
+std::unique_ptr<SequenceSource> OpenVelodynePcap(const std::filesystem::path& path,
+                                                 const VelodynePcapOptions& options = {});
+
+}  // namespace pgff::loaders
