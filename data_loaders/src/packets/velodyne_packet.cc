@@ -83,9 +83,9 @@ ImuSample ImuFromHdl32Position(const Hdl32PositionReading& r) {
   const double gyro_scale = kGyroDegPerSecPerLsb * kDegToRad;
   ImuSample sample;
   sample.accel_mps2 = accel_scale * Eigen::Vector3d(0.5 * (r.accel_y[0] + r.accel_x[2]),
-                                                    0.5 * (r.accel_y[1] + r.accel_y[2]),
+                                                    -0.5 * (r.accel_y[1] + r.accel_y[2]),
                                                     0.5 * (r.accel_x[0] + r.accel_x[1]));
-  sample.gyro_rad_s = gyro_scale * Eigen::Vector3d(r.gyro[1], r.gyro[0], r.gyro[2]);
+  sample.gyro_rad_s = gyro_scale * Eigen::Vector3d(r.gyro[1], -r.gyro[0], r.gyro[2]);
   return sample;
 }
 

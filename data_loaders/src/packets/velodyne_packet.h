@@ -57,9 +57,12 @@ Hdl32PositionReading ParseVelodynePositionPacket(ByteSpan payload, const std::st
 
 /// The IMU sample of one reading, in the LiDAR frame of the points (x right, y forward at azimuth 0,
 /// z up): gyro 0.09766 deg/s per LSB, accel 0.001221 g per LSB (manual, and VeloView's position reader).
-/// Axes (found on the static monterey recording, see velodyne_decoder.cc): z = mean(accel 1 x, accel 2 x),
-/// x = mean(accel 1 y, accel 3 x), y = mean(accel 2 y, accel 3 y); gyro 3 about z, gyro 2 about x,
-/// gyro 1 about y. stamp_ns is left 0.
+/// Axes, found on the static monterey recording: accel 1 x and accel 2 x both read +0.96 g (the vertical),
+/// accel 1 y ~ accel 3 x and accel 2 y ~ accel 3 y pair up as the two horizontals, and each unit's gyro is
+/// normal to its two accelerometer axes. So z = mean(accel 1 x, accel 2 x), x = mean(accel 1 y, accel 3 x),
+/// y = -mean(accel 2 y, accel 3 y) (the sign from the ground plane of the same recording, tilted toward +y),
+/// gyro x = gyro 2, y = -gyro 1, z = gyro 3. The sign of x and the gyro signs are not observable on a
+/// static recording: unverified. stamp_ns is left 0.
 ImuSample ImuFromHdl32Position(const Hdl32PositionReading& reading);
 
 /// The sensor's top-of-hour microsecond counter put on the host clock: hour wraps are unwrapped (a jump

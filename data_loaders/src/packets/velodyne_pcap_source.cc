@@ -58,6 +58,7 @@ class VelodynePcapSource : public SequenceSource {
   static VelodyneDecoderOptions DecoderOptions(const VelodynePcapOptions& options) {
     VelodyneDecoderOptions decoder;
     decoder.returns = options.returns;
+    decoder.model = options.model;
     decoder.min_range_m = options.min_range_m;
     decoder.max_range_m = options.max_range_m;
     return decoder;

@@ -16,6 +16,9 @@ struct VelodynePcapOptions {
   /// VeloView .xml or ROS .yaml; empty: the model's built-in table (not available for the HDL-64E).
   std::filesystem::path calibration_path;
   VelodyneReturns returns = VelodyneReturns::kAll;
+  /// Forces the model; needed without a calibration file for early VLP-16 firmware, which reports the
+  /// HDL-32E product id 0x21 (as the VeloView VLP-16 test recording does).
+  VelodyneModel model = VelodyneModel::kUnknown;
   double min_range_m = 0.0;
   double max_range_m = std::numeric_limits<double>::infinity();
   std::uint16_t data_port = 2368;      ///< Velodyne default
