@@ -133,3 +133,5 @@ pgff_add_test(NAME test_ros2_bag
   SOURCES loaders/ros2_bag_test.cc loaders/mcap_test.cc loaders/cdr_test.cc
   DEPS pgff::loaders SQLite::SQLite3)
 target_include_directories(test_ros2_bag PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
+pgff_add_test(NAME test_velodyne SOURCES loaders/velodyne_test.cc loaders/velodyne_synthetic_test.cc DEPS pgff::loaders)
+target_include_directories(test_velodyne PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
