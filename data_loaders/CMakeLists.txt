@@ -17,6 +17,7 @@ pgff_add_module(NAME loaders
           src/sim/sim_format.cc src/sim/sim_source.cc src/sim/sim_writer.cc
           src/cloud_folder/cloud_file.cc src/cloud_folder/point_cloud_folder_source.cc
           src/bag/decompress.cc src/packets/pcap_reader.cc
+          src/packets/ouster_metadata.cc src/packets/ouster_packet.cc src/packets/ouster_decoder.cc src/packets/ouster_pcap_source.cc
   DEPS pgff::common pgff::eval pgff::lie pgff::sim pgff::pipeline nlohmann_json::nlohmann_json
   PRIVATE_DEPS Open3D::Open3D SQLite::SQLite3 BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4)
 # Private headers are named from src/, by format folder: "common/streams.h", "nclt/nclt_streams.h".
