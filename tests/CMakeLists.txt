@@ -121,3 +121,8 @@ add_test(NAME architecture.checker
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_module_graph_test.py)
 set_tests_properties(architecture.module_graph architecture.checker PROPERTIES LABELS unit)
 # --- end architecture ---
+
+pgff_add_test(NAME test_ouster
+  SOURCES loaders/ouster_test.cc loaders/ouster_digest_test.cc loaders/md5.cc
+  DEPS pgff::loaders nlohmann_json::nlohmann_json)
+target_include_directories(test_ouster PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)

@@ -2,6 +2,7 @@
 #include "packets/ouster_pcap_source.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <deque>
 #include <string>
@@ -151,10 +152,10 @@ fs::path DefaultOusterMetadataPath(const fs::path& pcap) {
     throw InputError(fmt::format("{}: no Ouster metadata JSON found ({} or a .json named like the pcap); "
                                  "give its path",
                                  pcap.string(), same_stem.string()));
-  std::string names;
-  for (const fs::path& c : candidates) names += " " + c.filename().string();
+  std::vector<std::string> names;
+  for (const fs::path& c : candidates) names.push_back(c.filename().string());
   throw InputError(fmt::format("{}: several metadata JSON files match ({}); give the one to use", pcap.string(),
-                               names.substr(1)));
+                               fmt::join(names, ", ")));
 }
 
 std::unique_ptr<SequenceSource> OpenOusterPcap(const fs::path& pcap, const OusterPcapOptions& options) {
