@@ -123,6 +123,6 @@ set_tests_properties(architecture.module_graph architecture.checker PROPERTIES L
 # --- end architecture ---
 
 pgff_add_test(NAME test_ouster
-  SOURCES loaders/ouster_test.cc loaders/ouster_digest_test.cc loaders/md5.cc
+  SOURCES loaders/ouster_test.cc loaders/ouster_real_test.cc loaders/ouster_digest_test.cc loaders/md5.cc
   DEPS pgff::loaders nlohmann_json::nlohmann_json)
 target_include_directories(test_ouster PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)

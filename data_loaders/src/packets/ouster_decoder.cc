@@ -59,6 +59,9 @@ void OusterDecoder::BuildLut() {
 
 void OusterDecoder::AddPacket(PacketKind kind, ByteSpan payload, TimeNs host_stamp_ns, const std::string& what,
                               std::vector<Scan>& sweeps, ImuSamples& imu) {
+  // ouster_example's ROS 1 driver (ouster_ros < 0.10) sized PacketMsg.buf one byte past the packet.
+  const std::size_t expected = kind == PacketKind::kLidar ? format_.LidarPacketBytes() : format_.ImuPacketBytes();
+  if (payload.size() == expected + 1) payload = payload.first(expected);
   if (kind == PacketKind::kLidar)
     AddLidar(payload, host_stamp_ns, what, sweeps);
   else
