@@ -18,11 +18,14 @@ constexpr int kShift[64] = {7, 12, 17, 22, 7, 12, 17, 22, 7, 12, 17, 22, 7, 12, 
 // T[i] = floor(2^32 |sin(i + 1)|) (RFC 1321 3.4).
 const std::array<std::uint32_t, 64> kSineTable = [] {
   std::array<std::uint32_t, 64> t{};
-  for (int i = 0; i < 64; ++i) t[i] = static_cast<std::uint32_t>(std::floor(std::fabs(std::sin(i + 1.0)) * 4294967296.0));
+  for (int i = 0; i < 64; ++i)
+    t[i] = static_cast<std::uint32_t>(std::floor(std::fabs(std::sin(i + 1.0)) * 4294967296.0));
   return t;
 }();
 
-std::uint32_t RotateLeft(std::uint32_t x, int n) { return (x << n) | (x >> (32 - n)); }
+std::uint32_t RotateLeft(std::uint32_t x, int n) {
+  return (x << n) | (x >> (32 - n));
+}
 
 }  // namespace
 
@@ -31,7 +34,8 @@ Md5::Md5() : state_{0x67452301u, 0xefcdab89u, 0x98badcfeu, 0x10325476u} {}
 void Md5::Block(const std::uint8_t* block) {
   std::uint32_t x[16];
   for (int i = 0; i < 16; ++i)
-    x[i] = block[4 * i] | (block[4 * i + 1] << 8) | (block[4 * i + 2] << 16) | (std::uint32_t{block[4 * i + 3]} << 24);
+    x[i] = block[4 * i] | (block[4 * i + 1] << 8) | (block[4 * i + 2] << 16) |
+           (std::uint32_t{block[4 * i + 3]} << 24);
   std::uint32_t a = state_[0], b = state_[1], c = state_[2], d = state_[3];
   for (int i = 0; i < 64; ++i) {
     std::uint32_t f;

@@ -66,7 +66,8 @@ std::map<std::string, std::string> ScanHashes(const OusterMetadata& m, const Ous
                                               const std::vector<std::vector<std::uint8_t>>& packets) {
   const std::size_t width = static_cast<std::size_t>(m.columns_per_frame), height = format.PixelsPerColumn();
   std::map<std::string, std::vector<std::uint64_t>> images, rows;
-  for (const char* name : {"TIMESTAMP", "STATUS", "MEASUREMENT_ID", "ENCODER_COUNT"}) rows[name].assign(width, 0);
+  for (const char* name : {"TIMESTAMP", "STATUS", "MEASUREMENT_ID", "ENCODER_COUNT"})
+    rows[name].assign(width, 0);
   for (const OusterFieldLayout& f : format.Fields()) images[f.name].assign(width * height, 0);
   for (const auto& packet : packets) {
     for (std::size_t c = 0; c < format.ColumnsPerPacket(); ++c) {
@@ -75,7 +76,8 @@ std::map<std::string, std::string> ScanHashes(const OusterMetadata& m, const Ous
       rows["TIMESTAMP"][m_id] = h.timestamp_ns, rows["STATUS"][m_id] = h.status;
       rows["MEASUREMENT_ID"][m_id] = h.measurement_id, rows["ENCODER_COUNT"][m_id] = h.encoder_count;
       for (const OusterFieldLayout& f : format.Fields())
-        for (std::size_t row = 0; row < height; ++row) images[f.name][row * width + m_id] = format.Pixel(packet, c, row, f);
+        for (std::size_t row = 0; row < height; ++row)
+          images[f.name][row * width + m_id] = format.Pixel(packet, c, row, f);
     }
   }
   std::map<std::string, std::string> out;
@@ -84,9 +86,22 @@ std::map<std::string, std::string> ScanHashes(const OusterMetadata& m, const Ous
     for (std::uint64_t v : values) UpdateSized(md5, v, bytes);
     return md5.HexDigest();
   };
-  for (const auto& [name, values] : rows) out[name] = hash(values, name == std::string("MEASUREMENT_ID") ? 2 : 8);
+  for (const auto& [name, values] : rows)
+    out[name] = hash(values, name == std::string("MEASUREMENT_ID") ? 2 : 8);
   for (const OusterFieldLayout& f : format.Fields()) out[f.name] = hash(images[f.name], f.storage_bytes);
   return out;
+}
+
+TEST(Md5Test, Rfc1321TestSuite) {
+  const auto md5 = [](const std::string& text) {
+    test::Md5 h;
+    h.Update(text.data(), text.size());
+    return h.HexDigest();
+  };
+  EXPECT_EQ(md5(""), "d41d8cd98f00b204e9800998ecf8427e");
+  EXPECT_EQ(md5("abc"), "900150983cd24fb0d6963f7d28e17f72");
+  EXPECT_EQ(md5("12345678901234567890123456789012345678901234567890123456789012345678901234567890"),
+            "57edf4a22be3c955ac49da2e2107b67a");
 }
 
 class OusterDigestTest : public ::testing::TestWithParam<const char*> {};

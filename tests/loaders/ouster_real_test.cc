@@ -19,11 +19,11 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 constexpr double kGravityMps2 = 9.80665;
-constexpr double kRestTolerance = 0.03;       // |accel| at rest within 3 % of g
-constexpr double kMovingTolerance = 0.15;     // carried by hand: within 15 %
-constexpr double kRestGyroRadS = 0.05;        // a still sensor turns by less than 3 deg/s
-constexpr double kBeamOffsetSlackM = 0.06;    // |p| - range differs by at most b_x + n (<= 2 x 27.7 mm)
-constexpr double kFramePeriodS = 0.1;         // 1024x10
+constexpr double kRestTolerance = 0.03;     // |accel| at rest within 3 % of g
+constexpr double kMovingTolerance = 0.15;   // carried by hand: within 15 %
+constexpr double kRestGyroRadS = 0.05;      // a still sensor turns by less than 3 deg/s
+constexpr double kBeamOffsetSlackM = 0.06;  // |p| - range differs by at most b_x + n (<= 2 x 27.7 mm)
+constexpr double kFramePeriodS = 0.1;       // 1024x10
 constexpr double kColumnPeriodS = kFramePeriodS / 1024;
 
 struct Decoded {
@@ -94,17 +94,35 @@ TEST_P(OusterRecordingTest, FramesPointCountsRangesAndImuAtRest) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    SharedPcaps, OusterRecordingTest,
-    ::testing::Values(
-        RecordingCase{"OS-1-128_v2.3.0_1024x10_lb_n3.pcap", "OS-1-128_v2.3.0_1024x10.json", {1795, 1796, 1797},
-                      {107647, 107357, 107532}, 30, 246.864, false},
-        RecordingCase{"OS-1-128_767798045_1024x10_20230712_120049.pcap",
-                      "OS-1-128_767798045_1024x10_20230712_120049.json", {229}, {16373}, 2, 3.096, true},
-        RecordingCase{"OS-0-128-U1_v2.3.0_1024x10.pcap", "OS-0-128-U1_v2.3.0_1024x10.json", {1491}, {97299}, 10,
-                      128.520, true},
-        RecordingCase{"OS-1-32-G_v2.1.1_1024x10.pcap", "OS-1-32-G_v2.1.1_1024x10.json", {638}, {27310}, 0,
-                      204.288, true}));
+INSTANTIATE_TEST_SUITE_P(SharedPcaps, OusterRecordingTest,
+                         ::testing::Values(RecordingCase{"OS-1-128_v2.3.0_1024x10_lb_n3.pcap",
+                                                         "OS-1-128_v2.3.0_1024x10.json",
+                                                         {1795, 1796, 1797},
+                                                         {107647, 107357, 107532},
+                                                         30,
+                                                         246.864,
+                                                         false},
+                                           RecordingCase{"OS-1-128_767798045_1024x10_20230712_120049.pcap",
+                                                         "OS-1-128_767798045_1024x10_20230712_120049.json",
+                                                         {229},
+                                                         {16373},
+                                                         2,
+                                                         3.096,
+                                                         true},
+                                           RecordingCase{"OS-0-128-U1_v2.3.0_1024x10.pcap",
+                                                         "OS-0-128-U1_v2.3.0_1024x10.json",
+                                                         {1491},
+                                                         {97299},
+                                                         10,
+                                                         128.520,
+                                                         true},
+                                           RecordingCase{"OS-1-32-G_v2.1.1_1024x10.pcap",
+                                                         "OS-1-32-G_v2.1.1_1024x10.json",
+                                                         {638},
+                                                         {27310},
+                                                         0,
+                                                         204.288,
+                                                         true}));
 
 TEST(OusterPcapSourceTest, LowRateRecordingFramesCarryTheirImuAndTheMetadataExtrinsic) {
   PGFF_REQUIRE_SHARED_DATA(pcap, "pcap/ouster/OS-1-128_v2.3.0_1024x10_lb_n3.pcap");
@@ -114,7 +132,9 @@ TEST(OusterPcapSourceTest, LowRateRecordingFramesCarryTheirImuAndTheMetadataExtr
   const SequenceInfo& info = source->Info();
   EXPECT_EQ(info.lidar_model, "OS-1-128");
   EXPECT_TRUE(info.has_imu && info.has_point_time && info.extrinsic_known);
-  EXPECT_LT((info.T_imu_lidar.translation() - Eigen::Vector3d(-0.006253, 0.011775, 0.036180 - 0.007645)).norm(), 1e-12);
+  EXPECT_LT(
+      (info.T_imu_lidar.translation() - Eigen::Vector3d(-0.006253, 0.011775, 0.036180 - 0.007645)).norm(),
+      1e-12);
   std::vector<Frame> frames;
   while (std::optional<Frame> f = source->Next()) frames.push_back(std::move(*f));
   ASSERT_EQ(frames.size(), 3u);
@@ -141,7 +161,8 @@ TEST(OusterPcapSourceTest, LowRateRecordingFramesCarryTheirImuAndTheMetadataExtr
   EXPECT_EQ(imu_total, 28u);  // the last 2 IMU packets come after frame 1797 ended
   // Complete 1024-column frames: first to last column = 1023 column periods.
   EXPECT_NEAR(frames[1].scan.duration_s, 1023 * kColumnPeriodS, 20e-6);
-  EXPECT_NEAR(NsToSeconds(frames[2].scan.start_stamp_ns - frames[1].scan.start_stamp_ns), kFramePeriodS, 1e-3);
+  EXPECT_NEAR(NsToSeconds(frames[2].scan.start_stamp_ns - frames[1].scan.start_stamp_ns), kFramePeriodS,
+              1e-3);
   EXPECT_THAT(info.warnings, ::testing::Contains(HasSubstr("intensity = REFLECTIVITY")));
 }
 
@@ -162,8 +183,9 @@ TEST(OusterPcapSourceTest, ImuOnlyRecordingOfTheAccel32Gyro32NmeaProfile) {
 
 TEST(OusterPcapSourceTest, MissingMetadataNamesThePcap) {
   PGFF_REQUIRE_SHARED_DATA(pcap, "pcap/ouster/OS-1-64_1024x10_fw20.pcap");
-  EXPECT_THAT([&] { DefaultOusterMetadataPath(pcap); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("OS-1-64_1024x10_fw20.pcap: no Ouster metadata JSON")));
+  EXPECT_THAT(
+      [&] { DefaultOusterMetadataPath(pcap); },
+      ::testing::ThrowsMessage<InputError>(HasSubstr("OS-1-64_1024x10_fw20.pcap: no Ouster metadata JSON")));
 }
 
 }  // namespace

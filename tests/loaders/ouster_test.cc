@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "packets/ouster_decoder.h"
 #include "packets/ouster_pcap_source.h"
@@ -30,15 +31,22 @@ Json SmallMetadata() {
       {"sensor_info", {{"prod_line", "OS-1-4-TEST"}, {"initialization_id", 77}, {"image_rev", "test"}}},
       {"config_params", {{"lidar_mode", "8x10"}, {"udp_port_lidar", 7502}, {"udp_port_imu", 7503}}},
       {"lidar_data_format",
-       {{"columns_per_frame", 8}, {"pixels_per_column", 4}, {"columns_per_packet", 2},
-        {"column_window", {0, 7}}, {"pixel_shift_by_row", {0, 0, 0, 0}},
-        {"udp_profile_lidar", "RNG19_RFL8_SIG16_NIR16"}, {"udp_profile_imu", "LEGACY"}}},
+       {{"columns_per_frame", 8},
+        {"pixels_per_column", 4},
+        {"columns_per_packet", 2},
+        {"column_window", {0, 7}},
+        {"pixel_shift_by_row", {0, 0, 0, 0}},
+        {"udp_profile_lidar", "RNG19_RFL8_SIG16_NIR16"},
+        {"udp_profile_imu", "LEGACY"}}},
       {"beam_intrinsics",
-       {{"beam_altitude_angles", {0.0, 30.0, 0.0, 0.0}}, {"beam_azimuth_angles", {0.0, 0.0, 0.0, 90.0}},
+       {{"beam_altitude_angles", {0.0, 30.0, 0.0, 0.0}},
+        {"beam_azimuth_angles", {0.0, 0.0, 0.0, 90.0}},
         {"lidar_origin_to_beam_origin_mm", 10.0},
         {"beam_to_lidar_transform", {1, 0, 0, 10, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}}}},
-      {"lidar_intrinsics", {{"lidar_to_sensor_transform", {-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 36.18, 0, 0, 0, 1}}}},
-      {"imu_intrinsics", {{"imu_to_sensor_transform", {1, 0, 0, 6.253, 0, 1, 0, -11.775, 0, 0, 1, 7.645, 0, 0, 0, 1}}}},
+      {"lidar_intrinsics",
+       {{"lidar_to_sensor_transform", {-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 36.18, 0, 0, 0, 1}}}},
+      {"imu_intrinsics",
+       {{"imu_to_sensor_transform", {1, 0, 0, 6.253, 0, 1, 0, -11.775, 0, 0, 1, 7.645, 0, 0, 0, 1}}}},
   };
 }
 
@@ -67,7 +75,8 @@ std::vector<std::uint8_t> SmallPacket(std::uint16_t frame_id, const TestColumn (
     Put(p, col + 8, columns[c].measurement_id);
     Put<std::uint16_t>(p, col + 10, columns[c].valid ? 1 : 0);
     for (std::size_t row = 0; row < 4; ++row) {
-      Put<std::uint32_t>(p, col + 12 + row * 12, columns[c].range_mm[row] | (0x1fu << 19));  // flags must not leak
+      Put<std::uint32_t>(p, col + 12 + row * 12,
+                         columns[c].range_mm[row] | (0x1fu << 19));  // flags must not leak
       Put<std::uint16_t>(p, col + 12 + row * 12 + 6, static_cast<std::uint16_t>(100 + row));
     }
   }
@@ -145,7 +154,7 @@ TEST(OusterDecoderTest, RosPacketBufferOneBytePastThePacketDecodesAsThePacket) {
   EXPECT_EQ(scan->Size(), 1u);
   ASSERT_EQ(imu.size(), 1u);
   EXPECT_EQ(imu[0].accel_mps2, Eigen::Vector3d(0, 0, kGravityMps2));  // LEGACY g -> m/s^2
-  EXPECT_NEAR(imu[0].gyro_rad_s.x(), M_PI / 2, 1e-12);               // deg/s -> rad/s
+  EXPECT_NEAR(imu[0].gyro_rad_s.x(), M_PI / 2, 1e-12);                // deg/s -> rad/s
 }
 
 TEST(OusterDecoderTest, MeasurementIdBeyondTheFrameIsAnInputError) {
@@ -161,20 +170,48 @@ TEST(OusterDecoderTest, MeasurementIdBeyondTheFrameIsAnInputError) {
   }
 }
 
+TEST(OusterDecoderTest, RandomBytesOfThePacketSizeDecodeOrThrowInputError) {
+  for (const char* profile : {"RNG19_RFL8_SIG16_NIR16", "RNG19_RFL8_SIG16_NIR16_DUAL", "RNG15_RFL8_NIR8",
+                              "LEGACY", "FUSA_RNG15_RFL8_NIR8_DUAL", "FIVE_WORD_PIXEL"}) {
+    Json metadata = SmallMetadata();
+    metadata["lidar_data_format"]["udp_profile_lidar"] = profile;
+    OusterDecoder decoder(metadata.dump(), "metadata topic");
+    std::mt19937 rng(42);
+    std::vector<Scan> sweeps;
+    ImuSamples imu;
+    std::size_t rejected = 0;
+    for (int i = 0; i < 200; ++i) {
+      std::vector<std::uint8_t> packet(decoder.Format().LidarPacketBytes());
+      for (std::uint8_t& b : packet) b = static_cast<std::uint8_t>(rng());
+      try {
+        decoder.AddPacket(PacketKind::kLidar, packet, i, "fuzz", sweeps, imu);
+      } catch (const InputError&) {
+        ++rejected;  // a measurement id beyond the 8 columns: most random packets
+      }
+    }
+    if (std::string(profile) != "LEGACY") {  // LEGACY: random status words are never 0xffffffff, all dropped
+      EXPECT_GT(rejected, 0u) << profile;
+    }
+    for (const Scan& s : sweeps) EXPECT_EQ(s.CheckConsistent(), "") << profile;
+  }
+}
+
 TEST(OusterMetadataTest, MissingWrongTypedAndUnknownKeysNameTheSourceAndTheKey) {
   Json missing = SmallMetadata();
   missing["lidar_data_format"].erase("pixels_per_column");
   EXPECT_THAT([&] { ParseOusterMetadata(missing.dump(), "metadata topic"); },
-              ::testing::ThrowsMessage<InputError>(
-                  HasSubstr("metadata topic: Ouster metadata key 'lidar_data_format.pixels_per_column': missing")));
+              ::testing::ThrowsMessage<InputError>(HasSubstr(
+                  "metadata topic: Ouster metadata key 'lidar_data_format.pixels_per_column': missing")));
   Json wrong_type = SmallMetadata();
   wrong_type["lidar_data_format"]["columns_per_frame"] = "8";
   EXPECT_THAT([&] { ParseOusterMetadata(wrong_type.dump(), "m.json"); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("'lidar_data_format.columns_per_frame': expected an integer")));
+              ::testing::ThrowsMessage<InputError>(
+                  HasSubstr("'lidar_data_format.columns_per_frame': expected an integer")));
   Json unknown = SmallMetadata();
   unknown["lidar_data_format"]["udp_profile_lidar"] = "RNG99_FUTURE";
-  EXPECT_THAT([&] { ParseOusterMetadata(unknown.dump(), "m.json"); },
-              ::testing::ThrowsMessage<InputError>(HasSubstr("udp_profile_lidar': unknown profile 'RNG99_FUTURE'")));
+  EXPECT_THAT(
+      [&] { ParseOusterMetadata(unknown.dump(), "m.json"); },
+      ::testing::ThrowsMessage<InputError>(HasSubstr("udp_profile_lidar': unknown profile 'RNG99_FUTURE'")));
   Json too_few_beams = SmallMetadata();
   too_few_beams["beam_intrinsics"]["beam_altitude_angles"] = {1.0, 2.0};
   EXPECT_THAT([&] { ParseOusterMetadata(too_few_beams.dump(), "m.json"); },
@@ -232,7 +269,8 @@ TEST(OusterDecoderTest, ExtrinsicIsImuToSensorInverseTimesLidarToSensorInMetres)
   const Eigen::Isometry3d T_imu_lidar = *decoder.ExtrinsicImuLidar();
   // lidar_to_sensor = Rz(pi) + (0, 0, 36.18) mm; imu_to_sensor = I + (6.253, -11.775, 7.645) mm.
   EXPECT_TRUE(T_imu_lidar.linear().isApprox(Eigen::Vector3d(-1, -1, 1).asDiagonal().toDenseMatrix()));
-  EXPECT_LT((T_imu_lidar.translation() - Eigen::Vector3d(-0.006253, 0.011775, 0.036180 - 0.007645)).norm(), 1e-12);
+  EXPECT_LT((T_imu_lidar.translation() - Eigen::Vector3d(-0.006253, 0.011775, 0.036180 - 0.007645)).norm(),
+            1e-12);
   EXPECT_EQ(decoder.Model(), "OS-0-128");
 }
 

@@ -57,10 +57,11 @@ void OusterDecoder::BuildLut() {
   }
 }
 
-void OusterDecoder::AddPacket(PacketKind kind, ByteSpan payload, TimeNs host_stamp_ns, const std::string& what,
-                              std::vector<Scan>& sweeps, ImuSamples& imu) {
+void OusterDecoder::AddPacket(PacketKind kind, ByteSpan payload, TimeNs host_stamp_ns,
+                              const std::string& what, std::vector<Scan>& sweeps, ImuSamples& imu) {
   // ouster_example's ROS 1 driver (ouster_ros < 0.10) sized PacketMsg.buf one byte past the packet.
-  const std::size_t expected = kind == PacketKind::kLidar ? format_.LidarPacketBytes() : format_.ImuPacketBytes();
+  const std::size_t expected =
+      kind == PacketKind::kLidar ? format_.LidarPacketBytes() : format_.ImuPacketBytes();
   if (payload.size() == expected + 1) payload = payload.first(expected);
   if (kind == PacketKind::kLidar)
     AddLidar(payload, host_stamp_ns, what, sweeps);
@@ -161,12 +162,15 @@ std::string OusterDecoder::PointTimeNote() const {
 std::vector<std::string> OusterDecoder::Warnings() const {
   std::vector<std::string> out = metadata_.defaults_used;
   if (intensity_field_ && intensity_field_->field == OusterField::kReflectivity)
-    out.push_back(fmt::format("intensity = REFLECTIVITY (the {} profile has no SIGNAL)", metadata_.lidar_profile_name));
-  if (invalid_columns_ > 0) out.push_back(fmt::format("{} columns marked invalid were dropped", invalid_columns_));
+    out.push_back(
+        fmt::format("intensity = REFLECTIVITY (the {} profile has no SIGNAL)", metadata_.lidar_profile_name));
+  if (invalid_columns_ > 0)
+    out.push_back(fmt::format("{} columns marked invalid were dropped", invalid_columns_));
   if (foreign_init_packets_ > 0) {
-    out.push_back(fmt::format("{} of {} lidar packets carry an init id other than the metadata's {}: the sensor "
-                              "was re-initialised since the metadata was taken",
-                              foreign_init_packets_, lidar_packets_, *metadata_.initialization_id));
+    out.push_back(
+        fmt::format("{} of {} lidar packets carry an init id other than the metadata's {}: the sensor "
+                    "was re-initialised since the metadata was taken",
+                    foreign_init_packets_, lidar_packets_, *metadata_.initialization_id));
   }
   if (format_.Find(OusterField::kRange2))
     out.push_back(fmt::format("{}: second returns (RANGE2) are not used", metadata_.lidar_profile_name));

@@ -90,7 +90,8 @@ class Keys {
       if (std::is_integral_v<T> && !e.is_number_integer()) Fail(path, "expected an array of integers");
       out.push_back(e.get<T>());
     }
-    if (out.size() < min_size) Fail(path, fmt::format("expected at least {} numbers, found {}", min_size, out.size()));
+    if (out.size() < min_size)
+      Fail(path, fmt::format("expected at least {} numbers, found {}", min_size, out.size()));
     return out;
   }
   Eigen::Matrix4d Matrix(std::string_view path) const {
@@ -109,7 +110,8 @@ void ReadProfiles(const Keys& keys, const std::string& format, OusterMetadata& m
   m.lidar_profile_name = keys.StringOr(format + ".udp_profile_lidar", "LEGACY");
   m.imu_profile_name = keys.StringOr(format + ".udp_profile_imu", "LEGACY");
   const auto lidar = ParseOusterLidarProfile(m.lidar_profile_name);
-  if (!lidar) keys.Fail(format + ".udp_profile_lidar", fmt::format("unknown profile '{}'", m.lidar_profile_name));
+  if (!lidar)
+    keys.Fail(format + ".udp_profile_lidar", fmt::format("unknown profile '{}'", m.lidar_profile_name));
   const auto imu = ParseOusterImuProfile(m.imu_profile_name);
   if (!imu) keys.Fail(format + ".udp_profile_imu", fmt::format("unknown profile '{}'", m.imu_profile_name));
   m.lidar_profile = *lidar;
@@ -144,7 +146,8 @@ void DeriveDataFormat(const Keys& keys, OusterMetadata& m) {
   m.columns_per_packet = 16;
   m.column_window = {0, columns - 1};
   m.pixel_shift_by_row.assign(m.pixels_per_column, 0);
-  m.defaults_used.push_back("data_format absent (fw 1.x): LEGACY packets of 16 columns, columns from lidar_mode");
+  m.defaults_used.push_back(
+      "data_format absent (fw 1.x): LEGACY packets of 16 columns, columns from lidar_mode");
 }
 
 void ReadFlatCalibration(const Keys& keys, OusterMetadata& m) {
@@ -157,7 +160,8 @@ void ReadFlatCalibration(const Keys& keys, OusterMetadata& m) {
     m.lidar_origin_to_beam_origin_mm = keys.Number("lidar_origin_to_beam_origin_mm");
   } else {
     m.lidar_origin_to_beam_origin_mm = kDefaultBeamOriginMm;
-    m.defaults_used.push_back(fmt::format("lidar_origin_to_beam_origin_mm absent: {} mm", kDefaultBeamOriginMm));
+    m.defaults_used.push_back(
+        fmt::format("lidar_origin_to_beam_origin_mm absent: {} mm", kDefaultBeamOriginMm));
   }
   // The flat layout has no beam_to_lidar_transform: the SDK puts the beam origin on the lidar x axis.
   m.T_lidar_beam_mm(0, 3) = m.lidar_origin_to_beam_origin_mm;
@@ -177,7 +181,8 @@ void ReadFlat(const Keys& keys, OusterMetadata& m) {
   else
     DeriveDataFormat(keys, m);
   ReadFlatCalibration(keys, m);
-  if (keys.Find("initialization_id")) m.initialization_id = static_cast<std::uint32_t>(keys.Int("initialization_id"));
+  if (keys.Find("initialization_id"))
+    m.initialization_id = static_cast<std::uint32_t>(keys.Int("initialization_id"));
   if (keys.Find("udp_port_lidar")) m.udp_port_lidar = keys.Int("udp_port_lidar");
   if (keys.Find("udp_port_imu")) m.udp_port_imu = keys.Int("udp_port_imu");
 }
@@ -203,9 +208,12 @@ void ReadNested(const Keys& keys, OusterMetadata& m) {
 void CheckConsistent(const Keys& keys, const OusterMetadata& m) {
   const std::string format = m.nested_layout ? "lidar_data_format" : "data_format";
   const std::string beams = m.nested_layout ? "beam_intrinsics." : "";
-  if (m.pixels_per_column <= 0 || m.pixels_per_column > 512) keys.Fail(format + ".pixels_per_column", "expected 1..512");
-  if (m.columns_per_packet <= 0 || m.columns_per_packet > 64) keys.Fail(format + ".columns_per_packet", "expected 1..64");
-  if (m.columns_per_frame <= 0 || m.columns_per_frame > 8192 || m.columns_per_frame % m.columns_per_packet != 0)
+  if (m.pixels_per_column <= 0 || m.pixels_per_column > 512)
+    keys.Fail(format + ".pixels_per_column", "expected 1..512");
+  if (m.columns_per_packet <= 0 || m.columns_per_packet > 64)
+    keys.Fail(format + ".columns_per_packet", "expected 1..64");
+  if (m.columns_per_frame <= 0 || m.columns_per_frame > 8192 ||
+      m.columns_per_frame % m.columns_per_packet != 0)
     keys.Fail(format + ".columns_per_frame", "expected 1..8192, a multiple of columns_per_packet");
   const auto expect_beams = [&](std::size_t n, const std::string& key) {
     if (n != static_cast<std::size_t>(m.pixels_per_column))

@@ -1,6 +1,7 @@
 // Ouster sensor metadata (the JSON the sensor serves at /api/v1/sensor/metadata and the SDK writes beside a
 // pcap, or a ROS driver publishes on /os_node/metadata), in its two layouts:
-//   flat (fw 1.x - 2.x, SDK <= 0.3): beam_altitude_angles, beam_azimuth_angles, lidar_origin_to_beam_origin_mm,
+//   flat (fw 1.x - 2.x, SDK <= 0.3): beam_altitude_angles, beam_azimuth_angles,
+//   lidar_origin_to_beam_origin_mm,
 //     lidar_to_sensor_transform, imu_to_sensor_transform, prod_line, build_rev at the top level, the packet
 //     layout under data_format (absent on fw 1.x: then lidar_mode and the beam count say it);
 //   nested (fw 2.4+ / 3.x, SDK >= 0.5): sensor_info, lidar_data_format, beam_intrinsics, imu_intrinsics,
@@ -33,8 +34,8 @@ enum class OusterLidarProfile {
   kOff,                        // lidar packets disabled (an IMU-only recording)
 };
 enum class OusterImuProfile {
-  kLegacy,            // 48 bytes: sys ts, accel ts, gyro ts, accel xyz (g), gyro xyz (deg/s)
-  kAccel32Gyro32Nmea, // eUDP header, 100-byte NMEA block, N x 36-byte measurements (m/s^2, rad/s), footer
+  kLegacy,             // 48 bytes: sys ts, accel ts, gyro ts, accel xyz (g), gyro xyz (deg/s)
+  kAccel32Gyro32Nmea,  // eUDP header, 100-byte NMEA block, N x 36-byte measurements (m/s^2, rad/s), footer
   kOff,
 };
 /// Packet header layout of the non-LEGACY profiles (config_params.header_type).
@@ -51,8 +52,8 @@ struct OusterMetadata {
 
   std::string prod_line;  ///< "OS-1-64", "OS-0-128", ...
   std::string prod_sn;
-  std::string firmware;   ///< build_rev ("v2.3.0"), image_rev when build_rev is absent
-  std::string lidar_mode; ///< "1024x10"
+  std::string firmware;    ///< build_rev ("v2.3.0"), image_rev when build_rev is absent
+  std::string lidar_mode;  ///< "1024x10"
   std::optional<std::uint32_t> initialization_id;
 
   int columns_per_frame = 0;
@@ -68,9 +69,9 @@ struct OusterMetadata {
 
   std::vector<double> beam_altitude_deg, beam_azimuth_deg;
   double lidar_origin_to_beam_origin_mm = 0.0;
-  Eigen::Matrix4d T_lidar_beam_mm = Eigen::Matrix4d::Identity();   ///< beam_to_lidar_transform
-  Eigen::Matrix4d T_sensor_lidar_mm = Eigen::Matrix4d::Identity(); ///< lidar_to_sensor_transform
-  Eigen::Matrix4d T_sensor_imu_mm = Eigen::Matrix4d::Identity();   ///< imu_to_sensor_transform
+  Eigen::Matrix4d T_lidar_beam_mm = Eigen::Matrix4d::Identity();    ///< beam_to_lidar_transform
+  Eigen::Matrix4d T_sensor_lidar_mm = Eigen::Matrix4d::Identity();  ///< lidar_to_sensor_transform
+  Eigen::Matrix4d T_sensor_imu_mm = Eigen::Matrix4d::Identity();    ///< imu_to_sensor_transform
 
   int udp_port_lidar = 7502, udp_port_imu = 7503;
   /// Keys that were absent and took the SDK's documented default (fw 1.x files): one line each.

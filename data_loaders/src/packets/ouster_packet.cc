@@ -23,25 +23,38 @@ constexpr std::uint32_t kLegacyValidStatus = 0xffffffffu;
 
 // {field, name, start_bit, width, shift_left, storage_bytes}
 const std::vector<OusterFieldLayout> kLegacyFields = {
-    {F::kRange, "RANGE", 0, 20, 0, 4},          {F::kFlags, "FLAGS", 28, 4, 0, 1},
+    {F::kRange, "RANGE", 0, 20, 0, 4},
+    {F::kFlags, "FLAGS", 28, 4, 0, 1},
     {F::kReflectivity, "REFLECTIVITY", 32, 8, 0, 1},  // SDK 0.3 kept the low byte (fw 2.0 sends 16 bits)
-    {F::kSignal, "SIGNAL", 48, 16, 0, 2},       {F::kNearIr, "NEAR_IR", 64, 16, 0, 2},
-    {F::kRaw32Word1, "RAW32_WORD1", 0, 32, 0, 4}, {F::kRaw32Word2, "RAW32_WORD2", 32, 32, 0, 4},
+    {F::kSignal, "SIGNAL", 48, 16, 0, 2},
+    {F::kNearIr, "NEAR_IR", 64, 16, 0, 2},
+    {F::kRaw32Word1, "RAW32_WORD1", 0, 32, 0, 4},
+    {F::kRaw32Word2, "RAW32_WORD2", 32, 32, 0, 4},
     {F::kRaw32Word3, "RAW32_WORD3", 64, 32, 0, 4},
 };
 const std::vector<OusterFieldLayout> kSingleFields = {
-    {F::kRange, "RANGE", 0, 19, 0, 4},          {F::kFlags, "FLAGS", 19, 5, 0, 1},
-    {F::kReflectivity, "REFLECTIVITY", 32, 8, 0, 1}, {F::kSignal, "SIGNAL", 48, 16, 0, 2},
-    {F::kNearIr, "NEAR_IR", 64, 16, 0, 2},      {F::kRaw32Word1, "RAW32_WORD1", 0, 32, 0, 4},
-    {F::kRaw32Word2, "RAW32_WORD2", 32, 32, 0, 4}, {F::kRaw32Word3, "RAW32_WORD3", 64, 32, 0, 4},
+    {F::kRange, "RANGE", 0, 19, 0, 4},
+    {F::kFlags, "FLAGS", 19, 5, 0, 1},
+    {F::kReflectivity, "REFLECTIVITY", 32, 8, 0, 1},
+    {F::kSignal, "SIGNAL", 48, 16, 0, 2},
+    {F::kNearIr, "NEAR_IR", 64, 16, 0, 2},
+    {F::kRaw32Word1, "RAW32_WORD1", 0, 32, 0, 4},
+    {F::kRaw32Word2, "RAW32_WORD2", 32, 32, 0, 4},
+    {F::kRaw32Word3, "RAW32_WORD3", 64, 32, 0, 4},
 };
 const std::vector<OusterFieldLayout> kDualFields = {
-    {F::kRange, "RANGE", 0, 19, 0, 4},           {F::kFlags, "FLAGS", 19, 5, 0, 1},
-    {F::kReflectivity, "REFLECTIVITY", 24, 8, 0, 1}, {F::kRange2, "RANGE2", 32, 19, 0, 4},
-    {F::kFlags2, "FLAGS2", 51, 5, 0, 1},         {F::kReflectivity2, "REFLECTIVITY2", 56, 8, 0, 1},
-    {F::kSignal, "SIGNAL", 64, 16, 0, 2},        {F::kSignal2, "SIGNAL2", 80, 16, 0, 2},
-    {F::kNearIr, "NEAR_IR", 96, 16, 0, 2},       {F::kRaw32Word1, "RAW32_WORD1", 0, 32, 0, 4},
-    {F::kRaw32Word2, "RAW32_WORD2", 32, 32, 0, 4}, {F::kRaw32Word3, "RAW32_WORD3", 64, 32, 0, 4},
+    {F::kRange, "RANGE", 0, 19, 0, 4},
+    {F::kFlags, "FLAGS", 19, 5, 0, 1},
+    {F::kReflectivity, "REFLECTIVITY", 24, 8, 0, 1},
+    {F::kRange2, "RANGE2", 32, 19, 0, 4},
+    {F::kFlags2, "FLAGS2", 51, 5, 0, 1},
+    {F::kReflectivity2, "REFLECTIVITY2", 56, 8, 0, 1},
+    {F::kSignal, "SIGNAL", 64, 16, 0, 2},
+    {F::kSignal2, "SIGNAL2", 80, 16, 0, 2},
+    {F::kNearIr, "NEAR_IR", 96, 16, 0, 2},
+    {F::kRaw32Word1, "RAW32_WORD1", 0, 32, 0, 4},
+    {F::kRaw32Word2, "RAW32_WORD2", 32, 32, 0, 4},
+    {F::kRaw32Word3, "RAW32_WORD3", 64, 32, 0, 4},
     {F::kRaw32Word4, "RAW32_WORD4", 96, 32, 0, 4},
 };
 const std::vector<OusterFieldLayout> kFiveWordFields = [] {
@@ -51,21 +64,30 @@ const std::vector<OusterFieldLayout> kFiveWordFields = [] {
 }();
 // Low data rate: 15-bit range in 8 mm units, NIR in 16-count units.
 const std::vector<OusterFieldLayout> kLowRateFields = {
-    {F::kRange, "RANGE", 0, 15, 3, 4},           {F::kFlags, "FLAGS", 15, 1, 0, 1},
-    {F::kReflectivity, "REFLECTIVITY", 16, 8, 0, 1}, {F::kNearIr, "NEAR_IR", 24, 8, 4, 2},
+    {F::kRange, "RANGE", 0, 15, 3, 4},
+    {F::kFlags, "FLAGS", 15, 1, 0, 1},
+    {F::kReflectivity, "REFLECTIVITY", 16, 8, 0, 1},
+    {F::kNearIr, "NEAR_IR", 24, 8, 4, 2},
     {F::kRaw32Word1, "RAW32_WORD1", 0, 32, 0, 4},
 };
 const std::vector<OusterFieldLayout> kLowRateDualFields = {
-    {F::kRange, "RANGE", 0, 15, 3, 4},           {F::kFlags, "FLAGS", 15, 1, 0, 1},
-    {F::kReflectivity, "REFLECTIVITY", 16, 8, 0, 1}, {F::kNearIr, "NEAR_IR", 24, 8, 4, 2},
-    {F::kRange2, "RANGE2", 32, 15, 3, 4},        {F::kFlags2, "FLAGS2", 47, 1, 0, 1},
-    {F::kReflectivity2, "REFLECTIVITY2", 48, 8, 0, 1}, {F::kRaw32Word1, "RAW32_WORD1", 0, 32, 0, 4},
+    {F::kRange, "RANGE", 0, 15, 3, 4},
+    {F::kFlags, "FLAGS", 15, 1, 0, 1},
+    {F::kReflectivity, "REFLECTIVITY", 16, 8, 0, 1},
+    {F::kNearIr, "NEAR_IR", 24, 8, 4, 2},
+    {F::kRange2, "RANGE2", 32, 15, 3, 4},
+    {F::kFlags2, "FLAGS2", 47, 1, 0, 1},
+    {F::kReflectivity2, "REFLECTIVITY2", 48, 8, 0, 1},
+    {F::kRaw32Word1, "RAW32_WORD1", 0, 32, 0, 4},
     {F::kRaw32Word2, "RAW32_WORD2", 32, 32, 0, 4},
 };
 const std::vector<OusterFieldLayout> kLowRateZoneFields = {
-    {F::kRange, "RANGE", 0, 15, 3, 4},           {F::kFlags, "FLAGS", 15, 1, 0, 1},
-    {F::kReflectivity, "REFLECTIVITY", 16, 8, 0, 1}, {F::kNearIr, "NEAR_IR", 24, 8, 4, 2},
-    {F::kRaw32Word1, "RAW32_WORD1", 0, 32, 0, 4}, {F::kRaw32Word2, "RAW32_WORD2", 32, 32, 0, 4},
+    {F::kRange, "RANGE", 0, 15, 3, 4},
+    {F::kFlags, "FLAGS", 15, 1, 0, 1},
+    {F::kReflectivity, "REFLECTIVITY", 16, 8, 0, 1},
+    {F::kNearIr, "NEAR_IR", 24, 8, 4, 2},
+    {F::kRaw32Word1, "RAW32_WORD1", 0, 32, 0, 4},
+    {F::kRaw32Word2, "RAW32_WORD2", 32, 32, 0, 4},
 };
 const std::vector<OusterFieldLayout> kNoFields = {};
 
@@ -76,16 +98,26 @@ struct ProfileLayout {
 
 ProfileLayout LayoutOf(OusterLidarProfile profile) {
   switch (profile) {
-    case OusterLidarProfile::kLegacy: return {&kLegacyFields, 12};
-    case OusterLidarProfile::kRng19Rfl8Sig16Nir16: return {&kSingleFields, 12};
-    case OusterLidarProfile::kRng19Rfl8Sig16Nir16Zone16: return {&kSingleFields, 12};
-    case OusterLidarProfile::kRng19Rfl8Sig16Nir16Dual: return {&kDualFields, 16};
-    case OusterLidarProfile::kFiveWordPixel: return {&kFiveWordFields, 20};
-    case OusterLidarProfile::kRng15Rfl8Nir8: return {&kLowRateFields, 4};
-    case OusterLidarProfile::kRng15Rfl8Nir8Dual: return {&kLowRateDualFields, 8};
-    case OusterLidarProfile::kFusaRng15Rfl8Nir8Dual: return {&kLowRateDualFields, 8};
-    case OusterLidarProfile::kRng15Rfl8Nir8Zone16: return {&kLowRateZoneFields, 8};
-    case OusterLidarProfile::kOff: return {&kNoFields, 0};
+    case OusterLidarProfile::kLegacy:
+      return {&kLegacyFields, 12};
+    case OusterLidarProfile::kRng19Rfl8Sig16Nir16:
+      return {&kSingleFields, 12};
+    case OusterLidarProfile::kRng19Rfl8Sig16Nir16Zone16:
+      return {&kSingleFields, 12};
+    case OusterLidarProfile::kRng19Rfl8Sig16Nir16Dual:
+      return {&kDualFields, 16};
+    case OusterLidarProfile::kFiveWordPixel:
+      return {&kFiveWordFields, 20};
+    case OusterLidarProfile::kRng15Rfl8Nir8:
+      return {&kLowRateFields, 4};
+    case OusterLidarProfile::kRng15Rfl8Nir8Dual:
+      return {&kLowRateDualFields, 8};
+    case OusterLidarProfile::kFusaRng15Rfl8Nir8Dual:
+      return {&kLowRateDualFields, 8};
+    case OusterLidarProfile::kRng15Rfl8Nir8Zone16:
+      return {&kLowRateZoneFields, 8};
+    case OusterLidarProfile::kOff:
+      return {&kNoFields, 0};
   }
   return {&kNoFields, 0};
 }
@@ -112,12 +144,13 @@ OusterPacketFormat::OusterPacketFormat(const OusterMetadata& metadata)
   column_header_bytes_ = legacy_ ? 16 : 12;
   const std::size_t column_footer = legacy_ ? 4 : 0;
   column_bytes_ = column_header_bytes_ + pixels_per_column_ * pixel_bytes_ + column_footer;
-  lidar_packet_bytes_ = packet_header_bytes_ + columns_per_packet_ * column_bytes_ + (legacy_ ? 0 : kEudpFooterBytes);
+  lidar_packet_bytes_ =
+      packet_header_bytes_ + columns_per_packet_ * column_bytes_ + (legacy_ ? 0 : kEudpFooterBytes);
   imu_measurements_ = static_cast<std::size_t>(metadata.imu_measurements_per_packet);
-  imu_packet_bytes_ = imu_profile_ == OusterImuProfile::kAccel32Gyro32Nmea
-                          ? kEudpHeaderBytes + kNmeaBlockBytes + imu_measurements_ * kImuMeasurementBytes +
-                                kEudpFooterBytes
-                          : kLegacyImuBytes;
+  imu_packet_bytes_ =
+      imu_profile_ == OusterImuProfile::kAccel32Gyro32Nmea
+          ? kEudpHeaderBytes + kNmeaBlockBytes + imu_measurements_ * kImuMeasurementBytes + kEudpFooterBytes
+          : kLegacyImuBytes;
 }
 
 const OusterFieldLayout* OusterPacketFormat::Find(OusterField field) const {
@@ -180,13 +213,14 @@ std::uint64_t OusterPacketFormat::Pixel(ByteSpan packet, std::size_t column, std
   return ((raw >> bit) & mask) << field.shift_left;
 }
 
-std::vector<OusterImuMeasurement> OusterPacketFormat::ParseImu(ByteSpan packet, const std::string& what) const {
+std::vector<OusterImuMeasurement> OusterPacketFormat::ParseImu(ByteSpan packet,
+                                                               const std::string& what) const {
   if (imu_profile_ == OusterImuProfile::kOff)
     throw InputError(fmt::format("{}: an IMU packet, but the metadata says udp_profile_imu OFF", what));
   if (packet.size() != imu_packet_bytes_) {
-    throw InputError(fmt::format("{}: IMU packet of {} bytes; the {} IMU profile has {} bytes", what, packet.size(),
-                                 imu_profile_ == OusterImuProfile::kLegacy ? "LEGACY" : "ACCEL32_GYRO32_NMEA",
-                                 imu_packet_bytes_));
+    throw InputError(fmt::format(
+        "{}: IMU packet of {} bytes; the {} IMU profile has {} bytes", what, packet.size(),
+        imu_profile_ == OusterImuProfile::kLegacy ? "LEGACY" : "ACCEL32_GYRO32_NMEA", imu_packet_bytes_));
   }
   std::vector<OusterImuMeasurement> out;
   const auto vec3 = [&](std::size_t at) {

@@ -27,9 +27,20 @@
 namespace pgff::loaders {
 
 enum class OusterField {
-  kRange, kFlags, kReflectivity, kSignal, kNearIr,
-  kRange2, kFlags2, kReflectivity2, kSignal2,
-  kRaw32Word1, kRaw32Word2, kRaw32Word3, kRaw32Word4, kRaw32Word5,
+  kRange,
+  kFlags,
+  kReflectivity,
+  kSignal,
+  kNearIr,
+  kRange2,
+  kFlags2,
+  kReflectivity2,
+  kSignal2,
+  kRaw32Word1,
+  kRaw32Word2,
+  kRaw32Word3,
+  kRaw32Word4,
+  kRaw32Word5,
 };
 
 /// A pixel field: bits [start_bit, start_bit + width) of the pixel, shifted left by `shift_left` (the
@@ -72,7 +83,8 @@ class OusterPacketFormat {
   std::uint32_t FrameId(ByteSpan packet) const;
   std::uint32_t InitId(ByteSpan packet) const;  ///< 0 for LEGACY
   OusterColumnHeader Column(ByteSpan packet, std::size_t column) const;
-  std::uint64_t Pixel(ByteSpan packet, std::size_t column, std::size_t row, const OusterFieldLayout& field) const;
+  std::uint64_t Pixel(ByteSpan packet, std::size_t column, std::size_t row,
+                      const OusterFieldLayout& field) const;
 
   /// The valid measurements of an IMU packet; throws InputError naming `what` and the expected size when
   /// the packet is not ImuPacketBytes() long.

@@ -39,8 +39,8 @@ class OusterPcapSource : public SequenceSource {
     info_.T_imu_lidar = *decoder_.ExtrinsicImuLidar();
     info_.extrinsic_known = true;
     info_.has_imu = m.imu_profile != OusterImuProfile::kOff && ProbeImu(pcap, m.udp_port_imu);
-    base_warnings_.push_back(fmt::format("metadata {} ({} {}, {}, {}x{} px)", metadata_path.string(), m.prod_line,
-                                         m.firmware, m.lidar_profile_name, m.pixels_per_column,
+    base_warnings_.push_back(fmt::format("metadata {} ({} {}, {}, {}x{} px)", metadata_path.string(),
+                                         m.prod_line, m.firmware, m.lidar_profile_name, m.pixels_per_column,
                                          m.columns_per_frame));
     info_.warnings = base_warnings_;
   }
@@ -102,8 +102,8 @@ class OusterPcapSource : public SequenceSource {
       ++other_datagrams_;
       return true;
     }
-    const std::string what = fmt::format("{}: packet {} (byte {}, UDP port {})", info_.path, datagram->packet_index,
-                                          datagram->file_offset, datagram->dst_port);
+    const std::string what = fmt::format("{}: packet {} (byte {}, UDP port {})", info_.path,
+                                         datagram->packet_index, datagram->file_offset, datagram->dst_port);
     std::vector<Scan> sweeps;
     ImuSamples imu;
     decoder_.AddPacket(kind, datagram->payload, datagram->stamp_ns, what, sweeps, imu);
@@ -149,17 +149,19 @@ fs::path DefaultOusterMetadataPath(const fs::path& pcap) {
   }
   if (candidates.size() == 1) return candidates.front();
   if (candidates.empty())
-    throw InputError(fmt::format("{}: no Ouster metadata JSON found ({} or a .json named like the pcap); "
-                                 "give its path",
-                                 pcap.string(), same_stem.string()));
+    throw InputError(
+        fmt::format("{}: no Ouster metadata JSON found ({} or a .json named like the pcap); "
+                    "give its path",
+                    pcap.string(), same_stem.string()));
   std::vector<std::string> names;
   for (const fs::path& c : candidates) names.push_back(c.filename().string());
-  throw InputError(fmt::format("{}: several metadata JSON files match ({}); give the one to use", pcap.string(),
-                               fmt::join(names, ", ")));
+  throw InputError(fmt::format("{}: several metadata JSON files match ({}); give the one to use",
+                               pcap.string(), fmt::join(names, ", ")));
 }
 
 std::unique_ptr<SequenceSource> OpenOusterPcap(const fs::path& pcap, const OusterPcapOptions& options) {
-  const fs::path metadata = options.metadata_path.empty() ? DefaultOusterMetadataPath(pcap) : options.metadata_path;
+  const fs::path metadata =
+      options.metadata_path.empty() ? DefaultOusterMetadataPath(pcap) : options.metadata_path;
   return std::make_unique<OusterPcapSource>(pcap, metadata);
 }
 
