@@ -181,6 +181,26 @@ TEST(OusterPcapSourceTest, ImuOnlyRecordingOfTheAccel32Gyro32NmeaProfile) {
   EXPECT_FALSE(source->Next().has_value());  // no lidar: no frames
 }
 
+TEST(OusterPcapSourceTest, Firmware1MetadataWithoutDataFormatTakesTheSdkDefaults) {
+  PGFF_REQUIRE_SHARED_DATA(pcap, "pcap/ouster/OS-1-64_1024x10_fw20.pcap");
+  PGFF_REQUIRE_SHARED_DATA(json,
+                           "pcap/ouster/OS-1-64_sensor_config_reduced.json");  // beams + lidar_mode only
+  const std::unique_ptr<SequenceSource> source = OpenOusterPcap(pcap, {.metadata_path = json});
+  const SequenceInfo& info = source->Info();
+  std::optional<Frame> frame = source->Next();
+  ASSERT_TRUE(frame.has_value());
+  EXPECT_EQ(frame->scan.Size(), 16749u);  // frame 189, LEGACY 64 x 1024
+  EXPECT_EQ(frame->imu.size(), 10u);      // of 11: the last comes after the sweep ended
+  EXPECT_NEAR(MeanAccelNorm(frame->imu), kGravityMps2, kRestTolerance * kGravityMps2);
+  EXPECT_FALSE(source->Next().has_value());
+  EXPECT_THAT(source->Info().warnings, ::testing::Contains(HasSubstr("data_format absent (fw 1.x)")));
+  EXPECT_THAT(source->Info().warnings, ::testing::Contains(HasSubstr("imu_to_sensor_transform absent")));
+  // The SDK defaults: lidar_to_sensor Rz(pi) + 36.18 mm up, imu_to_sensor (6.253, -11.775, 7.645) mm.
+  EXPECT_LT(
+      (info.T_imu_lidar.translation() - Eigen::Vector3d(-0.006253, 0.011775, 0.036180 - 0.007645)).norm(),
+      1e-12);
+}
+
 TEST(OusterPcapSourceTest, MissingMetadataNamesThePcap) {
   PGFF_REQUIRE_SHARED_DATA(pcap, "pcap/ouster/OS-1-64_1024x10_fw20.pcap");
   EXPECT_THAT(
