@@ -157,6 +157,18 @@ TEST(OusterDecoderTest, RosPacketBufferOneBytePastThePacketDecodesAsThePacket) {
   EXPECT_NEAR(imu[0].gyro_rad_s.x(), M_PI / 2, 1e-12);                // deg/s -> rad/s
 }
 
+TEST(OusterDecoderTest, RepeatedPacketsOfOneFrameAreCutAtOneFrameOfPoints) {
+  OusterDecoder decoder(SmallMetadata().dump(), "metadata topic");
+  std::vector<Scan> sweeps;
+  ImuSamples imu;
+  const TestColumn columns[2] = {{10, 0, true, {1000, 1000, 1000, 0}}, {20, 2, true, {0, 0, 0, 0}}};
+  for (int i = 0; i < 11; ++i)  // 3 points each; the frame holds 4 x 8 = 32
+    decoder.AddPacket(PacketKind::kLidar, SmallPacket(5, columns), 0, "packet", sweeps, imu);
+  ASSERT_EQ(sweeps.size(), 1u);
+  EXPECT_EQ(sweeps[0].Size(), 33u);
+  EXPECT_THAT(decoder.Warnings(), ::testing::Contains(HasSubstr("1 sweeps cut short")));
+}
+
 TEST(OusterDecoderTest, MeasurementIdBeyondTheFrameIsAnInputError) {
   OusterDecoder decoder(SmallMetadata().dump(), "metadata topic");
   std::vector<Scan> sweeps;

@@ -90,6 +90,12 @@ void OusterDecoder::AddLidar(ByteSpan packet, TimeNs host_stamp_ns, const std::s
   init_id_ = init_id;
   AnchorClock(format_.Column(packet, 0).timestamp_ns, host_stamp_ns);
   for (std::size_t c = 0; c < format_.ColumnsPerPacket(); ++c) AddColumn(packet, c, what);
+  const std::size_t frame_pixels =
+      format_.PixelsPerColumn() * static_cast<std::size_t>(metadata_.columns_per_frame);
+  if (sweep_.Size() > frame_pixels) {  // one return per pixel: more means repeated packets
+    ++overfull_sweeps_;
+    if (std::optional<Scan> done = CloseSweep()) sweeps.push_back(std::move(*done));
+  }
 }
 
 void OusterDecoder::AddColumn(ByteSpan packet, std::size_t column, const std::string& what) {
@@ -172,6 +178,9 @@ std::vector<std::string> OusterDecoder::Warnings() const {
                     "was re-initialised since the metadata was taken",
                     foreign_init_packets_, lidar_packets_, *metadata_.initialization_id));
   }
+  if (overfull_sweeps_ > 0)
+    out.push_back(fmt::format("{} sweeps cut short: one frame id carried more points than a frame holds",
+                              overfull_sweeps_));
   if (format_.Find(OusterField::kRange2))
     out.push_back(fmt::format("{}: second returns (RANGE2) are not used", metadata_.lidar_profile_name));
   return out;

@@ -1,7 +1,8 @@
 // Ouster lidar + IMU packets -> sweeps and IMU samples (SweepDecoder), for a pcap and for a ROS bag's
 // packet topics alike. What it delivers:
-//   points   in the LIDAR frame of the metadata (Ouster "lidar coordinate frame": z up along the rotation
-//            axis, x towards the encoder zero, i.e. opposite the connector), metres, as ouster-sdk's
+//   points   in the LIDAR frame of the metadata (Ouster's "lidar coordinate frame": z up along the
+//            rotation axis, x towards encoder angle 0, which faces the connector; the sensor frame is it
+//            turned by lidar_to_sensor_transform, Rz(pi) on every model here), metres, as ouster-sdk's
 //            make_xyz_lut computes them with an identity transform: for row u (beam) and measurement id m,
 //            encoder angle theta_e = 2 pi (1 - m / columns_per_frame), theta_a = -azimuth_u, phi =
 //            altitude_u, direction d = (cos(theta_e + theta_a) cos phi, sin(theta_e + theta_a) cos phi,
@@ -16,7 +17,8 @@
 //            column timestamp - that; duration = latest - earliest column. Sensor time is put on the host
 //            clock by one offset fixed at the first packet (host stamp - sensor stamp), so lidar and IMU
 //            keep the sensor's relative timing.
-//   sweeps   split when the frame id (or the init id) of the packets changes.
+//   sweeps   split when the frame id (or the init id) of the packets changes, or when a frame id repeats
+//            for more points than one frame holds (duplicated packets: closed and counted).
 //   IMU      in the IMU frame: LEGACY g -> m/s^2 (9.80665), deg/s -> rad/s, stamp = gyro read time;
 //            ACCEL32_GYRO32_NMEA every valid measurement (already m/s^2 and rad/s).
 #pragma once
@@ -73,7 +75,8 @@ class OusterDecoder : public SweepDecoder {
   std::vector<std::uint64_t> point_sensor_ns_;
   std::vector<std::uint32_t> sweep_frame_ids_;
 
-  std::size_t lidar_packets_ = 0, imu_packets_ = 0, invalid_columns_ = 0, foreign_init_packets_ = 0;
+  std::size_t lidar_packets_ = 0, imu_packets_ = 0, invalid_columns_ = 0, foreign_init_packets_ = 0,
+              overfull_sweeps_ = 0;
 };
 
 }  // namespace pgff::loaders
