@@ -23,6 +23,7 @@ pgff_add_module(NAME loaders
           src/bag/crc32.cc src/bag/mcap_records.cc src/bag/mcap_scan.cc src/bag/mcap_summary.cc src/bag/mcap_reader.cc src/bag/mcap_writer.cc src/bag/sqlite_db.cc src/bag/ros2_sqlite_reader.cc src/msgs/cdr_stream.cc src/msgs/cdr.cc src/msgs/cdr_definitions.cc
           src/packets/velodyne_calibration.cc src/packets/velodyne_calibration_io.cc src/packets/velodyne_packet.cc
           src/packets/velodyne_geometry.cc src/packets/velodyne_decoder.cc src/packets/velodyne_decoder_output.cc src/packets/velodyne_pcap_source.cc
+          src/packets/ouster_metadata.cc src/packets/ouster_packet.cc src/packets/ouster_decoder.cc src/packets/ouster_pcap_source.cc
   DEPS pgff::common pgff::eval pgff::lie pgff::sim pgff::pipeline nlohmann_json::nlohmann_json
   PRIVATE_DEPS Open3D::Open3D SQLite::SQLite3 yaml-cpp BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4)
 # Private headers are named from src/, by format folder: "common/streams.h", "nclt/nclt_streams.h".
