@@ -40,6 +40,7 @@ struct PointTimeConvention {
   bool absolute = false;  ///< UNIX time rather than an offset within the scan
   double spread_s = 0.0;  ///< max - min of the first scan, in seconds
   bool forced = false;    ///< the unit was given, not detected
+  bool expected = false;  ///< the unit the field's name and type imply, which the values did not contradict
 
   double SecondsPerUnit() const;
   /// e.g. "field 'time_stamp': nanoseconds, relative to the scan (spread 0.0999 s on the first scan)".
@@ -48,10 +49,13 @@ struct PointTimeConvention {
 
 /// Unit and origin of per-point time values (see above), or with the unit given (`forced`, the
 /// --point-time-unit option: a detector cannot tell ns within a packet from us within a sweep); nullopt for
-/// an empty list.
+/// an empty list. `expected` is the unit a typed field implies (a PointCloud2 "t" uint32 is ns by the
+/// driver's definition): taken unless the values contradict it (a spread longer than any sweep, or values
+/// beyond any UNIX time), which settles the packet/sweep ambiguity the spread alone cannot.
 std::optional<PointTimeConvention> DetectPointTimeConvention(const std::vector<double>& values,
                                                              const std::string& field,
-                                                             std::optional<TimeUnit> forced = std::nullopt);
+                                                             std::optional<TimeUnit> forced = std::nullopt,
+                                                             std::optional<TimeUnit> expected = std::nullopt);
 
 /// "s", "ms", "us", "ns" -> the unit; "auto" -> nullopt; throws InputError otherwise.
 std::optional<TimeUnit> ParseTimeUnit(const std::string& name);
