@@ -18,6 +18,7 @@ pgff_add_module(NAME loaders
           src/cloud_folder/cloud_file.cc src/cloud_folder/point_cloud_folder_source.cc
           src/bag/decompress.cc src/packets/pcap_reader.cc
           src/logs/pointcloud2_layout.cc src/logs/pointcloud2_scan.cc src/logs/sweep_assembler.cc
+          src/logs/azimuth.cc
   DEPS pgff::common pgff::eval pgff::lie pgff::sim pgff::pipeline nlohmann_json::nlohmann_json
   PRIVATE_DEPS Open3D::Open3D SQLite::SQLite3 BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4)
 # Private headers are named from src/, by format folder: "common/streams.h", "nclt/nclt_streams.h".

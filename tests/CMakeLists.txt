@@ -121,3 +121,10 @@ add_test(NAME architecture.checker
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_module_graph_test.py)
 set_tests_properties(architecture.module_graph architecture.checker PROPERTIES LABELS unit)
 # --- end architecture ---
+
+# --- logs: sensor_msgs/PointCloud2 <-> Scan and the sweep assembler (issue 18) ---
+pgff_add_test(NAME test_pointcloud2
+  SOURCES loaders/pointcloud2_test.cc loaders/pointcloud2_layout_test.cc loaders/sweep_assembler_test.cc
+          loaders/pointcloud2_real_test.cc loaders/pointcloud2_builder.cc
+  DEPS pgff::loaders)
+target_include_directories(test_pointcloud2 PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "logs/azimuth.h"
 #include "logs/pointcloud2_layout.h"
 #include "pgff/common/error.h"
 
@@ -18,6 +19,8 @@ using msgs::PointFieldType;
 const std::vector<std::string> kIntensityNames = {"intensity", "reflectivity", "signal"};
 const std::vector<std::string> kRingNames = {"ring", "channel", "laser_id", "line"};
 constexpr double kMaxRing = 65535.0;
+// Times spanning less than a sweep can last (10 ms) on points covering most of a turn are per packet.
+constexpr double kMinSweepSpanS = 0.01, kSweepCoverage = 0.5;
 constexpr TimeNs kStampMatchNs = 1'000'000;  // a header stamp within 1 ms of a point is "at" it
 
 struct CloudFields {
@@ -136,6 +139,17 @@ void SetTiming(ScanConversion& out, const std::vector<double>& times, const Fiel
     // float32 holds a UNIX time in seconds to 128 s: no use as a point time.
     SetNoTime(out, header_ns,
               fmt::format("field '{}' holds absolute times as float32 (128 s resolution)", field.name));
+    return;
+  }
+  const double coverage = AzimuthCoverage(out.scan.points_lidar);
+  if (!c.absolute && options.time_field.empty() && c.spread_s < kMinSweepSpanS &&
+      coverage >= kSweepCoverage) {
+    // Seen in nebula's VLP-16 clouds: "time_stamp" restarts with every packet (0 .. 1.33 ms).
+    SetNoTime(
+        out, header_ns,
+        fmt::format("field '{}' spans {:.3f} ms while the points cover {:.0f}% of a turn: times per packet, "
+                    "not per sweep; ignored (name the field in the options to keep it)",
+                    field.name, 1e3 * c.spread_s, 100.0 * coverage));
     return;
   }
   const auto [min_it, max_it] = std::minmax_element(times.begin(), times.end());

@@ -3,43 +3,21 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <numbers>
-#include <numeric>
+
+#include "logs/azimuth.h"
 
 namespace pgff::loaders {
 
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-constexpr int kAzimuthBins = 360;
 // The azimuth should have wrapped one period after the sweep began; half a period more is the slack for
 // a sensor spinning slower than configured before the azimuth is declared unusable.
 constexpr double kNoWrapPeriods = 1.5;
-
-double AzimuthRad(const Eigen::Vector3f& p) {
-  return std::atan2(double{p.y()}, double{p.x()});
-}
-
-// The step between two azimuths, in (-pi, pi]: consecutive points are far less than half a turn apart.
-double WrappedStep(double from_rad, double to_rad) {
-  double d = std::remainder(to_rad - from_rad, kTwoPi);
-  if (d <= -std::numbers::pi) d += kTwoPi;
-  return d;
-}
-
-// Point indices in time order (stable: an Ouster column's points share a time), index order without time.
-std::vector<std::size_t> TimeOrder(const Scan& scan) {
-  std::vector<std::size_t> order(scan.Size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  if (scan.HasTime()) {
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return scan.time_offset_s[a] < scan.time_offset_s[b];
-    });
-  }
-  return order;
-}
+// The sum of the steps rounds: a point exactly one turn after the first belongs to the next sweep.
+constexpr double kWrapSlackRad = 1e-9;
 
 double MeanAzimuthRad(const Scan& scan) {
   double s = 0.0, c = 0.0;
@@ -65,26 +43,6 @@ const char* ModeName(SweepAssembly mode) {
 }
 
 }  // namespace
-
-double AzimuthCoverage(const Scan& scan) {
-  if (scan.Empty()) return 0.0;
-  std::array<bool, kAzimuthBins> hit{};
-  for (const Eigen::Vector3f& p : scan.points_lidar) {
-    const double turns = (AzimuthRad(p) + std::numbers::pi) / kTwoPi;  // [0, 1]
-    hit[std::min(kAzimuthBins - 1, static_cast<int>(turns * kAzimuthBins))] = true;
-  }
-  return static_cast<double>(std::count(hit.begin(), hit.end(), true)) / kAzimuthBins;
-}
-
-double RevolutionsTurned(const Scan& scan) {
-  const std::vector<std::size_t> order = TimeOrder(scan);
-  double turned_rad = 0.0;
-  for (std::size_t k = 1; k < order.size(); ++k) {
-    turned_rad +=
-        WrappedStep(AzimuthRad(scan.points_lidar[order[k - 1]]), AzimuthRad(scan.points_lidar[order[k]]));
-  }
-  return turned_rad / kTwoPi;
-}
 
 SweepAssembler::SweepAssembler(SweepAssemblerOptions options) : options_(options) {
   report_.mode = options.mode;
@@ -127,7 +85,7 @@ std::optional<ScanConversion> SweepAssembler::Flush() {
 
 void SweepAssembler::DecideMode(const Scan& first) {
   if (options_.mode != SweepAssembly::kAuto) return;
-  const double coverage = AzimuthCoverage(first);
+  const double coverage = AzimuthCoverage(first.points_lidar);
   const double revolutions = std::abs(RevolutionsTurned(first));
   if (coverage < options_.packet_coverage) {
     report_.mode = SweepAssembly::kMerge;
@@ -147,7 +105,7 @@ void SweepAssembler::Step(double azimuth_rad, TimeNs time_ns, std::vector<ScanCo
     last_azimuth_rad_ = azimuth_rad;
     next_wrap_rad_ = kTwoPi;
   }
-  turned_rad_ += WrappedStep(last_azimuth_rad_, azimuth_rad);
+  turned_rad_ += WrappedStepRad(last_azimuth_rad_, azimuth_rad);
   last_azimuth_rad_ = azimuth_rad;
   const TimeNs period_ns = SecondsToNs(options_.sweep_period_s);
   if (by_period_) {
@@ -157,10 +115,10 @@ void SweepAssembler::Step(double azimuth_rad, TimeNs time_ns, std::vector<ScanCo
     while (next_period_cut_ns_ <= time_ns) next_period_cut_ns_ += period_ns;
     return;
   }
-  if (std::abs(turned_rad_) >= next_wrap_rad_) {
+  if (std::abs(turned_rad_) >= next_wrap_rad_ - kWrapSlackRad) {
     Cut(out);
     ++report_.cuts_at_wrap;
-    while (std::abs(turned_rad_) >= next_wrap_rad_) next_wrap_rad_ += kTwoPi;
+    while (std::abs(turned_rad_) >= next_wrap_rad_ - kWrapSlackRad) next_wrap_rad_ += kTwoPi;
     return;
   }
   if (period_ns > 0 && !pending_.scan.Empty() &&

@@ -40,11 +40,6 @@ struct SweepAssemblyReport {
   std::string note;                           ///< why that mode, and whether the azimuth was usable
 };
 
-/// Fraction of the 360 one-degree azimuth bins that hold at least one point (0 for an empty scan).
-double AzimuthCoverage(const Scan& scan);
-/// Signed revolutions the points turn through in time order (index order without time).
-double RevolutionsTurned(const Scan& scan);
-
 class SweepAssembler {
  public:
   explicit SweepAssembler(SweepAssemblerOptions options = {});
