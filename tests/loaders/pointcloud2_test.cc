@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "logs/pointcloud2_scan.h"
 #include "pgff/common/error.h"
@@ -103,6 +104,22 @@ TEST(PointCloud2Test, PacketCloudTKeepsNanosecondsWhereTheSpreadSuggestsMicrosec
   EXPECT_EQ(c.time_convention->unit, TimeUnit::kNanoseconds);
   EXPECT_DOUBLE_EQ(c.scan.duration_s, 0.0013);
   EXPECT_EQ(DetectPointTimeConvention({0.0, 1.3e6}, "t")->unit, TimeUnit::kMicroseconds);
+}
+
+// A full turn whose times span one packet: the times restart per packet and are no sweep offsets.
+TEST(PointCloud2Test, TimesSpanningAPacketOverAFullTurnAreIgnoredUnlessNamed) {
+  CloudBuilder b = OusterLayout();
+  for (int deg = 0; deg < 360; ++deg) {
+    const double a = (deg + 0.5) * std::numbers::pi / 180.0;  // bin centres
+    b.Point({std::cos(a), std::sin(a), 0, 1, (deg % 24) * 55'296.0, 0, 0});
+  }
+  const ScanConversion ignored = Decode(b.Build(kStamp));
+  EXPECT_FALSE(ignored.scan.HasTime());
+  EXPECT_EQ(ignored.scan.start_stamp_ns, kStamp);
+  EXPECT_THAT(ignored.time_note, HasSubstr("field 't' spans 1.272 ms while the points cover 100% of a turn"));
+  PointCloud2Options named;
+  named.time_field = "t";
+  EXPECT_DOUBLE_EQ(Decode(b.Build(kStamp), named).scan.duration_s, 23 * 55'296e-9);
 }
 
 TEST(PointCloud2Test, HesaiFloat64TimestampIsAbsoluteSecondsAndTheHeaderTheSweepEnd) {

@@ -13,7 +13,10 @@
 // others are offsets from the header stamp. PointCloud2Options overrides the field and the unit.
 // Scan::start_stamp_ns is the earliest point time, so offsets are >= 0, and duration_s their span; without
 // point time the header stamp is the start and the duration 0. Drivers differ on whether the header stamp
-// is the sweep start or end: ScanConversion::time_note says which this cloud's was.
+// is the sweep start or end: ScanConversion::time_note says which this cloud's was. Relative times that
+// span less than 10 ms on points covering most of a turn restart with every packet (nebula's VLP-16
+// "time_stamp" in ../shared/data: 0 .. 1.33 ms): unless the options name the field they are ignored, with
+// a note, rather than taken as offsets within the sweep.
 #pragma once
 
 #include <cstddef>
