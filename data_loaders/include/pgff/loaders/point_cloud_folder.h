@@ -3,9 +3,10 @@
 //            x y z; intensity from "intensity" | "reflectance" | "remission"; ring from "ring" | "channel" |
 //            "laser_id"; per-point time from the first of "time", "t", "timestamp", "time_stamp"
 //   bin-dir  *.bin in the KITTI layout (float32 x y z reflectance) without times.txt/velodyne/
-// Per-point time: the unit (s, ms, us, ns) is decided once, on the first scan, from the spread of the
-// values (a sweep lasts 10 ms .. 1.5 s: the unit that puts the spread there; else the one closest to
-// 0.1 s; LoaderOptions::point_time_unit overrides it) and the values are absolute when they exceed 1e8 s
+// Per-point time: the unit (s, ms, us, ns) is decided once, on the first scan: the unit in which the
+// values read as a UNIX time (2001..2286) if one does, else from the spread of the values (a sweep lasts
+// 10 ms .. 1.5 s: the unit that puts the spread there; else the one closest to 0.1 s;
+// LoaderOptions::point_time_unit overrides it) and the values are absolute when they exceed 1e8 s
 // (UNIX time), relative otherwise;
 // SequenceInfo::point_time_note says what was found. Offsets are made relative to each scan's earliest
 // point, which also sets the scan start (absolute) or shifts it from the frame stamp (relative, e.g. times
