@@ -139,3 +139,9 @@ pgff_add_test(NAME test_ouster
   SOURCES loaders/ouster_test.cc loaders/ouster_real_test.cc loaders/ouster_digest_test.cc loaders/md5.cc
   DEPS pgff::loaders nlohmann_json::nlohmann_json)
 target_include_directories(test_ouster PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
+# --- logs: sensor_msgs/PointCloud2 <-> Scan and the sweep assembler (issue 18) ---
+pgff_add_test(NAME test_pointcloud2
+  SOURCES loaders/pointcloud2_test.cc loaders/pointcloud2_layout_test.cc loaders/sweep_assembler_test.cc
+          loaders/pointcloud2_real_test.cc loaders/pointcloud2_builder.cc
+  DEPS pgff::loaders)
+target_include_directories(test_pointcloud2 PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
