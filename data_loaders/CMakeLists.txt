@@ -17,6 +17,8 @@ pgff_add_module(NAME loaders
           src/sim/sim_format.cc src/sim/sim_source.cc src/sim/sim_writer.cc
           src/cloud_folder/cloud_file.cc src/cloud_folder/point_cloud_folder_source.cc
           src/bag/decompress.cc
+          src/bag/rosbag1_records.cc src/bag/rosbag1_file.cc src/bag/rosbag1_reader.cc src/bag/rosbag1_index.cc
+          src/bag/rosbag1_writer.cc src/msgs/ros1_serialization.cc src/msgs/ros1_encode.cc
   DEPS pgff::common pgff::eval pgff::lie pgff::sim pgff::pipeline nlohmann_json::nlohmann_json
   PRIVATE_DEPS Open3D::Open3D SQLite::SQLite3 BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4)
 # Private headers are named from src/, by format folder: "common/streams.h", "nclt/nclt_streams.h".

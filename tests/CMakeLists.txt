@@ -121,3 +121,9 @@ add_test(NAME architecture.checker
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_module_graph_test.py)
 set_tests_properties(architecture.module_graph architecture.checker PROPERTIES LABELS unit)
 # --- end architecture ---
+
+# --- ROS 1 bags: reader, writer, ROS 1 message serialization (private headers of data_loaders/src) ---
+pgff_add_test(NAME test_rosbag1
+  SOURCES loaders/rosbag1_test.cc loaders/rosbag1_errors_test.cc loaders/ros1_serialization_test.cc
+  DEPS pgff::loaders)
+target_include_directories(test_rosbag1 PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
