@@ -189,6 +189,24 @@ TEST(Rosbag1WriterTest, BagHeaderRecordIsPaddedTo4096BytesAndPointsAtTheIndex) {
   EXPECT_NE(index_head.find(std::string("op=\x07", 4)), std::string::npos);
 }
 
+// roslz4 (ROS 1's lz4) reads only frames with independent blocks, a content checksum and no content size.
+TEST(Rosbag1WriterTest, Lz4ChunksAreFramesThatRoslz4Accepts) {
+  const fs::path path = test::MakeTempDir("rosbag1_lz4_frame") / "out.bag";
+  test::WriteSampleBag(path, Compression::kLz4, 4096, 10);
+  const auto bytes = test::ReadFileBytes(path);
+  const std::size_t frame = test::Find(bytes, "\x04\x22\x4d\x18");  // LZ4 frame magic 0x184D2204
+  ASSERT_NE(frame, std::string::npos);
+  const std::uint8_t flags = bytes[frame + 4];
+  EXPECT_EQ(flags >> 6, 1);        // version 01
+  EXPECT_EQ((flags >> 5) & 1, 1);  // block independence
+  EXPECT_EQ((flags >> 4) & 1, 0);  // no block checksum
+  EXPECT_EQ((flags >> 3) & 1, 0);  // no content size
+  EXPECT_EQ((flags >> 2) & 1, 1);  // content checksum
+  const int block_size_id = (bytes[frame + 5] >> 4) & 7;  // liblz4 shrinks it to fit a small chunk
+  EXPECT_GE(block_size_id, 4);
+  EXPECT_LE(block_size_id, 7);
+}
+
 TEST(Rosbag1WriterTest, ZstdIsRejectedBecauseRos1CannotReadIt) {
   const fs::path path = test::MakeTempDir("rosbag1_zstd") / "out.bag";
   EXPECT_THROW(Rosbag1Writer(path, Compression::kZstd), InputError);

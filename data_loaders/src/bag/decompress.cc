@@ -137,8 +137,14 @@ std::vector<std::uint8_t> Compress(Compression compression, ByteSpan data) {
       return out;
     }
     case Compression::kLz4: {
-      std::vector<std::uint8_t> out(LZ4F_compressFrameBound(data.size(), nullptr));
-      const std::size_t n = LZ4F_compressFrame(out.data(), out.size(), data.data(), data.size(), nullptr);
+      // The frame options ROS 1's roslz4 requires (independent blocks, a content checksum, no content
+      // size; block size 1 MB as rosbag writes); any LZ4 frame reader (MCAP) reads them too.
+      LZ4F_preferences_t prefs = {};
+      prefs.frameInfo.blockSizeID = LZ4F_max1MB;
+      prefs.frameInfo.blockMode = LZ4F_blockIndependent;
+      prefs.frameInfo.contentChecksumFlag = LZ4F_contentChecksumEnabled;
+      std::vector<std::uint8_t> out(LZ4F_compressFrameBound(data.size(), &prefs));
+      const std::size_t n = LZ4F_compressFrame(out.data(), out.size(), data.data(), data.size(), &prefs);
       if (LZ4F_isError(n)) throw RuntimeError(fmt::format("lz4: compression failed ({})", LZ4F_getErrorName(n)));
       out.resize(n);
       return out;
