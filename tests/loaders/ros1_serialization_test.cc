@@ -1,11 +1,11 @@
 // ROS 1 message serialization: encode -> decode round trips, the byte layout of a known message, and
 // truncated or inflated buffers failing with the field's name before anything is allocated.
+#include "msgs/ros1_serialization.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cstring>
-
-#include "msgs/ros1_serialization.h"
 
 namespace pgff::loaders::msgs::ros1 {
 namespace {
@@ -94,7 +94,8 @@ TEST(Ros1SerializationTest, TruncatedImuNamesTheFieldItEndsIn) {
   const auto bytes = Encode(Imu{});
   EXPECT_THAT(DecodeError(ByteSpan(bytes).first(bytes.size() - 1)),
               HasSubstr("bag.bag: message 7: truncated at byte"));
-  EXPECT_THAT(DecodeError(ByteSpan(bytes).first(bytes.size() - 1)), HasSubstr("linear_acceleration_covariance"));
+  EXPECT_THAT(DecodeError(ByteSpan(bytes).first(bytes.size() - 1)),
+              HasSubstr("linear_acceleration_covariance"));
   EXPECT_THAT(DecodeError(ByteSpan(bytes).first(10)), HasSubstr("header.stamp"));
   std::vector<std::uint8_t> longer = bytes;
   longer.push_back(0);

@@ -58,8 +58,8 @@ TEST(Rosbag1ErrorsTest, BagCutInsideAChunkYieldsTheMessagesBeforeItThenNamesTheC
         chunk_offsets.push_back(message.file_offset);
     ASSERT_GE(chunk_offsets.size(), 4u);
     const std::uint64_t cut_chunk = chunk_offsets[3];
-    const auto before_cut = static_cast<std::size_t>(
-        std::count_if(all.begin(), all.end(), [&](const LogMessage& m) { return m.file_offset < cut_chunk; }));
+    const auto before_cut = static_cast<std::size_t>(std::count_if(
+        all.begin(), all.end(), [&](const LogMessage& m) { return m.file_offset < cut_chunk; }));
     const std::vector<std::uint8_t> cut(bag.bytes.begin(),
                                         bag.bytes.begin() + static_cast<std::ptrdiff_t>(cut_chunk + 100));
     const fs::path path = WriteVariant(bag, "cut", cut);
@@ -108,7 +108,8 @@ TEST(Rosbag1ErrorsTest, UnknownChunkCompressionNamesTheChunkAndTheCompression) {
   auto bytes = bag.bytes;
   ASSERT_GT(test::ReplaceAll(bytes, "compression=none", "compression=lzma"), 1u);
   const std::string error = ErrorOfReading(WriteVariant(bag, "lzma", bytes));
-  EXPECT_THAT(error, HasSubstr(": chunk at byte 4109: unknown compression 'lzma' (expected none, bz2 or lz4)"));
+  EXPECT_THAT(error,
+              HasSubstr(": chunk at byte 4109: unknown compression 'lzma' (expected none, bz2 or lz4)"));
 }
 
 TEST(Rosbag1ErrorsTest, WrongMd5sumOfADecodedTypeNamesTheTopic) {
@@ -120,8 +121,9 @@ TEST(Rosbag1ErrorsTest, WrongMd5sumOfADecodedTypeNamesTheTopic) {
   }
   const std::string error = ErrorOfReading(path);
   EXPECT_THAT(error, HasSubstr(path.string() + ": connection at byte "));
-  EXPECT_THAT(error, HasSubstr("topic '/imu' of type sensor_msgs/Imu has md5sum 00000000000000000000000000000000, "
-                               "expected 6a62c6daae103f4ff57a132d6f95cec2"));
+  EXPECT_THAT(error,
+              HasSubstr("topic '/imu' of type sensor_msgs/Imu has md5sum 00000000000000000000000000000000, "
+                        "expected 6a62c6daae103f4ff57a132d6f95cec2"));
 }
 
 TEST(Rosbag1ErrorsTest, ConnectionWithoutTypeOrDefinitionIsRejected) {
@@ -152,8 +154,9 @@ TEST(Rosbag1ErrorsTest, MissingHeaderFieldIsNamed) {
   ASSERT_GT(test::ReplaceAll(bytes, "time=", "tame="), 10u);
   // The writer puts "op" first: the record starts 4 (header length) + 4 (field length) bytes before it.
   const std::size_t first_message = test::Find(bytes, std::string("op=\x02", 4)) - 8;
-  EXPECT_THAT(ErrorOfReading(WriteVariant(bag, "no_time", bytes)),
-              HasSubstr(fmt::format(": message data at byte {}: expected header field 'time'", first_message)));
+  EXPECT_THAT(
+      ErrorOfReading(WriteVariant(bag, "no_time", bytes)),
+      HasSubstr(fmt::format(": message data at byte {}: expected header field 'time'", first_message)));
 }
 
 TEST(Rosbag1ErrorsTest, GarbageIsNotABag) {

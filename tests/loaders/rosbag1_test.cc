@@ -169,7 +169,7 @@ INSTANTIATE_TEST_SUITE_P(Compressions, Rosbag1RoundTripTest,
                          [](const auto& param_info) {
                            return std::string(param_info.param == Compression::kNone  ? "None"
                                               : param_info.param == Compression::kBz2 ? "Bz2"
-                                                                                 : "Lz4");
+                                                                                      : "Lz4");
                          });
 
 TEST(Rosbag1WriterTest, BagHeaderRecordIsPaddedTo4096BytesAndPointsAtTheIndex) {
@@ -197,11 +197,11 @@ TEST(Rosbag1WriterTest, Lz4ChunksAreFramesThatRoslz4Accepts) {
   const std::size_t frame = test::Find(bytes, "\x04\x22\x4d\x18");  // LZ4 frame magic 0x184D2204
   ASSERT_NE(frame, std::string::npos);
   const std::uint8_t flags = bytes[frame + 4];
-  EXPECT_EQ(flags >> 6, 1);        // version 01
-  EXPECT_EQ((flags >> 5) & 1, 1);  // block independence
-  EXPECT_EQ((flags >> 4) & 1, 0);  // no block checksum
-  EXPECT_EQ((flags >> 3) & 1, 0);  // no content size
-  EXPECT_EQ((flags >> 2) & 1, 1);  // content checksum
+  EXPECT_EQ(flags >> 6, 1);                               // version 01
+  EXPECT_EQ((flags >> 5) & 1, 1);                         // block independence
+  EXPECT_EQ((flags >> 4) & 1, 0);                         // no block checksum
+  EXPECT_EQ((flags >> 3) & 1, 0);                         // no content size
+  EXPECT_EQ((flags >> 2) & 1, 1);                         // content checksum
   const int block_size_id = (bytes[frame + 5] >> 4) & 7;  // liblz4 shrinks it to fit a small chunk
   EXPECT_GE(block_size_id, 4);
   EXPECT_LE(block_size_id, 7);

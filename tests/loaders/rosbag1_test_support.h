@@ -45,13 +45,16 @@ inline std::uint32_t U32At(const std::vector<std::uint8_t>& bytes, std::size_t o
 }
 
 /// Offset of the first occurrence of `text` at or after `from` (npos if none).
-inline std::size_t Find(const std::vector<std::uint8_t>& bytes, const std::string& text, std::size_t from = 0) {
-  const auto it = std::search(bytes.begin() + static_cast<std::ptrdiff_t>(from), bytes.end(), text.begin(), text.end());
+inline std::size_t Find(const std::vector<std::uint8_t>& bytes, const std::string& text,
+                        std::size_t from = 0) {
+  const auto it =
+      std::search(bytes.begin() + static_cast<std::ptrdiff_t>(from), bytes.end(), text.begin(), text.end());
   return it == bytes.end() ? std::string::npos : static_cast<std::size_t>(it - bytes.begin());
 }
 
 /// Replaces every occurrence of `from` by `to` (same length); returns how many.
-inline std::size_t ReplaceAll(std::vector<std::uint8_t>& bytes, const std::string& from, const std::string& to) {
+inline std::size_t ReplaceAll(std::vector<std::uint8_t>& bytes, const std::string& from,
+                              const std::string& to) {
   std::size_t count = 0;
   for (std::size_t at = Find(bytes, from); at != std::string::npos; at = Find(bytes, from, at + 1), ++count)
     std::copy(to.begin(), to.end(), bytes.begin() + static_cast<std::ptrdiff_t>(at));
@@ -76,9 +79,9 @@ inline void ZeroIndexPos(std::vector<std::uint8_t>& bytes) {
 inline std::vector<LogMessage> WriteSampleBag(const std::filesystem::path& path, Compression compression,
                                               std::size_t chunk_bytes, std::size_t count) {
   Rosbag1Writer writer(path, compression, chunk_bytes);
-  const auto points = writer.AddTopic("/points", "sensor_msgs/PointCloud2",
-                                      msgs::ros1::KnownMd5("sensor_msgs/PointCloud2"),
-                                      msgs::ros1::Definition("sensor_msgs/PointCloud2"));
+  const auto points =
+      writer.AddTopic("/points", "sensor_msgs/PointCloud2", msgs::ros1::KnownMd5("sensor_msgs/PointCloud2"),
+                      msgs::ros1::Definition("sensor_msgs/PointCloud2"));
   const auto imu = writer.AddTopic("/imu", "sensor_msgs/Imu", msgs::ros1::KnownMd5("sensor_msgs/Imu"),
                                    msgs::ros1::Definition("sensor_msgs/Imu"));
   std::mt19937 rng(7);

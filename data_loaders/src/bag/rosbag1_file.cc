@@ -16,7 +16,8 @@ BagFile::BagFile(const std::filesystem::path& path) : name_(path.string()) {
   char magic[kMagic.size()] = {};
   if (size_ < kMagic.size() || !in_.read(magic, sizeof magic) ||
       std::string_view(magic, sizeof magic) != kMagic)
-    throw InputError(fmt::format("{}: not a ROS 1 bag v2.0 (expected the line '#ROSBAG V2.0' at byte 0)", name_));
+    throw InputError(
+        fmt::format("{}: not a ROS 1 bag v2.0 (expected the line '#ROSBAG V2.0' at byte 0)", name_));
 }
 
 void BagFile::ReadAt(std::uint64_t offset, std::uint8_t* out, std::size_t size) {
@@ -37,9 +38,10 @@ std::uint32_t BagFile::ReadU32At(std::uint64_t offset) {
 std::optional<FileRecord> BagFile::ReadRecord(std::uint64_t offset) {
   if (offset == size_) return std::nullopt;
   const auto cut = [&](std::string_view what) {
-    return TruncatedBag(fmt::format("{}: record at byte {}: the file ends at byte {} inside the record's {} "
-                                    "(bag cut short)",
-                                    name_, offset, size_, what));
+    return TruncatedBag(
+        fmt::format("{}: record at byte {}: the file ends at byte {} inside the record's {} "
+                    "(bag cut short)",
+                    name_, offset, size_, what));
   };
   if (offset > size_ || size_ - offset < 4) throw cut("header length");
   FileRecord record;
@@ -54,9 +56,10 @@ std::optional<FileRecord> BagFile::ReadRecord(std::uint64_t offset) {
   record.data_offset = data_size_at + 4;
   if (size_ - record.data_offset < record.data_size) {
     const RecordHeader header(record.header_bytes, name_, fmt::format("at byte {}", offset));
-    throw TruncatedBag(fmt::format("{}: its data of {} bytes runs past the end of the file at byte {} "
-                                   "(bag cut short)",
-                                   header.What(), record.data_size, size_));
+    throw TruncatedBag(
+        fmt::format("{}: its data of {} bytes runs past the end of the file at byte {} "
+                    "(bag cut short)",
+                    header.What(), record.data_size, size_));
   }
   return record;
 }

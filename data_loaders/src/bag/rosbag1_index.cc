@@ -50,9 +50,10 @@ void Rosbag1Reader::RegisterConnection(const rosbag1::RecordHeader& header, Byte
                                  header.What(), topic.name));
   const std::string known_md5 = msgs::ros1::KnownMd5(topic.type);
   if (!known_md5.empty() && topic.md5sum != known_md5)
-    throw InputError(fmt::format("{}: topic '{}' of type {} has md5sum {}, expected {} (another version of "
-                                 "the message that pgff cannot decode)",
-                                 header.What(), topic.name, topic.type, topic.md5sum, known_md5));
+    throw InputError(
+        fmt::format("{}: topic '{}' of type {} has md5sum {}, expected {} (another version of "
+                    "the message that pgff cannot decode)",
+                    header.What(), topic.name, topic.type, topic.md5sum, known_md5));
   std::size_t index = 0;
   while (index < topics_.size() && (topics_[index].name != topic.name || topics_[index].type != topic.type))
     ++index;
@@ -63,22 +64,26 @@ void Rosbag1Reader::RegisterConnection(const rosbag1::RecordHeader& header, Byte
 bool Rosbag1Reader::ReadIndex() {
   const std::string& name = file_.Name();
   if (header_.index_pos == 0) {
-    warnings_.push_back(fmt::format("{}: the bag header has no index (index_pos 0: the bag was not closed); "
-                                    "read by scanning all records",
-                                    name));
+    warnings_.push_back(
+        fmt::format("{}: the bag header has no index (index_pos 0: the bag was not closed); "
+                    "read by scanning all records",
+                    name));
     return false;
   }
   if (header_.index_pos < first_record_ || header_.index_pos >= file_.Size()) {
-    warnings_.push_back(fmt::format("{}: the index position {} is outside the file of {} bytes (bag cut "
-                                    "short?); read by scanning all records",
-                                    name, header_.index_pos, file_.Size()));
+    warnings_.push_back(
+        fmt::format("{}: the index position {} is outside the file of {} bytes (bag cut "
+                    "short?); read by scanning all records",
+                    name, header_.index_pos, file_.Size()));
     return false;
   }
   CountByConnection counts;
   std::size_t chunk_infos = 0;
   try {
-    for (auto record = file_.ReadRecord(header_.index_pos); record; record = file_.ReadRecord(record->End())) {
-      const rosbag1::RecordHeader header(record->header_bytes, name, fmt::format("at byte {}", record->offset));
+    for (auto record = file_.ReadRecord(header_.index_pos); record;
+         record = file_.ReadRecord(record->End())) {
+      const rosbag1::RecordHeader header(record->header_bytes, name,
+                                         fmt::format("at byte {}", record->offset));
       if (header.Op() == static_cast<std::uint8_t>(Op::kConnection)) {
         file_.ReadData(*record, read_buffer_);
         RegisterConnection(header, read_buffer_);
@@ -95,13 +100,14 @@ bool Rosbag1Reader::ReadIndex() {
     return false;
   }
   if (topic_of_connection_.size() != header_.conn_count || chunk_infos != header_.chunk_count)
-    warnings_.push_back(fmt::format("{}: the index holds {} connections and {} chunk infos, the bag header "
-                                    "says {} and {}",
-                                    name, topic_of_connection_.size(), chunk_infos, header_.conn_count,
-                                    header_.chunk_count));
+    warnings_.push_back(
+        fmt::format("{}: the index holds {} connections and {} chunk infos, the bag header "
+                    "says {} and {}",
+                    name, topic_of_connection_.size(), chunk_infos, header_.conn_count, header_.chunk_count));
   if (chunk_infos > 0) {
     for (LogTopic& topic : topics_) topic.message_count = 0;
-    for (const auto& [connection, topic] : topic_of_connection_) *topics_[topic].message_count += counts[connection];
+    for (const auto& [connection, topic] : topic_of_connection_)
+      *topics_[topic].message_count += counts[connection];
   }
   data_end_ = header_.index_pos;
   return true;
@@ -117,7 +123,8 @@ void Rosbag1Reader::ScanForConnections() {
     return;  // Next() reports the cut where it is, after the messages before it
   }
   for (LogTopic& topic : topics_) topic.message_count = 0;
-  for (const auto& [connection, topic] : topic_of_connection_) *topics_[topic].message_count += counts[connection];
+  for (const auto& [connection, topic] : topic_of_connection_)
+    *topics_[topic].message_count += counts[connection];
 }
 
 }  // namespace pgff::loaders

@@ -18,7 +18,8 @@ Compression ParseChunkCompression(const rosbag1::RecordHeader& header) {
   if (name == "none") return Compression::kNone;
   if (name == "bz2") return Compression::kBz2;
   if (name == "lz4") return Compression::kLz4;
-  throw InputError(fmt::format("{}: unknown compression '{}' (expected none, bz2 or lz4)", header.What(), name));
+  throw InputError(
+      fmt::format("{}: unknown compression '{}' (expected none, bz2 or lz4)", header.What(), name));
 }
 
 }  // namespace
@@ -91,8 +92,8 @@ std::optional<LogMessage> Rosbag1Reader::Advance(bool deliver,
         RegisterConnection(header, read_buffer_);
         break;
       case Op::kMessageData:
-        throw InputError(fmt::format("{}: expected inside a chunk (bag v2.0 stores messages in chunks)",
-                                     header.What()));
+        throw InputError(
+            fmt::format("{}: expected inside a chunk (bag v2.0 stores messages in chunks)", header.What()));
       case Op::kBagHeader:
         throw InputError(fmt::format("{}: a second bag header (expected one, at byte 13)", header.What()));
       default:  // index data and chunk info: the index was read up front
@@ -105,8 +106,8 @@ void Rosbag1Reader::LoadChunk(const rosbag1::FileRecord& record, const rosbag1::
   const Compression compression = ParseChunkCompression(header);
   const std::uint32_t size = header.RequiredU32("size");
   if (size > kMaxChunkBytes)
-    throw InputError(fmt::format("{}: uncompressed size {} bytes is over the limit of {} bytes", header.What(),
-                                 size, kMaxChunkBytes));
+    throw InputError(fmt::format("{}: uncompressed size {} bytes is over the limit of {} bytes",
+                                 header.What(), size, kMaxChunkBytes));
   chunk_ = Chunk{};
   chunk_.record_offset = record.offset;
   if (compression == Compression::kNone) {
@@ -130,7 +131,8 @@ std::optional<LogMessage> Rosbag1Reader::NextInChunk(bool deliver,
                                                      std::unordered_map<std::uint32_t, std::size_t>* counts) {
   const std::size_t start = chunk_.position;
   const std::string location = LocationInChunk(start);
-  ByteCursor cursor(ByteSpan(chunk_.bytes).subspan(start), fmt::format("{}: record {}", file_.Name(), location));
+  ByteCursor cursor(ByteSpan(chunk_.bytes).subspan(start),
+                    fmt::format("{}: record {}", file_.Name(), location));
   const auto header_size = cursor.Read<std::uint32_t>("header length");
   const ByteSpan header_bytes = cursor.Take(header_size, "record header");
   const auto data_size = cursor.Read<std::uint32_t>("data length");

@@ -14,7 +14,9 @@ ByteSpan AsBytes(std::string_view text) {
   return {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()};
 }
 
-std::string_view AsText(ByteSpan bytes) { return {reinterpret_cast<const char*>(bytes.data()), bytes.size()}; }
+std::string_view AsText(ByteSpan bytes) {
+  return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
+}
 
 // Calls `visit(name, value)` for each field; throws naming `what` when a field runs past the header or
 // has no '='.
@@ -28,8 +30,8 @@ void ForEachField(ByteSpan header, const std::string& what, Visit&& visit) {
     if (equals == std::string_view::npos)
       throw InputError(fmt::format("{}: header field at byte {} has no '=' (expected name=value)", what,
                                    cursor.Position() - field_len));
-    if (visit(field.substr(0, equals), header.subspan(cursor.Position() - field_len + equals + 1,
-                                                      field_len - equals - 1)))
+    if (visit(field.substr(0, equals),
+              header.subspan(cursor.Position() - field_len + equals + 1, field_len - equals - 1)))
       return;
   }
 }
@@ -38,12 +40,18 @@ void ForEachField(ByteSpan header, const std::string& what, Visit&& visit) {
 
 std::string_view OpName(std::uint8_t op) {
   switch (static_cast<Op>(op)) {
-    case Op::kMessageData: return "message data";
-    case Op::kBagHeader: return "bag header";
-    case Op::kIndexData: return "index data";
-    case Op::kChunk: return "chunk";
-    case Op::kChunkInfo: return "chunk info";
-    case Op::kConnection: return "connection";
+    case Op::kMessageData:
+      return "message data";
+    case Op::kBagHeader:
+      return "bag header";
+    case Op::kIndexData:
+      return "index data";
+    case Op::kChunk:
+      return "chunk";
+    case Op::kChunkInfo:
+      return "chunk info";
+    case Op::kConnection:
+      return "connection";
   }
   return "record";
 }
@@ -55,7 +63,8 @@ FieldList::FieldList(ByteSpan bytes, std::string what) : bytes_(bytes), what_(st
 RecordHeader::RecordHeader(ByteSpan bytes, std::string_view file, std::string_view location)
     : FieldList(bytes, fmt::format("{}: record {}", file, location)) {
   const auto op = Find("op");
-  if (!op || op->size() != 1) throw InputError(fmt::format("{}: expected header field 'op' of 1 byte", what_));
+  if (!op || op->size() != 1)
+    throw InputError(fmt::format("{}: expected header field 'op' of 1 byte", what_));
   op_ = (*op)[0];
   what_ = fmt::format("{}: {} {}", file, OpName(op_), location);
 }
@@ -79,8 +88,8 @@ ByteSpan FieldList::Required(std::string_view name) const {
 ByteSpan FieldList::FixedSize(std::string_view name, std::size_t size) const {
   const ByteSpan value = Required(name);
   if (value.size() != size)
-    throw InputError(fmt::format("{}: header field '{}' has {} bytes, expected {}", what_, name,
-                                 value.size(), size));
+    throw InputError(
+        fmt::format("{}: header field '{}' has {} bytes, expected {}", what_, name, value.size(), size));
   return value;
 }
 
@@ -96,7 +105,9 @@ std::uint64_t FieldList::RequiredU64(std::string_view name) const {
   return value;
 }
 
-TimeNs FieldList::RequiredTime(std::string_view name) const { return DecodeTime(FixedSize(name, 8)); }
+TimeNs FieldList::RequiredTime(std::string_view name) const {
+  return DecodeTime(FixedSize(name, 8));
+}
 
 std::string FieldList::RequiredString(std::string_view name) const {
   return std::string(AsText(Required(name)));
@@ -112,7 +123,8 @@ TimeNs DecodeTime(ByteSpan eight_bytes) {
 std::uint64_t EncodeTime(TimeNs stamp_ns, std::string_view what) {
   const TimeNs sec = stamp_ns / kNsPerSecond;
   if (stamp_ns < 0 || sec > std::numeric_limits<std::uint32_t>::max())
-    throw InputError(fmt::format("{}: stamp {} ns does not fit a ROS 1 time (uint32 seconds)", what, stamp_ns));
+    throw InputError(
+        fmt::format("{}: stamp {} ns does not fit a ROS 1 time (uint32 seconds)", what, stamp_ns));
   const auto nsec = static_cast<std::uint64_t>(stamp_ns % kNsPerSecond);
   return static_cast<std::uint64_t>(sec) | (nsec << 32);
 }

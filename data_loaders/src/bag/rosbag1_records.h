@@ -21,7 +21,11 @@ inline constexpr std::size_t kBagHeaderRecordBytes = 4096;
 
 /// The "op" header field (spec, "Records").
 enum class Op : std::uint8_t {
-  kMessageData = 0x02, kBagHeader = 0x03, kIndexData = 0x04, kChunk = 0x05, kChunkInfo = 0x06,
+  kMessageData = 0x02,
+  kBagHeader = 0x03,
+  kIndexData = 0x04,
+  kChunk = 0x05,
+  kChunkInfo = 0x06,
   kConnection = 0x07
 };
 

@@ -16,17 +16,22 @@ using rosbag1::Op;
 
 const char* CompressionName(Compression compression) {
   switch (compression) {
-    case Compression::kNone: return "none";
-    case Compression::kBz2: return "bz2";
-    case Compression::kLz4: return "lz4";
-    case Compression::kZstd: break;
+    case Compression::kNone:
+      return "none";
+    case Compression::kBz2:
+      return "bz2";
+    case Compression::kLz4:
+      return "lz4";
+    case Compression::kZstd:
+      break;
   }
   return nullptr;
 }
 
 std::uint32_t CheckedU32(std::size_t size, std::string_view what) {
   if (size > std::numeric_limits<std::uint32_t>::max())
-    throw InputError(fmt::format("{} of {} bytes does not fit a ROS 1 bag record (uint32 length)", what, size));
+    throw InputError(
+        fmt::format("{} of {} bytes does not fit a ROS 1 bag record (uint32 length)", what, size));
   return static_cast<std::uint32_t>(size);
 }
 
@@ -57,8 +62,8 @@ Rosbag1Writer::~Rosbag1Writer() {
   }
 }
 
-std::uint32_t Rosbag1Writer::AddTopic(const std::string& name, const std::string& type, const std::string& md5sum,
-                                      const std::string& definition) {
+std::uint32_t Rosbag1Writer::AddTopic(const std::string& name, const std::string& type,
+                                      const std::string& md5sum, const std::string& definition) {
   PGFF_CHECK(!closed_, "AddTopic after Close of {}", path_.string());
   topics_.push_back(Topic{name, type, md5sum, definition});
   return static_cast<std::uint32_t>(topics_.size() - 1);
@@ -174,7 +179,8 @@ void Rosbag1Writer::Close() {
   const std::uint64_t index_pos = position_;
   std::vector<std::uint8_t> connections;
   for (std::uint32_t id = 0; id < topics_.size(); ++id) AppendConnection(connections, id);
-  out_.write(reinterpret_cast<const char*>(connections.data()), static_cast<std::streamsize>(connections.size()));
+  out_.write(reinterpret_cast<const char*>(connections.data()),
+             static_cast<std::streamsize>(connections.size()));
   position_ += connections.size();
   for (const ChunkInfo& info : chunk_infos_) WriteChunkInfo(info);
   out_.seekp(static_cast<std::streamoff>(rosbag1::kMagic.size()));

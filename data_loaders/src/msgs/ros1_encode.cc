@@ -22,7 +22,9 @@ class MessageWriter {
     Put(static_cast<std::uint32_t>(size));
     out_.insert(out_.end(), data, data + size);
   }
-  void String(const std::string& text) { Bytes(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()); }
+  void String(const std::string& text) {
+    Bytes(reinterpret_cast<const std::uint8_t*>(text.data()), text.size());
+  }
   void Header(const msgs::Header& header) {
     Put(header.seq);
     Put(rosbag1::EncodeTime(header.stamp_ns, "header.stamp"));
@@ -55,7 +57,8 @@ constexpr const char* kPointFieldMsg =
     "uint8 UINT32  = 6\nuint8 FLOAT32 = 7\nuint8 FLOAT64 = 8\n\nstring name\nuint32 offset\nuint8  datatype\n"
     "uint32 count\n";
 constexpr const char* kPointCloud2Msg =
-    "Header header\nuint32 height\nuint32 width\nPointField[] fields\nbool    is_bigendian\nuint32  point_step\n"
+    "Header header\nuint32 height\nuint32 width\nPointField[] fields\nbool    is_bigendian\nuint32  "
+    "point_step\n"
     "uint32  row_step\nuint8[] data\nbool is_dense\n";
 constexpr const char* kImuMsg =
     "Header header\ngeometry_msgs/Quaternion orientation\nfloat64[9] orientation_covariance\n"
@@ -68,7 +71,8 @@ constexpr const char* kPoseMsg = "Point position\nQuaternion orientation\n";
 
 std::string Concatenate(const char* text, std::initializer_list<std::pair<const char*, const char*>> deps) {
   std::string out = text;
-  for (const auto& [type, dep_text] : deps) out += fmt::format("\n{}\nMSG: {}\n{}", std::string(80, '='), type, dep_text);
+  for (const auto& [type, dep_text] : deps)
+    out += fmt::format("\n{}\nMSG: {}\n{}", std::string(80, '='), type, dep_text);
   return out;
 }
 
@@ -93,7 +97,8 @@ std::string KnownMd5(const std::string& type) {
 
 std::string Definition(const std::string& type) {
   if (type == "sensor_msgs/PointCloud2")
-    return Concatenate(kPointCloud2Msg, {{"std_msgs/Header", kHeaderMsg}, {"sensor_msgs/PointField", kPointFieldMsg}});
+    return Concatenate(kPointCloud2Msg,
+                       {{"std_msgs/Header", kHeaderMsg}, {"sensor_msgs/PointField", kPointFieldMsg}});
   if (type == "sensor_msgs/Imu")
     return Concatenate(kImuMsg, {{"std_msgs/Header", kHeaderMsg},
                                  {"geometry_msgs/Quaternion", kQuaternionMsg},

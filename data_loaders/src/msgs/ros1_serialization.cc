@@ -84,8 +84,8 @@ class MessageReader {
   /// ROS 1 messages have no padding: bytes left over mean the bytes are not of this type.
   void ExpectEnd(std::string_view type) const {
     if (!cursor_.AtEnd())
-      throw InputError(fmt::format("{}: {} bytes are left after the {} message (expected none)", cursor_.What(),
-                                   cursor_.Remaining(), type));
+      throw InputError(fmt::format("{}: {} bytes are left after the {} message (expected none)",
+                                   cursor_.What(), cursor_.Remaining(), type));
   }
 
  private:
