@@ -145,3 +145,8 @@ pgff_add_test(NAME test_pointcloud2
           loaders/pointcloud2_real_test.cc loaders/pointcloud2_builder.cc
   DEPS pgff::loaders)
 target_include_directories(test_pointcloud2 PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
+# --- ROS 1 bags: reader, writer, ROS 1 message serialization (private headers of data_loaders/src) ---
+pgff_add_test(NAME test_rosbag1
+  SOURCES loaders/rosbag1_test.cc loaders/rosbag1_errors_test.cc loaders/ros1_serialization_test.cc
+  DEPS pgff::loaders)
+target_include_directories(test_rosbag1 PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
