@@ -150,7 +150,7 @@ TEST_P(LogExportTest, RunOnTheLogGivesTheNativeFoldersTrajectory) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, LogExportTest, ::testing::Values(LogExportFormat::kMcap, LogExportFormat::kRosbag1),
-                         [](const auto& info) { return info.param == LogExportFormat::kMcap ? "Mcap" : "Rosbag1"; });
+                         [](const auto& test_param) { return test_param.param == LogExportFormat::kMcap ? "Mcap" : "Rosbag1"; });
 
 }  // namespace
 }  // namespace pgff::loaders

@@ -76,24 +76,39 @@ ImuSample Imu(TimeNs stamp_ns) {
 
 constexpr TimeNs kMs = 1'000'000;
 
-TEST(FrameAssembler, ASweepWaitsForTheImuAfterItsEndAndGetsExactlyItsSamples) {
+TEST(FrameAssembler, ASweepWaitsForTheNextSweepAndTheImuAfterItsEndAndGetsExactlyItsSamples) {
   FrameAssembler assembler(/*expect_imu=*/true);
-  for (TimeNs t = 0; t <= 100 * kMs; t += 10 * kMs) assembler.AddImu(Imu(t));  // up to the sweep end exactly
-  assembler.AddSweep(Sweep(0));                                                // ends at 100 ms
-  EXPECT_FALSE(assembler.Pop()) << "no IMU sample after the end yet";
+  for (TimeNs t = 0; t <= 100 * kMs; t += 10 * kMs) assembler.AddImu(Imu(t));
+  Scan first = Sweep(0);
+  first.duration_s = 0.0999;  // its last point, a firing before the next sweep begins
+  assembler.AddSweep(first);
   assembler.AddImu(Imu(110 * kMs));
+  EXPECT_FALSE(assembler.Pop()) << "the end of a sweep is known when the next one begins";
+  assembler.AddSweep(Sweep(100 * kMs));
   const std::optional<Frame> frame = assembler.Pop();
   ASSERT_TRUE(frame);
   EXPECT_EQ(frame->index, 0u);
+  EXPECT_EQ(frame->scan.EndStampNs(), 100 * kMs) << "contiguous sweeps: it ends where the next begins";
   ASSERT_EQ(frame->imu.size(), 11u);  // 0, 10, ..., 100 ms: (-inf, end]
   EXPECT_EQ(frame->imu.back().stamp_ns, 100 * kMs);
-  assembler.AddSweep(Sweep(100 * kMs));
+  EXPECT_FALSE(assembler.Pop()) << "the second sweep waits for its successor";
   assembler.Finish();
   const std::optional<Frame> second = assembler.Pop();
   ASSERT_TRUE(second);
   EXPECT_EQ(second->index, 1u);
   ASSERT_EQ(second->imu.size(), 1u);  // (100, 200] ms holds 110 ms only
   EXPECT_FALSE(assembler.Pop());
+}
+
+TEST(FrameAssembler, AGapOfAMissingSweepKeepsThePointsSpan) {
+  FrameAssembler assembler(false);
+  Scan first = Sweep(0);
+  first.duration_s = 0.0999;
+  assembler.AddSweep(first);
+  assembler.AddSweep(Sweep(200 * kMs));  // the sweep at 100 ms was lost
+  const std::optional<Frame> frame = assembler.Pop();
+  ASSERT_TRUE(frame);
+  EXPECT_DOUBLE_EQ(frame->scan.duration_s, 0.0999);
 }
 
 TEST(FrameAssembler, RepeatedImuSamplesAndBackwardSweepsAreDroppedAndCounted) {

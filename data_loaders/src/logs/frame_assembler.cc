@@ -12,6 +12,13 @@ void FrameAssembler::AddSweep(Scan sweep) {
     ++dropped_sweeps_;
     return;
   }
+  if (!sweeps_.empty()) {
+    Scan& previous = sweeps_.back();
+    const double gap_s = NsToSeconds(sweep.start_stamp_ns - previous.start_stamp_ns);
+    if (gap_s >= previous.duration_s && gap_s <= previous.duration_s * (1.0 + kContiguousSlack)) {
+      previous.duration_s = gap_s;
+    }
+  }
   last_sweep_end_ns_ = sweep.EndStampNs();
   sweeps_.push_back(std::move(sweep));
 }
@@ -28,9 +35,12 @@ void FrameAssembler::AddImu(const ImuSample& sample) {
 
 std::optional<Frame> FrameAssembler::Pop() {
   if (sweeps_.empty()) return std::nullopt;
+  const bool held_too_long = sweeps_.size() >= kMaxHeldSweeps;
+  const bool end_known = sweeps_.size() > 1 || finished_;
+  if (!end_known && !held_too_long) return std::nullopt;
   const TimeNs end_ns = sweeps_.front().EndStampNs();
   const bool imu_complete = !expect_imu_ || (last_imu_ns_ && *last_imu_ns_ > end_ns);
-  if (!imu_complete && !finished_ && sweeps_.size() < kMaxHeldSweeps) return std::nullopt;
+  if (!imu_complete && !finished_ && !held_too_long) return std::nullopt;
   Frame frame;
   frame.index = next_index_++;
   frame.scan = std::move(sweeps_.front());

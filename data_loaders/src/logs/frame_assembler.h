@@ -3,6 +3,12 @@
 // arrived, and the IMU samples up to a sweep's end may be stored after the sweep itself, so a sweep is held
 // until an IMU sample after its end has been seen (or the log has ended, or a bounded number of sweeps is
 // waiting: an IMU that stops must not make the reader hold the rest of the log).
+//
+// A message carries a sweep's start (the header stamp or the first point's time) and its points' times,
+// but not where the sweep ends: the last point's time is up to a firing interval before the next sweep
+// begins. Sweeps follow each other without a gap, so a sweep is held until the next one arrives and then
+// ends where the next begins (when that is within kContiguousSlack of its points' span; a longer gap is a
+// missing sweep, and the span is kept). This makes a log of a sequence give the sequence's own sweep ends.
 #pragma once
 
 #include <cstddef>
@@ -32,6 +38,7 @@ class FrameAssembler {
 
  private:
   static constexpr std::size_t kMaxHeldSweeps = 16;
+  static constexpr double kContiguousSlack = 0.05;  ///< of the sweep's span
 
   bool expect_imu_;
   bool finished_ = false;

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "bag/byte_span.h"
 #include "bag/log_reader.h"
 #include "msgs/ros_messages.h"
 
