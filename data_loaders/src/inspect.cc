@@ -94,6 +94,7 @@ void Summarise(const Accumulator& acc, InspectReport& r) {
 void AddWarnings(InspectReport& r) {
   std::vector<std::string>& w = r.warnings;
   w.insert(w.end(), r.info.warnings.begin(), r.info.warnings.end());
+  if (r.frames == 0 && r.stopped.empty()) w.push_back("no LiDAR frame: there is nothing to map");
   if (!r.info.has_point_time) w.push_back("no per-point time: deskew will be approximate");
   if (r.info.point_time_note.rfind("synthesized", 0) == 0)
     w.push_back("per-point time is synthesized from azimuth, not measured");

@@ -1,5 +1,7 @@
 #include "pgff/app/run_folder.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <vector>
 
@@ -39,7 +41,12 @@ pipeline::RunSummary RunToFolder(const RunRequest& r, pipeline::RunOptions optio
   const auto source = loaders::OpenSequence(r.input, r.format, range, loader_options);
   if (options.input_path.empty()) options.input_path = r.input;
   FolderSink sink(r.out);
-  return pipeline::MapSequence(*source, config, sink, options);
+  pipeline::RunSummary summary = pipeline::MapSequence(*source, config, sink, options);
+  if (summary.frames == 0 && summary.stopped.empty()) {
+    // An empty input is bad input, not a successful run (an IMU-only pcap, a log without LiDAR messages).
+    summary.stopped = fmt::format("{}: holds no LiDAR frame; nothing was mapped", r.input);
+  }
+  return summary;
 }
 
 void ThrowIfStopped(const pipeline::RunSummary& summary) {

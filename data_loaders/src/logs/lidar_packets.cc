@@ -3,6 +3,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
 #include "logs/log_source.h"
 #include "msgs/decode.h"
 #include "packets/ouster_decoder.h"
@@ -10,6 +14,7 @@
 #include "packets/velodyne_calibration.h"
 #include "packets/velodyne_decoder.h"
 #include "packets/velodyne_pcap_source.h"
+#include "packets/pcap_reader.h"
 #include "pgff/common/error.h"
 
 namespace pgff::loaders {
@@ -66,6 +71,36 @@ class OusterPacketMessages : public PacketMessages {
   }
 };
 
+// The product id byte cannot be trusted alone: VeloView's VLP-16 test recording says HDL-32E (0x21), and
+// decoded as an HDL-32E its points and "IMU" are wrong. The packet period can: a packet holds 12 blocks
+// (6 firings in dual-return mode) of 110.592 us on a VLP-16 / Puck and of 46.08 us on an HDL-32E, whatever
+// the spin rate. Without a calibration file, the period decides between the two.
+VelodyneModel ModelFromPacketPeriod(const std::filesystem::path& pcap) {
+  constexpr std::size_t kDataBytes = 1206, kPackets = 64;
+  constexpr double kVlp16BlockUs = 110.592, kHdl32BlockUs = 46.08;
+  PcapReader reader(pcap);
+  std::vector<double> deltas_us;
+  std::optional<std::uint32_t> previous_us;
+  std::uint8_t product = 0, mode = 0;
+  for (std::size_t n = 0; n < 4 * kPackets && deltas_us.size() < kPackets; ++n) {
+    const std::optional<UdpDatagram> d = reader.Next();
+    if (!d) break;
+    if (d->payload.size() != kDataBytes) continue;
+    std::uint32_t stamp_us = 0;
+    std::memcpy(&stamp_us, d->payload.data() + 1200, sizeof stamp_us);
+    mode = d->payload[1204];
+    product = d->payload[1205];
+    if (previous_us && stamp_us > *previous_us) deltas_us.push_back(stamp_us - *previous_us);
+    previous_us = stamp_us;
+  }
+  if (deltas_us.size() < 8 || (product != kProductHdl32e && product != kProductVlp16)) return VelodyneModel::kUnknown;
+  std::nth_element(deltas_us.begin(), deltas_us.begin() + deltas_us.size() / 2, deltas_us.end());
+  const double block_us = deltas_us[deltas_us.size() / 2] / (mode == 0x39 ? 6.0 : 12.0);  // 0x39: dual return
+  if (std::abs(block_us - kVlp16BlockUs) < 0.05 * kVlp16BlockUs) return VelodyneModel::kVlp16;
+  if (std::abs(block_us - kHdl32BlockUs) < 0.05 * kHdl32BlockUs) return VelodyneModel::kHdl32e;
+  return VelodyneModel::kUnknown;
+}
+
 std::optional<VelodyneCalibration> Calibration(const LoaderOptions& options) {
   if (options.calibration_file.empty()) return std::nullopt;
   return ReadVelodyneCalibration(options.calibration_file);
@@ -92,6 +127,7 @@ std::unique_ptr<SequenceSource> OpenVelodynePcapSequence(const std::filesystem::
   VelodynePcapOptions pcap_options;
   pcap_options.calibration_path = options.calibration_file;
   pcap_options.returns = ParseReturns(options.return_mode);
+  if (options.calibration_file.empty()) pcap_options.model = ModelFromPacketPeriod(path);
   return OpenVelodynePcap(path, pcap_options);
 }
 

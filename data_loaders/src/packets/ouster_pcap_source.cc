@@ -39,7 +39,7 @@ class OusterPcapSource : public SequenceSource {
     info_.T_imu_lidar = *decoder_.ExtrinsicImuLidar();
     info_.extrinsic_known = true;
     info_.has_imu = m.imu_profile != OusterImuProfile::kOff && ProbeImu(pcap, m.udp_port_imu);
-    base_warnings_.push_back(fmt::format("metadata {} ({} {}, {}, {}x{} px)", metadata_path.string(),
+    info_.streams.push_back(fmt::format("metadata: {} ({} {}, {}, {}x{} px)", metadata_path.string(),
                                          m.prod_line, m.firmware, m.lidar_profile_name, m.pixels_per_column,
                                          m.columns_per_frame));
     info_.warnings = base_warnings_;

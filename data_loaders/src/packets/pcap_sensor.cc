@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 
+#include "packets/ouster_pcap_source.h"
 #include "packets/pcap_reader.h"
 #include "pgff/common/error.h"
 
@@ -41,9 +42,11 @@ std::string DetectPcapSensor(const std::filesystem::path& path) {
     if (datagram->dst_port == 7502 || datagram->dst_port == 7503) return "ouster-pcap";
     ++seen[{datagram->dst_port, size}];
   }
-  std::filesystem::path json = path;
-  json.replace_extension(".json");
-  if (std::filesystem::exists(json)) return "ouster-pcap";  // Ouster on non-default ports, metadata beside it
+  try {
+    DefaultOusterMetadataPath(path);  // Ouster on non-default ports, its metadata beside the pcap
+    return "ouster-pcap";
+  } catch (const InputError&) {
+  }
   std::string ports;
   for (const auto& [key, count] : seen) ports += fmt::format(" port {} x {} bytes: {};", key.first, key.second, count);
   throw InputError(fmt::format("{}: neither Velodyne (1206-byte packets) nor Ouster (ports 7502/7503, or a "
