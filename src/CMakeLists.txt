@@ -99,3 +99,9 @@ pgff_add_module(NAME experiments
   PRIVATE_DEPS pgff::loaders pgff::sim pgff::render)
 # The suite's kitti_gt trajectories when neither --shared-data nor $PGFF_SHARED_DATA_DIR is given.
 target_compile_definitions(pgff_experiments PRIVATE PGFF_SHARED_DATA_DIR_DEFAULT="${PGFF_SHARED_DATA_DIR}")
+# --- batch: `pgff batch` over many logs, locally or as a Slurm job array, and its summary (issue 24) ---
+pgff_add_module(NAME batch
+  SOURCES batch/batch_plan.cc batch/batch_runner.cc batch/batch_summary.cc batch/batch_html.cc
+          batch/map_quality.cc batch/slurm.cc
+  DEPS pgff::common pgff::results pgff::experiments nlohmann_json::nlohmann_json fmt::fmt
+  PRIVATE_DEPS pgff::app pgff::render Open3D::Open3D)

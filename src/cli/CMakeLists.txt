@@ -10,3 +10,7 @@ set_target_properties(pgff PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DI
 # `pgff bench` (issue 9): the experiment suite; its runner and tables are the experiments module's.
 target_sources(pgff PRIVATE cmd_bench.cc)
 target_link_libraries(pgff PRIVATE pgff::experiments)
+
+# `pgff batch` (issue 24): many logs locally or on Slurm; the batch module does the work.
+target_sources(pgff PRIVATE cmd_batch.cc)
+target_link_libraries(pgff PRIVATE pgff::batch)

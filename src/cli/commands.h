@@ -29,5 +29,6 @@ void AddReportCommand(CLI::App& app, Context& ctx);
 void AddBenchCommand(CLI::App& app, Context& ctx);
 void AddDemoCommand(CLI::App& app, Context& ctx);
 void AddConfigCommand(CLI::App& app, Context& ctx);
+void AddBatchCommand(CLI::App& app, Context& ctx);
 
 }  // namespace pgff::cli

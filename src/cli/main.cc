@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   pgff::cli::AddBenchCommand(app, ctx);
   pgff::cli::AddDemoCommand(app, ctx);
   pgff::cli::AddConfigCommand(app, ctx);
+  pgff::cli::AddBatchCommand(app, ctx);
 
   try {
     app.parse(argc, argv);

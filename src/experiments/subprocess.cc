@@ -46,11 +46,13 @@ pid_t SpawnLogged(const fs::path& program, const std::vector<std::string>& args,
   return pid;
 }
 
-ChildExit WaitForAnyChild() {
+namespace {
+
+ChildExit Wait(pid_t which) {
   ChildExit e;
   int status = 0;
   do {
-    e.pid = waitpid(-1, &status, 0);
+    e.pid = waitpid(which, &status, 0);
   } while (e.pid < 0 && errno == EINTR);
   if (e.pid < 0) throw RuntimeError(fmt::format("waitpid: {}", std::strerror(errno)));
   if (WIFEXITED(status)) {
@@ -63,6 +65,12 @@ ChildExit WaitForAnyChild() {
   }
   return e;
 }
+
+}  // namespace
+
+ChildExit WaitForAnyChild() { return Wait(-1); }
+
+ChildExit WaitForChild(pid_t pid) { return Wait(pid); }
 
 std::string ErrorLine(const fs::path& log_path) {
   std::ifstream in(log_path);

@@ -26,6 +26,8 @@ struct ChildExit {
 
 /// Waits for any child of this process to end.
 ChildExit WaitForAnyChild();
+/// Waits for the child `pid` to end (`pgff batch --slurm`: one sbatch at a time).
+ChildExit WaitForChild(pid_t pid);
 
 /// A failed child's error message from its log: the last line holding "error:" (pgff's error lines;
 /// stderr reaches the log before buffered stdout), else the last non-empty line, else "".
