@@ -121,3 +121,13 @@ add_test(NAME architecture.checker
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_module_graph_test.py)
 set_tests_properties(architecture.module_graph architecture.checker PROPERTIES LABELS unit)
 # --- end architecture ---
+
+# --- batch (issue 24): the plan, Slurm scripts and map residual; the e2e tests run the binary ---
+pgff_add_test(NAME test_batch SOURCES batch/batch_plan_test.cc DEPS pgff::batch pgff::mapping)
+if(TARGET pgff)
+  pgff_add_test(NAME test_batch_e2e SOURCES batch/batch_e2e_test.cc batch/slurm_batch_test.cc
+                batch/batch_test_util.cc DEPS nlohmann_json::nlohmann_json fmt::fmt LABELS e2e)
+  target_compile_definitions(test_batch_e2e PRIVATE PGFF_BINARY="$<TARGET_FILE:pgff>"
+                             PGFF_SLURM_CLUSTER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/batch/slurm_cluster.sh")
+  add_dependencies(test_batch_e2e pgff)
+endif()
