@@ -24,6 +24,7 @@ PACKAGES=(
   nlohmann-json3-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  slurmctld slurmd munge slurm-client  # the Slurm batch test (skipped without them)
   python3                  # the table printing of scripts/eval_odometry.sh and scripts/prior_width_study.sh
 )
 

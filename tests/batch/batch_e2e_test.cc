@@ -129,7 +129,8 @@ TEST_F(BatchE2e, OverheadPerLogIsMeasured) {
   const double batch_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_TRUE(Contains(log, "4 run, 0 skipped (complete), 0 failed")) << log;
   double runs_s = 0.0;
-  for (const nlohmann::json& r : ReadJsonText(root_ / "o" / "batch.json")["logs"])
+  const nlohmann::json summary = ReadJsonText(root_ / "o" / "batch.json");
+  for (const nlohmann::json& r : summary["logs"])
     runs_s += r["wall_time_s"].get<double>();
   const double overhead_s = (batch_s - runs_s) / 4;
   std::cout << "batch overhead per log: " << overhead_s << " s (batch " << batch_s << " s, runs " << runs_s

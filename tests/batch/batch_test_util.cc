@@ -73,6 +73,10 @@ std::set<std::string> Files(const fs::path& dir) {
 }  // namespace
 
 nlohmann::json WithoutTiming(nlohmann::json j) {
+  if (j.is_array()) {
+    for (nlohmann::json& element : j) element = WithoutTiming(element);
+    return j;
+  }
   if (!j.is_object()) return j;
   nlohmann::json out = nlohmann::json::object();
   for (auto& [key, value] : j.items())

@@ -34,9 +34,12 @@ class LocalSlurmCluster {
   ~LocalSlurmCluster() {
     std::system((std::string(PGFF_SLURM_CLUSTER_SCRIPT) + " stop " + dir_.string()).c_str());
     ::unsetenv("SLURM_CONF");
+    fs::remove_all(dir_);
+    fs::remove(dir_.string() + ".start.log");
   }
   bool started() const { return started_; }
   std::string StartLog() const { return ReadText(dir_.string() + ".start.log"); }
+  std::string ControllerLog() const { return ReadText(dir_ / "slurmctld.log"); }
 
  private:
   fs::path dir_;
@@ -76,14 +79,15 @@ TEST(SlurmBatch, ThreeLogsThroughALocalClusterEqualTheLocalBatch) {
   ASSERT_EQ(RunPgff("batch" + inputs + " --out " + out.string() + " --jobs 2", &log), 0) << log;
   fs::rename(out, local);
 
-  LocalSlurmCluster cluster(root / "cluster");
+  // A short path: munged's socket path must fit in 108 bytes.
+  LocalSlurmCluster cluster(fs::temp_directory_path() / ("pgff_slurm_" + std::to_string(::getpid())));
   ASSERT_TRUE(cluster.started()) << cluster.StartLog();
   ASSERT_EQ(RunPgff("batch" + inputs + " --out " + out.string() + " --slurm --time 00:10:00 --cpus 1", &log), 0)
       << log;
   EXPECT_TRUE(log.find("3 of 3 logs to run") != std::string::npos) << log;
   EXPECT_TRUE(log.find("submitted array job") != std::string::npos) << log;
   ASSERT_TRUE(WaitForFile(out / "batch.json", std::chrono::seconds(240)))
-      << "no batch.json after 240 s; " << log << ReadText(root / "cluster" / "slurmctld.log");
+      << "no batch.json after 240 s; " << log << cluster.ControllerLog();
 
   for (const char* name : {"walk1", "walk2", "walk3"}) {
     EXPECT_EQ(CompareRunFolders(local / name, out / name), "") << name;

@@ -19,7 +19,9 @@ stop_pid() {  # the daemon whose pid file is $1, by its pid only
 
 if [ "$cmd" = stop ]; then
   export SLURM_CONF=$dir/slurm.conf
-  scancel --full --quiet --user=root 2>/dev/null
+  if [ -f "$dir/slurmctld.pid" ] && kill -0 "$(cat "$dir/slurmctld.pid")" 2>/dev/null; then
+    timeout 10 scancel --full --quiet --user=root 2>/dev/null
+  fi
   stop_pid "$dir/slurmd.pid"
   stop_pid "$dir/slurmctld.pid"
   stop_pid "$dir/munged.pid"
@@ -28,6 +30,7 @@ fi
 
 port=$3
 host=$(hostname -s)
+if [ ${#dir} -gt 80 ]; then echo "slurm_cluster.sh: $dir is too long for munged's socket path" >&2; exit 1; fi
 mkdir -p "$dir/state" "$dir/spool"
 chmod 700 "$dir"
 mungekey --create --keyfile="$dir/munge.key" >/dev/null 2>&1 || exit 1
