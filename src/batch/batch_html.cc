@@ -13,11 +13,20 @@ std::string Escaped(const std::string& text) {
   std::string out;
   for (const char c : text) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -96,7 +105,8 @@ std::string BatchHtml(const nlohmann::json& batch) {
   for (const nlohmann::json& row : batch["logs"]) {
     html += fmt::format("<tr class=\"{}\"><td>", Escaped(row.value("status", std::string())));
     if (row["thumbnail"].is_string())
-      html += fmt::format("<img src=\"{}\" alt=\"trajectory\">", Escaped(row["thumbnail"].get<std::string>()));
+      html +=
+          fmt::format("<img src=\"{}\" alt=\"trajectory\">", Escaped(row["thumbnail"].get<std::string>()));
     html += "</td>";
     for (const Column& column : kColumns) html += Cell(row, column);
     html += "</tr>\n";

@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string>& RunOptionFlags() {
   static const std::vector<std::string> flags = {
-      "--format", "--config", "--preset", "--method",          "--loop",          "--mode",
+      "--format", "--config", "--preset",  "--method",          "--loop",         "--mode",
       "--frames", "--seed",   "--threads", "--point-time-unit", "--kitti-raw-imu"};
   return flags;
 }
@@ -64,7 +64,8 @@ std::vector<BatchLog> ReadListFile(const fs::path& path) {
 
 std::vector<BatchLog> LogsFromArguments(const std::vector<std::string>& inputs) {
   std::vector<BatchLog> logs;
-  for (const std::string& input : inputs) logs.push_back({fs::absolute(input).lexically_normal().string(), "", {}});
+  for (const std::string& input : inputs)
+    logs.push_back({fs::absolute(input).lexically_normal().string(), "", {}});
   return logs;
 }
 
@@ -93,8 +94,8 @@ void AssignFolderNames(std::vector<BatchLog>& logs) {
   std::set<std::string> taken = {kSlurmDir, kThumbnailsDir};
   for (BatchLog& log : logs) {
     const fs::path p = LastComponent(log.input);
-    const std::string base = Sanitised(p.has_extension() && !p.stem().empty() ? p.stem().string()
-                                                                              : p.filename().string());
+    const std::string base =
+        Sanitised(p.has_extension() && !p.stem().empty() ? p.stem().string() : p.filename().string());
     std::string name = base;
     if (taken.count(name) && !p.parent_path().filename().empty())
       name = Sanitised(p.parent_path().filename().string()) + "_" + base;
@@ -105,9 +106,13 @@ void AssignFolderNames(std::vector<BatchLog>& logs) {
   }
 }
 
-fs::path RunDir(const BatchPlan& plan, const BatchLog& log) { return plan.out / log.name; }
+fs::path RunDir(const BatchPlan& plan, const BatchLog& log) {
+  return plan.out / log.name;
+}
 
-fs::path ConsoleLog(const BatchPlan& plan, const BatchLog& log) { return plan.out / (log.name + ".log"); }
+fs::path ConsoleLog(const BatchPlan& plan, const BatchLog& log) {
+  return plan.out / (log.name + ".log");
+}
 
 std::vector<std::string> RunArguments(const BatchPlan& plan, const BatchLog& log) {
   std::vector<std::string> options = plan.run_options;
@@ -140,8 +145,10 @@ void WritePlan(const BatchPlan& plan) {
   nlohmann::json logs = nlohmann::json::array();
   for (const BatchLog& log : plan.logs)
     logs.push_back({{"input", log.input}, {"name", log.name}, {"overrides", log.overrides}});
-  const nlohmann::json j = {
-      {"out", plan.out.string()}, {"pgff", plan.pgff.string()}, {"run_options", plan.run_options}, {"logs", logs}};
+  const nlohmann::json j = {{"out", plan.out.string()},
+                            {"pgff", plan.pgff.string()},
+                            {"run_options", plan.run_options},
+                            {"logs", logs}};
   fs::create_directories(plan.out);
   results::WriteFileAtomic(plan.out / kBatchPlanJson, j.dump(2) + "\n");
 }

@@ -52,46 +52,73 @@ void ClearLog(const BatchPlan& plan, const BatchLog& log) {
   fs::remove(ConsoleLog(plan, log));
 }
 
-// The ETA assumes the remaining logs take as long as the finished ones did on average, `jobs` at a time
-// (a log's frame count is not known before it is opened).
+namespace {
+
+// The children of one local batch: at most `jobs` at a time, and the time they took for the ETA.
+class LocalRunner {
+ public:
+  LocalRunner(const BatchPlan& plan, const BatchRunOptions& options, std::vector<std::size_t> pending)
+      : plan_(plan), options_(options), pending_(std::move(pending)), t0_(Now()) {}
+
+  void Run(BatchOutcome& outcome) {
+    while (next_ < pending_.size() || !children_.empty()) {
+      while (children_.size() < static_cast<std::size_t>(std::max(1, options_.jobs)) &&
+             next_ < pending_.size())
+        Start(plan_.logs[pending_[next_++]]);
+      const experiments::ChildExit exit = experiments::WaitForAnyChild();
+      const auto it = children_.find(exit.pid);
+      if (it == children_.end()) continue;  // not a log of ours
+      Finish(*it->second.first, it->second.second, exit, outcome);
+      children_.erase(it);
+    }
+  }
+
+ private:
+  void Start(const BatchLog& log) {
+    ClearLog(plan_, log);
+    children_[experiments::SpawnLogged(plan_.pgff, RunArguments(plan_, log), ConsoleLog(plan_, log))] = {
+        &log, Now()};
+  }
+
+  // The ETA assumes the remaining logs take as long as the finished ones did on average, `jobs` at a time
+  // (a log's frame count is not known before it is opened).
+  void Finish(const BatchLog& log, double started_s, const experiments::ChildExit& exit,
+              BatchOutcome& outcome) {
+    busy_s_ += Now() - started_s;
+    bool ok = false;
+    const std::string result = Outcome(plan_, log, exit, &ok);
+    ++(ok ? outcome.ran : outcome.failed);
+    ++finished_;
+    const double eta = busy_s_ / finished_ * (pending_.size() - finished_) / std::max(1, options_.jobs);
+    if (options_.on_line) {
+      options_.on_line(fmt::format("batch [{}/{}] {}: {} | elapsed {}, ETA {}", finished_, pending_.size(),
+                                   log.name, result, FormatDuration(Now() - t0_), FormatDuration(eta)));
+    }
+  }
+
+  const BatchPlan& plan_;
+  const BatchRunOptions& options_;
+  const std::vector<std::size_t> pending_;
+  const double t0_;
+  std::map<pid_t, std::pair<const BatchLog*, double>> children_;  ///< pid -> log, start time
+  std::size_t next_ = 0, finished_ = 0;
+  double busy_s_ = 0.0;
+};
+
+}  // namespace
+
 BatchOutcome RunBatchLocally(const BatchPlan& plan, const BatchRunOptions& options) {
   const double t0 = Now();
   WritePlan(plan);
-  const std::vector<std::size_t> pending = PendingLogs(plan);
+  std::vector<std::size_t> pending = PendingLogs(plan);
   BatchOutcome outcome;
   outcome.logs = plan.logs.size();
   outcome.skipped = plan.logs.size() - pending.size();
-  const auto say = [&](const std::string& line) {
-    if (options.on_line) options.on_line(line);
-  };
-  say(fmt::format("batch: {} logs, {} complete (skipped), {} to run, {} at a time", plan.logs.size(),
-                  outcome.skipped, pending.size(), options.jobs));
-  std::map<pid_t, std::size_t> children;  // pid -> index into pending
-  std::size_t next = 0, finished = 0;
-  double busy_s = 0.0;
-  std::map<pid_t, double> started;
-  while (next < pending.size() || !children.empty()) {
-    while (children.size() < static_cast<std::size_t>(std::max(1, options.jobs)) && next < pending.size()) {
-      const BatchLog& log = plan.logs[pending[next]];
-      ClearLog(plan, log);
-      const pid_t pid = experiments::SpawnLogged(plan.pgff, RunArguments(plan, log), ConsoleLog(plan, log));
-      children[pid] = next++;
-      started[pid] = Now();
-    }
-    const experiments::ChildExit exit = experiments::WaitForAnyChild();
-    const auto it = children.find(exit.pid);
-    if (it == children.end()) continue;  // not a log of ours
-    const BatchLog& log = plan.logs[pending[it->second]];
-    busy_s += Now() - started[exit.pid];
-    children.erase(it);
-    bool ok = false;
-    const std::string result = Outcome(plan, log, exit, &ok);
-    ++(ok ? outcome.ran : outcome.failed);
-    ++finished;
-    const double eta = busy_s / finished * (pending.size() - finished) / std::max(1, options.jobs);
-    say(fmt::format("batch [{}/{}] {}: {} | elapsed {}, ETA {}", finished, pending.size(), log.name, result,
-                    FormatDuration(Now() - t0), FormatDuration(eta)));
+  if (options.on_line) {
+    options.on_line(fmt::format("batch: {} logs, {} complete (skipped), {} to run, {} at a time",
+                                plan.logs.size(), outcome.skipped, pending.size(), options.jobs));
   }
+  LocalRunner(plan, options, std::move(pending)).Run(outcome);
   outcome.wall_time_s = Now() - t0;
   return outcome;
 }

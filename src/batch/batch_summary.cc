@@ -19,7 +19,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-nlohmann::json Number(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(); }
+nlohmann::json Number(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json();
+}
 
 // run.json's number at a path of keys, null when absent.
 nlohmann::json At(const nlohmann::json& j, std::initializer_list<const char*> keys) {
@@ -83,10 +85,14 @@ void Try(nlohmann::json& row, const char* what, Step step) {
 
 nlohmann::json SummarizeLog(const BatchPlan& plan, const BatchLog& log, const SummaryOptions& options) {
   const fs::path dir = RunDir(plan, log);
-  nlohmann::json row = {{"name", log.name}, {"input", log.input}, {"folder", log.name},
-                        {"error", nullptr}, {"warnings", nlohmann::json::array()}};
-  for (const char* key : {"frames", "length_m", "duration_s", "wall_time_s", "frames_per_s", "loops_committed",
-                          "degenerate_frames", "map_points", "map_residual_m", "ate_m", "thumbnail"})
+  nlohmann::json row = {{"name", log.name},
+                        {"input", log.input},
+                        {"folder", log.name},
+                        {"error", nullptr},
+                        {"warnings", nlohmann::json::array()}};
+  for (const char* key :
+       {"frames", "length_m", "duration_s", "wall_time_s", "frames_per_s", "loops_committed",
+        "degenerate_frames", "map_points", "map_residual_m", "ate_m", "thumbnail"})
     row[key] = nullptr;
   const nlohmann::json run = results::ReadJsonFile(dir / results::kRunJson);
   if (!run.is_object()) {

@@ -1,11 +1,12 @@
 #include "pgff/batch/map_quality.h"
 
+#include <open3d/geometry/KDTreeFlann.h>
+#include <open3d/geometry/PointCloud.h>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <open3d/geometry/KDTreeFlann.h>
-#include <open3d/geometry/PointCloud.h>
 #include <vector>
 
 namespace pgff::batch {
@@ -34,13 +35,15 @@ MapResidual ComputeMapResidual(const AttributedCloud& map, const MapResidualPara
   cloud.points_.reserve(map.Size());
   for (const Eigen::Vector3f& p : map.points) cloud.points_.push_back(p.cast<double>());
   const open3d::geometry::KDTreeFlann tree(cloud);
-  const std::size_t stride = std::max<std::size_t>(1, map.Size() / std::max<std::size_t>(1, params.max_samples));
+  const std::size_t stride =
+      std::max<std::size_t>(1, map.Size() / std::max<std::size_t>(1, params.max_samples));
   const double max_distance2 = params.max_radius_m * params.max_radius_m;
   std::vector<double> residuals;
   std::vector<int> indices;
   std::vector<double> distances2;
   for (std::size_t k = 0; k < map.Size(); k += stride) {
-    const int found = tree.SearchKNN(cloud.points_[k], static_cast<int>(params.neighbours), indices, distances2);
+    const int found =
+        tree.SearchKNN(cloud.points_[k], static_cast<int>(params.neighbours), indices, distances2);
     if (found < static_cast<int>(params.neighbours) || distances2.back() > max_distance2) continue;
     residuals.push_back(PlaneRms(cloud.points_, indices));
   }

@@ -19,15 +19,22 @@ namespace fs = std::filesystem;
 
 std::string ShellQuoted(const std::string& word) {
   std::string out = "'";
-  for (const char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
+  for (const char c : word) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out += c;
+    }
+  }
+  out += '\'';
+  return out;
 }
 
 namespace {
 
 std::string Header(const std::string& job_name, const fs::path& output, const SlurmOptions& o, bool task) {
-  std::string h = fmt::format("#!/bin/bash\n#SBATCH --job-name={}\n#SBATCH --output={}\n", job_name,
-                              output.string());
+  std::string h =
+      fmt::format("#!/bin/bash\n#SBATCH --job-name={}\n#SBATCH --output={}\n", job_name, output.string());
   if (!o.partition.empty()) h += fmt::format("#SBATCH --partition={}\n", o.partition);
   if (!o.time.empty()) h += fmt::format("#SBATCH --time={}\n", o.time);
   if (!o.mem.empty()) h += fmt::format("#SBATCH --mem={}\n", o.mem);
@@ -42,9 +49,10 @@ fs::path FindOnPath(const std::string& program) {
     const fs::path candidate = fs::path(dir.empty() ? "." : dir) / program;
     if (::access(candidate.c_str(), X_OK) == 0) return candidate;
   }
-  throw RuntimeError(fmt::format("{} not found on PATH: `pgff batch --slurm` submits with Slurm's {} "
-                                 "(--dry-run writes the scripts only)",
-                                 program, program));
+  throw RuntimeError(
+      fmt::format("{} not found on PATH: `pgff batch --slurm` submits with Slurm's {} "
+                  "(--dry-run writes the scripts only)",
+                  program, program));
 }
 
 // `sbatch --parsable [more] script`; returns the job id (sbatch prints "id" or "id;cluster").
@@ -77,7 +85,10 @@ void WriteScript(const fs::path& path, const std::string& text) {
 std::string ArrayScript(const BatchPlan& plan, const std::vector<std::size_t>& tasks, const SlurmOptions& o) {
   std::string s = Header("pgff-batch", plan.out / kSlurmDir / "task_%a.out", o, true);
   std::string indices;
-  for (const std::size_t k : tasks) indices += (indices.empty() ? "" : ",") + std::to_string(k);
+  for (const std::size_t k : tasks) {
+    if (!indices.empty()) indices += ',';
+    indices += std::to_string(k);
+  }
   s += fmt::format("#SBATCH --array={}\n", indices);
   s += "# Written by `pgff batch --slurm`: task i maps log i of batch_plan.json with the same `pgff run`\n"
        "# command line as the local batch; its console goes to the log's .log file, as locally.\n"
@@ -85,7 +96,10 @@ std::string ArrayScript(const BatchPlan& plan, const std::vector<std::size_t>& t
   for (const std::size_t k : tasks) {
     const BatchLog& log = plan.logs[k];
     std::string command = ShellQuoted(plan.pgff.string());
-    for (const std::string& a : RunArguments(plan, log)) command += " " + ShellQuoted(a);
+    for (const std::string& a : RunArguments(plan, log)) {
+      command += ' ';
+      command += ShellQuoted(a);
+    }
     s += fmt::format("  {}) dir={}; log={}; command=({}) ;;\n", k, ShellQuoted(RunDir(plan, log).string()),
                      ShellQuoted(ConsoleLog(plan, log).string()), command);
   }
@@ -120,9 +134,10 @@ SlurmSubmission SubmitToSlurm(const BatchPlan& plan, const SlurmOptions& o) {
   if (o.dry_run) return sub;
   if (!sub.tasks.empty()) sub.array_job_id = Submit(sub.array_script, {});
   sub.summary_job_id =
-      Submit(sub.summary_script, sub.array_job_id.empty()
-                                     ? std::vector<std::string>{}
-                                     : std::vector<std::string>{"--dependency=afterany:" + sub.array_job_id});
+      Submit(sub.summary_script,
+             sub.array_job_id.empty()
+                 ? std::vector<std::string>{}
+                 : std::vector<std::string>{fmt::format("--dependency=afterany:{}", sub.array_job_id)});
   return sub;
 }
 

@@ -30,7 +30,8 @@ struct BatchArgs {
 
 batch::BatchPlan MakePlan(const BatchArgs& a) {
   if (a.out.empty()) throw InputError("pgff batch: --out DIR is required");
-  if (a.logs.empty() == a.list.empty()) throw InputError("pgff batch: give logs as arguments or --list FILE (one of them)");
+  if (a.logs.empty() == a.list.empty())
+    throw InputError("pgff batch: give logs as arguments or --list FILE (one of them)");
   batch::BatchPlan plan;
   plan.out = fs::absolute(a.out).lexically_normal();
   plan.pgff = experiments::SelfExecutable();
@@ -49,7 +50,8 @@ batch::BatchPlan MakePlan(const BatchArgs& a) {
 
 void PrintSummary(const nlohmann::json& summary, const fs::path& dir) {
   std::string counts;
-  for (const auto& [status, n] : summary["counts"].items()) counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", n.get<int>(), status);
+  for (const auto& [status, n] : summary["counts"].items())
+    counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", n.get<int>(), status);
   fmt::print("pgff batch: {} logs: {}; summary in {}\n", summary["logs"].size(), counts,
              (dir / batch::kBatchHtml).string());
   for (const nlohmann::json& row : summary["logs"]) {
@@ -70,7 +72,8 @@ void RunBatchCommand(const BatchArgs& a, Context& ctx) {
   if (a.slurm) {
     const batch::SlurmSubmission s = batch::SubmitToSlurm(plan, a.slurm_options);
     fmt::print("pgff batch: {} of {} logs to run; scripts {} and {}\n", s.tasks.size(), plan.logs.size(),
-               s.array_script.empty() ? "(none: all complete)" : s.array_script.string(), s.summary_script.string());
+               s.array_script.empty() ? "(none: all complete)" : s.array_script.string(),
+               s.summary_script.string());
     if (!a.slurm_options.dry_run)
       fmt::print("pgff batch: submitted array job {} and summary job {}\n",
                  s.array_job_id.empty() ? "-" : s.array_job_id, s.summary_job_id);
@@ -85,8 +88,8 @@ void RunBatchCommand(const BatchArgs& a, Context& ctx) {
   };
   const batch::BatchOutcome outcome = batch::RunBatchLocally(plan, options);
   PrintSummary(batch::SummarizeBatch(plan.out, summary_options), plan.out);
-  fmt::print("pgff batch: {} run, {} skipped (complete), {} failed in {:.1f} s\n", outcome.ran, outcome.skipped,
-             outcome.failed, outcome.wall_time_s);
+  fmt::print("pgff batch: {} run, {} skipped (complete), {} failed in {:.1f} s\n", outcome.ran,
+             outcome.skipped, outcome.failed, outcome.wall_time_s);
   ctx.exit_code = outcome.failed > 0 ? 1 : 0;
 }
 
@@ -94,12 +97,14 @@ void RunBatchCommand(const BatchArgs& a, Context& ctx) {
 
 void AddBatchCommand(CLI::App& app, Context& ctx) {
   auto a = std::make_shared<BatchArgs>();
-  CLI::App* sub = app.add_subcommand("batch", "map many logs: one results folder each, batch.json and batch.html");
+  CLI::App* sub =
+      app.add_subcommand("batch", "map many logs: one results folder each, batch.json and batch.html");
   sub->add_option("logs", a->logs, "logs (files or folders) to map");
   sub->add_option("--list", a->list, "file with one log per line, optionally followed by its own run options")
       ->check(CLI::ExistingFile);
   sub->add_option("--out", a->out, "batch folder");
-  sub->add_option("--jobs", a->jobs, "logs mapped at a time (each in its own process)")->check(CLI::PositiveNumber);
+  sub->add_option("--jobs", a->jobs, "logs mapped at a time (each in its own process)")
+      ->check(CLI::PositiveNumber);
   sub->add_flag("--no-thumbnails", a->no_thumbnails, "no trajectory thumbnails in batch.html");
   sub->add_option("--summarize", a->summarize, "only write batch.json and batch.html of this batch folder");
   sub->add_flag("--slurm", a->slurm, "submit as a Slurm job array (one task per log) and a summary job");

@@ -68,9 +68,13 @@ ChildExit Wait(pid_t which) {
 
 }  // namespace
 
-ChildExit WaitForAnyChild() { return Wait(-1); }
+ChildExit WaitForAnyChild() {
+  return Wait(-1);
+}
 
-ChildExit WaitForChild(pid_t pid) { return Wait(pid); }
+ChildExit WaitForChild(pid_t pid) {
+  return Wait(pid);
+}
 
 std::string ErrorLine(const fs::path& log_path) {
   std::ifstream in(log_path);

@@ -24,7 +24,9 @@ const nlohmann::json& Row(const nlohmann::json& batch, const std::string& name) 
   return none;
 }
 
-bool Contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool Contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 class BatchE2e : public ::testing::Test {
  protected:
@@ -85,7 +87,8 @@ TEST_F(BatchE2e, SixLogsGiveSummaryRowsIsolatedFailuresAndAResumeRedoesOnlyWhatI
   // The failures: named with the file and what was wrong; the stopped log keeps its results so far.
   const nlohmann::json& broken = Row(batch, "broken");
   EXPECT_EQ(broken["status"], "stopped");
-  EXPECT_TRUE(Contains(broken["error"].get<std::string>(), "broken/scans/000020.bin: 1000 bytes is not a whole"))
+  EXPECT_TRUE(
+      Contains(broken["error"].get<std::string>(), "broken/scans/000020.bin: 1000 bytes is not a whole"))
       << broken.dump();
   EXPECT_EQ(broken["frames"], 20);
   const nlohmann::json& gone = Row(batch, "gone");
@@ -109,7 +112,8 @@ TEST_F(BatchE2e, SixLogsGiveSummaryRowsIsolatedFailuresAndAResumeRedoesOnlyWhatI
   ASSERT_EQ(RunPgff(command, &log), 1) << log;
   EXPECT_TRUE(Contains(log, "batch: 6 logs, 3 complete (skipped), 3 to run, 1 at a time")) << log;
   EXPECT_TRUE(Contains(log, "batch [3/3]")) << log;
-  for (const char* redone : {"c3", "broken", "gone"}) EXPECT_TRUE(Contains(log, std::string("] ") + redone + ": "));
+  for (const char* redone : {"c3", "broken", "gone"})
+    EXPECT_TRUE(Contains(log, std::string("] ") + redone + ": "));
   EXPECT_FALSE(Contains(log, "] walk: ")) << log;
   EXPECT_EQ(ReadText(out / "walk" / "run.json"), walk_run);  // not run again (its wall time would differ)
   const nlohmann::json resumed = ReadJsonText(out / "batch.json");
@@ -130,8 +134,7 @@ TEST_F(BatchE2e, OverheadPerLogIsMeasured) {
   EXPECT_TRUE(Contains(log, "4 run, 0 skipped (complete), 0 failed")) << log;
   double runs_s = 0.0;
   const nlohmann::json summary = ReadJsonText(root_ / "o" / "batch.json");
-  for (const nlohmann::json& r : summary["logs"])
-    runs_s += r["wall_time_s"].get<double>();
+  for (const nlohmann::json& r : summary["logs"]) runs_s += r["wall_time_s"].get<double>();
   const double overhead_s = (batch_s - runs_s) / 4;
   std::cout << "batch overhead per log: " << overhead_s << " s (batch " << batch_s << " s, runs " << runs_s
             << " s, 4 logs of 50 frames)\n";

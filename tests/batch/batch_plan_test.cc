@@ -1,11 +1,12 @@
 // The batch plan (folder names, list file, command lines, resumption), the Slurm scripts and the map
 // residual, without running anything.
+#include "pgff/batch/batch_plan.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <random>
 
-#include "pgff/batch/batch_plan.h"
 #include "pgff/batch/batch_runner.h"
 #include "pgff/batch/map_quality.h"
 #include "pgff/batch/slurm.h"
@@ -24,9 +25,9 @@ std::vector<std::string> Names(const std::vector<BatchLog>& logs) {
 }
 
 TEST(BatchPlan, FolderNamesComeFromTheLogNamesWithCollisionsResolved) {
-  std::vector<BatchLog> logs = LogsFromArguments(
-      {"/d/site/a/walk.bag", "/d/site/b/walk.bag", "/d/site/b/walk.db3", "/d/x/2024 05 01.pcap", "/d/seq/",
-       "/d/slurm.bag", "/d/c/walk.bag"});
+  std::vector<BatchLog> logs =
+      LogsFromArguments({"/d/site/a/walk.bag", "/d/site/b/walk.bag", "/d/site/b/walk.db3",
+                         "/d/x/2024 05 01.pcap", "/d/seq/", "/d/slurm.bag", "/d/c/walk.bag"});
   AssignFolderNames(logs);
   // The second walk gets its parent's name; the third, whose parent name is taken too, a number; the
   // batch's own "slurm" folder is never a log's.
@@ -76,8 +77,8 @@ BatchPlan TwoLogPlan(const fs::path& out) {
 TEST(BatchPlan, AnOverrideReplacesTheBatchValueOfItsFlag) {
   const BatchPlan plan = TwoLogPlan("/out");
   EXPECT_EQ(RunArguments(plan, plan.logs[0]),
-            (std::vector<std::string>{"--quiet", "run", "/logs/a", "--method", "uniform", "--seed", "1", "--out",
-                                      "/out/a"}));
+            (std::vector<std::string>{"--quiet", "run", "/logs/a", "--method", "uniform", "--seed", "1",
+                                      "--out", "/out/a"}));
   EXPECT_EQ(RunArguments(plan, plan.logs[1]),
             (std::vector<std::string>{"--quiet", "run", "/logs/it's b", "--method", "uniform", "--seed", "9",
                                       "--frames", "0:50", "--out", "/out/b"}));
@@ -122,14 +123,15 @@ TEST(SlurmScript, EachTaskRunsTheLocalCommandLineQuotedForBash) {
   o.mem = "8G";
   o.cpus = 4;
   const std::string s = ArrayScript(plan, {1}, o);
-  for (const char* line : {"#SBATCH --array=1\n", "#SBATCH --partition=cpu\n", "#SBATCH --time=02:00:00\n",
-                           "#SBATCH --mem=8G\n", "#SBATCH --cpus-per-task=4\n",
-                           "#SBATCH --output=/out/slurm/task_%a.out\n"}) {
+  for (const char* line :
+       {"#SBATCH --array=1\n", "#SBATCH --partition=cpu\n", "#SBATCH --time=02:00:00\n", "#SBATCH --mem=8G\n",
+        "#SBATCH --cpus-per-task=4\n", "#SBATCH --output=/out/slurm/task_%a.out\n"}) {
     EXPECT_NE(s.find(line), std::string::npos) << line << s;
   }
-  EXPECT_NE(s.find("  1) dir='/out/b'; log='/out/b.log'; command=('/opt/pgff/bin/pgff' '--quiet' 'run' "
-                   "'/logs/it'\\''s b' '--method' 'uniform' '--seed' '9' '--frames' '0:50' '--out' '/out/b') ;;"),
-            std::string::npos)
+  EXPECT_NE(
+      s.find("  1) dir='/out/b'; log='/out/b.log'; command=('/opt/pgff/bin/pgff' '--quiet' 'run' "
+             "'/logs/it'\\''s b' '--method' 'uniform' '--seed' '9' '--frames' '0:50' '--out' '/out/b') ;;"),
+      std::string::npos)
       << s;
   EXPECT_EQ(s.find("  0)"), std::string::npos) << "a task for a log that is not pending";
   const std::string summary = SummaryScript(plan, o);
@@ -148,7 +150,8 @@ TEST(SlurmScript, DryRunWritesTheScriptsOfThePendingLogsOnly) {
   EXPECT_TRUE(fs::is_regular_file(out / "slurm" / "batch_array.sh"));
   EXPECT_TRUE(fs::is_regular_file(out / "slurm" / "batch_summary.sh"));
   EXPECT_TRUE(fs::is_regular_file(out / kBatchPlanJson));
-  EXPECT_NE(fs::status(out / "slurm" / "batch_array.sh").permissions() & fs::perms::owner_exec, fs::perms::none);
+  EXPECT_NE(fs::status(out / "slurm" / "batch_array.sh").permissions() & fs::perms::owner_exec,
+            fs::perms::none);
   fs::remove_all(out);
 }
 

@@ -20,7 +20,9 @@ std::string ReadText(const fs::path& p) {
   return ss.str();
 }
 
-nlohmann::json ReadJsonText(const fs::path& p) { return nlohmann::json::parse(ReadText(p)); }
+nlohmann::json ReadJsonText(const fs::path& p) {
+  return nlohmann::json::parse(ReadText(p));
+}
 
 int RunPgff(const std::string& args, std::string* log) {
   const fs::path log_file = fs::temp_directory_path() / fmt::format("pgff_batch_e2e_{}.log", ::getpid());
@@ -33,9 +35,9 @@ int RunPgff(const std::string& args, std::string* log) {
 
 void SimulateCorridor(const fs::path& dir, int seed, double duration_s) {
   std::string log;
-  const int code = RunPgff(
-      fmt::format("--quiet simulate --world corridor --duration {} --seed {} --out {}", duration_s, seed, dir.string()),
-      &log);
+  const int code = RunPgff(fmt::format("--quiet simulate --world corridor --duration {} --seed {} --out {}",
+                                       duration_s, seed, dir.string()),
+                           &log);
   if (code != 0) throw std::runtime_error("simulate failed: " + log);
 }
 
@@ -85,7 +87,8 @@ nlohmann::json WithoutTiming(nlohmann::json j) {
 }
 
 std::string CompareRunFolders(const fs::path& a, const fs::path& b) {
-  if (!fs::is_directory(a) || !fs::is_directory(b)) return fmt::format("{} or {} is not a folder", a.string(), b.string());
+  if (!fs::is_directory(a) || !fs::is_directory(b))
+    return fmt::format("{} or {} is not a folder", a.string(), b.string());
   const std::set<std::string> files_a = Files(a), files_b = Files(b);
   if (files_a != files_b)
     return fmt::format("files differ: {} vs {}", fmt::join(files_a, " "), fmt::join(files_b, " "));
@@ -93,7 +96,8 @@ std::string CompareRunFolders(const fs::path& a, const fs::path& b) {
   for (const std::string& f : files_a) {
     const std::string ta = ReadText(a / f), tb = ReadText(b / f);
     bool same = ta == tb;
-    if (f == "run.json") same = WithoutTiming(nlohmann::json::parse(ta)) == WithoutTiming(nlohmann::json::parse(tb));
+    if (f == "run.json")
+      same = WithoutTiming(nlohmann::json::parse(ta)) == WithoutTiming(nlohmann::json::parse(tb));
     if (f == "frames.csv") same = FramesWithoutTiming(ta) == FramesWithoutTiming(tb);
     if (!same) differences += f + " differs; ";
   }

@@ -64,7 +64,8 @@ nlohmann::json RowsWithoutTiming(nlohmann::json batch) {
 TEST(SlurmBatch, ThreeLogsThroughALocalClusterEqualTheLocalBatch) {
   if (::geteuid() != 0) GTEST_SKIP() << "needs root to start slurmctld and slurmd";
   for (const char* program : {"munged", "mungekey", "slurmctld", "slurmd", "sbatch", "sinfo", "scancel"})
-    if (!OnPath(program)) GTEST_SKIP() << program << " not found (apt-get install slurmctld slurmd munge slurm-client)";
+    if (!OnPath(program))
+      GTEST_SKIP() << program << " not found (apt-get install slurmctld slurmd munge slurm-client)";
   const fs::path root = MakeTempDir("slurm_batch");
   std::string inputs;
   for (int seed : {1, 2, 3}) {
@@ -82,7 +83,8 @@ TEST(SlurmBatch, ThreeLogsThroughALocalClusterEqualTheLocalBatch) {
   // A short path: munged's socket path must fit in 108 bytes.
   LocalSlurmCluster cluster(fs::temp_directory_path() / ("pgff_slurm_" + std::to_string(::getpid())));
   ASSERT_TRUE(cluster.started()) << cluster.StartLog();
-  ASSERT_EQ(RunPgff("batch" + inputs + " --out " + out.string() + " --slurm --time 00:10:00 --cpus 1", &log), 0)
+  ASSERT_EQ(RunPgff("batch" + inputs + " --out " + out.string() + " --slurm --time 00:10:00 --cpus 1", &log),
+            0)
       << log;
   EXPECT_TRUE(log.find("3 of 3 logs to run") != std::string::npos) << log;
   EXPECT_TRUE(log.find("submitted array job") != std::string::npos) << log;
@@ -96,7 +98,8 @@ TEST(SlurmBatch, ThreeLogsThroughALocalClusterEqualTheLocalBatch) {
         << name;
     EXPECT_EQ(ReadJsonText(out / name / "run.json")["status"], "complete");
   }
-  EXPECT_EQ(RowsWithoutTiming(ReadJsonText(local / "batch.json")), RowsWithoutTiming(ReadJsonText(out / "batch.json")));
+  EXPECT_EQ(RowsWithoutTiming(ReadJsonText(local / "batch.json")),
+            RowsWithoutTiming(ReadJsonText(out / "batch.json")));
   EXPECT_EQ(ReadText(local / "batch_plan.json"), ReadText(out / "batch_plan.json"));
 
   // Submitted again: every log is complete, only the summary job goes out.

@@ -9,16 +9,16 @@
 namespace pgff::batch {
 
 struct MapResidualParams {
-  std::size_t neighbours = 10;       ///< k of the local plane fit (the point and its k-1 nearest)
-  std::size_t max_samples = 20000;   ///< evaluated points, taken at an even stride (deterministic)
-  double max_radius_m = 1.0;         ///< a neighbourhood wider than this is not a surface patch: left out
+  std::size_t neighbours = 10;      ///< k of the local plane fit (the point and its k-1 nearest)
+  std::size_t max_samples = 20000;  ///< evaluated points, taken at an even stride (deterministic)
+  double max_radius_m = 1.0;        ///< a neighbourhood wider than this is not a surface patch: left out
 };
 
 struct MapResidual {
-  double median_m = 0.0;     ///< median over the sampled points of the RMS point-to-plane distance
-  double mean_m = 0.0;       ///< of their neighbourhoods to the best-fit plane (sqrt of the smallest
-                             ///< eigenvalue of the neighbourhood covariance)
-  std::size_t samples = 0;   ///< neighbourhoods used
+  double median_m = 0.0;    ///< median over the sampled points of the RMS point-to-plane distance
+  double mean_m = 0.0;      ///< of their neighbourhoods to the best-fit plane (sqrt of the smallest
+                            ///< eigenvalue of the neighbourhood covariance)
+  std::size_t samples = 0;  ///< neighbourhoods used
 };
 
 /// The map's point-to-plane residual: a blurred map (drift, bad loop closure, deskew errors) has thick
