@@ -98,15 +98,17 @@ std::string BatchHtml(const nlohmann::json& batch) {
       "tr.failed,tr.stopped{background:#fee}img{width:160px}</style></head><body>\n";
   html += fmt::format("<h1>pgff batch: {} logs</h1>\n<p>{}</p>\n", batch["logs"].size(),
                       Escaped(batch.value("batch_folder", std::string())));
-  html += "<table>\n<thead><tr><th>trajectory</th>";
+  html += "<table>\n<thead><tr><th>trajectory, map</th>";
   int c = 1;
   for (const Column& column : kColumns) html += fmt::format("<th data-c=\"{}\">{}</th>", c++, column.title);
   html += "</tr></thead>\n<tbody>\n";
   for (const nlohmann::json& row : batch["logs"]) {
     html += fmt::format("<tr class=\"{}\"><td>", Escaped(row.value("status", std::string())));
-    if (row["thumbnail"].is_string())
-      html +=
-          fmt::format("<img src=\"{}\" alt=\"trajectory\">", Escaped(row["thumbnail"].get<std::string>()));
+    for (const char* key : {"thumbnail", "map_thumbnail"}) {
+      if (!row.contains(key) || !row[key].is_string()) continue;
+      html += fmt::format("<a href=\"{0}\"><img src=\"{0}\" alt=\"{1}\"></a>",
+                          Escaped(row[key].get<std::string>()), key);
+    }
     html += "</td>";
     for (const Column& column : kColumns) html += Cell(row, column);
     html += "</tr>\n";

@@ -55,13 +55,19 @@ void AddMap(const fs::path& dir, nlohmann::json& row) {
   row["map_residual_m"] = r.samples > 0 ? Number(r.median_m) : nlohmann::json();
 }
 
-void AddThumbnail(const BatchPlan& plan, const BatchLog& log, nlohmann::json& row) {
+// The trajectory and map figures of the folder (render module), where it has the data for them.
+void AddThumbnails(const BatchPlan& plan, const BatchLog& log, nlohmann::json& row) {
   const results::ResultsFolder folder = results::LoadResultsFolder(RunDir(plan, log));
-  if (folder.trajectory.Size() < 2) return;
-  const fs::path relative = fs::path(kThumbnailsDir) / (log.name + ".png");
   fs::create_directories(plan.out / kThumbnailsDir);
-  render::RenderFigure("trajectory", folder, plan.out / relative);
-  row["thumbnail"] = relative.string();
+  const std::pair<const char*, const char*> figures[] = {{"trajectory", "thumbnail"},
+                                                         {"map", "map_thumbnail"}};
+  for (const auto& [figure, key] : figures) {
+    if (!render::MissingData(figure, folder).empty()) continue;
+    const std::string suffix = std::string(figure) == "map" ? "_map" : "";
+    const fs::path relative = fs::path(kThumbnailsDir) / (log.name + suffix + ".png");
+    render::RenderFigure(figure, folder, plan.out / relative);
+    row[key] = relative.string();
+  }
 }
 
 // "pgff: error: X" -> "X": the console's prefix says nothing in a table of errors.
@@ -92,7 +98,7 @@ nlohmann::json SummarizeLog(const BatchPlan& plan, const BatchLog& log, const Su
                         {"warnings", nlohmann::json::array()}};
   for (const char* key :
        {"frames", "length_m", "duration_s", "wall_time_s", "frames_per_s", "loops_committed",
-        "degenerate_frames", "map_points", "map_residual_m", "ate_m", "thumbnail"})
+        "degenerate_frames", "map_points", "map_residual_m", "ate_m", "thumbnail", "map_thumbnail"})
     row[key] = nullptr;
   const nlohmann::json run = results::ReadJsonFile(dir / results::kRunJson);
   if (!run.is_object()) {
@@ -113,7 +119,7 @@ nlohmann::json SummarizeLog(const BatchPlan& plan, const BatchLog& log, const Su
   Try(row, "trajectory", [&] { AddTrajectory(dir, row); });
   Try(row, "frames.csv", [&] { AddFrames(dir, row); });
   Try(row, "map.ply", [&] { AddMap(dir, row); });
-  if (options.thumbnails) Try(row, "thumbnail", [&] { AddThumbnail(plan, log, row); });
+  if (options.thumbnails) Try(row, "thumbnails", [&] { AddThumbnails(plan, log, row); });
   return row;
 }
 

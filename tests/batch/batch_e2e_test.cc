@@ -78,6 +78,8 @@ TEST_F(BatchE2e, SixLogsGiveSummaryRowsIsolatedFailuresAndAResumeRedoesOnlyWhatI
     EXPECT_LT(r["map_residual_m"].get<double>(), 0.05);  // thin walls: the corridor is mapped well
     EXPECT_NEAR(r["frames_per_s"].get<double>(), 50.0 / run["wall_time_s"].get<double>(), 1e-6);
     EXPECT_TRUE(fs::is_regular_file(out / r["thumbnail"].get<std::string>()));
+    EXPECT_EQ(r["map_thumbnail"], std::string("thumbnails/") + name + "_map.png");
+    EXPECT_TRUE(fs::is_regular_file(out / r["map_thumbnail"].get<std::string>()));
   }
   EXPECT_EQ(ReadJsonText(out / "c4" / "run.json")["seed"], 7);
   EXPECT_EQ(ReadJsonText(out / "c3" / "run.json")["seed"], ReadJsonText(out / "walk" / "run.json")["seed"]);
@@ -103,6 +105,7 @@ TEST_F(BatchE2e, SixLogsGiveSummaryRowsIsolatedFailuresAndAResumeRedoesOnlyWhatI
   EXPECT_EQ(std::distance(std::sregex_iterator(html.begin(), html.end(), row), std::sregex_iterator()), 6);
   EXPECT_TRUE(Contains(html, "addEventListener('click'"));
   EXPECT_TRUE(Contains(html, "<img src=\"thumbnails/walk.png\""));
+  EXPECT_TRUE(Contains(html, "<img src=\"thumbnails/walk_map.png\""));
   EXPECT_FALSE(Contains(html, "http://") || Contains(html, "https://"));
 
   // Resume after c3 was interrupted (its run.json never written): the complete logs are skipped, c3 and

@@ -93,9 +93,11 @@ TEST(SlurmBatch, ThreeLogsThroughALocalClusterEqualTheLocalBatch) {
 
   for (const char* name : {"walk1", "walk2", "walk3"}) {
     EXPECT_EQ(CompareRunFolders(local / name, out / name), "") << name;
-    EXPECT_EQ(ReadText(local / "thumbnails" / (std::string(name) + ".png")),
-              ReadText(out / "thumbnails" / (std::string(name) + ".png")))
-        << name;
+    for (const std::string suffix : {".png", "_map.png"}) {
+      EXPECT_EQ(ReadText(local / "thumbnails" / (name + suffix)),
+                ReadText(out / "thumbnails" / (name + suffix)))
+          << name << suffix;
+    }
     EXPECT_EQ(ReadJsonText(out / name / "run.json")["status"], "complete");
   }
   EXPECT_EQ(RowsWithoutTiming(ReadJsonText(local / "batch.json")),

@@ -12,7 +12,9 @@
 namespace pgff::batch {
 
 struct SummaryOptions {
-  bool thumbnails = true;  ///< DIR/thumbnails/<name>.png: the trajectory figure of each log that has poses
+  /// DIR/thumbnails/<name>.png and <name>_map.png: the trajectory and map figures of each log that has the
+  /// data for them.
+  bool thumbnails = true;
 };
 
 /// One row: name, input, status ("complete", "stopped" = bad input mid-way with the results so far,
