@@ -95,7 +95,8 @@ std::string BatchHtml(const nlohmann::json& batch) {
       "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>pgff batch</title>\n<style>"
       "body{font-family:sans-serif}table{border-collapse:collapse}td,th{border:1px solid #ccc;"
       "padding:3px 6px}th{cursor:pointer;background:#eee}td.n{text-align:right}"
-      "tr.failed,tr.stopped{background:#fee}img{width:160px}</style></head><body>\n";
+      "tr.failed,tr.stopped{background:#fee}td.t{white-space:nowrap}img{width:160px;margin:2px}</style></"
+      "head><body>\n";
   html += fmt::format("<h1>pgff batch: {} logs</h1>\n<p>{}</p>\n", batch["logs"].size(),
                       Escaped(batch.value("batch_folder", std::string())));
   html += "<table>\n<thead><tr><th>trajectory, map</th>";
@@ -103,7 +104,7 @@ std::string BatchHtml(const nlohmann::json& batch) {
   for (const Column& column : kColumns) html += fmt::format("<th data-c=\"{}\">{}</th>", c++, column.title);
   html += "</tr></thead>\n<tbody>\n";
   for (const nlohmann::json& row : batch["logs"]) {
-    html += fmt::format("<tr class=\"{}\"><td>", Escaped(row.value("status", std::string())));
+    html += fmt::format("<tr class=\"{}\"><td class=\"t\">", Escaped(row.value("status", std::string())));
     for (const char* key : {"thumbnail", "map_thumbnail"}) {
       if (!row.contains(key) || !row[key].is_string()) continue;
       html += fmt::format("<a href=\"{0}\"><img src=\"{0}\" alt=\"{1}\"></a>",
