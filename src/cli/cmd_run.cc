@@ -70,6 +70,12 @@ nlohmann::json RunCommand(const RunRequest& request, Context& ctx) {
       s.frames, s.wall_time_s, s.frames / std::max(s.wall_time_s, 1e-9), s.keyframes, s.loops_committed,
       s.map_points, request.out);
   PrintMetrics(s.manifest);
+  if (s.frames > 0 && s.frames_without_pose == s.frames) {
+    fmt::print(stderr,
+               "pgff run: warning: no frame got a pose: the IMU never initialised (frames.csv's note says why; "
+               "it needs imu.init_duration_s at rest at the start). A log that starts moving maps with --mode "
+               "lidar-only.\n");
+  }
   ThrowIfStopped(s);
   ctx.exit_code = 0;
   return s.manifest;
