@@ -72,9 +72,9 @@ nlohmann::json RunCommand(const RunRequest& request, Context& ctx) {
   PrintMetrics(s.manifest);
   if (s.frames > 0 && s.frames_without_pose == s.frames) {
     fmt::print(stderr,
-               "pgff run: warning: no frame got a pose: the IMU never initialised (frames.csv's note says why; "
-               "it needs imu.init_duration_s at rest at the start). A log that starts moving maps with --mode "
-               "lidar-only.\n");
+               "pgff run: warning: no frame got a pose: the IMU never initialised ({}; it needs "
+               "imu.init_duration_s at rest at the start). A log that starts moving maps with --mode lidar-only.\n",
+               s.imu_init_failure.empty() ? "the input is shorter than the window" : s.imu_init_failure);
   }
   ThrowIfStopped(s);
   ctx.exit_code = 0;

@@ -44,9 +44,8 @@ LioOdometry::LioOdometry(const LioParams& params, const Eigen::Isometry3d& T_imu
       motion_model_(params.motion_model) {}
 
 bool LioOdometry::Initialise(const ImuSamples& imu, LioFrameOutput& out) {
+  out.diagnostics.note = "imu initialisation";
   for (const ImuSample& sample : imu) initializer_.Add(sample);
-  // The last window's failure tells a user why no pose comes (frames.csv note).
-  out.diagnostics.note = init_failure_.empty() ? "imu initialisation" : "imu initialisation; " + init_failure_;
   if (!initializer_.WindowComplete()) return false;
   const StaticInitResult init = initializer_.Initialize();
   if (!init.ok) {

@@ -105,6 +105,9 @@ nlohmann::json SequenceRun::Manifest(const RunOutputs& outputs, const nlohmann::
   manifest["mode"] = std::string(Spelling(plan_.lidar_only ? RunMode::kLidarOnly : RunMode::kLidarInertial));
   manifest["counts"] = {
       {"frames", frames_}, {"frames_without_pose", without_pose_}, {"poses", outputs.corrected.Size()}};
+  if (without_pose_ == frames_ && !odometry_.init_failure().empty()) {
+    manifest["imu_init_failure"] = odometry_.init_failure();
+  }
   manifest["wall_time_s"] = wall_time_s;
   if (!ground_truth_.Empty()) {
     // NEES belongs to the filter: it is computed on the odometry, whose poses the covariances describe.
@@ -136,6 +139,7 @@ RunSummary SequenceRun::Finish(Clock::time_point t0) {
   summary.plan = plan_;
   summary.frames = frames_;
   summary.frames_without_pose = without_pose_;
+  if (without_pose_ == frames_) summary.imu_init_failure = odometry_.init_failure();
   summary.keyframes = session_.num_keyframes();
   summary.loops_committed = outputs.loop_events.size();
   summary.map_points = map_stats.value("points", std::size_t{0});

@@ -54,6 +54,9 @@ struct RunSummary {
   RunPlan plan;
   std::size_t frames = 0;               ///< frames read and processed
   std::size_t frames_without_pose = 0;  ///< while the IMU initialises
+  /// Why the last static initialisation window was refused ("moving during initialisation: ..."), when
+  /// no frame got a pose; empty otherwise.
+  std::string imu_init_failure;
   std::size_t keyframes = 0;
   std::size_t loops_committed = 0;
   std::size_t map_points = 0;
