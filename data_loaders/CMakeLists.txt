@@ -26,6 +26,7 @@ pgff_add_module(NAME loaders
           src/packets/ouster_metadata.cc src/packets/ouster_packet.cc src/packets/ouster_decoder.cc src/packets/ouster_pcap_source.cc
           src/logs/pointcloud2_layout.cc src/logs/pointcloud2_scan.cc src/logs/sweep_assembler.cc
           src/logs/azimuth.cc
+          src/packets/velodyne_nebula.cc src/packets/velodyne_nebula_vlp32.cc src/packets/velodyne_nebula_sweep.cc
           src/bag/rosbag1_records.cc src/bag/rosbag1_file.cc src/bag/rosbag1_reader.cc src/bag/rosbag1_index.cc
           src/bag/rosbag1_writer.cc src/msgs/ros1_serialization.cc src/msgs/ros1_encode.cc
   DEPS pgff::common pgff::eval pgff::lie pgff::sim pgff::pipeline nlohmann_json::nlohmann_json

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "packets/velodyne_geometry.h"
+#include "packets/velodyne_nebula.h"  // NebulaState, complete for the owning pointer
 #include "pgff/common/error.h"
 
 namespace pgff::loaders {
@@ -109,6 +110,11 @@ void VelodyneDecoder::AddDataPacket(ByteSpan payload, TimeNs host_stamp_ns, cons
       throw InputError(fmt::format("{}: block {}: an HDL-64E lower block (FF DD) in a {} stream", what, b, Model()));
   }
   ++data_packets_;
+  if (options_.rules == VelodyneRules::kNebula) {
+    // nebula stamps points from the packet's own stamp (the VelodynePacket / capture time).
+    AddNebulaPacket(packet, host_stamp_ns, sweeps);
+    return;
+  }
   Firing firing;
   firing.dual = IsDualPacket(packet, model_);
   saw_dual_ = saw_dual_ || firing.dual;

@@ -57,6 +57,7 @@ Scan VelodyneDecoder::CloseSweep() {
 }
 
 std::optional<Scan> VelodyneDecoder::Finish() {
+  if (options_.rules == VelodyneRules::kNebula) return FinishNebula();
   Scan scan = CloseSweep();
   if (scan.Empty()) return std::nullopt;
   return scan;
@@ -108,6 +109,7 @@ void DecodeVelodyneScan(const msgs::VelodyneScan& scan, SweepDecoder& decoder, c
     decoder.AddPacket(PacketKind::kLidar, ByteSpan(packet.data.data(), packet.data.size()), packet.stamp_ns,
                       fmt::format("{}: packet {}", what, i), sweeps, imu);
   }
+  if (auto* velodyne = dynamic_cast<VelodyneDecoder*>(&decoder)) velodyne->EndOfScanMessage(sweeps);
 }
 
 }  // namespace pgff::loaders
