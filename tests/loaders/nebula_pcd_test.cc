@@ -169,6 +169,32 @@ void Report(const std::string& name, double value) {
   std::printf("%s = %.9g\n", name.c_str(), value);
 }
 
+// We evaluate nebula's float expressions in its operand order with the same float sin / cos tables, so
+// the points come out bit-identical (measured: 0). The bound leaves room for another libm's sinf / cosf
+// (1 ulp: 6e-8 relative, 3 um at the VLP-32's 50 m range), far below the 2 mm distance resolution.
+constexpr double kXyzToleranceM = 1e-5;
+constexpr double kAngleToleranceRad = 1e-6;  // float azimuth table entries and float sines (measured: 0)
+constexpr double kDistanceToleranceM = 1e-6;  // float raw * resolution (measured: 0)
+// nebula truncates (packet time - scan time + offset) * 1e9 to uint32 ns: 1 ns below our rounded offset.
+constexpr double kTimeTruncationNs = 1.0;
+// nebula re-bases the points carried into the next cloud as scan_timestamp + 1e-9 t - last_packet in
+// double seconds since the epoch, where an ulp is 2^-23 s = 238 ns: rounding to it moves them by up to
+// half of that (measured: 119 ns).
+constexpr double kCarriedTimeToleranceNs = 120.0;
+
+std::size_t CountDifferent(const std::vector<std::uint16_t>& ours, const std::vector<double>& expected) {
+  std::size_t different = 0;
+  for (std::size_t i = 0; i < ours.size(); ++i) different += ours[i] != expected.at(i);
+  return different;
+}
+
+template <typename Ours>
+std::size_t CountDifferent(const std::vector<Ours>& ours, const std::vector<double>& expected) {
+  std::size_t different = 0;
+  for (std::size_t i = 0; i < ours.size(); ++i) different += static_cast<double>(ours[i]) != expected.at(i);
+  return different;
+}
+
 TEST(NebulaPcdTest, Vlp16CloudMatchesNebulaFieldByField) {
   PGFF_REQUIRE_SHARED_DATA(bag, kVlp16Bag);
   PGFF_REQUIRE_SHARED_DATA(pcd_path, kVlp16Pcd);
@@ -176,19 +202,46 @@ TEST(NebulaPcdTest, Vlp16CloudMatchesNebulaFieldByField) {
   const PcdCloud pcd = ReadBinaryPcd(pcd_path);
   const std::vector<DecodedSweep> sweeps =
       DecodeBag(bag, ReadVelodyneCalibration(calibration_dir / "VLP16.yaml"), NebulaVlp16Options(), true);
+  // Each message ends with the packet that passes azimuth 0, so each completes one cloud.
+  ASSERT_EQ(sweeps.size(), 4u);
   const DecodedSweep* sweep = SweepOfMessage(sweeps, kVlp16PcdMessageNs);
   ASSERT_NE(sweep, nullptr) << "no sweep completed in the PCD's message";
   ASSERT_EQ(pcd.points, 14831u);
   ASSERT_EQ(sweep->scan.Size(), pcd.points);
+  const Scan& scan = sweep->scan;
   const NebulaPointFields& fields = sweep->fields;
-  Report("vlp16_max_xyz_diff_m", MaxXyzDifference(sweep->scan, pcd));
-  Report("vlp16_max_intensity_diff", MaxDifference(sweep->scan.intensity, pcd.fields.at("intensity")));
-  Report("vlp16_max_channel_diff", MaxDifference(sweep->scan.ring, pcd.fields.at("channel")));
-  Report("vlp16_max_return_type_diff", MaxDifference(fields.return_type, pcd.fields.at("return_type")));
-  Report("vlp16_max_azimuth_diff_rad", MaxDifference(fields.azimuth_rad, pcd.fields.at("azimuth")));
-  Report("vlp16_max_elevation_diff", MaxDifference(fields.elevation, pcd.fields.at("elevation")));
-  Report("vlp16_max_distance_diff_m", MaxDifference(fields.distance_m, pcd.fields.at("distance")));
-  Report("vlp16_max_time_stamp_diff_ns", MaxDifference(fields.time_stamp_ns, pcd.fields.at("time_stamp")));
+  const double xyz = MaxXyzDifference(scan, pcd);
+  Report("vlp16_max_xyz_diff_m", xyz);
+  EXPECT_LE(xyz, kXyzToleranceM);
+  EXPECT_EQ(CountDifferent(scan.intensity, pcd.fields.at("intensity")), 0u);
+  EXPECT_EQ(CountDifferent(scan.ring, pcd.fields.at("channel")), 0u);
+  EXPECT_EQ(CountDifferent(fields.return_type, pcd.fields.at("return_type")), 0u);
+  const double azimuth = MaxDifference(fields.azimuth_rad, pcd.fields.at("azimuth"));
+  const double elevation = MaxDifference(fields.elevation, pcd.fields.at("elevation"));
+  const double distance = MaxDifference(fields.distance_m, pcd.fields.at("distance"));
+  Report("vlp16_max_azimuth_diff_rad", azimuth);
+  Report("vlp16_max_elevation_diff", elevation);
+  Report("vlp16_max_distance_diff_m", distance);
+  EXPECT_LE(azimuth, kAngleToleranceRad);
+  EXPECT_LE(elevation, kAngleToleranceRad);
+  EXPECT_LE(distance, kDistanceToleranceM);
+  // The cloud opens with the 95 returns of the previous message's last packet (0.30..2.28 degrees,
+  // past the phase: carried over), then this message's packets from 2.69 degrees.
+  constexpr std::size_t kCarried = 95;
+  EXPECT_NEAR(fields.azimuth_rad[kCarried - 1], 2.28 * M_PI / 180.0, 1e-6);
+  EXPECT_NEAR(fields.azimuth_rad[kCarried], 2.69 * M_PI / 180.0, 1e-6);
+  const std::vector<double>& time_stamp = pcd.fields.at("time_stamp");
+  const std::vector<std::uint32_t> ours(fields.time_stamp_ns.begin(), fields.time_stamp_ns.end());
+  const double carried = MaxDifference(std::vector<std::uint32_t>(ours.begin(), ours.begin() + kCarried),
+                                       std::vector<double>(time_stamp.begin(), time_stamp.begin() + kCarried));
+  const double rest = MaxDifference(std::vector<std::uint32_t>(ours.begin() + kCarried, ours.end()),
+                                    std::vector<double>(time_stamp.begin() + kCarried, time_stamp.end()));
+  Report("vlp16_max_time_stamp_diff_carried_ns", carried);
+  Report("vlp16_max_time_stamp_diff_ns", rest);
+  EXPECT_LE(carried, kCarriedTimeToleranceNs);
+  EXPECT_LE(rest, kTimeTruncationNs);
+  // The test bag stamps every packet of this message with second 1673400472: the cloud's stamp is it.
+  EXPECT_EQ(scan.start_stamp_ns, 1673400472'000000000);
 }
 
 TEST(NebulaPcdTest, Vlp32CloudMatchesNebulaPointByPoint) {
@@ -198,11 +251,42 @@ TEST(NebulaPcdTest, Vlp32CloudMatchesNebulaPointByPoint) {
   const PcdCloud pcd = ReadBinaryPcd(pcd_path);
   const std::vector<DecodedSweep> sweeps =
       DecodeBag(bag, ReadVelodyneCalibration(calibration_dir / "VLP32.yaml"), NebulaVlp32Options(), false);
+  ASSERT_EQ(sweeps.size(), 5u);  // one per message
   const DecodedSweep* sweep = SweepOfMessage(sweeps, kVlp32PcdMessageNs);
   ASSERT_NE(sweep, nullptr) << "no sweep completed in the PCD's message";
+  // All returns in (0.4, 50) m of the message's blocks at azimuth >= 270 or <= 90 degrees.
   ASSERT_EQ(pcd.points, 26216u);
   ASSERT_EQ(sweep->scan.Size(), pcd.points);
-  Report("vlp32_max_xyz_diff_m", MaxXyzDifference(sweep->scan, pcd));
+  const double xyz = MaxXyzDifference(sweep->scan, pcd);
+  Report("vlp32_max_xyz_diff_m", xyz);
+  EXPECT_LE(xyz, kXyzToleranceM);
+  // Strongest-return packets: nebula ReturnType::STRONGEST on every point.
+  EXPECT_EQ(std::count(sweep->fields.return_type.begin(), sweep->fields.return_type.end(), 3), 26216);
+  // The message's first packet stamp, 1713492677.327771785, is the cloud's.
+  EXPECT_EQ(sweep->scan.start_stamp_ns, 1713492677'327771785);
+}
+
+// With the packets' own stamps (nebula's driver; its test passed whole seconds only) the geometry is the
+// same and the times are the packets' spacing: the cloud starts at the stamp of the packet its carried
+// points came from, the previous message's last one, and spans about one turn.
+TEST(NebulaPcdTest, Vlp16WithPacketStampsKeepsTheGeometryAndTimesTheTurn) {
+  PGFF_REQUIRE_SHARED_DATA(bag, kVlp16Bag);
+  PGFF_REQUIRE_SHARED_DATA(pcd_path, kVlp16Pcd);
+  PGFF_REQUIRE_SHARED_DATA(calibration_dir, kCalibrationDir);
+  const PcdCloud pcd = ReadBinaryPcd(pcd_path);
+  const std::vector<DecodedSweep> sweeps =
+      DecodeBag(bag, ReadVelodyneCalibration(calibration_dir / "VLP16.yaml"), NebulaVlp16Options(), false);
+  const DecodedSweep* sweep = SweepOfMessage(sweeps, kVlp16PcdMessageNs);
+  ASSERT_NE(sweep, nullptr);
+  ASSERT_EQ(sweep->scan.Size(), pcd.points);
+  EXPECT_LE(MaxXyzDifference(sweep->scan, pcd), kXyzToleranceM);
+  EXPECT_EQ(sweep->scan.start_stamp_ns, 1673400472'037683248);
+  // The latest return: the last-but-one packet (stamp 1673400472.136553525; the last packet's blocks lie
+  // past the 359 degree cloud limit but its first), block 10, second firing, laser 15, at nebula's
+  // single-return table time (2 x 10 + 1) 55.296 + 15 x 2.304 us.
+  EXPECT_NEAR(sweep->scan.duration_s, 0.136553525 - 0.037683248 + 21 * 55.296e-6 + 15 * 2.304e-6, 1e-6);
+  // Carried points keep their own packet's time: the first is the firing time of laser 1 (dsr 1).
+  EXPECT_EQ(sweep->fields.time_stamp_ns[0], 2304u);
 }
 
 }  // namespace
