@@ -36,6 +36,8 @@ enum class NebulaSweepCut {
 
 /// nebula's VelodyneSensorConfiguration fields that shape the cloud (its defaults: scan_phase 0,
 /// cloud angles 0..359, min_range 0.3 m, max_range 300 m; give the ranges in VelodyneDecoderOptions).
+/// Not reproduced: nebula's two-point distance correction (applied only when a calibration YAML says
+/// two_pt_correction_available: true; ours are read without that flag).
 struct NebulaVelodyneOptions {
   NebulaSweepCut cut = NebulaSweepCut::kScanPhase;
   double scan_phase_deg = 0.0;

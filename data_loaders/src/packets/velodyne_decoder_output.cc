@@ -81,6 +81,10 @@ void VelodyneDecoder::AddPositionPacket(ByteSpan payload, TimeNs host_stamp_ns, 
 }
 
 std::string VelodyneDecoder::PointTimeNote() const {
+  if (options_.rules == VelodyneRules::kNebula)
+    return fmt::format("nebula's firing timing table, {}: each packet's stamp plus the firing offset, from the "
+                       "cloud's first packet (or the packet its carried points came from)",
+                       Model());
   return fmt::format(
       "Velodyne firing timing table, {}{}: each channel's firing time from the packet's top-of-hour "
       "microsecond stamp, put on the host clock by the offset at the first packet; offsets from the "

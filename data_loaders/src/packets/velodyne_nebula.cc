@@ -149,6 +149,9 @@ std::optional<float> NebulaUnpacker::RangedDistance(std::uint16_t raw, const Neb
 std::uint16_t NebulaUnpacker::CorrectedAzimuth(float azimuth_f, const NebulaLaser& laser) const {
   float corrected = static_cast<float>(azimuth_f - laser.rot_correction_rad * 180.0 / M_PI * 100);
   if (corrected < 0.0f) corrected += 36000.0f;
+  // Only a calibration with a rot_correction beyond a turn gets here; nebula's cast would be undefined.
+  if (!std::isfinite(corrected)) return 0;
+  if (corrected < 0.0f || corrected >= 65535.0f) corrected = std::fmod(std::fmod(corrected, 36000.0f) + 36000.0f, 36000.0f);
   return static_cast<std::uint16_t>(static_cast<std::uint16_t>(std::round(corrected)) % kAzimuthUnitsPerTurn);
 }
 
