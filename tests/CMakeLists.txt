@@ -135,7 +135,7 @@ pgff_add_test(NAME test_ros2_bag
 target_include_directories(test_ros2_bag PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
 pgff_add_test(NAME test_velodyne SOURCES loaders/velodyne_test.cc loaders/velodyne_synthetic_test.cc DEPS pgff::loaders)
 target_include_directories(test_velodyne PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
-pgff_add_test(NAME test_nebula_pcd SOURCES loaders/nebula_pcd_test.cc DEPS pgff::loaders)
+pgff_add_test(NAME test_nebula_pcd SOURCES loaders/nebula_pcd_test.cc loaders/nebula_rules_test.cc DEPS pgff::loaders)
 target_include_directories(test_nebula_pcd PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
 pgff_add_test(NAME test_ouster
   SOURCES loaders/ouster_test.cc loaders/ouster_real_test.cc loaders/ouster_digest_test.cc loaders/md5.cc
