@@ -59,8 +59,10 @@ struct NebulaPointFields {
 struct NebulaState;
 
 struct VelodyneDecoderOptions {
+  /// With kNebula, `nebula`, the ranges and `model` apply; `returns` and `per_channel_azimuth` do not
+  /// (nebula keeps both returns and interpolates the VLP-16 per channel, the VLP-32 per laser).
   VelodyneRules rules = VelodyneRules::kVeloView;
-  NebulaVelodyneOptions nebula;  ///< used with VelodyneRules::kNebula
+  NebulaVelodyneOptions nebula;
   VelodyneReturns returns = VelodyneReturns::kAll;
   /// false (VeloView's legacy interpreter, whose output the recordings' golden values are): a block's
   /// azimuth for all its channels, interpolated only for the VLP-16's second firing sequence; true: each
