@@ -37,10 +37,22 @@ struct PcdCloud {
 };
 
 double ReadValue(const char* bytes, char type, int size) {
-  if (type == 'F' && size == 4) { float v; std::memcpy(&v, bytes, 4); return v; }
+  if (type == 'F' && size == 4) {
+    float v;
+    std::memcpy(&v, bytes, 4);
+    return v;
+  }
   if (type == 'U' && size == 1) return static_cast<std::uint8_t>(bytes[0]);
-  if (type == 'U' && size == 2) { std::uint16_t v; std::memcpy(&v, bytes, 2); return v; }
-  if (type == 'U' && size == 4) { std::uint32_t v; std::memcpy(&v, bytes, 4); return v; }
+  if (type == 'U' && size == 2) {
+    std::uint16_t v;
+    std::memcpy(&v, bytes, 2);
+    return v;
+  }
+  if (type == 'U' && size == 4) {
+    std::uint32_t v;
+    std::memcpy(&v, bytes, 4);
+    return v;
+  }
   ADD_FAILURE() << "PCD field type " << type << size << " not handled";
   return 0.0;
 }
@@ -138,7 +150,6 @@ double MaxXyzDifference(const Scan& scan, const PcdCloud& pcd) {
   return worst;
 }
 
-
 VelodyneDecoderOptions NebulaVlp16Options() {
   // nebula_tests/velodyne/velodyne_ros_decoder_test_vlp16.cpp parameters.
   VelodyneDecoderOptions options;
@@ -174,7 +185,7 @@ void Report(const std::string& name, double value) {
 // the points come out bit-identical (measured: 0). The bound leaves room for another libm's sinf / cosf
 // (1 ulp: 6e-8 relative, 3 um at the VLP-32's 50 m range), far below the 2 mm distance resolution.
 constexpr double kXyzToleranceM = 1e-5;
-constexpr double kAngleToleranceRad = 1e-6;  // float azimuth table entries and float sines (measured: 0)
+constexpr double kAngleToleranceRad = 1e-6;   // float azimuth table entries and float sines (measured: 0)
 constexpr double kDistanceToleranceM = 1e-6;  // float raw * resolution (measured: 0)
 // nebula truncates (packet time - scan time + offset) * 1e9 to uint32 ns: 1 ns below our rounded offset.
 constexpr double kTimeTruncationNs = 1.0;
@@ -233,8 +244,9 @@ TEST(NebulaPcdTest, Vlp16CloudMatchesNebulaFieldByField) {
   EXPECT_NEAR(fields.azimuth_rad[kCarried], 2.69 * M_PI / 180.0, 1e-6);
   const std::vector<double>& time_stamp = pcd.fields.at("time_stamp");
   const std::vector<std::uint32_t> ours(fields.time_stamp_ns.begin(), fields.time_stamp_ns.end());
-  const double carried = MaxDifference(std::vector<std::uint32_t>(ours.begin(), ours.begin() + kCarried),
-                                       std::vector<double>(time_stamp.begin(), time_stamp.begin() + kCarried));
+  const double carried =
+      MaxDifference(std::vector<std::uint32_t>(ours.begin(), ours.begin() + kCarried),
+                    std::vector<double>(time_stamp.begin(), time_stamp.begin() + kCarried));
   const double rest = MaxDifference(std::vector<std::uint32_t>(ours.begin() + kCarried, ours.end()),
                                     std::vector<double>(time_stamp.begin() + kCarried, time_stamp.end()));
   Report("vlp16_max_time_stamp_diff_carried_ns", carried);

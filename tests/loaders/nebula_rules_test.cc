@@ -15,7 +15,8 @@ constexpr double kXyzToleranceM = 1e-5;  // float tables against VeloView's doub
 
 // A single-return (strongest) VLP-16 data packet whose block b has azimuth (first + 20 b) mod 36000 and
 // one return: laser `dsr` of the first firing at `raw_distance` (2 mm units), reflectivity 77.
-std::array<std::uint8_t, kVelodyneDataPacketBytes> Vlp16Packet(int first_azimuth, int dsr, std::uint16_t raw_distance) {
+std::array<std::uint8_t, kVelodyneDataPacketBytes> Vlp16Packet(int first_azimuth, int dsr,
+                                                               std::uint16_t raw_distance) {
   std::array<std::uint8_t, kVelodyneDataPacketBytes> bytes{};
   for (int b = 0; b < kVelodyneBlocks; ++b) {
     std::uint8_t* block = bytes.data() + 100 * b;
@@ -27,11 +28,12 @@ std::array<std::uint8_t, kVelodyneDataPacketBytes> Vlp16Packet(int first_azimuth
   return bytes;
 }
 
-std::vector<Scan> Feed(VelodyneDecoder& decoder, const std::array<std::uint8_t, kVelodyneDataPacketBytes>& packet,
-                       TimeNs stamp_ns) {
+std::vector<Scan> Feed(VelodyneDecoder& decoder,
+                       const std::array<std::uint8_t, kVelodyneDataPacketBytes>& packet, TimeNs stamp_ns) {
   std::vector<Scan> sweeps;
   ImuSamples imu;
-  decoder.AddPacket(PacketKind::kLidar, ByteSpan(packet.data(), packet.size()), stamp_ns, "synthetic", sweeps, imu);
+  decoder.AddPacket(PacketKind::kLidar, ByteSpan(packet.data(), packet.size()), stamp_ns, "synthetic", sweeps,
+                    imu);
   return sweeps;
 }
 
@@ -84,7 +86,8 @@ TEST(NebulaRulesTest, SweepEndsAtThePacketPassingThePhaseAndCarriesWhatLiesPast)
   const int first_azimuths[4] = {35400, 35640, 35880, 120};
   std::vector<Scan> sweeps;
   for (int p = 0; p < 4; ++p) {
-    std::vector<Scan> done = Feed(decoder, Vlp16Packet(first_azimuths[p], 0, 1000), 5'000'000'000 + p * packet_period_ns);
+    std::vector<Scan> done =
+        Feed(decoder, Vlp16Packet(first_azimuths[p], 0, 1000), 5'000'000'000 + p * packet_period_ns);
     EXPECT_EQ(done.size(), p == 2 ? 1u : 0u) << "packet " << p;
     for (Scan& scan : done) sweeps.push_back(std::move(scan));
   }

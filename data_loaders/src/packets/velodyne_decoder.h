@@ -120,7 +120,8 @@ class VelodyneDecoder : public SweepDecoder {
     double first_time_us = 0.0, next_time_us = 1.0;  ///< channel 0 of this and of the next firing
   };
 
-  void AddDataPacket(ByteSpan payload, TimeNs host_stamp_ns, const std::string& what, std::vector<Scan>& sweeps);
+  void AddDataPacket(ByteSpan payload, TimeNs host_stamp_ns, const std::string& what,
+                     std::vector<Scan>& sweeps);
   void AddPositionPacket(ByteSpan payload, TimeNs host_stamp_ns, const std::string& what, ImuSamples& imu);
   void SetUp(const VelodyneDataPacket& packet, const std::string& what);
   bool SplitsAt(int azimuth);

@@ -18,11 +18,19 @@ constexpr std::uint8_t kModeStrongest = 55, kModeLast = 56, kModeDual = 57;
 
 // nebula ReturnType (nebula_common.hpp).
 enum NebulaReturnType : std::uint8_t {
-  kUnknown = 0, kLast = 1, kStrongest = 3, kFirstWeak = 4, kLastWeak = 5, kIdentical = 6,
-  kFirstStrongest = 9, kLastStrongest = 10
+  kUnknown = 0,
+  kLast = 1,
+  kStrongest = 3,
+  kFirstWeak = 4,
+  kLastWeak = 5,
+  kIdentical = 6,
+  kFirstStrongest = 9,
+  kLastStrongest = 10
 };
 
-double FromDegrees(double degrees) { return degrees * M_PI / 180.0; }
+double FromDegrees(double degrees) {
+  return degrees * M_PI / 180.0;
+}
 
 // velodyne_calibration_decoder.cpp: laser_ring = rank of the laser by elevation (strictly increasing
 // angles; a laser tied with an earlier one keeps ring 0, as there).
@@ -75,7 +83,9 @@ TimeNs StampNs(TimeNs packet_ns, float offset_s) {
 
 NebulaUnpacker::NebulaUnpacker(const VelodyneCalibration& calibration, VelodyneModel model,
                                const VelodyneDecoderOptions& options)
-    : model_(model), options_(options), distance_resolution_m_(static_cast<float>(calibration.distance_resolution_m)) {
+    : model_(model),
+      options_(options),
+      distance_resolution_m_(static_cast<float>(calibration.distance_resolution_m)) {
   lasers_.resize(calibration.NumLasers());
   for (std::size_t i = 0; i < lasers_.size(); ++i) {
     const VelodyneLaserCalibration& in = calibration.lasers[i];
@@ -151,7 +161,8 @@ std::uint16_t NebulaUnpacker::CorrectedAzimuth(float azimuth_f, const NebulaLase
   if (corrected < 0.0f) corrected += 36000.0f;
   // Only a calibration with a rot_correction beyond a turn gets here; nebula's cast would be undefined.
   if (!std::isfinite(corrected)) return 0;
-  if (corrected < 0.0f || corrected >= 65535.0f) corrected = std::fmod(std::fmod(corrected, 36000.0f) + 36000.0f, 36000.0f);
+  if (corrected < 0.0f || corrected >= 65535.0f)
+    corrected = std::fmod(std::fmod(corrected, 36000.0f) + 36000.0f, 36000.0f);
   return static_cast<std::uint16_t>(static_cast<std::uint16_t>(std::round(corrected)) % kAzimuthUnitsPerTurn);
 }
 
@@ -201,7 +212,8 @@ void NebulaUnpacker::UnpackVlp16Block(const VelodyneDataPacket& packet, int b, B
         point.return_type = kIdentical;
       } else {
         const bool first = current > other;  // vlp16_decoder's naming: the farther return is "first"
-        point.return_type = DualReturnType(first, other_intensity == intensity ? !first : intensity > other_intensity);
+        point.return_type =
+            DualReturnType(first, other_intensity == intensity ? !first : intensity > other_intensity);
       }
       point.channel = laser.ring;
       point.azimuth_rad = rotation_rad_[corrected];

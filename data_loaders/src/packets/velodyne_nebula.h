@@ -43,7 +43,8 @@ struct NebulaLaser {
 /// nebula's unpack of one data packet: the points it adds to the current cloud.
 class NebulaUnpacker {
  public:
-  NebulaUnpacker(const VelodyneCalibration& calibration, VelodyneModel model, const VelodyneDecoderOptions& options);
+  NebulaUnpacker(const VelodyneCalibration& calibration, VelodyneModel model,
+                 const VelodyneDecoderOptions& options);
 
   /// Appends the packet's points; `packet_ns` is the packet's stamp (the VelodynePacket stamp). Returns
   /// whether a block passed the cloud angle check (nebula sets its scan stamp there).
@@ -86,7 +87,7 @@ struct NebulaState {
   std::vector<NebulaPoint> cloud, carry;
   std::optional<TimeNs> cloud_start_ns;  ///< nebula's scan_timestamp_
   TimeNs last_point_packet_ns = 0;       ///< nebula's last_block_timestamp_
-  bool reset_pending = false;  ///< a cloud was emitted: the next packet starts the next one
+  bool reset_pending = false;            ///< a cloud was emitted: the next packet starts the next one
   std::size_t processed_packets = 0;
   std::uint32_t prev_first_azimuth_phased = 0;
   std::vector<NebulaPointFields> fields;

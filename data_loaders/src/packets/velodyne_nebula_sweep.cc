@@ -21,7 +21,8 @@ bool PassesPhase(const VelodyneDataPacket& packet, NebulaState& state) {
   const std::uint32_t turn = kAzimuthUnitsPerTurn, phase = state.unpacker.PhaseCentideg();
   const std::uint32_t first = (turn + packet.blocks[0].azimuth - phase) % turn;
   const std::uint32_t last = (turn + packet.blocks[kVelodyneBlocks - 1].azimuth - phase) % turn;
-  const bool passes = state.processed_packets > 1 && (last < first || first < state.prev_first_azimuth_phased);
+  const bool passes =
+      state.processed_packets > 1 && (last < first || first < state.prev_first_azimuth_phased);
   state.prev_first_azimuth_phased = first;
   return passes;
 }
@@ -82,7 +83,8 @@ void VelodyneDecoder::ResetNebulaCloud(TimeNs packet_ns) {
 void VelodyneDecoder::EmitNebulaSweep(bool carry_trailing, std::vector<Scan>& sweeps) {
   NebulaState& state = *nebula_;
   std::size_t keep = state.cloud.size();
-  while (carry_trailing && keep > 0 && state.unpacker.BelongsToNextSweep(state.cloud[keep - 1].azimuth_rad)) --keep;
+  while (carry_trailing && keep > 0 && state.unpacker.BelongsToNextSweep(state.cloud[keep - 1].azimuth_rad))
+    --keep;
   state.carry.assign(state.cloud.begin() + static_cast<std::ptrdiff_t>(keep), state.cloud.end());
   state.cloud.resize(keep);
   state.reset_pending = true;

@@ -30,11 +30,12 @@ Eigen::Vector3f Vlp32Point(float distance, float sin_rot, float cos_rot, const N
 }
 
 // vlp32_decoder.cpp's focal-distance intensity correction, then the laser's clamp.
-std::uint8_t CorrectedIntensity(std::uint8_t raw_intensity, std::uint16_t raw_distance, const NebulaLaser& laser) {
+std::uint8_t CorrectedIntensity(std::uint8_t raw_intensity, std::uint16_t raw_distance,
+                                const NebulaLaser& laser) {
   std::uint8_t intensity = raw_intensity;
-  const float focal_offset =
-      256 * (1 - laser.focal_distance / 13100) * (1 - laser.focal_distance / 13100);
-  const float sqr = (1 - static_cast<float>(raw_distance) / 65535) * (1 - static_cast<float>(raw_distance) / 65535);
+  const float focal_offset = 256 * (1 - laser.focal_distance / 13100) * (1 - laser.focal_distance / 13100);
+  const float sqr =
+      (1 - static_cast<float>(raw_distance) / 65535) * (1 - static_cast<float>(raw_distance) / 65535);
   intensity += laser.focal_slope * (std::abs(focal_offset - 256 * sqr));
   intensity = (intensity < laser.min_intensity) ? laser.min_intensity : intensity;
   intensity = (intensity > laser.max_intensity) ? laser.max_intensity : intensity;
@@ -70,13 +71,15 @@ void NebulaUnpacker::UnpackVlp32Block(const VelodyneDataPacket& packet, int b, B
     if (current == 0 || (dual && b % 2 && other == current)) continue;
     const std::optional<float> distance = RangedDistance(current, laser);
     if (!distance || !BlockInCloud(block.azimuth)) continue;  // vlp32 checks the block's raw azimuth
-    const float azimuth_f = azimuth.azimuth + (azimuth.diff * kVlp32ChannelDurationUs / kVlp32SequenceDurationUs * j);
+    const float azimuth_f =
+        azimuth.azimuth + (azimuth.diff * kVlp32ChannelDurationUs / kVlp32SequenceDurationUs * j);
     const std::uint16_t corrected = CorrectedAzimuth(azimuth_f, laser);
     NebulaPoint point;
     point.xyz_ros = Vlp32Point(*distance, sin_rot_[corrected], cos_rot_[corrected], laser);
     const std::uint8_t intensity = CorrectedIntensity(block.reflectivity[j], current, laser);
     point.intensity = intensity;
-    point.return_type = Vlp32ReturnType(packet.return_mode, current, other, intensity, other_block.reflectivity[j]);
+    point.return_type =
+        Vlp32ReturnType(packet.return_mode, current, other, intensity, other_block.reflectivity[j]);
     point.channel = laser.ring;
     point.azimuth_rad = rotation_rad_[block.azimuth % kAzimuthUnitsPerTurn];  // nebula: the block's azimuth
     point.elevation = laser.sin_vert;
