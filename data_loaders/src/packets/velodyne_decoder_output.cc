@@ -57,6 +57,7 @@ Scan VelodyneDecoder::CloseSweep() {
 }
 
 std::optional<Scan> VelodyneDecoder::Finish() {
+  if (options_.rules == VelodyneRules::kNebula) return FinishNebula();
   Scan scan = CloseSweep();
   if (scan.Empty()) return std::nullopt;
   return scan;
@@ -80,6 +81,10 @@ void VelodyneDecoder::AddPositionPacket(ByteSpan payload, TimeNs host_stamp_ns, 
 }
 
 std::string VelodyneDecoder::PointTimeNote() const {
+  if (options_.rules == VelodyneRules::kNebula)
+    return fmt::format("nebula's firing timing table, {}: each packet's stamp plus the firing offset, from the "
+                       "cloud's first packet (or the packet its carried points came from)",
+                       Model());
   return fmt::format(
       "Velodyne firing timing table, {}{}: each channel's firing time from the packet's top-of-hour "
       "microsecond stamp, put on the host clock by the offset at the first packet; offsets from the "
@@ -108,6 +113,7 @@ void DecodeVelodyneScan(const msgs::VelodyneScan& scan, SweepDecoder& decoder, c
     decoder.AddPacket(PacketKind::kLidar, ByteSpan(packet.data.data(), packet.data.size()), packet.stamp_ns,
                       fmt::format("{}: packet {}", what, i), sweeps, imu);
   }
+  if (auto* velodyne = dynamic_cast<VelodyneDecoder*>(&decoder)) velodyne->EndOfScanMessage(sweeps);
 }
 
 }  // namespace pgff::loaders
