@@ -45,13 +45,36 @@ class PacketMessages : public LidarMessages {
   std::unique_ptr<SweepDecoder> decoder_;
 };
 
+// VeloView's frame (x right, y forward) is not the one ROS drivers publish (velodyne_pointcloud and nebula:
+// x forward, y left, REP 103), and a bag's transforms refer to the ROS one: points from VelodyneScan topics
+// are turned into it, p_ros = (y, -x, z). Pcaps stay in VeloView's frame, which its golden values use.
+void ToRosFrame(Scan& sweep) {
+  for (Eigen::Vector3f& p : sweep.points_lidar) p = Eigen::Vector3f(p.y(), -p.x(), p.z());
+}
+
 class VelodyneScanMessages : public PacketMessages {
  public:
   using PacketMessages::PacketMessages;
   void AddLidar(const LogTopic& topic, const LogMessage& message, const std::string& what, std::vector<Scan>& sweeps,
                 ImuSamples& imu) override {
-    DecodeVelodyneScan(msgs::DecodeVelodyneScan(topic, message.data, what), *decoder_, what, sweeps, imu);
+    const std::size_t before = sweeps.size();
+    const msgs::VelodyneScan scan = msgs::DecodeVelodyneScan(topic, message.data, what);
+    if (frame_id_.empty()) frame_id_ = scan.header.frame_id;
+    DecodeVelodyneScan(scan, *decoder_, what, sweeps, imu);
+    for (std::size_t i = before; i < sweeps.size(); ++i) ToRosFrame(sweeps[i]);
   }
+  void Finish(std::vector<Scan>& sweeps) override {
+    const std::size_t before = sweeps.size();
+    PacketMessages::Finish(sweeps);
+    for (std::size_t i = before; i < sweeps.size(); ++i) ToRosFrame(sweeps[i]);
+  }
+  std::string FrameId() const override { return frame_id_; }
+  std::string PointTimeNote() const override {
+    return decoder_->PointTimeNote() + "; points in the ROS driver frame (x forward, y left)";
+  }
+
+ private:
+  std::string frame_id_;
 };
 
 // ouster_ros/PacketMsg carries one UDP payload; the host stamp is the time the log recorded it.
