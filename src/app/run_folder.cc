@@ -14,11 +14,8 @@ namespace pgff {
 
 PgffConfig ResolveRunConfig(const RunRequest& r, const loaders::SequenceInfo& info) {
   PgffConfig config;
-  const std::vector<std::string> presets = PresetNames();
   std::string preset = r.preset;
-  if (preset.empty() && std::find(presets.begin(), presets.end(), info.lidar_model) != presets.end()) {
-    preset = info.lidar_model;  // the source names its sensor
-  }
+  if (preset.empty()) preset = PresetForModel(info.lidar_model);  // the source names its sensor
   if (!preset.empty()) ApplyPreset(preset, config);
   if (!r.config_file.empty()) ApplyConfigFile(r.config_file, config);
   if (!r.method.empty()) config.run.method = ParseSpellingOrThrow<OdometryMethod>(r.method, "--method");

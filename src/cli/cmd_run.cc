@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "commands.h"
+#include "pgff/app/config_loader.h"
 #include "pgff/app/progress.h"
 #include "pgff/app/run_folder.h"
 #include "pgff/pipeline/config.h"
@@ -47,6 +48,13 @@ nlohmann::json RunCommand(const RunRequest& request, Context& ctx) {
   options.command_line = ctx.argv;
   options.on_start = [&](const pipeline::RunPlan& plan, const loaders::SequenceInfo& info) {
     for (const std::string& w : info.warnings) fmt::print(stderr, "pgff run: warning: {}\n", w);
+    if (request.preset.empty() && request.config_file.empty() && PresetForModel(info.lidar_model).empty()) {
+      fmt::print(stderr,
+                 "pgff run: note: no sensor preset: the input names no LiDAR pgff has one for{}; the defaults "
+                 "are used (--preset {})\n",
+                 info.lidar_model.empty() ? "" : fmt::format(" ('{}')", info.lidar_model),
+                 fmt::join(PresetNames(), "|"));
+    }
     if (!ctx.quiet) {
       fmt::print(stderr, "pgff run: mode {}{}\n",
                  plan.lidar_only ? "lidar-only (constant-velocity motion model)" : "lidar-inertial",

@@ -71,6 +71,7 @@ TEST_P(LogExportTest, LogReadsBackAsTheSimulatedSequence) {
   ASSERT_TRUE(log->Info().extrinsic_known) << "from /tf_static";
   EXPECT_LT(MaxDiff(log->Info().T_imu_lidar, native->Info().T_imu_lidar), 1e-9);
   std::size_t frames = 0;
+  double max_gyro = 0.0, max_accel = 0.0;
   while (auto a = native->Next()) {
     auto b = log->Next();
     ASSERT_TRUE(b) << "the log ends early at frame " << frames;
@@ -85,12 +86,26 @@ TEST_P(LogExportTest, LogReadsBackAsTheSimulatedSequence) {
     EXPECT_EQ(max_point_m, 0.0f) << "frame " << frames;  // float32 both ways
     EXPECT_LT(max_time_s, 1e-6f) << "frame " << frames;   // float32 seconds within a 0.1 s sweep
     EXPECT_NEAR(NsToSeconds(a->scan.EndStampNs()), NsToSeconds(b->scan.EndStampNs()), 1e-3);
+    // The last sweep has no successor to end it: it ends at its last point, a firing early (< 1 ms), and may
+    // miss the IMU sample at the sequence's end.
+    const bool last = frames + 1 == kFrames;
+    if (last) {
+      EXPECT_LE(a->imu.size() - b->imu.size(), 1u);
+    } else {
+      ASSERT_EQ(a->imu.size(), b->imu.size()) << "frame " << frames;
+    }
+    for (std::size_t k = 0; k < b->imu.size(); ++k) {
+      EXPECT_EQ(a->imu[k].stamp_ns, b->imu[k].stamp_ns);
+      max_gyro = std::max(max_gyro, (a->imu[k].gyro_rad_s - b->imu[k].gyro_rad_s).cwiseAbs().maxCoeff());
+      max_accel = std::max(max_accel, (a->imu[k].accel_mps2 - b->imu[k].accel_mps2).cwiseAbs().maxCoeff());
+    }
     ASSERT_TRUE(b->T_world_body_gt);
     EXPECT_LT(MaxDiff(*a->T_world_body_gt, *b->T_world_body_gt), 1e-3);
     ++frames;
   }
   EXPECT_EQ(frames, kFrames);
   EXPECT_FALSE(log->Next());
+  std::printf("max IMU difference: gyro %.3g rad/s, accel %.3g m/s^2\n", max_gyro, max_accel);
 }
 
 TEST_P(LogExportTest, InspectListsEveryTopicWithItsRate) {
@@ -124,11 +139,13 @@ TEST_P(LogExportTest, GroundTruthTopicIsTheSimulatorsTrajectory) {
 }
 
 // `pgff run` on the log and on the sim folder: the same frames, IMU and extrinsic give the same poses. The
-// sweep ends agree to the float32 time of the last point (< 1 ms), so the poses agree closely, not bit for bit.
+// sweeps end where the next begins, as in the sim folder, except the last one (no successor: it ends at its
+// last point, 56 us early), and the float32 point times are re-based to ns: the poses agree to 0.1 mm.
 TEST_P(LogExportTest, RunOnTheLogGivesTheNativeFoldersTrajectory) {
   const auto run = [](const fs::path& input, const char* name) {
     RunRequest request;
     request.input = input.string();
+    request.preset = "vlp16";  // a PointCloud2 log does not name its LiDAR; the sim folder does
     request.method = "uniform";
     request.loop = "off";
     request.seed = 3;
@@ -145,7 +162,7 @@ TEST_P(LogExportTest, RunOnTheLogGivesTheNativeFoldersTrajectory) {
   for (std::size_t i = 0; i < native.Size(); ++i) {
     max_m = std::max(max_m, (native.poses[i].translation() - log.poses[i].translation()).norm());
   }
-  EXPECT_LT(max_m, 0.005) << "largest position difference";
+  EXPECT_LT(max_m, 1e-4) << "largest position difference";
   RecordProperty("max_position_difference_m", std::to_string(max_m));
 }
 

@@ -218,12 +218,20 @@ class LogSequenceSource : public SequenceSource {
   // interpolated (the body is the frame the poses are of, the IMU when the log was exported by pgff).
   void ReadGroundTruth() {
     std::string topic = options_.gt_topic;
-    if (topic.empty()) {
+    const bool automatic = topic.empty();
+    if (automatic) {
       const auto found = FindTopic(reader_->Topics(), {"/ground_truth", "/groundtruth"}, msgs::IsPoseKind);
       if (!found) return;
       topic = reader_->Topics()[*found].name;
     }
-    auto trajectory = std::make_shared<Trajectory>(ReadLogTrajectory(path_, topic));
+    std::shared_ptr<Trajectory> trajectory;
+    try {
+      trajectory = std::make_shared<Trajectory>(ReadLogTrajectory(path_, topic));
+    } catch (const InputError& error) {
+      if (!automatic) throw;  // asked for with --gt-topic: its failure is the run's
+      warnings_.push_back(fmt::format("ground truth: topic {} not used: {}", topic, error.what()));
+      return;
+    }
     auto next = std::make_shared<std::size_t>(0);
     ground_truth_.emplace([trajectory, next]() -> std::optional<StampedPose> {
       if (*next >= trajectory->Size()) return std::nullopt;

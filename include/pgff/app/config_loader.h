@@ -13,6 +13,11 @@ namespace pgff {
 /// Names of the built-in sensor presets (src/app/presets/*.yaml, embedded at build time).
 std::vector<std::string> PresetNames();
 
+/// The preset of a LiDAR model as a source names it: a preset name itself ("vlp16"), or the maker's
+/// spelling the log and pcap readers report ("VLP-16", "HDL-32E", "HDL-64E", "OS-1-64", "OS1-64");
+/// empty when there is no preset for it.
+std::string PresetForModel(const std::string& lidar_model);
+
 /// Applies the preset's keys onto config. Throws InputError for an unknown preset name.
 void ApplyPreset(const std::string& name, PgffConfig& config);
 
