@@ -160,5 +160,18 @@ TEST(RealLogs, TopicTableOfTheOusterBag) {
   EXPECT_TRUE(report.warnings.empty()) << report.warnings.front();
 }
 
+TEST(RealLogs, PcapStreamsAreItsPortsAndDatagramSizes) {
+  PGFF_REQUIRE_SHARED_DATA(pcap, "pcap/velodyne/monterey-first-100-packets.pcap");
+  const LogTopicsReport report = InspectLogTopics(pcap);
+  ASSERT_EQ(report.topics.size(), 2u);
+  EXPECT_EQ(report.topics[0].name, "udp:2368");
+  EXPECT_EQ(report.topics[0].type, "1206-byte datagrams");
+  EXPECT_EQ(report.topics[0].messages, 2702u);  // data.README: 2702 data packets
+  EXPECT_NEAR(report.topics[0].rate_hz, 1808.0, 30.0);  // 12 firings of 46.08 us per packet
+  EXPECT_EQ(report.topics[1].name, "udp:8308");
+  EXPECT_EQ(report.topics[1].messages, 299u);
+  EXPECT_NEAR(report.topics[1].rate_hz, 200.0, 10.0);
+}
+
 }  // namespace
 }  // namespace pgff::loaders

@@ -6,9 +6,12 @@
 #include <algorithm>
 #include <functional>
 #include <limits>
+#include <map>
 #include <string_view>
 
 #include "bag/log_reader.h"
+#include "packets/pcap_reader.h"
+#include "packets/pcap_sensor.h"
 #include "pgff/common/error.h"
 
 namespace pgff::loaders {
@@ -79,9 +82,60 @@ void AddWarnings(LogTopicsReport& report) {
 
 }  // namespace
 
-bool IsLog(const std::filesystem::path& path) { return !DetectLogFormat(path).empty(); }
+bool IsLog(const std::filesystem::path& path) {
+  std::error_code ec;
+  return !DetectLogFormat(path).empty() || (std::filesystem::is_regular_file(path, ec) && IsPcapFile(path));
+}
+
+namespace {
+
+// A pcap's streams are its UDP destination ports (one "topic" per port and datagram size).
+LogTopicsReport InspectPcapPorts(const std::filesystem::path& pcap, const std::function<void(std::size_t)>& on_message) {
+  PcapReader reader(pcap);
+  LogTopicsReport report;
+  report.format = "pcap (UDP datagrams by destination port)";
+  report.path = pcap.string();
+  std::map<std::pair<std::uint16_t, std::size_t>, std::size_t> index;  // (port, size) -> topic
+  std::vector<Accumulator> accumulators;
+  try {
+    while (std::optional<UdpDatagram> d = reader.Next()) {
+      const auto key = std::make_pair(d->dst_port, d->payload.size());
+      auto [it, added] = index.emplace(key, report.topics.size());
+      if (added) {
+        TopicStats stats;
+        stats.name = fmt::format("udp:{}", d->dst_port);
+        stats.type = fmt::format("{}-byte datagrams", d->payload.size());
+        stats.serialization = "raw";
+        report.topics.push_back(stats);
+        accumulators.emplace_back();
+      }
+      LogMessage message;
+      message.log_stamp_ns = d->stamp_ns;
+      message.data = std::move(d->payload);
+      if (report.messages == 0) report.first_ns = message.log_stamp_ns;
+      report.first_ns = std::min(report.first_ns, message.log_stamp_ns);
+      report.last_ns = std::max(report.last_ns, message.log_stamp_ns);
+      ++report.messages;
+      report.bytes += message.data.size();
+      Add(report.topics[it->second], accumulators[it->second], message);
+      if (on_message) on_message(report.messages);
+    }
+  } catch (const InputError& error) {
+    report.stopped = error.what();
+  }
+  for (std::size_t i = 0; i < report.topics.size(); ++i) Finish(report.topics[i], accumulators[i]);
+  report.warnings = reader.Warnings();
+  if (reader.NonUdpPackets() > 0) {
+    report.warnings.push_back(fmt::format("{} packets that are not UDP over IPv4 passed over", reader.NonUdpPackets()));
+  }
+  AddWarnings(report);
+  return report;
+}
+
+}  // namespace
 
 LogTopicsReport InspectLogTopics(const std::filesystem::path& log, const std::function<void(std::size_t)>& on_message) {
+  if (DetectLogFormat(log).empty() && IsPcapFile(log)) return InspectPcapPorts(log, on_message);
   const std::unique_ptr<LogReader> opened = OpenLogReader(log);
   LogReader& reader = *opened;
   LogTopicsReport report;

@@ -1,6 +1,6 @@
-// The topic table of `pgff inspect LOG`: every topic of a log whatever its message type, with type, count,
-// rate, time span, gaps, out-of-order and duplicated messages, from the log's record stamps (no message
-// is decoded, so it works for types pgff does not know).
+// The topic table of `pgff inspect LOG`: every topic of a log whatever its message type (for a pcap: every
+// UDP port and datagram size), with type, count, rate, time span, gaps, out-of-order and duplicated
+// messages, from the log's record stamps (no message is decoded, so it works for types pgff does not know).
 #pragma once
 
 #include <cstddef>
@@ -42,7 +42,8 @@ struct LogTopicsReport {
   std::string stopped;  ///< the error that ended the reading (topics before it are counted)
 };
 
-/// True when `path` is a log (ROS 1 bag, ROS 2 bag folder or .db3, MCAP file).
+/// True when `path` is a log (ROS 1 bag, ROS 2 bag folder or .db3, MCAP file) or a pcap (whose streams
+/// are its UDP destination ports).
 bool IsLog(const std::filesystem::path& path);
 
 /// Reads every message of the log once (on_message(messages done) after each, for progress). A bad
