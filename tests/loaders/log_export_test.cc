@@ -7,6 +7,7 @@
 
 #include "loader_fixtures.h"
 #include "pgff/app/run_folder.h"
+#include "pgff/common/error.h"
 #include "pgff/common/trajectory_io.h"
 #include "pgff/loaders/inspect_log.h"
 #include "pgff/loaders/log_trajectory.h"
@@ -126,6 +127,19 @@ TEST_P(LogExportTest, InspectListsEveryTopicWithItsRate) {
     EXPECT_EQ(t.out_of_order, 0u) << t.name;
     EXPECT_EQ(t.duplicated, 0u) << t.name;
   }
+}
+
+TEST_P(LogExportTest, PoseTopicsAreListedAndTfTransformsReadByFrames) {
+  const std::vector<std::string> topics = LogPoseTopics(LogFile(GetParam()));
+  ASSERT_EQ(topics.size(), 2u);
+  EXPECT_EQ(topics[0].rfind("/tf_static (tf2_msgs/", 0), 0u) << topics[0];
+  EXPECT_EQ(topics[1].rfind("/ground_truth (geometry_msgs/", 0), 0u) << topics[1];
+  const Trajectory tf = ReadLogTrajectory(LogFile(GetParam()), "/tf_static:imu.lidar");  // evo's spelling
+  ASSERT_EQ(tf.Size(), 1u);
+  auto native = OpenSequence(Exported(GetParam()));
+  EXPECT_LT(MaxDiff(tf.poses[0], native->Info().T_imu_lidar), 1e-9);
+  EXPECT_THROW(ReadLogTrajectory(LogFile(GetParam()), "/tf_static:imu.camera"), InputError);
+  EXPECT_THROW(ReadLogTrajectory(LogFile(GetParam()), "/imu"), InputError);  // not a pose type
 }
 
 TEST_P(LogExportTest, GroundTruthTopicIsTheSimulatorsTrajectory) {

@@ -33,7 +33,8 @@ std::string StripSlash(const std::string& frame) { return !frame.empty() && fram
 
 std::vector<std::string> LogPoseTopics(const std::filesystem::path& log) {
   std::vector<std::string> names;
-  for (const LogTopic& topic : OpenLogReader(log)->Topics()) {
+  const std::unique_ptr<LogReader> reader = OpenLogReader(log);  // alive for the loop (not a temporary)
+  for (const LogTopic& topic : reader->Topics()) {
     if (msgs::IsPoseKind(msgs::KindOfType(topic.type))) names.push_back(fmt::format("{} ({})", topic.name, topic.type));
   }
   return names;
