@@ -28,8 +28,9 @@ constexpr int kPointsPerSweep = 28800;  // VLP-16: 16 beams x 1800 firings
 constexpr TimeNs kSweepNs = 100'000'000, kImuNs = 5'000'000;
 
 fs::path WriteSyntheticLog(pgff::loaders::LogExportFormat format) {
-  const fs::path path = fs::temp_directory_path() /
-                        (format == pgff::loaders::LogExportFormat::kMcap ? "pgff_bench_logs.mcap" : "pgff_bench_logs.bag");
+  const fs::path path =
+      fs::temp_directory_path() /
+      (format == pgff::loaders::LogExportFormat::kMcap ? "pgff_bench_logs.mcap" : "pgff_bench_logs.bag");
   pgff::loaders::LogExportWriter writer(path, format, Eigen::Isometry3d::Identity());
   pgff::ImuSamples imu;
   const TimeNs start_ns = 1'700'000'000LL * 1'000'000'000LL;
@@ -92,7 +93,8 @@ void BM_ReadFrames(benchmark::State& state, const fs::path* path, pgff::loaders:
   }
   benchmark::DoNotOptimize(points);
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * FileBytes(*path)));
-  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+  state.counters["frames_per_s"] =
+      benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
 }
 
 }  // namespace
@@ -103,10 +105,14 @@ int main(int argc, char** argv) {
   static const fs::path mcap = WriteSyntheticLog(LogExportFormat::kMcap);
   static const fs::path bag = WriteSyntheticLog(LogExportFormat::kRosbag1);
   const pgff::loaders::LoaderOptions defaults;
-  benchmark::RegisterBenchmark("Container/synthetic_mcap_zstd", BM_ReadContainer, &mcap)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("Container/synthetic_ros1_lz4", BM_ReadContainer, &bag)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("Frames/synthetic_mcap_zstd", BM_ReadFrames, &mcap, defaults)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("Frames/synthetic_ros1_lz4", BM_ReadFrames, &bag, defaults)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Container/synthetic_mcap_zstd", BM_ReadContainer, &mcap)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Container/synthetic_ros1_lz4", BM_ReadContainer, &bag)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Frames/synthetic_mcap_zstd", BM_ReadFrames, &mcap, defaults)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("Frames/synthetic_ros1_lz4", BM_ReadFrames, &bag, defaults)
+      ->Unit(benchmark::kMillisecond);
 
   const fs::path data(PGFF_SHARED_DATA_DIR);
   static const fs::path vlp16 = data / "pcap/velodyne/vlp-16-test-90deg-1-50-frames.pcap";
@@ -117,7 +123,8 @@ int main(int argc, char** argv) {
   if (fs::exists(vlp16)) {
     pgff::loaders::LoaderOptions hdl32_options;
     hdl32_options.calibration_file = (data / "pcap/velodyne/HDL-32.xml").string();
-    benchmark::RegisterBenchmark("Frames/pcap_vlp16", BM_ReadFrames, &vlp16, defaults)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("Frames/pcap_vlp16", BM_ReadFrames, &vlp16, defaults)
+        ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("Frames/pcap_hdl32_imu", BM_ReadFrames, &hdl32, hdl32_options)
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("Frames/pcap_ouster_os1_128", BM_ReadFrames, &os128, defaults)
@@ -127,7 +134,8 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark("Frames/ros1_ouster_packets", BM_ReadFrames, &ros1_ouster, defaults)
         ->Unit(benchmark::kMillisecond);
   } else {
-    std::printf("bench_logs: shared data absent (%s): only the synthetic logs are measured\n", data.string().c_str());
+    std::printf("bench_logs: shared data absent (%s): only the synthetic logs are measured\n",
+                data.string().c_str());
   }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -23,7 +23,8 @@ std::vector<std::string> PresetNames() {
 void ApplyPreset(const std::string& name, PgffConfig& config) {
   for (int i = 0; i < presets::kNumPresets; ++i) {
     if (presets::kPresets[i].first == name) {
-      ApplyConfigText(std::string(presets::kPresets[i].second), fmt::format("src/app/presets/{}.yaml (built-in preset)", name), config);
+      ApplyConfigText(std::string(presets::kPresets[i].second),
+                      fmt::format("src/app/presets/{}.yaml (built-in preset)", name), config);
       return;
     }
   }
@@ -35,7 +36,8 @@ std::string PresetForModel(const std::string& lidar_model) {
   const auto normal = [](std::string text) {
     std::string out;
     for (char c : text) {
-      if (c != '-' && c != '_' && c != ' ') out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (c != '-' && c != '_' && c != ' ')
+        out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     }
     if (out.size() > 3 && out.rfind("hdl", 0) == 0 && out.back() == 'e') out.pop_back();
     return out;

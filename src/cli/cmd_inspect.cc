@@ -70,7 +70,8 @@ void AddInspectCommand(CLI::App& app, Context& ctx) {
   auto args = std::make_shared<InspectArgs>();
   CLI::App* sub =
       app.add_subcommand("inspect", "show what a loader sees in an input, and what to check before mapping");
-  sub->add_option("INPUT", args->input, "sequence folder, log (.bag, .mcap, ROS 2 bag folder) or pcap")->required();
+  sub->add_option("INPUT", args->input, "sequence folder, log (.bag, .mcap, ROS 2 bag folder) or pcap")
+      ->required();
   sub->add_option("--format", args->format, "input format")
       ->check(CLI::IsMember(loaders::SequenceFormats()))
       ->capture_default_str();

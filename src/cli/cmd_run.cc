@@ -10,11 +10,11 @@
 #include <optional>
 
 #include "commands.h"
+#include "loader_flags.h"
 #include "pgff/app/config_loader.h"
 #include "pgff/app/progress.h"
 #include "pgff/app/run_folder.h"
 #include "pgff/pipeline/config.h"
-#include "loader_flags.h"
 #include "run_command.h"
 
 namespace pgff::cli {
@@ -49,11 +49,12 @@ nlohmann::json RunCommand(const RunRequest& request, Context& ctx) {
   options.on_start = [&](const pipeline::RunPlan& plan, const loaders::SequenceInfo& info) {
     for (const std::string& w : info.warnings) fmt::print(stderr, "pgff run: warning: {}\n", w);
     if (request.preset.empty() && request.config_file.empty() && PresetForModel(info.lidar_model).empty()) {
-      fmt::print(stderr,
-                 "pgff run: note: no sensor preset: the input names no LiDAR pgff has one for{}; the defaults "
-                 "are used (--preset {})\n",
-                 info.lidar_model.empty() ? "" : fmt::format(" ('{}')", info.lidar_model),
-                 fmt::join(PresetNames(), "|"));
+      fmt::print(
+          stderr,
+          "pgff run: note: no sensor preset: the input names no LiDAR pgff has one for{}; the defaults "
+          "are used (--preset {})\n",
+          info.lidar_model.empty() ? "" : fmt::format(" ('{}')", info.lidar_model),
+          fmt::join(PresetNames(), "|"));
     }
     if (!ctx.quiet) {
       fmt::print(stderr, "pgff run: mode {}{}\n",
@@ -79,10 +80,11 @@ nlohmann::json RunCommand(const RunRequest& request, Context& ctx) {
       s.map_points, request.out);
   PrintMetrics(s.manifest);
   if (s.frames > 0 && s.frames_without_pose == s.frames) {
-    fmt::print(stderr,
-               "pgff run: warning: no frame got a pose: the IMU never initialised ({}; it needs "
-               "imu.init_duration_s at rest at the start). A log that starts moving maps with --mode lidar-only.\n",
-               s.imu_init_failure.empty() ? "the input is shorter than the window" : s.imu_init_failure);
+    fmt::print(
+        stderr,
+        "pgff run: warning: no frame got a pose: the IMU never initialised ({}; it needs "
+        "imu.init_duration_s at rest at the start). A log that starts moving maps with --mode lidar-only.\n",
+        s.imu_init_failure.empty() ? "the input is shorter than the window" : s.imu_init_failure);
   }
   ThrowIfStopped(s);
   ctx.exit_code = 0;
@@ -92,7 +94,8 @@ nlohmann::json RunCommand(const RunRequest& request, Context& ctx) {
 void AddRunCommand(CLI::App& app, Context& ctx) {
   auto o = std::make_shared<RunRequest>();
   CLI::App* sub = app.add_subcommand("run", "map a recorded or simulated sequence into a results folder");
-  sub->add_option("input", o->input, "sequence folder, log (.bag, .mcap, ROS 2 bag folder) or pcap")->required();
+  sub->add_option("input", o->input, "sequence folder, log (.bag, .mcap, ROS 2 bag folder) or pcap")
+      ->required();
   sub->add_option("--format", o->format, fmt::format("{}", fmt::join(loaders::SequenceFormats(), "|")))
       ->capture_default_str();
   sub->add_option("--config", o->config_file, "YAML config applied after the preset")

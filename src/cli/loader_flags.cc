@@ -10,8 +10,9 @@ void AddLoaderFlags(CLI::App& sub, loaders::LoaderOptions& o) {
   sub.add_option("--kitti-raw-imu", o.kitti_raw_imu_axes, "KITTI raw IMU axes: xyz (body) or flu")
       ->check(CLI::IsMember({"xyz", "flu"}))
       ->capture_default_str();
-  sub.add_option("--lidar-topic", o.lidar_topic,
-                 "logs: the LiDAR topic (PointCloud2, VelodyneScan or Ouster packets; default: the only one)");
+  sub.add_option(
+      "--lidar-topic", o.lidar_topic,
+      "logs: the LiDAR topic (PointCloud2, VelodyneScan or Ouster packets; default: the only one)");
   sub.add_option("--imu-topic", o.imu_topic,
                  "logs: the IMU topic (sensor_msgs/Imu or Ouster IMU packets; default: the only one; none = "
                  "LiDAR only)");

@@ -31,7 +31,8 @@ fs::path Root() {
 struct RemoveRoot : ::testing::Environment {
   void TearDown() override { fs::remove_all(Root()); }
 };
-[[maybe_unused]] ::testing::Environment* const kRemoveRoot = ::testing::AddGlobalTestEnvironment(new RemoveRoot);
+[[maybe_unused]] ::testing::Environment* const kRemoveRoot =
+    ::testing::AddGlobalTestEnvironment(new RemoveRoot);
 
 fs::path Write(LogExportFormat format, const char* name) {
   sim::SimulationParams p;
@@ -85,7 +86,7 @@ TEST_P(LogExportTest, LogReadsBackAsTheSimulatedSequence) {
       max_time_s = std::max(max_time_s, static_cast<float>(std::abs(ta - tb)));
     }
     EXPECT_EQ(max_point_m, 0.0f) << "frame " << frames;  // float32 both ways
-    EXPECT_LT(max_time_s, 1e-6f) << "frame " << frames;   // float32 seconds within a 0.1 s sweep
+    EXPECT_LT(max_time_s, 1e-6f) << "frame " << frames;  // float32 seconds within a 0.1 s sweep
     EXPECT_NEAR(NsToSeconds(a->scan.EndStampNs()), NsToSeconds(b->scan.EndStampNs()), 1e-3);
     // The last sweep has no successor to end it: it ends at its last point, a firing early (< 1 ms), and may
     // miss the IMU sample at the sequence's end.
@@ -148,7 +149,8 @@ TEST_P(LogExportTest, GroundTruthTopicIsTheSimulatorsTrajectory) {
   ASSERT_EQ(from_log.Size(), from_sim.Size());
   for (std::size_t i = 0; i < from_log.Size(); i += 97) {
     EXPECT_EQ(from_log.stamps_ns[i], from_sim.stamps_ns[i]);
-    EXPECT_LT(MaxDiff(from_log.poses[i], from_sim.poses[i]), 1e-6);  // the TUM file's 1e-9 m / quaternion digits
+    EXPECT_LT(MaxDiff(from_log.poses[i], from_sim.poses[i]),
+              1e-6);  // the TUM file's 1e-9 m / quaternion digits
   }
 }
 
@@ -180,8 +182,11 @@ TEST_P(LogExportTest, RunOnTheLogGivesTheNativeFoldersTrajectory) {
   RecordProperty("max_position_difference_m", std::to_string(max_m));
 }
 
-INSTANTIATE_TEST_SUITE_P(Formats, LogExportTest, ::testing::Values(LogExportFormat::kMcap, LogExportFormat::kRosbag1),
-                         [](const auto& test_param) { return test_param.param == LogExportFormat::kMcap ? "Mcap" : "Rosbag1"; });
+INSTANTIATE_TEST_SUITE_P(Formats, LogExportTest,
+                         ::testing::Values(LogExportFormat::kMcap, LogExportFormat::kRosbag1),
+                         [](const auto& test_param) {
+                           return test_param.param == LogExportFormat::kMcap ? "Mcap" : "Rosbag1";
+                         });
 
 }  // namespace
 }  // namespace pgff::loaders

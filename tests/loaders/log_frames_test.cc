@@ -17,7 +17,8 @@ LogTopic Topic(std::string name, std::string type) {
 }
 
 TEST(LogStreams, TheOnlyCloudAndImuTopicsAreChosenInEitherSpelling) {
-  const std::vector<LogTopic> topics = {Topic("/rosout", "rosgraph_msgs/Log"), Topic("/imu", "sensor_msgs/msg/Imu"),
+  const std::vector<LogTopic> topics = {Topic("/rosout", "rosgraph_msgs/Log"),
+                                        Topic("/imu", "sensor_msgs/msg/Imu"),
                                         Topic("/points", "sensor_msgs/msg/PointCloud2")};
   const LogStreams s = ChooseStreams(topics, "", "", "log.mcap");
   EXPECT_EQ(s.lidar_topic, 2u);
@@ -29,7 +30,8 @@ TEST(LogStreams, TheOnlyCloudAndImuTopicsAreChosenInEitherSpelling) {
 }
 
 TEST(LogStreams, TwoCloudTopicsNeedTheFlagAndTheErrorListsThem) {
-  const std::vector<LogTopic> topics = {Topic("/a", "sensor_msgs/PointCloud2"), Topic("/b", "sensor_msgs/PointCloud2")};
+  const std::vector<LogTopic> topics = {Topic("/a", "sensor_msgs/PointCloud2"),
+                                        Topic("/b", "sensor_msgs/PointCloud2")};
   try {
     ChooseStreams(topics, "", "", "x.bag");
     FAIL() << "expected InputError";
@@ -55,9 +57,11 @@ TEST(LogStreams, OusterPacketTopicsAreToldApartByNameAndBringTheMetadata) {
 }
 
 TEST(LogStreams, ATopicOfTheWrongTypeIsRefusedByName) {
-  const std::vector<LogTopic> topics = {Topic("/points", "sensor_msgs/PointCloud2"), Topic("/odom", "nav_msgs/Odometry")};
+  const std::vector<LogTopic> topics = {Topic("/points", "sensor_msgs/PointCloud2"),
+                                        Topic("/odom", "nav_msgs/Odometry")};
   EXPECT_THROW(ChooseStreams(topics, "/odom", "", "x.bag"), InputError);
-  EXPECT_THROW(ChooseStreams({Topic("/odom", "nav_msgs/Odometry")}, "", "", "x.bag"), InputError);  // no LiDAR
+  EXPECT_THROW(ChooseStreams({Topic("/odom", "nav_msgs/Odometry")}, "", "", "x.bag"),
+               InputError);  // no LiDAR
 }
 
 Scan Sweep(TimeNs start_ns) {

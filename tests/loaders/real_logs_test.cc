@@ -48,7 +48,8 @@ class PcapWriter {
     std::memcpy(udp + 8, payload.data(), payload.size());
     const std::uint32_t record[4] = {static_cast<std::uint32_t>(stamp_ns / kNsPerSecond),
                                      static_cast<std::uint32_t>(stamp_ns % kNsPerSecond / 1000),
-                                     static_cast<std::uint32_t>(frame.size()), static_cast<std::uint32_t>(frame.size())};
+                                     static_cast<std::uint32_t>(frame.size()),
+                                     static_cast<std::uint32_t>(frame.size())};
     out_.write(reinterpret_cast<const char*>(record), sizeof record);
     out_.write(reinterpret_cast<const char*>(frame.data()), static_cast<std::streamsize>(frame.size()));
   }
@@ -84,7 +85,8 @@ fs::path BagAsPcap(const fs::path& bag, const fs::path& dir) {
   PcapWriter writer(pcap);
   for (const auto& [imu, m] : packets) {
     const LogTopic& topic = reader->Topics()[m.topic];
-    writer.Write(m.log_stamp_ns, imu ? imu_port : lidar_port, msgs::DecodePacket(topic, m.data, "packet").buf);
+    writer.Write(m.log_stamp_ns, imu ? imu_port : lidar_port,
+                 msgs::DecodePacket(topic, m.data, "packet").buf);
   }
   return pcap;
 }
@@ -113,7 +115,8 @@ TEST(RealLogs, OusterBagMapsAsThePcapOfItsPackets) {
       ASSERT_EQ(a->scan.time_offset_s[i], b->scan.time_offset_s[i]) << "point " << i;
     }
     EXPECT_EQ(a->scan.Size(), 28751u);
-    EXPECT_LE(std::abs(a->scan.start_stamp_ns - b->scan.start_stamp_ns), 1000) << "pcap stamps are microseconds";
+    EXPECT_LE(std::abs(a->scan.start_stamp_ns - b->scan.start_stamp_ns), 1000)
+        << "pcap stamps are microseconds";
     EXPECT_EQ(a->imu.size(), b->imu.size());
     ++frames;
   }
@@ -166,7 +169,7 @@ TEST(RealLogs, PcapStreamsAreItsPortsAndDatagramSizes) {
   ASSERT_EQ(report.topics.size(), 2u);
   EXPECT_EQ(report.topics[0].name, "udp:2368");
   EXPECT_EQ(report.topics[0].type, "1206-byte datagrams");
-  EXPECT_EQ(report.topics[0].messages, 2702u);  // data.README: 2702 data packets
+  EXPECT_EQ(report.topics[0].messages, 2702u);          // data.README: 2702 data packets
   EXPECT_NEAR(report.topics[0].rate_hz, 1808.0, 30.0);  // 12 firings of 46.08 us per packet
   EXPECT_EQ(report.topics[1].name, "udp:8308");
   EXPECT_EQ(report.topics[1].messages, 299u);

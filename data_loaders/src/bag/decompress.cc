@@ -15,7 +15,8 @@ namespace {
 
 std::vector<std::uint8_t> DecompressBz2(ByteSpan in, std::size_t size, const std::string& what) {
   if (in.size() > UINT_MAX || size > UINT_MAX) {
-    throw InputError(fmt::format("{}: bz2 chunk of {} bytes is larger than libbz2 can take", what, in.size()));
+    throw InputError(
+        fmt::format("{}: bz2 chunk of {} bytes is larger than libbz2 can take", what, in.size()));
   }
   std::vector<std::uint8_t> out(size);
   unsigned int out_size = static_cast<unsigned int>(size);
@@ -24,9 +25,11 @@ std::vector<std::uint8_t> DecompressBz2(ByteSpan in, std::size_t size, const std
                                             const_cast<char*>(reinterpret_cast<const char*>(in.data())),
                                             static_cast<unsigned int>(in.size()), 0, 0);
   if (rc == BZ_OUTBUFF_FULL) {
-    throw InputError(fmt::format("{}: bz2 data decompresses to more than the {} bytes the record says", what, size));
+    throw InputError(
+        fmt::format("{}: bz2 data decompresses to more than the {} bytes the record says", what, size));
   }
-  if (rc != BZ_OK) throw InputError(fmt::format("{}: corrupt or truncated bz2 data (libbz2 error {})", what, rc));
+  if (rc != BZ_OK)
+    throw InputError(fmt::format("{}: corrupt or truncated bz2 data (libbz2 error {})", what, rc));
   if (out_size != size) {
     throw InputError(
         fmt::format("{}: bz2 data decompresses to {} bytes, the record says {}", what, out_size, size));
@@ -39,25 +42,29 @@ std::vector<std::uint8_t> DecompressLz4(ByteSpan in, std::size_t size, const std
   if (LZ4F_isError(LZ4F_createDecompressionContext(&raw, LZ4F_VERSION))) {
     throw RuntimeError("lz4: cannot create a decompression context");
   }
-  std::unique_ptr<LZ4F_dctx, decltype(&LZ4F_freeDecompressionContext)> ctx(raw, &LZ4F_freeDecompressionContext);
+  std::unique_ptr<LZ4F_dctx, decltype(&LZ4F_freeDecompressionContext)> ctx(raw,
+                                                                           &LZ4F_freeDecompressionContext);
   std::vector<std::uint8_t> out(size);
   std::size_t in_pos = 0, out_pos = 0;
   while (in_pos < in.size()) {
     std::size_t in_n = in.size() - in_pos, out_n = size - out_pos;
-    const std::size_t rc = LZ4F_decompress(ctx.get(), out.data() + out_pos, &out_n, in.data() + in_pos, &in_n, nullptr);
+    const std::size_t rc =
+        LZ4F_decompress(ctx.get(), out.data() + out_pos, &out_n, in.data() + in_pos, &in_n, nullptr);
     if (LZ4F_isError(rc)) {
-      throw InputError(fmt::format("{}: corrupt lz4 data at compressed byte {} ({})", what, in_pos, LZ4F_getErrorName(rc)));
+      throw InputError(fmt::format("{}: corrupt lz4 data at compressed byte {} ({})", what, in_pos,
+                                   LZ4F_getErrorName(rc)));
     }
     in_pos += in_n;
     out_pos += out_n;
     if (rc == 0) break;  // end of the frame
     if (in_n == 0 && out_n == 0) {
-      throw InputError(fmt::format("{}: lz4 data decompresses to more than the {} bytes the record says", what, size));
+      throw InputError(
+          fmt::format("{}: lz4 data decompresses to more than the {} bytes the record says", what, size));
     }
   }
   if (out_pos != size) {
-    throw InputError(fmt::format("{}: lz4 data decompresses to {} bytes, the record says {} (truncated?)", what,
-                                 out_pos, size));
+    throw InputError(fmt::format("{}: lz4 data decompresses to {} bytes, the record says {} (truncated?)",
+                                 what, out_pos, size));
   }
   return out;
 }
@@ -81,14 +88,15 @@ std::vector<std::uint8_t> DecompressZstd(ByteSpan in, std::size_t size, const st
       ZSTD_outBuffer extra{&probe, 1, 0};
       const std::size_t more = ZSTD_decompressStream(stream.get(), &extra, &input);
       if (!ZSTD_isError(more) && extra.pos > 0) {
-        throw InputError(fmt::format("{}: zstd data decompresses to more than the {} bytes the record says", what, size));
+        throw InputError(
+            fmt::format("{}: zstd data decompresses to more than the {} bytes the record says", what, size));
       }
       break;
     }
   }
   if (output.pos != size) {
-    throw InputError(fmt::format("{}: zstd data decompresses to {} bytes, the record says {} (truncated?)", what,
-                                 output.pos, size));
+    throw InputError(fmt::format("{}: zstd data decompresses to {} bytes, the record says {} (truncated?)",
+                                 what, output.pos, size));
   }
   return out;
 }
@@ -103,8 +111,8 @@ Compression ParseCompression(std::string_view name, const std::string& what) {
   throw InputError(fmt::format("{}: unknown compression '{}'; expected none, bz2, lz4 or zstd", what, name));
 }
 
-std::vector<std::uint8_t> Decompress(Compression compression, ByteSpan compressed, std::size_t uncompressed_size,
-                                     const std::string& what) {
+std::vector<std::uint8_t> Decompress(Compression compression, ByteSpan compressed,
+                                     std::size_t uncompressed_size, const std::string& what) {
   switch (compression) {
     case Compression::kNone:
       if (compressed.size() != uncompressed_size) {
@@ -145,14 +153,16 @@ std::vector<std::uint8_t> Compress(Compression compression, ByteSpan data) {
       prefs.frameInfo.contentChecksumFlag = LZ4F_contentChecksumEnabled;
       std::vector<std::uint8_t> out(LZ4F_compressFrameBound(data.size(), &prefs));
       const std::size_t n = LZ4F_compressFrame(out.data(), out.size(), data.data(), data.size(), &prefs);
-      if (LZ4F_isError(n)) throw RuntimeError(fmt::format("lz4: compression failed ({})", LZ4F_getErrorName(n)));
+      if (LZ4F_isError(n))
+        throw RuntimeError(fmt::format("lz4: compression failed ({})", LZ4F_getErrorName(n)));
       out.resize(n);
       return out;
     }
     case Compression::kZstd: {
       std::vector<std::uint8_t> out(ZSTD_compressBound(data.size()));
       const std::size_t n = ZSTD_compress(out.data(), out.size(), data.data(), data.size(), 3);
-      if (ZSTD_isError(n)) throw RuntimeError(fmt::format("zstd: compression failed ({})", ZSTD_getErrorName(n)));
+      if (ZSTD_isError(n))
+        throw RuntimeError(fmt::format("zstd: compression failed ({})", ZSTD_getErrorName(n)));
       out.resize(n);
       return out;
     }

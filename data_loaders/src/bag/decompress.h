@@ -21,8 +21,8 @@ Compression ParseCompression(std::string_view name, const std::string& what);
 /// Decompresses `compressed` into exactly `uncompressed_size` bytes. Throws InputError naming `what` when
 /// the data is corrupt, truncated, or does not have that size; never allocates more than
 /// `uncompressed_size` (the caller checks it against its limit first).
-std::vector<std::uint8_t> Decompress(Compression compression, ByteSpan compressed, std::size_t uncompressed_size,
-                                     const std::string& what);
+std::vector<std::uint8_t> Decompress(Compression compression, ByteSpan compressed,
+                                     std::size_t uncompressed_size, const std::string& what);
 
 /// Compresses (for the writers of simulated logs); kNone returns a copy.
 std::vector<std::uint8_t> Compress(Compression compression, ByteSpan data);

@@ -45,7 +45,8 @@ std::string DetectLogFormat(const fs::path& path) {
   if (!fs::is_regular_file(path, ec)) return "";
   const std::string start = FileStart(path, 16);
   if (start.rfind(kRosbag1Magic.substr(0, 12), 0) == 0) return "ros1";
-  if (start.size() >= kMcapMagic.size() && std::memcmp(start.data(), kMcapMagic.data(), kMcapMagic.size()) == 0) {
+  if (start.size() >= kMcapMagic.size() &&
+      std::memcmp(start.data(), kMcapMagic.data(), kMcapMagic.size()) == 0) {
     return "mcap";
   }
   if (start == kSqliteMagic) return "ros2-sqlite";
@@ -63,9 +64,10 @@ std::unique_ptr<LogReader> OpenLogReader(const fs::path& path) {
       if (it->path().extension() == ".mcap") return OpenMcap(it->path());
     }
   }
-  throw InputError(fmt::format("{}: not a log pgff reads (expected a ROS 1 bag starting '#ROSBAG V2.0', an MCAP "
-                               "file, or a ROS 2 bag folder with metadata.yaml and .db3 files)",
-                               path.string()));
+  throw InputError(
+      fmt::format("{}: not a log pgff reads (expected a ROS 1 bag starting '#ROSBAG V2.0', an MCAP "
+                  "file, or a ROS 2 bag folder with metadata.yaml and .db3 files)",
+                  path.string()));
 }
 
 }  // namespace pgff::loaders

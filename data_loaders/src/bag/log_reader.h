@@ -20,9 +20,9 @@ namespace pgff::loaders {
 enum class Serialization { kRos1, kCdr };
 
 struct LogTopic {
-  std::string name;        ///< "/os_node0/lidar_packets"
-  std::string type;        ///< as the log writes it: "sensor_msgs/PointCloud2" or "sensor_msgs/msg/PointCloud2"
-  std::string md5sum;      ///< ROS 1 connection md5sum ("" for ROS 2)
+  std::string name;    ///< "/os_node0/lidar_packets"
+  std::string type;    ///< as the log writes it: "sensor_msgs/PointCloud2" or "sensor_msgs/msg/PointCloud2"
+  std::string md5sum;  ///< ROS 1 connection md5sum ("" for ROS 2)
   std::string definition;  ///< the message definition text when the log stores it ("" otherwise)
   Serialization serialization = Serialization::kRos1;
   std::optional<std::size_t> message_count;  ///< from the index / summary / database when known up front

@@ -21,15 +21,16 @@ class PointCloud2Messages : public LidarMessages {
     if (options.point_time_unit != "auto") cloud_options_.time_unit = ParseTimeUnit(options.point_time_unit);
   }
 
-  void AddLidar(const LogTopic& topic, const LogMessage& message, const std::string& what, std::vector<Scan>& sweeps,
-                ImuSamples&) override {
+  void AddLidar(const LogTopic& topic, const LogMessage& message, const std::string& what,
+                std::vector<Scan>& sweeps, ImuSamples&) override {
     const msgs::PointCloud2 cloud = msgs::DecodePointCloud2(topic, message.data, what);
     if (frame_id_.empty()) frame_id_ = cloud.header.frame_id;
     ScanConversion conversion = ToScan(cloud, cloud_options_, what);
     if (time_note_.empty()) time_note_ = conversion.time_note;
     dropped_non_finite_ += conversion.dropped_non_finite;
     dropped_origin_ += conversion.dropped_origin;
-    for (ScanConversion& sweep : assembler_.Add(std::move(conversion))) sweeps.push_back(std::move(sweep.scan));
+    for (ScanConversion& sweep : assembler_.Add(std::move(conversion)))
+      sweeps.push_back(std::move(sweep.scan));
   }
 
   void Finish(std::vector<Scan>& sweeps) override {
@@ -44,10 +45,13 @@ class PointCloud2Messages : public LidarMessages {
   std::vector<std::string> Warnings() const override {
     std::vector<std::string> warnings;
     if (dropped_non_finite_ > 0) {
-      warnings.push_back(fmt::format("{} points with NaN / inf coordinates or time dropped (organised clouds' "
-                                     "holes)", dropped_non_finite_));
+      warnings.push_back(
+          fmt::format("{} points with NaN / inf coordinates or time dropped (organised clouds' "
+                      "holes)",
+                      dropped_non_finite_));
     }
-    if (dropped_origin_ > 0) warnings.push_back(fmt::format("{} points at (0, 0, 0) dropped (no return)", dropped_origin_));
+    if (dropped_origin_ > 0)
+      warnings.push_back(fmt::format("{} points at (0, 0, 0) dropped (no return)", dropped_origin_));
     return warnings;
   }
 
@@ -60,13 +64,17 @@ class PointCloud2Messages : public LidarMessages {
 
 }  // namespace
 
-void LidarMessages::AddImuPacket(const LogTopic& topic, const LogMessage&, const std::string& what, ImuSamples&) {
-  throw InputError(fmt::format("{}: IMU packets on {} need the Ouster LiDAR packets of the same sensor as the "
-                               "LiDAR topic; choose a sensor_msgs/Imu topic or --imu-topic none", what, topic.name));
+void LidarMessages::AddImuPacket(const LogTopic& topic, const LogMessage&, const std::string& what,
+                                 ImuSamples&) {
+  throw InputError(
+      fmt::format("{}: IMU packets on {} need the Ouster LiDAR packets of the same sensor as the "
+                  "LiDAR topic; choose a sensor_msgs/Imu topic or --imu-topic none",
+                  what, topic.name));
 }
 
 std::unique_ptr<LidarMessages> MakeLidarMessages(const LogStreams& streams, const LoaderOptions& options,
-                                                 const std::string& metadata_json, const std::string& log_name) {
+                                                 const std::string& metadata_json,
+                                                 const std::string& log_name) {
   switch (streams.lidar) {
     case LidarStreamKind::kPointCloud2:
       return std::make_unique<PointCloud2Messages>(options);
@@ -74,8 +82,10 @@ std::unique_ptr<LidarMessages> MakeLidarMessages(const LogStreams& streams, cons
       return MakeVelodyneScanMessages(options, log_name);
     case LidarStreamKind::kOusterPackets:
       if (metadata_json.empty()) {
-        throw InputError(fmt::format("{}: Ouster packets need the sensor metadata: the log has no metadata topic; "
-                                     "give the JSON with --metadata", log_name));
+        throw InputError(
+            fmt::format("{}: Ouster packets need the sensor metadata: the log has no metadata topic; "
+                        "give the JSON with --metadata",
+                        log_name));
       }
       return MakeOusterPacketMessages(metadata_json, options, log_name);
   }

@@ -41,6 +41,7 @@ class LidarMessages {
 /// The decoder for the chosen LiDAR stream. `metadata_json`: the Ouster sensor JSON (from the log's
 /// metadata topic or --metadata); required for Ouster packets (InputError naming the log otherwise).
 std::unique_ptr<LidarMessages> MakeLidarMessages(const LogStreams& streams, const LoaderOptions& options,
-                                                 const std::string& metadata_json, const std::string& log_name);
+                                                 const std::string& metadata_json,
+                                                 const std::string& log_name);
 
 }  // namespace pgff::loaders

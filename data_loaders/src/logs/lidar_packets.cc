@@ -11,10 +11,10 @@
 #include "msgs/decode.h"
 #include "packets/ouster_decoder.h"
 #include "packets/ouster_pcap_source.h"
+#include "packets/pcap_reader.h"
 #include "packets/velodyne_calibration.h"
 #include "packets/velodyne_decoder.h"
 #include "packets/velodyne_pcap_source.h"
-#include "packets/pcap_reader.h"
 #include "pgff/common/error.h"
 
 namespace pgff::loaders {
@@ -37,7 +37,9 @@ class PacketMessages : public LidarMessages {
     if (std::optional<Scan> last = decoder_->Finish()) sweeps.push_back(std::move(*last));
   }
   std::string Model() const override { return decoder_->Model(); }
-  std::optional<Eigen::Isometry3d> ExtrinsicImuLidar() const override { return decoder_->ExtrinsicImuLidar(); }
+  std::optional<Eigen::Isometry3d> ExtrinsicImuLidar() const override {
+    return decoder_->ExtrinsicImuLidar();
+  }
   std::string PointTimeNote() const override { return decoder_->PointTimeNote(); }
   std::vector<std::string> Warnings() const override { return decoder_->Warnings(); }
 
@@ -55,8 +57,8 @@ void ToRosFrame(Scan& sweep) {
 class VelodyneScanMessages : public PacketMessages {
  public:
   using PacketMessages::PacketMessages;
-  void AddLidar(const LogTopic& topic, const LogMessage& message, const std::string& what, std::vector<Scan>& sweeps,
-                ImuSamples& imu) override {
+  void AddLidar(const LogTopic& topic, const LogMessage& message, const std::string& what,
+                std::vector<Scan>& sweeps, ImuSamples& imu) override {
     const std::size_t before = sweeps.size();
     const msgs::VelodyneScan scan = msgs::DecodeVelodyneScan(topic, message.data, what);
     if (frame_id_.empty()) frame_id_ = scan.header.frame_id;
@@ -81,8 +83,8 @@ class VelodyneScanMessages : public PacketMessages {
 class OusterPacketMessages : public PacketMessages {
  public:
   using PacketMessages::PacketMessages;
-  void AddLidar(const LogTopic& topic, const LogMessage& message, const std::string& what, std::vector<Scan>& sweeps,
-                ImuSamples& imu) override {
+  void AddLidar(const LogTopic& topic, const LogMessage& message, const std::string& what,
+                std::vector<Scan>& sweeps, ImuSamples& imu) override {
     const msgs::Packet packet = msgs::DecodePacket(topic, message.data, what);
     decoder_->AddPacket(PacketKind::kLidar, packet.buf, message.log_stamp_ns, what, sweeps, imu);
   }
@@ -116,7 +118,8 @@ VelodyneModel ModelFromPacketPeriod(const std::filesystem::path& pcap) {
     if (previous_us && stamp_us > *previous_us) deltas_us.push_back(stamp_us - *previous_us);
     previous_us = stamp_us;
   }
-  if (deltas_us.size() < 8 || (product != kProductHdl32e && product != kProductVlp16)) return VelodyneModel::kUnknown;
+  if (deltas_us.size() < 8 || (product != kProductHdl32e && product != kProductVlp16))
+    return VelodyneModel::kUnknown;
   std::nth_element(deltas_us.begin(), deltas_us.begin() + deltas_us.size() / 2, deltas_us.end());
   const double block_us = deltas_us[deltas_us.size() / 2] / (mode == 0x39 ? 6.0 : 12.0);  // 0x39: dual return
   if (std::abs(block_us - kVlp16BlockUs) < 0.05 * kVlp16BlockUs) return VelodyneModel::kVlp16;
@@ -138,7 +141,8 @@ std::unique_ptr<LidarMessages> MakeVelodyneScanMessages(const LoaderOptions& opt
       std::make_unique<VelodyneDecoder>(Calibration(options), decoder_options));
 }
 
-std::unique_ptr<LidarMessages> MakeOusterPacketMessages(const std::string& metadata_json, const LoaderOptions& options,
+std::unique_ptr<LidarMessages> MakeOusterPacketMessages(const std::string& metadata_json,
+                                                        const LoaderOptions& options,
                                                         const std::string& log_name) {
   const std::string source =
       options.metadata_file.empty() ? fmt::format("{}: metadata topic", log_name) : options.metadata_file;

@@ -28,11 +28,13 @@ class LogExportWriter::Impl {
       : ros1_(format == LogExportFormat::kRosbag1) {
     if (ros1_) {
       bag_.emplace(path, Compression::kLz4);
-      points_ = bag_->AddTopic(kPointsTopic, "sensor_msgs/PointCloud2", msgs::ros1::KnownMd5("sensor_msgs/PointCloud2"),
+      points_ = bag_->AddTopic(kPointsTopic, "sensor_msgs/PointCloud2",
+                               msgs::ros1::KnownMd5("sensor_msgs/PointCloud2"),
                                msgs::ros1::Definition("sensor_msgs/PointCloud2"));
       imu_ = bag_->AddTopic(kImuTopic, "sensor_msgs/Imu", msgs::ros1::KnownMd5("sensor_msgs/Imu"),
                             msgs::ros1::Definition("sensor_msgs/Imu"));
-      tf_ = bag_->AddTopic(kTfStaticTopic, "tf2_msgs/TFMessage", msgs::kTfMessageMd5, msgs::TfMessageDefinitionRos1());
+      tf_ = bag_->AddTopic(kTfStaticTopic, "tf2_msgs/TFMessage", msgs::kTfMessageMd5,
+                           msgs::TfMessageDefinitionRos1());
       gt_ = bag_->AddTopic(kGroundTruthTopic, "geometry_msgs/PoseStamped",
                            msgs::ros1::KnownMd5("geometry_msgs/PoseStamped"),
                            msgs::ros1::Definition("geometry_msgs/PoseStamped"));
@@ -117,9 +119,17 @@ LogExportWriter::LogExportWriter(const std::filesystem::path& path, LogExportFor
                                  const Eigen::Isometry3d& T_imu_lidar)
     : impl_(std::make_unique<Impl>(path, format, T_imu_lidar)) {}
 LogExportWriter::~LogExportWriter() = default;
-void LogExportWriter::SetImu(ImuSamples samples) { impl_->SetImu(std::move(samples)); }
-void LogExportWriter::WriteFrame(const Scan& scan) { impl_->WriteFrame(scan); }
-void LogExportWriter::WriteGroundTruth(const Trajectory& T_world_imu) { impl_->WriteGroundTruth(T_world_imu); }
-void LogExportWriter::Close() { impl_->Close(); }
+void LogExportWriter::SetImu(ImuSamples samples) {
+  impl_->SetImu(std::move(samples));
+}
+void LogExportWriter::WriteFrame(const Scan& scan) {
+  impl_->WriteFrame(scan);
+}
+void LogExportWriter::WriteGroundTruth(const Trajectory& T_world_imu) {
+  impl_->WriteGroundTruth(T_world_imu);
+}
+void LogExportWriter::Close() {
+  impl_->Close();
+}
 
 }  // namespace pgff::loaders

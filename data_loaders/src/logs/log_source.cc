@@ -35,8 +35,8 @@ ImuSample ToImuSample(const msgs::Imu& imu) {
 // The first message of `topic`, read with a second reader so that the main stream does not have to reach
 // it first (the Ouster metadata string, the IMU's frame id).
 template <typename Decode>
-auto ReadFirst(const fs::path& path, std::size_t topic, Decode decode) -> std::optional<decltype(decode(
-    std::declval<const LogTopic&>(), ByteSpan{}, std::string{}))> {
+auto ReadFirst(const fs::path& path, std::size_t topic, Decode decode)
+    -> std::optional<decltype(decode(std::declval<const LogTopic&>(), ByteSpan{}, std::string{}))> {
   std::unique_ptr<LogReader> reader = OpenLogReader(path);
   reader->SelectTopics({topic});
   const std::optional<LogMessage> message = reader->Next();
@@ -50,7 +50,8 @@ std::string ReadMetadataTopic(const fs::path& path, std::size_t topic) {
   return metadata ? metadata->data : std::string();
 }
 
-std::optional<std::size_t> FindTopic(const std::vector<LogTopic>& topics, std::initializer_list<const char*> names,
+std::optional<std::size_t> FindTopic(const std::vector<LogTopic>& topics,
+                                     std::initializer_list<const char*> names,
                                      bool (*kind_ok)(msgs::MessageKind)) {
   for (std::size_t i = 0; i < topics.size(); ++i) {
     for (const char* name : names) {
@@ -60,12 +61,17 @@ std::optional<std::size_t> FindTopic(const std::vector<LogTopic>& topics, std::i
   return std::nullopt;
 }
 
-bool IsTf(msgs::MessageKind kind) { return kind == msgs::MessageKind::kTfMessage; }
+bool IsTf(msgs::MessageKind kind) {
+  return kind == msgs::MessageKind::kTfMessage;
+}
 
-std::string StripSlash(const std::string& frame) { return !frame.empty() && frame[0] == '/' ? frame.substr(1) : frame; }
+std::string StripSlash(const std::string& frame) {
+  return !frame.empty() && frame[0] == '/' ? frame.substr(1) : frame;
+}
 
 // T_imu_lidar from the static transforms of the log: a transform between the two frames, either way round.
-std::optional<Eigen::Isometry3d> StaticExtrinsic(const fs::path& path, std::size_t tf_topic, const std::string& imu_frame,
+std::optional<Eigen::Isometry3d> StaticExtrinsic(const fs::path& path, std::size_t tf_topic,
+                                                 const std::string& imu_frame,
                                                  const std::string& lidar_frame) {
   std::unique_ptr<LogReader> reader = OpenLogReader(path);
   reader->SelectTopics({tf_topic});
@@ -90,7 +96,9 @@ std::string ReadFile(const fs::path& path) {
 class LogSequenceSource : public SequenceSource {
  public:
   LogSequenceSource(const fs::path& path, const std::string& format, const LoaderOptions& options)
-      : path_(path), options_(options), reader_(OpenLogReader(path)),
+      : path_(path),
+        options_(options),
+        reader_(OpenLogReader(path)),
         streams_(ChooseStreams(reader_->Topics(), options.lidar_topic, options.imu_topic, path.string())),
         frames_(streams_.imu_topic.has_value()) {
     std::string metadata;
@@ -118,11 +126,14 @@ class LogSequenceSource : public SequenceSource {
     for (const std::string& w : reader_->Warnings()) info_.warnings.push_back(w);
     for (const std::string& w : lidar_->Warnings()) info_.warnings.push_back(w);
     if (frames_.DroppedImu() > 0) {
-      info_.warnings.push_back(fmt::format("{} IMU samples dropped: stamp not after the previous one "
-                                           "(duplicated or reordered messages)", frames_.DroppedImu()));
+      info_.warnings.push_back(
+          fmt::format("{} IMU samples dropped: stamp not after the previous one "
+                      "(duplicated or reordered messages)",
+                      frames_.DroppedImu()));
     }
     if (frames_.DroppedSweeps() > 0) {
-      info_.warnings.push_back(fmt::format("{} sweeps dropped: they end before the previous sweep", frames_.DroppedSweeps()));
+      info_.warnings.push_back(
+          fmt::format("{} sweeps dropped: they end before the previous sweep", frames_.DroppedSweeps()));
     }
     return info_;
   }
@@ -197,8 +208,8 @@ class LogSequenceSource : public SequenceSource {
     }
   }
 
-  // /tf_static (or /tf) holding the IMU -> LiDAR transform, as a robot's static transform publisher writes it;
-  // the Ouster metadata, when there is one, says the same and comes first.
+  // /tf_static (or /tf) holding the IMU -> LiDAR transform, as a robot's static transform publisher writes
+  // it; the Ouster metadata, when there is one, says the same and comes first.
   void ReadExtrinsicFromTf() {
     if (info_.extrinsic_known || !streams_.imu_topic || streams_.imu != ImuStreamKind::kImu) return;
     const std::optional<std::size_t> tf = FindTopic(reader_->Topics(), {"/tf_static", "tf_static"}, IsTf);
@@ -209,8 +220,8 @@ class LogSequenceSource : public SequenceSource {
     if (const auto T = StaticExtrinsic(path_, *tf, imu_frame, lidar_frame_)) {
       info_.T_imu_lidar = *T;
       info_.extrinsic_known = true;
-      info_.streams.push_back(fmt::format("extrinsic: {} -> {} from {}", imu_frame, lidar_frame_,
-                                          reader_->Topics()[*tf].name));
+      info_.streams.push_back(
+          fmt::format("extrinsic: {} -> {} from {}", imu_frame, lidar_frame_, reader_->Topics()[*tf].name));
     }
   }
 
@@ -239,13 +250,16 @@ class LogSequenceSource : public SequenceSource {
       return StampedPose{trajectory->stamps_ns[i], trajectory->poses[i]};
     });
     info_.has_ground_truth = true;
-    info_.ground_truth_note = fmt::format("T_world_body from topic {} ({} poses), interpolated to the sweep ends",
-                                          topic, trajectory->Size());
+    info_.ground_truth_note = fmt::format(
+        "T_world_body from topic {} ({} poses), interpolated to the sweep ends", topic, trajectory->Size());
   }
 
   struct ProbeTag {};
   LogSequenceSource(const LogSequenceSource& main, ProbeTag)
-      : path_(main.path_), options_(main.options_), reader_(OpenLogReader(main.path_)), streams_(main.streams_),
+      : path_(main.path_),
+        options_(main.options_),
+        reader_(OpenLogReader(main.path_)),
+        streams_(main.streams_),
         frames_(false) {
     lidar_ = MakeLidarMessages(streams_, options_, main.metadata_, path_.string());
     reader_->SelectTopics({streams_.lidar_topic});

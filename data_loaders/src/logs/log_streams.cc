@@ -12,7 +12,9 @@ namespace {
 
 using msgs::MessageKind;
 
-bool NameHas(const LogTopic& topic, std::string_view word) { return topic.name.find(word) != std::string::npos; }
+bool NameHas(const LogTopic& topic, std::string_view word) {
+  return topic.name.find(word) != std::string::npos;
+}
 
 // Ouster drivers publish lidar and IMU packets as the same message type; the topic name tells them apart.
 bool IsOusterImuPackets(const LogTopic& topic) {
@@ -23,7 +25,8 @@ bool IsOusterLidarPackets(const LogTopic& topic) {
 }
 bool IsLidarCandidate(const LogTopic& topic) {
   const MessageKind kind = msgs::KindOfType(topic.type);
-  return kind == MessageKind::kPointCloud2 || kind == MessageKind::kVelodyneScan || IsOusterLidarPackets(topic);
+  return kind == MessageKind::kPointCloud2 || kind == MessageKind::kVelodyneScan ||
+         IsOusterLidarPackets(topic);
 }
 bool IsImuCandidate(const LogTopic& topic) {
   return msgs::KindOfType(topic.type) == MessageKind::kImu || IsOusterImuPackets(topic);
@@ -36,8 +39,9 @@ std::string Describe(const std::vector<LogTopic>& topics, const std::vector<std:
 }
 
 // The index of the topic named `wanted`, or of the only candidate; `kind` names the flag in errors.
-std::optional<std::size_t> Choose(const std::vector<LogTopic>& topics, const std::string& wanted, bool (*candidate)(const LogTopic&),
-                                  const char* kind, const std::string& what, std::vector<std::string>& notes) {
+std::optional<std::size_t> Choose(const std::vector<LogTopic>& topics, const std::string& wanted,
+                                  bool (*candidate)(const LogTopic&), const char* kind,
+                                  const std::string& what, std::vector<std::string>& notes) {
   std::vector<std::size_t> candidates;
   for (std::size_t i = 0; i < topics.size(); ++i) {
     if (candidate(topics[i])) candidates.push_back(i);
@@ -46,8 +50,9 @@ std::optional<std::size_t> Choose(const std::vector<LogTopic>& topics, const std
     for (std::size_t i = 0; i < topics.size(); ++i) {
       if (topics[i].name != wanted) continue;
       if (!candidate(topics[i])) {
-        throw InputError(fmt::format("{}: --{}-topic {} has type {}, which pgff cannot map as {}; candidates: {}", what,
-                                     kind, wanted, topics[i].type, kind, Describe(topics, candidates)));
+        throw InputError(
+            fmt::format("{}: --{}-topic {} has type {}, which pgff cannot map as {}; candidates: {}", what,
+                        kind, wanted, topics[i].type, kind, Describe(topics, candidates)));
       }
       notes.push_back(fmt::format("{}: {} ({}, chosen with --{}-topic)", kind, wanted, topics[i].type, kind));
       return i;
@@ -56,8 +61,8 @@ std::optional<std::size_t> Choose(const std::vector<LogTopic>& topics, const std
                                  Describe(topics, candidates)));
   }
   if (candidates.size() > 1) {
-    throw InputError(fmt::format("{}: {} {} topics: {}; choose one with --{}-topic", what, candidates.size(), kind,
-                                 Describe(topics, candidates), kind));
+    throw InputError(fmt::format("{}: {} {} topics: {}; choose one with --{}-topic", what, candidates.size(),
+                                 kind, Describe(topics, candidates), kind));
   }
   if (candidates.empty()) return std::nullopt;
   notes.push_back(fmt::format("{}: {} ({}, the only {} topic)", kind, topics[candidates[0]].name,
@@ -70,12 +75,15 @@ std::optional<std::size_t> Choose(const std::vector<LogTopic>& topics, const std
 LogStreams ChooseStreams(const std::vector<LogTopic>& topics, const std::string& lidar_topic,
                          const std::string& imu_topic, const std::string& what) {
   LogStreams streams;
-  const std::optional<std::size_t> lidar = Choose(topics, lidar_topic, IsLidarCandidate, "lidar", what, streams.notes);
+  const std::optional<std::size_t> lidar =
+      Choose(topics, lidar_topic, IsLidarCandidate, "lidar", what, streams.notes);
   if (!lidar) {
     std::vector<std::size_t> all(topics.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-    throw InputError(fmt::format("{}: no LiDAR topic (expected sensor_msgs/PointCloud2, velodyne_msgs/VelodyneScan "
-                                 "or ouster_ros/PacketMsg); topics: {}", what, Describe(topics, all)));
+    throw InputError(
+        fmt::format("{}: no LiDAR topic (expected sensor_msgs/PointCloud2, velodyne_msgs/VelodyneScan "
+                    "or ouster_ros/PacketMsg); topics: {}",
+                    what, Describe(topics, all)));
   }
   streams.lidar_topic = *lidar;
   const MessageKind lidar_kind = msgs::KindOfType(topics[*lidar].type);
@@ -84,7 +92,8 @@ LogStreams ChooseStreams(const std::vector<LogTopic>& topics, const std::string&
                                                              : LidarStreamKind::kOusterPackets;
   if (imu_topic != "none") {
     streams.imu_topic = Choose(topics, imu_topic, IsImuCandidate, "imu", what, streams.notes);
-    if (streams.imu_topic && IsOusterImuPackets(topics[*streams.imu_topic])) streams.imu = ImuStreamKind::kOusterPackets;
+    if (streams.imu_topic && IsOusterImuPackets(topics[*streams.imu_topic]))
+      streams.imu = ImuStreamKind::kOusterPackets;
     if (!streams.imu_topic) streams.notes.push_back("imu: none in the log (LiDAR-only)");
   } else {
     streams.notes.push_back("imu: none (--imu-topic none)");

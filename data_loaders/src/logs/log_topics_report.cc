@@ -1,6 +1,4 @@
 // Per-topic statistics of a log (log_topics_report.h).
-#include "pgff/loaders/inspect_log.h"
-
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -13,6 +11,7 @@
 #include "packets/pcap_reader.h"
 #include "packets/pcap_sensor.h"
 #include "pgff/common/error.h"
+#include "pgff/loaders/inspect_log.h"
 
 namespace pgff::loaders {
 
@@ -27,7 +26,8 @@ struct Accumulator {
 };
 
 std::size_t HashBytes(const std::vector<std::uint8_t>& data) {
-  return std::hash<std::string_view>{}(std::string_view(reinterpret_cast<const char*>(data.data()), data.size()));
+  return std::hash<std::string_view>{}(
+      std::string_view(reinterpret_cast<const char*>(data.data()), data.size()));
 }
 
 void Add(TopicStats& stats, Accumulator& acc, const LogMessage& message) {
@@ -70,8 +70,8 @@ void AddWarnings(LogTopicsReport& report) {
                       stats.out_of_order));
     }
     if (stats.duplicated > 0) {
-      report.warnings.push_back(fmt::format("{}: {} duplicated messages (same stamp and content)", stats.name,
-                                            stats.duplicated));
+      report.warnings.push_back(
+          fmt::format("{}: {} duplicated messages (same stamp and content)", stats.name, stats.duplicated));
     }
     if (stats.indexed_count && *stats.indexed_count != stats.messages && report.stopped.empty()) {
       report.warnings.push_back(fmt::format("{}: the log's index says {} messages, {} were read", stats.name,
@@ -90,7 +90,8 @@ bool IsLog(const std::filesystem::path& path) {
 namespace {
 
 // A pcap's streams are its UDP destination ports (one "topic" per port and datagram size).
-LogTopicsReport InspectPcapPorts(const std::filesystem::path& pcap, const std::function<void(std::size_t)>& on_message) {
+LogTopicsReport InspectPcapPorts(const std::filesystem::path& pcap,
+                                 const std::function<void(std::size_t)>& on_message) {
   PcapReader reader(pcap);
   LogTopicsReport report;
   report.format = "pcap (UDP datagrams by destination port)";
@@ -126,7 +127,8 @@ LogTopicsReport InspectPcapPorts(const std::filesystem::path& pcap, const std::f
   for (std::size_t i = 0; i < report.topics.size(); ++i) Finish(report.topics[i], accumulators[i]);
   report.warnings = reader.Warnings();
   if (reader.NonUdpPackets() > 0) {
-    report.warnings.push_back(fmt::format("{} packets that are not UDP over IPv4 passed over", reader.NonUdpPackets()));
+    report.warnings.push_back(
+        fmt::format("{} packets that are not UDP over IPv4 passed over", reader.NonUdpPackets()));
   }
   AddWarnings(report);
   return report;
@@ -134,7 +136,8 @@ LogTopicsReport InspectPcapPorts(const std::filesystem::path& pcap, const std::f
 
 }  // namespace
 
-LogTopicsReport InspectLogTopics(const std::filesystem::path& log, const std::function<void(std::size_t)>& on_message) {
+LogTopicsReport InspectLogTopics(const std::filesystem::path& log,
+                                 const std::function<void(std::size_t)>& on_message) {
   if (DetectLogFormat(log).empty() && IsPcapFile(log)) return InspectPcapPorts(log, on_message);
   const std::unique_ptr<LogReader> opened = OpenLogReader(log);
   LogReader& reader = *opened;
@@ -187,15 +190,27 @@ std::string FormatLogTopicsText(const LogTopicsReport& report) {
 nlohmann::json LogTopicsToJson(const LogTopicsReport& report) {
   nlohmann::json topics = nlohmann::json::array();
   for (const TopicStats& t : report.topics) {
-    topics.push_back({{"name", t.name}, {"type", t.type}, {"messages", t.messages}, {"bytes", t.bytes},
-                      {"first_stamp_s", NsToSeconds(t.first_ns)}, {"last_stamp_s", NsToSeconds(t.last_ns)},
-                      {"rate_hz", t.rate_hz}, {"gaps", t.gaps}, {"longest_gap_s", t.longest_gap_s},
-                      {"out_of_order", t.out_of_order}, {"duplicated", t.duplicated},
+    topics.push_back({{"name", t.name},
+                      {"type", t.type},
+                      {"messages", t.messages},
+                      {"bytes", t.bytes},
+                      {"first_stamp_s", NsToSeconds(t.first_ns)},
+                      {"last_stamp_s", NsToSeconds(t.last_ns)},
+                      {"rate_hz", t.rate_hz},
+                      {"gaps", t.gaps},
+                      {"longest_gap_s", t.longest_gap_s},
+                      {"out_of_order", t.out_of_order},
+                      {"duplicated", t.duplicated},
                       {"serialization", t.serialization}});
   }
-  return {{"format", report.format}, {"path", report.path}, {"messages", report.messages}, {"bytes", report.bytes},
-          {"duration_s", NsToSeconds(report.last_ns - report.first_ns)}, {"topics", topics},
-          {"warnings", report.warnings}, {"stopped", report.stopped}};
+  return {{"format", report.format},
+          {"path", report.path},
+          {"messages", report.messages},
+          {"bytes", report.bytes},
+          {"duration_s", NsToSeconds(report.last_ns - report.first_ns)},
+          {"topics", topics},
+          {"warnings", report.warnings},
+          {"stopped", report.stopped}};
 }
 
 }  // namespace pgff::loaders

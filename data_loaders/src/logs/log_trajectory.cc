@@ -12,7 +12,7 @@ namespace pgff::loaders {
 namespace {
 
 struct PoseTopic {
-  std::string name;          ///< the topic
+  std::string name;           ///< the topic
   std::string parent, child;  ///< TFMessage only: the frames of the transform wanted
 };
 
@@ -27,7 +27,9 @@ PoseTopic ParsePoseTopic(const std::string& text) {
   return {text.substr(0, colon), frames.substr(0, dot), frames.substr(dot + 1)};
 }
 
-std::string StripSlash(const std::string& frame) { return !frame.empty() && frame[0] == '/' ? frame.substr(1) : frame; }
+std::string StripSlash(const std::string& frame) {
+  return !frame.empty() && frame[0] == '/' ? frame.substr(1) : frame;
+}
 
 }  // namespace
 
@@ -35,7 +37,8 @@ std::vector<std::string> LogPoseTopics(const std::filesystem::path& log) {
   std::vector<std::string> names;
   const std::unique_ptr<LogReader> reader = OpenLogReader(log);  // alive for the loop (not a temporary)
   for (const LogTopic& topic : reader->Topics()) {
-    if (msgs::IsPoseKind(msgs::KindOfType(topic.type))) names.push_back(fmt::format("{} ({})", topic.name, topic.type));
+    if (msgs::IsPoseKind(msgs::KindOfType(topic.type)))
+      names.push_back(fmt::format("{} ({})", topic.name, topic.type));
   }
   return names;
 }
@@ -60,8 +63,8 @@ Trajectory ReadLogTrajectory(const std::filesystem::path& log, const std::string
                                  topic.name, topic.type, available.empty() ? "none" : available));
   }
   if (kind == msgs::MessageKind::kTfMessage && wanted.child.empty()) {
-    throw InputError(fmt::format("{}: topic {} is a TFMessage: name the transform as {}:PARENT.CHILD", log.string(),
-                                 topic.name, topic.name));
+    throw InputError(fmt::format("{}: topic {} is a TFMessage: name the transform as {}:PARENT.CHILD",
+                                 log.string(), topic.name, topic.name));
   }
   reader->SelectTopics({index});
   Trajectory trajectory;
@@ -77,8 +80,9 @@ Trajectory ReadLogTrajectory(const std::filesystem::path& log, const std::string
   }
   if (trajectory.Empty()) {
     throw InputError(fmt::format("{}: topic {} holds no {}", log.string(), topic_text,
-                                 wanted.child.empty() ? std::string("poses")
-                                                      : fmt::format("transform {} -> {}", wanted.parent, wanted.child)));
+                                 wanted.child.empty()
+                                     ? std::string("poses")
+                                     : fmt::format("transform {} -> {}", wanted.parent, wanted.child)));
   }
   return trajectory;
 }

@@ -32,7 +32,9 @@ std::string_view Ros1Spelling(std::string_view type, std::string& storage) {
   return storage;
 }
 
-bool IsCdr(const LogTopic& topic) { return topic.serialization == Serialization::kCdr; }
+bool IsCdr(const LogTopic& topic) {
+  return topic.serialization == Serialization::kCdr;
+}
 
 }  // namespace
 
@@ -91,9 +93,10 @@ std::vector<StampedPose> DecodePoses(const LogTopic& topic, ByteSpan bytes, cons
     case MessageKind::kTfMessage:
       return cdr ? cdr::DecodeTfMessage(bytes, what) : ros1::DecodeTfMessage(bytes, what);
     default:
-      throw InputError(fmt::format("{}: topic {} of type {} holds no poses (expected geometry_msgs/PoseStamped, "
-                                   "nav_msgs/Odometry, geometry_msgs/TransformStamped or tf2_msgs/TFMessage)",
-                                   what, topic.name, topic.type));
+      throw InputError(
+          fmt::format("{}: topic {} of type {} holds no poses (expected geometry_msgs/PoseStamped, "
+                      "nav_msgs/Odometry, geometry_msgs/TransformStamped or tf2_msgs/TFMessage)",
+                      what, topic.name, topic.type));
   }
 }
 

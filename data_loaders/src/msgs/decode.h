@@ -14,8 +14,16 @@
 namespace pgff::loaders::msgs {
 
 enum class MessageKind {
-  kUnknown, kPointCloud2, kImu, kOusterPacket, kString, kVelodyneScan,
-  kPoseStamped, kOdometry, kTransformStamped, kTfMessage
+  kUnknown,
+  kPointCloud2,
+  kImu,
+  kOusterPacket,
+  kString,
+  kVelodyneScan,
+  kPoseStamped,
+  kOdometry,
+  kTransformStamped,
+  kTfMessage
 };
 
 /// The kind of a type name; kUnknown for types pgff does not decode (they are still listed by inspect).

@@ -1,4 +1,5 @@
-// TFMessage = TransformStamped[]: header, child_frame_id, Transform{Vector3 translation, Quaternion rotation}.
+// TFMessage = TransformStamped[]: header, child_frame_id, Transform{Vector3 translation, Quaternion
+// rotation}.
 #include "msgs/tf_encode.h"
 
 #include <cstring>

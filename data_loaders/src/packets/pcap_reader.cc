@@ -21,8 +21,12 @@ constexpr std::size_t kGlobalHeaderBytes = 24, kRecordHeaderBytes = 16;
 constexpr std::uint32_t kMaxRecordBytes = 262144;  // libpcap's MAXIMUM_SNAPLEN
 constexpr std::size_t kMaxFragmentSets = 256;      // datagrams in reassembly at once
 
-std::uint32_t Swap32(std::uint32_t v) { return __builtin_bswap32(v); }
-std::uint16_t Be16(const std::uint8_t* p) { return static_cast<std::uint16_t>((p[0] << 8) | p[1]); }
+std::uint32_t Swap32(std::uint32_t v) {
+  return __builtin_bswap32(v);
+}
+std::uint16_t Be16(const std::uint8_t* p) {
+  return static_cast<std::uint16_t>((p[0] << 8) | p[1]);
+}
 std::uint32_t Be32(const std::uint8_t* p) {
   return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | p[3];
 }
@@ -49,8 +53,10 @@ PcapReader::PcapReader(const std::filesystem::path& path) : path_(path) {
   std::memcpy(&snap, header + 16, 4);
   std::memcpy(&link, header + 20, 4);
   if (magic == kMagicPcapng) {
-    throw InputError(fmt::format("{}: a pcapng capture; pgff reads classic pcap (convert with "
-                                 "`editcap -F pcap in.pcapng out.pcap`)", path.string()));
+    throw InputError(
+        fmt::format("{}: a pcapng capture; pgff reads classic pcap (convert with "
+                    "`editcap -F pcap in.pcapng out.pcap`)",
+                    path.string()));
   }
   swapped_ = magic == Swap32(kMagicMicro) || magic == Swap32(kMagicNano);
   if (swapped_) magic = Swap32(magic), snap = Swap32(snap), link = Swap32(link);
@@ -61,10 +67,12 @@ PcapReader::PcapReader(const std::filesystem::path& path) : path_(path) {
   nanoseconds_ = magic == kMagicNano;
   snap_length_ = std::min(snap == 0 ? kMaxRecordBytes : snap, kMaxRecordBytes);
   link_type_ = link & 0x0fffffff;  // the upper bits carry FCS information
-  if (link_type_ != kLinkNull && link_type_ != kLinkEthernet && link_type_ != kLinkRaw && link_type_ != kLinkSll &&
-      link_type_ != kLinkIpv4) {
-    throw InputError(fmt::format("{}: link type {} is not supported (expected Ethernet 1, Linux SLL 113, raw IP "
-                                 "101/228 or BSD loopback 0)", path.string(), link_type_));
+  if (link_type_ != kLinkNull && link_type_ != kLinkEthernet && link_type_ != kLinkRaw &&
+      link_type_ != kLinkSll && link_type_ != kLinkIpv4) {
+    throw InputError(
+        fmt::format("{}: link type {} is not supported (expected Ethernet 1, Linux SLL 113, raw IP "
+                    "101/228 or BSD loopback 0)",
+                    path.string(), link_type_));
   }
   record_offset_ = kGlobalHeaderBytes;
 }
@@ -80,8 +88,9 @@ bool PcapReader::ReadRecord(std::vector<std::uint8_t>& frame, TimeNs& stamp_ns) 
   if (swapped_) std::transform(header, header + 4, header, Swap32);
   const std::uint32_t included = header[2];
   if (included > snap_length_ && included > kMaxRecordBytes) {
-    throw InputError(fmt::format("{}: packet {} at byte {}: record claims {} bytes, more than the snap length {}",
-                                 path_.string(), packets_read_, record_offset_, included, snap_length_));
+    throw InputError(
+        fmt::format("{}: packet {} at byte {}: record claims {} bytes, more than the snap length {}",
+                    path_.string(), packets_read_, record_offset_, included, snap_length_));
   }
   frame.resize(included);
   in_.read(reinterpret_cast<char*>(frame.data()), included);
@@ -180,12 +189,13 @@ std::optional<UdpDatagram> PcapReader::ParseUdp(const std::uint8_t* udp, std::si
 std::vector<std::string> PcapReader::Warnings() const {
   std::vector<std::string> warnings;
   if (truncated_end_) {
-    warnings.push_back(fmt::format("{}: the last packet record (byte {}) is cut short: the capture ends mid-write",
-                                   path_.string(), record_offset_));
+    warnings.push_back(
+        fmt::format("{}: the last packet record (byte {}) is cut short: the capture ends mid-write",
+                    path_.string(), record_offset_));
   }
   if (dropped_fragment_sets_ + fragments_.size() > 0) {
-    warnings.push_back(fmt::format("{}: {} IP-fragmented datagrams never completed (fragments lost)", path_.string(),
-                                   dropped_fragment_sets_ + fragments_.size()));
+    warnings.push_back(fmt::format("{}: {} IP-fragmented datagrams never completed (fragments lost)",
+                                   path_.string(), dropped_fragment_sets_ + fragments_.size()));
   }
   return warnings;
 }

@@ -19,7 +19,7 @@
 namespace pgff::loaders {
 
 struct UdpDatagram {
-  TimeNs stamp_ns = 0;            ///< capture time of the (last fragment's) packet
+  TimeNs stamp_ns = 0;  ///< capture time of the (last fragment's) packet
   std::uint16_t src_port = 0, dst_port = 0;
   std::vector<std::uint8_t> payload;
   std::size_t packet_index = 0;   ///< index of the (last) pcap packet record, 0-based
@@ -50,8 +50,8 @@ class PcapReader {
     bool operator<(const FragmentKey& other) const;
   };
   struct Fragments {
-    std::vector<std::uint8_t> bytes;  ///< the IP payload, fragments placed at their offsets
-    std::size_t received = 0;         ///< bytes received
+    std::vector<std::uint8_t> bytes;   ///< the IP payload, fragments placed at their offsets
+    std::size_t received = 0;          ///< bytes received
     std::optional<std::size_t> total;  ///< known once the last fragment (MF = 0) arrived
   };
 

@@ -48,10 +48,12 @@ std::string DetectPcapSensor(const std::filesystem::path& path) {
   } catch (const InputError&) {
   }
   std::string ports;
-  for (const auto& [key, count] : seen) ports += fmt::format(" port {} x {} bytes: {};", key.first, key.second, count);
-  throw InputError(fmt::format("{}: neither Velodyne (1206-byte packets) nor Ouster (ports 7502/7503, or a "
-                               "metadata .json beside the pcap) packets in its first {} datagrams;{}",
-                               path.string(), kDatagramsLooked, ports.empty() ? " no UDP datagrams" : ports));
+  for (const auto& [key, count] : seen)
+    ports += fmt::format(" port {} x {} bytes: {};", key.first, key.second, count);
+  throw InputError(
+      fmt::format("{}: neither Velodyne (1206-byte packets) nor Ouster (ports 7502/7503, or a "
+                  "metadata .json beside the pcap) packets in its first {} datagrams;{}",
+                  path.string(), kDatagramsLooked, ports.empty() ? " no UDP datagrams" : ports));
 }
 
 }  // namespace pgff::loaders

@@ -11,8 +11,8 @@ namespace pgff::loaders {
 /// True when the file starts with a pcap or pcapng magic number.
 bool IsPcapFile(const std::filesystem::path& path);
 
-/// "velodyne-pcap" or "ouster-pcap"; throws InputError naming the file and the ports and sizes seen when it is
-/// neither.
+/// "velodyne-pcap" or "ouster-pcap"; throws InputError naming the file and the ports and sizes seen when it
+/// is neither.
 std::string DetectPcapSensor(const std::filesystem::path& path);
 
 }  // namespace pgff::loaders

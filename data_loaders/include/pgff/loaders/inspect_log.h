@@ -24,11 +24,11 @@ struct TopicStats {
   std::size_t messages = 0;
   std::uint64_t bytes = 0;
   TimeNs first_ns = 0, last_ns = 0;
-  double rate_hz = 0.0;           ///< 1 / median spacing of the record stamps
-  std::size_t gaps = 0;           ///< spacings above 2 x the median (messages missing)
+  double rate_hz = 0.0;  ///< 1 / median spacing of the record stamps
+  std::size_t gaps = 0;  ///< spacings above 2 x the median (messages missing)
   double longest_gap_s = 0.0;
-  std::size_t out_of_order = 0;   ///< record stamp earlier than the previous message's of the topic
-  std::size_t duplicated = 0;     ///< same stamp and same bytes as the previous message of the topic
+  std::size_t out_of_order = 0;  ///< record stamp earlier than the previous message's of the topic
+  std::size_t duplicated = 0;    ///< same stamp and same bytes as the previous message of the topic
 };
 
 struct LogTopicsReport {

@@ -1,7 +1,8 @@
-// Writes a sequence as a log, so that long logs exist for tests and benchmarks and a simulated sequence can be
-// mapped through the same path as a robot's recording (`pgff simulate --export mcap|rosbag1`):
+// Writes a sequence as a log, so that long logs exist for tests and benchmarks and a simulated sequence can
+// be mapped through the same path as a robot's recording (`pgff simulate --export mcap|rosbag1`):
 //   /points        sensor_msgs/PointCloud2, frame "lidar", velodyne_pointcloud layout (x y z intensity
-//                  ring time; time = float32 s from the header stamp = sweep start), recorded at the sweep end
+//                  ring time; time = float32 s from the header stamp = sweep start), recorded at the sweep
+//                  end
 //   /imu           sensor_msgs/Imu, frame "imu", recorded at its stamp (interleaved with the clouds in time)
 //   /tf_static     tf2_msgs/TFMessage: imu -> lidar = T_imu_lidar (the extrinsic the reader takes from it)
 //   /ground_truth  geometry_msgs/PoseStamped, frame "world": T_world_imu (the reader's --gt-topic)
@@ -24,7 +25,8 @@ enum class LogExportFormat { kMcap, kRosbag1 };
 class LogExportWriter {
  public:
   /// Creates the log at `path` (a file). Throws RuntimeError when it cannot be written.
-  LogExportWriter(const std::filesystem::path& path, LogExportFormat format, const Eigen::Isometry3d& T_imu_lidar);
+  LogExportWriter(const std::filesystem::path& path, LogExportFormat format,
+                  const Eigen::Isometry3d& T_imu_lidar);
   ~LogExportWriter();
   LogExportWriter(const LogExportWriter&) = delete;
   LogExportWriter& operator=(const LogExportWriter&) = delete;

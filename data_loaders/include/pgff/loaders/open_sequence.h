@@ -80,9 +80,9 @@ const std::vector<std::string>& SequenceFormats();
 std::string DetectFormat(const std::filesystem::path& path);
 
 /// Opens `path` as `format` ("auto" = DetectFormat) restricted to `range`. A path ending in velodyne_sync/,
-/// or in velodyne/ beside a times.txt (formats auto, nclt, kitti), opens the sequence folder above it. Throws InputError for an
-/// unknown format, a layout that does not match the format, or a range outside the sequence (when its
-/// length is known here; otherwise Next() throws when the stream ends before range.first).
+/// or in velodyne/ beside a times.txt (formats auto, nclt, kitti), opens the sequence folder above it. Throws
+/// InputError for an unknown format, a layout that does not match the format, or a range outside the sequence
+/// (when its length is known here; otherwise Next() throws when the stream ends before range.first).
 std::unique_ptr<SequenceSource> OpenSequence(const std::filesystem::path& path,
                                              const std::string& format = "auto", const FrameRange& range = {},
                                              const LoaderOptions& options = {});
