@@ -14,6 +14,7 @@ endif()
 option(PGFF_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PGFF_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(PGFF_WERROR "Treat warnings as errors" OFF)
+option(PGFF_BUILD_FUZZERS "Build the libFuzzer harnesses of fuzz/ (clang only; scripts/fuzz.sh)" OFF)
 set(PGFF_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the real recordings and golden values (tests skip when absent)")
 
@@ -42,6 +43,10 @@ if(PGFF_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(PGFF_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 if(PGFF_BUILD_BENCHMARKS)

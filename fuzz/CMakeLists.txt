@@ -1,0 +1,95 @@
+# libFuzzer harnesses, one per reader (scripts/fuzz.sh builds and runs them in build-fuzz/; never part of
+# the default build). Only the readers and what they call are compiled, from the module sources below, with
+# coverage instrumentation, ASan and UBSan: the numerical core is not needed to parse a file, and leaving it
+# out keeps the clang build a few minutes on 2 cores. A link error after a reader starts calling new code
+# means a file is missing from these lists.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "PGFF_BUILD_FUZZERS needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++ "
+                      "-DCMAKE_C_COMPILER=clang, as scripts/fuzz.sh does")
+endif()
+
+set(PGFF_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+                    -gline-tables-only)
+
+set(core ${PROJECT_SOURCE_DIR}/src)
+set(ld ${PROJECT_SOURCE_DIR}/data_loaders/src)
+set(PGFF_FUZZ_READER_SOURCES
+  ${core}/common/csv.cc ${core}/common/error.cc ${core}/common/rng.cc ${core}/common/scan.cc
+  ${core}/common/sensor_params.cc ${core}/common/text_table.cc ${core}/common/time.cc
+  ${core}/common/trajectory.cc ${CMAKE_BINARY_DIR}/src/common/version.cc ${core}/common/text_lines.cc
+  ${core}/common/trajectory_io.cc ${core}/common/tum_io.cc ${core}/common/kitti_io.cc
+  ${core}/lie/so3.cc ${core}/lie/se3.cc
+  ${core}/results/ply_reader.cc
+  ${ld}/common/binary_io.cc ${ld}/common/point_time.cc
+  ${ld}/kitti/kitti_bin.cc ${ld}/kitti/kitti_calib.cc ${ld}/nclt/nclt_decode.cc ${ld}/sim/sim_format.cc
+  ${ld}/cloud_folder/cloud_file.cc
+  ${ld}/bag/crc32.cc ${ld}/bag/decompress.cc ${ld}/bag/log_reader.cc
+  ${ld}/bag/mcap_records.cc ${ld}/bag/mcap_scan.cc ${ld}/bag/mcap_summary.cc ${ld}/bag/mcap_reader.cc
+  ${ld}/bag/mcap_writer.cc ${ld}/bag/sqlite_db.cc ${ld}/bag/ros2_sqlite_reader.cc
+  ${ld}/bag/rosbag1_records.cc ${ld}/bag/rosbag1_file.cc ${ld}/bag/rosbag1_reader.cc ${ld}/bag/rosbag1_index.cc
+  ${ld}/bag/rosbag1_writer.cc
+  ${ld}/msgs/decode.cc ${ld}/msgs/tf_encode.cc ${ld}/msgs/cdr_stream.cc ${ld}/msgs/cdr.cc
+  ${ld}/msgs/cdr_definitions.cc ${ld}/msgs/ros1_serialization.cc ${ld}/msgs/ros1_encode.cc
+  ${ld}/logs/pointcloud2_layout.cc ${ld}/logs/pointcloud2_scan.cc
+  ${ld}/packets/pcap_reader.cc
+  ${ld}/packets/velodyne_calibration.cc ${ld}/packets/velodyne_calibration_io.cc ${ld}/packets/velodyne_packet.cc
+  ${ld}/packets/velodyne_geometry.cc ${ld}/packets/velodyne_decoder.cc ${ld}/packets/velodyne_decoder_output.cc
+  ${ld}/packets/velodyne_nebula.cc ${ld}/packets/velodyne_nebula_vlp32.cc ${ld}/packets/velodyne_nebula_sweep.cc
+  ${ld}/packets/ouster_metadata.cc ${ld}/packets/ouster_packet.cc ${ld}/packets/ouster_decoder.cc)
+
+# The YAML config loader with its embedded presets (the same generation step as src/CMakeLists.txt's).
+set(preset_files ${core}/app/presets/hdl32.yaml ${core}/app/presets/hdl64.yaml ${core}/app/presets/vlp16.yaml
+                 ${core}/app/presets/os1-64.yaml)
+set(presets_cc ${CMAKE_CURRENT_BINARY_DIR}/presets_embedded.cc)
+string(REPLACE ";" "|" preset_arg "${preset_files}")
+add_custom_command(OUTPUT ${presets_cc}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${presets_cc} "-DPRESETS=${preset_arg}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedPresets.cmake
+  DEPENDS ${preset_files} ${PROJECT_SOURCE_DIR}/cmake/EmbedPresets.cmake VERBATIM)
+set(PGFF_FUZZ_CONFIG_SOURCES ${core}/app/config.cc ${core}/app/config_yaml.cc ${core}/app/presets.cc ${presets_cc})
+
+find_package(SQLite3 REQUIRED)
+find_package(BZip2 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+
+# Every module's include root (build-dir symlinks made by pgff_add_module) and the loaders' private headers.
+file(GLOB module_roots LIST_DIRECTORIES true ${CMAKE_BINARY_DIR}/module_include/*)
+function(pgff_fuzz_library name)
+  add_library(${name} STATIC ${ARGN})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer-no-link ${PGFF_FUZZ_FLAGS})
+  target_include_directories(${name} PUBLIC ${module_roots} ${ld} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json yaml-cpp
+    Open3D::Open3D SQLite::SQLite3 BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4)
+endfunction()
+pgff_fuzz_library(pgff_fuzz_readers ${PGFF_FUZZ_READER_SOURCES} ${ld}/sim/sim_source.cc fuzz_input.cc
+                  decode_message.cc)
+pgff_fuzz_library(pgff_fuzz_config ${PGFF_FUZZ_CONFIG_SOURCES})
+
+# pgff_add_fuzzer(NAME <name> [CONFIG]): fuzz_<name> from <name>_fuzzer.cc.
+function(pgff_add_fuzzer)
+  cmake_parse_arguments(ARG "CONFIG" "NAME" "" ${ARGN})
+  set(target fuzz_${ARG_NAME})
+  add_executable(${target} ${ARG_NAME}_fuzzer.cc)
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer ${PGFF_FUZZ_FLAGS})
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer ${PGFF_FUZZ_FLAGS})
+  target_link_libraries(${target} PRIVATE pgff_fuzz_readers)
+  if(ARG_CONFIG)
+    target_link_libraries(${target} PRIVATE pgff_fuzz_config pgff_fuzz_readers)
+  endif()
+  pgff_set_warnings(${target})
+  set_property(GLOBAL APPEND PROPERTY PGFF_FUZZERS ${target})
+endfunction()
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/harnesses.cmake)
+
+get_property(pgff_fuzzers GLOBAL PROPERTY PGFF_FUZZERS)
+add_custom_target(fuzzers DEPENDS ${pgff_fuzzers})
+
+# The generated seeds (scripts/fuzz.sh runs it into build-fuzz/corpus/).
+add_executable(fuzz_make_seeds make_seeds.cc)
+target_compile_options(fuzz_make_seeds PRIVATE ${PGFF_FUZZ_FLAGS})
+target_link_options(fuzz_make_seeds PRIVATE ${PGFF_FUZZ_FLAGS})
+target_link_libraries(fuzz_make_seeds PRIVATE pgff_fuzz_readers)
+add_dependencies(fuzzers fuzz_make_seeds)
