@@ -68,7 +68,7 @@ mkdir -p "$OUT/corpus" "$OUT/crashes" "$OUT/logs"
 python3 fuzz/seeds.py "$DATA" "$OUT/corpus" "$ROOT"
 
 report="$OUT/fuzz_report.txt"
-printf '%-22s %9s %12s %8s %8s %8s  %s\n' harness max_len executions exec/s cov ft found > "$report"
+printf '%-22s %9s %12s %8s %8s %8s  %s\n' harness max_len executions exec/s cov ft found | tee "$report"
 found_any=0
 total=0
 for h in "${HARNESSES[@]}"; do

@@ -25,6 +25,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev
   libbenchmark-dev
   slurmctld slurmd munge slurm-client  # the Slurm batch test (skipped without them)
+  clang libclang-rt-14-dev  # fuzzing (scripts/fuzz.sh; not in the default build): clang 14 and its libFuzzer
   python3                  # the table printing of scripts/eval_odometry.sh and scripts/prior_width_study.sh
 )
 
