@@ -30,7 +30,7 @@ set(PGFF_FUZZ_READER_SOURCES
   ${ld}/bag/rosbag1_writer.cc
   ${ld}/msgs/decode.cc ${ld}/msgs/tf_encode.cc ${ld}/msgs/cdr_stream.cc ${ld}/msgs/cdr.cc
   ${ld}/msgs/cdr_definitions.cc ${ld}/msgs/ros1_serialization.cc ${ld}/msgs/ros1_encode.cc
-  ${ld}/logs/pointcloud2_layout.cc ${ld}/logs/pointcloud2_scan.cc
+  ${ld}/logs/pointcloud2_layout.cc ${ld}/logs/pointcloud2_scan.cc ${ld}/logs/azimuth.cc
   ${ld}/packets/pcap_reader.cc
   ${ld}/packets/velodyne_calibration.cc ${ld}/packets/velodyne_calibration_io.cc ${ld}/packets/velodyne_packet.cc
   ${ld}/packets/velodyne_geometry.cc ${ld}/packets/velodyne_decoder.cc ${ld}/packets/velodyne_decoder_output.cc
@@ -46,7 +46,12 @@ add_custom_command(OUTPUT ${presets_cc}
   COMMAND ${CMAKE_COMMAND} -DOUTPUT=${presets_cc} "-DPRESETS=${preset_arg}"
           -P ${PROJECT_SOURCE_DIR}/cmake/EmbedPresets.cmake
   DEPENDS ${preset_files} ${PROJECT_SOURCE_DIR}/cmake/EmbedPresets.cmake VERBATIM)
-set(PGFF_FUZZ_CONFIG_SOURCES ${core}/app/config.cc ${core}/app/config_yaml.cc ${core}/app/presets.cc ${presets_cc})
+# Validation calls each module's parameter checks.
+set(PGFF_FUZZ_CONFIG_SOURCES ${core}/app/config.cc ${core}/app/config_yaml.cc ${core}/app/presets.cc ${presets_cc}
+  ${core}/imu/params.cc ${core}/map/params.cc ${core}/features/params.cc ${core}/odometry/params.cc
+  ${core}/odometry/motion_model.cc ${core}/loop/params.cc ${core}/graph/params.cc ${core}/mapping/params.cc
+  ${core}/eval/drift_covariance.cc ${core}/eval/nees.cc ${core}/eval/metrics.cc
+  ${core}/eval/association.cc ${core}/eval/align.cc ${core}/eval/pairs.cc)
 
 find_package(SQLite3 REQUIRED)
 find_package(BZip2 REQUIRED)

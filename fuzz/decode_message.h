@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "bag/byte_span.h"
 #include "bag/log_reader.h"
 
 namespace pgff::fuzz {

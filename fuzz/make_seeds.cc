@@ -36,7 +36,7 @@ Blob Load(const fs::path& path) {
 pgff::Scan SmallScan() {
   pgff::Scan scan;
   for (int i = 0; i < 8; ++i) {
-    scan.points.emplace_back(1.0f + i, 0.5f * i, -0.25f * i);
+    scan.points_lidar.emplace_back(1.0f + i, 0.5f * i, -0.25f * i);
     scan.intensity.push_back(10.0f * i);
     scan.ring.push_back(static_cast<std::uint16_t>(i % 4));
     scan.time_offset_s.push_back(0.01f * i);

@@ -87,6 +87,28 @@ TEST(SimFormatTest, RoundTripsScansImuAndGroundTruth) {
   EXPECT_EQ(flags[1], 1);
 }
 
+// Found by fuzz/sim_folder_fuzzer.cc: a manifest whose JSON is not an object, lacks num_frames or has a
+// key of the wrong type ended in an uncaught nlohmann exception (std::terminate) instead of an InputError.
+TEST(SimFormatTest, ManifestOfWrongShapeIsAnInputErrorNamingIt) {
+  const auto dir = WriteSample("sim_bad_manifest");
+  const std::string manifests[] = {
+      R"("pgff-sim")",                                                         // a string, not an object
+      R"({"format": "pgff-sim", "version": 1})",                               // no num_frames
+      R"({"format": "pgff-sim", "version": 1, "num_frames": "three"})",        // num_frames a string
+      R"({"format": "pgff-sim", "version": 1, "num_frames": 3, "lidar_model": 7})",
+      R"({"format": "pgff-sim", "version": 1, "num_frames": 3, "T_imu_lidar": [1,0,0,0, 0,1,0,0, 0,0,1,0,)"
+      R"( 0,0,0,"x"]})"};
+  for (const std::string& text : manifests) {
+    std::ofstream(dir / "manifest.json", std::ios::trunc) << text;
+    try {
+      OpenSimSequence(dir);
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("manifest.json")) << text;
+    }
+  }
+}
+
 TEST(SimFormatTest, TruncatedScanNamesTheFile) {
   const auto dir = WriteSample("truncated");
   std::filesystem::resize_file(dir / "scans" / "000001.bin", 24 * 5 + 7);

@@ -15,56 +15,65 @@ namespace fs = std::filesystem;
 
 namespace {
 
-nlohmann::json ReadManifest(const fs::path& dir) {
+/// What the reader takes from manifest.json.
+struct Manifest {
+  std::size_t num_frames = 0;
+  std::string lidar_model;
+  std::optional<Eigen::Isometry3d> T_imu_lidar;
+};
+
+Eigen::Isometry3d ReadTransform(const nlohmann::json& value, const fs::path& path) {
+  if (!value.is_array() || value.size() != 16) {
+    throw InputError(fmt::format("{}: T_imu_lidar must be 16 numbers (row-major 4x4)", path.string()));
+  }
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) T.matrix()(r, c) = value[4 * r + c].get<double>();
+  }
+  return T;
+}
+
+Manifest ReadManifest(const fs::path& dir) {
   const fs::path path = dir / "manifest.json";
   std::ifstream in(path);
   if (!in) {
     throw InputError(fmt::format(
         "{}: missing: not a finished pgff-sim folder (was the simulation interrupted?)", path.string()));
   }
-  nlohmann::json manifest;
+  // Any key of the wrong type (a string where a number belongs, ...) is nlohmann's type_error: bad input.
   try {
-    in >> manifest;
+    nlohmann::json json;
+    in >> json;
+    if (!json.is_object() || json.value("format", "") != "pgff-sim") {
+      throw InputError(fmt::format("{}: expected \"format\": \"pgff-sim\"", path.string()));
+    }
+    if (json.value("version", 0) != kSimFormatVersion) {
+      throw InputError(fmt::format("{}: format version {} is not supported (this pgff reads {})", path.string(),
+                                   json.value("version", 0), kSimFormatVersion));
+    }
+    Manifest manifest;
+    manifest.num_frames = json.at("num_frames").get<std::size_t>();
+    manifest.lidar_model = json.value("lidar_model", "");
+    if (json.contains("T_imu_lidar")) manifest.T_imu_lidar = ReadTransform(json["T_imu_lidar"], path);
+    return manifest;
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(fmt::format("{}: not valid JSON: {}", path.string(), e.what()));
+    throw InputError(fmt::format("{}: not a valid pgff-sim manifest: {}", path.string(), e.what()));
   }
-  if (manifest.value("format", "") != "pgff-sim") {
-    throw InputError(fmt::format("{}: expected \"format\": \"pgff-sim\"", path.string()));
-  }
-  if (manifest.value("version", 0) != kSimFormatVersion) {
-    throw InputError(fmt::format("{}: format version {} is not supported (this pgff reads {})", path.string(),
-                                 manifest.value("version", 0), kSimFormatVersion));
-  }
-  return manifest;
-}
-
-Eigen::Isometry3d ReadTransform(const nlohmann::json& manifest, const fs::path& dir) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  const auto it = manifest.find("T_imu_lidar");
-  if (it == manifest.end()) return T;
-  if (!it->is_array() || it->size() != 16) {
-    throw InputError(
-        fmt::format("{}: T_imu_lidar must be 16 numbers (row-major 4x4)", (dir / "manifest.json").string()));
-  }
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) T.matrix()(r, c) = (*it)[4 * r + c].get<double>();
-  }
-  return T;
 }
 
 class SimSource : public SequenceSource {
  public:
   explicit SimSource(const fs::path& dir)
       : dir_(dir), frames_(dir / "frames.csv", {"index", "start_stamp_ns", "end_stamp_ns", "num_points"}) {
-    const nlohmann::json manifest = ReadManifest(dir);
+    const Manifest manifest = ReadManifest(dir);
     info_.format = "sim";
     info_.path = dir.string();
-    info_.num_frames = manifest.at("num_frames").get<std::size_t>();
+    info_.num_frames = manifest.num_frames;
     info_.has_point_time = true;
     info_.point_time_note = "float32 s from the sweep start (sim format)";
-    info_.lidar_model = manifest.value("lidar_model", "");
-    info_.T_imu_lidar = ReadTransform(manifest, dir);
-    info_.extrinsic_known = manifest.contains("T_imu_lidar");
+    info_.lidar_model = manifest.lidar_model;
+    info_.T_imu_lidar = manifest.T_imu_lidar.value_or(Eigen::Isometry3d::Identity());
+    info_.extrinsic_known = manifest.T_imu_lidar.has_value();
     if (fs::exists(dir / "imu.csv")) {
       imu_.emplace(dir / "imu.csv", std::vector<std::string>{"stamp_ns", "gyro_x", "gyro_y", "gyro_z",
                                                              "accel_x", "accel_y", "accel_z"});
