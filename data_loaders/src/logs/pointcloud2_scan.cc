@@ -22,6 +22,9 @@ constexpr double kMaxRing = 65535.0;
 // Times spanning less than a sweep can last (10 ms) on points covering most of a turn are per packet.
 constexpr double kMinSweepSpanS = 0.01, kSweepCoverage = 0.5;
 constexpr TimeNs kStampMatchNs = 1'000'000;  // a header stamp within 1 ms of a point is "at" it
+// ROS stamps are uint32 seconds, so no absolute point time lies beyond 2^32 s, and no point is a day away
+// from its header stamp; outside these bounds the nanosecond arithmetic below would overflow.
+constexpr double kMaxAbsoluteTimeS = 4294967296.0, kMaxRelativeTimeS = 86400.0;
 
 struct CloudFields {
   FieldAccess x, y, z;
@@ -129,8 +132,18 @@ void SetNoTime(ScanConversion& out, TimeNs header_ns, const std::string& why) {
   out.time_note = why + ": header stamp taken as the sweep start, duration 0";
 }
 
+void CheckTimeRange(double min_s, double max_s, bool absolute, const FieldAccess& field,
+                    const std::string& what) {
+  const bool in_range = absolute ? min_s >= 0.0 && max_s <= kMaxAbsoluteTimeS
+                                 : min_s >= -kMaxRelativeTimeS && max_s <= kMaxRelativeTimeS;
+  if (!in_range) {
+    throw InputError(fmt::format("{}: field '{}': point times from {} to {} s, expected {}", what, field.name, min_s,
+                                 max_s, absolute ? "UNIX times in [0, 2^32] s" : "within a day of the header stamp"));
+  }
+}
+
 void SetTiming(ScanConversion& out, const std::vector<double>& times, const FieldAccess& field,
-               TimeNs header_ns, const PointCloud2Options& options) {
+               TimeNs header_ns, const PointCloud2Options& options, const std::string& what) {
   const std::optional<TimeUnit> expected =
       IsFloatType(field.type) ? TimeUnit::kSeconds : TimeUnit::kNanoseconds;
   out.time_convention = DetectPointTimeConvention(times, field.name, options.time_unit, expected);
@@ -154,6 +167,7 @@ void SetTiming(ScanConversion& out, const std::vector<double>& times, const Fiel
   }
   const auto [min_it, max_it] = std::minmax_element(times.begin(), times.end());
   const double f = c.SecondsPerUnit();
+  CheckTimeRange(*min_it * f, *max_it * f, c.absolute, field, what);
   const double ns_per_unit = std::round(f * 1e9);
   const TimeNs min_ns = std::llround(*min_it * ns_per_unit);
   out.scan.start_stamp_ns = c.absolute ? min_ns : header_ns + min_ns;
@@ -199,7 +213,7 @@ ScanConversion ToScan(const msgs::PointCloud2& cloud, const PointCloud2Options& 
   } else if (points.times.empty()) {
     SetNoTime(out, cloud.header.stamp_ns, "no valid point");
   } else {
-    SetTiming(out, points.times, *fields.time, cloud.header.stamp_ns, options);
+    SetTiming(out, points.times, *fields.time, cloud.header.stamp_ns, options, what);
   }
   return out;
 }
