@@ -208,6 +208,31 @@ TEST(OusterDecoderTest, RandomBytesOfThePacketSizeDecodeOrThrowInputError) {
   }
 }
 
+// Found by fuzz/ouster_packets_fuzzer.cc: a sensor timestamp near 2^63 ns overflowed int64 when put on the
+// host clock (UBSan: signed overflow in ouster_decoder.cc) instead of being refused.
+TEST(OusterDecoderTest, SensorTimestampBeyondAnyClockIsAnInputError) {
+  OusterDecoder decoder(SmallMetadata().dump(), "metadata topic");
+  std::vector<Scan> sweeps;
+  ImuSamples imu;
+  const std::uint64_t huge_ns = 7'854'296'442'066'698'362;  // the fuzzer's value
+  const TestColumn columns[2] = {{huge_ns, 0, true, {1000, 0, 0, 0}}, {huge_ns, 1, true, {1000, 0, 0, 0}}};
+  try {
+    decoder.AddPacket(PacketKind::kLidar, SmallPacket(1, columns), 1'599'996'422'867'393'380, "packet 4", sweeps,
+                      imu);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("packet 4: sensor timestamp 7854296442066698362 ns"));
+  }
+}
+
+// Found by fuzz/ouster_metadata_fuzzer.cc: a number beyond a double ("0.0090996e8969", from the fuzzer's
+// input) made nlohmann's parser throw out_of_range, which escaped as an uncaught exception.
+TEST(OusterMetadataTest, NumberBeyondADoubleIsAnInputErrorNamingTheSource) {
+  const std::string text = R"({"beam_intrinsics": {"beam_altitude_angles": [45.1, 0.0090996e8969]}})";
+  EXPECT_THAT([&] { ParseOusterMetadata(text, "m.json"); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("m.json: Ouster metadata is not valid JSON")));
+}
+
 TEST(OusterMetadataTest, MissingWrongTypedAndUnknownKeysNameTheSourceAndTheKey) {
   Json missing = SmallMetadata();
   missing["lidar_data_format"].erase("pixels_per_column");

@@ -69,6 +69,20 @@ void OusterDecoder::AddPacket(PacketKind kind, ByteSpan payload, TimeNs host_sta
     AddImu(payload, host_stamp_ns, what, imu);
 }
 
+namespace {
+
+// 2^62 ns is 146 years: beyond it no sensor clock (uptime or PTP UNIX time) reaches, and below it the host
+// offset arithmetic (host stamps < 2^32 s) cannot overflow int64.
+constexpr std::uint64_t kMaxSensorNs = std::uint64_t{1} << 62;
+
+void CheckSensorStamp(std::uint64_t sensor_ns, const std::string& what) {
+  if (sensor_ns >= kMaxSensorNs) {
+    throw InputError(fmt::format("{}: sensor timestamp {} ns, expected below 2^62 ns", what, sensor_ns));
+  }
+}
+
+}  // namespace
+
 void OusterDecoder::AnchorClock(std::uint64_t sensor_ns, TimeNs host_stamp_ns) {
   if (!sensor_to_host_ns_ && sensor_ns != 0)
     sensor_to_host_ns_ = host_stamp_ns - static_cast<std::int64_t>(sensor_ns);
@@ -104,6 +118,7 @@ void OusterDecoder::AddColumn(ByteSpan packet, std::size_t column, const std::st
     ++invalid_columns_;
     return;
   }
+  CheckSensorStamp(header.timestamp_ns, what);
   const std::size_t columns = static_cast<std::size_t>(metadata_.columns_per_frame);
   if (header.measurement_id >= columns) {
     throw InputError(fmt::format("{}: column {} has measurement id {}; the metadata has {} columns per frame",
@@ -144,6 +159,7 @@ void OusterDecoder::AddImu(ByteSpan packet, TimeNs host_stamp_ns, const std::str
   const std::vector<OusterImuMeasurement> measurements = format_.ParseImu(packet, what);
   ++imu_packets_;
   for (const OusterImuMeasurement& m : measurements) {
+    CheckSensorStamp(m.timestamp_ns, what);
     AnchorClock(m.timestamp_ns, host_stamp_ns);
     ImuSample sample;
     sample.stamp_ns = static_cast<TimeNs>(m.timestamp_ns) + sensor_to_host_ns_.value_or(0);

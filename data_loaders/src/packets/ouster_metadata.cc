@@ -251,7 +251,7 @@ OusterMetadata ParseOusterMetadata(std::string_view json_text, const std::string
   Json root;
   try {
     root = Json::parse(json_text);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse_error, and out_of_range for a number beyond a double
     throw InputError(fmt::format("{}: Ouster metadata is not valid JSON: {}", source, e.what()));
   }
   if (!root.is_object()) throw InputError(fmt::format("{}: Ouster metadata: expected a JSON object", source));
