@@ -157,6 +157,30 @@ TEST(NcltTest, HitsStreamIsCutIntoSweepsWhereTheAzimuthWraps) {
   EXPECT_NEAR(f1->scan.points_lidar[0].y(), -10 * std::sin(3.0), 0.005);  // flipped
 }
 
+// Found by fuzz/nclt_fuzzer.cc: a 168-byte hits file whose first packet claims 1.5e9 hits made the reader
+// allocate 12 GB before noticing the file is short; the count is now checked against the bytes left.
+TEST(NcltTest, HitsCountBeyondTheFileIsAnInputErrorBeforeAllocating) {
+  const std::vector<char> bytes = {
+      -100, -83, -100, -83, -100, -83, -100, -83, 4, 0, 0, 91, 0, 20, -102, 108,
+      -107, -74, 4, 0, 0, 0, 0, 0, 32, 78, 32, 78, 32, 78, 50, 0,
+      -124, 78, 32, 78, 42, 78, 50, 1, -24, 78, 32, 78, 52, 78, 50, 2,
+      76, 79, 32, 78, 62, 78, 50, 3, -100, -83, -100, -83, -100, -83, -100, -83,
+      4, 0, 0, 0, -4, 94, -102, 108, -107, -74, 4, 0, 0, 0, 0, 0,
+      32, 78, 32, 78, 32, 78, 50, 0, -124, 78, 32, 78, 42, 78, 50, 1,
+      -24, 78, 32, 78, 52, 78, 50, 2, 76, 79, 32, 78, 62, 78, 50, 3,
+      -100, -83, -100, -83, -100, -83, -100, -83, 4, 0, 0, 0, -28, 98, -102, 108,
+      -107, -74, 4, 0, 0, 0, 0, 0, 32, 78, 32, 78, 32, 78, 50, 0,
+      -124, 78, 32, 78, 42, 78, 50, 1, -24, 78, 32, 78, 52, 78, 50, 2,
+      76, 79, 32, 78, 62, 78, 50, 3,
+  };
+  const auto path = test::MakeTempDir("nclt_huge_count") / "velodyne_hits.bin";
+  test::WriteBytes(path, bytes);
+  NcltHitsReader reader(path);
+  NcltHitsPacket packet;
+  EXPECT_THAT([&] { reader.Next(packet); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("packet 0 at byte 0: truncated: 1526726660 hits")));
+}
+
 TEST(NcltTest, BadHitsMagicAndTruncatedSyncFilesAreNamed) {
   const auto dir = test::MakeTempDir("nclt_bad") / "2012-01-08";
   test::WriteBytes(dir / "velodyne_hits.bin", std::vector<char>(24, 1));

@@ -1,7 +1,9 @@
 // NCLT binary formats and frame conventions (nclt.h).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <system_error>
 
 #include "common/binary_io.h"
 #include "pgff/common/error.h"
@@ -84,6 +86,9 @@ Eigen::Isometry3d NcltImuLidar() {
 
 NcltHitsReader::NcltHitsReader(const fs::path& path) : path_(path), in_(path, std::ios::binary) {
   if (!in_) throw InputError(fmt::format("{}: cannot open", path_.string()));
+  std::error_code error;
+  file_size_ = fs::file_size(path_, error);
+  if (error) throw InputError(fmt::format("{}: cannot read its size: {}", path_.string(), error.message()));
 }
 
 bool NcltHitsReader::Next(NcltHitsPacket& packet) {
@@ -101,6 +106,9 @@ bool NcltHitsReader::Next(NcltHitsPacket& packet) {
   }
   const auto num_hits = LoadLittleEndian<std::uint32_t>(header + 8);
   packet.utime_us = LoadLittleEndian<std::uint64_t>(header + 12);
+  const std::uint64_t bytes_left = file_size_ - std::min<std::uint64_t>(file_size_, offset_ + sizeof header);
+  if (std::uint64_t{num_hits} * kNcltPointBytes > bytes_left)
+    fail(fmt::format("truncated: {} hits announced, {} bytes present", num_hits, bytes_left));
   std::vector<char> hits(static_cast<std::size_t>(num_hits) * kNcltPointBytes);
   in_.read(hits.data(), static_cast<std::streamsize>(hits.size()));
   if (in_.gcount() != static_cast<std::streamsize>(hits.size())) {

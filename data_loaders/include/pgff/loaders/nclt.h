@@ -91,6 +91,7 @@ class NcltHitsReader {
  private:
   std::filesystem::path path_;
   std::ifstream in_;
+  std::uint64_t file_size_ = 0;  ///< to check a packet's hit count before allocating for it
   std::uint64_t offset_ = 0;
   std::size_t packets_ = 0;
 };
