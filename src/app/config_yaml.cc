@@ -43,8 +43,8 @@ void ReadScalar(const YAML::Node& node, T& value, const std::string& key, const 
   try {
     value = node.as<T>();
   } catch (const YAML::Exception&) {
-    throw InputError(fmt::format("{}: {}: expected {}, found '{}'", src.Where(node), key, TypeName<T>(),
-                                 node.Scalar()));
+    throw InputError(
+        fmt::format("{}: {}: expected {}, found '{}'", src.Where(node), key, TypeName<T>(), node.Scalar()));
   }
 }
 
@@ -72,13 +72,23 @@ void ReadValue(const YAML::Node& node, Eigen::Vector3d& value, const std::string
   for (int i = 0; i < 3; ++i) ReadScalar(node[i], value[i], fmt::format("{}[{}]", key, i), src);
 }
 
+// A map key as text; a key that is itself a list or a map ({[a]: 1}) is an input error, not a yaml-cpp
+// conversion exception (found by fuzz_config).
+std::string KeyText(const YAML::Node& key, const Source& src) {
+  if (!key.IsScalar())
+    throw InputError(fmt::format("{}: a key must be a name, found a {}", src.Where(key),
+                                 key.IsSequence() ? "list" : "map"));
+  return key.Scalar();
+}
+
 template <typename Section>
 void ApplySection(const YAML::Node& map, const char* section_name, Section& section, const Source& src) {
   if (!map.IsMap()) {
-    throw InputError(fmt::format("{}: section '{}' must be a map of key: value", src.Where(map), section_name));
+    throw InputError(
+        fmt::format("{}: section '{}' must be a map of key: value", src.Where(map), section_name));
   }
   for (const auto& entry : map) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = KeyText(entry.first, src);
     bool found = false;
     std::vector<std::string> known;
     section.VisitFields([&](const char* name, auto& value, const char*, const char*) {
@@ -105,9 +115,10 @@ void ApplyConfigText(const std::string& yaml_text, const std::string& source_nam
   }
   if (root.IsNull()) return;  // empty file: nothing to change
   const Source src{source_name};
-  if (!root.IsMap()) throw InputError(fmt::format("{}: the top level must be a map of sections", src.Where(root)));
+  if (!root.IsMap())
+    throw InputError(fmt::format("{}: the top level must be a map of sections", src.Where(root)));
   for (const auto& entry : root) {
-    const std::string name = entry.first.as<std::string>();
+    const std::string name = KeyText(entry.first, src);
     bool found = false;
     std::vector<std::string> known;
     config.VisitSections([&](const char* section_name, auto& section) {

@@ -72,6 +72,19 @@ TEST(ConfigTest, WrongTypeNamesTheValue) {
   EXPECT_THAT(ErrorOf("sensor:\n  t_imu_lidar_m: [1, 2]\n"), HasSubstr("list of 3 numbers"));
 }
 
+TEST(ConfigTest, AKeyThatIsAListOrAMapIsAnInputErrorNamingTheLine) {
+  PgffConfig config;
+  for (const char* yaml : {"[a, b]: 1\n", "surprise:\n  {k: 1}: 2\n", "surprise:\n  ? [k]\n  : 3\n"}) {
+    try {
+      ApplyConfigText(yaml, "my.yaml", config);
+      ADD_FAILURE() << "no error for " << yaml;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("my.yaml:"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("a key must be a name"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(ConfigTest, SyntaxErrorNamesTheLine) {
   EXPECT_THAT(ErrorOf("run:\n  seed: [1, 2\n"), HasSubstr("YAML syntax error"));
 }
