@@ -36,6 +36,20 @@ find_package(Ceres REQUIRED)  # pose graph (graph module)
 add_subdirectory(src)
 add_subdirectory(data_loaders)
 add_subdirectory(render)
+# The viewer (issue 23) needs Open3D's GUI resources (Debian package open3d-gui-data) at run time and an X
+# display; without it `pgff view` says how it was built and the rest of pgff is unchanged.
+set(PGFF_OPEN3D_RESOURCES_DIR "/usr/share/open3d-gui/resources" CACHE PATH
+    "Open3D GUI resources (fonts, Filament materials) for the viewer")
+if(EXISTS "${PGFF_OPEN3D_RESOURCES_DIR}/defaultUnlit.filamat")
+  set(PGFF_VIEWER_DEFAULT ON)
+else()
+  set(PGFF_VIEWER_DEFAULT OFF)
+endif()
+option(PGFF_BUILD_VIEWER "Build `pgff view` (Open3D GUI; on when the GUI resources are found)"
+       ${PGFF_VIEWER_DEFAULT})
+if(PGFF_BUILD_VIEWER)
+  add_subdirectory(viewer)
+endif()
 add_subdirectory(src/cli ${CMAKE_BINARY_DIR}/cli)
 
 if(PGFF_BUILD_TESTS)

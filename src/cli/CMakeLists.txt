@@ -10,3 +10,10 @@ set_target_properties(pgff PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DI
 # `pgff bench` (issue 9): the experiment suite; its runner and tables are the experiments module's.
 target_sources(pgff PRIVATE cmd_bench.cc)
 target_link_libraries(pgff PRIVATE pgff::experiments)
+
+# `pgff view` (issue 23): the viewer when it is built (PGFF_BUILD_VIEWER), else a command that says so.
+target_sources(pgff PRIVATE cmd_view.cc)
+if(TARGET pgff::viewer)
+  target_link_libraries(pgff PRIVATE pgff::viewer)
+  target_compile_definitions(pgff PRIVATE PGFF_HAVE_VIEWER)
+endif()

@@ -29,5 +29,7 @@ void AddReportCommand(CLI::App& app, Context& ctx);
 void AddBenchCommand(CLI::App& app, Context& ctx);
 void AddDemoCommand(CLI::App& app, Context& ctx);
 void AddConfigCommand(CLI::App& app, Context& ctx);
+/// `pgff view` (cmd_view.cc); says so when pgff was built without the viewer.
+void AddViewCommand(CLI::App& app, Context& ctx);
 
 }  // namespace pgff::cli

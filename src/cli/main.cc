@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   pgff::cli::AddBenchCommand(app, ctx);
   pgff::cli::AddDemoCommand(app, ctx);
   pgff::cli::AddConfigCommand(app, ctx);
+  pgff::cli::AddViewCommand(app, ctx);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,20 @@
+// The side panel's text for one frame: its frames.csv row (iterations, condition number, degenerate,
+// N_eff, times, ...) as label/value lines, and whether it is marked on the timeline.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pgff/viewer/scene.h"
+
+namespace pgff::viewer {
+
+/// (column, value text) of the frame's row in frames.csv order; empty when the frame has no row.
+std::vector<std::pair<std::string, std::string>> FrameRow(const ViewerScene& scene, long frame);
+
+/// Timeline marks of a frame: "degenerate" (frames.csv degenerate = 1), "loop" (the query frame of a
+/// loop hypothesis), "snapshot".
+std::vector<std::string> FrameMarks(const ViewerScene& scene, long frame);
+
+}  // namespace pgff::viewer

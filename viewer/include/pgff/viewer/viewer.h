@@ -1,0 +1,61 @@
+// `pgff view` as a library call (the CLI only parses): the interactive window, the non-interactive
+// screenshot and the rendering benchmark, all built from the same ViewerScene and the same scene code
+// (Open3D's Filament renderer through its GUI module; needs an X display, e.g. Xvfb).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+#include "pgff/viewer/coloring.h"
+#include "pgff/viewer/scene.h"
+#include "pgff/viewer/view_camera.h"
+
+namespace pgff::viewer {
+
+struct Layers {
+  bool map = true, estimated = true, odometry = true, ground_truth = true;
+  bool loops = true;             ///< committed loop edges
+  bool rejected_loops = false;   ///< the other hypotheses, coloured by outcome
+  bool keyframes = true, frame = true;  ///< frame: the current frame's pose and scan
+};
+
+/// What is shown; the side panel edits it.
+struct ViewState {
+  std::string map_color;             ///< attribute of ColorChoices; empty = DefaultMapColor
+  std::string scan_color = "weight";  ///< the current frame's snapshot: weight, surprise or consensus
+  long frame = -1;                   ///< current frame; -1 = none
+  Layers layers;
+};
+
+struct ViewOptions {
+  std::filesystem::path path;  ///< results folder or .ply
+  ViewState state;
+  std::string camera = "orbit";                ///< ParseCameraSpec
+  Eigen::Vector2i size_px = {1280, 800};
+  std::optional<std::filesystem::path> screenshot;  ///< write this PNG (and PNG.json) and exit
+  std::optional<std::filesystem::path> ground_truth;
+  SceneOptions scene;
+  bool full_resolution = false;
+  int benchmark_frames = 0;  ///< > 0: time the first frame and this many orbit frames, then exit
+};
+
+/// "weight" when the map has it, else "height".
+std::string DefaultMapColor(const ViewerScene& scene);
+
+/// Empty when an X display can be opened; else the reason and what to do (set DISPLAY or run under
+/// xvfb-run).
+std::string DisplayProblem();
+
+/// The camera `ViewOptions::camera` names for this scene and state (follow looks at the current frame).
+ViewCamera SceneCamera(const ViewerScene& scene, const ViewState& state, const std::string& camera_text,
+                       const Eigen::Vector2i& size_px);
+
+/// Opens the scene and runs the window, the screenshot or the benchmark. Returns the exit code. Throws
+/// InputError for bad input (names the path or option) and RuntimeError when there is no display.
+int RunView(const ViewOptions& options, std::ostream& out);
+
+}  // namespace pgff::viewer

@@ -1,0 +1,50 @@
+// The Filament scene of the viewer (internal): one function builds every layer of a ViewerScene into an
+// Open3DScene, for the window and the screenshot alike.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "pgff/mapping/attributed_cloud.h"
+#include "pgff/viewer/viewer.h"
+
+namespace open3d::visualization::rendering {
+class Open3DScene;
+class Camera;
+}  // namespace open3d::visualization::rendering
+
+namespace pgff::viewer::detail {
+
+/// Colours of the layers (sRGB): the figures' palette (render/src/figure_common.h).
+inline constexpr render::Rgba8 kEstimatedColor{31, 119, 180, 255};
+inline constexpr render::Rgba8 kOdometryColor{255, 127, 14, 255};
+inline constexpr render::Rgba8 kGroundTruthColor{20, 20, 20, 255};
+inline constexpr render::Rgba8 kLoopColor{214, 39, 40, 255};
+inline constexpr render::Rgba8 kKeyframeColor{148, 103, 189, 255};
+inline constexpr render::Rgba8 kFrameColor{255, 215, 0, 255};
+inline constexpr render::Rgba8 kBackground{255, 255, 255, 255};
+
+/// The snapshot of the current frame, read on demand; empty when the frame has none.
+AttributedCloud FrameScan(const ViewerScene& scene, long frame);
+
+/// Replaces the scene's geometry by the layers of `state`; returns the map's colouring (for the bar).
+Coloring BuildScene(open3d::visualization::rendering::Open3DScene& o3d, const ViewerScene& scene,
+                    const ViewState& state);
+
+/// Rebuilds only the map (a new colouring or display resolution); returns its colouring.
+Coloring UpdateMapLayer(open3d::visualization::rendering::Open3DScene& o3d, const ViewerScene& scene,
+                        const ViewState& state);
+/// Rebuilds only the current frame's pose marker and scan (the scrubber).
+void UpdateFrameLayers(open3d::visualization::rendering::Open3DScene& o3d, const ViewerScene& scene,
+                       const ViewState& state);
+
+/// White background and linear tone mapping (colours as given).
+void PrepareView(open3d::visualization::rendering::Open3DScene& o3d);
+
+/// Points the Open3D camera like `camera` (same look-at and projection as ViewCamera::Project).
+void ApplyCamera(open3d::visualization::rendering::Camera& o3d_camera, const ViewCamera& camera);
+
+/// The Open3D GUI resources (fonts, materials): PGFF_OPEN3D_RESOURCES, else the Debian package's folder.
+std::string ResourcePath();
+
+}  // namespace pgff::viewer::detail

@@ -1,0 +1,119 @@
+#include <fmt/format.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "offscreen.h"
+#include "pgff/common/error.h"
+#include "pgff/render/image.h"
+#include "pgff/results/atomic_file.h"
+#include "pgff/viewer/viewer.h"
+#include "window.h"
+
+namespace pgff::viewer {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// The screenshot's camera and colour bar, so that scripts and tests can find things in the image.
+nlohmann::json ScreenshotJson(const ViewCamera& c, const Coloring& coloring, const PixelRect& bar,
+                              const ViewerScene& scene, const ViewState& state) {
+  return {{"camera",
+           {{"eye_world", Vec(c.eye_world)}, {"center_world", Vec(c.center_world)}, {"up_world", Vec(c.up_world)},
+            {"fov_y_deg", c.fov_y_deg}, {"near_m", c.near_m}, {"far_m", c.far_m},
+            {"width_px", c.width_px}, {"height_px", c.height_px}}},
+          {"map_color", coloring.attribute},
+          {"colormap", std::string(render::ColormapName(coloring.colormap))},
+          {"range", {coloring.range.min, coloring.range.max}},
+          {"color_bar_px", {{"x", bar.x}, {"y", bar.y}, {"width", bar.width}, {"height", bar.height}}},
+          {"frame", state.frame},
+          {"map_points", scene.map.Size()},
+          {"display_points", scene.map_display.Size()},
+          {"display_voxel_m", scene.display_voxel_m}};
+}
+
+void WriteScreenshot(const ViewerScene& scene, const ViewOptions& options, std::ostream& out) {
+  const ViewCamera camera = SceneCamera(scene, options.state, options.camera, options.size_px);
+  detail::OffscreenView view(options.size_px.x(), options.size_px.y());
+  const Coloring coloring = view.SetScene(scene, options.state);
+  render::Image image = view.Render(camera);
+  const PixelRect bar = PasteColorBar(image, coloring.colormap);
+  const std::filesystem::path& path = *options.screenshot;
+  render::WritePng(path, image);
+  const std::filesystem::path json_path = path.string() + ".json";
+  results::WriteFileAtomic(json_path, ScreenshotJson(camera, coloring, bar, scene, options.state).dump(2) + "\n");
+  out << fmt::format("pgff view: {} ({}x{}, map by {}) and {}\n", path.string(), image.width, image.height,
+                     coloring.attribute, json_path.filename().string());
+}
+
+// Frame times include reading the image back (RenderToImage), so they bound the window's from below.
+void RunBenchmark(const ViewOptions& options, std::ostream& out) {
+  const Clock::time_point t0 = Clock::now();
+  ViewerScene scene = LoadScene(options.path, options.scene);
+  if (options.full_resolution) SetFullResolution(scene, true, options.scene.point_budget);
+  const double load_s = SecondsSince(t0);
+  const ViewCamera camera = SceneCamera(scene, options.state, "orbit", options.size_px);
+  detail::OffscreenView view(options.size_px.x(), options.size_px.y());
+  view.SetScene(scene, options.state);
+  view.Render(camera);
+  const double first_frame_s = SecondsSince(t0);
+  const Clock::time_point orbit0 = Clock::now();
+  for (int i = 1; i <= options.benchmark_frames; ++i) view.Render(Orbit(camera, 360.0 * i / options.benchmark_frames));
+  const double orbit_s = SecondsSince(orbit0);
+  out << fmt::format(
+      "pgff view --benchmark: {} map points ({} drawn, voxel {:.3f} m), {}x{}\n"
+      "  load {:.2f} s, time to first frame {:.2f} s, orbit {} frames in {:.2f} s = {:.1f} frames/s\n",
+      scene.map.Size(), scene.map_display.Size(), scene.display_voxel_m, options.size_px.x(), options.size_px.y(),
+      load_s, first_frame_s, options.benchmark_frames, orbit_s, options.benchmark_frames / orbit_s);
+}
+
+render::Bounds3 SceneBounds(const ViewerScene& scene) {
+  render::Bounds3 bounds = PercentileBounds(scene.map_display.points);
+  for (std::size_t i = 0; i < scene.estimated.Size(); ++i) bounds.Extend(scene.estimated.Position(i));
+  return bounds;
+}
+
+}  // namespace
+
+std::string DefaultMapColor(const ViewerScene& scene) {
+  const std::vector<float>* weight = scene.map.Find("weight");
+  return weight != nullptr && ColorChoices(scene.map).size() > 1 && !weight->empty() ? "weight" : "height";
+}
+
+ViewCamera SceneCamera(const ViewerScene& scene, const ViewState& state, const std::string& camera_text,
+                       const Eigen::Vector2i& size_px) {
+  const CameraSpec spec = ParseCameraSpec(camera_text);
+  Eigen::Vector3d focus = SceneBounds(scene).Valid() ? SceneBounds(scene).Center() : Eigen::Vector3d::Zero();
+  Eigen::Vector3d heading = Eigen::Vector3d::UnitX();
+  if (const auto pose = scene.PoseOfFrame(state.frame)) {
+    focus = scene.estimated.Position(*pose);
+    heading = scene.estimated.poses[*pose].linear().col(0);
+  }
+  return MakeCamera(spec, SceneBounds(scene), size_px.x(), size_px.y(), focus, heading);
+}
+
+int RunView(const ViewOptions& options, std::ostream& out) {
+  ParseCameraSpec(options.camera);  // bad arguments before any slow work
+  if (const std::string problem = DisplayProblem(); !problem.empty()) throw RuntimeError(problem);
+  if (options.benchmark_frames > 0) {
+    RunBenchmark(options, out);
+    return 0;
+  }
+  ViewerScene scene = LoadScene(options.path, options.scene);
+  if (options.full_resolution) SetFullResolution(scene, true, options.scene.point_budget);
+  ColorCloud(scene.map_display, options.state.map_color.empty() ? DefaultMapColor(scene) : options.state.map_color);
+  for (const std::string& warning : scene.warnings) out << "pgff view: warning: " << warning << "\n";
+  if (options.screenshot) {
+    WriteScreenshot(scene, options, out);
+    return 0;
+  }
+  return detail::RunWindow(scene, options);
+}
+
+}  // namespace pgff::viewer

@@ -1,0 +1,142 @@
+#include "window.h"
+
+#include <fmt/format.h>
+#include <open3d/geometry/Image.h>
+#include <open3d/visualization/gui/Application.h>
+#include <open3d/visualization/gui/Button.h>
+#include <open3d/visualization/gui/Checkbox.h>
+#include <open3d/visualization/gui/Combobox.h>
+#include <open3d/visualization/gui/ImageWidget.h>
+#include <open3d/visualization/gui/Label.h>
+#include <open3d/visualization/gui/Layout.h>
+#include <open3d/visualization/gui/SceneWidget.h>
+#include <open3d/visualization/gui/Slider.h>
+#include <open3d/visualization/gui/Theme.h>
+#include <open3d/visualization/gui/Window.h>
+#include <open3d/visualization/rendering/Camera.h>
+#include <open3d/visualization/rendering/Open3DScene.h>
+
+#include <chrono>
+
+#include "gui_app.h"
+#include "o3d_scene.h"
+#include "pgff/viewer/frame_panel.h"
+#include "pgff/viewer/picking.h"
+#include "window_panel.h"
+
+namespace pgff::viewer::detail {
+
+namespace gui = open3d::visualization::gui;
+namespace rendering = open3d::visualization::rendering;
+
+namespace {
+
+// The ViewCamera of what the widget shows now, so that picking uses the same projection as the tests.
+ViewCamera CurrentCamera(rendering::Camera& camera, const gui::Rect& frame) {
+  const Eigen::Matrix4d view = camera.GetViewMatrix().matrix().cast<double>();
+  const Eigen::Matrix4d world_from_eye = view.inverse();
+  ViewCamera c;
+  c.eye_world = world_from_eye.block<3, 1>(0, 3);
+  c.center_world = c.eye_world - world_from_eye.block<3, 1>(0, 2);
+  c.up_world = world_from_eye.block<3, 1>(0, 1);
+  c.fov_y_deg = camera.GetFieldOfView();
+  c.near_m = camera.GetNear();
+  c.far_m = camera.GetFar();
+  c.width_px = frame.width;
+  c.height_px = frame.height;
+  return c;
+}
+
+// ctrl+click: the nearest estimated pose under the cursor jumps to its frame.
+class PickingSceneWidget : public gui::SceneWidget {
+ public:
+  std::function<void(const Eigen::Vector2d&, const ViewCamera&)> on_pick;
+
+  EventResult Mouse(const gui::MouseEvent& e) override {
+    const bool ctrl = (e.modifiers & static_cast<int>(gui::KeyModifier::CTRL)) != 0;
+    if (e.type == gui::MouseEvent::BUTTON_DOWN && ctrl && on_pick) {
+      const gui::Rect& f = GetFrame();
+      on_pick({e.x - f.x + 0.5, e.y - f.y + 0.5}, CurrentCamera(*GetScene()->GetCamera(), f));
+      return EventResult::CONSUMED;
+    }
+    return SceneWidget::Mouse(e);
+  }
+};
+
+class ViewerWindow : public gui::Window {
+ public:
+  ViewerWindow(const ViewerScene& scene, const ViewOptions& options)
+      : gui::Window(fmt::format("pgff view {}", scene.source.string()), options.size_px.x(), options.size_px.y()),
+        scene_(scene),
+        state_(options.state) {
+    widget_ = std::make_shared<PickingSceneWidget>();
+    widget_->SetScene(std::make_shared<rendering::Open3DScene>(GetRenderer()));
+    PrepareView(*widget_->GetScene());
+    widget_->on_pick = [this](const Eigen::Vector2d& px, const ViewCamera& camera) { Pick(px, camera); };
+    AddChild(widget_);
+    const PanelCallbacks callbacks{[this] { RebuildMap(); }, [this] { RebuildFrame(); },
+                                   [this] { RebuildAll(); }};
+    panel_ = std::make_unique<Panel>(scene_, state_, GetTheme(), callbacks);
+    AddChild(panel_->root);
+    const Coloring coloring = BuildScene(*widget_->GetScene(), scene_, state_);
+    panel_->ShowColoring(coloring);
+    panel_->ShowFrame();
+    const ViewCamera camera = SceneCamera(scene_, state_, options.camera, options.size_px);
+    ApplyCamera(*widget_->GetScene()->GetCamera(), camera);
+    SetOnTickEvent([this] { return Tick(); });
+  }
+
+  void Layout(const gui::LayoutContext& context) override {
+    const gui::Rect r = GetContentRect();
+    const int panel_width = std::min(r.width / 3, 24 * GetTheme().font_size);
+    widget_->SetFrame({r.x, r.y, r.width - panel_width, r.height});
+    panel_->root->SetFrame({r.GetRight() - panel_width, r.y, panel_width, r.height});
+    gui::Window::Layout(context);
+  }
+
+ private:
+  void RebuildMap() { panel_->ShowColoring(UpdateMapLayer(*widget_->GetScene(), scene_, state_)); PostRedraw(); }
+  void RebuildFrame() {
+    UpdateFrameLayers(*widget_->GetScene(), scene_, state_);
+    panel_->ShowFrame();
+    PostRedraw();
+  }
+  void RebuildAll() { panel_->ShowColoring(BuildScene(*widget_->GetScene(), scene_, state_)); PostRedraw(); }
+
+  void Pick(const Eigen::Vector2d& pixel, const ViewCamera& camera) {
+    const auto pick = PickPose(scene_, camera, pixel, 10.0);
+    if (!pick || pick->frame < 0) return;
+    state_.frame = pick->frame;
+    panel_->SyncSlider();
+    RebuildFrame();
+  }
+
+  // Play: one frame per 100 ms (10 Hz, the LiDAR rate of the simulator and most logs).
+  bool Tick() {
+    if (!panel_->playing) return false;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_step_ < std::chrono::milliseconds(100)) return false;
+    last_step_ = now;
+    if (!panel_->Step(+1)) panel_->playing = false;
+    RebuildFrame();
+    return true;
+  }
+
+  ViewerScene scene_;
+  ViewState state_;
+  std::shared_ptr<PickingSceneWidget> widget_;
+  std::unique_ptr<Panel> panel_;
+  std::chrono::steady_clock::time_point last_step_;
+};
+
+}  // namespace
+
+int RunWindow(const ViewerScene& scene, const ViewOptions& options) {
+  InitializeGui();
+  auto& app = gui::Application::GetInstance();
+  app.AddWindow(std::make_shared<ViewerWindow>(scene, options));
+  app.Run();
+  return 0;
+}
+
+}  // namespace pgff::viewer::detail

@@ -1,0 +1,175 @@
+#include "window_panel.h"
+
+#include <fmt/format.h>
+#include <open3d/geometry/Image.h>
+#include <open3d/visualization/gui/Button.h>
+#include <open3d/visualization/gui/Checkbox.h>
+#include <open3d/visualization/gui/Combobox.h>
+#include <open3d/visualization/gui/ImageWidget.h>
+#include <open3d/visualization/gui/Label.h>
+#include <open3d/visualization/gui/Layout.h>
+#include <open3d/visualization/gui/Slider.h>
+#include <open3d/visualization/gui/Theme.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include "pgff/viewer/frame_panel.h"
+
+namespace pgff::viewer::detail {
+
+namespace gui = open3d::visualization::gui;
+
+namespace {
+
+std::shared_ptr<open3d::geometry::Image> ToO3dImage(const render::Image& image) {
+  auto out = std::make_shared<open3d::geometry::Image>();
+  out->Prepare(image.width, image.height, 3, 1);
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      std::uint8_t* p = out->PointerAt<std::uint8_t>(x, y, 0);
+      const render::Rgba8 c = image.At(x, y);
+      p[0] = c.r, p[1] = c.g, p[2] = c.b;
+    }
+  }
+  return out;
+}
+
+// The colour bar lies on its side in the panel: min on the left, max on the right.
+render::Image HorizontalBar(render::Colormap colormap, int width_px, int height_px) {
+  render::Image bar(width_px, height_px);
+  for (int x = 0; x < width_px; ++x) {
+    const render::Rgba8 c = render::MapColor(colormap, width_px > 1 ? double(x) / (width_px - 1) : 0.5);
+    for (int y = 0; y < height_px; ++y) bar.At(x, y) = c;
+  }
+  return bar;
+}
+
+std::shared_ptr<gui::Checkbox> LayerBox(const char* name, bool& flag, const std::function<void()>& changed) {
+  auto box = std::make_shared<gui::Checkbox>(name);
+  box->SetChecked(flag);
+  box->SetOnChecked([&flag, changed](bool on) {
+    flag = on;
+    changed();
+  });
+  return box;
+}
+
+}  // namespace
+
+Panel::Panel(ViewerScene& scene, ViewState& state, const gui::Theme& theme, PanelCallbacks callbacks)
+    : scene_(scene), state_(state), callbacks_(std::move(callbacks)), frames_(scene.FrameIndices()) {
+  const int em = theme.font_size;
+  root = std::make_shared<gui::Vert>(em / 2, gui::Margins(em / 2));
+  AddColoring(theme);
+  AddLayers();
+  if (!frames_.empty()) AddScrubber(theme);
+  root->AddStretch();
+}
+
+void Panel::AddColoring(const gui::Theme& theme) {
+  root->AddChild(std::make_shared<gui::Label>("Map colour"));
+  auto combo = std::make_shared<gui::Combobox>();
+  for (const std::string& choice : ColorChoices(scene_.map)) combo->AddItem(choice.c_str());
+  combo->SetSelectedValue((state_.map_color.empty() ? DefaultMapColor(scene_) : state_.map_color).c_str());
+  combo->SetOnValueChanged([this](const char* text, int) {
+    state_.map_color = text;
+    callbacks_.map_changed();
+  });
+  root->AddChild(combo);
+  color_bar_ = std::make_shared<gui::ImageWidget>(ToO3dImage(HorizontalBar(render::Colormap::kViridis, 256, 16)));
+  root->AddChild(color_bar_);
+  range_label_ = std::make_shared<gui::Label>("");
+  root->AddChild(range_label_);
+  auto full = std::make_shared<gui::Checkbox>("Full resolution");
+  full->SetOnChecked([this](bool on) {
+    SetFullResolution(scene_, on, SceneOptions{}.point_budget);
+    callbacks_.map_changed();
+  });
+  if (scene_.display_voxel_m > 0) root->AddChild(full);
+  (void)theme;
+}
+
+void Panel::AddLayers() {
+  Layers& l = state_.layers;
+  const auto& changed = callbacks_.layers_changed;
+  root->AddChild(std::make_shared<gui::Label>("Layers"));
+  root->AddChild(LayerBox("Map", l.map, changed));
+  root->AddChild(LayerBox("Estimated (blue)", l.estimated, changed));
+  root->AddChild(LayerBox("Odometry (orange)", l.odometry, changed));
+  if (scene_.ground_truth) root->AddChild(LayerBox("Ground truth (black)", l.ground_truth, changed));
+  root->AddChild(LayerBox("Committed loops (red)", l.loops, changed));
+  root->AddChild(LayerBox("Other hypotheses (grey/blue)", l.rejected_loops, changed));
+  root->AddChild(LayerBox("Keyframes (purple)", l.keyframes, changed));
+}
+
+void Panel::AddScrubber(const gui::Theme& theme) {
+  const int em = theme.font_size;
+  root->AddChild(std::make_shared<gui::Label>("Frame (ctrl+click a pose to jump)"));
+  slider_ = std::make_shared<gui::Slider>(gui::Slider::INT);
+  slider_->SetLimits(0, static_cast<double>(frames_.size() - 1));
+  slider_->SetOnValueChanged([this](double row) {
+    state_.frame = frames_[static_cast<std::size_t>(row)];
+    callbacks_.frame_changed();
+  });
+  root->AddChild(slider_);
+  auto buttons = std::make_shared<gui::Horiz>(em / 4);
+  auto prev = std::make_shared<gui::Button>("<");
+  prev->SetOnClicked([this] { if (Step(-1)) callbacks_.frame_changed(); });
+  auto next = std::make_shared<gui::Button>(">");
+  next->SetOnClicked([this] { if (Step(+1)) callbacks_.frame_changed(); });
+  play_ = std::make_shared<gui::Button>("Play");
+  play_->SetOnClicked([this] { playing = !playing; });
+  auto scan = std::make_shared<gui::Combobox>();
+  for (const char* name : {"weight", "surprise", "consensus"}) scan->AddItem(name);
+  scan->SetSelectedValue(state_.scan_color.c_str());
+  scan->SetOnValueChanged([this](const char* text, int) {
+    state_.scan_color = text;
+    callbacks_.frame_changed();
+  });
+  for (const auto& w : std::initializer_list<std::shared_ptr<gui::Widget>>{prev, next, play_, scan}) buttons->AddChild(w);
+  root->AddChild(buttons);
+  frame_label_ = std::make_shared<gui::Label>("");
+  marks_label_ = std::make_shared<gui::Label>("");
+  diagnostics_ = std::make_shared<gui::Label>("");
+  for (const auto& label : {frame_label_, marks_label_, diagnostics_}) root->AddChild(label);
+  SyncSlider();
+}
+
+void Panel::ShowColoring(const Coloring& coloring) {
+  color_bar_->UpdateImage(ToO3dImage(HorizontalBar(coloring.colormap, 256, 16)));
+  range_label_->SetText(
+      fmt::format("{}: {:.3g} .. {:.3g}  ({} of {} points shown)", coloring.attribute, coloring.range.min,
+                  coloring.range.max, scene_.map_display.Size(), scene_.map.Size())
+          .c_str());
+}
+
+void Panel::ShowFrame() {
+  if (!frame_label_) return;
+  const bool has_scan = scene_.snapshots.count(state_.frame) > 0;
+  frame_label_->SetText(fmt::format("frame {}{}", state_.frame, has_scan ? " (scan: snapshot)" : " (no snapshot)").c_str());
+  std::string marks;
+  for (const std::string& m : FrameMarks(scene_, state_.frame)) marks += (marks.empty() ? "" : ", ") + m;
+  marks_label_->SetText(marks.c_str());
+  std::string text;
+  for (const auto& [column, value] : FrameRow(scene_, state_.frame)) text += fmt::format("{}: {}\n", column, value);
+  diagnostics_->SetText(text.c_str());
+}
+
+void Panel::SyncSlider() {
+  if (!slider_) return;
+  const auto it = std::find(frames_.begin(), frames_.end(), state_.frame);
+  if (it == frames_.end()) state_.frame = frames_.front();
+  slider_->SetValue(static_cast<double>(std::find(frames_.begin(), frames_.end(), state_.frame) - frames_.begin()));
+}
+
+bool Panel::Step(int delta) {
+  const auto it = std::find(frames_.begin(), frames_.end(), state_.frame);
+  const long row = it == frames_.end() ? 0 : static_cast<long>(it - frames_.begin()) + delta;
+  if (frames_.empty() || row < 0 || row >= static_cast<long>(frames_.size())) return false;
+  state_.frame = frames_[static_cast<std::size_t>(row)];
+  if (slider_) slider_->SetValue(static_cast<double>(row));
+  return true;
+}
+
+}  // namespace pgff::viewer::detail

@@ -1,0 +1,58 @@
+// The side panel of the viewer window (internal): colouring combobox and colour bar, layer switches,
+// the frame scrubber (slider, step, play) and the current frame's diagnostics.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "pgff/viewer/viewer.h"
+
+namespace open3d::visualization::gui {
+class Vert;
+class Theme;
+class Label;
+class Slider;
+class ImageWidget;
+class Button;
+}  // namespace open3d::visualization::gui
+
+namespace pgff::viewer::detail {
+
+struct PanelCallbacks {
+  std::function<void()> map_changed;     ///< colouring or resolution
+  std::function<void()> frame_changed;   ///< the scrubber moved or the scan colouring changed
+  std::function<void()> layers_changed;  ///< a layer switch
+};
+
+class Panel {
+ public:
+  Panel(ViewerScene& scene, ViewState& state, const open3d::visualization::gui::Theme& theme,
+        PanelCallbacks callbacks);
+
+  std::shared_ptr<open3d::visualization::gui::Vert> root;
+  bool playing = false;
+
+  void ShowColoring(const Coloring& coloring);
+  void ShowFrame();
+  /// Puts the slider on state.frame (after a pick).
+  void SyncSlider();
+  /// Moves the current frame by `delta` rows of frames.csv; false when it cannot move.
+  bool Step(int delta);
+
+ private:
+  void AddColoring(const open3d::visualization::gui::Theme& theme);
+  void AddLayers();
+  void AddScrubber(const open3d::visualization::gui::Theme& theme);
+
+  ViewerScene& scene_;
+  ViewState& state_;
+  PanelCallbacks callbacks_;
+  std::vector<long> frames_;
+  std::shared_ptr<open3d::visualization::gui::ImageWidget> color_bar_;
+  std::shared_ptr<open3d::visualization::gui::Label> range_label_, frame_label_, marks_label_, diagnostics_;
+  std::shared_ptr<open3d::visualization::gui::Slider> slider_;
+  std::shared_ptr<open3d::visualization::gui::Button> play_;
+};
+
+}  // namespace pgff::viewer::detail
