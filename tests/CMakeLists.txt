@@ -121,3 +121,9 @@ add_test(NAME architecture.checker
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_module_graph_test.py)
 set_tests_properties(architecture.module_graph architecture.checker PROPERTIES LABELS unit)
 # --- end architecture ---
+
+# --- viewer (issue 23): the scene model without a display; the window and screenshots under Xvfb ---
+if(TARGET pgff::viewer)
+  pgff_add_test(NAME test_viewer SOURCES viewer/scene_test.cc render/synthetic_results.cc
+    DEPS pgff::viewer pgff::results fmt::fmt)
+endif()
