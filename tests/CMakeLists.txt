@@ -127,3 +127,9 @@ if(TARGET pgff::viewer)
   pgff_add_test(NAME test_viewer SOURCES viewer/scene_test.cc render/synthetic_results.cc
     DEPS pgff::viewer pgff::results fmt::fmt)
 endif()
+if(TARGET pgff::viewer AND TARGET pgff)
+  pgff_add_test(NAME test_viewer_e2e SOURCES viewer/xvfb_test.cc viewer/xvfb_server.cc render/synthetic_results.cc
+    DEPS pgff::viewer pgff::results pgff::render nlohmann_json::nlohmann_json fmt::fmt LABELS e2e)
+  target_compile_definitions(test_viewer_e2e PRIVATE PGFF_BINARY="$<TARGET_FILE:pgff>")
+  add_dependencies(test_viewer_e2e pgff)
+endif()

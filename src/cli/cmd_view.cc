@@ -18,9 +18,9 @@ namespace pgff::cli {
 namespace {
 
 struct ViewArgs {
-  std::string path, color, scan_color = "weight", screenshot, camera = "orbit", size = "1280x800", gt;
+  std::string path, hide, color, scan_color = "weight", screenshot, camera = "orbit", size = "1280x800", gt;
   long frame = -1;
-  bool rejected = false, full_resolution = false;
+  bool rejected = false, keyframes = false, full_resolution = false;
   std::size_t point_budget = 2'000'000;
   int benchmark_frames = 0;
 };
@@ -33,6 +33,8 @@ void RunViewCommand(const ViewArgs& args, Context& ctx) {
   options.state.scan_color = args.scan_color;
   options.state.frame = args.frame;
   options.state.layers.rejected_loops = args.rejected;
+  options.state.layers.keyframes = args.keyframes;
+  viewer::HideLayers(args.hide, options.state.layers);
   options.camera = args.camera;
   options.size_px = viewer::ParseSize(args.size);
   if (!args.screenshot.empty()) options.screenshot = args.screenshot;
@@ -66,6 +68,8 @@ void AddViewCommand(CLI::App& app, Context& ctx) {
   sub->add_option("--size", args->size, "window or screenshot size WxH")->capture_default_str();
   sub->add_option("--gt", args->gt, "ground truth trajectory (TUM or KITTI) instead of the folder's");
   sub->add_flag("--rejected", args->rejected, "also draw the loop hypotheses that were not committed");
+  sub->add_option("--hide", args->hide, "layers not to draw: map,estimated,odometry,ground-truth,loops,frame");
+  sub->add_flag("--keyframes", args->keyframes, "mark the keyframes (the frames of loop hypotheses)");
   sub->add_option("--point-budget", args->point_budget, "map points drawn before voxel subsampling")
       ->capture_default_str();
   sub->add_flag("--full-resolution", args->full_resolution, "draw every map point");

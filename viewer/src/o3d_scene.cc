@@ -8,6 +8,7 @@
 #include <open3d/visualization/rendering/Open3DScene.h>
 #include <open3d/visualization/rendering/View.h>
 
+#include <cmath>
 #include <cstdlib>
 
 #include "pgff/results/ply.h"
@@ -18,7 +19,14 @@ namespace rendering = open3d::visualization::rendering;
 
 namespace {
 
-Eigen::Vector3d Srgb(render::Rgba8 c) { return Eigen::Vector3d(c.r, c.g, c.b) / 255.0; }
+// Filament takes vertex colours as linear and writes sRGB, so the 8-bit sRGB colours are linearised first
+// (IEC 61966-2-1); then a colour-bar colour comes out of the renderer as itself.
+double SrgbToLinear(std::uint8_t c) {
+  const double v = c / 255.0;
+  return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+}
+
+Eigen::Vector3d Srgb(render::Rgba8 c) { return {SrgbToLinear(c.r), SrgbToLinear(c.g), SrgbToLinear(c.b)}; }
 
 rendering::MaterialRecord PointMaterial(float size_px) {
   rendering::MaterialRecord m;
@@ -131,14 +139,14 @@ Coloring BuildScene(rendering::Open3DScene& o3d, const ViewerScene& scene, const
     std::vector<Eigen::Vector3d> keyframes;
     for (long frame : scene.keyframes)
       if (const auto pose = scene.PoseOfFrame(frame)) keyframes.push_back(scene.estimated.Position(*pose));
-    AddMarkers(o3d, "keyframes", keyframes, kKeyframeColor, 5.0f);
+    AddMarkers(o3d, "keyframes", keyframes, kKeyframeColor, 4.0f);
   }
   UpdateFrameLayers(o3d, scene, state);
   return coloring;
 }
 
 void PrepareView(rendering::Open3DScene& o3d) {
-  const Eigen::Vector3d bg = Srgb(kBackground);
+  const Eigen::Vector3d bg = Srgb(kBackground);  // background colours are linear too
   o3d.SetBackground({static_cast<float>(bg.x()), static_cast<float>(bg.y()), static_cast<float>(bg.z()), 1.0f});
   // Linear tone mapping: the points keep the colour bar's colours (Filament's default tone map would not).
   using Grading = rendering::ColorGradingParams;

@@ -1,6 +1,8 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
@@ -80,6 +82,21 @@ render::Bounds3 SceneBounds(const ViewerScene& scene) {
 }
 
 }  // namespace
+
+void HideLayers(const std::string& names, Layers& layers) {
+  const std::pair<const char*, bool*> table[] = {
+      {"map", &layers.map},     {"estimated", &layers.estimated}, {"odometry", &layers.odometry},
+      {"ground-truth", &layers.ground_truth}, {"loops", &layers.loops}, {"frame", &layers.frame}};
+  std::stringstream in(names);
+  std::string name;
+  while (std::getline(in, name, ',')) {
+    const auto it = std::find_if(std::begin(table), std::end(table), [&](const auto& e) { return name == e.first; });
+    if (it == std::end(table))
+      throw InputError(fmt::format(
+          "--hide: unknown layer '{}' (map, estimated, odometry, ground-truth, loops, frame)", name));
+    *it->second = false;
+  }
+}
 
 std::string DefaultMapColor(const ViewerScene& scene) {
   const std::vector<float>* weight = scene.map.Find("weight");

@@ -20,8 +20,13 @@ struct Layers {
   bool map = true, estimated = true, odometry = true, ground_truth = true;
   bool loops = true;             ///< committed loop edges
   bool rejected_loops = false;   ///< the other hypotheses, coloured by outcome
-  bool keyframes = true, frame = true;  ///< frame: the current frame's pose and scan
+  bool keyframes = false;  ///< the frames of loop hypotheses (most keyframes of a long run: off by default)
+  bool frame = true;       ///< the current frame's pose and scan
 };
+
+/// --hide: a comma-separated list of map, estimated, odometry, ground-truth, loops, frame. Throws
+/// InputError naming the unknown word and the choices.
+void HideLayers(const std::string& names, Layers& layers);
 
 /// What is shown; the side panel edits it.
 struct ViewState {

@@ -1,0 +1,256 @@
+// `pgff view` end to end under an Xvfb the test starts itself (skipped when Xvfb is not installed): the
+// screenshots of a synthetic results folder and of a simulated run are checked for content (not blank,
+// the colour bar's colours, the map in the bar's colours, the trajectory and the current frame where the
+// projection of their poses through the screenshot's camera says), colourings are switched, a frame is
+// scrubbed to, and the window runs until it is closed. Without a display the command fails clearly.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "../render/synthetic_results.h"
+#include "pgff/render/colormap.h"
+#include "pgff/render/image.h"
+#include "pgff/viewer/scene.h"
+#include "pgff/viewer/view_camera.h"
+#include "xvfb_server.h"
+
+namespace pgff::viewer {
+namespace {
+
+namespace fs = std::filesystem;
+using render::Rgba8;
+
+constexpr Rgba8 kEstimatedColor{31, 119, 180, 255};  // viewer/src/o3d_scene.h
+constexpr Rgba8 kFrameColor{255, 215, 0, 255};
+
+struct Result {
+  int exit_code = -1;
+  std::string output;
+};
+
+// The command under `timeout` (every run is bounded), stdout and stderr together.
+Result RunPgff(const std::string& display_env, const std::string& args, int timeout_s = 120) {
+  const std::string cmd =
+      fmt::format("{} timeout -k 5 {} '{}' {} 2>&1", display_env, timeout_s, PGFF_BINARY, args);
+  Result r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) r.output += buffer;
+  const int status = ::pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+int MaxChannelDifference(Rgba8 a, Rgba8 b) {
+  return std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b)});
+}
+
+// True when a pixel within radius_px of `at` has `color` (within tolerance per channel).
+bool ColorNear(const render::Image& image, const Eigen::Vector2d& at, Rgba8 color, int radius_px = 3,
+               int tolerance = 40) {
+  const int cx = static_cast<int>(at.x()), cy = static_cast<int>(at.y());
+  for (int y = cy - radius_px; y <= cy + radius_px; ++y)
+    for (int x = cx - radius_px; x <= cx + radius_px; ++x)
+      if (x >= 0 && y >= 0 && x < image.width && y < image.height &&
+          MaxChannelDifference(image.At(x, y), color) <= tolerance)
+        return true;
+  return false;
+}
+
+struct Shot {
+  render::Image image;
+  nlohmann::json info;
+  ViewCamera camera;
+};
+
+Eigen::Vector3d Vec3(const nlohmann::json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
+
+Shot ReadShot(const fs::path& png) {
+  Shot shot;
+  shot.image = render::ReadPng(png);
+  std::ifstream(png.string() + ".json") >> shot.info;
+  const nlohmann::json& c = shot.info.at("camera");
+  shot.camera.eye_world = Vec3(c.at("eye_world"));
+  shot.camera.center_world = Vec3(c.at("center_world"));
+  shot.camera.up_world = Vec3(c.at("up_world"));
+  shot.camera.fov_y_deg = c.at("fov_y_deg");
+  shot.camera.near_m = c.at("near_m");
+  shot.camera.far_m = c.at("far_m");
+  shot.camera.width_px = c.at("width_px");
+  shot.camera.height_px = c.at("height_px");
+  return shot;
+}
+
+// Every row of the bar is the colormap at its height (max at the top), exactly: the bar is pasted after
+// rendering.
+void ExpectColorBar(const Shot& shot, render::Colormap colormap) {
+  const nlohmann::json& bar = shot.info.at("color_bar_px");
+  const int x = bar.at("x").get<int>() + bar.at("width").get<int>() / 2, y0 = bar.at("y"), h = bar.at("height");
+  ASSERT_GT(h, 10);
+  for (int k = 0; k < h; k += h / 10) {
+    const Rgba8 expected = render::MapColor(colormap, 1.0 - static_cast<double>(k) / (h - 1));
+    EXPECT_EQ(shot.image.At(x, y0 + k), expected) << "bar row " << k;
+  }
+}
+
+// Pixels left of the bar whose colour is one of the colormap's (the map drawn in the bar's colours).
+std::size_t PixelsInColormap(const Shot& shot, render::Colormap colormap) {
+  std::vector<Rgba8> palette;
+  for (int i = 0; i < 64; ++i) palette.push_back(render::MapColor(colormap, i / 63.0));
+  const int bar_x = shot.info.at("color_bar_px").at("x");
+  std::size_t count = 0;
+  for (int y = 0; y < shot.image.height; ++y)
+    for (int x = 0; x < bar_x - 2; ++x)
+      for (const Rgba8& c : palette)
+        if (MaxChannelDifference(shot.image.At(x, y), c) <= 6 && MaxChannelDifference(c, {255, 255, 255}) > 30) {
+          ++count;
+          break;
+        }
+  return count;
+}
+
+// Share of every 5th estimated pose with the estimate's colour within 3 px of its projection.
+double TrajectoryHitRate(const Shot& shot, const ViewerScene& scene) {
+  int tried = 0, hit = 0;
+  for (std::size_t i = 0; i < scene.estimated.Size(); i += 5) {
+    const auto px = shot.camera.Project(scene.estimated.Position(i));
+    if (!px || px->x() < 0 || px->y() < 0 || px->x() >= shot.camera.width_px || px->y() >= shot.camera.height_px)
+      continue;
+    ++tried;
+    hit += ColorNear(shot.image, *px, kEstimatedColor) ? 1 : 0;
+  }
+  return tried > 0 ? static_cast<double>(hit) / tried : 0.0;
+}
+
+class ViewerXvfb : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const std::string xvfb = testing::XvfbServer::FindXvfb();
+    if (xvfb.empty()) {
+      skip_reason_ = "Xvfb is not installed (apt-get install xvfb)";
+      return;
+    }
+    server_ = new testing::XvfbServer;
+    std::string error;
+    if (!server_->Start(xvfb, 15.0, &error)) {
+      skip_reason_ = error;
+      return;
+    }
+    root_ = render::testing::FreshDir("viewer_xvfb");
+    render::testing::WriteSyntheticResults(root_ / "synthetic");
+  }
+  static void TearDownTestSuite() {
+    delete server_;  // stops Xvfb
+    server_ = nullptr;
+    // PGFF_KEEP_VIEWER_SHOTS=1 keeps the folders and screenshots for a look.
+    const char* keep = std::getenv("PGFF_KEEP_VIEWER_SHOTS");
+    if (!root_.empty() && (keep == nullptr || std::string(keep) != "1")) fs::remove_all(root_);
+  }
+  void SetUp() override {
+    if (!skip_reason_.empty()) GTEST_SKIP() << skip_reason_;
+  }
+
+  static Result View(const std::string& args, int timeout_s = 120) {
+    return RunPgff("DISPLAY=" + server_->Display(), "view " + args, timeout_s);
+  }
+  static Shot Screenshot(const fs::path& dir, const std::string& name, const std::string& args) {
+    const fs::path png = root_ / (name + ".png");
+    const Result r = View(fmt::format("'{}' --screenshot '{}' --size 800x600 {}", dir.string(), png.string(), args));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return ReadShot(png);
+  }
+
+  static inline testing::XvfbServer* server_ = nullptr;
+  static inline std::string skip_reason_;
+  static inline fs::path root_;
+};
+
+TEST_F(ViewerXvfb, MapByWeightShowsTheBarTheMapInItsColoursAndTheTrajectoryWhereItsPosesProject) {
+  const fs::path dir = root_ / "synthetic";
+  const Shot shot = Screenshot(dir, "weight_top", "--color weight --camera top --hide odometry,ground-truth");
+  ASSERT_EQ(shot.image.width, 800);
+  EXPECT_GT(render::CountPixelsUnlike(shot.image, {255, 255, 255, 255}, 10), 800u * 600 / 20);  // not blank
+  EXPECT_EQ(shot.info.at("colormap"), "viridis");
+  ExpectColorBar(shot, render::Colormap::kViridis);
+  EXPECT_GT(PixelsInColormap(shot, render::Colormap::kViridis), 1000u);
+  EXPECT_GE(TrajectoryHitRate(shot, LoadScene(dir)), 0.9);
+}
+
+TEST_F(ViewerXvfb, SwitchingTheColouringChangesTheBarAndTheMapColours) {
+  const fs::path dir = root_ / "synthetic";
+  const Shot weight = Screenshot(dir, "switch_weight", "--color weight --camera orbit --hide odometry,ground-truth");
+  const Shot height = Screenshot(dir, "switch_height", "--color height --camera orbit --hide odometry,ground-truth");
+  EXPECT_EQ(height.info.at("colormap"), "turbo");
+  EXPECT_EQ(height.info.at("map_color"), "height");
+  ExpectColorBar(height, render::Colormap::kTurbo);
+  EXPECT_GT(PixelsInColormap(height, render::Colormap::kTurbo), 2000u);
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < weight.image.pixels.size(); ++i)
+    changed += MaxChannelDifference(weight.image.pixels[i], height.image.pixels[i]) > 30 ? 1 : 0;
+  EXPECT_GT(changed, 5000u);
+  EXPECT_GE(TrajectoryHitRate(height, LoadScene(dir)), 0.8);  // orbit: the walls hide a few poses
+}
+
+TEST_F(ViewerXvfb, ScrubbingToAFrameDrawsItsPoseAndItsScan) {
+  const fs::path dir = root_ / "synthetic";
+  const ViewerScene scene = LoadScene(dir);
+  const Shot none = Screenshot(dir, "frame_none", "--camera top");
+  const Shot with_scan = Screenshot(dir, "frame_100", "--camera top --frame 100 --scan-color weight");
+  const Shot no_scan = Screenshot(dir, "frame_50", "--camera top --frame 50");
+  EXPECT_EQ(with_scan.info.at("frame"), 100);
+  const auto p100 = with_scan.camera.Project(scene.estimated.Position(*scene.PoseOfFrame(100)));
+  const auto p50 = no_scan.camera.Project(scene.estimated.Position(*scene.PoseOfFrame(50)));
+  ASSERT_TRUE(p100 && p50);
+  EXPECT_TRUE(ColorNear(with_scan.image, *p100, kFrameColor, 5, 30));
+  EXPECT_TRUE(ColorNear(no_scan.image, *p50, kFrameColor, 5, 30));
+  EXPECT_FALSE(ColorNear(none.image, *p50, kFrameColor, 5, 30));
+  std::size_t scan_pixels = 0, marker_only = 0;
+  for (std::size_t i = 0; i < none.image.pixels.size(); ++i) {
+    scan_pixels += MaxChannelDifference(none.image.pixels[i], with_scan.image.pixels[i]) > 30 ? 1 : 0;
+    marker_only += MaxChannelDifference(none.image.pixels[i], no_scan.image.pixels[i]) > 30 ? 1 : 0;
+  }
+  EXPECT_GT(scan_pixels, marker_only + 2000);  // frame 100 has a snapshot (6000 points), frame 50 none
+}
+
+TEST_F(ViewerXvfb, OpensASimulatedRunFolderAndABarePly) {
+  const fs::path seq = root_ / "seq", out = root_ / "run";
+  Result r = RunPgff("", fmt::format("simulate --world corridor --duration 20 --quiet --out '{}'", seq.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = RunPgff("", fmt::format("run '{}' --quiet --out '{}'", seq.string(), out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const Shot run = Screenshot(out, "sim_run", "--camera top --frame 100 --hide odometry,ground-truth");
+  EXPECT_GT(render::CountPixelsUnlike(run.image, {255, 255, 255, 255}, 10), 800u * 600 / 50);
+  ExpectColorBar(run, render::Colormap::kViridis);  // map.ply of pgff run has weight
+  EXPECT_GE(TrajectoryHitRate(run, LoadScene(out)), 0.8);
+  const Shot ply = Screenshot(out / "map.ply", "bare_ply", "--color height");
+  EXPECT_GT(render::CountPixelsUnlike(ply.image, {255, 255, 255, 255}, 10), 800u * 600 / 50);
+  ExpectColorBar(ply, render::Colormap::kTurbo);
+}
+
+TEST_F(ViewerXvfb, TheWindowRunsUntilItIsClosed) {
+  // `timeout` ends the window after 8 s (exit 124): it opened, drew and kept running without a crash.
+  const Result r = View(fmt::format("'{}' --frame 100", (root_ / "synthetic").string()), 8);
+  EXPECT_EQ(r.exit_code, 124) << r.output;
+  EXPECT_EQ(r.output.find("failed"), std::string::npos) << r.output;
+}
+
+TEST(ViewerNoDisplay, FailsWithExitOneAndSaysWhatToDo) {
+  const fs::path dir = render::testing::FreshDir("viewer_no_display");
+  render::testing::WriteSyntheticResults(dir, {.frames = 20, .map_points = 100, .snapshot_points = 10});
+  const Result r = RunPgff("env -u DISPLAY", fmt::format("view '{}' --screenshot '{}'", dir.string(),
+                                                     (dir / "x.png").string()));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("set DISPLAY or run under xvfb-run"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "x.png"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace pgff::viewer
