@@ -268,6 +268,21 @@ TEST(ViewerScene, SnapshotFramesComeFromTheFileName) {
   EXPECT_FALSE(SnapshotFrame("map.ply"));
 }
 
+TEST(ViewerScene, AFrameScanIsMovedFromTheOdometryFrameIntoTheMapFrame) {
+  const ViewerScene scene = LoadScene(SyntheticFolder());
+  // Synthetic odometry drifts from the estimate; the snapshot of frame 100 is taken as odometry-frame.
+  const Eigen::Isometry3d correction = scene.ScanCorrection(100);
+  const Eigen::Isometry3d expected = scene.estimated.poses[98] * scene.odometry.poses[98].inverse();
+  EXPECT_LT((correction.matrix() - expected.matrix()).norm(), 1e-12);
+  EXPECT_GT(correction.translation().norm(), 0.01);  // not the identity: the test would prove nothing
+  const AttributedCloud raw = results::ReadPly(scene.snapshots.at(100));
+  const AttributedCloud moved = scene.FrameScan(100);
+  ASSERT_EQ(moved.Size(), raw.Size());
+  EXPECT_LT((moved.points[7] - (correction.cast<float>() * raw.points[7])).norm(), 1e-5);
+  EXPECT_EQ(scene.FrameScan(50).Size(), 0u);  // no snapshot
+  EXPECT_TRUE(scene.ScanCorrection(1).isApprox(Eigen::Isometry3d::Identity()));  // no pose
+}
+
 TEST(ViewerPicking, APixelNearAProjectedPoseGivesThatPoseAndItsFrame) {
   const ViewerScene scene = LoadScene(SyntheticFolder());
   render::Bounds3 box;

@@ -9,6 +9,7 @@
 #include <open3d/visualization/rendering/View.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdlib>
 
 #include "pgff/results/ply.h"
@@ -78,11 +79,17 @@ void AddLoops(rendering::Open3DScene& o3d, const ViewerScene& scene, const Layer
   for (const LoopSegment& loop : scene.loops) {
     const bool committed = loop.status == "committed";
     if ((committed && !layers.loops) || (!committed && !layers.rejected_loops)) continue;
+    // A staple up from each pose and across: a loop closes on a revisit, so its two poses are close
+    // after the correction and a straight segment between them would hide in the trajectory.
     const int first = static_cast<int>(lines.points_.size());
-    lines.points_.push_back(loop.query_world);
-    lines.points_.push_back(loop.match_world);
-    lines.lines_.emplace_back(first, first + 1);
-    lines.colors_.push_back(Srgb(LoopColor(loop.status)));
+    const Eigen::Vector3d lift(0, 0, kLoopLift_m);
+    const Eigen::Vector3d staple[] = {loop.query_world, loop.query_world + lift, loop.match_world + lift,
+                                      loop.match_world};
+    lines.points_.insert(lines.points_.end(), std::begin(staple), std::end(staple));
+    for (int k = 0; k < 3; ++k) {
+      lines.lines_.emplace_back(first + k, first + k + 1);
+      lines.colors_.push_back(Srgb(LoopColor(loop.status)));
+    }
   }
   if (!lines.lines_.empty()) o3d.AddGeometry("loops", &lines, LineMaterial(3.0f));
 }
@@ -96,26 +103,29 @@ void AddMarkers(rendering::Open3DScene& o3d, const std::string& name, const std:
   o3d.AddGeometry(name, &pc, PointMaterial(size_px));
 }
 
+Coloring ScanColoring(const AttributedCloud& scan, const ViewState& state) {
+  return ColorCloud(scan, scan.Find(state.scan_color) ? state.scan_color : "height");
+}
+
 void AddFrame(rendering::Open3DScene& o3d, const ViewerScene& scene, const ViewState& state) {
   const auto pose = scene.PoseOfFrame(state.frame);
   if (pose) AddMarkers(o3d, "frame_pose", {scene.estimated.Position(*pose)}, kFrameColor, 14.0f);
-  const AttributedCloud scan = FrameScan(scene, state.frame);
-  if (scan.Size() == 0) return;
-  const std::string by = scan.Find(state.scan_color) ? state.scan_color : "height";
-  AddCloud(o3d, "frame_scan", scan, ColorCloud(scan, by).colors, 3.0f);
+  if (!ShowsScan(scene, state)) return;
+  const AttributedCloud scan = scene.FrameScan(state.frame);
+  AddCloud(o3d, "frame_scan", scan, ScanColoring(scan, state).colors, 4.0f);
 }
 
 }  // namespace
-
-AttributedCloud FrameScan(const ViewerScene& scene, long frame) {
-  const auto it = scene.snapshots.find(frame);
-  return it == scene.snapshots.end() ? AttributedCloud{} : results::ReadPly(it->second);
-}
 
 Coloring UpdateMapLayer(rendering::Open3DScene& o3d, const ViewerScene& scene, const ViewState& state) {
   if (o3d.HasGeometry("map")) o3d.RemoveGeometry("map");
   const std::string by = state.map_color.empty() ? DefaultMapColor(scene) : state.map_color;
   Coloring coloring = ColorCloud(scene.map_display, by);
+  if (ShowsScan(scene, state) && state.grey_map_under_scan) {
+    std::fill(coloring.colors.begin(), coloring.colors.end(), kMapGrey);
+    if (state.layers.map) AddCloud(o3d, "map", scene.map_display, coloring.colors, 2.0f);
+    return ScanColoring(scene.FrameScan(state.frame), state);
+  }
   if (state.layers.map) AddCloud(o3d, "map", scene.map_display, coloring.colors, 2.0f);
   return coloring;
 }

@@ -23,15 +23,16 @@ inline constexpr render::Rgba8 kLoopColor{214, 39, 40, 255};
 inline constexpr render::Rgba8 kKeyframeColor{148, 103, 189, 255};
 inline constexpr render::Rgba8 kFrameColor{255, 215, 0, 255};
 inline constexpr render::Rgba8 kBackground{255, 255, 255, 255};
+inline constexpr render::Rgba8 kMapGrey{200, 200, 200, 255};  ///< the map under a frame's scan
+/// Height of the staples that draw loop edges above the trajectory, m.
+inline constexpr double kLoopLift_m = 3.0;
 
-/// The snapshot of the current frame, read on demand; empty when the frame has none.
-AttributedCloud FrameScan(const ViewerScene& scene, long frame);
-
-/// Replaces the scene's geometry by the layers of `state`; returns the map's colouring (for the bar).
+/// Replaces the scene's geometry by the layers of `state`; returns the colouring the colour bar shows
+/// (the map's, or the scan's while the map is grey under it).
 Coloring BuildScene(open3d::visualization::rendering::Open3DScene& o3d, const ViewerScene& scene,
                     const ViewState& state);
 
-/// Rebuilds only the map (a new colouring or display resolution); returns its colouring.
+/// Rebuilds only the map (a new colouring, resolution or frame); returns the colour bar's colouring.
 Coloring UpdateMapLayer(open3d::visualization::rendering::Open3DScene& o3d, const ViewerScene& scene,
                         const ViewState& state);
 /// Rebuilds only the current frame's pose marker and scan (the scrubber).

@@ -31,6 +31,7 @@ nlohmann::json ScreenshotJson(const ViewCamera& c, const Coloring& coloring, con
             {"fov_y_deg", c.fov_y_deg}, {"near_m", c.near_m}, {"far_m", c.far_m},
             {"width_px", c.width_px}, {"height_px", c.height_px}}},
           {"map_color", coloring.attribute},
+          {"legend_of", ShowsScan(scene, state) && state.grey_map_under_scan ? "scan" : "map"},
           {"colormap", std::string(render::ColormapName(coloring.colormap))},
           {"range", {coloring.range.min, coloring.range.max}},
           {"color_bar_px", {{"x", bar.x}, {"y", bar.y}, {"width", bar.width}, {"height", bar.height}}},
@@ -50,8 +51,10 @@ void WriteScreenshot(const ViewerScene& scene, const ViewOptions& options, std::
   render::WritePng(path, image);
   const std::filesystem::path json_path = path.string() + ".json";
   results::WriteFileAtomic(json_path, ScreenshotJson(camera, coloring, bar, scene, options.state).dump(2) + "\n");
-  out << fmt::format("pgff view: {} ({}x{}, map by {}) and {}\n", path.string(), image.width, image.height,
-                     coloring.attribute, json_path.filename().string());
+  const bool scan_legend = ShowsScan(scene, options.state) && options.state.grey_map_under_scan;
+  out << fmt::format("pgff view: {} ({}x{}, colour bar: {} of the {}) and {}\n", path.string(), image.width,
+                     image.height, coloring.attribute, scan_legend ? "frame's scan" : "map",
+                     json_path.filename().string());
 }
 
 // Frame times include reading the image back (RenderToImage), so they bound the window's from below.
@@ -96,6 +99,10 @@ void HideLayers(const std::string& names, Layers& layers) {
           "--hide: unknown layer '{}' (map, estimated, odometry, ground-truth, loops, frame)", name));
     *it->second = false;
   }
+}
+
+bool ShowsScan(const ViewerScene& scene, const ViewState& state) {
+  return state.layers.frame && scene.snapshots.count(state.frame) > 0;
 }
 
 std::string DefaultMapColor(const ViewerScene& scene) {

@@ -80,6 +80,7 @@ void LoadFolder(const fs::path& dir, const SceneOptions& options, ViewerScene& s
   scene.frames = std::move(folder.frames);
   scene.warnings = std::move(folder.warnings);
   scene.pose_frames = FramesOfPoses(scene.estimated, scene.frames);
+  scene.odometry_frames = FramesOfPoses(scene.odometry, scene.frames);
   for (const fs::path& snapshot : folder.snapshots)
     if (const auto frame = SnapshotFrame(snapshot)) scene.snapshots[*frame] = snapshot;
   LoadLoops(folder, scene);
@@ -99,6 +100,23 @@ std::optional<std::size_t> ViewerScene::PoseOfFrame(long frame) const {
   const auto it = std::find(pose_frames.begin(), pose_frames.end(), frame);
   if (frame < 0 || it == pose_frames.end()) return std::nullopt;
   return static_cast<std::size_t>(it - pose_frames.begin());
+}
+
+Eigen::Isometry3d ViewerScene::ScanCorrection(long frame) const {
+  const auto est = PoseOfFrame(frame);
+  const auto odo = std::find(odometry_frames.begin(), odometry_frames.end(), frame);
+  if (!est || frame < 0 || odo == odometry_frames.end()) return Eigen::Isometry3d::Identity();
+  const Eigen::Isometry3d& T_world_odometry = odometry.poses[static_cast<std::size_t>(odo - odometry_frames.begin())];
+  return estimated.poses[*est] * T_world_odometry.inverse();
+}
+
+AttributedCloud ViewerScene::FrameScan(long frame) const {
+  const auto it = snapshots.find(frame);
+  if (it == snapshots.end()) return {};
+  AttributedCloud scan = results::ReadPly(it->second);
+  const Eigen::Isometry3f T = ScanCorrection(frame).cast<float>();
+  for (Eigen::Vector3f& p : scan.points) p = T * p;
+  return scan;
 }
 
 std::vector<long> FramesOfPoses(const Trajectory& poses, const std::optional<results::FramesTable>& frames) {

@@ -118,7 +118,7 @@ ViewCamera MakeCamera(const CameraSpec& spec, const render::Bounds3& bounds, int
     Eigen::Vector3d heading(heading_world.x(), heading_world.y(), 0.0);
     if (heading.norm() < 1e-9) heading = Eigen::Vector3d::UnitX();
     c.center_world = focus_world;
-    c.eye_world = focus_world - 12.0 * heading.normalized() + Eigen::Vector3d(0, 0, 8.0);
+    c.eye_world = focus_world - 20.0 * heading.normalized() + Eigen::Vector3d(0, 0, 15.0);
   } else {
     c.center_world = spec.center_world;
     c.eye_world = spec.eye_world;

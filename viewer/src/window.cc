@@ -74,15 +74,15 @@ class ViewerWindow : public gui::Window {
     PrepareView(*widget_->GetScene());
     widget_->on_pick = [this](const Eigen::Vector2d& px, const ViewCamera& camera) { Pick(px, camera); };
     AddChild(widget_);
-    const PanelCallbacks callbacks{[this] { RebuildMap(); }, [this] { RebuildFrame(); },
-                                   [this] { RebuildAll(); }};
+    const PanelCallbacks callbacks{[this] { RebuildMap(); }, [this] { RebuildFrame(); }, [this] { RebuildAll(); },
+                                   [this](const std::string& preset) { SetCamera(preset); }};
     panel_ = std::make_unique<Panel>(scene_, state_, GetTheme(), callbacks);
     AddChild(panel_->root);
     const Coloring coloring = BuildScene(*widget_->GetScene(), scene_, state_);
     panel_->ShowColoring(coloring);
     panel_->ShowFrame();
-    const ViewCamera camera = SceneCamera(scene_, state_, options.camera, options.size_px);
-    ApplyCamera(*widget_->GetScene()->GetCamera(), camera);
+    map_grey_ = ShowsScan(scene_, state_) && state_.grey_map_under_scan;
+    SetCamera(options.camera);
     SetOnTickEvent([this] { return Tick(); });
   }
 
@@ -96,12 +96,24 @@ class ViewerWindow : public gui::Window {
 
  private:
   void RebuildMap() { panel_->ShowColoring(UpdateMapLayer(*widget_->GetScene(), scene_, state_)); PostRedraw(); }
+  // The map turns grey under a frame's scan and back (ViewState::grey_map_under_scan).
   void RebuildFrame() {
     UpdateFrameLayers(*widget_->GetScene(), scene_, state_);
+    const bool grey = ShowsScan(scene_, state_) && state_.grey_map_under_scan;
+    if (grey || grey != map_grey_) panel_->ShowColoring(UpdateMapLayer(*widget_->GetScene(), scene_, state_));
+    map_grey_ = grey;
     panel_->ShowFrame();
     PostRedraw();
   }
   void RebuildAll() { panel_->ShowColoring(BuildScene(*widget_->GetScene(), scene_, state_)); PostRedraw(); }
+
+  // Camera bookmarks: the presets of --camera, fitted to the scene (follow: the current frame).
+  void SetCamera(const std::string& preset) {
+    const gui::Rect& f = widget_->GetFrame();
+    const Eigen::Vector2i size = f.width > 0 ? Eigen::Vector2i(f.width, f.height) : Eigen::Vector2i(1280, 800);
+    ApplyCamera(*widget_->GetScene()->GetCamera(), SceneCamera(scene_, state_, preset, size));
+    PostRedraw();
+  }
 
   void Pick(const Eigen::Vector2d& pixel, const ViewCamera& camera) {
     const auto pick = PickPose(scene_, camera, pixel, 10.0);
@@ -127,6 +139,7 @@ class ViewerWindow : public gui::Window {
   std::shared_ptr<PickingSceneWidget> widget_;
   std::unique_ptr<Panel> panel_;
   std::chrono::steady_clock::time_point last_step_;
+  bool map_grey_ = false;
 };
 
 }  // namespace

@@ -101,6 +101,15 @@ void Panel::AddLayers() {
   root->AddChild(LayerBox("Committed loops (red)", l.loops, changed));
   root->AddChild(LayerBox("Other hypotheses (grey/blue)", l.rejected_loops, changed));
   root->AddChild(LayerBox("Keyframes (purple)", l.keyframes, changed));
+  root->AddChild(LayerBox("Grey map under a frame's scan", state_.grey_map_under_scan, callbacks_.map_changed));
+  auto cameras = std::make_shared<gui::Horiz>(4);
+  for (const char* preset : {"top", "orbit", "follow"}) {
+    auto button = std::make_shared<gui::Button>(preset);
+    button->SetOnClicked([this, preset] { callbacks_.camera(preset); });
+    cameras->AddChild(button);
+  }
+  root->AddChild(std::make_shared<gui::Label>("Camera"));
+  root->AddChild(cameras);
 }
 
 void Panel::AddScrubber(const gui::Theme& theme) {

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "pgff/viewer/viewer.h"
@@ -23,6 +24,7 @@ struct PanelCallbacks {
   std::function<void()> map_changed;     ///< colouring or resolution
   std::function<void()> frame_changed;   ///< the scrubber moved or the scan colouring changed
   std::function<void()> layers_changed;  ///< a layer switch
+  std::function<void(const std::string&)> camera;  ///< a camera bookmark: top, orbit or follow
 };
 
 class Panel {

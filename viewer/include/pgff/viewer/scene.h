@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstddef>
 #include <filesystem>
 #include <map>
@@ -37,7 +38,8 @@ struct ViewerScene {
   double display_voxel_m = 0;    ///< voxel edge of map_display; 0 = full resolution
   Trajectory estimated, odometry;
   std::optional<Trajectory> ground_truth;  ///< moved onto the estimate's frame (SE(3) alignment)
-  std::vector<long> pose_frames;  ///< frame index of each estimated pose (-1 when unknown)
+  std::vector<long> pose_frames;      ///< frame index of each estimated pose (-1 when unknown)
+  std::vector<long> odometry_frames;  ///< frame index of each odometry pose (-1 when unknown)
   std::vector<LoopSegment> loops;  ///< every hypothesis of loops.csv whose frames have positions
   std::vector<long> keyframes;     ///< frames that take part in a loop hypothesis (keyframes), sorted
   std::optional<results::FramesTable> frames;
@@ -49,6 +51,12 @@ struct ViewerScene {
   std::vector<long> FrameIndices() const;
   /// Index into `estimated` of the pose of `frame`, or nullopt.
   std::optional<std::size_t> PoseOfFrame(long frame) const;
+  /// T_estimate_odometry of the frame: snapshots are written in the odometry's world frame (before loop
+  /// closure), the map in the estimate's; identity when either pose is missing.
+  Eigen::Isometry3d ScanCorrection(long frame) const;
+  /// The frame's snapshot moved into the map's frame (ScanCorrection); empty when it has none. Throws
+  /// InputError naming the file when it cannot be read.
+  AttributedCloud FrameScan(long frame) const;
 };
 
 /// Opens a results folder (results::LoadResultsFolder) or a .ply file (results::ReadPly). Throws

@@ -38,7 +38,7 @@ CameraSpec ParseCameraSpec(const std::string& text);
 
 /// The camera of a preset fitted to the bounds (the map's and the trajectories'): top looks straight
 /// down (+y up in the image); orbit looks from azimuth -60 deg, elevation 35 deg; follow looks at
-/// `focus_world` (the current frame's position) from 15 m behind and above along `heading_world`.
+/// `focus_world` (the current frame's position) from 20 m behind and 15 m above, along `heading_world`.
 ViewCamera MakeCamera(const CameraSpec& spec, const render::Bounds3& bounds, int width_px, int height_px,
                       const Eigen::Vector3d& focus_world = Eigen::Vector3d::Zero(),
                       const Eigen::Vector3d& heading_world = Eigen::Vector3d::UnitX());

@@ -34,6 +34,9 @@ struct ViewState {
   std::string scan_color = "weight";  ///< the current frame's snapshot: weight, surprise or consensus
   long frame = -1;                   ///< current frame; -1 = none
   Layers layers;
+  /// While the current frame's scan is drawn, the map is light grey and the colour bar is the scan's (the
+  /// scan's points are also map points and would otherwise be hidden in it).
+  bool grey_map_under_scan = true;
 };
 
 struct ViewOptions {
@@ -47,6 +50,9 @@ struct ViewOptions {
   bool full_resolution = false;
   int benchmark_frames = 0;  ///< > 0: time the first frame and this many orbit frames, then exit
 };
+
+/// True when the current frame's scan is drawn (frame layer on and a snapshot of that frame).
+bool ShowsScan(const ViewerScene& scene, const ViewState& state);
 
 /// "weight" when the map has it, else "height".
 std::string DefaultMapColor(const ViewerScene& scene);
