@@ -24,6 +24,7 @@ PACKAGES=(
   nlohmann-json3-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  open3d-gui xvfb          # the viewer (`pgff view`: Open3D GUI resources) and its tests (Xvfb display)
   python3                  # the table printing of scripts/eval_odometry.sh and scripts/prior_width_study.sh
 )
 

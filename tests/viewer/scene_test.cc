@@ -134,7 +134,7 @@ TEST(ViewerDisplayCloud, BudgetSubsampleFitsTheBudgetWithoutThrowingMostPointsAw
   const AttributedCloud grid = GridCloud(1000, 1000, 0.05);  // 1 M points on 50 m x 50 m
   const BudgetSubsample sub = SubsampleToBudget(grid, 20'000);
   EXPECT_LE(sub.cloud.Size(), 20'000u);
-  EXPECT_GE(sub.cloud.Size(), 10'000u);
+  EXPECT_GE(sub.cloud.Size(), 16'000u);  // 80 % of the budget
   EXPECT_GT(sub.voxel_m, 0.05);
   EXPECT_TRUE(sub.cloud.CheckConsistent().empty());
   const BudgetSubsample all = SubsampleToBudget(grid, 2'000'000);

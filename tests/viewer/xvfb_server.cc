@@ -46,7 +46,7 @@ bool XvfbServer::Start(const std::string& xvfb, double timeout_s, std::string* e
     std::error_code ec;
     if (fs::exists(Socket(display), ec) || fs::exists(Lock(display), ec)) continue;
     const std::string name = ":" + std::to_string(display);
-    std::vector<std::string> args = {xvfb, name, "-screen", "0", "1280x1024x24", "-nolisten", "tcp"};
+    std::vector<std::string> args = {xvfb, name, "-screen", "0", "1280x1024x24", "-nolisten", "tcp", "-noreset"};
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);

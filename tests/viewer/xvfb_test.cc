@@ -54,7 +54,7 @@ int MaxChannelDifference(Rgba8 a, Rgba8 b) {
 
 // True when a pixel within radius_px of `at` has `color` (within tolerance per channel).
 bool ColorNear(const render::Image& image, const Eigen::Vector2d& at, Rgba8 color, int radius_px = 3,
-               int tolerance = 40) {
+               int tolerance = 8) {
   const int cx = static_cast<int>(at.x()), cy = static_cast<int>(at.y());
   for (int y = cy - radius_px; y <= cy + radius_px; ++y)
     for (int x = cx - radius_px; x <= cx + radius_px; ++x)
@@ -109,7 +109,7 @@ std::size_t PixelsInColormap(const Shot& shot, render::Colormap colormap) {
   for (int y = 0; y < shot.image.height; ++y)
     for (int x = 0; x < bar_x - 2; ++x)
       for (const Rgba8& c : palette)
-        if (MaxChannelDifference(shot.image.At(x, y), c) <= 6 && MaxChannelDifference(c, {255, 255, 255}) > 30) {
+        if (MaxChannelDifference(shot.image.At(x, y), c) <= 4 && MaxChannelDifference(c, {255, 255, 255}) > 30) {
           ++count;
           break;
         }
@@ -179,7 +179,7 @@ TEST_F(ViewerXvfb, MapByWeightShowsTheBarTheMapInItsColoursAndTheTrajectoryWhere
   EXPECT_GT(render::CountPixelsUnlike(shot.image, {255, 255, 255, 255}, 10), 800u * 600 / 20);  // not blank
   EXPECT_EQ(shot.info.at("colormap"), "viridis");
   ExpectColorBar(shot, render::Colormap::kViridis);
-  EXPECT_GT(PixelsInColormap(shot, render::Colormap::kViridis), 1000u);
+  EXPECT_GT(PixelsInColormap(shot, render::Colormap::kViridis), 20000u);
   EXPECT_GE(TrajectoryHitRate(shot, LoadScene(dir)), 0.9);
 }
 
@@ -190,7 +190,7 @@ TEST_F(ViewerXvfb, SwitchingTheColouringChangesTheBarAndTheMapColours) {
   EXPECT_EQ(height.info.at("colormap"), "turbo");
   EXPECT_EQ(height.info.at("map_color"), "height");
   ExpectColorBar(height, render::Colormap::kTurbo);
-  EXPECT_GT(PixelsInColormap(height, render::Colormap::kTurbo), 2000u);
+  EXPECT_GT(PixelsInColormap(height, render::Colormap::kTurbo), 20000u);
   std::size_t changed = 0;
   for (std::size_t i = 0; i < weight.image.pixels.size(); ++i)
     changed += MaxChannelDifference(weight.image.pixels[i], height.image.pixels[i]) > 30 ? 1 : 0;
@@ -208,9 +208,9 @@ TEST_F(ViewerXvfb, ScrubbingToAFrameDrawsItsPoseAndItsScan) {
   const auto p100 = with_scan.camera.Project(scene.estimated.Position(*scene.PoseOfFrame(100)));
   const auto p50 = no_scan.camera.Project(scene.estimated.Position(*scene.PoseOfFrame(50)));
   ASSERT_TRUE(p100 && p50);
-  EXPECT_TRUE(ColorNear(with_scan.image, *p100, kFrameColor, 5, 30));
-  EXPECT_TRUE(ColorNear(no_scan.image, *p50, kFrameColor, 5, 30));
-  EXPECT_FALSE(ColorNear(none.image, *p50, kFrameColor, 5, 30));
+  EXPECT_TRUE(ColorNear(with_scan.image, *p100, kFrameColor, 5));
+  EXPECT_TRUE(ColorNear(no_scan.image, *p50, kFrameColor, 5));
+  EXPECT_FALSE(ColorNear(none.image, *p50, kFrameColor, 5));
   std::size_t scan_pixels = 0, marker_only = 0;
   for (std::size_t i = 0; i < none.image.pixels.size(); ++i) {
     scan_pixels += MaxChannelDifference(none.image.pixels[i], with_scan.image.pixels[i]) > 30 ? 1 : 0;

@@ -57,12 +57,26 @@ BudgetSubsample SubsampleToBudget(const AttributedCloud& cloud, std::size_t budg
   }
   const Eigen::Vector3d extent = (hi - lo).cast<double>().cwiseMax(1e-3);
   // Start where a filled box would just fit, which is too fine for a surface; each pass then grows the
-  // edge by the square root of the overshoot (surface scaling) plus 5 %.
+  // edge by the square root of the overshoot (surface scaling) plus 5 %. That can overshoot the other way
+  // (a thin, evenly filled ground), so a few bisection steps between the last edge that was too fine and
+  // the first that fits bring the count back to at least 80 % of the budget.
   double voxel_m = std::cbrt(extent.prod() / static_cast<double>(budget));
+  double too_fine_m = 0;
   std::vector<std::size_t> kept = VoxelSubsampleIndices(cloud, voxel_m);
   for (int pass = 0; kept.size() > budget && pass < 30; ++pass) {
+    too_fine_m = voxel_m;
     voxel_m *= std::sqrt(static_cast<double>(kept.size()) / static_cast<double>(budget)) * 1.05;
     kept = VoxelSubsampleIndices(cloud, voxel_m);
+  }
+  for (int step = 0; step < 5 && too_fine_m > 0 && kept.size() < budget * 4 / 5; ++step) {
+    const double mid_m = std::sqrt(too_fine_m * voxel_m);
+    std::vector<std::size_t> mid = VoxelSubsampleIndices(cloud, mid_m);
+    if (mid.size() > budget) {
+      too_fine_m = mid_m;
+    } else {
+      voxel_m = mid_m;
+      kept = std::move(mid);
+    }
   }
   return {SelectPoints(cloud, kept), voxel_m};
 }

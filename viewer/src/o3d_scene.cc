@@ -3,7 +3,6 @@
 #include <open3d/geometry/LineSet.h>
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/visualization/rendering/Camera.h>
-#include <open3d/visualization/rendering/ColorGrading.h>
 #include <open3d/visualization/rendering/MaterialRecord.h>
 #include <open3d/visualization/rendering/Open3DScene.h>
 #include <open3d/visualization/rendering/View.h>
@@ -20,14 +19,9 @@ namespace rendering = open3d::visualization::rendering;
 
 namespace {
 
-// Filament takes vertex colours as linear and writes sRGB, so the 8-bit sRGB colours are linearised first
-// (IEC 61966-2-1); then a colour-bar colour comes out of the renderer as itself.
-double SrgbToLinear(std::uint8_t c) {
-  const double v = c / 255.0;
-  return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
-}
-
-Eigen::Vector3d Srgb(render::Rgba8 c) { return {SrgbToLinear(c.r), SrgbToLinear(c.g), SrgbToLinear(c.b)}; }
+// With post-processing off (PrepareView) Filament writes the vertex colours as given: a colour-bar colour
+// comes out of the renderer as itself.
+Eigen::Vector3d Srgb(render::Rgba8 c) { return Eigen::Vector3d(c.r, c.g, c.b) / 255.0; }
 
 rendering::MaterialRecord PointMaterial(float size_px) {
   rendering::MaterialRecord m;
@@ -156,11 +150,12 @@ Coloring BuildScene(rendering::Open3DScene& o3d, const ViewerScene& scene, const
 }
 
 void PrepareView(rendering::Open3DScene& o3d) {
-  const Eigen::Vector3d bg = Srgb(kBackground);  // background colours are linear too
+  const Eigen::Vector3d bg = Srgb(kBackground);
   o3d.SetBackground({static_cast<float>(bg.x()), static_cast<float>(bg.y()), static_cast<float>(bg.z()), 1.0f});
-  // Linear tone mapping: the points keep the colour bar's colours (Filament's default tone map would not).
-  using Grading = rendering::ColorGradingParams;
-  o3d.GetView()->SetColorGrading(Grading(Grading::Quality::kUltra, Grading::ToneMapping::kLinear));
+  // No post-processing: unlit points need no tone mapping or FXAA, the colours stay exact (tone mapping
+  // would treat them as linear and re-encode them), and llvmpipe draws a frame about 4x faster without it.
+  o3d.GetView()->SetPostProcessing(false);
+  o3d.SetDownsampleThreshold(kInteractivePoints);
 }
 
 void ApplyCamera(rendering::Camera& o3d_camera, const ViewCamera& camera) {

@@ -2,6 +2,7 @@
 // Open3DScene, for the window and the screenshot alike.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <string>
 
@@ -24,6 +25,9 @@ inline constexpr render::Rgba8 kKeyframeColor{148, 103, 189, 255};
 inline constexpr render::Rgba8 kFrameColor{255, 215, 0, 255};
 inline constexpr render::Rgba8 kBackground{255, 255, 255, 255};
 inline constexpr render::Rgba8 kMapGrey{200, 200, 200, 255};  ///< the map under a frame's scan
+/// Above this many points a cloud also gets a random subsample that Open3D draws while the camera moves
+/// (Open3DScene::LOD::FAST): what keeps orbiting interactive on llvmpipe.
+inline constexpr std::size_t kInteractivePoints = 300'000;
 /// Height of the staples that draw loop edges above the trajectory, m.
 inline constexpr double kLoopLift_m = 3.0;
 
@@ -39,7 +43,7 @@ Coloring UpdateMapLayer(open3d::visualization::rendering::Open3DScene& o3d, cons
 void UpdateFrameLayers(open3d::visualization::rendering::Open3DScene& o3d, const ViewerScene& scene,
                        const ViewState& state);
 
-/// White background and linear tone mapping (colours as given).
+/// White background, no post-processing (colours as given), the interaction LOD.
 void PrepareView(open3d::visualization::rendering::Open3DScene& o3d);
 
 /// Points the Open3D camera like `camera` (same look-at and projection as ViewCamera::Project).

@@ -40,6 +40,10 @@ Coloring OffscreenView::SetScene(const ViewerScene& scene, const ViewState& stat
   return BuildScene(*impl_->scene, scene, state);
 }
 
+void OffscreenView::SetFastLod(bool fast) {
+  impl_->scene->SetLOD(fast ? rendering::Open3DScene::LOD::FAST : rendering::Open3DScene::LOD::HIGH_DETAIL);
+}
+
 render::Image OffscreenView::Render(const ViewCamera& camera) {
   if (camera.width_px != impl_->width_px || camera.height_px != impl_->height_px)
     throw RuntimeError("offscreen view: the camera's size is not the view's");

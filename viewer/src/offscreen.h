@@ -18,6 +18,8 @@ class OffscreenView {
 
   /// Rebuilds the layers (BuildScene) and returns the map's colouring.
   Coloring SetScene(const ViewerScene& scene, const ViewState& state);
+  /// LOD::FAST (the interaction subsample, as while the window's camera moves) or HIGH_DETAIL.
+  void SetFastLod(bool fast);
   /// One frame from `camera` (its size must be the view's), read back as RGBA.
   render::Image Render(const ViewCamera& camera);
 

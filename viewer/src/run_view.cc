@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 
+#include "o3d_scene.h"
 #include "offscreen.h"
 #include "pgff/common/error.h"
 #include "pgff/render/image.h"
@@ -68,14 +69,22 @@ void RunBenchmark(const ViewOptions& options, std::ostream& out) {
   view.SetScene(scene, options.state);
   view.Render(camera);
   const double first_frame_s = SecondsSince(t0);
-  const Clock::time_point orbit0 = Clock::now();
-  for (int i = 1; i <= options.benchmark_frames; ++i) view.Render(Orbit(camera, 360.0 * i / options.benchmark_frames));
-  const double orbit_s = SecondsSince(orbit0);
   out << fmt::format(
-      "pgff view --benchmark: {} map points ({} drawn, voxel {:.3f} m), {}x{}\n"
-      "  load {:.2f} s, time to first frame {:.2f} s, orbit {} frames in {:.2f} s = {:.1f} frames/s\n",
-      scene.map.Size(), scene.map_display.Size(), scene.display_voxel_m, options.size_px.x(), options.size_px.y(),
-      load_s, first_frame_s, options.benchmark_frames, orbit_s, options.benchmark_frames / orbit_s);
+      "pgff view --benchmark: {} map points ({} drawn, voxel {:.3f} m; {} while the camera moves), {}x{}\n"
+      "  load {:.2f} s, time to first frame {:.2f} s\n",
+      scene.map.Size(), scene.map_display.Size(), scene.display_voxel_m,
+      std::min(scene.map_display.Size(), detail::kInteractivePoints), options.size_px.x(), options.size_px.y(),
+      load_s, first_frame_s);
+  for (const bool fast : {true, false}) {
+    view.SetFastLod(fast);
+    const Clock::time_point orbit0 = Clock::now();
+    for (int i = 1; i <= options.benchmark_frames; ++i)
+      view.Render(Orbit(camera, 360.0 * i / options.benchmark_frames));
+    const double orbit_s = SecondsSince(orbit0);
+    out << fmt::format("  orbit ({}): {} frames in {:.2f} s = {:.1f} frames/s\n",
+                       fast ? "moving camera, LOD fast" : "still camera, every drawn point", options.benchmark_frames,
+                       orbit_s, options.benchmark_frames / orbit_s);
+  }
 }
 
 render::Bounds3 SceneBounds(const ViewerScene& scene) {

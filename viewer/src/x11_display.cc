@@ -5,10 +5,10 @@
 namespace pgff::viewer::detail {
 
 bool CanOpenXDisplay() {
-  Display* display = XOpenDisplay(nullptr);
-  if (display == nullptr) return false;
-  XCloseDisplay(display);
-  return true;
+  // The connection stays open for the life of the process: an X server without -noreset (xvfb-run's
+  // Xvfb) resets when its last client disconnects, and GLFW connecting during that reset fails.
+  static Display* const display = XOpenDisplay(nullptr);
+  return display != nullptr;
 }
 
 }  // namespace pgff::viewer::detail

@@ -4,7 +4,7 @@
 
 namespace pgff::viewer::detail {
 
-/// True when XOpenDisplay(nullptr) succeeds (the display is closed again).
+/// True when XOpenDisplay(nullptr) succeeds; that connection is kept open until the process exits.
 bool CanOpenXDisplay();
 
 }  // namespace pgff::viewer::detail

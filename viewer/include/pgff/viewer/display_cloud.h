@@ -21,8 +21,8 @@ struct BudgetSubsample {
 };
 
 /// The cloud unchanged when it has at most `budget` points; else a voxel subsample with at most `budget`
-/// points (voxel edge grown from the bounding box until it fits; maps are surfaces, so the count falls
-/// with the square of the edge).
+/// points and, where a few bisection steps find it, at least 80 % of it (voxel edge grown from the
+/// bounding box until it fits; maps are surfaces, so the count falls with the square of the edge).
 BudgetSubsample SubsampleToBudget(const AttributedCloud& cloud, std::size_t budget);
 
 }  // namespace pgff::viewer
