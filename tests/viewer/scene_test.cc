@@ -137,6 +137,12 @@ TEST(ViewerDisplayCloud, BudgetSubsampleFitsTheBudgetWithoutThrowingMostPointsAw
   EXPECT_GE(sub.cloud.Size(), 16'000u);  // 80 % of the budget
   EXPECT_GT(sub.voxel_m, 0.05);
   EXPECT_TRUE(sub.cloud.CheckConsistent().empty());
+  // A start that is too coarse (the box estimate of a flat cloud) is refined down to the budget too.
+  AttributedCloud flat = GridCloud(1000, 200, 0.05);  // 200 k points on 50 m x 10 m
+  flat.points.back().z() = 100.0f;                      // and one high point: a 50 000 m^3 box
+  const BudgetSubsample refined = SubsampleToBudget(flat, 150'000);
+  EXPECT_LE(refined.cloud.Size(), 150'000u);
+  EXPECT_GE(refined.cloud.Size(), 120'000u);
   const BudgetSubsample all = SubsampleToBudget(grid, 2'000'000);
   EXPECT_EQ(all.cloud.Size(), grid.Size());
   EXPECT_EQ(all.voxel_m, 0.0);

@@ -68,6 +68,17 @@ BudgetSubsample SubsampleToBudget(const AttributedCloud& cloud, std::size_t budg
     voxel_m *= std::sqrt(static_cast<double>(kept.size()) / static_cast<double>(budget)) * 1.05;
     kept = VoxelSubsampleIndices(cloud, voxel_m);
   }
+  // The start can also be too coarse (a flat, thin cloud): shrink until an edge is over the budget.
+  for (int pass = 0; too_fine_m == 0 && kept.size() < budget * 4 / 5 && pass < 10; ++pass) {
+    const double smaller_m = 0.7 * voxel_m;
+    std::vector<std::size_t> smaller = VoxelSubsampleIndices(cloud, smaller_m);
+    if (smaller.size() > budget) {
+      too_fine_m = smaller_m;
+    } else {
+      voxel_m = smaller_m;
+      kept = std::move(smaller);
+    }
+  }
   for (int step = 0; step < 5 && too_fine_m > 0 && kept.size() < budget * 4 / 5; ++step) {
     const double mid_m = std::sqrt(too_fine_m * voxel_m);
     std::vector<std::size_t> mid = VoxelSubsampleIndices(cloud, mid_m);

@@ -27,7 +27,7 @@ inline constexpr render::Rgba8 kBackground{255, 255, 255, 255};
 inline constexpr render::Rgba8 kMapGrey{200, 200, 200, 255};  ///< the map under a frame's scan
 /// Above this many points a cloud also gets a random subsample that Open3D draws while the camera moves
 /// (Open3DScene::LOD::FAST): what keeps orbiting interactive on llvmpipe.
-inline constexpr std::size_t kInteractivePoints = 300'000;
+inline constexpr std::size_t kInteractivePoints = 100'000;
 /// Height of the staples that draw loop edges above the trajectory, m.
 inline constexpr double kLoopLift_m = 3.0;
 
