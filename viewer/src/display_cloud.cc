@@ -38,12 +38,14 @@ class VoxelSet {
  private:
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  // VoxelKey never sets the top bit
 
+  // Fibonacci hashing: the top bits of the product depend on every bit of the key.
   std::size_t Slot(std::uint64_t key) const {
-    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & mask_;
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift_);
   }
   void Resize(std::size_t at_least) {
-    std::size_t n = 1;
-    while (n < at_least) n <<= 1;
+    std::size_t n = 2;
+    shift_ = 63;
+    while (n < at_least) n <<= 1, --shift_;
     std::vector<std::uint64_t> old = std::move(slots_);
     slots_.assign(n, kEmpty);
     mask_ = n - 1;
@@ -54,6 +56,7 @@ class VoxelSet {
 
   std::vector<std::uint64_t> slots_;
   std::size_t mask_ = 0, size_ = 0;
+  int shift_ = 63;  ///< 64 - log2(slots)
 };
 
 struct Kept {
