@@ -16,6 +16,7 @@
 #include "pgff/viewer/picking.h"
 #include "pgff/viewer/scene.h"
 #include "pgff/viewer/view_camera.h"
+#include "pgff/viewer/viewer.h"
 
 namespace pgff::viewer {
 namespace {
@@ -318,6 +319,24 @@ TEST(ViewerFramePanel, RowsAndMarksOfAFrame) {
   EXPECT_EQ(FrameMarks(scene, 100), std::vector<std::string>{"snapshot"});
   EXPECT_EQ(FrameMarks(scene, 182), std::vector<std::string>{"loop"});
   EXPECT_TRUE(FrameRow(scene, 5000).empty());
+  EXPECT_EQ(TimelineSummary(scene),
+            "degenerate: 80-95 | loops: 150, 160, 170, 182, 185, 195 | snapshots: 100");
+  EXPECT_EQ(TimelineSummary(scene, 2), "degenerate: 80-95 | loops: 150, 160, ... (+4) | snapshots: 100");
+}
+
+TEST(ViewerLayers, HideTurnsNamedLayersOffAndRejectsUnknownNames) {
+  Layers layers;
+  HideLayers("odometry,ground-truth", layers);
+  EXPECT_FALSE(layers.odometry);
+  EXPECT_FALSE(layers.ground_truth);
+  EXPECT_TRUE(layers.estimated);
+  EXPECT_TRUE(layers.map);
+  try {
+    HideLayers("map,trees", layers);
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'trees'"), std::string::npos);
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace pgff::viewer {
@@ -21,7 +22,45 @@ std::string FormatValue(double v) {
   return fmt::format("{:.4g}", v);
 }
 
+// "80-95, 120" from sorted frame indices.
+std::vector<std::string> Ranges(const std::vector<long>& frames) {
+  std::vector<std::string> ranges;
+  for (std::size_t i = 0; i < frames.size();) {
+    std::size_t j = i;
+    while (j + 1 < frames.size() && frames[j + 1] == frames[j] + 1) ++j;
+    ranges.push_back(j == i ? fmt::format("{}", frames[i]) : fmt::format("{}-{}", frames[i], frames[j]));
+    i = j + 1;
+  }
+  return ranges;
+}
+
+std::string Cut(const std::vector<std::string>& items, std::size_t max_items) {
+  std::string text;
+  for (std::size_t i = 0; i < items.size() && i < max_items; ++i) text += (i ? ", " : "") + items[i];
+  if (items.size() > max_items) text += fmt::format(", ... (+{})", items.size() - max_items);
+  return text;
+}
+
 }  // namespace
+
+std::string TimelineSummary(const ViewerScene& scene, std::size_t max_items) {
+  std::vector<long> degenerate, loops, snapshots;
+  if (scene.frames) {
+    const std::vector<double> index = scene.frames->Column("index"), flag = scene.frames->Column("degenerate");
+    for (std::size_t r = 0; r < index.size(); ++r)
+      if (flag[r] == 1.0 && std::isfinite(index[r])) degenerate.push_back(static_cast<long>(index[r]));
+  }
+  for (const LoopSegment& loop : scene.loops) loops.push_back(loop.query_frame);
+  for (const auto& [frame, path] : scene.snapshots) snapshots.push_back(frame);
+  std::sort(degenerate.begin(), degenerate.end());
+  std::sort(loops.begin(), loops.end());
+  loops.erase(std::unique(loops.begin(), loops.end()), loops.end());
+  std::vector<std::string> loop_items, snapshot_items;
+  for (long f : loops) loop_items.push_back(fmt::format("{}", f));
+  for (long f : snapshots) snapshot_items.push_back(fmt::format("{}", f));
+  return fmt::format("degenerate: {} | loops: {} | snapshots: {}", Cut(Ranges(degenerate), max_items),
+                     Cut(loop_items, max_items), Cut(snapshot_items, max_items));
+}
 
 std::vector<std::pair<std::string, std::string>> FrameRow(const ViewerScene& scene, long frame) {
   std::vector<std::pair<std::string, std::string>> row;

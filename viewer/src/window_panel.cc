@@ -138,6 +138,7 @@ void Panel::AddScrubber(const gui::Theme& theme) {
   });
   for (const auto& w : std::initializer_list<std::shared_ptr<gui::Widget>>{prev, next, play_, scan}) buttons->AddChild(w);
   root->AddChild(buttons);
+  root->AddChild(std::make_shared<gui::Label>(TimelineSummary(scene_, 8).c_str()));
   frame_label_ = std::make_shared<gui::Label>("");
   marks_label_ = std::make_shared<gui::Label>("");
   diagnostics_ = std::make_shared<gui::Label>("");

@@ -17,4 +17,8 @@ std::vector<std::pair<std::string, std::string>> FrameRow(const ViewerScene& sce
 /// loop hypothesis), "snapshot".
 std::vector<std::string> FrameMarks(const ViewerScene& scene, long frame);
 
+/// The timeline in words: degenerate frames as ranges, loop query frames and snapshot frames, each list
+/// cut after `max_items` ("... (+N)"), e.g. "degenerate: 80-95 | loops: 150, 182 | snapshots: 100".
+std::string TimelineSummary(const ViewerScene& scene, std::size_t max_items = 12);
+
 }  // namespace pgff::viewer
