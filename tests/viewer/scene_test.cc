@@ -312,6 +312,7 @@ TEST(ViewerFramePanel, RowsAndMarksOfAFrame) {
   const auto row = FrameRow(scene, 85);
   ASSERT_FALSE(row.empty());
   EXPECT_EQ(row[0], (std::pair<std::string, std::string>{"index", "85"}));
+  EXPECT_EQ(row[1], (std::pair<std::string, std::string>{"stamp_ns", "1600000008500000000"}));  // exact
   const auto degenerate = std::find_if(row.begin(), row.end(), [](const auto& kv) { return kv.first == "degenerate"; });
   ASSERT_NE(degenerate, row.end());
   EXPECT_EQ(degenerate->second, "1");

@@ -18,7 +18,8 @@ std::optional<std::size_t> RowOfFrame(const results::FramesTable& frames, long f
 
 std::string FormatValue(double v) {
   if (!std::isfinite(v)) return "-";
-  if (v == std::round(v) && std::fabs(v) < 1e15) return fmt::format("{}", static_cast<long long>(v));
+  // Stamps are integers near 1.6e18 ns: print every integer in the long long range exactly.
+  if (v == std::round(v) && std::fabs(v) < 9e18) return fmt::format("{}", static_cast<long long>(v));
   return fmt::format("{:.4g}", v);
 }
 
@@ -35,6 +36,7 @@ std::vector<std::string> Ranges(const std::vector<long>& frames) {
 }
 
 std::string Cut(const std::vector<std::string>& items, std::size_t max_items) {
+  if (items.empty()) return "none";
   std::string text;
   for (std::size_t i = 0; i < items.size() && i < max_items; ++i) text += (i ? ", " : "") + items[i];
   if (items.size() > max_items) text += fmt::format(", ... (+{})", items.size() - max_items);

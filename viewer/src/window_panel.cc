@@ -60,7 +60,7 @@ std::shared_ptr<gui::Checkbox> LayerBox(const char* name, bool& flag, const std:
 Panel::Panel(ViewerScene& scene, ViewState& state, const gui::Theme& theme, PanelCallbacks callbacks)
     : scene_(scene), state_(state), callbacks_(std::move(callbacks)), frames_(scene.FrameIndices()) {
   const int em = theme.font_size;
-  root = std::make_shared<gui::Vert>(em / 2, gui::Margins(em / 2));
+  root = std::make_shared<gui::ScrollableVert>(em / 2, gui::Margins(em / 2));
   AddColoring(theme);
   AddLayers();
   if (!frames_.empty()) AddScrubber(theme);
