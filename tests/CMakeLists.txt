@@ -124,7 +124,7 @@ set_tests_properties(architecture.module_graph architecture.checker PROPERTIES L
 
 # --- viewer (issue 23): the scene model without a display; the window and screenshots under Xvfb ---
 if(TARGET pgff::viewer)
-  pgff_add_test(NAME test_viewer SOURCES viewer/scene_test.cc render/synthetic_results.cc
+  pgff_add_test(NAME test_viewer SOURCES viewer/display_model_test.cc viewer/scene_test.cc render/synthetic_results.cc
     DEPS pgff::viewer pgff::results fmt::fmt)
 endif()
 if(TARGET pgff::viewer AND TARGET pgff)

@@ -46,8 +46,9 @@ void RunViewCommand(const ViewArgs& args, Context& ctx) {
 }
 #else
 void RunViewCommand(const ViewArgs&, Context&) {
-  throw RuntimeError("pgff view: this pgff was built without the viewer (configure with -DPGFF_BUILD_VIEWER=ON; "
-                     "needs the Debian package open3d-gui)");
+  throw RuntimeError(
+      "pgff view: this pgff was built without the viewer (configure with -DPGFF_BUILD_VIEWER=ON; "
+      "needs the Debian package open3d-gui)");
 }
 #endif
 
@@ -57,18 +58,21 @@ void AddViewCommand(CLI::App& app, Context& ctx) {
   auto args = std::make_shared<ViewArgs>();
   CLI::App* sub = app.add_subcommand("view", "look at a results folder or a PLY (needs an X display)");
   sub->add_option("path", args->path, "results folder of pgff run, or a .ply file")->required();
-  sub->add_option("--color", args->color,
-                  "map colouring: height or an attribute of map.ply (intensity|time|weight|surprise|consensus); "
-                  "default weight when the map has it");
+  sub->add_option(
+      "--color", args->color,
+      "map colouring: height or an attribute of map.ply (intensity|time|weight|surprise|consensus); "
+      "default weight when the map has it");
   sub->add_option("--scan-color", args->scan_color, "the current frame's scan: weight|surprise|consensus")
       ->capture_default_str();
   sub->add_option("--frame", args->frame, "current frame (its pose and, from snapshots/, its scan)");
-  sub->add_option("--screenshot", args->screenshot, "write this PNG (and PNG.json: camera, colour bar) and exit");
+  sub->add_option("--screenshot", args->screenshot,
+                  "write this PNG (and PNG.json: camera, colour bar) and exit");
   sub->add_option("--camera", args->camera, "top|orbit|follow|ex,ey,ez,cx,cy,cz")->capture_default_str();
   sub->add_option("--size", args->size, "window or screenshot size WxH")->capture_default_str();
   sub->add_option("--gt", args->gt, "ground truth trajectory (TUM or KITTI) instead of the folder's");
   sub->add_flag("--rejected", args->rejected, "also draw the loop hypotheses that were not committed");
-  sub->add_option("--hide", args->hide, "layers not to draw: map,estimated,odometry,ground-truth,loops,frame");
+  sub->add_option("--hide", args->hide,
+                  "layers not to draw: map,estimated,odometry,ground-truth,loops,frame");
   sub->add_flag("--keyframes", args->keyframes, "mark the keyframes (the frames of loop hypotheses)");
   sub->add_option("--point-budget", args->point_budget, "map points drawn before voxel subsampling")
       ->capture_default_str();

@@ -20,8 +20,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path Socket(int display) { return "/tmp/.X11-unix/X" + std::to_string(display); }
-fs::path Lock(int display) { return "/tmp/.X" + std::to_string(display) + "-lock"; }
+fs::path Socket(int display) {
+  return "/tmp/.X11-unix/X" + std::to_string(display);
+}
+fs::path Lock(int display) {
+  return "/tmp/.X" + std::to_string(display) + "-lock";
+}
 
 bool Exited(pid_t pid) {
   int status = 0;
@@ -46,7 +50,8 @@ bool XvfbServer::Start(const std::string& xvfb, double timeout_s, std::string* e
     std::error_code ec;
     if (fs::exists(Socket(display), ec) || fs::exists(Lock(display), ec)) continue;
     const std::string name = ":" + std::to_string(display);
-    std::vector<std::string> args = {xvfb, name, "-screen", "0", "1280x1024x24", "-nolisten", "tcp", "-noreset"};
+    std::vector<std::string> args = {xvfb,           name,        "-screen", "0",
+                                     "1280x1024x24", "-nolisten", "tcp",     "-noreset"};
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);

@@ -70,7 +70,9 @@ struct Shot {
   ViewCamera camera;
 };
 
-Eigen::Vector3d Vec3(const nlohmann::json& j) { return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()}; }
+Eigen::Vector3d Vec3(const nlohmann::json& j) {
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
 
 Shot ReadShot(const fs::path& png) {
   Shot shot;
@@ -92,7 +94,8 @@ Shot ReadShot(const fs::path& png) {
 // rendering.
 void ExpectColorBar(const Shot& shot, render::Colormap colormap) {
   const nlohmann::json& bar = shot.info.at("color_bar_px");
-  const int x = bar.at("x").get<int>() + bar.at("width").get<int>() / 2, y0 = bar.at("y"), h = bar.at("height");
+  const int x = bar.at("x").get<int>() + bar.at("width").get<int>() / 2, y0 = bar.at("y"),
+            h = bar.at("height");
   ASSERT_GT(h, 10);
   for (int k = 0; k < h; k += h / 10) {
     const Rgba8 expected = render::MapColor(colormap, 1.0 - static_cast<double>(k) / (h - 1));
@@ -109,7 +112,8 @@ std::size_t PixelsInColormap(const Shot& shot, render::Colormap colormap) {
   for (int y = 0; y < shot.image.height; ++y)
     for (int x = 0; x < bar_x - 2; ++x)
       for (const Rgba8& c : palette)
-        if (MaxChannelDifference(shot.image.At(x, y), c) <= 4 && MaxChannelDifference(c, {255, 255, 255}) > 30) {
+        if (MaxChannelDifference(shot.image.At(x, y), c) <= 4 &&
+            MaxChannelDifference(c, {255, 255, 255}) > 30) {
           ++count;
           break;
         }
@@ -121,7 +125,8 @@ double TrajectoryHitRate(const Shot& shot, const ViewerScene& scene) {
   int tried = 0, hit = 0;
   for (std::size_t i = 0; i < scene.estimated.Size(); i += 5) {
     const auto px = shot.camera.Project(scene.estimated.Position(i));
-    if (!px || px->x() < 0 || px->y() < 0 || px->x() >= shot.camera.width_px || px->y() >= shot.camera.height_px)
+    if (!px || px->x() < 0 || px->y() < 0 || px->x() >= shot.camera.width_px ||
+        px->y() >= shot.camera.height_px)
       continue;
     ++tried;
     hit += ColorNear(shot.image, *px, kEstimatedColor) ? 1 : 0;
@@ -162,7 +167,8 @@ class ViewerXvfb : public ::testing::Test {
   }
   static Shot Screenshot(const fs::path& dir, const std::string& name, const std::string& args) {
     const fs::path png = root_ / (name + ".png");
-    const Result r = View(fmt::format("'{}' --screenshot '{}' --size 800x600 {}", dir.string(), png.string(), args));
+    const Result r =
+        View(fmt::format("'{}' --screenshot '{}' --size 800x600 {}", dir.string(), png.string(), args));
     EXPECT_EQ(r.exit_code, 0) << r.output;
     return ReadShot(png);
   }
@@ -185,8 +191,10 @@ TEST_F(ViewerXvfb, MapByWeightShowsTheBarTheMapInItsColoursAndTheTrajectoryWhere
 
 TEST_F(ViewerXvfb, SwitchingTheColouringChangesTheBarAndTheMapColours) {
   const fs::path dir = root_ / "synthetic";
-  const Shot weight = Screenshot(dir, "switch_weight", "--color weight --camera orbit --hide odometry,ground-truth");
-  const Shot height = Screenshot(dir, "switch_height", "--color height --camera orbit --hide odometry,ground-truth");
+  const Shot weight =
+      Screenshot(dir, "switch_weight", "--color weight --camera orbit --hide odometry,ground-truth");
+  const Shot height =
+      Screenshot(dir, "switch_height", "--color height --camera orbit --hide odometry,ground-truth");
   EXPECT_EQ(height.info.at("colormap"), "turbo");
   EXPECT_EQ(height.info.at("map_color"), "height");
   ExpectColorBar(height, render::Colormap::kTurbo);
@@ -221,7 +229,8 @@ TEST_F(ViewerXvfb, ScrubbingToAFrameDrawsItsPoseAndItsScan) {
 
 TEST_F(ViewerXvfb, OpensASimulatedRunFolderAndABarePly) {
   const fs::path seq = root_ / "seq", out = root_ / "run";
-  Result r = RunPgff("", fmt::format("simulate --world corridor --duration 20 --quiet --out '{}'", seq.string()));
+  Result r =
+      RunPgff("", fmt::format("simulate --world corridor --duration 20 --quiet --out '{}'", seq.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = RunPgff("", fmt::format("run '{}' --quiet --out '{}'", seq.string(), out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -244,8 +253,8 @@ TEST_F(ViewerXvfb, TheWindowRunsUntilItIsClosed) {
 TEST(ViewerNoDisplay, FailsWithExitOneAndSaysWhatToDo) {
   const fs::path dir = render::testing::FreshDir("viewer_no_display");
   render::testing::WriteSyntheticResults(dir, {.frames = 20, .map_points = 100, .snapshot_points = 10});
-  const Result r = RunPgff("env -u DISPLAY", fmt::format("view '{}' --screenshot '{}'", dir.string(),
-                                                     (dir / "x.png").string()));
+  const Result r = RunPgff(
+      "env -u DISPLAY", fmt::format("view '{}' --screenshot '{}'", dir.string(), (dir / "x.png").string()));
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("set DISPLAY or run under xvfb-run"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "x.png"));

@@ -127,7 +127,8 @@ BudgetSubsample SubsampleToBudget(const AttributedCloud& cloud, std::size_t budg
   Kept kept = FirstPerVoxel(cloud, voxel_m, budget);
   for (int pass = 0; kept.indices.size() > budget && pass < 30; ++pass) {
     too_fine_m = voxel_m;
-    voxel_m *= std::max(1.2, std::sqrt(kept.EstimatedCount(cloud.Size()) / static_cast<double>(budget)) * 1.05);
+    voxel_m *=
+        std::max(1.2, std::sqrt(kept.EstimatedCount(cloud.Size()) / static_cast<double>(budget)) * 1.05);
     kept = FirstPerVoxel(cloud, voxel_m, budget);
   }
   // The start can also be too coarse (a flat, thin cloud): shrink until an edge is over the budget.

@@ -48,7 +48,8 @@ std::string Cut(const std::vector<std::string>& items, std::size_t max_items) {
 std::string TimelineSummary(const ViewerScene& scene, std::size_t max_items) {
   std::vector<long> degenerate, loops, snapshots;
   if (scene.frames) {
-    const std::vector<double> index = scene.frames->Column("index"), flag = scene.frames->Column("degenerate");
+    const std::vector<double> index = scene.frames->Column("index"),
+                              flag = scene.frames->Column("degenerate");
     for (std::size_t r = 0; r < index.size(); ++r)
       if (flag[r] == 1.0 && std::isfinite(index[r])) degenerate.push_back(static_cast<long>(index[r]));
   }

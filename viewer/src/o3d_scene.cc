@@ -7,8 +7,8 @@
 #include <open3d/visualization/rendering/Open3DScene.h>
 #include <open3d/visualization/rendering/View.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 #include "pgff/results/ply.h"
@@ -21,7 +21,9 @@ namespace {
 
 // With post-processing off (PrepareView) Filament writes the vertex colours as given: a colour-bar colour
 // comes out of the renderer as itself.
-Eigen::Vector3d Srgb(render::Rgba8 c) { return Eigen::Vector3d(c.r, c.g, c.b) / 255.0; }
+Eigen::Vector3d Srgb(render::Rgba8 c) {
+  return Eigen::Vector3d(c.r, c.g, c.b) / 255.0;
+}
 
 rendering::MaterialRecord PointMaterial(float size_px) {
   rendering::MaterialRecord m;
@@ -88,8 +90,8 @@ void AddLoops(rendering::Open3DScene& o3d, const ViewerScene& scene, const Layer
   if (!lines.lines_.empty()) o3d.AddGeometry("loops", &lines, LineMaterial(3.0f));
 }
 
-void AddMarkers(rendering::Open3DScene& o3d, const std::string& name, const std::vector<Eigen::Vector3d>& points,
-                render::Rgba8 color, float size_px) {
+void AddMarkers(rendering::Open3DScene& o3d, const std::string& name,
+                const std::vector<Eigen::Vector3d>& points, render::Rgba8 color, float size_px) {
   if (points.empty()) return;
   open3d::geometry::PointCloud pc;
   pc.points_ = points;
@@ -151,7 +153,8 @@ Coloring BuildScene(rendering::Open3DScene& o3d, const ViewerScene& scene, const
 
 void PrepareView(rendering::Open3DScene& o3d) {
   const Eigen::Vector3d bg = Srgb(kBackground);
-  o3d.SetBackground({static_cast<float>(bg.x()), static_cast<float>(bg.y()), static_cast<float>(bg.z()), 1.0f});
+  o3d.SetBackground(
+      {static_cast<float>(bg.x()), static_cast<float>(bg.y()), static_cast<float>(bg.z()), 1.0f});
   // No post-processing: unlit points need no tone mapping or FXAA, the colours stay exact (tone mapping
   // would treat them as linear and re-encode them), and llvmpipe draws a frame about 4x faster without it.
   o3d.GetView()->SetPostProcessing(false);

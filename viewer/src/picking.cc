@@ -4,8 +4,8 @@
 
 namespace pgff::viewer {
 
-std::optional<PosePick> PickPose(const ViewerScene& scene, const ViewCamera& camera, const Eigen::Vector2d& pixel,
-                                 double max_distance_px) {
+std::optional<PosePick> PickPose(const ViewerScene& scene, const ViewCamera& camera,
+                                 const Eigen::Vector2d& pixel, double max_distance_px) {
   std::optional<PosePick> best;
   for (std::size_t i = 0; i < scene.estimated.Size(); ++i) {
     const auto projected = camera.Project(scene.estimated.Position(i));

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <sstream>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <sstream>
 
 #include "o3d_scene.h"
 #include "offscreen.h"
@@ -20,17 +20,26 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double SecondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double SecondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
-nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json Vec(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 // The screenshot's camera and colour bar, so that scripts and tests can find things in the image.
 nlohmann::json ScreenshotJson(const ViewCamera& c, const Coloring& coloring, const PixelRect& bar,
                               const ViewerScene& scene, const ViewState& state) {
   return {{"camera",
-           {{"eye_world", Vec(c.eye_world)}, {"center_world", Vec(c.center_world)}, {"up_world", Vec(c.up_world)},
-            {"fov_y_deg", c.fov_y_deg}, {"near_m", c.near_m}, {"far_m", c.far_m},
-            {"width_px", c.width_px}, {"height_px", c.height_px}}},
+           {{"eye_world", Vec(c.eye_world)},
+            {"center_world", Vec(c.center_world)},
+            {"up_world", Vec(c.up_world)},
+            {"fov_y_deg", c.fov_y_deg},
+            {"near_m", c.near_m},
+            {"far_m", c.far_m},
+            {"width_px", c.width_px},
+            {"height_px", c.height_px}}},
           {"map_color", coloring.attribute},
           {"legend_of", ShowsScan(scene, state) && state.grey_map_under_scan ? "scan" : "map"},
           {"colormap", std::string(render::ColormapName(coloring.colormap))},
@@ -51,7 +60,8 @@ void WriteScreenshot(const ViewerScene& scene, const ViewOptions& options, std::
   const std::filesystem::path& path = *options.screenshot;
   render::WritePng(path, image);
   const std::filesystem::path json_path = path.string() + ".json";
-  results::WriteFileAtomic(json_path, ScreenshotJson(camera, coloring, bar, scene, options.state).dump(2) + "\n");
+  results::WriteFileAtomic(json_path,
+                           ScreenshotJson(camera, coloring, bar, scene, options.state).dump(2) + "\n");
   const bool scan_legend = ShowsScan(scene, options.state) && options.state.grey_map_under_scan;
   out << fmt::format("pgff view: {} ({}x{}, colour bar: {} of the {}) and {}\n", path.string(), image.width,
                      image.height, coloring.attribute, scan_legend ? "frame's scan" : "map",
@@ -73,8 +83,8 @@ void RunBenchmark(const ViewOptions& options, std::ostream& out) {
       "pgff view --benchmark: {} map points ({} drawn, voxel {:.3f} m; {} while the camera moves), {}x{}\n"
       "  load {:.2f} s, time to first frame {:.2f} s\n",
       scene.map.Size(), scene.map_display.Size(), scene.display_voxel_m,
-      std::min(scene.map_display.Size(), detail::kInteractivePoints), options.size_px.x(), options.size_px.y(),
-      load_s, first_frame_s);
+      std::min(scene.map_display.Size(), detail::kInteractivePoints), options.size_px.x(),
+      options.size_px.y(), load_s, first_frame_s);
   for (const bool fast : {true, false}) {
     view.SetFastLod(fast);
     const Clock::time_point orbit0 = Clock::now();
@@ -82,8 +92,8 @@ void RunBenchmark(const ViewOptions& options, std::ostream& out) {
       view.Render(Orbit(camera, 360.0 * i / options.benchmark_frames));
     const double orbit_s = SecondsSince(orbit0);
     out << fmt::format("  orbit ({}): {} frames in {:.2f} s = {:.1f} frames/s\n",
-                       fast ? "moving camera, LOD fast" : "still camera, every drawn point", options.benchmark_frames,
-                       orbit_s, options.benchmark_frames / orbit_s);
+                       fast ? "moving camera, LOD fast" : "still camera, every drawn point",
+                       options.benchmark_frames, orbit_s, options.benchmark_frames / orbit_s);
   }
 }
 
@@ -97,12 +107,14 @@ render::Bounds3 SceneBounds(const ViewerScene& scene) {
 
 void HideLayers(const std::string& names, Layers& layers) {
   const std::pair<const char*, bool*> table[] = {
-      {"map", &layers.map},     {"estimated", &layers.estimated}, {"odometry", &layers.odometry},
-      {"ground-truth", &layers.ground_truth}, {"loops", &layers.loops}, {"frame", &layers.frame}};
+      {"map", &layers.map},           {"estimated", &layers.estimated},
+      {"odometry", &layers.odometry}, {"ground-truth", &layers.ground_truth},
+      {"loops", &layers.loops},       {"frame", &layers.frame}};
   std::stringstream in(names);
   std::string name;
   while (std::getline(in, name, ',')) {
-    const auto it = std::find_if(std::begin(table), std::end(table), [&](const auto& e) { return name == e.first; });
+    const auto it =
+        std::find_if(std::begin(table), std::end(table), [&](const auto& e) { return name == e.first; });
     if (it == std::end(table))
       throw InputError(fmt::format(
           "--hide: unknown layer '{}' (map, estimated, odometry, ground-truth, loops, frame)", name));
@@ -140,7 +152,8 @@ int RunView(const ViewOptions& options, std::ostream& out) {
   }
   ViewerScene scene = LoadScene(options.path, options.scene);
   if (options.full_resolution) SetFullResolution(scene, true, options.scene.point_budget);
-  ColorCloud(scene.map_display, options.state.map_color.empty() ? DefaultMapColor(scene) : options.state.map_color);
+  ColorCloud(scene.map_display,
+             options.state.map_color.empty() ? DefaultMapColor(scene) : options.state.map_color);
   for (const std::string& warning : scene.warnings) out << "pgff view: warning: " << warning << "\n";
   if (options.screenshot) {
     WriteScreenshot(scene, options, out);

@@ -53,8 +53,8 @@ void LoadLoops(const results::ResultsFolder& folder, ViewerScene& scene) {
     keyframes.insert(r.match_frame);
     const auto q = scene.PoseOfFrame(r.query_frame), m = scene.PoseOfFrame(r.match_frame);
     if (!q || !m) continue;
-    scene.loops.push_back({r.query_frame, r.match_frame, r.status, scene.estimated.Position(*q),
-                           scene.estimated.Position(*m)});
+    scene.loops.push_back(
+        {r.query_frame, r.match_frame, r.status, scene.estimated.Position(*q), scene.estimated.Position(*m)});
   }
   scene.keyframes.assign(keyframes.begin(), keyframes.end());
 }
@@ -76,7 +76,8 @@ void LoadFolder(const fs::path& dir, const SceneOptions& options, ViewerScene& s
   if (!folder.map_ply.empty()) scene.map = results::ReadPly(folder.map_ply);
   scene.estimated = std::move(folder.trajectory);
   scene.odometry = std::move(folder.odometry);
-  if (folder.ground_truth) scene.ground_truth = GroundTruthInEstimateFrame(*folder.ground_truth, scene.estimated);
+  if (folder.ground_truth)
+    scene.ground_truth = GroundTruthInEstimateFrame(*folder.ground_truth, scene.estimated);
   scene.frames = std::move(folder.frames);
   scene.warnings = std::move(folder.warnings);
   scene.pose_frames = FramesOfPoses(scene.estimated, scene.frames);
@@ -106,7 +107,8 @@ Eigen::Isometry3d ViewerScene::ScanCorrection(long frame) const {
   const auto est = PoseOfFrame(frame);
   const auto odo = std::find(odometry_frames.begin(), odometry_frames.end(), frame);
   if (!est || frame < 0 || odo == odometry_frames.end()) return Eigen::Isometry3d::Identity();
-  const Eigen::Isometry3d& T_world_odometry = odometry.poses[static_cast<std::size_t>(odo - odometry_frames.begin())];
+  const Eigen::Isometry3d& T_world_odometry =
+      odometry.poses[static_cast<std::size_t>(odo - odometry_frames.begin())];
   return estimated.poses[*est] * T_world_odometry.inverse();
 }
 
@@ -142,7 +144,8 @@ std::optional<long> SnapshotFrame(const fs::path& file) {
       name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
     return std::nullopt;
   const std::string digits = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
-  if (digits.size() > 12 || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+  if (digits.size() > 12 ||
+      !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
     return std::nullopt;
   return std::stol(digits);
 }

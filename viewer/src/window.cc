@@ -66,7 +66,8 @@ class PickingSceneWidget : public gui::SceneWidget {
 class ViewerWindow : public gui::Window {
  public:
   ViewerWindow(const ViewerScene& scene, const ViewOptions& options)
-      : gui::Window(fmt::format("pgff view {}", scene.source.string()), options.size_px.x(), options.size_px.y()),
+      : gui::Window(fmt::format("pgff view {}", scene.source.string()), options.size_px.x(),
+                    options.size_px.y()),
         scene_(scene),
         state_(options.state) {
     widget_ = std::make_shared<PickingSceneWidget>();
@@ -74,7 +75,8 @@ class ViewerWindow : public gui::Window {
     PrepareView(*widget_->GetScene());
     widget_->on_pick = [this](const Eigen::Vector2d& px, const ViewCamera& camera) { Pick(px, camera); };
     AddChild(widget_);
-    const PanelCallbacks callbacks{[this] { RebuildMap(); }, [this] { RebuildFrame(); }, [this] { RebuildAll(); },
+    const PanelCallbacks callbacks{[this] { RebuildMap(); }, [this] { RebuildFrame(); },
+                                   [this] { RebuildAll(); },
                                    [this](const std::string& preset) { SetCamera(preset); }};
     panel_ = std::make_unique<Panel>(scene_, state_, GetTheme(), callbacks);
     AddChild(panel_->root);
@@ -95,7 +97,10 @@ class ViewerWindow : public gui::Window {
   }
 
  private:
-  void RebuildMap() { panel_->ShowColoring(UpdateMapLayer(*widget_->GetScene(), scene_, state_)); PostRedraw(); }
+  void RebuildMap() {
+    panel_->ShowColoring(UpdateMapLayer(*widget_->GetScene(), scene_, state_));
+    PostRedraw();
+  }
   // The map turns grey under a frame's scan and back (ViewState::grey_map_under_scan).
   void RebuildFrame() {
     UpdateFrameLayers(*widget_->GetScene(), scene_, state_);
@@ -105,12 +110,16 @@ class ViewerWindow : public gui::Window {
     panel_->ShowFrame();
     PostRedraw();
   }
-  void RebuildAll() { panel_->ShowColoring(BuildScene(*widget_->GetScene(), scene_, state_)); PostRedraw(); }
+  void RebuildAll() {
+    panel_->ShowColoring(BuildScene(*widget_->GetScene(), scene_, state_));
+    PostRedraw();
+  }
 
   // Camera bookmarks: the presets of --camera, fitted to the scene (follow: the current frame).
   void SetCamera(const std::string& preset) {
     const gui::Rect& f = widget_->GetFrame();
-    const Eigen::Vector2i size = f.width > 0 ? Eigen::Vector2i(f.width, f.height) : Eigen::Vector2i(1280, 800);
+    const Eigen::Vector2i size =
+        f.width > 0 ? Eigen::Vector2i(f.width, f.height) : Eigen::Vector2i(1280, 800);
     ApplyCamera(*widget_->GetScene()->GetCamera(), SceneCamera(scene_, state_, preset, size));
     PostRedraw();
   }

@@ -77,7 +77,8 @@ void Panel::AddColoring(const gui::Theme& theme) {
     callbacks_.map_changed();
   });
   root->AddChild(combo);
-  color_bar_ = std::make_shared<gui::ImageWidget>(ToO3dImage(HorizontalBar(render::Colormap::kViridis, 256, 16)));
+  color_bar_ =
+      std::make_shared<gui::ImageWidget>(ToO3dImage(HorizontalBar(render::Colormap::kViridis, 256, 16)));
   root->AddChild(color_bar_);
   range_label_ = std::make_shared<gui::Label>("");
   root->AddChild(range_label_);
@@ -101,7 +102,8 @@ void Panel::AddLayers() {
   root->AddChild(LayerBox("Committed loops (red)", l.loops, changed));
   root->AddChild(LayerBox("Other hypotheses (grey/blue)", l.rejected_loops, changed));
   root->AddChild(LayerBox("Keyframes (purple)", l.keyframes, changed));
-  root->AddChild(LayerBox("Grey map under a frame's scan", state_.grey_map_under_scan, callbacks_.map_changed));
+  root->AddChild(
+      LayerBox("Grey map under a frame's scan", state_.grey_map_under_scan, callbacks_.map_changed));
   auto cameras = std::make_shared<gui::Horiz>(4);
   for (const char* preset : {"top", "orbit", "follow"}) {
     auto button = std::make_shared<gui::Button>(preset);
@@ -124,9 +126,13 @@ void Panel::AddScrubber(const gui::Theme& theme) {
   root->AddChild(slider_);
   auto buttons = std::make_shared<gui::Horiz>(em / 4);
   auto prev = std::make_shared<gui::Button>("<");
-  prev->SetOnClicked([this] { if (Step(-1)) callbacks_.frame_changed(); });
+  prev->SetOnClicked([this] {
+    if (Step(-1)) callbacks_.frame_changed();
+  });
   auto next = std::make_shared<gui::Button>(">");
-  next->SetOnClicked([this] { if (Step(+1)) callbacks_.frame_changed(); });
+  next->SetOnClicked([this] {
+    if (Step(+1)) callbacks_.frame_changed();
+  });
   play_ = std::make_shared<gui::Button>("Play");
   play_->SetOnClicked([this] { playing = !playing; });
   auto scan = std::make_shared<gui::Combobox>();
@@ -136,7 +142,8 @@ void Panel::AddScrubber(const gui::Theme& theme) {
     state_.scan_color = text;
     callbacks_.frame_changed();
   });
-  for (const auto& w : std::initializer_list<std::shared_ptr<gui::Widget>>{prev, next, play_, scan}) buttons->AddChild(w);
+  for (const auto& w : std::initializer_list<std::shared_ptr<gui::Widget>>{prev, next, play_, scan})
+    buttons->AddChild(w);
   root->AddChild(buttons);
   root->AddChild(std::make_shared<gui::Label>(TimelineSummary(scene_, 8).c_str()));
   frame_label_ = std::make_shared<gui::Label>("");
@@ -148,21 +155,23 @@ void Panel::AddScrubber(const gui::Theme& theme) {
 
 void Panel::ShowColoring(const Coloring& coloring) {
   color_bar_->UpdateImage(ToO3dImage(HorizontalBar(coloring.colormap, 256, 16)));
-  range_label_->SetText(
-      fmt::format("{}: {:.3g} .. {:.3g}  ({} of {} points shown)", coloring.attribute, coloring.range.min,
-                  coloring.range.max, scene_.map_display.Size(), scene_.map.Size())
-          .c_str());
+  range_label_->SetText(fmt::format("{}: {:.3g} .. {:.3g}  ({} of {} points shown)", coloring.attribute,
+                                    coloring.range.min, coloring.range.max, scene_.map_display.Size(),
+                                    scene_.map.Size())
+                            .c_str());
 }
 
 void Panel::ShowFrame() {
   if (!frame_label_) return;
   const bool has_scan = scene_.snapshots.count(state_.frame) > 0;
-  frame_label_->SetText(fmt::format("frame {}{}", state_.frame, has_scan ? " (scan: snapshot)" : " (no snapshot)").c_str());
+  frame_label_->SetText(
+      fmt::format("frame {}{}", state_.frame, has_scan ? " (scan: snapshot)" : " (no snapshot)").c_str());
   std::string marks;
   for (const std::string& m : FrameMarks(scene_, state_.frame)) marks += (marks.empty() ? "" : ", ") + m;
   marks_label_->SetText(marks.c_str());
   std::string text;
-  for (const auto& [column, value] : FrameRow(scene_, state_.frame)) text += fmt::format("{}: {}\n", column, value);
+  for (const auto& [column, value] : FrameRow(scene_, state_.frame))
+    text += fmt::format("{}: {}\n", column, value);
   diagnostics_->SetText(text.c_str());
 }
 
@@ -170,7 +179,8 @@ void Panel::SyncSlider() {
   if (!slider_) return;
   const auto it = std::find(frames_.begin(), frames_.end(), state_.frame);
   if (it == frames_.end()) state_.frame = frames_.front();
-  slider_->SetValue(static_cast<double>(std::find(frames_.begin(), frames_.end(), state_.frame) - frames_.begin()));
+  slider_->SetValue(
+      static_cast<double>(std::find(frames_.begin(), frames_.end(), state_.frame) - frames_.begin()));
 }
 
 bool Panel::Step(int delta) {

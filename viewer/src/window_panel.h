@@ -21,9 +21,9 @@ class Button;
 namespace pgff::viewer::detail {
 
 struct PanelCallbacks {
-  std::function<void()> map_changed;     ///< colouring or resolution
-  std::function<void()> frame_changed;   ///< the scrubber moved or the scan colouring changed
-  std::function<void()> layers_changed;  ///< a layer switch
+  std::function<void()> map_changed;               ///< colouring or resolution
+  std::function<void()> frame_changed;             ///< the scrubber moved or the scan colouring changed
+  std::function<void()> layers_changed;            ///< a layer switch
   std::function<void(const std::string&)> camera;  ///< a camera bookmark: top, orbit or follow
 };
 

@@ -17,8 +17,8 @@ struct PosePick {
   long frame = -1;  ///< scene.pose_frames[pose]
   double distance_px = 0;
 };
-std::optional<PosePick> PickPose(const ViewerScene& scene, const ViewCamera& camera, const Eigen::Vector2d& pixel,
-                                 double max_distance_px = 8.0);
+std::optional<PosePick> PickPose(const ViewerScene& scene, const ViewCamera& camera,
+                                 const Eigen::Vector2d& pixel, double max_distance_px = 8.0);
 
 /// The point of `cloud` nearest to `p_world` within `max_distance_m` (a depth-buffer pick gives p_world).
 std::optional<std::size_t> NearestPoint(const AttributedCloud& cloud, const Eigen::Vector3d& p_world,

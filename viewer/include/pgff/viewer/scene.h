@@ -38,10 +38,10 @@ struct ViewerScene {
   double display_voxel_m = 0;    ///< voxel edge of map_display; 0 = full resolution
   Trajectory estimated, odometry;
   std::optional<Trajectory> ground_truth;  ///< moved onto the estimate's frame (SE(3) alignment)
-  std::vector<long> pose_frames;      ///< frame index of each estimated pose (-1 when unknown)
-  std::vector<long> odometry_frames;  ///< frame index of each odometry pose (-1 when unknown)
-  std::vector<LoopSegment> loops;  ///< every hypothesis of loops.csv whose frames have positions
-  std::vector<long> keyframes;     ///< frames that take part in a loop hypothesis (keyframes), sorted
+  std::vector<long> pose_frames;           ///< frame index of each estimated pose (-1 when unknown)
+  std::vector<long> odometry_frames;       ///< frame index of each odometry pose (-1 when unknown)
+  std::vector<LoopSegment> loops;          ///< every hypothesis of loops.csv whose frames have positions
+  std::vector<long> keyframes;             ///< frames that take part in a loop hypothesis (keyframes), sorted
   std::optional<results::FramesTable> frames;
   std::map<long, std::filesystem::path> snapshots;  ///< frame index -> snapshots/frame_NNNNNN.ply
   std::vector<std::string> warnings;

@@ -18,8 +18,8 @@ namespace pgff::viewer {
 
 struct Layers {
   bool map = true, estimated = true, odometry = true, ground_truth = true;
-  bool loops = true;             ///< committed loop edges
-  bool rejected_loops = false;   ///< the other hypotheses, coloured by outcome
+  bool loops = true;            ///< committed loop edges
+  bool rejected_loops = false;  ///< the other hypotheses, coloured by outcome
   bool keyframes = false;  ///< the frames of loop hypotheses (most keyframes of a long run: off by default)
   bool frame = true;       ///< the current frame's pose and scan
 };
@@ -30,9 +30,9 @@ void HideLayers(const std::string& names, Layers& layers);
 
 /// What is shown; the side panel edits it.
 struct ViewState {
-  std::string map_color;             ///< attribute of ColorChoices; empty = DefaultMapColor
+  std::string map_color;              ///< attribute of ColorChoices; empty = DefaultMapColor
   std::string scan_color = "weight";  ///< the current frame's snapshot: weight, surprise or consensus
-  long frame = -1;                   ///< current frame; -1 = none
+  long frame = -1;                    ///< current frame; -1 = none
   Layers layers;
   /// While the current frame's scan is drawn, the map is light grey and the colour bar is the scan's (the
   /// scan's points are also map points and would otherwise be hidden in it).
@@ -42,7 +42,7 @@ struct ViewState {
 struct ViewOptions {
   std::filesystem::path path;  ///< results folder or .ply
   ViewState state;
-  std::string camera = "orbit";                ///< ParseCameraSpec
+  std::string camera = "orbit";  ///< ParseCameraSpec
   Eigen::Vector2i size_px = {1280, 800};
   std::optional<std::filesystem::path> screenshot;  ///< write this PNG (and PNG.json) and exit
   std::optional<std::filesystem::path> ground_truth;
