@@ -26,6 +26,7 @@ PACKAGES=(
   libbenchmark-dev
   slurmctld slurmd munge slurm-client  # the Slurm batch test (skipped without them)
   clang libclang-rt-14-dev  # fuzzing (scripts/fuzz.sh; not in the default build): clang 14 and its libFuzzer
+  open3d-gui xvfb          # the viewer (`pgff view`: Open3D GUI resources) and its tests (Xvfb display)
   python3                  # the table printing of scripts/eval_odometry.sh and scripts/prior_width_study.sh
 )
 

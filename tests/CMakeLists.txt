@@ -163,3 +163,14 @@ if(TARGET pgff)
 endif()
 pgff_add_test(NAME test_real_logs SOURCES loaders/real_logs_test.cc DEPS pgff::loaders)
 target_include_directories(test_real_logs PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
+# --- viewer (issue 23): the scene model without a display; the window and screenshots under Xvfb ---
+if(TARGET pgff::viewer)
+  pgff_add_test(NAME test_viewer SOURCES viewer/display_model_test.cc viewer/scene_test.cc render/synthetic_results.cc
+    DEPS pgff::viewer pgff::results fmt::fmt)
+endif()
+if(TARGET pgff::viewer AND TARGET pgff)
+  pgff_add_test(NAME test_viewer_e2e SOURCES viewer/xvfb_test.cc viewer/xvfb_server.cc render/synthetic_results.cc
+    DEPS pgff::viewer pgff::results pgff::render nlohmann_json::nlohmann_json fmt::fmt LABELS e2e)
+  target_compile_definitions(test_viewer_e2e PRIVATE PGFF_BINARY="$<TARGET_FILE:pgff>")
+  add_dependencies(test_viewer_e2e pgff)
+endif()

@@ -30,5 +30,7 @@ void AddBenchCommand(CLI::App& app, Context& ctx);
 void AddDemoCommand(CLI::App& app, Context& ctx);
 void AddConfigCommand(CLI::App& app, Context& ctx);
 void AddBatchCommand(CLI::App& app, Context& ctx);
+/// `pgff view` (cmd_view.cc); says so when pgff was built without the viewer.
+void AddViewCommand(CLI::App& app, Context& ctx);
 
 }  // namespace pgff::cli
