@@ -5,5 +5,5 @@
 # Only the fast ones: scripts/test.sh -L unit      Only end-to-end: scripts/test.sh -L e2e
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh -DPGFF_BUILD_TESTS=ON -DPGFF_BUILD_BENCHMARKS=ON
+bash scripts/build.sh -DPGFF_BUILD_TESTS=ON -DPGFF_BUILD_BENCHMARKS=ON -DPGFF_BUILD_VIEWER=ON
 ctest --test-dir "${PGFF_BUILD_DIR:-build}" --output-on-failure -j "${PGFF_JOBS:-2}" "$@"
