@@ -225,6 +225,19 @@ TEST(OusterDecoderTest, SensorTimestampBeyondAnyClockIsAnInputError) {
   }
 }
 
+// Found by fuzz_ouster_packets (second round): a column-0 stamp above 2^63 ns, negative as int64, overflowed
+// the sensor-to-host offset before the column checks ran (UBSan: signed overflow in AnchorClock).
+TEST(OusterDecoderTest, AStampAbove2To63NsAnchoringTheClockIsAnInputError) {
+  OusterDecoder decoder(SmallMetadata().dump(), "metadata topic");
+  std::vector<Scan> sweeps;
+  ImuSamples imu;
+  const std::uint64_t huge_ns = 9'752'071'352'667'340'800ULL;  // -8694672721042210816 as int64
+  const TestColumn columns[2] = {{huge_ns, 0, true, {1000, 0, 0, 0}}, {huge_ns, 1, true, {1000, 0, 0, 0}}};
+  EXPECT_THAT([&] { decoder.AddPacket(PacketKind::kLidar, SmallPacket(1, columns), 1'600'000'000'001'000'000,
+                                      "packet 9", sweeps, imu); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("packet 9: sensor timestamp 9752071352667340800 ns")));
+}
+
 // Found by fuzz/ouster_metadata_fuzzer.cc: a number beyond a double ("0.0090996e8969", from the fuzzer's
 // input) made nlohmann's parser throw out_of_range, which escaped as an uncaught exception.
 TEST(OusterMetadataTest, NumberBeyondADoubleIsAnInputErrorNamingTheSource) {

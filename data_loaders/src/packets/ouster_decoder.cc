@@ -83,7 +83,10 @@ void CheckSensorStamp(std::uint64_t sensor_ns, const std::string& what) {
 
 }  // namespace
 
-void OusterDecoder::AnchorClock(std::uint64_t sensor_ns, TimeNs host_stamp_ns) {
+void OusterDecoder::AnchorClock(std::uint64_t sensor_ns, TimeNs host_stamp_ns, const std::string& what) {
+  // Column 0's stamp anchors the clock before the columns are checked one by one: check it here too
+  // (found by fuzz_ouster_packets: a stamp near 2^63 ns overflowed the offset).
+  CheckSensorStamp(sensor_ns, what);
   if (!sensor_to_host_ns_ && sensor_ns != 0)
     sensor_to_host_ns_ = host_stamp_ns - static_cast<std::int64_t>(sensor_ns);
 }
@@ -102,7 +105,7 @@ void OusterDecoder::AddLidar(ByteSpan packet, TimeNs host_stamp_ns, const std::s
   }
   frame_id_ = frame_id;
   init_id_ = init_id;
-  AnchorClock(format_.Column(packet, 0).timestamp_ns, host_stamp_ns);
+  AnchorClock(format_.Column(packet, 0).timestamp_ns, host_stamp_ns, what);
   for (std::size_t c = 0; c < format_.ColumnsPerPacket(); ++c) AddColumn(packet, c, what);
   const std::size_t frame_pixels =
       format_.PixelsPerColumn() * static_cast<std::size_t>(metadata_.columns_per_frame);
@@ -160,7 +163,7 @@ void OusterDecoder::AddImu(ByteSpan packet, TimeNs host_stamp_ns, const std::str
   ++imu_packets_;
   for (const OusterImuMeasurement& m : measurements) {
     CheckSensorStamp(m.timestamp_ns, what);
-    AnchorClock(m.timestamp_ns, host_stamp_ns);
+    AnchorClock(m.timestamp_ns, host_stamp_ns, what);
     ImuSample sample;
     sample.stamp_ns = static_cast<TimeNs>(m.timestamp_ns) + sensor_to_host_ns_.value_or(0);
     sample.accel_mps2 = m.accel_mps2;

@@ -60,7 +60,7 @@ class OusterDecoder : public SweepDecoder {
   void AddLidar(ByteSpan packet, TimeNs host_stamp_ns, const std::string& what, std::vector<Scan>& sweeps);
   void AddColumn(ByteSpan packet, std::size_t column, const std::string& what);
   void AddImu(ByteSpan packet, TimeNs host_stamp_ns, const std::string& what, ImuSamples& imu);
-  void AnchorClock(std::uint64_t sensor_ns, TimeNs host_stamp_ns);
+  void AnchorClock(std::uint64_t sensor_ns, TimeNs host_stamp_ns, const std::string& what);
   std::optional<Scan> CloseSweep();
 
   OusterMetadata metadata_;
