@@ -17,6 +17,7 @@
 #include <open3d/visualization/rendering/Open3DScene.h>
 
 #include <chrono>
+#include <cstdlib>
 
 #include "gui_app.h"
 #include "o3d_scene.h"
@@ -47,20 +48,32 @@ ViewCamera CurrentCamera(rendering::Camera& camera, const gui::Rect& frame) {
   return c;
 }
 
-// ctrl+click: the nearest estimated pose under the cursor jumps to its frame.
+// A click (button down and up within a few pixels, so not an orbit drag) picks the drawn point under the
+// cursor; ctrl+click picks the nearest estimated pose first (jump to its frame), else a point.
 class PickingSceneWidget : public gui::SceneWidget {
  public:
-  std::function<void(const Eigen::Vector2d&, const ViewCamera&)> on_pick;
+  std::function<void(const Eigen::Vector2d&, const ViewCamera&, bool pose_first)> on_pick;
 
   EventResult Mouse(const gui::MouseEvent& e) override {
     const bool ctrl = (e.modifiers & static_cast<int>(gui::KeyModifier::CTRL)) != 0;
     if (e.type == gui::MouseEvent::BUTTON_DOWN && ctrl && on_pick) {
-      const gui::Rect& f = GetFrame();
-      on_pick({e.x - f.x + 0.5, e.y - f.y + 0.5}, CurrentCamera(*GetScene()->GetCamera(), f));
+      Pick(e, true);
       return EventResult::CONSUMED;
     }
-    return SceneWidget::Mouse(e);
+    if (e.type == gui::MouseEvent::BUTTON_DOWN) down_ = {e.x, e.y};
+    const EventResult result = SceneWidget::Mouse(e);
+    if (e.type == gui::MouseEvent::BUTTON_UP && on_pick && std::abs(e.x - down_.x()) <= 2 &&
+        std::abs(e.y - down_.y()) <= 2)
+      Pick(e, false);
+    return result;
   }
+
+ private:
+  void Pick(const gui::MouseEvent& e, bool pose_first) {
+    const gui::Rect& f = GetFrame();
+    on_pick({e.x - f.x + 0.5, e.y - f.y + 0.5}, CurrentCamera(*GetScene()->GetCamera(), f), pose_first);
+  }
+  Eigen::Vector2i down_{-1000, -1000};
 };
 
 class ViewerWindow : public gui::Window {
@@ -73,7 +86,9 @@ class ViewerWindow : public gui::Window {
     widget_ = std::make_shared<PickingSceneWidget>();
     widget_->SetScene(std::make_shared<rendering::Open3DScene>(GetRenderer()));
     PrepareView(*widget_->GetScene());
-    widget_->on_pick = [this](const Eigen::Vector2d& px, const ViewCamera& camera) { Pick(px, camera); };
+    widget_->on_pick = [this](const Eigen::Vector2d& px, const ViewCamera& camera, bool pose_first) {
+      Pick(px, camera, pose_first);
+    };
     AddChild(widget_);
     const PanelCallbacks callbacks{[this] { RebuildMap(); }, [this] { RebuildFrame(); },
                                    [this] { RebuildAll(); },
@@ -84,6 +99,7 @@ class ViewerWindow : public gui::Window {
     panel_->ShowColoring(coloring);
     panel_->ShowFrame();
     map_grey_ = ShowsScan(scene_, state_) && state_.grey_map_under_scan;
+    if (ShowsScan(scene_, state_)) frame_scan_ = scene_.FrameScan(state_.frame);
     SetCamera(options.camera);
     SetOnTickEvent([this] { return Tick(); });
   }
@@ -103,6 +119,7 @@ class ViewerWindow : public gui::Window {
   }
   // The map turns grey under a frame's scan and back (ViewState::grey_map_under_scan).
   void RebuildFrame() {
+    frame_scan_ = ShowsScan(scene_, state_) ? scene_.FrameScan(state_.frame) : AttributedCloud{};
     UpdateFrameLayers(*widget_->GetScene(), scene_, state_);
     const bool grey = ShowsScan(scene_, state_) && state_.grey_map_under_scan;
     if (grey || grey != map_grey_) panel_->ShowColoring(UpdateMapLayer(*widget_->GetScene(), scene_, state_));
@@ -111,6 +128,7 @@ class ViewerWindow : public gui::Window {
     PostRedraw();
   }
   void RebuildAll() {
+    frame_scan_ = ShowsScan(scene_, state_) ? scene_.FrameScan(state_.frame) : AttributedCloud{};
     panel_->ShowColoring(BuildScene(*widget_->GetScene(), scene_, state_));
     PostRedraw();
   }
@@ -124,12 +142,16 @@ class ViewerWindow : public gui::Window {
     PostRedraw();
   }
 
-  void Pick(const Eigen::Vector2d& pixel, const ViewCamera& camera) {
-    const auto pick = PickPose(scene_, camera, pixel, 10.0);
-    if (!pick || pick->frame < 0) return;
-    state_.frame = pick->frame;
-    panel_->SyncSlider();
-    RebuildFrame();
+  void Pick(const Eigen::Vector2d& pixel, const ViewCamera& camera, bool pose_first) {
+    if (const auto pose = PickPose(scene_, camera, pixel, 10.0); pose_first && pose && pose->frame >= 0) {
+      state_.frame = pose->frame;
+      panel_->SyncSlider();
+      RebuildFrame();
+      return;
+    }
+    const auto point = PickDrawnPoint(scene_, state_, frame_scan_, camera, pixel);
+    panel_->ShowPick(point ? *point : "no point within 5 px of the click");
+    PostRedraw();
   }
 
   // Play: one frame per 100 ms (10 Hz, the LiDAR rate of the simulator and most logs).
@@ -149,6 +171,7 @@ class ViewerWindow : public gui::Window {
   std::unique_ptr<Panel> panel_;
   std::chrono::steady_clock::time_point last_step_;
   bool map_grey_ = false;
+  AttributedCloud frame_scan_;  ///< the current frame's scan as drawn (for picking)
 };
 
 }  // namespace

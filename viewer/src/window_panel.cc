@@ -63,6 +63,9 @@ Panel::Panel(ViewerScene& scene, ViewState& state, const gui::Theme& theme, Pane
   root = std::make_shared<gui::ScrollableVert>(em / 2, gui::Margins(em / 2));
   AddColoring(theme);
   AddLayers();
+  root->AddChild(std::make_shared<gui::Label>("Picked point (click a point)"));
+  pick_label_ = std::make_shared<gui::Label>("-");
+  root->AddChild(pick_label_);
   if (!frames_.empty()) AddScrubber(theme);
   root->AddStretch();
 }
@@ -173,6 +176,10 @@ void Panel::ShowFrame() {
   for (const auto& [column, value] : FrameRow(scene_, state_.frame))
     text += fmt::format("{}: {}\n", column, value);
   diagnostics_->SetText(text.c_str());
+}
+
+void Panel::ShowPick(const std::string& text) {
+  pick_label_->SetText(text.c_str());
 }
 
 void Panel::SyncSlider() {

@@ -37,6 +37,8 @@ class Panel {
 
   void ShowColoring(const Coloring& coloring);
   void ShowFrame();
+  /// The picked point's attributes (PickDrawnPoint's text).
+  void ShowPick(const std::string& text);
   /// Puts the slider on state.frame (after a pick).
   void SyncSlider();
   /// Moves the current frame by `delta` rows of frames.csv; false when it cannot move.
@@ -52,7 +54,7 @@ class Panel {
   PanelCallbacks callbacks_;
   std::vector<long> frames_;
   std::shared_ptr<open3d::visualization::gui::ImageWidget> color_bar_;
-  std::shared_ptr<open3d::visualization::gui::Label> range_label_, frame_label_, marks_label_, diagnostics_;
+  std::shared_ptr<open3d::visualization::gui::Label> range_label_, pick_label_, frame_label_, marks_label_, diagnostics_;
   std::shared_ptr<open3d::visualization::gui::Slider> slider_;
   std::shared_ptr<open3d::visualization::gui::Button> play_;
 };
