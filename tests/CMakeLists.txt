@@ -165,7 +165,7 @@ pgff_add_test(NAME test_real_logs SOURCES loaders/real_logs_test.cc DEPS pgff::l
 target_include_directories(test_real_logs PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
 # --- viewer (issue 23): the scene model without a display; the window and screenshots under Xvfb ---
 if(TARGET pgff::viewer)
-  pgff_add_test(NAME test_viewer SOURCES viewer/display_model_test.cc viewer/scene_test.cc viewer/picking_test.cc
+  pgff_add_test(NAME test_viewer SOURCES viewer/display_model_test.cc viewer/scene_test.cc viewer/picking_test.cc viewer/input_scan_test.cc
     render/synthetic_results.cc
     DEPS pgff::viewer pgff::results fmt::fmt)
 endif()

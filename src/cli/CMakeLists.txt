@@ -17,6 +17,7 @@ target_link_libraries(pgff PRIVATE pgff::batch)
 # `pgff view` (issue 23): the viewer when it is built (PGFF_BUILD_VIEWER), else a command that says so.
 target_sources(pgff PRIVATE cmd_view.cc)
 if(TARGET pgff::viewer)
+  target_sources(pgff PRIVATE view_input.cc)
   target_link_libraries(pgff PRIVATE pgff::viewer)
   target_compile_definitions(pgff PRIVATE PGFF_HAVE_VIEWER)
 endif()

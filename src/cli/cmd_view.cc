@@ -1,16 +1,20 @@
-// `pgff view DIR|MAP.ply [--color ATTR] [--frame N] [--screenshot FILE] [--camera ...] [--size WxH]`: the
-// interactive viewer of a results folder (viewer/, Open3D GUI; needs an X display). The command only
-// parses; viewer::RunView decides everything.
+// `pgff view DIR|MAP.ply|SEQUENCE [--color ATTR] [--frame N] [--frames A:B] [--screenshot FILE] ...`: the
+// interactive viewer of a results folder (viewer/, Open3D GUI; needs an X display). The command parses
+// and reads what needs the loaders (a sequence or log, a folder's input: view_input.h); viewer::RunView
+// decides everything else.
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "commands.h"
+#include "loader_flags.h"
 #include "pgff/common/error.h"
 #ifdef PGFF_HAVE_VIEWER
 #include "pgff/viewer/viewer.h"
+#include "view_input.h"
 #endif
 
 namespace pgff::cli {
@@ -18,11 +22,12 @@ namespace pgff::cli {
 namespace {
 
 struct ViewArgs {
-  std::string path, hide, color, scan_color = "weight", screenshot, camera = "orbit", size = "1280x800", gt;
+  std::string path, frames, hide, color, scan_color = "weight", screenshot, camera = "orbit", size = "1280x800", gt;
   long frame = -1;
   bool rejected = false, keyframes = false, full_resolution = false;
   std::size_t point_budget = 2'000'000;
   int benchmark_frames = 0;
+  loaders::LoaderOptions loader;
 };
 
 #ifdef PGFF_HAVE_VIEWER
@@ -42,6 +47,13 @@ void RunViewCommand(const ViewArgs& args, Context& ctx) {
   options.scene.point_budget = args.point_budget;
   options.full_resolution = args.full_resolution;
   options.benchmark_frames = args.benchmark_frames;
+  if (!IsResultsOrPly(args.path)) {
+    options.sequence_scans = ReadSequenceScans(args.path, loaders::FrameRange::Parse(args.frames), args.loader);
+    if (options.state.frame < 0 || !options.sequence_scans.count(options.state.frame))
+      options.state.frame = options.sequence_scans.begin()->first;
+  } else if (std::filesystem::is_directory(args.path)) {
+    options.input_scans = FolderInputReader(args.path, options.input_note);
+  }
   ctx.exit_code = viewer::RunView(options, std::cout);
 }
 #else
@@ -57,12 +69,15 @@ void RunViewCommand(const ViewArgs&, Context&) {
 void AddViewCommand(CLI::App& app, Context& ctx) {
   auto args = std::make_shared<ViewArgs>();
   CLI::App* sub = app.add_subcommand("view", "look at a results folder or a PLY (needs an X display)");
-  sub->add_option("path", args->path, "results folder of pgff run, or a .ply file")->required();
+  sub->add_option("path", args->path,
+                  "results folder of pgff run, a .ply file, or a sequence or log (a quick look at its scans)")
+      ->required();
+  sub->add_option("--frames", args->frames, "a sequence's frames A:B (default the first 20)");
   sub->add_option(
       "--color", args->color,
       "map colouring: height or an attribute of map.ply (intensity|time|weight|surprise|consensus); "
       "default weight when the map has it");
-  sub->add_option("--scan-color", args->scan_color, "the current frame's scan: weight|surprise|consensus")
+  sub->add_option("--scan-color", args->scan_color, "the current frame's scan: weight|surprise|consensus (snapshots), time|intensity|ring (input)")
       ->capture_default_str();
   sub->add_option("--frame", args->frame, "current frame (its pose and, from snapshots/, its scan)");
   sub->add_option("--screenshot", args->screenshot,
@@ -79,6 +94,7 @@ void AddViewCommand(CLI::App& app, Context& ctx) {
   sub->add_flag("--full-resolution", args->full_resolution, "draw every map point");
   sub->add_option("--benchmark", args->benchmark_frames,
                   "time to first frame and orbit frame rate over N frames (offscreen), then exit");
+  AddLoaderFlags(*sub, args->loader);
   sub->callback([args, &ctx] { RunViewCommand(*args, ctx); });
 }
 

@@ -75,4 +75,15 @@ PixelRect PasteColorBar(render::Image& image, render::Colormap colormap, int mar
   return rect;
 }
 
+std::string ScanColorAttribute(const AttributedCloud& scan, const std::string& requested) {
+  const std::vector<std::string> choices = ColorChoices(scan);
+  const auto has = [&](const std::string& name) {
+    return std::find(choices.begin(), choices.end(), name) != choices.end();
+  };
+  if (has(requested)) return requested;
+  for (const char* fallback : {"weight", "time", "intensity", "ring"})
+    if (has(fallback)) return fallback;
+  return "height";
+}
+
 }  // namespace pgff::viewer

@@ -97,4 +97,13 @@ std::vector<std::string> FrameMarks(const ViewerScene& scene, long frame) {
   return marks;
 }
 
+std::string ScanSourceText(const ViewerScene& scene, long frame) {
+  const std::string source = scene.ScanSource(frame);
+  if (source == "snapshot") return "scan: snapshot";
+  if (source == "sequence") return "scan: sensor frame";
+  if (source == "input") return "scan: re-read from the input";
+  if (scene.input_scans) return "no scan: the frame has no pose";
+  return "no scan: no snapshot" + (scene.input_note.empty() ? std::string() : "; " + scene.input_note);
+}
+
 }  // namespace pgff::viewer

@@ -68,11 +68,20 @@ void WriteScreenshot(const ViewerScene& scene, const ViewOptions& options, std::
                      json_path.filename().string());
 }
 
+// The results folder or PLY at options.path, or the sequence scans the CLI read.
+ViewerScene OpenScene(const ViewOptions& options) {
+  ViewerScene scene = options.sequence_scans.empty() ? LoadScene(options.path, options.scene)
+                                                     : SequenceScene(options.path, options.sequence_scans);
+  if (scene.input_note.empty()) scene.input_note = options.input_note;
+  if (!scene.IsSequence()) scene.input_scans = options.input_scans;
+  if (options.full_resolution) SetFullResolution(scene, true, options.scene.point_budget);
+  return scene;
+}
+
 // Frame times include reading the image back (RenderToImage), so they bound the window's from below.
 void RunBenchmark(const ViewOptions& options, std::ostream& out) {
   const Clock::time_point t0 = Clock::now();
-  ViewerScene scene = LoadScene(options.path, options.scene);
-  if (options.full_resolution) SetFullResolution(scene, true, options.scene.point_budget);
+  ViewerScene scene = OpenScene(options);
   const double load_s = SecondsSince(t0);
   const ViewCamera camera = SceneCamera(scene, options.state, "orbit", options.size_px);
   detail::OffscreenView view(options.size_px.x(), options.size_px.y());
@@ -98,7 +107,10 @@ void RunBenchmark(const ViewOptions& options, std::ostream& out) {
 }
 
 render::Bounds3 SceneBounds(const ViewerScene& scene) {
-  render::Bounds3 bounds = PercentileBounds(scene.map_display.points);
+  // A sequence has no map: its first scan is what the camera fits.
+  render::Bounds3 bounds = PercentileBounds(scene.map_display.points.empty() && scene.IsSequence()
+                                                ? scene.sequence_scans.begin()->second.points
+                                                : scene.map_display.points);
   for (std::size_t i = 0; i < scene.estimated.Size(); ++i) bounds.Extend(scene.estimated.Position(i));
   return bounds;
 }
@@ -123,7 +135,7 @@ void HideLayers(const std::string& names, Layers& layers) {
 }
 
 bool ShowsScan(const ViewerScene& scene, const ViewState& state) {
-  return state.layers.frame && scene.snapshots.count(state.frame) > 0;
+  return state.layers.frame && !scene.ScanSource(state.frame).empty();
 }
 
 std::string DefaultMapColor(const ViewerScene& scene) {
@@ -150,8 +162,7 @@ int RunView(const ViewOptions& options, std::ostream& out) {
     RunBenchmark(options, out);
     return 0;
   }
-  ViewerScene scene = LoadScene(options.path, options.scene);
-  if (options.full_resolution) SetFullResolution(scene, true, options.scene.point_budget);
+  ViewerScene scene = OpenScene(options);
   ColorCloud(scene.map_display,
              options.state.map_color.empty() ? DefaultMapColor(scene) : options.state.map_color);
   for (const std::string& warning : scene.warnings) out << "pgff view: warning: " << warning << "\n";

@@ -91,6 +91,7 @@ void LoadFolder(const fs::path& dir, const SceneOptions& options, ViewerScene& s
 
 std::vector<long> ViewerScene::FrameIndices() const {
   std::vector<long> indices;
+  for (const auto& entry : sequence_scans) indices.push_back(entry.first);
   if (!frames) return indices;
   for (double v : frames->Column("index"))
     if (std::isfinite(v)) indices.push_back(static_cast<long>(v));
@@ -112,13 +113,36 @@ Eigen::Isometry3d ViewerScene::ScanCorrection(long frame) const {
   return estimated.poses[*est] * T_world_odometry.inverse();
 }
 
+std::string ViewerScene::ScanSource(long frame) const {
+  if (snapshots.count(frame) > 0) return "snapshot";
+  if (sequence_scans.count(frame) > 0) return "sequence";
+  if (input_scans && PoseOfFrame(frame)) return "input";
+  return "";
+}
+
 AttributedCloud ViewerScene::FrameScan(long frame) const {
-  const auto it = snapshots.find(frame);
-  if (it == snapshots.end()) return {};
-  AttributedCloud scan = results::ReadPly(it->second);
-  const Eigen::Isometry3f T = ScanCorrection(frame).cast<float>();
+  if (const auto it = sequence_scans.find(frame); it != sequence_scans.end()) return it->second;
+  const std::string from = ScanSource(frame);
+  if (from.empty()) return {};
+  if (frame == cached_frame_) return cached_scan_;
+  // Snapshots are in the odometry's world frame; input scans in the body frame at the frame's pose.
+  const bool snapshot = from == "snapshot";
+  AttributedCloud scan = snapshot ? results::ReadPly(snapshots.at(frame)) : input_scans(frame);
+  const Eigen::Isometry3f T =
+      (snapshot ? ScanCorrection(frame) : estimated.poses[*PoseOfFrame(frame)]).cast<float>();
   for (Eigen::Vector3f& p : scan.points) p = T * p;
+  cached_frame_ = frame;
+  cached_scan_ = scan;
   return scan;
+}
+
+ViewerScene SequenceScene(const fs::path& source, std::map<long, AttributedCloud> scans) {
+  ViewerScene scene;
+  scene.source = source;
+  scene.sequence_scans = std::move(scans);
+  scene.input_note = fmt::format("{} frames of {} in the sensor frame", scene.sequence_scans.size(),
+                                 source.string());
+  return scene;
 }
 
 std::vector<long> FramesOfPoses(const Trajectory& poses, const std::optional<results::FramesTable>& frames) {

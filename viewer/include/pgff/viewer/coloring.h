@@ -27,6 +27,11 @@ struct Coloring {
 /// order), the rest viridis. Throws InputError naming the choices when the attribute is not in the cloud.
 Coloring ColorCloud(const AttributedCloud& cloud, const std::string& attribute);
 
+/// The attribute a frame's scan is coloured by: `requested` when the scan has values of it, else the first
+/// of weight, time, intensity, ring that it has (snapshots hold weights, input scans time/intensity/ring),
+/// else height.
+std::string ScanColorAttribute(const AttributedCloud& scan, const std::string& requested);
+
 /// A vertical colour bar, range.max at the top row and range.min at the bottom row.
 render::Image ColorBarImage(render::Colormap colormap, int width_px, int height_px);
 

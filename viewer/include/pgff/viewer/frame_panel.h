@@ -21,4 +21,8 @@ std::vector<std::string> FrameMarks(const ViewerScene& scene, long frame);
 /// cut after `max_items` ("... (+N)"), e.g. "degenerate: 80-95 | loops: 150, 182 | snapshots: 100".
 std::string TimelineSummary(const ViewerScene& scene, std::size_t max_items = 12);
 
+/// Where the frame's scan comes from, in words: "scan: snapshot", "scan: re-read from the input",
+/// "scan: sensor frame", or "no scan: " and why (no snapshot, and the input note).
+std::string ScanSourceText(const ViewerScene& scene, long frame);
+
 }  // namespace pgff::viewer

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -31,6 +32,11 @@ struct SceneOptions {
   std::optional<std::filesystem::path> ground_truth;  ///< overrides the folder's own ground truth
 };
 
+/// A frame's scan read from the input sequence (not from the results): points in the body frame of the
+/// run (IMU when it had one: T_imu_lidar applied), attributes time, intensity, ring as the input has them.
+/// Empty when the input has no such frame. The CLI provides it (the viewer does not depend on loaders).
+using InputScanReader = std::function<AttributedCloud(long frame)>;
+
 struct ViewerScene {
   std::filesystem::path source;  ///< the folder or PLY that was opened
   AttributedCloud map;           ///< map.ply at full resolution (world frame, m)
@@ -45,8 +51,17 @@ struct ViewerScene {
   std::optional<results::FramesTable> frames;
   std::map<long, std::filesystem::path> snapshots;  ///< frame index -> snapshots/frame_NNNNNN.ply
   std::vector<std::string> warnings;
+  /// A sequence or log opened for a quick look: frame index -> scan in the sensor frame (no results).
+  std::map<long, AttributedCloud> sequence_scans;
+  /// A results folder: frames without a snapshot re-read from run.json's input (placed with the frame's
+  /// estimated pose); empty when the input is not available (input_note says why).
+  InputScanReader input_scans;
+  std::string input_note;  ///< where frame scans come from, or why they cannot be re-read
 
-  bool IsBarePly() const { return estimated.Empty() && !frames; }
+  bool IsBarePly() const { return estimated.Empty() && !frames && sequence_scans.empty(); }
+  bool IsSequence() const { return !sequence_scans.empty(); }
+  /// Where the frame's scan comes from: "snapshot", "input" (re-read), "sequence", or "" (none).
+  std::string ScanSource(long frame) const;
   /// The frame indices of frames.csv in row order (the scrubber's positions); empty for a bare PLY.
   std::vector<long> FrameIndices() const;
   /// Index into `estimated` of the pose of `frame`, or nullopt.
@@ -54,10 +69,18 @@ struct ViewerScene {
   /// T_estimate_odometry of the frame: snapshots are written in the odometry's world frame (before loop
   /// closure), the map in the estimate's; identity when either pose is missing.
   Eigen::Isometry3d ScanCorrection(long frame) const;
-  /// The frame's snapshot moved into the map's frame (ScanCorrection); empty when it has none. Throws
-  /// InputError naming the file when it cannot be read.
+  /// The frame's scan in the map's frame: its snapshot moved by ScanCorrection, else its input scan moved by
+  /// its estimated pose, else (a sequence) its scan in the sensor frame; empty when it has none. Throws
+  /// InputError naming the file when it cannot be read. The last scan read is kept (scrubbing re-reads).
   AttributedCloud FrameScan(long frame) const;
+
+ private:
+  mutable long cached_frame_ = -1;
+  mutable AttributedCloud cached_scan_;
 };
+
+/// A quick look at a sequence: no map or trajectory, the scrubber over the given frames' scans.
+ViewerScene SequenceScene(const std::filesystem::path& source, std::map<long, AttributedCloud> scans);
 
 /// Opens a results folder (results::LoadResultsFolder) or a .ply file (results::ReadPly). Throws
 /// InputError naming the path when it is neither or cannot be read.

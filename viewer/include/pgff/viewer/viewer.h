@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <iosfwd>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -49,6 +50,12 @@ struct ViewOptions {
   SceneOptions scene;
   bool full_resolution = false;
   int benchmark_frames = 0;  ///< > 0: time the first frame and this many orbit frames, then exit
+  /// A sequence or log for a quick look (read by the CLI through the loaders): when not empty, these
+  /// scans are shown instead of opening `path` as a results folder.
+  std::map<long, AttributedCloud> sequence_scans;
+  /// A results folder's input, for frames without a snapshot (ViewerScene::input_scans, input_note).
+  InputScanReader input_scans;
+  std::string input_note;
 };
 
 /// True when the current frame's scan is drawn (frame layer on and a snapshot of that frame).
