@@ -58,7 +58,8 @@ bool IsResultsOrPly(const fs::path& path) {
   std::error_code ec;
   if (fs::is_regular_file(path, ec)) return path.extension() == ".ply";
   if (!fs::is_directory(path, ec)) return false;
-  for (const char* name : {results::kRunJson, "frames.csv", "map.ply"})
+  // Not frames.csv alone: the simulator's sequence folder has one too.
+  for (const char* name : {results::kRunJson, results::kTrajectoryTum, results::kOdometryTum, results::kMapPly})
     if (fs::exists(path / name, ec)) return true;
   return false;
 }
@@ -77,13 +78,15 @@ AttributedCloud ScanCloud(const Scan& scan) {
 
 std::map<long, AttributedCloud> ReadSequenceScans(const fs::path& path, const loaders::FrameRange& range,
                                                   const loaders::LoaderOptions& options) {
-  loaders::FrameRange selected = range;
-  if (selected.All()) selected.end = kQuickLookFrames;
-  const auto source = loaders::OpenSequence(path, "auto", selected, options);
+  // Without a range: the first frames of the stream (a shorter sequence is not out of range).
+  const auto source = loaders::OpenSequence(path, "auto", range, options);
   std::map<long, AttributedCloud> scans;
-  while (auto frame = source->Next()) scans[static_cast<long>(frame->index)] = ScanCloud(frame->scan);
-  if (scans.empty())
-    throw InputError(fmt::format("{}: no frame in {}", path.string(), selected.ToString()));
+  while (!range.All() || scans.size() < kQuickLookFrames) {
+    auto frame = source->Next();
+    if (!frame) break;
+    scans[static_cast<long>(frame->index)] = ScanCloud(frame->scan);
+  }
+  if (scans.empty()) throw InputError(fmt::format("{}: no frame in {}", path.string(), range.ToString()));
   return scans;
 }
 

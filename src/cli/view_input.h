@@ -13,8 +13,8 @@
 
 namespace pgff::cli {
 
-/// True for what `pgff view` opens as results: a .ply file, or a folder with run.json, frames.csv or
-/// map.ply. Anything else is opened as a sequence (loaders::OpenSequence).
+/// True for what `pgff view` opens as results: a .ply file, or a folder with run.json, trajectory_tum.txt,
+/// odometry_tum.txt or map.ply. Anything else is opened as a sequence (loaders::OpenSequence).
 bool IsResultsOrPly(const std::filesystem::path& path);
 
 /// A scan as a cloud in its own (sensor) frame with the attributes it has: time (s from the sweep start),
