@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 
 #include "pgff/results/ply.h"
@@ -41,15 +40,8 @@ rendering::MaterialRecord LineMaterial(float width_px) {
   return m;
 }
 
-// EXPERIMENT knobs (temporary)
-double Knob(const char* name, double fallback) {
-  const char* v = std::getenv(name);
-  return v != nullptr && *v != '\0' ? std::atof(v) : fallback;
-}
-
 void AddCloud(rendering::Open3DScene& o3d, const std::string& name, const AttributedCloud& cloud,
               const std::vector<render::Rgba8>& colors, float size_px) {
-  if (name == "map") size_px = static_cast<float>(Knob("PGFF_VIEW_MAP_SIZE", size_px));
   if (cloud.Size() == 0) return;
   open3d::geometry::PointCloud pc;
   pc.points_.reserve(cloud.Size());
@@ -59,8 +51,10 @@ void AddCloud(rendering::Open3DScene& o3d, const std::string& name, const Attrib
     pc.colors_.push_back(Srgb(colors[i]));
   }
   o3d.AddGeometry(name, &pc, PointMaterial(size_px));
-  if (const double fast = Knob("PGFF_VIEW_FAST_SIZE", 0); fast > 0 && o3d.HasGeometry(name))
-    o3d.GetScene()->OverrideMaterial(name + "__fast__", PointMaterial(static_cast<float>(fast)));
+  // The subsample drawn while the camera moves (Open3DScene names it NAME__fast__) in 1-pixel points:
+  // fewer fragments per point on llvmpipe, and a moving view needs no fat points.
+  if (cloud.Size() > kInteractivePoints)
+    o3d.GetScene()->OverrideMaterial(name + "__fast__", PointMaterial(kInteractivePointSize_px));
 }
 
 void AddPolyline(rendering::Open3DScene& o3d, const std::string& name, const Trajectory& trajectory,
@@ -169,14 +163,14 @@ void PrepareView(rendering::Open3DScene& o3d) {
   // No post-processing: unlit points need no tone mapping or FXAA, the colours stay exact (tone mapping
   // would treat them as linear and re-encode them), and llvmpipe draws a frame about 4x faster without it.
   o3d.GetView()->SetPostProcessing(false);
-  o3d.SetDownsampleThreshold(static_cast<std::size_t>(Knob("PGFF_VIEW_FAST_POINTS", kInteractivePoints)));
-  if (Knob("PGFF_VIEW_SAMPLES", 0) > 0) o3d.GetView()->SetSampleCount(static_cast<int>(Knob("PGFF_VIEW_SAMPLES", 1)));
-  if (Knob("PGFF_VIEW_DEBUG", 0) > 0) std::fprintf(stderr, "sample count %d\n", o3d.GetView()->GetSampleCount());
-  if (Knob("PGFF_VIEW_NOLIGHT", 0) > 0) {
-    o3d.GetView()->SetShadowing(false, rendering::View::ShadowType::kPCF);
-    o3d.GetScene()->EnableSunLight(false);
-    o3d.GetScene()->EnableIndirectLight(false);
-  }
+  o3d.SetDownsampleThreshold(kInteractivePoints);
+  // Every layer is unlit, so lights only cost time: with the sun's shadows on, Filament draws every point
+  // a second time into the shadow map (on llvmpipe this and MSAA halved the frame rate, viewer/README.md).
+  // The view's default is 4x MSAA; points and 1-3 px lines do not need it.
+  o3d.GetView()->SetSampleCount(1);
+  o3d.GetView()->SetShadowing(false, rendering::View::ShadowType::kPCF);
+  o3d.GetScene()->EnableSunLight(false);
+  o3d.GetScene()->EnableIndirectLight(false);
 }
 
 void ApplyCamera(rendering::Camera& o3d_camera, const ViewCamera& camera) {

@@ -28,6 +28,8 @@ inline constexpr render::Rgba8 kMapGrey{200, 200, 200, 255};  ///< the map under
 /// Above this many points a cloud also gets a random subsample that Open3D draws while the camera moves
 /// (Open3DScene::LOD::FAST): what keeps orbiting interactive on llvmpipe.
 inline constexpr std::size_t kInteractivePoints = 100'000;
+/// Point size of that subsample, px (the still view draws the map in 2 px points).
+inline constexpr float kInteractivePointSize_px = 1.0f;
 /// Height of the staples that draw loop edges above the trajectory, m.
 inline constexpr double kLoopLift_m = 3.0;
 
