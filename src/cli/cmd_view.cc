@@ -22,7 +22,8 @@ namespace pgff::cli {
 namespace {
 
 struct ViewArgs {
-  std::string path, frames, hide, color, scan_color = "weight", screenshot, camera = "orbit", size = "1280x800", gt;
+  std::string path, frames, hide, color, scan_color = "weight", screenshot, camera = "orbit",
+                                         size = "1280x800", gt;
   long frame = -1;
   bool rejected = false, keyframes = false, full_resolution = false;
   std::size_t point_budget = 2'000'000;
@@ -48,7 +49,8 @@ void RunViewCommand(const ViewArgs& args, Context& ctx) {
   options.full_resolution = args.full_resolution;
   options.benchmark_frames = args.benchmark_frames;
   if (!IsResultsOrPly(args.path)) {
-    options.sequence_scans = ReadSequenceScans(args.path, loaders::FrameRange::Parse(args.frames), args.loader);
+    options.sequence_scans =
+        ReadSequenceScans(args.path, loaders::FrameRange::Parse(args.frames), args.loader);
     if (options.state.frame < 0 || !options.sequence_scans.count(options.state.frame))
       options.state.frame = options.sequence_scans.begin()->first;
   } else if (std::filesystem::is_directory(args.path)) {
@@ -77,7 +79,9 @@ void AddViewCommand(CLI::App& app, Context& ctx) {
       "--color", args->color,
       "map colouring: height or an attribute of map.ply (intensity|time|weight|surprise|consensus); "
       "default weight when the map has it");
-  sub->add_option("--scan-color", args->scan_color, "the current frame's scan: weight|surprise|consensus (snapshots), time|intensity|ring (input)")
+  sub->add_option(
+         "--scan-color", args->scan_color,
+         "the current frame's scan: weight|surprise|consensus (snapshots), time|intensity|ring (input)")
       ->capture_default_str();
   sub->add_option("--frame", args->frame, "current frame (its pose and, from snapshots/, its scan)");
   sub->add_option("--screenshot", args->screenshot,

@@ -59,7 +59,8 @@ bool IsResultsOrPly(const fs::path& path) {
   if (fs::is_regular_file(path, ec)) return path.extension() == ".ply";
   if (!fs::is_directory(path, ec)) return false;
   // Not frames.csv alone: the simulator's sequence folder has one too.
-  for (const char* name : {results::kRunJson, results::kTrajectoryTum, results::kOdometryTum, results::kMapPly})
+  for (const char* name :
+       {results::kRunJson, results::kTrajectoryTum, results::kOdometryTum, results::kMapPly})
     if (fs::exists(path / name, ec)) return true;
   return false;
 }

@@ -33,7 +33,8 @@ AttributedCloud ScanWithTimeAndRing() {
 }
 
 TEST(ViewerInputScans, ASequenceSceneScrubsItsScansInTheSensorFrame) {
-  const ViewerScene scene = SequenceScene("/data/seq", {{10, ScanWithTimeAndRing()}, {11, testing::LineCloud(5)}});
+  const ViewerScene scene =
+      SequenceScene("/data/seq", {{10, ScanWithTimeAndRing()}, {11, testing::LineCloud(5)}});
   EXPECT_TRUE(scene.IsSequence());
   EXPECT_FALSE(scene.IsBarePly());
   EXPECT_EQ(scene.FrameIndices(), (std::vector<long>{10, 11}));

@@ -65,7 +65,8 @@ std::vector<std::pair<std::string, float>> PointAttributes(const AttributedCloud
 std::string DescribePoint(const AttributedCloud& cloud, std::size_t index, const std::string& what) {
   if (index >= cloud.Size()) return "";
   const Eigen::Vector3f& p = cloud.points[index];
-  std::string text = fmt::format("{} point {}\nx {:.3f}  y {:.3f}  z {:.3f} m", what, index, p.x(), p.y(), p.z());
+  std::string text =
+      fmt::format("{} point {}\nx {:.3f}  y {:.3f}  z {:.3f} m", what, index, p.x(), p.y(), p.z());
   for (const auto& [name, value] : PointAttributes(cloud, index))
     text += std::isfinite(value) ? fmt::format("\n{} {:.4g}", name, value) : fmt::format("\n{} -", name);
   return text;

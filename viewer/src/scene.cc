@@ -140,8 +140,8 @@ ViewerScene SequenceScene(const fs::path& source, std::map<long, AttributedCloud
   ViewerScene scene;
   scene.source = source;
   scene.sequence_scans = std::move(scans);
-  scene.input_note = fmt::format("{} frames of {} in the sensor frame", scene.sequence_scans.size(),
-                                 source.string());
+  scene.input_note =
+      fmt::format("{} frames of {} in the sensor frame", scene.sequence_scans.size(), source.string());
   return scene;
 }
 

@@ -139,7 +139,8 @@ void Panel::AddScrubber(const gui::Theme& theme) {
   play_ = std::make_shared<gui::Button>("Play");
   play_->SetOnClicked([this] { playing = !playing; });
   auto scan = std::make_shared<gui::Combobox>();
-  for (const char* name : {"weight", "surprise", "consensus", "time", "intensity", "ring"}) scan->AddItem(name);
+  for (const char* name : {"weight", "surprise", "consensus", "time", "intensity", "ring"})
+    scan->AddItem(name);
   scan->SetSelectedValue(state_.scan_color.c_str());
   scan->SetOnValueChanged([this](const char* text, int) {
     state_.scan_color = text;
@@ -166,7 +167,8 @@ void Panel::ShowColoring(const Coloring& coloring) {
 
 void Panel::ShowFrame() {
   if (!frame_label_) return;
-  frame_label_->SetText(fmt::format("frame {} ({})", state_.frame, ScanSourceText(scene_, state_.frame)).c_str());
+  frame_label_->SetText(
+      fmt::format("frame {} ({})", state_.frame, ScanSourceText(scene_, state_.frame)).c_str());
   std::string marks;
   for (const std::string& m : FrameMarks(scene_, state_.frame)) marks += (marks.empty() ? "" : ", ") + m;
   marks_label_->SetText(marks.c_str());

@@ -54,7 +54,8 @@ class Panel {
   PanelCallbacks callbacks_;
   std::vector<long> frames_;
   std::shared_ptr<open3d::visualization::gui::ImageWidget> color_bar_;
-  std::shared_ptr<open3d::visualization::gui::Label> range_label_, pick_label_, frame_label_, marks_label_, diagnostics_;
+  std::shared_ptr<open3d::visualization::gui::Label> range_label_, pick_label_, frame_label_, marks_label_,
+      diagnostics_;
   std::shared_ptr<open3d::visualization::gui::Slider> slider_;
   std::shared_ptr<open3d::visualization::gui::Button> play_;
 };
