@@ -5,6 +5,7 @@
 #include <open3d/visualization/rendering/Camera.h>
 #include <open3d/visualization/rendering/MaterialRecord.h>
 #include <open3d/visualization/rendering/Open3DScene.h>
+#include <open3d/visualization/rendering/Scene.h>
 #include <open3d/visualization/rendering/View.h>
 
 #include <algorithm>
@@ -50,6 +51,10 @@ void AddCloud(rendering::Open3DScene& o3d, const std::string& name, const Attrib
     pc.colors_.push_back(Srgb(colors[i]));
   }
   o3d.AddGeometry(name, &pc, PointMaterial(size_px));
+  // The subsample drawn while the camera moves (Open3DScene names it NAME__fast__) in 1-pixel points:
+  // fewer fragments per point on llvmpipe, and a moving view needs no fat points.
+  if (cloud.Size() > kInteractivePoints)
+    o3d.GetScene()->OverrideMaterial(name + "__fast__", PointMaterial(kInteractivePointSize_px));
 }
 
 void AddPolyline(rendering::Open3DScene& o3d, const std::string& name, const Trajectory& trajectory,
@@ -100,7 +105,7 @@ void AddMarkers(rendering::Open3DScene& o3d, const std::string& name,
 }
 
 Coloring ScanColoring(const AttributedCloud& scan, const ViewState& state) {
-  return ColorCloud(scan, scan.Find(state.scan_color) ? state.scan_color : "height");
+  return ColorCloud(scan, ScanColorAttribute(scan, state.scan_color));
 }
 
 void AddFrame(rendering::Open3DScene& o3d, const ViewerScene& scene, const ViewState& state) {
@@ -159,6 +164,13 @@ void PrepareView(rendering::Open3DScene& o3d) {
   // would treat them as linear and re-encode them), and llvmpipe draws a frame about 4x faster without it.
   o3d.GetView()->SetPostProcessing(false);
   o3d.SetDownsampleThreshold(kInteractivePoints);
+  // Every layer is unlit, so lights only cost time: with the sun's shadows on, Filament draws every point
+  // a second time into the shadow map (on llvmpipe this and MSAA halved the frame rate, viewer/README.md).
+  // The view's default is 4x MSAA; points and 1-3 px lines do not need it.
+  o3d.GetView()->SetSampleCount(1);
+  o3d.GetView()->SetShadowing(false, rendering::View::ShadowType::kPCF);
+  o3d.GetScene()->EnableSunLight(false);
+  o3d.GetScene()->EnableIndirectLight(false);
 }
 
 void ApplyCamera(rendering::Camera& o3d_camera, const ViewCamera& camera) {

@@ -63,6 +63,9 @@ Panel::Panel(ViewerScene& scene, ViewState& state, const gui::Theme& theme, Pane
   root = std::make_shared<gui::ScrollableVert>(em / 2, gui::Margins(em / 2));
   AddColoring(theme);
   AddLayers();
+  root->AddChild(std::make_shared<gui::Label>("Picked point (click a point)"));
+  pick_label_ = std::make_shared<gui::Label>("-");
+  root->AddChild(pick_label_);
   if (!frames_.empty()) AddScrubber(theme);
   root->AddStretch();
 }
@@ -136,7 +139,8 @@ void Panel::AddScrubber(const gui::Theme& theme) {
   play_ = std::make_shared<gui::Button>("Play");
   play_->SetOnClicked([this] { playing = !playing; });
   auto scan = std::make_shared<gui::Combobox>();
-  for (const char* name : {"weight", "surprise", "consensus"}) scan->AddItem(name);
+  for (const char* name : {"weight", "surprise", "consensus", "time", "intensity", "ring"})
+    scan->AddItem(name);
   scan->SetSelectedValue(state_.scan_color.c_str());
   scan->SetOnValueChanged([this](const char* text, int) {
     state_.scan_color = text;
@@ -163,9 +167,8 @@ void Panel::ShowColoring(const Coloring& coloring) {
 
 void Panel::ShowFrame() {
   if (!frame_label_) return;
-  const bool has_scan = scene_.snapshots.count(state_.frame) > 0;
   frame_label_->SetText(
-      fmt::format("frame {}{}", state_.frame, has_scan ? " (scan: snapshot)" : " (no snapshot)").c_str());
+      fmt::format("frame {} ({})", state_.frame, ScanSourceText(scene_, state_.frame)).c_str());
   std::string marks;
   for (const std::string& m : FrameMarks(scene_, state_.frame)) marks += (marks.empty() ? "" : ", ") + m;
   marks_label_->SetText(marks.c_str());
@@ -173,6 +176,10 @@ void Panel::ShowFrame() {
   for (const auto& [column, value] : FrameRow(scene_, state_.frame))
     text += fmt::format("{}: {}\n", column, value);
   diagnostics_->SetText(text.c_str());
+}
+
+void Panel::ShowPick(const std::string& text) {
+  pick_label_->SetText(text.c_str());
 }
 
 void Panel::SyncSlider() {
