@@ -1,5 +1,6 @@
 #include "xvfb_server.h"
 
+#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -45,33 +46,56 @@ std::string XvfbServer::FindXvfb() {
   return "";
 }
 
+// Xvfb chooses a free display itself and writes its number to the -displayfd pipe once it accepts
+// connections. Checking for a free lock file first and then starting raced between the test processes that
+// ctest runs in parallel: two servers took the same number, the loser exited, and its test then drew on
+// (and lost) the winner's display when that test process ended.
 bool XvfbServer::Start(const std::string& xvfb, double timeout_s, std::string* error) {
-  for (int display = 90; display < 190; ++display) {
-    std::error_code ec;
-    if (fs::exists(Socket(display), ec) || fs::exists(Lock(display), ec)) continue;
-    const std::string name = ":" + std::to_string(display);
-    std::vector<std::string> args = {xvfb,           name,        "-screen", "0",
-                                     "1280x1024x24", "-nolisten", "tcp",     "-noreset"};
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    if (posix_spawn(&pid_, xvfb.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
-      *error = "cannot start " + xvfb;
-      return false;
-    }
-    display_ = display;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (fs::exists(Socket(display), ec)) return true;
-      if (Exited(pid_)) {  // lost a race for this display: try the next one
-        pid_ = -1;
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    Stop();
+  int fds[2];
+  if (::pipe(fds) != 0) {
+    *error = "cannot create a pipe for Xvfb -displayfd";
+    return false;
   }
-  *error = "Xvfb did not come up on any display from :90 to :189";
+  std::vector<std::string> args = {xvfb,        "-displayfd", std::to_string(fds[1]),
+                                   "-screen",   "0",          "1280x1024x24",
+                                   "-nolisten", "tcp",        "-noreset"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addclose(&actions, fds[0]);
+  const int spawned = posix_spawn(&pid_, xvfb.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  ::close(fds[1]);
+  if (spawned != 0) {
+    ::close(fds[0]);
+    pid_ = -1;
+    *error = "cannot start " + xvfb;
+    return false;
+  }
+  std::string number;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    pollfd pfd{fds[0], POLLIN, 0};
+    if (::poll(&pfd, 1, 50) > 0) {
+      char c = 0;
+      if (::read(fds[0], &c, 1) != 1) break;  // closed without a number: Xvfb failed
+      if (c == '\n') break;
+      number += c;
+    }
+    if (Exited(pid_)) {
+      pid_ = -1;
+      break;
+    }
+  }
+  ::close(fds[0]);
+  if (!number.empty() && pid_ > 0) {
+    display_ = std::stoi(number);
+    return true;
+  }
+  Stop();
+  *error = "Xvfb did not report a display within the time allowed";
   return false;
 }
 

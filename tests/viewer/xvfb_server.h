@@ -1,4 +1,4 @@
-// An Xvfb server for one test process: started on a free display number, waited for with a bound, and
+// An Xvfb server for one test process: started on a display number it chooses, waited for with a bound, and
 // stopped (SIGTERM, then SIGKILL) with its lock and socket removed at the end.
 #pragma once
 
@@ -13,7 +13,7 @@ class XvfbServer {
   /// Empty when Xvfb is not on PATH.
   static std::string FindXvfb();
 
-  /// Starts `xvfb` on the first free display from :90; false (with `error`) when it does not come up
+  /// Starts `xvfb` on a display it chooses (-displayfd); false (with `error`) when it does not come up
   /// within `timeout_s`.
   bool Start(const std::string& xvfb, double timeout_s, std::string* error);
   void Stop();
