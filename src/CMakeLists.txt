@@ -4,6 +4,7 @@ pgff_add_module(NAME common
   SOURCES common/csv.cc common/error.cc common/rng.cc common/scan.cc common/sensor_params.cc common/text_table.cc
           common/time.cc common/trajectory.cc ${CMAKE_CURRENT_BINARY_DIR}/common/version.cc
           common/text_lines.cc common/trajectory_io.cc common/tum_io.cc common/kitti_io.cc
+          common/input_file.cc
   DEPS Eigen3::Eigen fmt::fmt)
 
 # Modules whose algorithms come with later issues; today they hold their parameter structs.
@@ -40,6 +41,7 @@ pgff_add_module(NAME results
 # A whole run as a library call (MapSequence) into a ResultsSink; the config struct and SequenceSource.
 pgff_add_module(NAME pipeline
   SOURCES pipeline/mapping_session.cc pipeline/odometry_setup.cc pipeline/run_plan.cc pipeline/map_sequence.cc
+          pipeline/input_guards.cc
   DEPS pgff::common pgff::features pgff::odometry pgff::loop pgff::graph pgff::mapping pgff::eval
        nlohmann_json::nlohmann_json
   PRIVATE_DEPS TBB::tbb)
@@ -59,6 +61,7 @@ add_custom_command(OUTPUT ${PGFF_PRESETS_CC}
   COMMENT "Embedding sensor presets" VERBATIM)
 pgff_add_module(NAME app
   SOURCES app/config.cc app/config_yaml.cc app/presets.cc app/progress.cc app/folder_sink.cc app/run_folder.cc
+          app/output_folder.cc
           app/evaluate_run.cc app/drift_fit.cc ${PGFF_PRESETS_CC}
   DEPS pgff::common pgff::imu pgff::map pgff::features pgff::odometry pgff::loop pgff::graph
        pgff::mapping pgff::eval pgff::results pgff::pipeline pgff::loaders pgff::sim nlohmann_json::nlohmann_json

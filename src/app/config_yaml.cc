@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <fstream>
+#include <set>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -13,6 +14,7 @@
 
 #include "pgff/app/config_loader.h"
 #include "pgff/common/error.h"
+#include "pgff/common/input_file.h"
 
 namespace pgff {
 
@@ -72,13 +74,24 @@ void ReadValue(const YAML::Node& node, Eigen::Vector3d& value, const std::string
   for (int i = 0; i < 3; ++i) ReadScalar(node[i], value[i], fmt::format("{}[{}]", key, i), src);
 }
 
+// yaml-cpp keeps both entries of a repeated key and a lookup sees only one: a repeated key is an error,
+// not a silently dropped value.
+void RequireFirst(std::set<std::string>& seen, const std::string& key, const std::string& full_key,
+                  const YAML::Node& node, const Source& src) {
+  if (!seen.insert(key).second) {
+    throw InputError(fmt::format("{}: duplicate key '{}' (each key may appear once)", src.Where(node), full_key));
+  }
+}
+
 template <typename Section>
 void ApplySection(const YAML::Node& map, const char* section_name, Section& section, const Source& src) {
   if (!map.IsMap()) {
     throw InputError(fmt::format("{}: section '{}' must be a map of key: value", src.Where(map), section_name));
   }
+  std::set<std::string> seen;
   for (const auto& entry : map) {
     const std::string key = entry.first.as<std::string>();
+    RequireFirst(seen, key, fmt::format("{}.{}", section_name, key), entry.first, src);
     bool found = false;
     std::vector<std::string> known;
     section.VisitFields([&](const char* name, auto& value, const char*, const char*) {
@@ -99,15 +112,22 @@ void ApplySection(const YAML::Node& map, const char* section_name, Section& sect
 void ApplyConfigText(const std::string& yaml_text, const std::string& source_name, PgffConfig& config) {
   YAML::Node root;
   try {
-    root = YAML::Load(yaml_text);
+    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml_text);
+    if (documents.size() > 1) {
+      throw InputError(fmt::format("{}:{}: a second YAML document ('---'); a config file holds one",
+                                   source_name, documents[1].Mark().line + 1));
+    }
+    if (!documents.empty()) root = documents.front();
   } catch (const YAML::ParserException& e) {
     throw InputError(fmt::format("{}:{}: YAML syntax error: {}", source_name, e.mark.line + 1, e.msg));
   }
   if (root.IsNull()) return;  // empty file: nothing to change
   const Source src{source_name};
   if (!root.IsMap()) throw InputError(fmt::format("{}: the top level must be a map of sections", src.Where(root)));
+  std::set<std::string> seen;
   for (const auto& entry : root) {
     const std::string name = entry.first.as<std::string>();
+    RequireFirst(seen, name, name, entry.first, src);
     bool found = false;
     std::vector<std::string> known;
     config.VisitSections([&](const char* section_name, auto& section) {
@@ -124,6 +144,9 @@ void ApplyConfigText(const std::string& yaml_text, const std::string& source_nam
 }
 
 void ApplyConfigFile(const std::filesystem::path& path, PgffConfig& config) {
+  // A config is a few kB; yaml-cpp holds a node per scalar (a 60 MB file took 2.7 GB).
+  constexpr std::uintmax_t kMaxConfigBytes = 1u << 20;
+  RequireFileAtMost(path, kMaxConfigBytes, "a config file");
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open the config file", path.string()));
   std::stringstream text;

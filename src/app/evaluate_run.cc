@@ -143,6 +143,9 @@ nlohmann::json LoopJson(const eval::LoopMetrics& m) {
 
 nlohmann::json EvaluateRunFolder(const EvalRunArgs& a) {
   const fs::path dir(a.dir);
+  std::string status_warning;
+  results::RequireRunJson(dir, &status_warning);
+  if (!status_warning.empty()) fmt::print(stderr, "pgff eval run: warning: {}\n", status_warning);
   const std::vector<TimeNs> stamps = results::ReadFrameStamps(dir);
   const detail::GroundTruth gt = detail::ResolveGroundTruth(dir, a.gt, a.loops_gt, stamps);
   const auto gt_by_frame = GtByFrame(gt.poses, stamps);

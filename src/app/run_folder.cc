@@ -40,6 +40,7 @@ pipeline::RunSummary RunToFolder(const RunRequest& r, pipeline::RunOptions optio
   loader_options.synthesize_point_time = config.preprocess.missing_time == MissingTimePolicy::kAzimuth;
   const auto source = loaders::OpenSequence(r.input, r.format, range, loader_options);
   if (options.input_path.empty()) options.input_path = r.input;
+  PrepareOutputFolder(r.out, r.input, r.existing);
   FolderSink sink(r.out);
   pipeline::RunSummary summary = pipeline::MapSequence(*source, config, sink, options);
   if (summary.frames == 0 && summary.stopped.empty()) {
@@ -50,7 +51,13 @@ pipeline::RunSummary RunToFolder(const RunRequest& r, pipeline::RunOptions optio
 }
 
 void ThrowIfStopped(const pipeline::RunSummary& summary) {
+  if (summary.stopped_by_failure) throw RuntimeError(summary.stopped + " (results so far were written)");
   if (!summary.stopped.empty()) throw InputError(summary.stopped + " (results so far were written)");
+  if (summary.interrupted) {
+    throw RuntimeError(fmt::format("interrupted after {} frames (results so far were written, run.json "
+                                   "status \"interrupted\")",
+                                   summary.frames));
+  }
 }
 
 }  // namespace pgff

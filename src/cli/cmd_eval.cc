@@ -127,7 +127,7 @@ void RunAte(const EvalArgs& args, Context& ctx) {
     out["metric"] = "ape_translation_m";
     out["alignment"] = eval::AlignmentName(alignment);
     out["scale"] = ate.alignment.scale;
-    fmt::print("{}\n", out.dump(2));
+    fmt::print("{}\n", out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
   } else {
     std::string aligned(eval::AlignmentDescription(alignment));
     if (alignment == eval::Alignment::kSim3) aligned += fmt::format(" (scale {:.6f})", ate.alignment.scale);
@@ -175,7 +175,7 @@ void RunRpe(const EvalArgs& args, Context& ctx) {
     out["alignment"] = eval::AlignmentName(alignment);
     out["delta"] = args.delta;
     out["delta_unit"] = args.delta_unit;
-    fmt::print("{}\n", out.dump(2));
+    fmt::print("{}\n", out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
   } else {
     PrintHuman(
         args.rotation ? "RPE w.r.t. rotation angle (deg)" : "RPE w.r.t. translation part (m)",
@@ -208,7 +208,7 @@ void RunKitti(const EvalArgs& args, Context& ctx) {
                                 {"frames", result.frames},
                                 {"alignment", eval::AlignmentName(options.alignment)},
                                 {"scale", result.alignment.scale}};
-    fmt::print("{}\n", out.dump(2));
+    fmt::print("{}\n", out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
   } else {
     fmt::print("KITTI odometry drift (devkit: segments of 100..800 m every 10 frames)\n");
     fmt::print("  {:<10} {}\n", "alignment", eval::AlignmentDescription(options.alignment));

@@ -45,6 +45,7 @@ void RunRender(const RenderArgs& args, Context& ctx) {
   const std::filesystem::path out =
       args.out.empty() ? std::filesystem::path(args.dir) / results::kReportDir / (args.figure + ".png")
                        : std::filesystem::path(args.out);
+  for (const std::string& w : folder.warnings) fmt::print(stderr, "pgff render: warning: {}\n", w);
   const render::FigureResult result = render::RenderFigure(args.figure, folder, out, options);
   if (!ctx.quiet)
     fmt::print("pgff render: {} -> {}\n  {}\n", args.figure, result.path.string(), result.caption);

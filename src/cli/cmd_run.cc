@@ -5,7 +5,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 
@@ -39,12 +41,29 @@ void PrintMetrics(const nlohmann::json& manifest) {
       number(mo, "nees_world_mean"), number(inc, "position"), number(inc, "rotation"));
 }
 
+// SIGINT / SIGTERM set this; the run stops after the current frame and writes its folder (status
+// "interrupted"). SA_RESETHAND: a second signal ends the process at once.
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+void OnStopSignal(int signal) { g_stop_signal = signal; }
+
+void InstallStopHandlers() {
+  struct sigaction action = {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
 }  // namespace
 
 nlohmann::json RunCommand(const RunRequest& request, Context& ctx) {
   std::optional<ProgressReporter> progress;
   pipeline::RunOptions options;
   options.command_line = ctx.argv;
+  InstallStopHandlers();
+  options.cancel_requested = [] { return g_stop_signal != 0; };
   options.on_start = [&](const pipeline::RunPlan& plan, const loaders::SequenceInfo& info) {
     for (const std::string& w : info.warnings) fmt::print(stderr, "pgff run: warning: {}\n", w);
     if (!ctx.quiet) {
@@ -70,6 +89,12 @@ nlohmann::json RunCommand(const RunRequest& request, Context& ctx) {
       s.frames, s.wall_time_s, s.frames / std::max(s.wall_time_s, 1e-9), s.keyframes, s.loops_committed,
       s.map_points, request.out);
   PrintMetrics(s.manifest);
+  if (s.imu_samples_dropped > 0) {
+    fmt::print(stderr,
+               "pgff run: warning: {} IMU samples dropped: beyond 2000 m/s^2 or 100 rad/s, or not finite "
+               "(run.json counts.imu_samples_dropped)\n",
+               s.imu_samples_dropped);
+  }
   if (s.frames > 0 && s.frames_without_pose == s.frames) {
     fmt::print(stderr,
                "pgff run: warning: no frame got a pose: the IMU never initialised ({}; it needs "
@@ -83,6 +108,7 @@ nlohmann::json RunCommand(const RunRequest& request, Context& ctx) {
 
 void AddRunCommand(CLI::App& app, Context& ctx) {
   auto o = std::make_shared<RunRequest>();
+  o->existing = ExistingOutputs::kRefuse;  // a user's earlier results are kept unless --overwrite
   CLI::App* sub = app.add_subcommand("run", "map a recorded or simulated sequence into a results folder");
   sub->add_option("input", o->input, "sequence folder, log (.bag, .mcap, ROS 2 bag folder) or pcap")->required();
   sub->add_option("--format", o->format, fmt::format("{}", fmt::join(loaders::SequenceFormats(), "|")))
@@ -100,9 +126,14 @@ void AddRunCommand(CLI::App& app, Context& ctx) {
       ->check(CLI::IsMember(SpellingList<RunMode>()));
   sub->add_option("--frames", o->frames, "A:B, half-open frame range");
   AddLoaderFlags(*sub, o->loader);
-  sub->add_option("--seed", o->seed, "random seed (default from the config)");
-  sub->add_option("--threads", o->threads, "worker threads, 0 = all cores (results do not depend on it)");
+  // Checked here as the YAML's run.seed is: -1 would otherwise mean "the config's" without a word.
+  sub->add_option("--seed", o->seed, "random seed (default from the config)")->check(CLI::Range(0, std::numeric_limits<int>::max()));
+  sub->add_option("--threads", o->threads, "worker threads, 0 = all cores (results do not depend on it)")
+      ->check(CLI::Range(0, std::numeric_limits<int>::max()));
   sub->add_option("--out", o->out, "results folder")->capture_default_str();
+  sub->add_flag_callback(
+      "--overwrite", [o] { o->existing = ExistingOutputs::kReplace; },
+      "replace the outputs of an earlier run in --out (without it, such a folder is refused)");
   sub->callback([o, &ctx] { RunCommand(*o, ctx); });
 }
 

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <limits>
 
+#include "pgff/common/input_file.h"
 #include "pgff/common/error.h"
 
 namespace pgff {
@@ -77,6 +78,7 @@ long long CsvTable::Integer(std::size_t row, int column) const {
 }
 
 CsvTable ReadCsvTable(const std::filesystem::path& path) {
+  RequireRegularFile(path);
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
   CsvTable table;
@@ -95,7 +97,7 @@ CsvTable ReadCsvTable(const std::filesystem::path& path) {
 
 CsvReader::CsvReader(const std::filesystem::path& path, std::vector<std::string> expected_header,
                      CsvHeader header)
-    : path_(path), in_(path), header_(std::move(expected_header)) {
+    : path_((RequireRegularFile(path), path)), in_(path), header_(std::move(expected_header)) {
   if (!in_) throw InputError(fmt::format("{}: cannot open", path_.string()));
   if (header == CsvHeader::kNone) return;
   std::string line;

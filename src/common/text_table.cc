@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "pgff/common/input_file.h"
 #include "pgff/common/error.h"
 
 namespace pgff {
@@ -32,9 +33,11 @@ std::string CannotOpen(const std::filesystem::path& path, const std::string& lay
 
 TextTable::TextTable(const std::filesystem::path& path, std::size_t columns, std::string layout)
     : path_(path), columns_(columns), layout_(std::move(layout)) {
-  // An ifstream opens a folder on Linux and then reads nothing: refuse it by name instead.
+  // An ifstream opens a folder and then reads nothing, a FIFO blocks and /dev/zero never ends: refuse
+  // anything but a regular file by name instead.
   if (std::filesystem::is_directory(path_))
     throw InputError(fmt::format("{}: expected a file, found a folder", path_.string()));
+  if (std::filesystem::exists(path_)) RequireRegularFile(path_);
   in_.open(path_);
   if (!in_) throw InputError(CannotOpen(path_, layout_));
 }

@@ -12,8 +12,8 @@ std::optional<TimeNs> ParseScientific(std::string_view text) {
   const std::string copy(text);
   char* end = nullptr;
   const double value = std::strtod(copy.c_str(), &end);
-  if (end != copy.c_str() + copy.size() || !std::isfinite(value)) return std::nullopt;
-  return SecondsToNs(value);
+  if (end != copy.c_str() + copy.size()) return std::nullopt;
+  return CheckedSecondsToNs(value);
 }
 
 }  // namespace
@@ -35,6 +35,8 @@ std::optional<TimeNs> ParseSecondsToNs(std::string_view text) {
   if (!int_part.empty()) {
     const auto [ptr, ec] = std::from_chars(int_part.data(), int_part.data() + int_part.size(), seconds);
     if (ec != std::errc() || ptr != int_part.data() + int_part.size()) return std::nullopt;
+    // seconds * 1e9 must not overflow int64 (9.22e9 s), and such a stamp is no real one.
+    if (seconds > static_cast<std::int64_t>(kMaxAbsStampSeconds)) return std::nullopt;
   }
   std::int64_t frac_ns = 0;
   int digits = 0;

@@ -37,7 +37,7 @@ double Now() {
 
 void WriteJson(const fs::path& path, const nlohmann::json& j) {
   std::ofstream out(path);
-  out << j.dump(2) << "\n";
+  out << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   if (!out) throw RuntimeError(fmt::format("{}: cannot write", path.string()));
 }
 

@@ -101,7 +101,7 @@ void GenerateSequence(const SequenceSpec& spec, const fs::path& dir, const nlohm
                            [&progress](std::size_t done) { progress.Update(done); });
   progress.Finish();
   std::ofstream out(ParamsFile(dir));
-  out << params.dump(2) << "\n";
+  out << params.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   if (!out) throw RuntimeError(fmt::format("{}: cannot write", ParamsFile(dir).string()));
 }
 

@@ -23,7 +23,7 @@ std::string CsvValue(const nlohmann::json& v) {
   if (v.is_null()) return "";
   if (v.is_string()) return CsvField(v.get<std::string>());
   if (v.is_number_float()) return fmt::format("{:.6g}", v.get<double>());
-  return CsvField(v.dump());
+  return CsvField(v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
 }
 
 nlohmann::json Rounded(const nlohmann::json& v) {
@@ -56,7 +56,7 @@ std::string FormatCell(const Column& c, const nlohmann::json& v) {
   if (v.is_string()) return v.get<std::string>();
   switch (c.kind) {
     case CellKind::kText:
-      return v.dump();
+      return v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     case CellKind::kInt: {
       const double x = v.get<double>();
       return x == std::round(x) ? fmt::format("{:.0f}", x) : fmt::format("{:.1f}", x);
@@ -75,7 +75,7 @@ std::string FormatCell(const Column& c, const nlohmann::json& v) {
       return p < 0.001 ? std::string("<0.001") : fmt::format("{:.3f}", p);
     }
   }
-  return v.dump();
+  return v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string Table::ToMarkdown() const {

@@ -56,12 +56,15 @@ class SequenceRun {
   MappingSession session_;
   Trajectory ground_truth_;
   std::vector<eval::PoseCovariance6> covariances_;  // the filter pose block, one per odometry pose
-  std::size_t frames_ = 0, without_pose_ = 0;
+  std::size_t frames_ = 0, without_pose_ = 0, imu_dropped_ = 0;
   std::string stopped_;
+  bool failed_ = false, interrupted_ = false;
 };
 
 void SequenceRun::ProcessFrame(const loaders::Frame& frame) {
-  const LioFrameOutput out = odometry_.ProcessFrame(frame.scan, frame.imu, frame.index);
+  ImuSamples imu = frame.imu;
+  imu_dropped_ += DropImplausibleImuSamples(imu);
+  const LioFrameOutput out = odometry_.ProcessFrame(frame.scan, imu, frame.index);
   sink_.OnFrame(out.diagnostics);
   if (out.has_pose) {
     covariances_.push_back(out.covariance.topLeftCorner<6, 6>());
@@ -81,9 +84,18 @@ void SequenceRun::ProcessFrame(const loaders::Frame& frame) {
 
 void SequenceRun::ProcessFrames(loaders::SequenceSource& source) {
   try {
-    while (auto frame = source.Next()) ProcessFrame(*frame);
+    while (!(options_.cancel_requested && options_.cancel_requested())) {
+      std::optional<loaders::Frame> frame = source.Next();
+      if (!frame) break;
+      ProcessFrame(*frame);
+    }
+    interrupted_ = options_.cancel_requested && options_.cancel_requested();
   } catch (const InputError& e) {
     stopped_ = e.what();  // keep what was computed (DESIGN.md 1.6)
+  } catch (const std::exception& e) {
+    // Whatever library threw (Open3D, bad_alloc), the frames so far are kept and the reason is said.
+    stopped_ = fmt::format("{}: failed after {} frames: {}", info_.path, frames_, e.what());
+    failed_ = true;
   }
   if (options_.on_input_end) options_.on_input_end();
 }
@@ -103,8 +115,10 @@ nlohmann::json SequenceRun::Manifest(const RunOutputs& outputs, const nlohmann::
   manifest["seed"] = config_.run.seed;
   manifest["threads"] = config_.run.threads;
   manifest["mode"] = std::string(Spelling(plan_.lidar_only ? RunMode::kLidarOnly : RunMode::kLidarInertial));
-  manifest["counts"] = {
-      {"frames", frames_}, {"frames_without_pose", without_pose_}, {"poses", outputs.corrected.Size()}};
+  manifest["counts"] = {{"frames", frames_},
+                        {"frames_without_pose", without_pose_},
+                        {"poses", outputs.corrected.Size()},
+                        {"imu_samples_dropped", imu_dropped_}};
   if (without_pose_ == frames_ && !odometry_.init_failure().empty()) {
     manifest["imu_init_failure"] = odometry_.init_failure();
   }
@@ -118,7 +132,8 @@ nlohmann::json SequenceRun::Manifest(const RunOutputs& outputs, const nlohmann::
                               : eval::ComputeRunMetrics(ground_truth_, outputs.corrected, {});
   }
   // "status": complete (the source ran to its end) or stopped (bad input mid-way; "stopped" says where).
-  manifest["status"] = stopped_.empty() ? "complete" : "stopped";
+  // interrupted (SIGINT/SIGTERM: cancel_requested).
+  manifest["status"] = !stopped_.empty() ? "stopped" : interrupted_ ? "interrupted" : "complete";
   if (!stopped_.empty()) manifest["stopped"] = {{"error", stopped_}, {"after_frames", frames_}};
   return manifest;
 }
@@ -145,6 +160,9 @@ RunSummary SequenceRun::Finish(Clock::time_point t0) {
   summary.map_points = map_stats.value("points", std::size_t{0});
   summary.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   summary.stopped = stopped_;
+  summary.stopped_by_failure = failed_;
+  summary.interrupted = interrupted_;
+  summary.imu_samples_dropped = imu_dropped_;
   outputs.manifest = Manifest(outputs, map_stats, summary.wall_time_s);
   summary.manifest = outputs.manifest;
   sink_.EndRun(outputs);

@@ -214,6 +214,31 @@ std::optional<double> ResultsFolder::ConfigNumber(const std::string& section, co
   return std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
 }
 
+nlohmann::json RequireRunJson(const fs::path& dir, std::string* warning) {
+  const fs::path path = dir / kRunJson;
+  if (!IsFile(path)) {
+    throw InputError(fmt::format("{}: missing: the run did not finish (killed, or still running) or {} is "
+                                 "not a results folder; its files are not one run's results",
+                                 path.string(), dir.string()));
+  }
+  std::string error;
+  nlohmann::json run = ReadJsonFile(path, &error);
+  if (!error.empty() || !run.is_object()) {
+    throw InputError(fmt::format("{}: not a JSON object ({})", path.string(), error.empty() ? "?" : error));
+  }
+  const std::string status = run.contains("status") && run["status"].is_string() ? run["status"].get<std::string>() : "";
+  if (warning != nullptr) {
+    *warning = status == "complete" || status.empty()  // folders written before the status existed
+                   ? std::string()
+                   : fmt::format("{}: status \"{}\": the results cover only the frames before the run "
+                                 "stopped{}",
+                                 path.string(), status,
+                                 run.contains("stopped") ? " (" + run["stopped"].value("error", std::string()) + ")"
+                                                         : "");
+  }
+  return run;
+}
+
 ResultsFolder LoadResultsFolder(const fs::path& dir, const std::optional<fs::path>& gt_override) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
@@ -221,12 +246,9 @@ ResultsFolder LoadResultsFolder(const fs::path& dir, const std::optional<fs::pat
   ResultsFolder f;
   f.dir = dir;
   const auto has = [&dir](const char* name) { return IsFile(dir / name); };
-  if (has(kRunJson)) {
-    std::string error;
-    const nlohmann::json run = ReadJsonFile(dir / kRunJson, &error);
-    if (!error.empty()) f.warnings.push_back(fmt::format("{} is not valid JSON ({})", kRunJson, error));
-    if (!run.is_null()) f.run = run;
-  }
+  std::string status_warning;
+  f.run = RequireRunJson(dir, &status_warning);
+  if (!status_warning.empty()) f.warnings.push_back(status_warning);
   if (has(kFramesCsv)) f.frames = ReadFramesCsv(dir / kFramesCsv);
   if (has(kTrajectoryTum)) f.trajectory = pgff::ReadTum(dir / kTrajectoryTum);
   if (has(kOdometryTum)) f.odometry = pgff::ReadTum(dir / kOdometryTum);

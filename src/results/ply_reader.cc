@@ -12,6 +12,7 @@
 #include <sstream>
 #include <vector>
 
+#include "pgff/common/input_file.h"
 #include "pgff/common/error.h"
 #include "pgff/results/ply.h"
 
@@ -242,8 +243,25 @@ AttributedCloud DecodeBinaryVertices(const fs::path& path, const PlyElement& ver
   return cloud;
 }
 
+/// An ASCII vertex row is at least two bytes per property (a digit and a separator): the count is checked
+/// against the bytes left before anything is allocated from it.
+void CheckAsciiSize(const fs::path& path, const PlyElement& vertex, std::istream& in) {
+  const std::streamoff here = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff available = in.tellg() - here;
+  in.seekg(here);
+  const std::size_t min_row = 2 * std::max<std::size_t>(vertex.properties.size(), 1);
+  if (here < 0 || available < 0 || vertex.count > static_cast<std::size_t>(available) / min_row) {
+    Fail(path, fmt::format("truncated PLY: the header claims {} ASCII vertices, the {} bytes after it hold "
+                           "at most {}",
+                           vertex.count, std::max<std::streamoff>(available, 0),
+                           std::max<std::streamoff>(available, 0) / static_cast<std::streamoff>(min_row)));
+  }
+}
+
 AttributedCloud ParseAsciiVertices(const fs::path& path, const PlyElement& vertex, std::istream& in) {
   RowBytes(path, vertex);  // the same scalar-only rule as for binary files
+  CheckAsciiSize(path, vertex, in);
   AttributedCloud cloud;
   const VertexLayout layout = LayoutCloud(path, vertex, cloud);
   for (std::size_t i = 0; i < vertex.count; ++i) {
@@ -287,7 +305,7 @@ void CheckBinarySize(const fs::path& path, const PlyElement& vertex, std::istrea
   in.seekg(0, std::ios::end);
   const std::streamoff available = in.tellg() - here;
   in.seekg(here);
-  if (here < 0 || available < 0 || static_cast<std::size_t>(available) < row * vertex.count) {
+  if (here < 0 || available < 0 || vertex.count > static_cast<std::size_t>(available) / row) {
     Fail(path, fmt::format("truncated PLY: expected {} vertices of {} bytes ({} bytes), found {}",
                            vertex.count, row, row * vertex.count, std::max<std::streamoff>(available, 0)));
   }
@@ -296,6 +314,7 @@ void CheckBinarySize(const fs::path& path, const PlyElement& vertex, std::istrea
 }  // namespace
 
 AttributedCloud ReadPly(const fs::path& path) {
+  RequireRegularFile(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(path, fmt::format("cannot open ({})", std::strerror(errno)));
   const PlyHeader header = ReadHeader(path, in);

@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 
 #include "pgff/common/error.h"
 #include "pgff/common/trajectory_io.h"
@@ -41,6 +43,8 @@ ResultsWriter::ResultsWriter(const fs::path& dir, const std::string& config_reso
   WriteFileAtomic(dir_ / kConfigResolved, config_resolved_yaml);
   frames_csv_ = OpenText(dir_ / kFramesCsv);  // streamed, not atomic: an interrupted run keeps its rows
   frames_csv_ << FramesCsvHeader() << '\n';
+  frames_csv_.flush();
+  if (!frames_csv_) throw RuntimeError(fmt::format("{}: write failed", (dir_ / kFramesCsv).string()));
 }
 
 void ResultsWriter::WriteFrame(const FrameDiagnostics& f) {
@@ -55,6 +59,10 @@ void ResultsWriter::WriteFrame(const FrameDiagnostics& f) {
       Number(f.prior_sigma_rot_deg), Number(f.sigma_pos_m), Number(f.sigma_rot_deg), f.ms.imu,
       f.ms.preprocess, f.ms.weights, f.ms.update, f.ms.map, f.ms.total, f.note);
   frames_csv_.flush();
+  if (!frames_csv_) {
+    throw RuntimeError(fmt::format("{}: write failed at frame {} ({}; disk full?)", (dir_ / kFramesCsv).string(),
+                                   f.index, std::strerror(errno)));
+  }
 }
 
 void ResultsWriter::WriteTrajectories(const Trajectory& final_poses, const Trajectory& odometry_poses) {
@@ -84,14 +92,16 @@ void ResultsWriter::WriteSnapshot(std::size_t frame_index, const AttributedCloud
   WritePly(dir_ / kSnapshotsDir / SnapshotFileName(frame_index), cloud);
 }
 
+// Strings from the input (file names, --out, messages quoting a file) may hold bytes that are not UTF-8:
+// they are replaced by U+FFFD rather than failing the write and losing run.json.
 void ResultsWriter::WriteRunJson(const nlohmann::json& manifest) {
   nlohmann::json run = manifest;
   run[kFormatVersionKey] = kFormatVersion;
-  WriteFileAtomic(dir_ / kRunJson, run.dump(2) + '\n');
+  WriteFileAtomic(dir_ / kRunJson, run.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + '\n');
 }
 
 void WriteEvalJson(const fs::path& dir, const nlohmann::json& eval) {
-  WriteFileAtomic(dir / kEvalJson, eval.dump(2) + "\n");
+  WriteFileAtomic(dir / kEvalJson, eval.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 }  // namespace pgff::results

@@ -4,7 +4,13 @@
 #include <open3d/t/geometry/PointCloud.h>
 #include <open3d/t/io/PointCloudIO.h>
 
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string_view>
+
 #include "pgff/common/error.h"
+#include "pgff/common/input_file.h"
 
 namespace pgff::loaders {
 
@@ -35,12 +41,63 @@ std::vector<T> Column(const core::Tensor& tensor, const core::Dtype& dtype) {
   return std::vector<T>(data, data + flat.GetShape(0));
 }
 
+
+// Open3D's message without its terminal colour codes (ESC [ ... m).
+std::string StripAnsi(std::string_view text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\x1b' && i + 1 < text.size() && text[i + 1] == '[') {
+      while (i < text.size() && text[i] != 'm') ++i;
+      continue;
+    }
+    out += text[i];
+  }
+  return out;
+}
+
+// The point count of a PLY ("element vertex N") or PCD ("POINTS N") header, checked against the file's
+// size before Open3D allocates from it: every point takes at least one byte in every encoding but PCD's
+// binary_compressed, whose compressed size does not bound the count (Open3D checks that one itself).
+void CheckHeaderCount(const std::filesystem::path& path, std::uintmax_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  unsigned long long count = 0;
+  for (int lines = 0; lines < 64 && std::getline(in, line); ++lines) {
+    std::istringstream fields(line);
+    std::string key, value;
+    fields >> key >> value;
+    if (key == "element" && value == "vertex") {
+      fields >> count;
+    } else if (key == "POINTS") {
+      count = std::strtoull(value.c_str(), nullptr, 10);
+    } else if (key == "DATA") {
+      if (value == "binary_compressed") return;
+      break;
+    } else if (key == "end_header") {
+      break;
+    }
+  }
+  if (count > file_size) {
+    throw InputError(fmt::format("{}: the header claims {} points, more than the file's {} bytes can hold",
+                                 path.string(), count, file_size));
+  }
+}
+
 }  // namespace
 
 CloudFile ReadCloudFile(const std::filesystem::path& path) {
+  CheckHeaderCount(path, RegularFileSize(path));
   open3d::t::geometry::PointCloud cloud;
   open3d::io::ReadPointCloudOption option;  // keeps NaN and inf points: `pgff inspect` counts them
-  if (!open3d::t::io::ReadPointCloud(path.string(), cloud, option)) {
+  bool read = false;
+  try {
+    read = open3d::t::io::ReadPointCloud(path.string(), cloud, option);
+  } catch (const std::exception& e) {
+    // Open3D throws (fmt-formatted, coloured) on a wrong TYPE/SIZE or an impossible count: one pgff error.
+    throw InputError(fmt::format("{}: Open3D could not read it as a point cloud ({})", path.string(),
+                                 StripAnsi(e.what())));
+  }
+  if (!read) {
     throw InputError(fmt::format("{}: Open3D could not read it as a point cloud", path.string()));
   }
   if (!cloud.HasPointPositions() || cloud.GetPointPositions().GetShape().size() != 2 ||

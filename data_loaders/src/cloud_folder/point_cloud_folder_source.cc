@@ -175,8 +175,13 @@ class PointCloudFolderSource : public SkippableSource {
     const double f = convention_->SecondsPerUnit();
     const auto [min_it, max_it] = std::minmax_element(cloud.times.begin(), cloud.times.end());
     const double min_s = *min_it * f;
-    scan.start_stamp_ns =
-        convention_->absolute ? SecondsToNs(min_s) : scan.start_stamp_ns + SecondsToNs(min_s);
+    const std::optional<TimeNs> min_ns = CheckedSecondsToNs(min_s);
+    if (!min_ns || !(std::abs(*max_it * f - min_s) <= kMaxAbsStampSeconds)) {
+      throw InputError(fmt::format("{}: per-point '{}' values {} .. {} are not stamps pgff can hold "
+                                   "(beyond {:.0f} s or not finite)",
+                                   files_[k].string(), cloud.time_field, *min_it, *max_it, kMaxAbsStampSeconds));
+    }
+    scan.start_stamp_ns = convention_->absolute ? *min_ns : scan.start_stamp_ns + *min_ns;
     scan.duration_s = *max_it * f - min_s;
     scan.time_offset_s.resize(cloud.times.size());
     for (std::size_t i = 0; i < cloud.times.size(); ++i) {

@@ -4,11 +4,13 @@
 
 #include <fstream>
 
+#include "pgff/common/input_file.h"
 #include "pgff/common/error.h"
 
 namespace pgff::loaders {
 
 std::vector<char> ReadFileBytes(const std::filesystem::path& path) {
+  RequireRegularFile(path);
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
   const std::streamsize size = in.tellg();

@@ -7,6 +7,7 @@
 #include <charconv>
 
 #include "pgff/common/error.h"
+#include "pgff/common/input_file.h"
 
 namespace pgff::loaders {
 
@@ -29,8 +30,10 @@ std::vector<fs::path> ListFiles(const fs::path& dir, const std::string& extensio
   std::vector<fs::path> files;
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-    if (it->is_regular_file() && Lower(it->path().extension().string()) == extension)
-      files.push_back(it->path());
+    if (Lower(it->path().extension().string()) != extension) continue;
+    // A FIFO or device named like a scan is refused by name, not skipped without a word.
+    RequireRegularFile(it->path());
+    files.push_back(it->path());
   }
   if (ec) throw InputError(fmt::format("{}: cannot list the folder: {}", dir.string(), ec.message()));
   std::sort(files.begin(), files.end());

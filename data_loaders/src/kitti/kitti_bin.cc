@@ -6,6 +6,7 @@
 
 #include "common/binary_io.h"
 #include "kitti/kitti_calib.h"
+#include "pgff/common/input_file.h"
 #include "pgff/common/error.h"
 #include "pgff/common/text_table.h"
 #include "pgff/loaders/kitti.h"
@@ -16,6 +17,7 @@ namespace fs = std::filesystem;
 
 Scan ReadKittiBin(const fs::path& path, std::vector<float>* buffer) {
   // Read straight into floats (one 2 MB buffer less per HDL-64E scan than going through bytes).
+  RequireRegularFile(path);
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
   const auto size = static_cast<std::size_t>(in.tellg());

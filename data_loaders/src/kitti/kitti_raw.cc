@@ -63,6 +63,7 @@ std::optional<TimeNs> ParseKittiRawStamp(std::string_view text) {
   }
   const std::int64_t days = DaysFromCivil(*y, static_cast<unsigned>(*mo), static_cast<unsigned>(*d));
   const std::int64_t seconds = days * 86400 + *h * 3600 + *mi * 60 + *s;
+  if (std::abs(static_cast<double>(seconds)) > kMaxAbsStampSeconds) return std::nullopt;  // int64 ns overflow
   return seconds * kNsPerSecond + fraction_ns;
 }
 

@@ -36,10 +36,12 @@ class NcltSyncSource : public SkippableSource {
     files_ = ListFiles(dir / "velodyne_sync", ".bin");
     for (const fs::path& f : files_) {
       const std::optional<std::int64_t> utime = NumericStem(f);
-      if (!utime)
-        throw InputError(
-            fmt::format("{}: expected a name <utime>.bin (UNIX time in microseconds)", f.string()));
-      stamps_.push_back(*utime * 1000);
+      const std::optional<TimeNs> stamp_ns = utime ? CheckedMicrosecondsToNs(*utime) : std::nullopt;
+      if (!stamp_ns)
+        throw InputError(fmt::format(
+            "{}: expected a name <utime>.bin (UNIX time in microseconds, at most {:.0f} s)", f.string(),
+            kMaxAbsStampSeconds));
+      stamps_.push_back(*stamp_ns);
     }
     if (!std::is_sorted(stamps_.begin(), stamps_.end())) {
       throw InputError(fmt::format("{}: file names do not sort in time order (utimes of different lengths?)",
@@ -113,7 +115,12 @@ class NcltHitsSource : public SequenceSource {
       azimuth = next_azimuth;
     }
     FlipToPgff(frame.scan.points_lidar);
-    frame.scan.start_stamp_ns = static_cast<TimeNs>(start_us) * 1000;
+    const std::optional<TimeNs> start_ns = CheckedMicrosecondsToNs(static_cast<std::int64_t>(start_us));
+    if (!start_ns) {
+      throw InputError(fmt::format("{}: frame {}: packet utime {} us is beyond {:.0f} s", info_.path,
+                                   frame.index, start_us, kMaxAbsStampSeconds));
+    }
+    frame.scan.start_stamp_ns = *start_ns;
     frame.scan.duration_s = static_cast<double>(last_us - start_us) * 1e-6;
     frame.imu = streams_->ImuUntil(frame.scan.EndStampNs());
     frame.T_world_body_gt = streams_->GroundTruthAt(frame.scan.EndStampNs());

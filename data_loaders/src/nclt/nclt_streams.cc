@@ -1,5 +1,7 @@
 #include "nclt/nclt_streams.h"
 
+#include "pgff/common/error.h"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -23,6 +25,16 @@ std::optional<fs::path> FindGroundTruth(const fs::path& dir, const std::string& 
     if (p.filename().string().rfind("groundtruth_", 0) == 0) return p;
   }
   return std::nullopt;
+}
+
+// An NCLT utime column (microseconds) as nanoseconds; out of int64 range is an input error.
+TimeNs MicrosecondsField(const CsvReader& csv) {
+  const std::optional<TimeNs> ns = CheckedMicrosecondsToNs(csv.Int64(0));
+  if (!ns) {
+    throw InputError(fmt::format("{}:{}: utime {} us is beyond {:.0f} s", csv.path().string(), csv.line(),
+                                 csv.Int64(0), kMaxAbsStampSeconds));
+  }
+  return *ns;
 }
 
 }  // namespace
@@ -69,7 +81,7 @@ std::optional<Eigen::Isometry3d> NcltStreams::GroundTruthAt(TimeNs t_ns) {
 std::optional<ImuSample> NcltStreams::NextImu() {
   if (!imu_csv_->NextRow()) return std::nullopt;
   ImuSample s;
-  s.stamp_ns = imu_csv_->Int64(0) * 1000;
+  s.stamp_ns = MicrosecondsField(*imu_csv_);
   RequireIncreasing(last_imu_, s.stamp_ns, fmt::format("{}:{}", imu_csv_->path().string(), imu_csv_->line()));
   const Eigen::Matrix3d F = NcltFlip();
   s.accel_mps2 = F * Eigen::Vector3d(imu_csv_->Double(4), imu_csv_->Double(5), imu_csv_->Double(6));
@@ -97,7 +109,7 @@ std::optional<StampedPose> NcltStreams::NextPose() {
       continue;
     }
     StampedPose pose;
-    pose.stamp_ns = gt_csv_->Int64(0) * 1000;
+    pose.stamp_ns = MicrosecondsField(*gt_csv_);
     RequireIncreasing(last_gt_, pose.stamp_ns,
                       fmt::format("{}:{}", gt_csv_->path().string(), gt_csv_->line()));
     pose.pose = SscToIsometry(v[0], v[1], v[2], v[3], v[4], v[5]);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "pgff/common/csv.h"
+#include "pgff/common/input_file.h"
 #include "pgff/common/error.h"
 #include "pgff/common/trajectory_io.h"
 
@@ -93,10 +94,11 @@ void SimFormatWriter::Finish(nlohmann::json manifest) {
   manifest["version"] = kSimFormatVersion;
   manifest["num_frames"] = frames_written_;
   std::ofstream out = OpenForWrite(dir_ / "manifest.json");
-  out << manifest.dump(2) << '\n';
+  out << manifest.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
 }
 
 Scan ReadSimScan(const fs::path& path, std::vector<std::uint8_t>* dynamic_flags) {
+  RequireRegularFile(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open the scan file", path.string()));
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

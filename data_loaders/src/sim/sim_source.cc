@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "pgff/common/csv.h"
+#include "pgff/common/input_file.h"
 #include "pgff/common/error.h"
 #include "pgff/common/trajectory_io.h"
 #include "pgff/loaders/sim_format.h"
@@ -15,8 +16,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// A manifest is a few kB; a larger file is not one (and nlohmann would hold all of it).
+constexpr std::uintmax_t kMaxManifestBytes = 16u << 20;
+
 nlohmann::json ReadManifest(const fs::path& dir) {
   const fs::path path = dir / "manifest.json";
+  if (fs::exists(path)) RequireFileAtMost(path, kMaxManifestBytes, "a pgff-sim manifest");
   std::ifstream in(path);
   if (!in) {
     throw InputError(fmt::format(

@@ -2,6 +2,7 @@
 // the configuration, map the sequence (pipeline::MapSequence) into a results folder (FolderSink).
 #pragma once
 
+#include <filesystem>
 #include <string>
 
 #include "pgff/loaders/open_sequence.h"
@@ -10,6 +11,12 @@
 #include "pgff/pipeline/sequence_source.h"
 
 namespace pgff {
+
+/// What a run does with a results folder that holds an earlier run's files.
+enum class ExistingOutputs {
+  kReplace,  ///< remove pgff's files of the earlier run first (run.json first), then run
+  kRefuse,   ///< InputError naming the folder (`pgff run` without --overwrite)
+};
 
 /// What a run is asked for: the input and how to read it, the configuration layers and flags, the folder.
 struct RunRequest {
@@ -27,7 +34,14 @@ struct RunRequest {
   std::string out = "pgff_results";
   int seed = -1;    ///< < 0: the config's
   int threads = 0;  ///< 0: the config's
+  ExistingOutputs existing = ExistingOutputs::kReplace;
 };
+
+/// Before a run writes into `out`: InputError when out is the input folder or inside it; an earlier
+/// run's files (results/layout.h RunOutputNames, and temporary files of a killed writer) are removed or
+/// refused as `existing` says.
+void PrepareOutputFolder(const std::filesystem::path& out, const std::filesystem::path& input,
+                         ExistingOutputs existing);
 
 /// defaults <- preset <- config file <- the request's flags, validated (InputError naming what is wrong).
 PgffConfig ResolveRunConfig(const RunRequest& request, const loaders::SequenceInfo& info);
@@ -37,7 +51,8 @@ PgffConfig ResolveRunConfig(const RunRequest& request, const loaders::SequenceIn
 /// input_path defaults to request.input. Input that breaks mid-way is in the summary's `stopped`.
 pipeline::RunSummary RunToFolder(const RunRequest& request, pipeline::RunOptions options = {});
 
-/// Throws InputError "<reason> (results so far were written)" when the run stopped on bad input.
+/// Throws InputError "<reason> (results so far were written)" when the run stopped on bad input,
+/// RuntimeError when it stopped on a failure that is not the input's or was interrupted (exit code 1).
 void ThrowIfStopped(const pipeline::RunSummary& summary);
 
 }  // namespace pgff

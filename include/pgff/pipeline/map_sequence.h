@@ -48,6 +48,9 @@ struct RunOptions {
   /// After the last frame (or the frame the input broke at), before the final optimisation.
   std::function<void()> on_input_end;
   std::function<void(const LoopEvent&)> on_loop_committed;  ///< as loops are committed mid-run
+  /// Asked between frames; true stops the run after the current frame (SIGINT/SIGTERM in the CLI): the
+  /// outputs of the frames so far are written and run.json's status is "interrupted".
+  std::function<bool()> cancel_requested;
 };
 
 struct RunSummary {
@@ -64,6 +67,11 @@ struct RunSummary {
   /// The InputError's message when the input broke mid-way (the outputs are those of the frames before);
   /// empty when the source ran to its end.
   std::string stopped;
+  /// The stop was not the input's fault (an exception other than InputError: out of memory, a library's
+  /// failure): exit code 1 rather than 2.
+  bool stopped_by_failure = false;
+  bool interrupted = false;             ///< cancel_requested said so; the outputs are the frames so far
+  std::size_t imu_samples_dropped = 0;  ///< beyond the plausible range or not finite (run_steps.h)
   nlohmann::json manifest;  ///< what the sink received as run.json
 };
 

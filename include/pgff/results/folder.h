@@ -58,7 +58,13 @@ struct ResultsFolder {
   std::optional<double> ConfigNumber(const std::string& section, const std::string& key) const;
 };
 
-/// Reads what exists. Ground truth: `gt_override` if given, else FindGroundTruth. TUM or KITTI (by field
+/// The run.json of a results folder, checked before anything else is read: InputError when it is
+/// missing (the run was killed, is still running, or this is no results folder) or not JSON. `warning`
+/// (when given) is set to a sentence when its status is not "complete" (stopped, interrupted), else "".
+nlohmann::json RequireRunJson(const std::filesystem::path& dir, std::string* warning = nullptr);
+
+/// Reads what exists (run.json must: RequireRunJson; a status other than complete is in warnings).
+/// Ground truth: `gt_override` if given, else FindGroundTruth. TUM or KITTI (by field
 /// count). Throws InputError when `dir` is not a folder or holds none of the results files, or when a
 /// file that is there cannot be read (naming the file and line).
 ResultsFolder LoadResultsFolder(const std::filesystem::path& dir,

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace pgff::results {
 
@@ -43,5 +44,12 @@ inline constexpr const char* kSimLoopsGtCsv = "loops_gt.csv";
 
 /// "frame_000100.ply": the snapshot of frame `index` inside kSnapshotsDir.
 std::string SnapshotFileName(std::size_t index);
+
+/// Every file and folder a run and its readers write into a results folder (run.json first: clearing it
+/// first leaves a folder that says it is incomplete at every step of the clearing).
+std::vector<std::string> RunOutputNames();
+
+/// True for a name this folder's atomic writers leave behind when killed ("<name>.tmp-<pid>").
+bool IsTemporaryOutputName(const std::string& file_name);
 
 }  // namespace pgff::results
