@@ -4,7 +4,7 @@ pgff_add_module(NAME common
   SOURCES common/csv.cc common/error.cc common/rng.cc common/scan.cc common/sensor_params.cc common/text_table.cc
           common/time.cc common/trajectory.cc ${CMAKE_CURRENT_BINARY_DIR}/common/version.cc
           common/text_lines.cc common/trajectory_io.cc common/tum_io.cc common/kitti_io.cc
-          common/input_file.cc
+          common/input_file.cc common/euroc_io.cc
   DEPS Eigen3::Eigen fmt::fmt)
 
 # Modules whose algorithms come with later issues; today they hold their parameter structs.

@@ -44,7 +44,7 @@ GroundTruth ResolveGroundTruth(const fs::path& dir, const std::string& gt_arg, c
       out.poses.stamps_ns.push_back(k < frame_stamps.size() ? frame_stamps[k] : -1);
     }
   } else {
-    out.poses = pgff::ReadTum(gt);
+    out.poses = pgff::ReadTrajectory(gt, pgff::GuessFormat(gt));  // TUM or EuRoC
   }
   if (!loops_gt.empty()) out.loops_gt = loops_gt;
   out.description = gt.string();
@@ -155,6 +155,11 @@ nlohmann::json EvaluateRunFolder(const EvalRunArgs& a) {
   out["odometry"] =
       eval::ComputeRunMetrics(gt.poses, odometry.poses, odometry.covariances, detail::RunDriftModel(dir));
   out["final"] = eval::ComputeRunMetrics(gt.poses, results::ReadFinalTrajectory(dir), {});
+  if (out["odometry"].contains("failure") && out["final"].contains("failure")) {
+    // No metric can be computed: an error, not "ATE nan" with exit 0.
+    throw InputError(fmt::format("{}: the ground truth does not match the poses of {} ({})", gt.description,
+                                 dir.string(), out["final"]["failure"].get<std::string>()));
+  }
   const auto truth = TrueRevisits(gt, a, gt_by_frame, stamps);
   const eval::LoopMetrics loops = eval::EvaluateLoops(CommittedLoops(dir), truth, gt_by_frame);
   out["loops"] = LoopJson(loops);

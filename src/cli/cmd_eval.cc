@@ -41,7 +41,7 @@ Trajectory Load(const std::string& path, const std::string& format_name, const C
   } else if (const auto parsed = pgff::ParseFormat(format_name)) {
     format = *parsed;
   } else {
-    throw InputError(fmt::format("--format: expected tum or kitti, found '{}'", format_name));
+    throw InputError(fmt::format("--format: expected tum, kitti or euroc, found '{}'", format_name));
   }
   pgff::ReadReport report;
   Trajectory trajectory = pgff::ReadTrajectory(path, format, &report);
@@ -50,6 +50,12 @@ Trajectory Load(const std::string& path, const std::string& format_name, const C
   if (repaired > 0 && !ctx.quiet) {
     fmt::print(stderr, "pgff eval: note: {}: {} rotations were not orthonormal and were repaired\n", path,
                repaired);
+  }
+  if (report.repeated_stamps_dropped > 0 && !ctx.quiet) {
+    fmt::print(stderr,
+               "pgff eval: warning: {}: {} lines repeat the previous stamp (first: line {}); the first pose "
+               "of each stamp is kept, as evo does\n",
+               path, report.repeated_stamps_dropped, report.first_repeated_line);
   }
   return trajectory;
 }
@@ -239,7 +245,7 @@ void AddMetricCommand(CLI::App& eval_app, Context& ctx, const std::string& name,
     sub->add_option("--est", args->est_path, "with --bag: the estimated trajectory's topic");
   }
   sub->add_option("--format", args->format,
-                  "tum|kitti (default: guessed from the first line: 8 fields tum, 12/13 kitti)");
+                  "tum|kitti|euroc (default: guessed from the first line: 8 fields tum, 12/13 kitti, commas euroc)");
   sub->add_option("--align", args->align, "se3|sim3|none (Umeyama on positions)")->capture_default_str();
   sub->add_flag("--json", args->json, "print the result as JSON");
   if (name != "kitti") {

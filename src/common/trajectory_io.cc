@@ -9,12 +9,14 @@
 namespace pgff {
 
 std::string_view FormatName(TrajectoryFormat format) {
+  if (format == TrajectoryFormat::kEuroc) return "euroc";
   return format == TrajectoryFormat::kTum ? "tum" : "kitti";
 }
 
 std::optional<TrajectoryFormat> ParseFormat(std::string_view name) {
   if (name == "tum") return TrajectoryFormat::kTum;
   if (name == "kitti") return TrajectoryFormat::kKitti;
+  if (name == "euroc") return TrajectoryFormat::kEuroc;
   return std::nullopt;
 }
 
@@ -59,6 +61,7 @@ TrajectoryFormat GuessFormat(const std::filesystem::path& path) {
   detail::DataLine line;
   if (!reader.Next(line)) throw InputError(fmt::format("{}: expected pose lines, found none", reader.Name()));
   const std::size_t count = line.fields.size();
+  if (line.fields.front().find(',') != std::string_view::npos) return TrajectoryFormat::kEuroc;
   if (count == 8) return TrajectoryFormat::kTum;
   if (count == 12 || count == 13) return TrajectoryFormat::kKitti;
   reader.Fail(line.number, fmt::format("cannot guess the format: expected 8 fields (TUM) or 12/13 (KITTI), "
@@ -67,6 +70,7 @@ TrajectoryFormat GuessFormat(const std::filesystem::path& path) {
 }
 
 Trajectory ReadTrajectory(const std::filesystem::path& path, TrajectoryFormat format, ReadReport* report) {
+  if (format == TrajectoryFormat::kEuroc) return ReadEuroc(path, report);
   return format == TrajectoryFormat::kTum ? ReadTum(path, report) : ReadKitti(path, report);
 }
 

@@ -60,6 +60,10 @@ Trajectory ReadTum(const std::filesystem::path& path, ReadReport* report) {
       reader.Fail(line.number,
                   fmt::format("expected a stamp in seconds in the 1st field, found '{}'", line.fields[0]));
     }
+    if (!trajectory.Empty() && *stamp_ns == trajectory.stamps_ns.back()) {
+      if (local.repeated_stamps_dropped++ == 0) local.first_repeated_line = line.number;
+      continue;  // the first pose of a repeated stamp is kept (evo)
+    }
     if (!trajectory.Empty() && *stamp_ns <= trajectory.stamps_ns.back()) {
       reader.Fail(line.number, fmt::format("expected a stamp after {} (line {}), found {}", previous_stamp,
                                            previous_line, line.fields[0]));

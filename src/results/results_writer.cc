@@ -48,6 +48,7 @@ ResultsWriter::ResultsWriter(const fs::path& dir, const std::string& config_reso
 }
 
 void ResultsWriter::WriteFrame(const FrameDiagnostics& f) {
+  frame_stamps_ns_.push_back(f.stamp_ns);
   frames_csv_ << fmt::format(
       "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{"
       ":.3f},{}\n",
@@ -67,7 +68,8 @@ void ResultsWriter::WriteFrame(const FrameDiagnostics& f) {
 
 void ResultsWriter::WriteTrajectories(const Trajectory& final_poses, const Trajectory& odometry_poses) {
   CommitAtomically(dir_ / kTrajectoryTum, [&](const fs::path& tmp) { pgff::WriteTum(tmp, final_poses); });
-  CommitAtomically(dir_ / kTrajectoryKitti, [&](const fs::path& tmp) { pgff::WriteKitti(tmp, final_poses); });
+  const Trajectory kitti_rows = KittiRowsPerFrame(final_poses, frame_stamps_ns_);
+  CommitAtomically(dir_ / kTrajectoryKitti, [&](const fs::path& tmp) { pgff::WriteKitti(tmp, kitti_rows); });
   CommitAtomically(dir_ / kOdometryTum, [&](const fs::path& tmp) { pgff::WriteTum(tmp, odometry_poses); });
 }
 
@@ -98,6 +100,17 @@ void ResultsWriter::WriteRunJson(const nlohmann::json& manifest) {
   nlohmann::json run = manifest;
   run[kFormatVersionKey] = kFormatVersion;
   WriteFileAtomic(dir_ / kRunJson, run.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + '\n');
+}
+
+Trajectory KittiRowsPerFrame(const Trajectory& poses, const std::vector<TimeNs>& frame_stamps_ns) {
+  Trajectory rows;
+  if (poses.Empty()) return rows;
+  std::size_t next = 0;  // the first pose with a stamp after the current frame's
+  for (const TimeNs stamp : frame_stamps_ns) {
+    while (next < poses.Size() && poses.stamps_ns[next] <= stamp) ++next;
+    rows.Add(stamp, poses.poses[next == 0 ? 0 : next - 1]);
+  }
+  return rows;
 }
 
 void WriteEvalJson(const fs::path& dir, const nlohmann::json& eval) {

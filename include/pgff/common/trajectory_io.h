@@ -18,7 +18,9 @@
 
 namespace pgff {
 
-enum class TrajectoryFormat { kTum, kKitti };
+/// kEuroc: the EuRoC MAV ground-truth CSV ("#timestamp [ns], p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m],
+/// q_RS_w [], q_RS_x [], q_RS_y [], q_RS_z [], ..." with velocity and bias columns after), as evo reads it.
+enum class TrajectoryFormat { kTum, kKitti, kEuroc };
 
 /// "tum" / "kitti".
 std::string_view FormatName(TrajectoryFormat format);
@@ -30,6 +32,10 @@ struct ReadReport {
   std::size_t skipped_lines = 0;                ///< blank and '#' comment lines
   std::size_t rotations_reorthonormalised = 0;  ///< KITTI rotations beyond kOrthonormalTolerance
   std::size_t quaternions_renormalised = 0;     ///< TUM quaternions whose norm is off 1 by more than 1e-3
+  /// TUM / EuRoC lines whose stamp repeats the previous line's: the first is kept, as evo does (the TUM
+  /// RGB-D ground truth of fr2_desk repeats one, lines 10862/10863); first_repeated_line names one.
+  std::size_t repeated_stamps_dropped = 0;
+  std::size_t first_repeated_line = 0;
 };
 
 /// A KITTI rotation whose largest |R^T R - I| entry is at most this is kept exactly as read: evo and the
@@ -47,6 +53,10 @@ Trajectory ReadTum(const std::filesystem::path& path, ReadReport* report = nullp
 /// Writes "t x y z qx qy qz qw" with single spaces: stamps exact (9 decimals, trailing zeros trimmed down
 /// to 6), numbers in the shortest form that reads back to the same double. Requires stamps.
 void WriteTum(const std::filesystem::path& path, const Trajectory& trajectory);
+
+/// Reads a EuRoC ground-truth CSV (stamps in ns; quaternion w x y z; at least 8 columns, the rest
+/// ignored). Throws InputError naming file and line.
+Trajectory ReadEuroc(const std::filesystem::path& path, ReadReport* report = nullptr);
 
 /// Reads a KITTI pose file of 12 numbers per line, or 13 with a leading frame index (stored in
 /// Trajectory::frame_ids, must increase strictly). All lines must have the same count. No stamps.

@@ -27,6 +27,8 @@ class ResultsWriter {
 
   void WriteFrame(const FrameDiagnostics& frame);
   /// trajectory_tum.txt + trajectory_kitti.txt (final) and odometry_tum.txt (before loop closure).
+  /// trajectory_kitti.txt has one row per frame written with WriteFrame (KittiRowsPerFrame), so that the
+  /// KITTI devkit and evo's kitti mode can pair row k with frame k.
   void WriteTrajectories(const Trajectory& final_poses, const Trajectory& odometry_poses);
   /// loops.csv: every candidate of the closer; the header only when closer is nullptr (loop closure off).
   void WriteLoopsCsv(const LoopCloser* closer);
@@ -42,7 +44,13 @@ class ResultsWriter {
  private:
   std::filesystem::path dir_;
   std::ofstream frames_csv_;
+  std::vector<TimeNs> frame_stamps_ns_;  ///< scan end stamp of each frame, in order
 };
+
+/// One pose per frame stamp, as KISS-ICP writes its KITTI poses: the pose at the frame's stamp, else the
+/// last pose before it, else (frames before the first pose, while the IMU initialises) the first pose.
+/// Empty when poses is.
+Trajectory KittiRowsPerFrame(const Trajectory& poses, const std::vector<TimeNs>& frame_stamps_ns);
 
 /// The frames.csv header (also documents the columns).
 const char* FramesCsvHeader();
