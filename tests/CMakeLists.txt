@@ -163,3 +163,13 @@ if(TARGET pgff)
 endif()
 pgff_add_test(NAME test_real_logs SOURCES loaders/real_logs_test.cc DEPS pgff::loaders)
 target_include_directories(test_real_logs PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
+# --- issue 25: the defects of the hostile-user round as regression tests (library calls) ---
+pgff_add_test(NAME test_reliability SOURCES loaders/reliability_test.cc
+  DEPS pgff::app pgff::loaders pgff::results)
+target_include_directories(test_reliability PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
+if(TARGET pgff)
+  pgff_add_test(NAME test_reliability_e2e SOURCES loaders/reliability_e2e_test.cc
+                DEPS nlohmann_json::nlohmann_json LABELS e2e)
+  target_compile_definitions(test_reliability_e2e PRIVATE PGFF_BINARY="$<TARGET_FILE:pgff>")
+  add_dependencies(test_reliability_e2e pgff)
+endif()
