@@ -26,16 +26,15 @@ const char* KindName(fs::file_type type) {
 void RequireRegularFile(const fs::path& path) {
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);  // follows symlinks: a link to /dev/zero is a device
-  if (status.type() == fs::file_type::not_found || (ec && status.type() == fs::file_type::none)) {
-    throw InputError(fmt::format("{}: cannot open (no such file)", path.string()));
-  }
-  if (status.type() == fs::file_type::regular) return;
+  if (status.type() == fs::file_type::not_found || status.type() == fs::file_type::regular) return;
+  if (ec && status.type() == fs::file_type::none) return;  // unreadable: the caller's open says so
   throw InputError(fmt::format("{}: expected a regular file, found {} (refused: it could block or never end)",
                                path.string(), KindName(status.type())));
 }
 
 std::uintmax_t RegularFileSize(const fs::path& path) {
   RequireRegularFile(path);
+  if (!fs::exists(path)) throw InputError(fmt::format("{}: cannot open (no such file)", path.string()));
   std::error_code ec;
   const std::uintmax_t size = fs::file_size(path, ec);
   if (ec) throw InputError(fmt::format("{}: cannot read its size ({})", path.string(), ec.message()));

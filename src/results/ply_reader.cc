@@ -243,14 +243,14 @@ AttributedCloud DecodeBinaryVertices(const fs::path& path, const PlyElement& ver
   return cloud;
 }
 
-/// An ASCII vertex row is at least two bytes per property (a digit and a separator): the count is checked
-/// against the bytes left before anything is allocated from it.
+/// An ASCII vertex row takes at least one byte: the count is checked against the bytes left before
+/// anything is allocated from it (a row short of numbers is reported by the parser, naming the vertex).
 void CheckAsciiSize(const fs::path& path, const PlyElement& vertex, std::istream& in) {
   const std::streamoff here = in.tellg();
   in.seekg(0, std::ios::end);
   const std::streamoff available = in.tellg() - here;
   in.seekg(here);
-  const std::size_t min_row = 2 * std::max<std::size_t>(vertex.properties.size(), 1);
+  constexpr std::size_t min_row = 1;
   if (here < 0 || available < 0 || vertex.count > static_cast<std::size_t>(available) / min_row) {
     Fail(path, fmt::format("truncated PLY: the header claims {} ASCII vertices, the {} bytes after it hold "
                            "at most {}",

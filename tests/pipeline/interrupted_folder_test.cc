@@ -144,7 +144,9 @@ TEST(InterruptedFolderTest, RunJsonSaysStoppedAfterTheFramesRead) {
   const FolderRun& broken = BrokenRun();
   const Sequences& sequences = TheSequences();
   const results::ResultsFolder folder = results::LoadResultsFolder(broken.out);
-  EXPECT_TRUE(folder.warnings.empty()) << folder.warnings.front();
+  // The one warning is the status (issue 25: readers say clearly that the folder is not a complete run).
+  ASSERT_EQ(folder.warnings.size(), 1u);
+  EXPECT_NE(folder.warnings.front().find("status \"stopped\""), std::string::npos) << folder.warnings.front();
   ASSERT_TRUE(fs::is_regular_file(broken.out / results::kRunJson));
   const nlohmann::json& run = folder.run;
   EXPECT_EQ(run["status"], "stopped");

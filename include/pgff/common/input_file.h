@@ -10,7 +10,8 @@
 namespace pgff {
 
 /// Throws InputError "<path>: expected a regular file, found a FIFO|device|socket|folder (refused: ...)"
-/// or "<path>: cannot open (no such file)" unless path (symlinks followed) is a regular file.
+/// when path (symlinks followed) exists and is not a regular file. A missing path is left to the caller's
+/// open, which names what the file should hold.
 void RequireRegularFile(const std::filesystem::path& path);
 
 /// RequireRegularFile, then the file's size in bytes.
