@@ -129,6 +129,7 @@ std::vector<std::string> RunArguments(const BatchPlan& plan, const BatchLog& log
   args.insert(args.end(), options.begin(), options.end());
   args.push_back("--out");
   args.push_back(RunDir(plan, log).string());
+  args.push_back("--overwrite");  // a log redone after a failure replaces its unfinished folder
   return args;
 }
 

@@ -113,7 +113,8 @@ std::vector<std::string> BenchRunner::RunArguments(const Pending& p) const {
                                    "--threads",
                                    std::to_string(run.threads),
                                    "--out",
-                                   run.out};
+                                   run.out,
+                                   "--overwrite"};  // a resumed bench redoes unfinished runs in place
   if (!run.config_file.empty()) {
     args.push_back("--config");
     args.push_back(run.config_file);

@@ -78,10 +78,10 @@ TEST(BatchPlan, AnOverrideReplacesTheBatchValueOfItsFlag) {
   const BatchPlan plan = TwoLogPlan("/out");
   EXPECT_EQ(RunArguments(plan, plan.logs[0]),
             (std::vector<std::string>{"--quiet", "run", "/logs/a", "--method", "uniform", "--seed", "1",
-                                      "--out", "/out/a"}));
+                                      "--out", "/out/a", "--overwrite"}));
   EXPECT_EQ(RunArguments(plan, plan.logs[1]),
             (std::vector<std::string>{"--quiet", "run", "/logs/it's b", "--method", "uniform", "--seed", "9",
-                                      "--frames", "0:50", "--out", "/out/b"}));
+                                      "--frames", "0:50", "--out", "/out/b", "--overwrite"}));
 }
 
 TEST(BatchPlan, ALogIsCompleteOnlyWithStatusCompleteAndTheSameCommandLine) {
@@ -130,7 +130,7 @@ TEST(SlurmScript, EachTaskRunsTheLocalCommandLineQuotedForBash) {
   }
   EXPECT_NE(
       s.find("  1) dir='/out/b'; log='/out/b.log'; command=('/opt/pgff/bin/pgff' '--quiet' 'run' "
-             "'/logs/it'\\''s b' '--method' 'uniform' '--seed' '9' '--frames' '0:50' '--out' '/out/b') ;;"),
+             "'/logs/it'\\''s b' '--method' 'uniform' '--seed' '9' '--frames' '0:50' '--out' '/out/b' '--overwrite') ;;"),
       std::string::npos)
       << s;
   EXPECT_EQ(s.find("  0)"), std::string::npos) << "a task for a log that is not pending";

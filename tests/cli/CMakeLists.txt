@@ -55,7 +55,7 @@ pgff_cli_test(NAME pipeline_simulate
   COMMAND simulate --world corridor --sensor vlp16 --duration 8 --seed 3 --out ${PGFF_E2E_DIR}/seq --quiet
   CODE 0 REGEX "80 frames")
 pgff_cli_test(NAME pipeline_run
-  COMMAND run ${PGFF_E2E_DIR}/seq --method pgff --loop deferred --out ${PGFF_E2E_DIR}/res --quiet
+  COMMAND run ${PGFF_E2E_DIR}/seq --method pgff --loop deferred --out ${PGFF_E2E_DIR}/res --overwrite --quiet
   CODE 0 REGEX "80 frames" "keyframes, 0 loops committed, map [1-9][0-9]+ points" "ATE 0\\.0[0-9]+ m")
 pgff_cli_test(NAME pipeline_eval_run COMMAND eval run ${PGFF_E2E_DIR}/res
   CODE 0 REGEX "odometry 0\\.0[0-9]+ m" "0 committed" "eval.json"
@@ -70,7 +70,7 @@ pgff_cli_test(NAME pipeline_drift_fit_tum_gt COMMAND eval drift-fit ${PGFF_E2E_D
 pgff_cli_test(NAME pipeline_report COMMAND report ${PGFF_E2E_DIR}/res
   CODE 0 REGEX "report.html")
 pgff_cli_test(NAME pipeline_lidar_only
-  COMMAND run ${PGFF_E2E_DIR}/seq --mode lidar-only --method uniform --loop off --out ${PGFF_E2E_DIR}/res_lo
+  COMMAND run ${PGFF_E2E_DIR}/seq --mode lidar-only --method uniform --loop off --out ${PGFF_E2E_DIR}/res_lo --overwrite
   CODE 0 REGEX "mode lidar-only" "80 frames")
 set_tests_properties(cli.pipeline_simulate PROPERTIES FIXTURES_SETUP pgff_e2e_seq)
 set_tests_properties(cli.pipeline_run PROPERTIES FIXTURES_REQUIRED pgff_e2e_seq FIXTURES_SETUP pgff_e2e_res)
