@@ -12,9 +12,10 @@ read -r -a counts <<< "${counts[*]}"
 max=0
 for n in "${counts[@]}"; do (( n > max )) && max=$n; done
 seq_dir="$work/seq"
+# A 1.33 m/s walk covers 0.13 m per 10 Hz frame: 0.15 m of route per frame.
 if [[ ! -f "$seq_dir/manifest.json" ]]; then
   nice "$pgff" -q simulate --world corridor --sensor vlp16 --duration $(( max / 10 + 1 )) \
-    --route-length $(( max / 10 )) --threads 2 --out "$seq_dir"
+    --route-length $(( max * 15 / 100 )) --threads 2 --out "$seq_dir"
 fi
 echo "frames  peak_rss_MB  wall_s  map_points  poses"
 for n in "${counts[@]}"; do
