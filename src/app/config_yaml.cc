@@ -5,8 +5,8 @@
 
 #include <Eigen/Core>
 #include <fstream>
-#include <set>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -45,8 +45,8 @@ void ReadScalar(const YAML::Node& node, T& value, const std::string& key, const 
   try {
     value = node.as<T>();
   } catch (const YAML::Exception&) {
-    throw InputError(fmt::format("{}: {}: expected {}, found '{}'", src.Where(node), key, TypeName<T>(),
-                                 node.Scalar()));
+    throw InputError(
+        fmt::format("{}: {}: expected {}, found '{}'", src.Where(node), key, TypeName<T>(), node.Scalar()));
   }
 }
 
@@ -79,14 +79,16 @@ void ReadValue(const YAML::Node& node, Eigen::Vector3d& value, const std::string
 void RequireFirst(std::set<std::string>& seen, const std::string& key, const std::string& full_key,
                   const YAML::Node& node, const Source& src) {
   if (!seen.insert(key).second) {
-    throw InputError(fmt::format("{}: duplicate key '{}' (each key may appear once)", src.Where(node), full_key));
+    throw InputError(
+        fmt::format("{}: duplicate key '{}' (each key may appear once)", src.Where(node), full_key));
   }
 }
 
 template <typename Section>
 void ApplySection(const YAML::Node& map, const char* section_name, Section& section, const Source& src) {
   if (!map.IsMap()) {
-    throw InputError(fmt::format("{}: section '{}' must be a map of key: value", src.Where(map), section_name));
+    throw InputError(
+        fmt::format("{}: section '{}' must be a map of key: value", src.Where(map), section_name));
   }
   std::set<std::string> seen;
   for (const auto& entry : map) {
@@ -123,7 +125,8 @@ void ApplyConfigText(const std::string& yaml_text, const std::string& source_nam
   }
   if (root.IsNull()) return;  // empty file: nothing to change
   const Source src{source_name};
-  if (!root.IsMap()) throw InputError(fmt::format("{}: the top level must be a map of sections", src.Where(root)));
+  if (!root.IsMap())
+    throw InputError(fmt::format("{}: the top level must be a map of sections", src.Where(root)));
   std::set<std::string> seen;
   for (const auto& entry : root) {
     const std::string name = entry.first.as<std::string>();

@@ -46,22 +46,26 @@ std::vector<fs::path> EarlierOutputs(const fs::path& dir) {
 void PrepareOutputFolder(const fs::path& out, const fs::path& input, ExistingOutputs existing) {
   std::error_code ec;
   if (fs::is_directory(input, ec) && IsSameOrInside(out, input)) {
-    throw InputError(fmt::format("--out {}: inside the input folder {} (its files would be overwritten); "
-                                 "choose a folder outside it",
-                                 out.string(), input.string()));
+    throw InputError(
+        fmt::format("--out {}: inside the input folder {} (its files would be overwritten); "
+                    "choose a folder outside it",
+                    out.string(), input.string()));
   }
   if (!fs::is_directory(out, ec)) return;
   const std::vector<fs::path> earlier = EarlierOutputs(out);
   if (earlier.empty()) return;
   if (existing == ExistingOutputs::kRefuse) {
-    throw InputError(fmt::format("--out {}: holds the outputs of another run ({}{}); pass --overwrite to "
-                                 "replace them, or choose another folder",
-                                 out.string(), earlier.front().filename().string(),
-                                 earlier.size() > 1 ? fmt::format(" and {} more", earlier.size() - 1) : ""));
+    throw InputError(
+        fmt::format("--out {}: holds the outputs of another run ({}{}); pass --overwrite to "
+                    "replace them, or choose another folder",
+                    out.string(), earlier.front().filename().string(),
+                    earlier.size() > 1 ? fmt::format(" and {} more", earlier.size() - 1) : ""));
   }
   for (const fs::path& p : earlier) {  // run.json first (RunOutputNames): the folder says "incomplete"
     fs::remove_all(p, ec);
-    if (ec) throw RuntimeError(fmt::format("{}: cannot remove the earlier run's file ({})", p.string(), ec.message()));
+    if (ec)
+      throw RuntimeError(
+          fmt::format("{}: cannot remove the earlier run's file ({})", p.string(), ec.message()));
   }
 }
 

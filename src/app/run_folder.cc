@@ -54,9 +54,10 @@ void ThrowIfStopped(const pipeline::RunSummary& summary) {
   if (summary.stopped_by_failure) throw RuntimeError(summary.stopped + " (results so far were written)");
   if (!summary.stopped.empty()) throw InputError(summary.stopped + " (results so far were written)");
   if (summary.interrupted) {
-    throw RuntimeError(fmt::format("interrupted after {} frames (results so far were written, run.json "
-                                   "status \"interrupted\")",
-                                   summary.frames));
+    throw RuntimeError(
+        fmt::format("interrupted after {} frames (results so far were written, run.json "
+                    "status \"interrupted\")",
+                    summary.frames));
   }
 }
 

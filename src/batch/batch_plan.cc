@@ -151,7 +151,8 @@ void WritePlan(const BatchPlan& plan) {
                             {"run_options", plan.run_options},
                             {"logs", logs}};
   fs::create_directories(plan.out);
-  results::WriteFileAtomic(plan.out / kBatchPlanJson, j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  results::WriteFileAtomic(plan.out / kBatchPlanJson,
+                           j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 BatchPlan ReadPlan(const fs::path& dir) {

@@ -132,7 +132,8 @@ nlohmann::json SummarizeBatch(const fs::path& dir, const SummaryOptions& options
     ++counts[rows.back()["status"].get<std::string>()];
   }
   const nlohmann::json batch = {{"batch_folder", plan.out.string()}, {"logs", rows}, {"counts", counts}};
-  results::WriteFileAtomic(plan.out / kBatchJson, batch.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+  results::WriteFileAtomic(plan.out / kBatchJson,
+                           batch.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
   results::WriteFileAtomic(plan.out / kBatchHtml, BatchHtml(batch));
   return batch;
 }

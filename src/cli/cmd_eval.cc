@@ -8,11 +8,11 @@
 
 #include "commands.h"
 #include "pgff/common/error.h"
+#include "pgff/common/trajectory_io.h"
 #include "pgff/eval/align.h"
 #include "pgff/eval/association.h"
 #include "pgff/eval/kitti.h"
 #include "pgff/eval/metrics.h"
-#include "pgff/common/trajectory_io.h"
 #include "pgff/loaders/log_trajectory.h"
 
 namespace pgff::cli {
@@ -237,15 +237,17 @@ void AddMetricCommand(CLI::App& eval_app, Context& ctx, const std::string& name,
   sub->add_option("gt", args->gt_path, "reference (ground-truth) trajectory file (with --bag: its topic)");
   sub->add_option("est", args->est_path, "estimated trajectory file (with --bag: its topic)");
   if (name != "kitti") {
-    sub->add_option("--bag", args->bag,
-                    "read both trajectories from this log (ROS 1 / ROS 2 bag, MCAP), from the topics --ref and "
-                    "--est (PoseStamped, Odometry, TransformStamped, or /tf:PARENT.CHILD)")
+    sub->add_option(
+           "--bag", args->bag,
+           "read both trajectories from this log (ROS 1 / ROS 2 bag, MCAP), from the topics --ref and "
+           "--est (PoseStamped, Odometry, TransformStamped, or /tf:PARENT.CHILD)")
         ->check(CLI::ExistingPath);
     sub->add_option("--ref", args->gt_path, "with --bag: the reference trajectory's topic");
     sub->add_option("--est", args->est_path, "with --bag: the estimated trajectory's topic");
   }
-  sub->add_option("--format", args->format,
-                  "tum|kitti|euroc (default: guessed from the first line: 8 fields tum, 12/13 kitti, commas euroc)");
+  sub->add_option(
+      "--format", args->format,
+      "tum|kitti|euroc (default: guessed from the first line: 8 fields tum, 12/13 kitti, commas euroc)");
   sub->add_option("--align", args->align, "se3|sim3|none (Umeyama on positions)")->capture_default_str();
   sub->add_flag("--json", args->json, "print the result as JSON");
   if (name != "kitti") {
@@ -261,8 +263,9 @@ void AddMetricCommand(CLI::App& eval_app, Context& ctx, const std::string& name,
   }
   sub->callback([&ctx, args, run] {
     if (args->gt_path.empty() || args->est_path.empty()) {
-      throw InputError(args->bag.empty() ? "expected two trajectory files: GT EST"
-                                         : "--bag: expected the topics of both trajectories: --ref TOPIC --est TOPIC");
+      throw InputError(args->bag.empty()
+                           ? "expected two trajectory files: GT EST"
+                           : "--bag: expected the topics of both trajectories: --ref TOPIC --est TOPIC");
     }
     run(*args, ctx);
   });

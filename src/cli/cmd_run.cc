@@ -5,17 +5,17 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <limits>
 #include <memory>
 #include <optional>
 
 #include "commands.h"
+#include "loader_flags.h"
 #include "pgff/app/progress.h"
 #include "pgff/app/run_folder.h"
 #include "pgff/pipeline/config.h"
-#include "loader_flags.h"
 #include "run_command.h"
 
 namespace pgff::cli {
@@ -45,7 +45,9 @@ void PrintMetrics(const nlohmann::json& manifest) {
 // "interrupted"). SA_RESETHAND: a second signal ends the process at once.
 volatile std::sig_atomic_t g_stop_signal = 0;
 
-void OnStopSignal(int signal) { g_stop_signal = signal; }
+void OnStopSignal(int signal) {
+  g_stop_signal = signal;
+}
 
 void InstallStopHandlers() {
   struct sigaction action = {};
@@ -96,10 +98,11 @@ nlohmann::json RunCommand(const RunRequest& request, Context& ctx) {
                s.imu_samples_dropped);
   }
   if (s.frames > 0 && s.frames_without_pose == s.frames) {
-    fmt::print(stderr,
-               "pgff run: warning: no frame got a pose: the IMU never initialised ({}; it needs "
-               "imu.init_duration_s at rest at the start). A log that starts moving maps with --mode lidar-only.\n",
-               s.imu_init_failure.empty() ? "the input is shorter than the window" : s.imu_init_failure);
+    fmt::print(
+        stderr,
+        "pgff run: warning: no frame got a pose: the IMU never initialised ({}; it needs "
+        "imu.init_duration_s at rest at the start). A log that starts moving maps with --mode lidar-only.\n",
+        s.imu_init_failure.empty() ? "the input is shorter than the window" : s.imu_init_failure);
   }
   ThrowIfStopped(s);
   ctx.exit_code = 0;
@@ -110,7 +113,8 @@ void AddRunCommand(CLI::App& app, Context& ctx) {
   auto o = std::make_shared<RunRequest>();
   o->existing = ExistingOutputs::kRefuse;  // a user's earlier results are kept unless --overwrite
   CLI::App* sub = app.add_subcommand("run", "map a recorded or simulated sequence into a results folder");
-  sub->add_option("input", o->input, "sequence folder, log (.bag, .mcap, ROS 2 bag folder) or pcap")->required();
+  sub->add_option("input", o->input, "sequence folder, log (.bag, .mcap, ROS 2 bag folder) or pcap")
+      ->required();
   sub->add_option("--format", o->format, fmt::format("{}", fmt::join(loaders::SequenceFormats(), "|")))
       ->capture_default_str();
   sub->add_option("--config", o->config_file, "YAML config applied after the preset")
@@ -127,7 +131,8 @@ void AddRunCommand(CLI::App& app, Context& ctx) {
   sub->add_option("--frames", o->frames, "A:B, half-open frame range");
   AddLoaderFlags(*sub, o->loader);
   // Checked here as the YAML's run.seed is: -1 would otherwise mean "the config's" without a word.
-  sub->add_option("--seed", o->seed, "random seed (default from the config)")->check(CLI::Range(0, std::numeric_limits<int>::max()));
+  sub->add_option("--seed", o->seed, "random seed (default from the config)")
+      ->check(CLI::Range(0, std::numeric_limits<int>::max()));
   sub->add_option("--threads", o->threads, "worker threads, 0 = all cores (results do not depend on it)")
       ->check(CLI::Range(0, std::numeric_limits<int>::max()));
   sub->add_option("--out", o->out, "results folder")->capture_default_str();

@@ -10,8 +10,8 @@
 #include <fstream>
 #include <limits>
 
-#include "pgff/common/input_file.h"
 #include "pgff/common/error.h"
+#include "pgff/common/input_file.h"
 
 namespace pgff {
 

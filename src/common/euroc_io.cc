@@ -58,7 +58,8 @@ Trajectory ReadEuroc(const std::filesystem::path& path, ReadReport* report) {
     double v[kEurocPoseColumns] = {};
     for (std::size_t k = 1; k < kEurocPoseColumns; ++k) {
       const std::optional<double> value = ParseDouble(f[k]);
-      if (!value) reader.Fail(line.number, fmt::format("field {}: expected a number, found '{}'", k + 1, f[k]));
+      if (!value)
+        reader.Fail(line.number, fmt::format("field {}: expected a number, found '{}'", k + 1, f[k]));
       v[k] = *value;
     }
     if (!trajectory.Empty() && stamp_ns == trajectory.stamps_ns.back()) {
@@ -66,8 +67,8 @@ Trajectory ReadEuroc(const std::filesystem::path& path, ReadReport* report) {
       continue;  // the first pose of a repeated stamp is kept (evo)
     }
     if (!trajectory.Empty() && stamp_ns < trajectory.stamps_ns.back()) {
-      reader.Fail(line.number, fmt::format("expected a stamp after {} ns, found {}", trajectory.stamps_ns.back(),
-                                           stamp_ns));
+      reader.Fail(line.number, fmt::format("expected a stamp after {} ns, found {}",
+                                           trajectory.stamps_ns.back(), stamp_ns));
     }
     const Eigen::Quaterniond q(v[4], v[5], v[6], v[7]);
     if (!(q.norm() > 1e-9)) reader.Fail(line.number, "expected a non-zero quaternion (q_RS w x y z)");

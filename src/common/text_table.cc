@@ -5,8 +5,8 @@
 #include <charconv>
 #include <cmath>
 
-#include "pgff/common/input_file.h"
 #include "pgff/common/error.h"
+#include "pgff/common/input_file.h"
 
 namespace pgff {
 

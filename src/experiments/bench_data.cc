@@ -87,7 +87,8 @@ void WriteTables(const fs::path& dir, const std::vector<Table>& tables,
   for (const Table& t : tables) {
     md += t.ToMarkdown();
     std::ofstream(dir / "tables" / (t.id + ".csv")) << t.ToCsv();
-    std::ofstream(dir / "tables" / (t.id + ".json")) << t.ToJson().dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+    std::ofstream(dir / "tables" / (t.id + ".json"))
+        << t.ToJson().dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   }
   std::ofstream out(dir / "tables.md");
   out << md;

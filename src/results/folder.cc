@@ -217,24 +217,27 @@ std::optional<double> ResultsFolder::ConfigNumber(const std::string& section, co
 nlohmann::json RequireRunJson(const fs::path& dir, std::string* warning) {
   const fs::path path = dir / kRunJson;
   if (!IsFile(path)) {
-    throw InputError(fmt::format("{}: missing: the run did not finish (killed, or still running) or {} is "
-                                 "not a results folder; its files are not one run's results",
-                                 path.string(), dir.string()));
+    throw InputError(
+        fmt::format("{}: missing: the run did not finish (killed, or still running) or {} is "
+                    "not a results folder; its files are not one run's results",
+                    path.string(), dir.string()));
   }
   std::string error;
   nlohmann::json run = ReadJsonFile(path, &error);
   if (!error.empty() || !run.is_object()) {
     throw InputError(fmt::format("{}: not a JSON object ({})", path.string(), error.empty() ? "?" : error));
   }
-  const std::string status = run.contains("status") && run["status"].is_string() ? run["status"].get<std::string>() : "";
+  const std::string status =
+      run.contains("status") && run["status"].is_string() ? run["status"].get<std::string>() : "";
   if (warning != nullptr) {
-    *warning = status == "complete" || status.empty()  // folders written before the status existed
-                   ? std::string()
-                   : fmt::format("{}: status \"{}\": the results cover only the frames before the run "
-                                 "stopped{}",
-                                 path.string(), status,
-                                 run.contains("stopped") ? " (" + run["stopped"].value("error", std::string()) + ")"
-                                                         : "");
+    *warning =
+        status == "complete" || status.empty()  // folders written before the status existed
+            ? std::string()
+            : fmt::format(
+                  "{}: status \"{}\": the results cover only the frames before the run "
+                  "stopped{}",
+                  path.string(), status,
+                  run.contains("stopped") ? " (" + run["stopped"].value("error", std::string()) + ")" : "");
   }
   return run;
 }

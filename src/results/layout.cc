@@ -9,9 +9,9 @@ std::string SnapshotFileName(std::size_t index) {
 }
 
 std::vector<std::string> RunOutputNames() {
-  return {kRunJson,     kEvalJson,          kFramesCsv,    kTrajectoryTum, kTrajectoryKitti,
-          kOdometryTum, kLoopsCsv,          kLoopEdgesCsv, kOdometryCovarianceCsv,
-          kMapPly,      kConfigResolved,    kSnapshotsDir, kReportDir};
+  return {kRunJson,        kEvalJson,     kFramesCsv,    kTrajectoryTum,         kTrajectoryKitti,
+          kOdometryTum,    kLoopsCsv,     kLoopEdgesCsv, kOdometryCovarianceCsv, kMapPly,
+          kConfigResolved, kSnapshotsDir, kReportDir};
 }
 
 bool IsTemporaryOutputName(const std::string& file_name) {

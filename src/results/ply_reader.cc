@@ -12,8 +12,8 @@
 #include <sstream>
 #include <vector>
 
-#include "pgff/common/input_file.h"
 #include "pgff/common/error.h"
+#include "pgff/common/input_file.h"
 #include "pgff/results/ply.h"
 
 namespace pgff::results {

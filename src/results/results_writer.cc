@@ -61,8 +61,8 @@ void ResultsWriter::WriteFrame(const FrameDiagnostics& f) {
       f.ms.preprocess, f.ms.weights, f.ms.update, f.ms.map, f.ms.total, f.note);
   frames_csv_.flush();
   if (!frames_csv_) {
-    throw RuntimeError(fmt::format("{}: write failed at frame {} ({}; disk full?)", (dir_ / kFramesCsv).string(),
-                                   f.index, std::strerror(errno)));
+    throw RuntimeError(fmt::format("{}: write failed at frame {} ({}; disk full?)",
+                                   (dir_ / kFramesCsv).string(), f.index, std::strerror(errno)));
   }
 }
 

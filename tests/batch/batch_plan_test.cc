@@ -128,10 +128,10 @@ TEST(SlurmScript, EachTaskRunsTheLocalCommandLineQuotedForBash) {
         "#SBATCH --cpus-per-task=4\n", "#SBATCH --output=/out/slurm/task_%a.out\n"}) {
     EXPECT_NE(s.find(line), std::string::npos) << line << s;
   }
-  EXPECT_NE(
-      s.find("  1) dir='/out/b'; log='/out/b.log'; command=('/opt/pgff/bin/pgff' '--quiet' 'run' "
-             "'/logs/it'\\''s b' '--method' 'uniform' '--seed' '9' '--frames' '0:50' '--out' '/out/b' '--overwrite') ;;"),
-      std::string::npos)
+  EXPECT_NE(s.find("  1) dir='/out/b'; log='/out/b.log'; command=('/opt/pgff/bin/pgff' '--quiet' 'run' "
+                   "'/logs/it'\\''s b' '--method' 'uniform' '--seed' '9' '--frames' '0:50' '--out' '/out/b' "
+                   "'--overwrite') ;;"),
+            std::string::npos)
       << s;
   EXPECT_EQ(s.find("  0)"), std::string::npos) << "a task for a log that is not pending";
   const std::string summary = SummaryScript(plan, o);

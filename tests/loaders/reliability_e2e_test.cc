@@ -49,7 +49,9 @@ int Wait(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-int RunPgff(const std::vector<std::string>& args, const fs::path& log = "/dev/null") { return Wait(Spawn(args, log)); }
+int RunPgff(const std::vector<std::string>& args, const fs::path& log = "/dev/null") {
+  return Wait(Spawn(args, log));
+}
 
 std::string ReadText(const fs::path& path) {
   std::ifstream in(path);
@@ -68,17 +70,21 @@ const fs::path& Sequence() {
   static const fs::path dir = [] {
     const fs::path root = pgff::test::MakeTempDir("reliability_e2e");
     const fs::path seq = root / "seq";
-    const int code = RunPgff({"-q", "simulate", "--world", "corridor", "--sensor", "vlp16", "--duration", "30",
-                          "--export", "kitti", "--out", seq.string()});
+    const int code = RunPgff({"-q", "simulate", "--world", "corridor", "--sensor", "vlp16", "--duration",
+                              "30", "--export", "kitti", "--out", seq.string()});
     EXPECT_EQ(code, 0);
     return seq;
   }();
   return dir;
 }
 
-fs::path Out(const std::string& name) { return Sequence().parent_path() / name; }
+fs::path Out(const std::string& name) {
+  return Sequence().parent_path() / name;
+}
 
-nlohmann::json RunJson(const fs::path& dir) { return nlohmann::json::parse(ReadText(dir / "run.json")); }
+nlohmann::json RunJson(const fs::path& dir) {
+  return nlohmann::json::parse(ReadText(dir / "run.json"));
+}
 
 TEST(ReliabilityE2e, AbsurdImuValueIsDroppedWithACountAndTheResultsKept) {
   const fs::path seq = Out("seq_imu");
@@ -163,7 +169,8 @@ TEST(ReliabilityE2e, FullDiskIsExitOneNotZero) {
   fs::create_directories(mount_point);
   if (::mount("tmpfs", mount_point.c_str(), "tmpfs", 0, "size=256k") != 0)
     GTEST_SKIP() << "cannot mount a small tmpfs (needs root)";
-  const int code = RunPgff({"-q", "run", Sequence().string(), "--frames", "0:60", "--out", (mount_point / "r").string()});
+  const int code =
+      RunPgff({"-q", "run", Sequence().string(), "--frames", "0:60", "--out", (mount_point / "r").string()});
   ::umount(mount_point.c_str());
   EXPECT_EQ(code, 1);
 }
@@ -186,8 +193,8 @@ TEST(ReliabilityE2e, KilledRunsLeaveACompleteRunOrAnIncompleteFolderNeverAMix) {
   int complete = 0, incomplete = 0;
   for (int k = 0; k < 20; ++k) {
     const std::string frames = k % 2 == 0 ? "0:150" : "0:90";
-    const pid_t pid = Spawn({"-q", "run", Sequence().string(), "--frames", frames, "--overwrite", "--out",
-                             out.string()});
+    const pid_t pid =
+        Spawn({"-q", "run", Sequence().string(), "--frames", frames, "--overwrite", "--out", out.string()});
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
     ::kill(pid, SIGKILL);
     Wait(pid);
@@ -201,7 +208,8 @@ TEST(ReliabilityE2e, KilledRunsLeaveACompleteRunOrAnIncompleteFolderNeverAMix) {
     ASSERT_TRUE(n == 150 || n == 90) << n;
     EXPECT_EQ(DataLines(out / "frames.csv"), n + 1) << "kill " << k;
     EXPECT_EQ(DataLines(out / "trajectory_kitti.txt"), n) << "kill " << k;
-    EXPECT_EQ(DataLines(out / "trajectory_tum.txt"), run["counts"]["poses"].get<std::size_t>()) << "kill " << k;
+    EXPECT_EQ(DataLines(out / "trajectory_tum.txt"), run["counts"]["poses"].get<std::size_t>())
+        << "kill " << k;
     EXPECT_NE(ReadText(out / "config_resolved.yaml").find("seed"), std::string::npos);
     ++complete;
   }

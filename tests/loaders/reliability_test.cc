@@ -31,7 +31,9 @@ fs::path Dir(const std::string& name) {
   return dir;
 }
 
-void WriteText(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+void WriteText(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
 
 std::string ErrorOf(const std::function<void()>& call) {
   try {
@@ -43,7 +45,7 @@ std::string ErrorOf(const std::function<void()>& call) {
 }
 
 TEST(StampRange, StampsBeyondInt64NanosecondsAreNotNumbers) {
-  EXPECT_EQ(ParseSecondsToNs("9300000000.5"), std::nullopt);   // 9.3e18 ns > int64 max 9.22e18
+  EXPECT_EQ(ParseSecondsToNs("9300000000.5"), std::nullopt);  // 9.3e18 ns > int64 max 9.22e18
   EXPECT_EQ(ParseSecondsToNs("18446744073.709"), std::nullopt);
   EXPECT_EQ(ParseSecondsToNs("1e300"), std::nullopt);
   EXPECT_EQ(ParseSecondsToNs("1305031102.175304"), TimeNs{1305031102175304000});  // real stamps still work
@@ -78,8 +80,9 @@ TEST(NonRegularFiles, DevZeroAsScanIsRefusedBeforeReading) {
 
 TEST(HeaderCounts, AsciiPlyClaimingMoreVerticesThanItsBytesIsRefusedBeforeAllocating) {
   const fs::path dir = Dir("ply");
-  std::string text = "ply\nformat ascii 1.0\nelement vertex 150000000\nproperty float x\nproperty float y\n"
-                     "property float z\nend_header\n";
+  std::string text =
+      "ply\nformat ascii 1.0\nelement vertex 150000000\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n";
   for (int i = 0; i < 1000; ++i) text += "1 2 3\n";
   WriteText(dir / "map.ply", text);
   const std::string error = ErrorOf([&] { results::ReadPly(dir / "map.ply"); });
@@ -89,9 +92,10 @@ TEST(HeaderCounts, AsciiPlyClaimingMoreVerticesThanItsBytesIsRefusedBeforeAlloca
 
 TEST(HeaderCounts, PcdClaimingTwoToTheFortyPointsIsAnInputErrorNamingTheFile) {
   const fs::path dir = Dir("pcd");
-  WriteText(dir / "a.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
-                           "WIDTH 1099511627776\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1099511627776\n"
-                           "DATA binary\n0123456789ab");
+  WriteText(dir / "a.pcd",
+            "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+            "WIDTH 1099511627776\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1099511627776\n"
+            "DATA binary\n0123456789ab");
   const std::string error = ErrorOf([&] { loaders::ReadCloudFile(dir / "a.pcd"); });
   EXPECT_NE(error.find("a.pcd"), std::string::npos) << error;
   EXPECT_NE(error.find("1099511627776"), std::string::npos) << error;
@@ -99,8 +103,9 @@ TEST(HeaderCounts, PcdClaimingTwoToTheFortyPointsIsAnInputErrorNamingTheFile) {
 
 TEST(HeaderCounts, PcdWithAWrongTypeIsAnInputErrorNotAnOpen3dException) {
   const fs::path dir = Dir("pcd_type");
-  WriteText(dir / "b.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 3 4 4\nTYPE Q F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
-                           "POINTS 1\nDATA binary\n0123456789ab");
+  WriteText(dir / "b.pcd",
+            "VERSION 0.7\nFIELDS x y z\nSIZE 3 4 4\nTYPE Q F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+            "POINTS 1\nDATA binary\n0123456789ab");
   try {
     loaders::ReadCloudFile(dir / "b.pcd");
     FAIL() << "no error";
@@ -196,19 +201,22 @@ TEST(RunJson, NonUtf8StringsAreReplacedNotAZeroByteFile) {
 TEST(OutputFolder, EarlierRunIsRefusedOrClearedAndTheInputIsProtected) {
   const fs::path root = Dir("out");
   fs::create_directories(root / "input");
-  EXPECT_NE(ErrorOf([&] { PrepareOutputFolder(root / "input", root / "input", ExistingOutputs::kReplace); })
-                .find("inside the input"),
+  EXPECT_NE(ErrorOf([&] {
+              PrepareOutputFolder(root / "input", root / "input", ExistingOutputs::kReplace);
+            }).find("inside the input"),
             std::string::npos);
   EXPECT_NE(ErrorOf([&] {
-              PrepareOutputFolder(root / "input" / ".." / "input" / "out", root / "input", ExistingOutputs::kReplace);
+              PrepareOutputFolder(root / "input" / ".." / "input" / "out", root / "input",
+                                  ExistingOutputs::kReplace);
             }).find("inside the input"),
             std::string::npos);
   fs::create_directories(root / "out" / "snapshots");
   WriteText(root / "out" / "run.json", "{}");
   WriteText(root / "out" / "map.ply.tmp-123", "x");
   WriteText(root / "out" / "notes.txt", "mine");
-  EXPECT_NE(ErrorOf([&] { PrepareOutputFolder(root / "out", root / "input", ExistingOutputs::kRefuse); })
-                .find("--overwrite"),
+  EXPECT_NE(ErrorOf([&] {
+              PrepareOutputFolder(root / "out", root / "input", ExistingOutputs::kRefuse);
+            }).find("--overwrite"),
             std::string::npos);
   EXPECT_TRUE(fs::exists(root / "out" / "run.json"));
   PrepareOutputFolder(root / "out", root / "input", ExistingOutputs::kReplace);

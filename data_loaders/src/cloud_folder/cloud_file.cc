@@ -41,7 +41,6 @@ std::vector<T> Column(const core::Tensor& tensor, const core::Dtype& dtype) {
   return std::vector<T>(data, data + flat.GetShape(0));
 }
 
-
 // Open3D's message without its terminal colour codes (ESC [ ... m).
 std::string StripAnsi(std::string_view text) {
   std::string out;

@@ -177,9 +177,10 @@ class PointCloudFolderSource : public SkippableSource {
     const double min_s = *min_it * f;
     const std::optional<TimeNs> min_ns = CheckedSecondsToNs(min_s);
     if (!min_ns || !(std::abs(*max_it * f - min_s) <= kMaxAbsStampSeconds)) {
-      throw InputError(fmt::format("{}: per-point '{}' values {} .. {} are not stamps pgff can hold "
-                                   "(beyond {:.0f} s or not finite)",
-                                   files_[k].string(), cloud.time_field, *min_it, *max_it, kMaxAbsStampSeconds));
+      throw InputError(
+          fmt::format("{}: per-point '{}' values {} .. {} are not stamps pgff can hold "
+                      "(beyond {:.0f} s or not finite)",
+                      files_[k].string(), cloud.time_field, *min_it, *max_it, kMaxAbsStampSeconds));
     }
     scan.start_stamp_ns = convention_->absolute ? *min_ns : scan.start_stamp_ns + *min_ns;
     scan.duration_s = *max_it * f - min_s;

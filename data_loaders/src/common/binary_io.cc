@@ -4,8 +4,8 @@
 
 #include <fstream>
 
-#include "pgff/common/input_file.h"
 #include "pgff/common/error.h"
+#include "pgff/common/input_file.h"
 
 namespace pgff::loaders {
 

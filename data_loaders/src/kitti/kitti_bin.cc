@@ -6,8 +6,8 @@
 
 #include "common/binary_io.h"
 #include "kitti/kitti_calib.h"
-#include "pgff/common/input_file.h"
 #include "pgff/common/error.h"
+#include "pgff/common/input_file.h"
 #include "pgff/common/text_table.h"
 #include "pgff/loaders/kitti.h"
 

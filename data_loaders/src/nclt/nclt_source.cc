@@ -38,9 +38,9 @@ class NcltSyncSource : public SkippableSource {
       const std::optional<std::int64_t> utime = NumericStem(f);
       const std::optional<TimeNs> stamp_ns = utime ? CheckedMicrosecondsToNs(*utime) : std::nullopt;
       if (!stamp_ns)
-        throw InputError(fmt::format(
-            "{}: expected a name <utime>.bin (UNIX time in microseconds, at most {:.0f} s)", f.string(),
-            kMaxAbsStampSeconds));
+        throw InputError(
+            fmt::format("{}: expected a name <utime>.bin (UNIX time in microseconds, at most {:.0f} s)",
+                        f.string(), kMaxAbsStampSeconds));
       stamps_.push_back(*stamp_ns);
     }
     if (!std::is_sorted(stamps_.begin(), stamps_.end())) {

@@ -1,12 +1,11 @@
 #include "nclt/nclt_streams.h"
 
-#include "pgff/common/error.h"
-
 #include <fmt/format.h>
 
 #include <cmath>
 
 #include "common/file_list.h"
+#include "pgff/common/error.h"
 #include "pgff/loaders/nclt.h"
 
 namespace pgff::loaders {

@@ -6,8 +6,8 @@
 #include <sstream>
 
 #include "pgff/common/csv.h"
-#include "pgff/common/input_file.h"
 #include "pgff/common/error.h"
+#include "pgff/common/input_file.h"
 #include "pgff/common/trajectory_io.h"
 
 namespace pgff::loaders {

@@ -5,8 +5,8 @@
 #include <optional>
 
 #include "pgff/common/csv.h"
-#include "pgff/common/input_file.h"
 #include "pgff/common/error.h"
+#include "pgff/common/input_file.h"
 #include "pgff/common/trajectory_io.h"
 #include "pgff/loaders/sim_format.h"
 

@@ -19,7 +19,9 @@ inline constexpr double kMaxAbsStampSeconds = 9.0e9;
 
 /// Seconds (double) to nanoseconds, rounded to the nearest nanosecond. For computed times (offsets,
 /// periods); a stamp read from a file goes through CheckedSecondsToNs.
-inline TimeNs SecondsToNs(double seconds) { return static_cast<TimeNs>(std::llround(seconds * 1e9)); }
+inline TimeNs SecondsToNs(double seconds) {
+  return static_cast<TimeNs>(std::llround(seconds * 1e9));
+}
 
 /// SecondsToNs, or nullopt when seconds is not finite or |seconds| > kMaxAbsStampSeconds (the
 /// conversion would overflow or the stamp is not a plausible one).
@@ -36,7 +38,9 @@ inline std::optional<TimeNs> CheckedMicrosecondsToNs(std::int64_t us) {
 }
 
 /// Nanoseconds to seconds (double). Exact to ~0.2 us for UNIX-epoch stamps.
-inline double NsToSeconds(TimeNs ns) { return static_cast<double>(ns) * 1e-9; }
+inline double NsToSeconds(TimeNs ns) {
+  return static_cast<double>(ns) * 1e-9;
+}
 
 /// Parses a decimal seconds string ("1305031102.175304", "-0.5", "12", "1.2e3") into nanoseconds without
 /// passing through double when the text is plain decimal, so TUM stamps keep their exact digits.

@@ -72,7 +72,7 @@ struct RunSummary {
   bool stopped_by_failure = false;
   bool interrupted = false;             ///< cancel_requested said so; the outputs are the frames so far
   std::size_t imu_samples_dropped = 0;  ///< beyond the plausible range or not finite (run_steps.h)
-  nlohmann::json manifest;  ///< what the sink received as run.json
+  nlohmann::json manifest;              ///< what the sink received as run.json
 };
 
 /// Maps the source with config (validated by the caller) into sink. run.threads bounds every parallel loop

@@ -13,8 +13,8 @@ namespace pgff::results {
 /// formats of the CSV files (frames.csv, loops.csv, loop_edges.csv, odometry_covariance.csv), the
 /// trajectory formats (TUM, KITTI), the map.ply / snapshot layout (binary little-endian, float x y z then
 /// one float per attribute) and the keys of run.json that readers rely on (input.path, method, counts,
-/// metrics, metrics_odometry, loop, status, stopped). Raise it when any of these changes in a way an old reader
-/// would misread.
+/// metrics, metrics_odometry, loop, status, stopped). Raise it when any of these changes in a way an old
+/// reader would misread.
 inline constexpr int kFormatVersion = 1;
 inline constexpr const char* kFormatVersionKey = "results_format_version";
 
