@@ -6,12 +6,12 @@
 
 #include "evaluate_run_internal.h"
 #include "pgff/app/config_loader.h"
-#include "pgff/eval/run_metrics.h"
 #include "pgff/common/csv.h"
 #include "pgff/common/error.h"
+#include "pgff/common/trajectory_io.h"
 #include "pgff/eval/association.h"
 #include "pgff/eval/loop_metrics.h"
-#include "pgff/common/trajectory_io.h"
+#include "pgff/eval/run_metrics.h"
 #include "pgff/results/folder.h"
 #include "pgff/results/layout.h"
 #include "pgff/results/results_writer.h"
@@ -44,7 +44,7 @@ GroundTruth ResolveGroundTruth(const fs::path& dir, const std::string& gt_arg, c
       out.poses.stamps_ns.push_back(k < frame_stamps.size() ? frame_stamps[k] : -1);
     }
   } else {
-    out.poses = pgff::ReadTum(gt);
+    out.poses = pgff::ReadTrajectory(gt, pgff::GuessFormat(gt));  // TUM or EuRoC
   }
   if (!loops_gt.empty()) out.loops_gt = loops_gt;
   out.description = gt.string();
@@ -143,6 +143,9 @@ nlohmann::json LoopJson(const eval::LoopMetrics& m) {
 
 nlohmann::json EvaluateRunFolder(const EvalRunArgs& a) {
   const fs::path dir(a.dir);
+  std::string status_warning;
+  results::RequireRunJson(dir, &status_warning);
+  if (!status_warning.empty()) fmt::print(stderr, "pgff eval run: warning: {}\n", status_warning);
   const std::vector<TimeNs> stamps = results::ReadFrameStamps(dir);
   const detail::GroundTruth gt = detail::ResolveGroundTruth(dir, a.gt, a.loops_gt, stamps);
   const auto gt_by_frame = GtByFrame(gt.poses, stamps);
@@ -152,6 +155,11 @@ nlohmann::json EvaluateRunFolder(const EvalRunArgs& a) {
   out["odometry"] =
       eval::ComputeRunMetrics(gt.poses, odometry.poses, odometry.covariances, detail::RunDriftModel(dir));
   out["final"] = eval::ComputeRunMetrics(gt.poses, results::ReadFinalTrajectory(dir), {});
+  if (out["odometry"].contains("failure") && out["final"].contains("failure")) {
+    // No metric can be computed: an error, not "ATE nan" with exit 0.
+    throw InputError(fmt::format("{}: the ground truth does not match the poses of {} ({})", gt.description,
+                                 dir.string(), out["final"]["failure"].get<std::string>()));
+  }
   const auto truth = TrueRevisits(gt, a, gt_by_frame, stamps);
   const eval::LoopMetrics loops = eval::EvaluateLoops(CommittedLoops(dir), truth, gt_by_frame);
   out["loops"] = LoopJson(loops);

@@ -129,6 +129,7 @@ std::vector<std::string> RunArguments(const BatchPlan& plan, const BatchLog& log
   args.insert(args.end(), options.begin(), options.end());
   args.push_back("--out");
   args.push_back(RunDir(plan, log).string());
+  args.push_back("--overwrite");  // a log redone after a failure replaces its unfinished folder
   return args;
 }
 
@@ -150,7 +151,8 @@ void WritePlan(const BatchPlan& plan) {
                             {"run_options", plan.run_options},
                             {"logs", logs}};
   fs::create_directories(plan.out);
-  results::WriteFileAtomic(plan.out / kBatchPlanJson, j.dump(2) + "\n");
+  results::WriteFileAtomic(plan.out / kBatchPlanJson,
+                           j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 BatchPlan ReadPlan(const fs::path& dir) {

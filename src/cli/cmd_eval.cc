@@ -41,7 +41,7 @@ Trajectory Load(const std::string& path, const std::string& format_name, const C
   } else if (const auto parsed = pgff::ParseFormat(format_name)) {
     format = *parsed;
   } else {
-    throw InputError(fmt::format("--format: expected tum or kitti, found '{}'", format_name));
+    throw InputError(fmt::format("--format: expected tum, kitti or euroc, found '{}'", format_name));
   }
   pgff::ReadReport report;
   Trajectory trajectory = pgff::ReadTrajectory(path, format, &report);
@@ -50,6 +50,12 @@ Trajectory Load(const std::string& path, const std::string& format_name, const C
   if (repaired > 0 && !ctx.quiet) {
     fmt::print(stderr, "pgff eval: note: {}: {} rotations were not orthonormal and were repaired\n", path,
                repaired);
+  }
+  if (report.repeated_stamps_dropped > 0 && !ctx.quiet) {
+    fmt::print(stderr,
+               "pgff eval: warning: {}: {} lines repeat the previous stamp (first: line {}); the first pose "
+               "of each stamp is kept, as evo does\n",
+               path, report.repeated_stamps_dropped, report.first_repeated_line);
   }
   return trajectory;
 }
@@ -127,7 +133,7 @@ void RunAte(const EvalArgs& args, Context& ctx) {
     out["metric"] = "ape_translation_m";
     out["alignment"] = eval::AlignmentName(alignment);
     out["scale"] = ate.alignment.scale;
-    fmt::print("{}\n", out.dump(2));
+    fmt::print("{}\n", out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
   } else {
     std::string aligned(eval::AlignmentDescription(alignment));
     if (alignment == eval::Alignment::kSim3) aligned += fmt::format(" (scale {:.6f})", ate.alignment.scale);
@@ -175,7 +181,7 @@ void RunRpe(const EvalArgs& args, Context& ctx) {
     out["alignment"] = eval::AlignmentName(alignment);
     out["delta"] = args.delta;
     out["delta_unit"] = args.delta_unit;
-    fmt::print("{}\n", out.dump(2));
+    fmt::print("{}\n", out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
   } else {
     PrintHuman(
         args.rotation ? "RPE w.r.t. rotation angle (deg)" : "RPE w.r.t. translation part (m)",
@@ -208,7 +214,7 @@ void RunKitti(const EvalArgs& args, Context& ctx) {
                                 {"frames", result.frames},
                                 {"alignment", eval::AlignmentName(options.alignment)},
                                 {"scale", result.alignment.scale}};
-    fmt::print("{}\n", out.dump(2));
+    fmt::print("{}\n", out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
   } else {
     fmt::print("KITTI odometry drift (devkit: segments of 100..800 m every 10 frames)\n");
     fmt::print("  {:<10} {}\n", "alignment", eval::AlignmentDescription(options.alignment));
@@ -239,8 +245,9 @@ void AddMetricCommand(CLI::App& eval_app, Context& ctx, const std::string& name,
     sub->add_option("--ref", args->gt_path, "with --bag: the reference trajectory's topic");
     sub->add_option("--est", args->est_path, "with --bag: the estimated trajectory's topic");
   }
-  sub->add_option("--format", args->format,
-                  "tum|kitti (default: guessed from the first line: 8 fields tum, 12/13 kitti)");
+  sub->add_option(
+      "--format", args->format,
+      "tum|kitti|euroc (default: guessed from the first line: 8 fields tum, 12/13 kitti, commas euroc)");
   sub->add_option("--align", args->align, "se3|sim3|none (Umeyama on positions)")->capture_default_str();
   sub->add_flag("--json", args->json, "print the result as JSON");
   if (name != "kitti") {

@@ -5,10 +5,12 @@
 #include <fstream>
 
 #include "pgff/common/error.h"
+#include "pgff/common/input_file.h"
 
 namespace pgff::loaders {
 
 std::vector<char> ReadFileBytes(const std::filesystem::path& path) {
+  RequireRegularFile(path);
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw InputError(fmt::format("{}: cannot open", path.string()));
   const std::streamsize size = in.tellg();

@@ -6,6 +6,7 @@
 
 #include "pgff/common/csv.h"
 #include "pgff/common/error.h"
+#include "pgff/common/input_file.h"
 #include "pgff/common/trajectory_io.h"
 #include "pgff/loaders/sim_format.h"
 
@@ -33,8 +34,12 @@ Eigen::Isometry3d ReadTransform(const nlohmann::json& value, const fs::path& pat
   return T;
 }
 
+// A manifest is a few kB; a larger file is not one (and nlohmann would hold all of it).
+constexpr std::uintmax_t kMaxManifestBytes = 16u << 20;
+
 Manifest ReadManifest(const fs::path& dir) {
   const fs::path path = dir / "manifest.json";
+  if (fs::exists(path)) RequireFileAtMost(path, kMaxManifestBytes, "a pgff-sim manifest");
   std::ifstream in(path);
   if (!in) {
     throw InputError(fmt::format(

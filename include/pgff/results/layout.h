@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace pgff::results {
 
@@ -12,8 +13,8 @@ namespace pgff::results {
 /// formats of the CSV files (frames.csv, loops.csv, loop_edges.csv, odometry_covariance.csv), the
 /// trajectory formats (TUM, KITTI), the map.ply / snapshot layout (binary little-endian, float x y z then
 /// one float per attribute) and the keys of run.json that readers rely on (input.path, method, counts,
-/// metrics, metrics_odometry, loop, status, stopped). Raise it when any of these changes in a way an old reader
-/// would misread.
+/// metrics, metrics_odometry, loop, status, stopped). Raise it when any of these changes in a way an old
+/// reader would misread.
 inline constexpr int kFormatVersion = 1;
 inline constexpr const char* kFormatVersionKey = "results_format_version";
 
@@ -43,5 +44,12 @@ inline constexpr const char* kSimLoopsGtCsv = "loops_gt.csv";
 
 /// "frame_000100.ply": the snapshot of frame `index` inside kSnapshotsDir.
 std::string SnapshotFileName(std::size_t index);
+
+/// Every file and folder a run and its readers write into a results folder (run.json first: clearing it
+/// first leaves a folder that says it is incomplete at every step of the clearing).
+std::vector<std::string> RunOutputNames();
+
+/// True for a name this folder's atomic writers leave behind when killed ("<name>.tmp-<pid>").
+bool IsTemporaryOutputName(const std::string& file_name);
 
 }  // namespace pgff::results
