@@ -174,6 +174,7 @@ if(TARGET pgff::viewer AND TARGET pgff)
     DEPS pgff::viewer pgff::results pgff::render nlohmann_json::nlohmann_json fmt::fmt LABELS e2e)
   target_compile_definitions(test_viewer_e2e PRIVATE PGFF_BINARY="$<TARGET_FILE:pgff>")
   add_dependencies(test_viewer_e2e pgff)
+endif()
 # --- issue 25: the defects of the hostile-user round as regression tests (library calls) ---
 pgff_add_test(NAME test_reliability SOURCES loaders/reliability_test.cc
   DEPS pgff::app pgff::loaders pgff::results)
