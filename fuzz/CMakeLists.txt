@@ -17,7 +17,8 @@ set(PGFF_FUZZ_READER_SOURCES
   ${core}/common/csv.cc ${core}/common/error.cc ${core}/common/rng.cc ${core}/common/scan.cc
   ${core}/common/sensor_params.cc ${core}/common/text_table.cc ${core}/common/time.cc
   ${core}/common/trajectory.cc ${CMAKE_BINARY_DIR}/src/common/version.cc ${core}/common/text_lines.cc
-  ${core}/common/trajectory_io.cc ${core}/common/tum_io.cc ${core}/common/kitti_io.cc
+  ${core}/common/trajectory_io.cc ${core}/common/tum_io.cc ${core}/common/kitti_io.cc ${core}/common/input_file.cc
+  ${core}/common/euroc_io.cc
   ${core}/lie/so3.cc ${core}/lie/se3.cc
   ${core}/results/ply_reader.cc
   ${ld}/common/binary_io.cc ${ld}/common/point_time.cc

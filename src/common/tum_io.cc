@@ -69,7 +69,10 @@ Trajectory ReadTum(const std::filesystem::path& path, ReadReport* report) {
                                            previous_line, line.fields[0]));
     }
     Eigen::Isometry3d T_world_body = Eigen::Isometry3d::Identity();
-    T_world_body.translation() << reader.Number(line, 1), reader.Number(line, 2), reader.Number(line, 3);
+    // Parsed before the comma initialiser: a throw inside one leaves Eigen's initialiser half-filled, which
+    // its destructor asserts on (found by fuzz_trajectory with assertions on).
+    const double x = reader.Number(line, 1), y = reader.Number(line, 2), z = reader.Number(line, 3);
+    T_world_body.translation() = Eigen::Vector3d(x, y, z);
     T_world_body.linear() = ReadQuaternion(reader, line, local).toRotationMatrix();
     trajectory.Add(*stamp_ns, T_world_body);
     previous_stamp = std::string(line.fields[0]);

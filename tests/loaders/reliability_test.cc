@@ -155,6 +155,19 @@ TEST(Trajectories, RepeatedTumStampKeepsTheFirstPoseAsEvoDoes) {
   EXPECT_EQ(report.first_repeated_line, 3u);
 }
 
+// Found by fuzz_trajectory: a bad number in the translation threw inside Eigen's comma initialiser, whose
+// destructor then asserted (abort with assertions on; in Release the error came through by luck).
+TEST(Trajectories, ABadTranslationNumberIsAnInputErrorNamingTheLine) {
+  const fs::path dir = Dir("tum_bad_number");
+  WriteText(dir / "gt.txt", "1.0 0 0 0 0 0 0 1\n2.0 1 zz 0 0 0 0 1\n");
+  try {
+    ReadTum(dir / "gt.txt");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(":2"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Trajectories, EurocGroundTruthCsvIsRead) {
   const fs::path dir = Dir("euroc");
   WriteText(dir / "data.csv",
