@@ -301,6 +301,8 @@ void SkipElement(const fs::path& path, const PlyHeader& header, const PlyElement
 /// Checked before anything is allocated, so that a corrupt count cannot ask for terabytes.
 void CheckBinarySize(const fs::path& path, const PlyElement& vertex, std::istream& in) {
   const std::size_t row = RowBytes(path, vertex);
+  // A vertex element without properties has rows of 0 bytes (found by fuzz_ply: division by zero below).
+  if (row == 0 && vertex.count > 0) Fail(path, "the vertex element has no properties (expected x, y, z)");
   const std::streamoff here = in.tellg();
   in.seekg(0, std::ios::end);
   const std::streamoff available = in.tellg() - here;

@@ -113,6 +113,21 @@ TEST(Ply, ReadsAsciiWithMixedTypesAndSkipsElementsAroundTheVertices) {
   std::filesystem::remove_all(dir);
 }
 
+// Found by fuzz_ply (third round): a binary vertex element without properties (its header lines garbled)
+// divided the file size by a row of 0 bytes.
+TEST(Ply, ABinaryVertexElementWithoutPropertiesIsAnInputError) {
+  const auto dir = test::MakeTempDir("ply_no_properties");
+  std::ofstream(dir / "a.ply", std::ios::binary)
+      << "ply\nformat binary_little_endian 1.0\nelement vertex 3\nend_header\n" << std::string(12, '\0');
+  try {
+    ReadPly(dir / "a.ply");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no properties"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Ply, ReadsOtherScalarTypesAndSkipsLeadingElements) {
   const auto dir = test::MakeTempDir("ply_types");
   const std::string path = (dir / "typed.ply").string();
