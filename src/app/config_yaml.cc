@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <cctype>
 #include <fstream>
 #include <optional>
 #include <set>
@@ -118,21 +119,71 @@ void ApplySection(const YAML::Node& map, const char* section_name, Section& sect
   }
 }
 
+// The first line that is neither blank nor a comment.
+std::optional<std::size_t> FirstContentLine(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  for (std::size_t number = 1; std::getline(in, line); ++number) {
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first != std::string::npos && line[first] != '#' && line.rfind("---", 0) != 0 &&
+        line.rfind("...", 0) != 0) {
+      return number;
+    }
+  }
+  return std::nullopt;
+}
+
+// The line of a second document's marker: "---" after the first document began (its own "---" or any
+// content), or content after a "..." end marker. yaml-cpp 0.7's LoadAll, which would count documents,
+// loops forever on some inputs (found by fuzz_config: 23 bytes hung `pgff config dump --config`).
+std::optional<std::size_t> SecondDocumentLine(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  std::size_t number = 0;
+  bool started = false, ended = false;
+  while (std::getline(in, line)) {
+    ++number;
+    const bool marker =
+        line.rfind("---", 0) == 0 && (line.size() == 3 || std::isspace(static_cast<unsigned char>(line[3])));
+    if (marker) {
+      if (started) return number;
+      started = true;
+      continue;
+    }
+    if (line.rfind("...", 0) == 0) {
+      ended = started;
+      continue;
+    }
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    if (ended) return number;
+    started = true;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 void ApplyConfigText(const std::string& yaml_text, const std::string& source_name, PgffConfig& config) {
   YAML::Node root;
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml_text);
-    if (documents.size() > 1) {
-      throw InputError(fmt::format("{}:{}: a second YAML document ('---'); a config file holds one",
-                                   source_name, documents[1].Mark().line + 1));
+    if (const std::optional<std::size_t> line = SecondDocumentLine(yaml_text)) {
+      throw InputError(
+          fmt::format("{}:{}: a second YAML document ('---'); a config file holds one", source_name, *line));
     }
-    if (!documents.empty()) root = documents.front();
+    root = YAML::Load(yaml_text);
   } catch (const YAML::ParserException& e) {
     throw InputError(fmt::format("{}:{}: YAML syntax error: {}", source_name, e.mark.line + 1, e.msg));
   }
-  if (root.IsNull()) return;  // empty file: nothing to change
+  if (root.IsNull()) {
+    // yaml-cpp gives up silently on some byte sequences (invalid UTF-8 in a comment, found by fuzz_config):
+    // text with content that reads as nothing is an error, not an empty configuration.
+    if (const std::optional<std::size_t> line = FirstContentLine(yaml_text)) {
+      throw InputError(fmt::format("{}:{}: no YAML could be read from here on (is the file UTF-8 text?)",
+                                   source_name, *line));
+    }
+    return;  // empty file, or comments only: nothing to change
+  }
   const Source src{source_name};
   if (!root.IsMap())
     throw InputError(fmt::format("{}: the top level must be a map of sections", src.Where(root)));

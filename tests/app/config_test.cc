@@ -85,6 +85,14 @@ TEST(ConfigTest, AKeyThatIsAListOrAMapIsAnInputErrorNamingTheLine) {
   }
 }
 
+// Found by fuzz_config: these 23 bytes hung YAML::LoadAll (yaml-cpp 0.7) for ever, and YAML::Load reads
+// them as nothing; both are now an error naming the line.
+TEST(ConfigTest, ContentYamlCppCannotReadIsAnErrorNotAHangOrAnEmptyConfig) {
+  const std::string text = "# Sonull\xad\xffroke\x82\x99r\n,!re\n";
+  EXPECT_THAT(ErrorOf(text), HasSubstr("my.yaml:2: no YAML could be read"));
+  EXPECT_EQ(ErrorOf("# only a comment\n\n"), "");
+}
+
 TEST(ConfigTest, SyntaxErrorNamesTheLine) {
   EXPECT_THAT(ErrorOf("run:\n  seed: [1, 2\n"), HasSubstr("YAML syntax error"));
 }
