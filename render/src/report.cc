@@ -18,28 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string Escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 const nlohmann::json* Find(const nlohmann::json& j, std::initializer_list<const char*> keys) {
   const nlohmann::json* node = &j;
@@ -198,24 +176,24 @@ figcaption { margin-top: 0.4em; line-height: 1.4; }
 std::string ReportHtml(const results::ResultsFolder& folder, const DrawnFigures& drawn,
                        const ReportSummary& summary) {
   std::string html = kReportHead;
-  html += fmt::format("<h1>pgff report: {}</h1>\n<table id=\"summary\">\n", Escape(folder.name));
+  html += fmt::format("<h1>pgff report: {}</h1>\n<table id=\"summary\">\n", HtmlEscape(folder.name));
   for (const auto& [k, v] : SummaryRows(folder)) {
-    html += fmt::format("<tr><th>{}</th><td>{}</td></tr>\n", Escape(k), Escape(v));
+    html += fmt::format("<tr><th>{}</th><td>{}</td></tr>\n", HtmlEscape(k), HtmlEscape(v));
   }
   html += "</table>\n";
   for (const std::string& w : folder.warnings)
-    html += fmt::format("<p class=\"skipped\">warning: {}</p>\n", Escape(w));
+    html += fmt::format("<p class=\"skipped\">warning: {}</p>\n", HtmlEscape(w));
   int number = 0;
   for (const auto& [info, r] : drawn) {
     html += fmt::format(
         "<figure id=\"{0}\"><img src=\"{1}\" alt=\"{2}\">\n<figcaption><b>Figure {3}: {2}.</b> "
         "{4}</figcaption></figure>\n",
-        info.name, Escape(r.path.filename().string()), Escape(info.title), ++number, Escape(r.caption));
+        info.name, HtmlEscape(r.path.filename().string()), HtmlEscape(info.title), ++number, HtmlEscape(r.caption));
   }
   if (!summary.skipped.empty()) {
     html += "<h2>Not drawn</h2>\n<ul class=\"skipped\">\n";
     for (const auto& [name, why] : summary.skipped)
-      html += fmt::format("<li>{}: {}</li>\n", name, Escape(why));
+      html += fmt::format("<li>{}: {}</li>\n", name, HtmlEscape(why));
     html += "</ul>\n";
   }
   html += "</body></html>\n";
@@ -236,6 +214,29 @@ ReportSummary WriteReport(const fs::path& run_dir, const ReportOptions& options)
   out << html;
   if (!out) throw RuntimeError(fmt::format("{}: cannot write", summary.html.string()));
   return summary;
+}
+
+std::string HtmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
 }
 
 }  // namespace pgff::render

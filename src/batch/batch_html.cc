@@ -4,33 +4,12 @@
 #include <string>
 
 #include "pgff/batch/batch_summary.h"
+#include "pgff/render/report.h"
 
 namespace pgff::batch {
 
 namespace {
 
-std::string Escaped(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 struct Column {
   const char* key;
@@ -62,9 +41,9 @@ std::string Cell(const nlohmann::json& row, const Column& column) {
   }
   const std::string text = v.is_string() ? v.get<std::string>() : "";
   const std::string shown = std::string(column.key) == "name"
-                                ? fmt::format("<a href=\"{0}/\">{0}</a>", Escaped(text))
-                                : Escaped(text);
-  return fmt::format("<td data-v=\"{}\">{}</td>", Escaped(text), shown);
+                                ? fmt::format("<a href=\"{0}/\">{0}</a>", render::HtmlEscape(text))
+                                : render::HtmlEscape(text);
+  return fmt::format("<td data-v=\"{}\">{}</td>", render::HtmlEscape(text), shown);
 }
 
 constexpr const char* kScript = R"(<script>
@@ -98,17 +77,17 @@ std::string BatchHtml(const nlohmann::json& batch) {
       "tr.failed,tr.stopped{background:#fee}td.t{white-space:nowrap}img{width:160px;margin:2px}</style></"
       "head><body>\n";
   html += fmt::format("<h1>pgff batch: {} logs</h1>\n<p>{}</p>\n", batch["logs"].size(),
-                      Escaped(batch.value("batch_folder", std::string())));
+                      render::HtmlEscape(batch.value("batch_folder", std::string())));
   html += "<table>\n<thead><tr><th>trajectory, map</th>";
   int c = 1;
   for (const Column& column : kColumns) html += fmt::format("<th data-c=\"{}\">{}</th>", c++, column.title);
   html += "</tr></thead>\n<tbody>\n";
   for (const nlohmann::json& row : batch["logs"]) {
-    html += fmt::format("<tr class=\"{}\"><td class=\"t\">", Escaped(row.value("status", std::string())));
+    html += fmt::format("<tr class=\"{}\"><td class=\"t\">", render::HtmlEscape(row.value("status", std::string())));
     for (const char* key : {"thumbnail", "map_thumbnail"}) {
       if (!row.contains(key) || !row[key].is_string()) continue;
       html += fmt::format("<a href=\"{0}\"><img src=\"{0}\" alt=\"{1}\"></a>",
-                          Escaped(row[key].get<std::string>()), key);
+                          render::HtmlEscape(row[key].get<std::string>()), key);
     }
     html += "</td>";
     for (const Column& column : kColumns) html += Cell(row, column);

@@ -28,4 +28,7 @@ struct ReportSummary {
 /// results folder, pgff::RuntimeError when report.html cannot be written.
 ReportSummary WriteReport(const std::filesystem::path& run_dir, const ReportOptions& options = {});
 
+/// Text for HTML element content and attribute values: < > & " escaped (report.html, batch.html).
+std::string HtmlEscape(const std::string& text);
+
 }  // namespace pgff::render
