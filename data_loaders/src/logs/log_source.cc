@@ -65,10 +65,6 @@ bool IsTf(msgs::MessageKind kind) {
   return kind == msgs::MessageKind::kTfMessage;
 }
 
-std::string StripSlash(const std::string& frame) {
-  return !frame.empty() && frame[0] == '/' ? frame.substr(1) : frame;
-}
-
 // T_imu_lidar from the static transforms of the log: a transform between the two frames, either way round.
 std::optional<Eigen::Isometry3d> StaticExtrinsic(const fs::path& path, std::size_t tf_topic,
                                                  const std::string& imu_frame,
@@ -79,7 +75,8 @@ std::optional<Eigen::Isometry3d> StaticExtrinsic(const fs::path& path, std::size
   while (std::optional<LogMessage> message = reader->Next()) {
     const std::string what = fmt::format("{}: message {} on {}", path.string(), message->index, topic.name);
     for (const msgs::StampedPose& t : msgs::DecodePoses(topic, message->data, what)) {
-      const std::string parent = StripSlash(t.header.frame_id), child = StripSlash(t.child_frame_id);
+      const std::string parent = msgs::TfFrameName(t.header.frame_id),
+                        child = msgs::TfFrameName(t.child_frame_id);
       if (parent == imu_frame && child == lidar_frame) return t.pose;
       if (parent == lidar_frame && child == imu_frame) return t.pose.inverse();
     }
@@ -201,7 +198,7 @@ class LogSequenceSource : public SequenceSource {
     info_.has_point_time = first->scan.HasTime();
     info_.point_time_note = probe.lidar_->PointTimeNote();
     info_.lidar_model = probe.lidar_->Model();
-    lidar_frame_ = StripSlash(probe.lidar_->FrameId());
+    lidar_frame_ = msgs::TfFrameName(probe.lidar_->FrameId());
     if (const std::optional<Eigen::Isometry3d> T = probe.lidar_->ExtrinsicImuLidar()) {
       info_.T_imu_lidar = *T;
       info_.extrinsic_known = true;
@@ -216,7 +213,7 @@ class LogSequenceSource : public SequenceSource {
     if (!tf || lidar_frame_.empty()) return;
     const auto imu = ReadFirst(path_, *streams_.imu_topic, msgs::DecodeImu);
     if (!imu || imu->header.frame_id.empty()) return;
-    const std::string imu_frame = StripSlash(imu->header.frame_id);
+    const std::string imu_frame = msgs::TfFrameName(imu->header.frame_id);
     if (const auto T = StaticExtrinsic(path_, *tf, imu_frame, lidar_frame_)) {
       info_.T_imu_lidar = *T;
       info_.extrinsic_known = true;

@@ -27,10 +27,6 @@ PoseTopic ParsePoseTopic(const std::string& text) {
   return {text.substr(0, colon), frames.substr(0, dot), frames.substr(dot + 1)};
 }
 
-std::string StripSlash(const std::string& frame) {
-  return !frame.empty() && frame[0] == '/' ? frame.substr(1) : frame;
-}
-
 }  // namespace
 
 std::vector<std::string> LogPoseTopics(const std::filesystem::path& log) {
@@ -71,8 +67,9 @@ Trajectory ReadLogTrajectory(const std::filesystem::path& log, const std::string
   while (std::optional<LogMessage> message = reader->Next()) {
     const std::string what = fmt::format("{}: message {} on {}", log.string(), message->index, topic.name);
     for (const msgs::StampedPose& pose : msgs::DecodePoses(topic, message->data, what)) {
-      if (!wanted.child.empty() && (StripSlash(pose.header.frame_id) != StripSlash(wanted.parent) ||
-                                    StripSlash(pose.child_frame_id) != StripSlash(wanted.child))) {
+      if (!wanted.child.empty() &&
+          (msgs::TfFrameName(pose.header.frame_id) != msgs::TfFrameName(wanted.parent) ||
+           msgs::TfFrameName(pose.child_frame_id) != msgs::TfFrameName(wanted.child))) {
         continue;
       }
       trajectory.Add(pose.header.stamp_ns, pose.pose);

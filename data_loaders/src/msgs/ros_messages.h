@@ -20,6 +20,11 @@ struct Header {
   std::string frame_id;
 };
 
+/// A frame id as tf2 names it: without the leading '/' that tf (ROS 1) allowed ("/base_link" = "base_link").
+inline std::string TfFrameName(const std::string& frame_id) {
+  return !frame_id.empty() && frame_id[0] == '/' ? frame_id.substr(1) : frame_id;
+}
+
 /// sensor_msgs/PointField datatypes.
 enum class PointFieldType : std::uint8_t {
   kInt8 = 1,
