@@ -80,6 +80,26 @@ void AddWarnings(LogTopicsReport& report) {
   }
 }
 
+// One message into the log-wide totals and its topic's statistics.
+void Record(LogTopicsReport& report, std::size_t topic, std::vector<Accumulator>& accumulators,
+            const LogMessage& message, const std::function<void(std::size_t)>& on_message) {
+  if (report.messages == 0) report.first_ns = message.log_stamp_ns;
+  report.first_ns = std::min(report.first_ns, message.log_stamp_ns);
+  report.last_ns = std::max(report.last_ns, message.log_stamp_ns);
+  ++report.messages;
+  report.bytes += message.data.size();
+  Add(report.topics[topic], accumulators[topic], message);
+  if (on_message) on_message(report.messages);
+}
+
+// Rates and gaps from the spacings, then the reader's and the statistics' warnings.
+void Conclude(LogTopicsReport& report, std::vector<Accumulator>& accumulators,
+              std::vector<std::string> warnings) {
+  for (std::size_t i = 0; i < report.topics.size(); ++i) Finish(report.topics[i], accumulators[i]);
+  report.warnings = std::move(warnings);
+  AddWarnings(report);
+}
+
 }  // namespace
 
 bool IsLog(const std::filesystem::path& path) {
@@ -113,24 +133,17 @@ LogTopicsReport InspectPcapPorts(const std::filesystem::path& pcap,
       LogMessage message;
       message.log_stamp_ns = d->stamp_ns;
       message.data = std::move(d->payload);
-      if (report.messages == 0) report.first_ns = message.log_stamp_ns;
-      report.first_ns = std::min(report.first_ns, message.log_stamp_ns);
-      report.last_ns = std::max(report.last_ns, message.log_stamp_ns);
-      ++report.messages;
-      report.bytes += message.data.size();
-      Add(report.topics[it->second], accumulators[it->second], message);
-      if (on_message) on_message(report.messages);
+      Record(report, it->second, accumulators, message, on_message);
     }
   } catch (const InputError& error) {
     report.stopped = error.what();
   }
-  for (std::size_t i = 0; i < report.topics.size(); ++i) Finish(report.topics[i], accumulators[i]);
-  report.warnings = reader.Warnings();
+  std::vector<std::string> warnings = reader.Warnings();
   if (reader.NonUdpPackets() > 0) {
-    report.warnings.push_back(
+    warnings.push_back(
         fmt::format("{} packets that are not UDP over IPv4 passed over", reader.NonUdpPackets()));
   }
-  AddWarnings(report);
+  Conclude(report, accumulators, std::move(warnings));
   return report;
 }
 
@@ -156,20 +169,12 @@ LogTopicsReport InspectLogTopics(const std::filesystem::path& log,
   try {
     while (std::optional<LogMessage> message = reader.Next()) {
       if (message->topic >= report.topics.size()) continue;  // the reader guarantees it; defensive
-      if (report.messages == 0) report.first_ns = message->log_stamp_ns;
-      report.first_ns = std::min(report.first_ns, message->log_stamp_ns);
-      report.last_ns = std::max(report.last_ns, message->log_stamp_ns);
-      ++report.messages;
-      report.bytes += message->data.size();
-      Add(report.topics[message->topic], accumulators[message->topic], *message);
-      if (on_message) on_message(report.messages);
+      Record(report, message->topic, accumulators, *message, on_message);
     }
   } catch (const InputError& error) {
     report.stopped = error.what();
   }
-  for (std::size_t i = 0; i < report.topics.size(); ++i) Finish(report.topics[i], accumulators[i]);
-  report.warnings = reader.Warnings();
-  AddWarnings(report);
+  Conclude(report, accumulators, reader.Warnings());
   return report;
 }
 
