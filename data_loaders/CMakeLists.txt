@@ -22,7 +22,7 @@ pgff_add_module(NAME loaders
           src/logs/lidar_messages.cc src/logs/lidar_packets.cc src/logs/log_trajectory.cc src/logs/log_export.cc
           src/bag/crc32.cc src/bag/mcap_records.cc src/bag/mcap_scan.cc src/bag/mcap_summary.cc src/bag/mcap_reader.cc src/bag/mcap_writer.cc src/bag/sqlite_db.cc src/bag/ros2_sqlite_reader.cc src/msgs/cdr_stream.cc src/msgs/cdr.cc src/msgs/cdr_definitions.cc
           src/packets/velodyne_calibration.cc src/packets/velodyne_calibration_io.cc src/packets/velodyne_packet.cc
-          src/packets/velodyne_geometry.cc src/packets/velodyne_decoder.cc src/packets/velodyne_decoder_output.cc src/packets/velodyne_pcap_source.cc
+          src/packets/velodyne_geometry.cc src/packets/velodyne_decoder.cc src/packets/velodyne_decoder_output.cc src/packets/velodyne_pcap_source.cc src/packets/pcap_frames.cc
           src/packets/ouster_metadata.cc src/packets/ouster_packet.cc src/packets/ouster_decoder.cc src/packets/ouster_pcap_source.cc
           src/logs/pointcloud2_layout.cc src/logs/pointcloud2_scan.cc src/logs/sweep_assembler.cc
           src/logs/azimuth.cc

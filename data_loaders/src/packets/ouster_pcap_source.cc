@@ -7,9 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "frames/frame_assembler.h"
 #include "packets/ouster_decoder.h"
-#include "packets/pcap_reader.h"
+#include "packets/pcap_frames.h"
 #include "pgff/common/error.h"
 
 namespace pgff::loaders {
@@ -18,8 +17,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// How far Open looks for an IMU packet to set has_imu: at 100 Hz IMU vs ~1280 lidar packets/s an IMU
-// packet comes within the first few dozen datagrams of any recording that has them.
+// How far Open reads for an IMU packet to set has_imu: at 100 Hz IMU vs ~1280 lidar packets/s an IMU
+// packet comes within the first few dozen datagrams of any recording that has them. What it reads is
+// kept (a few sweeps, within the assembler's bound), not read twice.
 constexpr std::size_t kImuProbeDatagrams = 2000;
 
 bool StartsWith(const std::string& text, const std::string& prefix) {
@@ -29,7 +29,8 @@ bool StartsWith(const std::string& text, const std::string& prefix) {
 class OusterPcapSource : public SequenceSource {
  public:
   OusterPcapSource(const fs::path& pcap, const fs::path& metadata_path)
-      : decoder_(ReadOusterMetadata(metadata_path)), reader_(pcap) {
+      : decoder_(ReadOusterMetadata(metadata_path)),
+        frames_(pcap, decoder_, decoder_.Metadata().udp_port_lidar, decoder_.Metadata().udp_port_imu) {
     const OusterMetadata& m = decoder_.Metadata();
     info_.format = "ouster-pcap";
     info_.path = pcap.string();
@@ -38,83 +39,35 @@ class OusterPcapSource : public SequenceSource {
     info_.point_time_note = decoder_.PointTimeNote();
     info_.T_imu_lidar = *decoder_.ExtrinsicImuLidar();
     info_.extrinsic_known = true;
-    info_.has_imu = m.imu_profile != OusterImuProfile::kOff && ProbeImu(pcap, m.udp_port_imu);
+    if (m.imu_profile != OusterImuProfile::kOff) {
+      while (frames_.ImuDatagrams() == 0 && frames_.Datagrams() < kImuProbeDatagrams && frames_.Pump()) {
+      }
+    }
+    info_.has_imu = m.imu_profile != OusterImuProfile::kOff && frames_.ImuDatagrams() > 0;
     frames_.ExpectImu(info_.has_imu);
     info_.streams.push_back(fmt::format("metadata: {} ({} {}, {}, {}x{} px)", metadata_path.string(),
-                                         m.prod_line, m.firmware, m.lidar_profile_name, m.pixels_per_column,
-                                         m.columns_per_frame));
-    info_.warnings = base_warnings_;
+                                        m.prod_line, m.firmware, m.lidar_profile_name, m.pixels_per_column,
+                                        m.columns_per_frame));
+    RefreshWarnings();
   }
 
   const SequenceInfo& Info() const override { return info_; }
 
   std::optional<Frame> Next() override {
-    std::optional<Frame> frame = frames_.Pop();
-    while (!frame && Pump()) frame = frames_.Pop();
-    if (!frame) frame = frames_.Pop();  // after the end every held sweep is complete
+    std::optional<Frame> frame = frames_.Next();
     RefreshWarnings();
     return frame;
   }
 
  private:
-  static bool ProbeImu(const fs::path& pcap, int imu_port) {
-    PcapReader probe(pcap);
-    for (std::size_t i = 0; i < kImuProbeDatagrams; ++i) {
-      const std::optional<UdpDatagram> datagram = probe.Next();
-      if (!datagram) return false;
-      if (datagram->dst_port == imu_port) return true;
-    }
-    return false;
-  }
-
-  // Feeds one datagram to the decoder; false at the end of the pcap (the last sweep is then pending).
-  bool Pump() {
-    if (ended_) return false;
-    const std::optional<UdpDatagram> datagram = reader_.Next();
-    if (!datagram) {
-      if (std::optional<Scan> last = decoder_.Finish()) frames_.AddSweep(std::move(*last));
-      frames_.Finish();
-      ended_ = true;
-      return false;
-    }
-    const OusterMetadata& m = decoder_.Metadata();
-    PacketKind kind;
-    if (datagram->dst_port == m.udp_port_lidar) {
-      kind = PacketKind::kLidar;
-    } else if (datagram->dst_port == m.udp_port_imu) {
-      kind = PacketKind::kImu;
-    } else {
-      ++other_datagrams_;
-      return true;
-    }
-    const std::string what = fmt::format("{}: packet {} (byte {}, UDP port {})", info_.path,
-                                         datagram->packet_index, datagram->file_offset, datagram->dst_port);
-    std::vector<Scan> sweeps;
-    ImuSamples imu;
-    decoder_.AddPacket(kind, datagram->payload, datagram->stamp_ns, what, sweeps, imu);
-    for (Scan& s : sweeps) frames_.AddSweep(std::move(s));
-    for (const ImuSample& sample : imu) frames_.AddImu(sample);
-    return true;
-  }
-
   void RefreshWarnings() {
-    info_.warnings = base_warnings_;
-    for (std::string& w : decoder_.Warnings()) info_.warnings.push_back(std::move(w));
-    for (std::string& w : reader_.Warnings()) info_.warnings.push_back(std::move(w));
+    info_.warnings = decoder_.Warnings();
     for (std::string& w : frames_.Warnings()) info_.warnings.push_back(std::move(w));
-    if (other_datagrams_ > 0)
-      info_.warnings.push_back(fmt::format("{} UDP datagrams on other ports (not lidar {} / IMU {}) ignored",
-                                           other_datagrams_, decoder_.Metadata().udp_port_lidar,
-                                           decoder_.Metadata().udp_port_imu));
   }
 
   OusterDecoder decoder_;
-  PcapReader reader_;
+  PcapFrames frames_;  // after decoder_, which it feeds
   SequenceInfo info_;
-  std::vector<std::string> base_warnings_;
-  FrameAssembler frames_{false};  // told whether to expect an IMU once the probe has looked
-  std::size_t other_datagrams_ = 0;
-  bool ended_ = false;
 };
 
 }  // namespace
