@@ -1,8 +1,8 @@
-// Turns the two time-ordered streams of a log or a pcap, completed sweeps and IMU samples, into Frames: frame k gets
-// the IMU samples with stamp in (end of sweep k-1, end of sweep k]. A log stores messages in the order they
-// arrived, and the IMU samples up to a sweep's end may be stored after the sweep itself, so a sweep is held
-// until an IMU sample after its end has been seen (or the log has ended, or a bounded number of sweeps is
-// waiting: an IMU that stops must not make the reader hold the rest of the log).
+// Turns the two time-ordered streams of a log or a pcap, completed sweeps and IMU samples, into Frames: frame
+// k gets the IMU samples with stamp in (end of sweep k-1, end of sweep k]. A log stores messages in the order
+// they arrived, and the IMU samples up to a sweep's end may be stored after the sweep itself, so a sweep is
+// held until an IMU sample after its end has been seen (or the log has ended, or a bounded number of sweeps
+// is waiting: an IMU that stops must not make the reader hold the rest of the log).
 //
 // A message carries a sweep's start (the header stamp or the first point's time) and its points' times,
 // but not where the sweep ends: the last point's time is up to a firing interval before the next sweep
@@ -35,6 +35,9 @@ class FrameAssembler {
   /// The next frame that is complete; after Finish() every held sweep is complete.
   std::optional<Frame> Pop();
   void Finish() { finished_ = true; }
+  /// The oldest sweep not yet popped (nullptr when none): what a source may describe in its Info()
+  /// before the first Pop, without decoding the start of its input twice.
+  const Scan* FirstHeldSweep() const { return sweeps_.empty() ? nullptr : &sweeps_.front(); }
 
   std::size_t DroppedImu() const { return dropped_imu_; }
   std::size_t DroppedSweeps() const { return dropped_sweeps_; }

@@ -1,4 +1,4 @@
-// A log as a SequenceSource (log_source.h): topic choice, a probe of the first sweep for the SequenceInfo,
+// A log as a SequenceSource (log_source.h): topic choice, a read up to the first sweep for the SequenceInfo,
 // then messages -> sweeps + IMU -> frames.
 #include "logs/log_source.h"
 
@@ -175,22 +175,26 @@ class LogSequenceSource : public SequenceSource {
     for (Scan& sweep : sweeps) frames_.AddSweep(std::move(sweep));
   }
 
-  // The first sweep, decoded by a second pass over the first messages, fills what Info() must say before
-  // Next() is called (point time, model, extrinsic).
+  // Reads up to the first complete sweep, which fills what Info() must say before Next() is called
+  // (point time, model, extrinsic). What it read stays queued for Next().
   void Probe() {
-    LogSequenceSource probe(*this, ProbeTag{});
-    std::optional<Frame> first;
-    try {
-      first = probe.Next();
-    } catch (const InputError& error) {
-      throw InputError(fmt::format("{} (while reading the first sweep)", error.what()));
+    while (!frames_.FirstHeldSweep() && !finished_) Step();
+    const Scan* first = frames_.FirstHeldSweep();
+    if (!first) {
+      if (error_) {
+        try {
+          std::rethrow_exception(std::exchange(error_, nullptr));
+        } catch (const InputError& error) {
+          throw InputError(fmt::format("{} (while reading the first sweep)", error.what()));
+        }
+      }
+      throw InputError(fmt::format("{}: the LiDAR topic holds no sweep", path_.string()));
     }
-    if (!first) throw InputError(fmt::format("{}: the LiDAR topic holds no sweep", path_.string()));
-    info_.has_point_time = first->scan.HasTime();
-    info_.point_time_note = probe.lidar_->PointTimeNote();
-    info_.lidar_model = probe.lidar_->Model();
-    lidar_frame_ = msgs::TfFrameName(probe.lidar_->FrameId());
-    if (const std::optional<Eigen::Isometry3d> T = probe.lidar_->ExtrinsicImuLidar()) {
+    info_.has_point_time = first->HasTime();
+    info_.point_time_note = lidar_->PointTimeNote();
+    info_.lidar_model = lidar_->Model();
+    lidar_frame_ = msgs::TfFrameName(lidar_->FrameId());
+    if (const std::optional<Eigen::Isometry3d> T = lidar_->ExtrinsicImuLidar()) {
       info_.T_imu_lidar = *T;
       info_.extrinsic_known = true;
     }
@@ -240,17 +244,6 @@ class LogSequenceSource : public SequenceSource {
     info_.has_ground_truth = true;
     info_.ground_truth_note = fmt::format(
         "T_world_body from topic {} ({} poses), interpolated to the sweep ends", topic, trajectory->Size());
-  }
-
-  struct ProbeTag {};
-  LogSequenceSource(const LogSequenceSource& main, ProbeTag)
-      : path_(main.path_),
-        options_(main.options_),
-        reader_(OpenLogReader(main.path_)),
-        streams_(main.streams_),
-        frames_(false) {
-    lidar_ = MakeLidarMessages(streams_, options_, main.metadata_, path_.string());
-    reader_->SelectTopics({streams_.lidar_topic});
   }
 
   fs::path path_;
