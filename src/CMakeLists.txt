@@ -30,7 +30,7 @@ pgff_add_module(NAME loop
           loop/registration_cloud.cc
   DEPS pgff::common pgff::lie PRIVATE_DEPS Open3D::Open3D OpenMP::OpenMP_CXX)
 pgff_add_module(NAME graph
-  SOURCES graph/params.cc graph/keyframe_selector.cc graph/keyframe_scan.cc graph/information.cc
+  SOURCES graph/params.cc graph/keyframe_selector.cc graph/keyframe_scan.cc graph/keyframe_store.cc graph/information.cc
           graph/pose_graph.cc graph/frame_correction.cc
   DEPS pgff::common pgff::lie PRIVATE_DEPS Ceres::ceres)
 pgff_add_module(NAME mapping

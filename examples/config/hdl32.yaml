@@ -167,6 +167,7 @@ keyframes:
   distance_m: 1.0  # keyframe translation threshold [m]
   angle_deg: 10.0  # keyframe rotation threshold [deg]
   scan_voxel_size_m: 0.2  # voxel size of stored keyframe scans [m]
+  store_memory_mb: 256.0  # memory of stored keyframe scans before they spill to a temporary file (0: no limit) [MB]
 
 pose_graph:
   loop_loss: "cauchy"  # cauchy|huber|none: robust loss of loop edges

@@ -139,11 +139,4 @@ KeyframeScan MakeKeyframeScan(const KeyframeScanSource& source, double voxel_siz
   return out;
 }
 
-int KeyframeStore::Add(const KeyframeScanSource& source, std::size_t frame_index) {
-  scans_.push_back(MakeKeyframeScan(source, params_.scan_voxel_size_m));
-  frame_indices_.push_back(frame_index);
-  bytes_ += scans_.back().BytesUsed();
-  return static_cast<int>(scans_.size()) - 1;
-}
-
 }  // namespace pgff

@@ -7,6 +7,7 @@ ValidationErrors KeyframeParams::Validate() const {
   RequirePositive(e, distance_m, "distance_m");
   RequireInRange(e, angle_deg, 0.1, 180.0, "angle_deg");
   RequireInRange(e, scan_voxel_size_m, 0.0, 5.0, "scan_voxel_size_m");
+  RequireInRange(e, store_memory_mb, 0.0, 1e6, "store_memory_mb");
   return e;
 }
 

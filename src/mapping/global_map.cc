@@ -61,6 +61,14 @@ void GlobalMap::Build(const std::vector<KeyframeScan>& scans,
   for (std::size_t k = 0; k < scans.size(); ++k) Add(scans[k], T_world_body[k]);
 }
 
+void GlobalMap::Build(const KeyframeStore& store, const std::vector<Eigen::Isometry3d>& T_world_body) {
+  PGFF_CHECK(store.Size() == T_world_body.size(), "{} keyframe scans for {} poses", store.Size(),
+             T_world_body.size());
+  Clear();
+  KeyframeScan buffer;
+  for (std::size_t k = 0; k < store.Size(); ++k) Add(store.Get(static_cast<int>(k), buffer), T_world_body[k]);
+}
+
 AttributedCloud GlobalMap::ToCloud() const {
   const std::vector<std::uint32_t> slots = voxels_.SlotsInKeyOrder();
   AttributedCloud cloud;

@@ -91,7 +91,7 @@ void MappingSession::AddKeyframe(const LioFrameOutput& out, std::size_t frame) {
   keyframe.frame_index = static_cast<int>(out.diagnostics.index);
   keyframe.stamp_ns = out.diagnostics.stamp_ns;
   keyframe.T_world_body = T_world_body;
-  const KeyframeScan& scan = store_.scan(id);
+  const KeyframeScan& scan = store_.Latest();
   keyframe.points_body.reserve(scan.Size());
   for (std::size_t i = 0; i < scan.Size(); ++i) keyframe.points_body.push_back(scan.Point(i));
   Commit(loop_closer_->AddKeyframe(std::move(keyframe)));
@@ -156,7 +156,7 @@ Trajectory MappingSession::CorrectedTrajectory() const {
 AttributedCloud MappingSession::BuildGlobalMap(nlohmann::json* stats) const {
   GlobalMap map(params_.global_map,
                 odometry_.Empty() ? std::nullopt : std::optional<TimeNs>(odometry_.stamps_ns[0]));
-  map.Build(store_.scans(), graph_.PosesInIdOrder());
+  map.Build(store_, graph_.PosesInIdOrder());
   if (stats != nullptr) {
     const GlobalMapStats s = map.stats();
     *stats = {{"keyframes", s.keyframes},
@@ -167,7 +167,9 @@ AttributedCloud MappingSession::BuildGlobalMap(nlohmann::json* stats) const {
               {"requested_voxel_size_m", s.requested_voxel_size_m},
               {"coarsenings", s.coarsenings},
               {"accumulator_bytes", s.bytes},
-              {"keyframe_store_bytes", store_.BytesUsed()}};
+              {"keyframe_store_bytes", store_.BytesUsed()},
+              {"keyframe_store_spilled", store_.SpilledScans()},
+              {"keyframe_store_spilled_bytes", store_.SpilledBytes()}};
   }
   return map.ToCloud();
 }
@@ -198,8 +200,8 @@ nlohmann::json MappingSession::EdgeSigmas() const {
     if (t.empty()) return nlohmann::json();
     std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
     std::nth_element(r.begin(), r.begin() + r.size() / 2, r.end());
-    return nlohmann::json{{"edges", t.size()}, {"median_sigma_m", t[t.size() / 2]},
-                          {"median_sigma_deg", r[r.size() / 2]}};
+    return nlohmann::json{
+        {"edges", t.size()}, {"median_sigma_m", t[t.size() / 2]}, {"median_sigma_deg", r[r.size() / 2]}};
   };
   std::vector<lie::Matrix6d> loop, odometry;
   for (const LoopEvent& e : events_) loop.push_back(e.information);
@@ -213,10 +215,11 @@ std::optional<nlohmann::json> MappingSession::OdometryMapResidual() const {
   if (events_.empty()) return std::nullopt;
   std::vector<Eigen::Isometry3d> odometry_keyframe_poses;
   odometry_keyframe_poses.reserve(keyframe_pose_index_.size());
-  for (const std::size_t index : keyframe_pose_index_) odometry_keyframe_poses.push_back(odometry_.poses[index]);
+  for (const std::size_t index : keyframe_pose_index_)
+    odometry_keyframe_poses.push_back(odometry_.poses[index]);
   GlobalMap map(params_.global_map,
                 odometry_.Empty() ? std::nullopt : std::optional<TimeNs>(odometry_.stamps_ns[0]));
-  map.Build(store_.scans(), odometry_keyframe_poses);
+  map.Build(store_, odometry_keyframe_poses);
   return ResidualJson(ComputeMapResidual(map.ToCloud()));
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace pgff {
@@ -87,8 +88,57 @@ TEST(KeyframeStore, KeepsScansWithFrameIndicesAndCountsBytes) {
   EXPECT_EQ(store.Add(KeyframeScanSource{&scan}, 9), 1);
   EXPECT_EQ(store.Size(), 2u);
   EXPECT_EQ(store.frame_index(1), 9u);
-  EXPECT_EQ(store.BytesUsed(), store.scan(0).BytesUsed() + store.scan(1).BytesUsed());
-  EXPECT_EQ(store.scan(1).Size(), 2u);
+  KeyframeScan buffer;
+  const std::size_t first_bytes = store.Get(0, buffer).BytesUsed();
+  EXPECT_EQ(store.BytesUsed(), first_bytes + store.Get(1, buffer).BytesUsed());
+  EXPECT_EQ(store.Get(1, buffer).Size(), 2u);
+  EXPECT_EQ(store.SpilledScans(), 0u);  // the default budget holds them
+}
+
+// Scans of different sizes, each point's channels distinct, so a scan read back from the wrong offset,
+// with a wrong channel order or length, differs from the one stored.
+Scan NumberedScan(int n) {
+  Scan scan;
+  scan.start_stamp_ns = 1'000'000 * n;
+  for (int i = 0; i < 50 + 7 * n; ++i) {
+    scan.points_lidar.emplace_back(float(i), float(n), 0.5f * float(i + n));
+    scan.intensity.push_back(float(100 * n + i));
+    scan.time_offset_s.push_back(1e-4f * float(i));
+  }
+  return scan;
+}
+
+TEST(KeyframeStore, ScansBeyondTheMemoryBudgetSpillAndReadBackUnchanged) {
+  KeyframeParams unbounded;
+  unbounded.scan_voxel_size_m = 0.0;
+  unbounded.store_memory_mb = 0.0;
+  KeyframeParams bounded = unbounded;
+  bounded.store_memory_mb = 4.0 * 1024 / (1024.0 * 1024.0);  // 4 KB: a few scans
+  KeyframeStore all_in_memory(unbounded), spilling(bounded);
+  for (int n = 0; n < 20; ++n) {
+    const Scan scan = NumberedScan(n);
+    all_in_memory.Add(KeyframeScanSource{&scan}, std::size_t(n));
+    spilling.Add(KeyframeScanSource{&scan}, std::size_t(n));
+    EXPECT_LE(spilling.BytesUsed(), std::max<std::size_t>(4096, spilling.Latest().BytesUsed()));
+    EXPECT_EQ(spilling.Latest().Size(), std::size_t(50 + 7 * n));  // the newest stays in memory
+  }
+  EXPECT_EQ(all_in_memory.SpilledScans(), 0u);
+  EXPECT_GE(spilling.SpilledScans(), 15u);
+  EXPECT_GT(spilling.SpilledBytes(), 15u * 50u * 5u * sizeof(float));
+  KeyframeScan a_buffer, b_buffer;
+  for (int id = 0; id < 20; ++id) {
+    const KeyframeScan& a = all_in_memory.Get(id, a_buffer);
+    const KeyframeScan& b = spilling.Get(id, b_buffer);
+    EXPECT_EQ(b.start_stamp_ns, a.start_stamp_ns) << id;
+    EXPECT_EQ(b.input_points, a.input_points) << id;
+    EXPECT_EQ(b.x, a.x) << id;
+    EXPECT_EQ(b.y, a.y) << id;
+    EXPECT_EQ(b.z, a.z) << id;
+    EXPECT_EQ(b.intensity, a.intensity) << id;
+    EXPECT_EQ(b.time_offset_s, a.time_offset_s) << id;
+    EXPECT_TRUE(b.weight.empty()) << id;
+    EXPECT_EQ(spilling.frame_index(id), std::size_t(id));
+  }
 }
 
 }  // namespace

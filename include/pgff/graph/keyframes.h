@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -67,28 +68,47 @@ struct KeyframeScanSource {
 /// depend on hash iteration. voxel_size_m <= 0 keeps every point.
 KeyframeScan MakeKeyframeScan(const KeyframeScanSource& source, double voxel_size_m);
 
-/// The keyframes kept during a run, indexed by keyframe id (0, 1, 2, ... in insertion order).
+/// The keyframes kept during a run, indexed by keyframe id (0, 1, 2, ... in insertion order). Their scans
+/// stay in memory up to params.store_memory_mb; beyond it the oldest are spilled to a temporary file
+/// (keyframe_spill.h) and Get reads them back.
 class KeyframeStore {
  public:
-  explicit KeyframeStore(const KeyframeParams& params) : params_(params) {}
+  explicit KeyframeStore(const KeyframeParams& params);
+  ~KeyframeStore();
+  KeyframeStore(const KeyframeStore&) = delete;
+  KeyframeStore& operator=(const KeyframeStore&) = delete;
 
-  /// Downsamples and stores the scan; returns its keyframe id.
+  /// Downsamples and stores the scan; returns its keyframe id. The newest scan is always in memory.
+  /// Throws RuntimeError when the spill file cannot be written (disk full).
   int Add(const KeyframeScanSource& source, std::size_t frame_index);
 
-  std::size_t Size() const { return scans_.size(); }
-  const KeyframeScan& scan(int id) const { return scans_.at(static_cast<std::size_t>(id)); }
-  const std::vector<KeyframeScan>& scans() const { return scans_; }
+  std::size_t Size() const { return frame_indices_.size(); }
+  /// The scan of keyframe id: in memory, or read back from the spill file into `buffer` (the reference
+  /// then points to buffer).
+  const KeyframeScan& Get(int id, KeyframeScan& buffer) const;
+  /// The newest keyframe's scan (in memory).
+  const KeyframeScan& Latest() const { return *scans_.back(); }
   /// The frame (sequence index) keyframe id was taken at, for CorrectFramePoses.
   std::size_t frame_index(int id) const { return frame_indices_.at(static_cast<std::size_t>(id)); }
   const std::vector<std::size_t>& frame_indices() const { return frame_indices_; }
-  /// Sum of KeyframeScan::BytesUsed over the store.
+  /// Bytes of the scans held in memory (KeyframeScan::BytesUsed).
   std::size_t BytesUsed() const { return bytes_; }
+  /// Scans moved to the spill file, and their bytes there.
+  std::size_t SpilledScans() const { return spilled_scans_; }
+  std::size_t SpilledBytes() const;
 
  private:
+  class Spill;
+  void SpillOldest();
+
   KeyframeParams params_;
-  std::vector<KeyframeScan> scans_;
+  std::vector<std::optional<KeyframeScan>> scans_;  ///< nullopt: spilled (spill_offsets_)
+  std::vector<std::size_t> spill_offsets_;          ///< per id; meaningful when spilled
   std::vector<std::size_t> frame_indices_;
+  std::unique_ptr<Spill> spill_;
   std::size_t bytes_ = 0;
+  std::size_t next_to_spill_ = 0;
+  std::size_t spilled_scans_ = 0;
 };
 
 }  // namespace pgff

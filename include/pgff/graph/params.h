@@ -29,9 +29,14 @@ constexpr auto Spellings(OdometryEdgeModel) {
 }
 
 struct KeyframeParams {
-  double distance_m = 1.0;           ///< new keyframe after this much translation
-  double angle_deg = 10.0;           ///< ... or this much rotation
-  double scan_voxel_size_m = 0.2;    ///< keyframe scans are stored downsampled at this resolution
+  double distance_m = 1.0;         ///< new keyframe after this much translation
+  double angle_deg = 10.0;         ///< ... or this much rotation
+  double scan_voxel_size_m = 0.2;  ///< keyframe scans are stored downsampled at this resolution
+  /// Memory the stored keyframe scans may hold, MB; beyond it the oldest are moved to a temporary file
+  /// (in TMPDIR, removed when the run ends) and read back when the map is built. Keyframes come with the
+  /// distance driven, not with the area mapped: without this bound a long run's memory grows with its
+  /// length (about 0.3 MB per HDL-32E keyframe). 0: keep every scan in memory.
+  double store_memory_mb = 256.0;
 
   ValidationErrors Validate() const;
 
@@ -40,6 +45,8 @@ struct KeyframeParams {
     v("distance_m", distance_m, "m", "keyframe translation threshold");
     v("angle_deg", angle_deg, "deg", "keyframe rotation threshold");
     v("scan_voxel_size_m", scan_voxel_size_m, "m", "voxel size of stored keyframe scans");
+    v("store_memory_mb", store_memory_mb, "MB",
+      "memory of stored keyframe scans before they spill to a temporary file (0: no limit)");
   }
 };
 
@@ -51,7 +58,7 @@ struct PoseGraphParams {
   /// correct loop keeps full weight up to a few sigma while a wrong one (tens to hundreds of sigma) is
   /// still turned down (tests/graph/pose_graph_test.cc shows both).
   double loop_loss_scale = 5.0;
-  int max_iterations = 100;          ///< Ceres iterations per optimisation
+  int max_iterations = 100;  ///< Ceres iterations per optimisation
   /// Graduated non-convexity of the loop loss: solve with scale * factor^(steps-1), ..., * factor, * 1,
   /// each warm-started. A correct loop after long drift starts many sigmas off (its own information knows
   /// nothing of the drift) and a robust loss at the final scale would discard it; at the large scales it
@@ -59,7 +66,7 @@ struct PoseGraphParams {
   /// odometry are turned down (Yang et al., "Graduated Non-Convexity for Robust Spatial Perception", 2020).
   int loss_continuation_steps = 4;
   double loss_continuation_factor = 10.0;
-  int num_threads = 1;               ///< Ceres threads; 1 keeps Optimize deterministic
+  int num_threads = 1;  ///< Ceres threads; 1 keeps Optimize deterministic
   /// Odometry edge covariance: filter = the IEKF's relative pose covariance between the two keyframes
   /// (RelativePoseCovariance: their pose blocks, errors taken as independent); drift = a drift model
   /// growing with the distance travelled (MappingSessionParams::odometry_drift_*), the pre-issue-21 edges.

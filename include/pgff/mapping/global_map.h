@@ -49,6 +49,8 @@ class GlobalMap {
   void Add(const KeyframeScan& scan, const Eigen::Isometry3d& T_world_body);
   /// Clears and adds every scan at its pose (after a loop closure the corrected poses change every point).
   void Build(const std::vector<KeyframeScan>& scans, const std::vector<Eigen::Isometry3d>& T_world_body);
+  /// The same from a run's store, reading spilled scans back one at a time.
+  void Build(const KeyframeStore& store, const std::vector<Eigen::Isometry3d>& T_world_body);
   void Clear();
 
   /// The map: points in key order; "intensity" when any scan had it, and time / weight / surprise /
