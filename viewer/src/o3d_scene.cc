@@ -51,10 +51,11 @@ void AddCloud(rendering::Open3DScene& o3d, const std::string& name, const Attrib
     pc.colors_.push_back(Srgb(colors[i]));
   }
   o3d.AddGeometry(name, &pc, PointMaterial(size_px));
-  // The subsample drawn while the camera moves (Open3DScene names it NAME__fast__) in 1-pixel points:
-  // fewer fragments per point on llvmpipe, and a moving view needs no fat points.
-  if (cloud.Size() > kInteractivePoints)
-    o3d.GetScene()->OverrideMaterial(name + "__fast__", PointMaterial(kInteractivePointSize_px));
+  // The subsample drawn while the camera moves (Open3DScene 0.16 names it NAME.__fast__) in 1-pixel
+  // points: fewer fragments per point on llvmpipe, and a moving view needs no fat points.
+  const std::string fast_name = name + ".__fast__";
+  if (o3d.HasGeometry(fast_name))
+    o3d.GetScene()->OverrideMaterial(fast_name, PointMaterial(kInteractivePointSize_px));
 }
 
 void AddPolyline(rendering::Open3DScene& o3d, const std::string& name, const Trajectory& trajectory,

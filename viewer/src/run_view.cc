@@ -54,12 +54,14 @@ ViewerScene OpenScene(const ViewOptions& options) {
   return scene;
 }
 
-// Frame times include reading the image back (RenderToImage), so they bound the window's from below.
+// Offscreen frames include reading the image back (RenderToImage); then the same orbit through the
+// window's own frame loop (WindowBenchmark), which is what a user sees.
 void RunBenchmark(const ViewOptions& options, std::ostream& out) {
   const Clock::time_point t0 = Clock::now();
   ViewerScene scene = OpenScene(options);
   const double load_s = SecondsSince(t0);
   const ViewCamera camera = SceneCamera(scene, options.state, "orbit", options.size_px);
+  {  // the offscreen view goes before the window: the GUI's engine ends with its last window
   detail::OffscreenView view(options.size_px.x(), options.size_px.y());
   view.SetScene(scene, options.state);
   view.Render(camera);
@@ -80,6 +82,9 @@ void RunBenchmark(const ViewOptions& options, std::ostream& out) {
                        fast ? "moving camera, LOD fast" : "still camera, every drawn point",
                        options.benchmark_frames, orbit_s, options.benchmark_frames / orbit_s);
   }
+  }
+  out.flush();
+  detail::RunWindow(scene, options, &out, load_s);
 }
 
 render::Bounds3 SceneBounds(const ViewerScene& scene) {

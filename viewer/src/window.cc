@@ -30,6 +30,8 @@
 #include "pgff/viewer/frame_panel.h"
 #include "pgff/viewer/picking.h"
 #include "screenshot_json.h"
+#include "picking_widget.h"
+#include "window_benchmark.h"
 #include "window_panel.h"
 
 namespace pgff::viewer::detail {
@@ -39,63 +41,14 @@ namespace rendering = open3d::visualization::rendering;
 
 namespace {
 
-// The ViewCamera of what the widget shows now, so that picking uses the same projection as the tests.
-ViewCamera CurrentCamera(rendering::Camera& camera, const gui::Rect& frame) {
-  const Eigen::Matrix4d view = camera.GetViewMatrix().matrix().cast<double>();
-  const Eigen::Matrix4d world_from_eye = view.inverse();
-  ViewCamera c;
-  c.eye_world = world_from_eye.block<3, 1>(0, 3);
-  c.center_world = c.eye_world - world_from_eye.block<3, 1>(0, 2);
-  c.up_world = world_from_eye.block<3, 1>(0, 1);
-  c.fov_y_deg = camera.GetFieldOfView();
-  c.near_m = camera.GetNear();
-  c.far_m = camera.GetFar();
-  c.width_px = frame.width;
-  c.height_px = frame.height;
-  return c;
-}
-
-// A click (button down and up within a few pixels, so not an orbit drag) picks the drawn point under the
-// cursor; ctrl+click picks the nearest estimated pose first (jump to its frame), else a point.
-class PickingSceneWidget : public gui::SceneWidget {
- public:
-  std::function<void(const Eigen::Vector2d&, const ViewCamera&, bool pose_first)> on_pick;
-  std::function<bool(const gui::KeyEvent&)> on_key;  ///< true: the viewer's shortcut, not the camera's
-
-  EventResult Key(const gui::KeyEvent& e) override {
-    if (on_key && on_key(e)) return EventResult::CONSUMED;
-    return SceneWidget::Key(e);
-  }
-
-  EventResult Mouse(const gui::MouseEvent& e) override {
-    const bool ctrl = (e.modifiers & static_cast<int>(gui::KeyModifier::CTRL)) != 0;
-    if (e.type == gui::MouseEvent::BUTTON_DOWN && ctrl && on_pick) {
-      Pick(e, true);
-      return EventResult::CONSUMED;
-    }
-    if (e.type == gui::MouseEvent::BUTTON_DOWN) down_ = {e.x, e.y};
-    const EventResult result = SceneWidget::Mouse(e);
-    if (e.type == gui::MouseEvent::BUTTON_UP && on_pick && std::abs(e.x - down_.x()) <= 2 &&
-        std::abs(e.y - down_.y()) <= 2)
-      Pick(e, false);
-    return result;
-  }
-
- private:
-  void Pick(const gui::MouseEvent& e, bool pose_first) {
-    const gui::Rect& f = GetFrame();
-    on_pick({e.x - f.x + 0.5, e.y - f.y + 0.5}, CurrentCamera(*GetScene()->GetCamera(), f), pose_first);
-  }
-  Eigen::Vector2i down_{-1000, -1000};
-};
-
 class ViewerWindow : public gui::Window {
  public:
-  ViewerWindow(const ViewerScene& scene, const ViewOptions& options)
+  ViewerWindow(const ViewerScene& scene, const ViewOptions& options, std::unique_ptr<WindowBenchmark> benchmark)
       : gui::Window(fmt::format("pgff view {}", scene.source.string()), options.size_px.x(),
                     options.size_px.y()),
         scene_(scene),
-        state_(options.state) {
+        state_(options.state),
+        benchmark_(std::move(benchmark)) {
     widget_ = std::make_shared<PickingSceneWidget>();
     widget_->SetScene(std::make_shared<rendering::Open3DScene>(GetRenderer()));
     PrepareView(*widget_->GetScene());
@@ -244,6 +197,7 @@ class ViewerWindow : public gui::Window {
 
   // Play: one frame per 100 ms (10 Hz, the LiDAR rate of the simulator and most logs).
   bool Tick() {
+    if (benchmark_) return BenchmarkTick();
     if (!panel_->playing) return false;
     const auto now = std::chrono::steady_clock::now();
     if (now - last_step_ < std::chrono::milliseconds(100)) return false;
@@ -253,8 +207,19 @@ class ViewerWindow : public gui::Window {
     return true;
   }
 
+  bool BenchmarkTick() {
+    const gui::Rect& f = widget_->GetFrame();
+    const ViewCamera orbit = SceneCamera(scene_, state_, "orbit", {std::max(1, f.width), std::max(1, f.height)});
+    const gui::Rect os = GetOSFrame();
+    const bool redraw =
+        benchmark_->Tick(*widget_, orbit, {os.x + f.x, os.y + f.y, f.width, f.height}, widget_->FramesDrawn());
+    if (benchmark_->Done()) Close();
+    return redraw;
+  }
+
   ViewerScene scene_;
   ViewState state_;
+  std::unique_ptr<WindowBenchmark> benchmark_;  ///< --benchmark: drives the camera, then quits
   std::shared_ptr<PickingSceneWidget> widget_;
   std::unique_ptr<Panel> panel_;
   std::chrono::steady_clock::time_point last_step_;
@@ -265,10 +230,14 @@ class ViewerWindow : public gui::Window {
 
 }  // namespace
 
-int RunWindow(const ViewerScene& scene, const ViewOptions& options) {
+int RunWindow(const ViewerScene& scene, const ViewOptions& options, std::ostream* benchmark_out,
+              double load_s) {
   InitializeGui();
   auto& app = gui::Application::GetInstance();
-  app.AddWindow(std::make_shared<ViewerWindow>(scene, options));
+  std::unique_ptr<WindowBenchmark> benchmark;
+  if (benchmark_out != nullptr && options.benchmark_frames > 0)
+    benchmark = std::make_unique<WindowBenchmark>(options.benchmark_frames, load_s, *benchmark_out);
+  app.AddWindow(std::make_shared<ViewerWindow>(scene, options, std::move(benchmark)));
   app.Run();
   return 0;
 }

@@ -1,0 +1,100 @@
+#include "window_benchmark.h"
+
+#include <fmt/format.h>
+#include <open3d/visualization/gui/Events.h>
+#include <open3d/visualization/gui/SceneWidget.h>
+#include <open3d/visualization/rendering/Open3DScene.h>
+
+#include "o3d_scene.h"
+#include "x11_display.h"
+
+namespace pgff::viewer::detail {
+
+namespace gui = open3d::visualization::gui;
+
+namespace {
+
+constexpr int kDragStep_px = 2;          // mouse travel per tick while moving
+constexpr double kStillStep_deg = 0.5;   // camera turn per tick while still
+constexpr double kPhaseTimeout_s = 180;  // a phase reports what it counted after this long
+
+double Seconds(std::chrono::steady_clock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
+
+gui::MouseEvent Button(gui::MouseEvent::Type type, int x, int y) {
+  return gui::MouseEvent::MakeButtonEvent(type, x, y, 0, gui::MouseButton::LEFT, 1);
+}
+
+}  // namespace
+
+WindowBenchmark::WindowBenchmark(int frames, double load_s, std::ostream& out)
+    : frames_(frames), load_s_(load_s), out_(out) {}
+
+void WindowBenchmark::StartPhase(Phase phase) {
+  phase_ = phase;
+  phase_t0_ = Clock::now();
+  presented_ = 0;
+  step_ = 0;
+}
+
+bool WindowBenchmark::PhaseOver() {
+  return presented_ >= frames_ || Seconds(Clock::now() - phase_t0_) > kPhaseTimeout_s;
+}
+
+void WindowBenchmark::Report(const char* what) {
+  const double s = Seconds(Clock::now() - phase_t0_);
+  out_ << fmt::format("  window orbit ({}): {} frames on screen in {:.2f} s = {:.1f} frames/s ({} camera steps)\n",
+                      what, presented_, s, presented_ / s, step_);
+  out_.flush();
+}
+
+bool WindowBenchmark::Tick(gui::SceneWidget& widget, const ViewCamera& orbit, const gui::Rect& screen_rect,
+                           long frames_drawn) {
+  if (phase_ == Phase::kDone) return false;
+  const std::uint64_t signature = ScreenSignature(screen_rect.x, screen_rect.y, screen_rect.width, screen_rect.height);
+  const bool new_frame = signature != last_signature_;
+  last_signature_ = signature;
+  const gui::Rect& f = widget.GetFrame();
+  const int x0 = f.x + f.width / 4, y = f.y + f.height / 2;
+  switch (phase_) {
+    case Phase::kFirstFrame:
+      if (frames_drawn == 0 || !new_frame) return false;
+      out_ << fmt::format("  window, {}x{} px 3D view: time to first frame {:.2f} s\n", f.width, f.height,
+                          load_s_ + Seconds(Clock::now() - t0_));
+      StartPhase(Phase::kMoving);
+      widget.Mouse(Button(gui::MouseEvent::BUTTON_DOWN, x0, y));
+      return true;
+    case Phase::kMoving:
+      presented_ += new_frame ? 1 : 0;
+      if (PhaseOver()) {
+        widget.Mouse(Button(gui::MouseEvent::BUTTON_UP, x0 + kDragStep_px * step_, y));
+        Report("camera moving: a mouse drag");
+        phase_ = Phase::kSettle;
+        return true;
+      }
+      ++step_;
+      widget.Mouse(gui::MouseEvent::MakeMoveEvent(gui::MouseEvent::DRAG, x0 + kDragStep_px * step_, y, 0,
+                                                  static_cast<int>(gui::MouseButton::LEFT)));
+      return true;
+    case Phase::kSettle:  // SceneWidget returns to its best quality 0.2 s after the drag
+      if (widget.GetRenderQuality() == gui::SceneWidget::Quality::BEST) StartPhase(Phase::kStill);
+      return false;
+    case Phase::kStill:
+      presented_ += new_frame ? 1 : 0;
+      if (PhaseOver()) {
+        Report("camera still: every drawn point");
+        phase_ = Phase::kDone;
+        return false;
+      }
+      ++step_;
+      ApplyCamera(*widget.GetScene()->GetCamera(), Orbit(orbit, kStillStep_deg * step_));
+      widget.ForceRedraw();
+      return true;
+    case Phase::kDone:
+      break;
+  }
+  return false;
+}
+
+}  // namespace pgff::viewer::detail
