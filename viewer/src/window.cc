@@ -213,7 +213,6 @@ class ViewerWindow : public gui::Window {
     const gui::Rect os = GetOSFrame();
     const bool redraw =
         benchmark_->Tick(*widget_, orbit, {os.x + f.x, os.y + f.y, f.width, f.height}, widget_->FramesDrawn());
-    if (benchmark_->Done()) Close();
     return redraw;
   }
 
@@ -237,8 +236,21 @@ int RunWindow(const ViewerScene& scene, const ViewOptions& options, std::ostream
   std::unique_ptr<WindowBenchmark> benchmark;
   if (benchmark_out != nullptr && options.benchmark_frames > 0)
     benchmark = std::make_unique<WindowBenchmark>(options.benchmark_frames, load_s, *benchmark_out);
-  app.AddWindow(std::make_shared<ViewerWindow>(scene, options, std::move(benchmark)));
-  app.Run();
+  const WindowBenchmark* const driver = benchmark.get();
+  auto window = std::make_shared<ViewerWindow>(scene, options, std::move(benchmark));
+  app.AddWindow(window);
+  if (driver == nullptr) {
+    app.Run();
+    return 0;
+  }
+  // The benchmark's own loop: closing the window from its tick callback crashes Open3D 0.16.
+  gui::Application::EnvUnlocker unlocker;
+  while (!driver->Done() && app.RunOneTick(unlocker, false)) {
+  }
+  window->Close();
+  window.reset();  // its scene goes before the engine, which the last tick ends
+  while (app.RunOneTick(unlocker)) {
+  }
   return 0;
 }
 
