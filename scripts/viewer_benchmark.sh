@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `pgff view --benchmark` on a results folder (default: the demo's) and on a synthetic 10 M-point map, under
-# xvfb-run (Mesa llvmpipe). Prints load time, time to first frame and the orbit frame rate (offscreen
-# frames read back, so the window's rate is at least this). Not a test: numbers depend on the machine.
+# xvfb-run (Mesa llvmpipe). Prints load time, time to first frame and the orbit frame rates, offscreen
+# (frames read back) and in the real window (frames counted when they reach the X screen; slower than
+# offscreen while the camera moves). Not a test: numbers depend on the machine.
 #   scripts/viewer_benchmark.sh [RESULTS_DIR] [FRAMES]
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -5,6 +5,8 @@
 #include <open3d/visualization/gui/SceneWidget.h>
 #include <open3d/visualization/rendering/Open3DScene.h>
 
+#include <Eigen/Core>
+
 #include "o3d_scene.h"
 #include "x11_display.h"
 
@@ -49,48 +51,68 @@ void WindowBenchmark::Report(const char* what) {
   out_.flush();
 }
 
+// The drag starts a quarter into the widget, at mid height.
+static Eigen::Vector2i DragStart(const gui::SceneWidget& widget) {
+  const gui::Rect& f = widget.GetFrame();
+  return {f.x + f.width / 4, f.y + f.height / 2};
+}
+
+bool WindowBenchmark::FirstFrame(gui::SceneWidget& widget, long frames_drawn, bool new_frame) {
+  if (frames_drawn == 0 || !new_frame) return false;
+  const gui::Rect& f = widget.GetFrame();
+  out_ << fmt::format("  window, {}x{} px 3D view: time to first frame {:.2f} s\n", f.width, f.height,
+                      load_s_ + Seconds(Clock::now() - t0_));
+  StartPhase(Phase::kMoving);
+  const Eigen::Vector2i start = DragStart(widget);
+  widget.Mouse(Button(gui::MouseEvent::BUTTON_DOWN, start.x(), start.y()));
+  return true;
+}
+
+bool WindowBenchmark::StepMoving(gui::SceneWidget& widget) {
+  const Eigen::Vector2i start = DragStart(widget);
+  if (PhaseOver()) {
+    widget.Mouse(Button(gui::MouseEvent::BUTTON_UP, start.x() + kDragStep_px * step_, start.y()));
+    Report("camera moving: a mouse drag");
+    phase_ = Phase::kSettle;
+    return true;
+  }
+  ++step_;
+  widget.Mouse(gui::MouseEvent::MakeMoveEvent(gui::MouseEvent::DRAG, start.x() + kDragStep_px * step_,
+                                              start.y(), 0, static_cast<int>(gui::MouseButton::LEFT)));
+  return true;
+}
+
+bool WindowBenchmark::StepStill(gui::SceneWidget& widget, const ViewCamera& orbit) {
+  if (PhaseOver()) {
+    Report("camera still: every drawn point");
+    phase_ = Phase::kDone;
+    return false;
+  }
+  ++step_;
+  ApplyCamera(*widget.GetScene()->GetCamera(), Orbit(orbit, kStillStep_deg * step_));
+  widget.ForceRedraw();
+  return true;
+}
+
 bool WindowBenchmark::Tick(gui::SceneWidget& widget, const ViewCamera& orbit, const gui::Rect& screen_rect,
                            long frames_drawn) {
   if (phase_ == Phase::kDone) return false;
-  const std::uint64_t signature = ScreenSignature(screen_rect.x, screen_rect.y, screen_rect.width, screen_rect.height);
+  const std::uint64_t signature =
+      ScreenSignature(screen_rect.x, screen_rect.y, screen_rect.width, screen_rect.height);
   const bool new_frame = signature != last_signature_;
   last_signature_ = signature;
-  const gui::Rect& f = widget.GetFrame();
-  const int x0 = f.x + f.width / 4, y = f.y + f.height / 2;
   switch (phase_) {
     case Phase::kFirstFrame:
-      if (frames_drawn == 0 || !new_frame) return false;
-      out_ << fmt::format("  window, {}x{} px 3D view: time to first frame {:.2f} s\n", f.width, f.height,
-                          load_s_ + Seconds(Clock::now() - t0_));
-      StartPhase(Phase::kMoving);
-      widget.Mouse(Button(gui::MouseEvent::BUTTON_DOWN, x0, y));
-      return true;
+      return FirstFrame(widget, frames_drawn, new_frame);
     case Phase::kMoving:
       presented_ += new_frame ? 1 : 0;
-      if (PhaseOver()) {
-        widget.Mouse(Button(gui::MouseEvent::BUTTON_UP, x0 + kDragStep_px * step_, y));
-        Report("camera moving: a mouse drag");
-        phase_ = Phase::kSettle;
-        return true;
-      }
-      ++step_;
-      widget.Mouse(gui::MouseEvent::MakeMoveEvent(gui::MouseEvent::DRAG, x0 + kDragStep_px * step_, y, 0,
-                                                  static_cast<int>(gui::MouseButton::LEFT)));
-      return true;
+      return StepMoving(widget);
     case Phase::kSettle:  // SceneWidget returns to its best quality 0.2 s after the drag
       if (widget.GetRenderQuality() == gui::SceneWidget::Quality::BEST) StartPhase(Phase::kStill);
       return false;
     case Phase::kStill:
       presented_ += new_frame ? 1 : 0;
-      if (PhaseOver()) {
-        Report("camera still: every drawn point");
-        phase_ = Phase::kDone;
-        return false;
-      }
-      ++step_;
-      ApplyCamera(*widget.GetScene()->GetCamera(), Orbit(orbit, kStillStep_deg * step_));
-      widget.ForceRedraw();
-      return true;
+      return StepStill(widget, orbit);
     case Phase::kDone:
       break;
   }

@@ -35,6 +35,9 @@ class WindowBenchmark {
   enum class Phase { kFirstFrame, kMoving, kSettle, kStill, kDone };
   using Clock = std::chrono::steady_clock;
 
+  bool FirstFrame(open3d::visualization::gui::SceneWidget& widget, long frames_drawn, bool new_frame);
+  bool StepMoving(open3d::visualization::gui::SceneWidget& widget);
+  bool StepStill(open3d::visualization::gui::SceneWidget& widget, const ViewCamera& orbit);
   void StartPhase(Phase phase);
   bool PhaseOver();
   void Report(const char* what);
