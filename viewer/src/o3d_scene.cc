@@ -1,5 +1,6 @@
 #include "o3d_scene.h"
 
+#include <fmt/format.h>
 #include <open3d/geometry/LineSet.h>
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/visualization/rendering/Camera.h>
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "pgff/common/error.h"
 #include "pgff/results/ply.h"
 
 namespace pgff::viewer::detail {
@@ -179,6 +181,19 @@ void ApplyCamera(rendering::Camera& o3d_camera, const ViewCamera& camera) {
                            camera.near_m, camera.far_m, rendering::Camera::FovType::Vertical);
   o3d_camera.LookAt(camera.center_world.cast<float>(), camera.eye_world.cast<float>(),
                     camera.up_world.cast<float>());
+}
+
+float MovingRenderScale() {
+  static const float scale = [] {
+    const char* env = std::getenv("PGFF_VIEW_MOVING_SCALE");
+    if (env == nullptr || *env == '\0') return kDefaultMovingRenderScale;
+    char* end = nullptr;
+    const float value = std::strtof(env, &end);
+    if (*end != '\0' || !(value > 0.0f && value <= 1.0f))
+      throw InputError(fmt::format("PGFF_VIEW_MOVING_SCALE={}: not a render scale in (0, 1]", env));
+    return value;
+  }();
+  return scale;
 }
 
 std::string ResourcePath() {

@@ -26,10 +26,20 @@ inline constexpr render::Rgba8 kFrameColor{255, 215, 0, 255};
 inline constexpr render::Rgba8 kBackground{255, 255, 255, 255};
 inline constexpr render::Rgba8 kMapGrey{200, 200, 200, 255};  ///< the map under a frame's scan
 /// Above this many points a cloud also gets a random subsample that Open3D draws while the camera moves
-/// (Open3DScene::LOD::FAST): what keeps orbiting interactive on llvmpipe.
-inline constexpr std::size_t kInteractivePoints = 100'000;
+/// (Open3DScene::LOD::FAST): what keeps orbiting interactive on llvmpipe, which shades vertices on one
+/// thread (about 1 us a point on 2 shared cores), so the subsample's size sets the moving frame's cost:
+/// 30 k instead of 100 k doubled the window's moving frame rate together with the render scale below
+/// (viewer/README.md).
+inline constexpr std::size_t kInteractivePoints = 30'000;
 /// Point size of that subsample, px (the still view draws the map in 2 px points).
 inline constexpr float kInteractivePointSize_px = 1.0f;
+/// Render scale of the window's 3D view while its camera moves, in (0, 1]: the view renders into a texture
+/// of this fraction of the widget's width and height, which the GUI stretches over the widget; full size
+/// again when the camera stops (0.2 s after the last drag or wheel event). PGFF_VIEW_MOVING_SCALE
+/// overrides the default (1 turns it off, for comparisons); a value outside (0, 1] is an InputError
+/// naming the variable.
+inline constexpr float kDefaultMovingRenderScale = 0.5f;
+float MovingRenderScale();
 /// Height of the staples that draw loop edges above the trajectory, m.
 inline constexpr double kLoopLift_m = 3.0;
 

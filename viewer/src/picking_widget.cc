@@ -42,10 +42,38 @@ gui::Widget::EventResult PickingSceneWidget::Mouse(const MouseEvent& e) {
   }
   if (e.type == MouseEvent::BUTTON_DOWN) down_ = {e.x, e.y};
   const EventResult result = SceneWidget::Mouse(e);
+  FollowQuality();
   if (e.type == MouseEvent::BUTTON_UP && on_pick && std::abs(e.x - down_.x()) <= 2 &&
       std::abs(e.y - down_.y()) <= 2)
     Pick(e, false);
   return result;
+}
+
+gui::Widget::DrawResult PickingSceneWidget::Tick(const gui::TickEvent& e) {
+  const DrawResult result = SceneWidget::Tick(e);  // may return to the best quality 0.2 s after a drag
+  return FollowQuality() ? DrawResult::REDRAW : result;
+}
+
+// While SceneWidget renders its fast quality (a drag, the wheel, and 0.2 s after), the view renders into
+// a texture of MovingRenderScale() of the widget's size, which the GUI stretches over the widget: on
+// llvmpipe part of a frame's cost (clearing, shading and copying pixels) grows with the pixel count.
+// Returns true when the scale changed (the view must be drawn again).
+bool PickingSceneWidget::FollowQuality() {
+  const bool fast = GetRenderQuality() == Quality::FAST;
+  if (fast == scaled_) return false;
+  scaled_ = fast;
+  const gui::Rect& f = GetFrame();
+  const float scale = fast ? MovingRenderScale() : 1.0f;
+  // Open3DScene::SetViewport re-creates the view's render target at this size (origin 0, 0 in it).
+  GetScene()->SetViewport(0, 0, std::max(1, static_cast<int>(f.width * scale)),
+                          std::max(1, static_cast<int>(f.height * scale)));
+  ForceRedraw();
+  return true;
+}
+
+void PickingSceneWidget::RenderFullNow() {
+  SetRenderQuality(Quality::BEST);
+  FollowQuality();
 }
 
 gui::Widget::DrawResult PickingSceneWidget::Draw(const DrawContext& context) {

@@ -1,5 +1,6 @@
 // The 3D view of the window (internal): Open3D's SceneWidget with picking, the viewer's keys, a drawn-frame
-// counter (the window benchmark's).
+// counter, and a reduced render scale while
+// the camera moves.
 #pragma once
 
 #include <open3d/visualization/gui/SceneWidget.h>
@@ -34,15 +35,21 @@ class PickingSceneWidget : public open3d::visualization::gui::SceneWidget {
   EventResult Key(const KeyEvent& e) override;
   EventResult Mouse(const MouseEvent& e) override;
   DrawResult Draw(const DrawContext& context) override;
+  DrawResult Tick(const open3d::visualization::gui::TickEvent& e) override;
+
+  /// Back to the best quality at full render scale now (before a capture of what the view shows).
+  void RenderFullNow();
 
   /// How many times the GUI has drawn the widget (Filament may skip the 3D frame of a draw).
   long FramesDrawn() const { return frames_drawn_; }
 
  private:
   void Pick(const MouseEvent& e, bool pose_first);
+  bool FollowQuality();
 
   Eigen::Vector2i down_{-1000, -1000};
   long frames_drawn_ = 0;
+  bool scaled_ = false;  ///< rendering at MovingRenderScale()
 };
 
 }  // namespace pgff::viewer::detail

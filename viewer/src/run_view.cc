@@ -83,6 +83,7 @@ void RunBenchmark(const ViewOptions& options, std::ostream& out) {
                        options.benchmark_frames, orbit_s, options.benchmark_frames / orbit_s);
   }
   }
+  out << fmt::format("  window (moving render scale {:.2f}):\n", detail::MovingRenderScale());
   out.flush();
   detail::RunWindow(scene, options, &out, load_s);
 }
@@ -152,6 +153,7 @@ ViewCamera SceneCamera(const ViewerScene& scene, const ViewState& state, const s
 
 int RunView(const ViewOptions& options, std::ostream& out) {
   ParseCameraSpec(options.camera);  // bad arguments before any slow work
+  detail::MovingRenderScale();      // and a bad PGFF_VIEW_MOVING_SCALE
   if (const std::string problem = DisplayProblem(); !problem.empty()) throw RuntimeError(problem);
   if (options.benchmark_frames > 0) {
     RunBenchmark(options, out);

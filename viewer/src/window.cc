@@ -136,6 +136,7 @@ class ViewerWindow : public gui::Window {
   // The view as it is drawn (Filament renders it on the next frame) to pgff_view_N.png in the working
   // directory, N the first free number, with the colour bar and N.png.json as --screenshot writes them.
   void CaptureView() {
+    widget_->RenderFullNow();  // not the reduced scale of a camera that moved a moment ago
     const ViewCamera camera = CurrentCamera(*widget_->GetScene()->GetCamera(), widget_->GetFrame());
     const ViewState state = state_;
     const Coloring coloring = coloring_;

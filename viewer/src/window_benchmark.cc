@@ -16,16 +16,11 @@ namespace gui = open3d::visualization::gui;
 
 namespace {
 
-constexpr int kDragStep_px = 2;          // mouse travel per tick while moving
-constexpr double kStillStep_deg = 0.5;   // camera turn per tick while still
+constexpr double kStep_deg = 0.5;        // camera turn per tick
 constexpr double kPhaseTimeout_s = 180;  // a phase reports what it counted after this long
 
 double Seconds(std::chrono::steady_clock::duration d) {
   return std::chrono::duration<double>(d).count();
-}
-
-gui::MouseEvent Button(gui::MouseEvent::Type type, int x, int y) {
-  return gui::MouseEvent::MakeButtonEvent(type, x, y, 0, gui::MouseButton::LEFT, 1);
 }
 
 }  // namespace
@@ -51,34 +46,29 @@ void WindowBenchmark::Report(const char* what) {
   out_.flush();
 }
 
-// The drag starts a quarter into the widget, at mid height.
-static Eigen::Vector2i DragStart(const gui::SceneWidget& widget) {
-  const gui::Rect& f = widget.GetFrame();
-  return {f.x + f.width / 4, f.y + f.height / 2};
-}
-
 bool WindowBenchmark::FirstFrame(gui::SceneWidget& widget, long frames_drawn, bool new_frame) {
   if (frames_drawn == 0 || !new_frame) return false;
   const gui::Rect& f = widget.GetFrame();
   out_ << fmt::format("  window, {}x{} px 3D view: time to first frame {:.2f} s\n", f.width, f.height,
                       load_s_ + Seconds(Clock::now() - t0_));
   StartPhase(Phase::kMoving);
-  const Eigen::Vector2i start = DragStart(widget);
-  widget.Mouse(Button(gui::MouseEvent::BUTTON_DOWN, start.x(), start.y()));
   return true;
 }
 
-bool WindowBenchmark::StepMoving(gui::SceneWidget& widget) {
-  const Eigen::Vector2i start = DragStart(widget);
+// A wheel event of no travel keeps SceneWidget in its fast quality as a user's drag or scroll does (it
+// returns to the best quality 0.2 s after the last one); the camera then turns by code, as when still.
+bool WindowBenchmark::StepMoving(gui::SceneWidget& widget, const ViewCamera& orbit) {
   if (PhaseOver()) {
-    widget.Mouse(Button(gui::MouseEvent::BUTTON_UP, start.x() + kDragStep_px * step_, start.y()));
-    Report("camera moving: a mouse drag");
+    Report("camera moving");
     phase_ = Phase::kSettle;
     return true;
   }
+  const gui::Rect& f = widget.GetFrame();
+  widget.Mouse(gui::MouseEvent::MakeWheelEvent(gui::MouseEvent::WHEEL, f.x + f.width / 2, f.y + f.height / 2, 0,
+                                               0.0f, 0.0f, false));
   ++step_;
-  widget.Mouse(gui::MouseEvent::MakeMoveEvent(gui::MouseEvent::DRAG, start.x() + kDragStep_px * step_,
-                                              start.y(), 0, static_cast<int>(gui::MouseButton::LEFT)));
+  ApplyCamera(*widget.GetScene()->GetCamera(), Orbit(orbit, kStep_deg * step_));
+  widget.ForceRedraw();
   return true;
 }
 
@@ -89,7 +79,7 @@ bool WindowBenchmark::StepStill(gui::SceneWidget& widget, const ViewCamera& orbi
     return false;
   }
   ++step_;
-  ApplyCamera(*widget.GetScene()->GetCamera(), Orbit(orbit, kStillStep_deg * step_));
+  ApplyCamera(*widget.GetScene()->GetCamera(), Orbit(orbit, kStep_deg * step_));
   widget.ForceRedraw();
   return true;
 }
@@ -106,7 +96,7 @@ bool WindowBenchmark::Tick(gui::SceneWidget& widget, const ViewCamera& orbit, co
       return FirstFrame(widget, frames_drawn, new_frame);
     case Phase::kMoving:
       presented_ += new_frame ? 1 : 0;
-      return StepMoving(widget);
+      return StepMoving(widget, orbit);
     case Phase::kSettle:  // SceneWidget returns to its best quality 0.2 s after the drag
       if (widget.GetRenderQuality() == gui::SceneWidget::Quality::BEST) StartPhase(Phase::kStill);
       return false;

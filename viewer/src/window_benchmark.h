@@ -24,9 +24,9 @@ class WindowBenchmark {
 
   /// Called on every tick of the window. Like a user's drag, every tick moves the camera and asks for a
   /// redraw; Filament skips frames while the renderer is behind, so a frame counts when it reaches the
-  /// screen (ScreenSignature of the widget's `screen_rect` changes). The moving phase drags the mouse
-  /// (SceneWidget switches to its fast quality as for a user); the still phase turns the camera `orbit`
-  /// by code. Returns true when the window must redraw.
+  /// screen (ScreenSignature of the widget's `screen_rect` changes). Both phases turn the camera `orbit`
+  /// by code; the moving one keeps SceneWidget in its fast quality (LOD, render scale) as a user's drag
+  /// does. Returns true when the window must redraw.
   bool Tick(open3d::visualization::gui::SceneWidget& widget, const ViewCamera& orbit,
             const open3d::visualization::gui::Rect& screen_rect, long frames_drawn);
   bool Done() const { return phase_ == Phase::kDone; }
@@ -36,7 +36,7 @@ class WindowBenchmark {
   using Clock = std::chrono::steady_clock;
 
   bool FirstFrame(open3d::visualization::gui::SceneWidget& widget, long frames_drawn, bool new_frame);
-  bool StepMoving(open3d::visualization::gui::SceneWidget& widget);
+  bool StepMoving(open3d::visualization::gui::SceneWidget& widget, const ViewCamera& orbit);
   bool StepStill(open3d::visualization::gui::SceneWidget& widget, const ViewCamera& orbit);
   void StartPhase(Phase phase);
   bool PhaseOver();
