@@ -23,6 +23,10 @@ double Seconds(std::chrono::steady_clock::duration d) {
   return std::chrono::duration<double>(d).count();
 }
 
+gui::MouseEvent Button(gui::MouseEvent::Type type, int x, int y) {
+  return gui::MouseEvent::MakeButtonEvent(type, x, y, 0, gui::MouseButton::LEFT, 1);
+}
+
 }  // namespace
 
 WindowBenchmark::WindowBenchmark(int frames, double load_s, std::ostream& out)
@@ -52,20 +56,22 @@ bool WindowBenchmark::FirstFrame(gui::SceneWidget& widget, long frames_drawn, bo
   out_ << fmt::format("  window, {}x{} px 3D view: time to first frame {:.2f} s\n", f.width, f.height,
                       load_s_ + Seconds(Clock::now() - t0_));
   StartPhase(Phase::kMoving);
+  widget.Mouse(Button(gui::MouseEvent::BUTTON_DOWN, f.x + f.width / 2, f.y + f.height / 2));
   return true;
 }
 
-// A wheel event of no travel keeps SceneWidget in its fast quality as a user's drag or scroll does (it
-// returns to the best quality 0.2 s after the last one); the camera then turns by code, as when still.
+// A mouse button held down (pressed in FirstFrame) keeps SceneWidget in its fast quality as a user's drag
+// does (it returns to the best quality 0.2 s after the release); the camera turns by code, as when still.
+// Synthetic drag events did not reach the screen, and a wheel event of no travel makes Open3D's dolly
+// set an invalid projection.
 bool WindowBenchmark::StepMoving(gui::SceneWidget& widget, const ViewCamera& orbit) {
   if (PhaseOver()) {
     Report("camera moving");
+    const gui::Rect& f = widget.GetFrame();
+    widget.Mouse(Button(gui::MouseEvent::BUTTON_UP, f.x + f.width / 2, f.y + f.height / 2));
     phase_ = Phase::kSettle;
     return true;
   }
-  const gui::Rect& f = widget.GetFrame();
-  widget.Mouse(gui::MouseEvent::MakeWheelEvent(gui::MouseEvent::WHEEL, f.x + f.width / 2, f.y + f.height / 2, 0,
-                                               0.0f, 0.0f, false));
   ++step_;
   ApplyCamera(*widget.GetScene()->GetCamera(), Orbit(orbit, kStep_deg * step_));
   widget.ForceRedraw();
