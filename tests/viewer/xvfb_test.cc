@@ -285,7 +285,7 @@ class WindowDriver {
       Run(fmt::format("kill $(cat '{}') 2>/dev/null", pid_file().string()));
   }
   bool Start(const fs::path& folder, const std::string& args) {
-    Run(fmt::format("cd '{}' && (DISPLAY={} timeout -k 5 180 '{}' view '{}' {} > view.log 2>&1 & echo $! > view.pid)",
+    Run(fmt::format("cd '{}' && (DISPLAY={} timeout -k 5 300 '{}' view '{}' {} > view.log 2>&1 & echo $! > view.pid)",
                     cwd_.string(), display_, PGFF_BINARY, folder.string(), args));
     for (int i = 0; i < 120 && window_.empty(); ++i) {
       window_ = Output(fmt::format("DISPLAY={} xdotool search --name 'pgff view' 2>/dev/null | head -1", display_));
@@ -302,7 +302,8 @@ class WindowDriver {
   // The capture's JSON once the window has written it (Filament renders it on a later frame).
   std::optional<nlohmann::json> WaitForCapture(int n) const {
     const fs::path json = cwd_ / fmt::format("pgff_view_{}.png.json", n);
-    for (int i = 0; i < 120 && !fs::exists(json); ++i) ::usleep(250'000);
+    // Up to 120 s: on a loaded machine llvmpipe can take tens of seconds for the window's first frames.
+    for (int i = 0; i < 480 && !fs::exists(json); ++i) ::usleep(250'000);
     if (!fs::exists(json)) return std::nullopt;
     std::ifstream in(json);
     return nlohmann::json::parse(in);
