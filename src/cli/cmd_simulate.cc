@@ -8,6 +8,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include "commands.h"
 #include "pgff/app/progress.h"
@@ -32,7 +34,48 @@ struct SimulateOptions {
   bool no_platform_errors = false;  // issue 19: LiDAR-IMU time offset and extrinsic error
   std::string lidar_return = "strongest";  // issue 19 (wip/lidarerr)
   bool no_lidar_errors = false;            // issue 19 (wip/lidarerr)
+  std::vector<std::string> world_param;    // issue 20: KEY=VALUE of WorldParams (tuning the realism layer)
 };
+
+// Parses one scalar of a WorldParams field; the error names the key and the text.
+template <typename T>
+void ParseFieldValue(const std::string& key, const std::string& text, T& member) {
+  std::size_t used = 0;
+  try {
+    if constexpr (std::is_same_v<T, bool>) {
+      if (text != "true" && text != "false") throw std::invalid_argument(text);
+      member = text == "true";
+      used = text.size();
+    } else if constexpr (std::is_same_v<T, int>) {
+      member = std::stoi(text, &used);
+    } else if constexpr (std::is_same_v<T, double>) {
+      member = std::stod(text, &used);
+    } else {
+      throw std::invalid_argument(text);
+    }
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty()) {
+    throw InputError(fmt::format("--world-param {}: cannot read '{}' as its value", key, text));
+  }
+}
+
+// --world-param KEY=VALUE: any WorldParams field by its config key (`pgff config dump` lists them).
+void ApplyWorldParams(const std::vector<std::string>& assignments, sim::WorldParams& world) {
+  for (const std::string& kv : assignments) {
+    const std::size_t eq = kv.find('=');
+    if (eq == std::string::npos) throw InputError(fmt::format("--world-param '{}': expected KEY=VALUE", kv));
+    const std::string key = kv.substr(0, eq), value = kv.substr(eq + 1);
+    bool found = false;
+    world.VisitFields([&](std::string_view name, auto& member, std::string_view, std::string_view) {
+      if (name != key) return;
+      found = true;
+      ParseFieldValue(key, value, member);
+    });
+    if (!found) throw InputError(fmt::format("--world-param: unknown world parameter '{}'", key));
+  }
+}
 
 // --trajectory: a procedural motion (auto|walking|vehicle) or a poses file to follow.
 void SetTrajectory(const std::string& trajectory, sim::SimulationParams& params) {
@@ -50,6 +93,7 @@ void SetTrajectory(const std::string& trajectory, sim::SimulationParams& params)
 
 void RunSimulate(const SimulateOptions& options, Context& ctx) {
   sim::SimulationParams params = options.params;
+  ApplyWorldParams(options.world_param, params.world_params);
   params.noise = !options.no_noise;
   if (options.no_imu_errors) params.imu_errors = sim::ImuErrorParams::Off();
   if (options.no_platform_errors) params.platform_errors = sim::PlatformErrorParams::Off();
@@ -123,6 +167,8 @@ void AddSimulateCommand(CLI::App& app, Context& ctx) {
   sub->add_option("--crowd-fraction", p.world_params.crowd_dynamic_fraction,
                   "with --clutter 1: target share of points on the crowd (0: none)")
       ->capture_default_str();
+  sub->add_option("--world-param", options->world_param,
+                  "KEY=VALUE of a world parameter (docs/USAGE.md), e.g. clutter_density=2; repeatable");
   sub->add_option("--seed", p.seed, "random seed")->capture_default_str();
   sub->add_option("--imu-rate", p.imu_rate_hz, "IMU rate, Hz")->capture_default_str();
   sub->add_option("--route-length", p.world_params.route_length_m,
@@ -134,6 +180,12 @@ void AddSimulateCommand(CLI::App& app, Context& ctx) {
   sub->add_flag("--no-imu-errors", options->no_imu_errors,
                 "no IMU scale/misalignment/g-sensitivity/bias-instability/vibration/quantisation "
                 "(white noise and bias walk stay)");
+  sub->add_option("--clock-drift-ppm", p.platform_errors.clock_drift_ppm,
+                  "drift of the LiDAR clock against the IMU's, ppm (random sign; 0: none)")
+      ->capture_default_str();
+  sub->add_option("--sweep-stamp-jitter", p.platform_errors.sweep_stamp_jitter_std_s,
+                  "standard deviation of a per-sweep stamp error, s (host-side latency; 0: none)")
+      ->capture_default_str();
   sub->add_flag("--no-platform-errors", options->no_platform_errors,
                 "the LiDAR measured with the nominal extrinsic and timing (no time offset, no extrinsic "
                 "error)");

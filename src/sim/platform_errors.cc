@@ -23,6 +23,7 @@ Eigen::Vector3d RandomDirection(Rng& rng) {
 PlatformErrorParams PlatformErrorParams::Off() {
   PlatformErrorParams p;
   p.time_offset = p.extrinsic_error = false;
+  p.clock_drift_ppm = p.sweep_stamp_jitter_std_s = 0.0;
   return p;
 }
 
@@ -36,6 +37,8 @@ ValidationErrors PlatformErrorParams::Validate() const {
   RequireInRange(e, extrinsic_translation_min_m, 0.0, 0.5, "extrinsic_translation_min_m");
   RequireInRange(e, extrinsic_translation_max_m, extrinsic_translation_min_m, 0.5,
                  "extrinsic_translation_max_m");
+  RequireInRange(e, clock_drift_ppm, 0.0, 1000.0, "clock_drift_ppm");
+  RequireInRange(e, sweep_stamp_jitter_std_s, 0.0, 0.05, "sweep_stamp_jitter_std_s");
   return e;
 }
 
@@ -54,7 +57,16 @@ PlatformErrorTruth DrawPlatformErrors(const PlatformErrorParams& p, Rng& rng) {
     truth.T_nominal_true.linear() = lie::ExpSO3(angle_rad * axis);
     truth.T_nominal_true.translation() = length_m * direction;
   }
+  // Drawn after the rest so that switching the varying timing on leaves the constant errors as they were.
+  if (p.clock_drift_ppm > 0.0) truth.clock_drift = (rng.Uniform() < 0.5 ? -1.0 : 1.0) * p.clock_drift_ppm * 1e-6;
+  truth.sweep_stamp_jitter_std_s = p.sweep_stamp_jitter_std_s;
   return truth;
+}
+
+double SweepTimeOffset(const PlatformErrorTruth& truth, double t_s, Rng& rng) {
+  double offset_s = truth.lidar_time_offset_s + truth.clock_drift * t_s;
+  if (truth.sweep_stamp_jitter_std_s > 0.0) offset_s += rng.Gaussian(0.0, truth.sweep_stamp_jitter_std_s);
+  return offset_s;
 }
 
 }  // namespace pgff::sim

@@ -20,7 +20,12 @@ namespace {
 // Independent random streams of one simulation, so that e.g. changing the IMU does not change the world.
 enum Stream : std::uint64_t { kWorldStream = 1, kMotionStream = 2, kImuStream = 3, kLidarStream = 4 };
 // Issue 19's errors draw from streams of their own, so that switching them off leaves the rest unchanged.
-enum ErrorStream : std::uint64_t { kImuErrorStream = 5, kImuErrorProcessStream = 6, kPlatformStream = 7 };
+enum ErrorStream : std::uint64_t {
+  kImuErrorStream = 5,
+  kImuErrorProcessStream = 6,
+  kPlatformStream = 7,
+  kSweepTimingStream = 8  // per-sweep stamp jitter (platform_errors.h), one stream per sweep
+};
 constexpr std::uint64_t kLidarUnitStream = 105;  // the LiDAR unit's beam offsets
 
 RouteTrajectoryParams MotionParams(const SimulationParams& p) {
@@ -218,7 +223,8 @@ Scan SequenceSimulator::SimulateFrame(std::size_t i, ScanTruth* truth) {
   ScanRequest request;
   // The sweep stamped ScanStartStamp(i) was measured lidar_time_offset_s later on the IMU (trajectory)
   // clock, from the true extrinsic (platform_errors.h); the trajectory clamps the first / last few ms.
-  request.start_time_s = ScanStartTime(i) + platform_errors_.lidar_time_offset_s;
+  Rng timing_rng = Rng(params_.seed).Split(kSweepTimingStream).Split(i);
+  request.start_time_s = ScanStartTime(i) + SweepTimeOffset(platform_errors_, ScanStartTime(i), timing_rng);
   request.start_stamp_ns = ScanStartStamp(i);
   request.seed = Rng(params_.seed).Split(kLidarStream).Split(i).NextU64();
   request.T_imu_lidar = TrueImuLidar();  // the data are made with the true extrinsic (platform errors)

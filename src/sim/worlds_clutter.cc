@@ -42,13 +42,18 @@ std::vector<std::vector<std::size_t>> FoliageShapes(const TriangleMesh& mesh) {
 
 }  // namespace
 
+double LeafScale(const WorldParams& params) {
+  if (params.leaf_scale > 0.0) return params.leaf_scale;
+  return params.clutter_level >= 2 ? 0.4 : 1.0;
+}
+
 void ApplyGlassOptics(World& world, const WorldParams& params) {
   Material& glass = world.materials.at(kMatGlass);
   glass.transmission = static_cast<float>(params.glass_transmission);
   glass.specular = static_cast<float>(params.glass_specular);
 }
 
-void MakeFoliageVolumetric(World& world, Rng& rng) {
+void MakeFoliageVolumetric(World& world, Rng& rng, double leaf_scale) {
   TriangleMesh& mesh = world.mesh;
   const std::vector<std::vector<std::size_t>> shapes = FoliageShapes(mesh);
   if (shapes.empty()) return;
@@ -72,7 +77,7 @@ void MakeFoliageVolumetric(World& world, Rng& rng) {
     // ellipsoid through its corners' mid-faces, grown a little so the box's volume stays covered.
     const bool box = shape.size() <= 12;
     const Eigen::Vector3d radii = 0.5 * (hi - lo) * (box ? 1.1 : 1.0);
-    AddLeafVolume(kept, 0.5 * (lo + hi), radii, box ? 20.0 : 9.0, box ? 0.12 : 0.2, rng);
+    AddLeafVolume(kept, 0.5 * (lo + hi), radii, box ? 20.0 : 9.0, box ? 0.12 : 0.2, rng, leaf_scale);
   }
   mesh = std::move(kept);
 }
@@ -102,7 +107,7 @@ void AddRealism(World& world, const WorldParams& params, const HeightFunction& g
   if (params.clutter_level < 1) return;
   Rng foliage_rng = rng.Split(1), rough_rng = rng.Split(2), clutter_rng = rng.Split(3);
   ApplyGlassOptics(world, params);
-  MakeFoliageVolumetric(world, foliage_rng);
+  MakeFoliageVolumetric(world, foliage_rng, LeafScale(params));
   RoughenHorizontalSurfaces(world.mesh, params.surface_roughness_m, rough_rng);
   ScatterClutter(world, params, ground_z, clutter_rng);
 }

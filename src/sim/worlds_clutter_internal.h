@@ -24,13 +24,21 @@ void AddTube(TriangleMesh& mesh, const Eigen::Vector3d& a, const Eigen::Vector3d
 /// clusters per cubic metre set the optical depth: a ray through the middle meets about
 /// density * 3 * (mean projected leaf area) * 2 * radius leaves, so it often goes some way in before it
 /// returns, and sometimes through.
+/// leaf_scale < 1 makes the leaves that much smaller and density / leaf_scale^2 times as many, so the
+/// optical depth stays and more leaves share a beam's neighbourhood (clutter_level 2).
 void AddLeafVolume(TriangleMesh& mesh, const Eigen::Vector3d& center, const Eigen::Vector3d& radii_m,
-                   double leaf_density_per_m3, double leaf_size_m, Rng& rng);
+                   double leaf_density_per_m3, double leaf_size_m, Rng& rng, double leaf_scale = 1.0);
+
+/// WorldParams::leaf_scale resolved: 1 at clutter_level 1, 0.4 at level 2 when it is 0.
+double LeafScale(const WorldParams& params);
 
 /// A tree: trunk, a few limbs, and a crown of leaf clusters. crown_radius_m: horizontal reach.
-TriangleMesh MakeLeafTree(Rng& rng, double* crown_radius_m);
+TriangleMesh MakeLeafTree(Rng& rng, double* crown_radius_m, double leaf_scale = 1.0);
 /// A bush: a squashed leaf volume on the ground, horizontal radius in [0.4, 1.1] m.
-TriangleMesh MakeBush(Rng& rng, double* radius_m);
+TriangleMesh MakeBush(Rng& rng, double* radius_m, double leaf_scale = 1.0);
+/// A hedge row along +x from 0 to length_m (clutter_level 2): a dense leaf volume 0.8-1.4 m thick and
+/// 1.0-2.0 m tall, the front-garden hedge of residential streets.
+TriangleMesh MakeHedgeRow(Rng& rng, double length_m, double leaf_scale);
 /// A patch of grass tufts (thin leaning blades) of radius_m.
 TriangleMesh MakeGrassPatch(Rng& rng, double radius_m);
 /// A bicycle along +x (wheels of 16 tube segments, frame, bars, saddle); 1.8 m long.
@@ -54,7 +62,7 @@ void ApplyGlassOptics(World& world, const WorldParams& params);
 
 /// Replaces every closed foliage shape of the static mesh (the ideal worlds' ellipsoid crowns and
 /// hedges) by leaf clusters filling its bounding volume.
-void MakeFoliageVolumetric(World& world, Rng& rng);
+void MakeFoliageVolumetric(World& world, Rng& rng, double leaf_scale = 1.0);
 
 /// Jitters the vertices that only horizontal surfaces use (ground, roofs, floors) by up to amplitude_m
 /// vertically: bumps of the ground's own scale, without cracks (shared vertices move together).

@@ -17,6 +17,15 @@ constexpr double kClearanceWalkM = 1.7;     // from the route: the documented 1.
 constexpr double kClearanceVehicleM = 2.7;  // 2.5 m plus a margin
 constexpr double kVehicleVergeM = 7.0;      // in vehicle mode, beyond the road (10-13 m wide)
 constexpr double kMaxLateralM = 14.0;
+// clutter_level 2 (a street lined like KITTI's residential roads): placement tries twice as often, in
+// vehicle mode the verge begins just past the parking lane (4.5-5.5 m) instead of 7 m beyond the
+// clearance, where front-garden hedges and street trees stand, and items crowd the verge's near edge
+// (lateral offsets ~ u^3 instead of u^1.5): on KITTI 00 frame 94, 22 % of the points lie 0.25-2 m above
+// the ground within 10 m of the sensor.
+constexpr double kDenseStepFactor = 0.5;
+constexpr double kDenseVehicleVergeM = 4.0;
+constexpr double kDenseLateralExponent = 3.0;
+constexpr double kLateralExponent = 1.5;
 
 // A sphere, in the item frame (z above the ground), that the item keeps clear of everything else.
 struct Probe {
@@ -32,11 +41,23 @@ struct Item {
   bool along_route = false;    // yaw along the route (fences, parked cars) instead of a random one
 };
 
-enum class Kind { kTree, kBush, kGrass, kBicycles, kFence, kCar, kShelter };
+enum class Kind { kTree, kBush, kGrass, kBicycles, kFence, kCar, kShelter, kHedge };
 
-Kind DrawKind(bool vehicle, Rng& rng) {
+// clutter_level 2: vegetation dominates (trees, hedge rows, bushes: about 70 % of the tries), as on the
+// residential streets of KITTI whose scattered fraction (0.16) comes mostly from foliage.
+Kind DrawDenseKind(bool vehicle, double u) {
+  if (vehicle) {
+    return u < 0.3 ? Kind::kTree : u < 0.5 ? Kind::kHedge : u < 0.7 ? Kind::kBush : u < 0.8 ? Kind::kGrass
+           : u < 0.83 ? Kind::kBicycles : u < 0.88 ? Kind::kFence : u < 0.98 ? Kind::kCar : Kind::kShelter;
+  }
+  return u < 0.25 ? Kind::kTree : u < 0.4 ? Kind::kHedge : u < 0.65 ? Kind::kBush : u < 0.85 ? Kind::kGrass
+         : u < 0.9 ? Kind::kBicycles : u < 0.95 ? Kind::kFence : u < 0.98 ? Kind::kCar : Kind::kShelter;
+}
+
+Kind DrawKind(int clutter_level, bool vehicle, Rng& rng) {
   // Shares of a verge's clutter; vehicle mode trades grass and bicycles for parked cars.
   const double u = rng.Uniform();
+  if (clutter_level >= 2) return DrawDenseKind(vehicle, u);
   if (vehicle) {
     return u < 0.2 ? Kind::kTree : u < 0.4 ? Kind::kBush : u < 0.6 ? Kind::kGrass : u < 0.65 ? Kind::kBicycles
            : u < 0.75 ? Kind::kFence : u < 0.95 ? Kind::kCar : Kind::kShelter;
@@ -45,21 +66,24 @@ Kind DrawKind(bool vehicle, Rng& rng) {
          : u < 0.92 ? Kind::kFence : u < 0.96 ? Kind::kCar : Kind::kShelter;
 }
 
-Item MakeItem(Kind kind, bool vehicle, double clearance_m, Rng& rng) {
+Item MakeItem(Kind kind, const WorldParams& params, double clearance_m, Rng& rng) {
   Item item;
-  const double verge = clearance_m + (vehicle ? kVehicleVergeM : 0.0);
+  const bool vehicle = params.vehicle_mode;
+  const double leaf = LeafScale(params);
+  const double vehicle_verge = params.clutter_level >= 2 ? kDenseVehicleVergeM : kVehicleVergeM;
+  const double verge = clearance_m + (vehicle ? vehicle_verge : 0.0);
   item.lateral_min_m = verge;
   item.lateral_max_m = verge + kMaxLateralM;
   switch (kind) {
     case Kind::kTree: {
       double crown = 0.0;
-      item.mesh = MakeLeafTree(rng, &crown);
+      item.mesh = MakeLeafTree(rng, &crown, leaf);
       item.probes = {{{0, 0, 1.0}, 0.5}, {{0, 0, 4.5}, crown}};
       break;
     }
     case Kind::kBush: {
       double r = 0.0;
-      item.mesh = MakeBush(rng, &r);
+      item.mesh = MakeBush(rng, &r, leaf);
       item.probes = {{{0, 0, r}, r}};
       break;
     }
@@ -90,6 +114,14 @@ Item MakeItem(Kind kind, bool vehicle, double clearance_m, Rng& rng) {
       item.along_route = true;
       item.lateral_min_m = vehicle ? 4.5 : verge + 1.0;
       if (vehicle) item.lateral_max_m = 5.5;  // a parking lane at the road's edge
+      break;
+    }
+    case Kind::kHedge: {
+      const double length = rng.Uniform(6.0, 20.0);
+      item.mesh = MakeHedgeRow(rng, length, leaf);
+      for (double x = 0.0; x <= length; x += 1.0) item.probes.push_back({{x, 0, 0.8}, 0.7});
+      item.along_route = true;
+      item.lateral_min_m = verge + 0.5;
       break;
     }
     case Kind::kShelter:
@@ -186,7 +218,9 @@ void ScatterClutter(World& world, const WorldParams& params, const HeightFunctio
   if (params.clutter_density <= 0.0 || world.route.size() < 2) return;
   Scatterer scatterer(world, params, ground_z);
   const double clearance = params.vehicle_mode ? kClearanceVehicleM : kClearanceWalkM;
-  const double step = kStepM / params.clutter_density;
+  const double exponent = params.clutter_level >= 2 ? kDenseLateralExponent : kLateralExponent;
+  const double step =
+      kStepM / params.clutter_density * (params.clutter_level >= 2 ? kDenseStepFactor : 1.0);
   double s = 0.0, next = 0.5 * step;
   for (std::size_t i = 1; i < world.route.size(); ++i) {
     const Eigen::Vector3d a = world.route[i - 1].position_world, b = world.route[i].position_world;
@@ -197,11 +231,11 @@ void ScatterClutter(World& world, const WorldParams& params, const HeightFunctio
     if (!IsOutdoor(LabelAt(world.segments, s), params.vehicle_mode)) continue;
     const Eigen::Vector2d dir = (b - a).head<2>() / seg, left(-dir.y(), dir.x());
     for (const double side : {1.0, -1.0}) {
-      const Kind kind = DrawKind(params.vehicle_mode, rng);
-      const Item item = MakeItem(kind, params.vehicle_mode, clearance, rng);
+      const Kind kind = DrawKind(params.clutter_level, params.vehicle_mode, rng);
+      const Item item = MakeItem(kind, params, clearance, rng);
       // Denser near the route, as verges are, and where a sensor sees most of it.
       const double lateral =
-          item.lateral_min_m + std::pow(rng.Uniform(), 1.5) * (item.lateral_max_m - item.lateral_min_m);
+          item.lateral_min_m + std::pow(rng.Uniform(), exponent) * (item.lateral_max_m - item.lateral_min_m);
       const double yaw = item.along_route ? std::atan2(dir.y(), dir.x()) : rng.Uniform(-M_PI, M_PI);
       const Eigen::Vector2d xy = b.head<2>() + side * lateral * left;
       scatterer.TryPlace(item, xy, yaw, b + Eigen::Vector3d(0, 0, 1.2), world.mesh);

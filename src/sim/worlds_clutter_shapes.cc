@@ -57,7 +57,9 @@ void AddTube(TriangleMesh& mesh, const Eigen::Vector3d& a, const Eigen::Vector3d
 }
 
 void AddLeafVolume(TriangleMesh& mesh, const Eigen::Vector3d& center, const Eigen::Vector3d& radii_m,
-                   double leaf_density_per_m3, double leaf_size_m, Rng& rng) {
+                   double leaf_density_per_m3, double leaf_size_m, Rng& rng, double leaf_scale) {
+  leaf_density_per_m3 /= leaf_scale * leaf_scale;
+  leaf_size_m *= leaf_scale;
   const double volume = 4.0 / 3.0 * M_PI * radii_m.prod();
   const int clusters = std::max(1, static_cast<int>(std::lround(leaf_density_per_m3 * volume)));
   for (int k = 0; k < clusters; ++k) {
@@ -74,7 +76,7 @@ void AddLeafVolume(TriangleMesh& mesh, const Eigen::Vector3d& center, const Eige
   }
 }
 
-TriangleMesh MakeLeafTree(Rng& rng, double* crown_radius_m) {
+TriangleMesh MakeLeafTree(Rng& rng, double* crown_radius_m, double leaf_scale) {
   TriangleMesh tree;
   const double trunk_radius = rng.Uniform(0.12, 0.3), trunk_height = rng.Uniform(2.2, 3.8);
   const double rx = rng.Uniform(1.5, 3.2), ry = rx * rng.Uniform(0.85, 1.15), rz = rng.Uniform(1.3, 2.6);
@@ -88,18 +90,27 @@ TriangleMesh MakeLeafTree(Rng& rng, double* crown_radius_m) {
         crown_center + Eigen::Vector3d(0.7 * rx * std::cos(a), 0.7 * ry * std::sin(a), rng.Uniform(0.0, 0.5) * rz);
     AddTube(tree, Eigen::Vector3d(0, 0, trunk_height), tip, 0.4 * trunk_radius, kMatBark);
   }
-  AddLeafVolume(tree, crown_center, Eigen::Vector3d(rx, ry, rz), 9.0, 0.2, rng);
+  AddLeafVolume(tree, crown_center, Eigen::Vector3d(rx, ry, rz), 9.0, 0.2, rng, leaf_scale);
   *crown_radius_m = std::max(rx, ry);
   return tree;
 }
 
-TriangleMesh MakeBush(Rng& rng, double* radius_m) {
+TriangleMesh MakeBush(Rng& rng, double* radius_m, double leaf_scale) {
   TriangleMesh bush;
   const double r = rng.Uniform(0.4, 1.1), rz = rng.Uniform(0.35, 0.8);
   AddLeafVolume(bush, Eigen::Vector3d(0, 0, 0.8 * rz), Eigen::Vector3d(r, r * rng.Uniform(0.8, 1.2), rz), 30.0,
-                0.12, rng);
+                0.12, rng, leaf_scale);
   *radius_m = 1.2 * r;
   return bush;
+}
+
+TriangleMesh MakeHedgeRow(Rng& rng, double length_m, double leaf_scale) {
+  TriangleMesh hedge;
+  const double half_thickness = 0.5 * rng.Uniform(0.8, 1.4), half_height = 0.5 * rng.Uniform(1.0, 2.0);
+  // The hedge density of MakeFoliageVolumetric's boxes: rays go a few decimetres in.
+  AddLeafVolume(hedge, Eigen::Vector3d(0.5 * length_m, 0.0, half_height),
+                Eigen::Vector3d(0.5 * length_m, half_thickness, half_height), 20.0, 0.12, rng, leaf_scale);
+  return hedge;
 }
 
 TriangleMesh MakeGrassPatch(Rng& rng, double radius_m) {

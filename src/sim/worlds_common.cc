@@ -54,7 +54,9 @@ ValidationErrors WorldParams::Validate() const {
   RequireInRange(e, num_dynamic, 0, 200, "num_dynamic");
   RequireInRange(e, dynamic_speed_min_mps, 0.1, 5.0, "dynamic_speed_min_mps");
   RequireInRange(e, dynamic_speed_max_mps, dynamic_speed_min_mps, 5.0, "dynamic_speed_max_mps");
-  RequireInRange(e, clutter_level, 0, 1, "clutter_level");
+  RequireInRange(e, clutter_level, 0, 2, "clutter_level");
+  Require(e, leaf_scale == 0.0 || (leaf_scale >= 0.2 && leaf_scale <= 4.0), "leaf_scale",
+          fmt::format("must be 0 (the level's own) or in [0.2, 4] (got {})", leaf_scale));
   RequireInRange(e, clutter_density, 0.0, 5.0, "clutter_density");
   RequireInRange(e, surface_roughness_m, 0.0, 0.2, "surface_roughness_m");
   RequireInRange(e, glass_transmission, 0.0, 1.0, "glass_transmission");

@@ -60,6 +60,11 @@ nlohmann::json PlatformErrorsJson(const sim::SequenceSimulator& simulator) {
   j["enabled"] = simulator.params().noise;
   j["lidar_time_offset_s"] = p.lidar_time_offset_s;
   j["lidar_time_offset_meaning"] = "a LiDAR point stamped t was measured at IMU-clock time t + offset";
+  if (p.clock_drift != 0.0 || p.sweep_stamp_jitter_std_s > 0.0) {  // issue 20; absent when off
+    j["clock_drift"] = p.clock_drift;
+    j["sweep_stamp_jitter_std_s"] = p.sweep_stamp_jitter_std_s;
+    j["varying_offset_meaning"] = "sweep i starting at t_i: offset + clock_drift * t_i + N(0, jitter^2)";
+  }
   j["T_imu_lidar_true"] = RowMajor(simulator.TrueImuLidar().matrix());
   j["T_nominal_true"] = RowMajor(p.T_nominal_true.matrix());
   j["imu"] = ImuErrorsJson(simulator.imu_errors(), simulator.params().imu_errors);

@@ -60,10 +60,16 @@ struct WorldParams {
   // --- realism (issue 20; worlds_clutter*.cc, worlds_crowd.cc). clutter_level 0 leaves every world as it
   // was (the `ideal` suite); the rest only acts at clutter_level >= 1. ---
   /// 0: the ideal worlds; 1: what real places have: volumetric tree crowns, bushes, grass tufts, bicycles,
-  /// fences, parked cars with curved bodies, glass shelters and glass optics, rough ground, crowds.
+  /// fences, parked cars with curved bodies, glass shelters and glass optics, rough ground, crowds;
+  /// 2: level 1 with streets lined like KITTI's: vegetation-dominated verges (hedge rows, street trees)
+  /// twice as dense and, in vehicle mode, from the parking lane on, and small-leaved foliage (leaf_scale).
   int clutter_level = 0;
   double clutter_density = 1.0;        ///< scales the number of scatterers per metre of route
   double surface_roughness_m = 0.03;   ///< amplitude of the vertex jitter of ground and roofs (bumps)
+  /// Leaf size of the foliage relative to level 1's (crowns 0.2 m, hedges and bushes 0.12 m), with
+  /// 1 / leaf_scale^2 times as many leaves (same optical depth); 0: the level's own, 1 at level 1 and 0.4
+  /// at level 2 (small leaves scatter a beam's neighbours in depth as real crowns do).
+  double leaf_scale = 0.0;
   double glass_transmission = 0.65;    ///< share of rays passing through glass
   double glass_specular = 0.2;         ///< share of rays mirrored by glass (the rest return weakly)
   double crowd_dynamic_fraction = 0.03;  ///< target share of scan points on the crowd (0: no crowd)
@@ -101,9 +107,10 @@ struct WorldParams {
     v("num_dynamic", num_dynamic, "", "number of moving objects");
     v("dynamic_speed_min_mps", dynamic_speed_min_mps, "m/s", "slowest moving object");
     v("dynamic_speed_max_mps", dynamic_speed_max_mps, "m/s", "fastest moving object");
-    v("clutter_level", clutter_level, "", "0: ideal worlds; 1: vegetation, clutter, glass, crowds");
+    v("clutter_level", clutter_level, "", "0: ideal worlds; 1: vegetation, clutter, glass, crowds; 2: dense verges");
     v("clutter_density", clutter_density, "", "scale of the number of scatterers per metre of route");
     v("surface_roughness_m", surface_roughness_m, "m", "bumps of ground and roofs (clutter_level >= 1)");
+    v("leaf_scale", leaf_scale, "", "foliage leaf size relative to level 1 (0: the level's own)");
     v("glass_transmission", glass_transmission, "", "share of rays passing through glass");
     v("glass_specular", glass_specular, "", "share of rays mirrored by glass");
     v("crowd_dynamic_fraction", crowd_dynamic_fraction, "", "target share of points on the crowd");
