@@ -230,3 +230,6 @@ pgff_add_test(NAME test_loopedge
   SOURCES graph/loop_edge_test.cc loop/registration_cloud_test.cc loop/synthetic_scene.cc
           mapping/map_quality_test.cc
   DEPS pgff::graph pgff::loop pgff::mapping Ceres::ceres)
+# --- issue 20 (wip/harder): clutter_level 2 (dense verges, small leaves), varying LiDAR timing ---
+pgff_add_test(NAME test_sim_harder SOURCES sim/worlds_dense_test.cc DEPS pgff::sim pgff::loaders)
+target_include_directories(test_sim_harder PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)

@@ -69,6 +69,7 @@ nlohmann::json MakeManifest(const sim::SequenceSimulator& simulator, const SimWr
                     {"formation_size", w.formation_size},
                     {"formation_share", w.formation_share},
                     {"dynamic_share_per_frame", "dynamic_gt.csv num_dynamic / num_points"}};
+    if (w.clutter_level >= 2 || w.leaf_scale > 0.0) m["realism"]["leaf_scale"] = w.leaf_scale;
   }
   m[kPlatformErrorsKey] = PlatformErrorsJson(simulator);
   m["lidar_errors"] = LidarErrorsJson(simulator);  // issue 19 (wip/lidarerr): the LiDAR unit's truth
