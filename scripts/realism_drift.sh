@@ -8,7 +8,9 @@
 #   ROUTE_M  route length (default 350; 1000 for the held-out kilometre)
 #   SEEDS    default "1 2 3" (training seeds; held-out 101 102 only for the final check)
 #   VARIANTS default "c1 c2"; each is a name from the table below. WORLDS="open campus" (default),
-#   PGFF=binary (default build/pgff). Sequences and runs are kept in OUT_DIR and reused when present.
+#   PGFF=binary (default build/pgff). Runs and each sequence's manifest and ground truth are kept in OUT_DIR
+#   and reused when present; the scans and world mesh (1.5 GB per 350 m route, 3 GB per km) are deleted
+#   once measured unless KEEP_SCANS=1.
 set -euo pipefail
 out=${1:?output folder}
 route=${2:-350}
@@ -40,6 +42,7 @@ for world in ${WORLDS:-open campus}; do
         --seed "$seed" ${flags[$variant]} --out "$seq" >/dev/null
       [ -f "$res/run.json" ] || nice "$pgff" -q run "$seq" --method uniform --loop off --out "$res" >/dev/null
       [ -f "$res/stats.json" ] || nice "$pgff" inspect --stats --json --quiet "$seq" --stride 25 >"$res/stats.json"
+      [ "${KEEP_SCANS:-0}" = 1 ] || rm -rf "$seq/scans" "$seq/world.ply" "$seq/imu.csv"
       python3 - "$res" "$world" "$variant" "$seed" <<'PY'
 import json, sys
 res, world, variant, seed = sys.argv[1:]
