@@ -169,7 +169,8 @@ TEST(SweepTimingTest, JitterMovesTheSimulatedPointsOfAMovingSensor) {
     ASSERT_GT(a.points_lidar.size(), 1000u);
     double moved_m = 0.0;
     const std::size_t n = std::min(a.points_lidar.size(), b.points_lidar.size());
-    for (std::size_t i = 0; i < n; ++i) moved_m += (a.points_lidar[i] - b.points_lidar[i]).cast<double>().norm();
+    for (std::size_t i = 0; i < n; ++i)
+      moved_m += (a.points_lidar[i] - b.points_lidar[i]).cast<double>().norm();
     largest_m = std::max(largest_m, moved_m / n);
   }
   EXPECT_GT(largest_m, 3e-4);
