@@ -14,6 +14,9 @@ target_link_libraries(pgff PRIVATE pgff::experiments)
 # `pgff batch` (issue 24): many logs locally or on Slurm; the batch module does the work.
 target_sources(pgff PRIVATE cmd_batch.cc)
 target_link_libraries(pgff PRIVATE pgff::batch)
+# `pgff merge` (issue 24): multi-session maps; the merge module does the work.
+target_sources(pgff PRIVATE cmd_merge.cc)
+target_link_libraries(pgff PRIVATE pgff::merge)
 # `pgff view` (issue 23): the viewer when it is built (PGFF_BUILD_VIEWER), else a command that says so.
 target_sources(pgff PRIVATE cmd_view.cc)
 if(TARGET pgff::viewer)

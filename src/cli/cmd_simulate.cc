@@ -124,6 +124,9 @@ void AddSimulateCommand(CLI::App& app, Context& ctx) {
                   "with --clutter 1: target share of points on the crowd (0: none)")
       ->capture_default_str();
   sub->add_option("--seed", p.seed, "random seed")->capture_default_str();
+  sub->add_option("--world-seed", p.world_seed,
+                  "seed of the world and its route (0: --seed); other seeds then give other sessions of it")
+      ->capture_default_str();
   sub->add_option("--imu-rate", p.imu_rate_hz, "IMU rate, Hz")->capture_default_str();
   sub->add_option("--route-length", p.world_params.route_length_m,
                   "minimum route length, m (0: the world's default)");

@@ -30,6 +30,8 @@ void AddBenchCommand(CLI::App& app, Context& ctx);
 void AddDemoCommand(CLI::App& app, Context& ctx);
 void AddConfigCommand(CLI::App& app, Context& ctx);
 void AddBatchCommand(CLI::App& app, Context& ctx);
+/// `pgff merge DIR... --out MERGED` (cmd_merge.cc).
+void AddMergeCommand(CLI::App& app, Context& ctx);
 /// `pgff view` (cmd_view.cc); says so when pgff was built without the viewer.
 void AddViewCommand(CLI::App& app, Context& ctx);
 

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   pgff::cli::AddDemoCommand(app, ctx);
   pgff::cli::AddConfigCommand(app, ctx);
   pgff::cli::AddBatchCommand(app, ctx);
+  pgff::cli::AddMergeCommand(app, ctx);
   pgff::cli::AddViewCommand(app, ctx);
 
   try {

@@ -32,20 +32,19 @@ MappingSession::MappingSession(const MappingSessionParams& params, const Eigen::
   if (loops_on_) loop_closer_ = std::make_unique<LoopCloser>(params.loop);
 }
 
-lie::Matrix6d MappingSession::OdometryEdgeInformation(const Eigen::Isometry3d& T_i_j,
-                                                      const lie::Matrix6d& covariance_i_xi,
-                                                      const lie::Matrix6d& covariance_j_xi) const {
-  if (params_.pose_graph.odometry_edges == OdometryEdgeModel::kFilter) {
+lie::Matrix6d OdometryEdgeInformation(const MappingSessionParams& params, const Eigen::Isometry3d& T_i_j,
+                                      const lie::Matrix6d& covariance_i_xi, const lie::Matrix6d& covariance_j_xi) {
+  if (params.pose_graph.odometry_edges == OdometryEdgeModel::kFilter) {
     return OdometryInformation(RelativePoseCovariance(covariance_i_xi, covariance_j_xi, T_i_j),
-                               params_.pose_graph);
+                               params.pose_graph);
   }
   const double d_m = T_i_j.translation().norm();
-  const double sigma_t = params_.odometry_drift_fraction * d_m;
-  const double sigma_r = params_.odometry_drift_deg_per_m * d_m * M_PI / 180.0;
+  const double sigma_t = params.odometry_drift_fraction * d_m;
+  const double sigma_r = params.odometry_drift_deg_per_m * d_m * M_PI / 180.0;
   lie::Matrix6d cov = lie::Matrix6d::Zero();
   cov.diagonal() << sigma_t * sigma_t, sigma_t * sigma_t, sigma_t * sigma_t, sigma_r * sigma_r,
       sigma_r * sigma_r, sigma_r * sigma_r;
-  return OdometryInformation(cov, params_.pose_graph);  // floored: never singular
+  return OdometryInformation(cov, params.pose_graph);  // floored: never singular
 }
 
 // A strided subsample of the registration points in the body frame: the loop closer's evidence (eq 21).
@@ -80,7 +79,7 @@ void MappingSession::AddKeyframe(const LioFrameOutput& out, std::size_t frame) {
     const Eigen::Isometry3d T_i_j = T_prev.inverse() * T_world_body;
     graph_.AddNode(id, graph_.Pose(id - 1) * T_i_j);
     graph_.AddOdometryEdge(id - 1, id, T_i_j,
-                           OdometryEdgeInformation(T_i_j, keyframe_covariances_.back(), covariance_xi));
+                           OdometryEdgeInformation(params_, T_i_j, keyframe_covariances_.back(), covariance_xi));
     if (!events_.empty()) dirty_ = true;
   }
   keyframe_pose_index_.push_back(odometry_.Size() - 1);

@@ -33,4 +33,17 @@ std::unique_ptr<PointWeighting> MakeWeighting(const PgffConfig& config) {
   return std::make_unique<PgffWeighting>(config.surprise, config.consensus, seed);
 }
 
+MappingSessionParams MakeSessionParams(const PgffConfig& c) {
+  MappingSessionParams p;
+  p.keyframes = c.keyframes;
+  p.pose_graph = c.pose_graph;
+  p.global_map = c.global_map;
+  p.loop.scan_context = c.scan_context;
+  p.loop.verification = c.loop_verification;
+  p.loop.hypotheses = c.hypotheses;
+  p.loop.place_recognition = c.place_recognition;
+  p.loop.std_descriptor = c.std_descriptor;
+  return p;
+}
+
 }  // namespace pgff

@@ -29,19 +29,6 @@ bool IsSnapshotFrame(std::size_t index, std::optional<std::size_t> num_frames) {
   return false;
 }
 
-MappingSessionParams MakeSessionParams(const PgffConfig& c) {
-  MappingSessionParams p;
-  p.keyframes = c.keyframes;
-  p.pose_graph = c.pose_graph;
-  p.global_map = c.global_map;
-  p.loop.scan_context = c.scan_context;
-  p.loop.verification = c.loop_verification;
-  p.loop.hypotheses = c.hypotheses;
-  p.loop.place_recognition = c.place_recognition;
-  p.loop.std_descriptor = c.std_descriptor;
-  return p;
-}
-
 AttributedCloud SnapshotCloud(const LioFrameOutput& out, const Eigen::Isometry3d& T_imu_lidar) {
   AttributedCloud cloud;
   PointAttribute intensity{"intensity", {}}, surprise{"surprise", {}}, consensus{"consensus", {}},

@@ -10,8 +10,6 @@
 
 namespace pgff::pipeline {
 
-MappingSessionParams MakeSessionParams(const PgffConfig& config);
-
 /// The registration points of a frame in the world frame with their intensity and S, C, w (method pgff).
 AttributedCloud SnapshotCloud(const LioFrameOutput& out, const Eigen::Isometry3d& T_imu_lidar);
 

@@ -166,8 +166,12 @@ void SequenceSimulator::DrawErrors(const Rng& root) {
   platform_errors_ = DrawPlatformErrors(params_.platform_errors, platform_rng);
 }
 
+Rng SequenceSimulator::WorldRoot(const Rng& root) const {
+  return params_.world_seed != 0 ? Rng(params_.world_seed) : root;
+}
+
 void SequenceSimulator::SetUpFromRoute(const Rng& root) {
-  Rng world_rng = root.Split(kWorldStream);
+  Rng world_rng = WorldRoot(root).Split(kWorldStream);
   world_ = BuildWorld(params_.world, params_.world_params, world_rng);
   vehicle_ = params_.world_params.vehicle_mode;
   Rng motion_rng = root.Split(kMotionStream);
@@ -198,7 +202,7 @@ void SequenceSimulator::SetUpFromPosesFile(const Rng& root) {
               params_.world_params.waypoint_spacing_m, &track, &timing_.waypoint_time_s);
   WorldParams world_params = params_.world_params;
   world_params.vehicle_mode = vehicle_;
-  Rng world_rng = root.Split(kWorldStream);
+  Rng world_rng = WorldRoot(root).Split(kWorldStream);
   world_ = BuildWorldAlongPath(params_.world, track, world_params, world_rng);
   for (std::size_t k = 0; k < world_.route.size(); ++k) {
     world_.route[k].speed_mps = trajectory_->Evaluate(timing_.waypoint_time_s[k]).v_world_body.norm();

@@ -39,6 +39,7 @@ nlohmann::json MakeManifest(const sim::SequenceSimulator& simulator, const SimWr
               {"accel_bias_random_walk", imu.accel_bias_random_walk},
               {"gravity_mps2", 9.81}};
   m["seed"] = p.seed;
+  m["world_seed"] = p.world_seed;
   m["noise"] = p.noise;
   m["motion"] = std::string(Spelling(p.motion));
   if (!p.trajectory_file.empty()) m["trajectory_file"] = p.trajectory_file;

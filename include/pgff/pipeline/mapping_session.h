@@ -38,6 +38,13 @@ struct MappingSessionParams {
   int evidence_points = 2000;              ///< registration points handed to the loop closer per frame
 };
 
+/// The information of an odometry edge T_i_j between consecutive keyframes under
+/// params.pose_graph.odometry_edges (filter: from the two keyframes' filter pose covariances in [rho; phi]
+/// order; drift: the drift model above), floored by the pose graph's minimum sigmas: what a run and
+/// `pgff merge` give each session's chain.
+lie::Matrix6d OdometryEdgeInformation(const MappingSessionParams& params, const Eigen::Isometry3d& T_i_j,
+                                      const lie::Matrix6d& covariance_i_xi, const lie::Matrix6d& covariance_j_xi);
+
 struct LoopEvent {
   int hypothesis_id = -1;
   int query_keyframe = -1, match_keyframe = -1;
@@ -84,10 +91,6 @@ class MappingSession {
  private:
   void AddKeyframe(const LioFrameOutput& out, std::size_t frame);
   std::vector<LoopEvent> Commit(const std::vector<LoopConstraint>& loops);
-  /// The edge's information under PoseGraphParams::odometry_edges; the covariances are the two keyframes'
-  /// filter pose blocks in [rho; phi] order.
-  lie::Matrix6d OdometryEdgeInformation(const Eigen::Isometry3d& T_i_j, const lie::Matrix6d& covariance_i_xi,
-                                        const lie::Matrix6d& covariance_j_xi) const;
   std::vector<Eigen::Vector3f> EvidencePoints(const LioFrameOutput& out) const;
   nlohmann::json EdgeSigmas() const;
 

@@ -8,6 +8,7 @@
 #include "pgff/features/point_weighting.h"
 #include "pgff/odometry/lio.h"
 #include "pgff/pipeline/config.h"
+#include "pgff/pipeline/mapping_session.h"
 
 namespace pgff {
 
@@ -20,5 +21,9 @@ Eigen::Isometry3d ConfigExtrinsic(const SensorParams& sensor);
 /// PGFF weighting for methods pgff and pgff-gnc, nullptr (uniform weights) otherwise. The particles'
 /// random stream is derived from run.seed, independent of any other stream.
 std::unique_ptr<PointWeighting> MakeWeighting(const PgffConfig& config);
+
+/// Keyframes, loop closure, pose graph and global map parameters of config (what a run's MappingSession and
+/// `pgff merge` use).
+MappingSessionParams MakeSessionParams(const PgffConfig& config);
 
 }  // namespace pgff

@@ -75,6 +75,10 @@ struct SimulationParams {
   double duration_s = 0.0;               ///< 0: the whole route or poses file
   double imu_rate_hz = 200.0;
   std::uint64_t seed = 1;
+  /// The world (scenery and route) is drawn from this seed when it is not 0, else from `seed`: sessions of
+  /// one world with their own motion, IMU and LiDAR noise (`pgff merge` tests); ground truth is then in
+  /// one world frame for all of them.
+  std::uint64_t world_seed = 0;
   TimeNs start_stamp_ns = 1'600'000'000'000'000'000;  ///< 2020-09-13T12:26:40Z, fixed for determinism
   /// T_imu_lidar: the LiDAR 0.2 m above the IMU by default, axes aligned (x forward, z up).
   Eigen::Vector3d t_imu_lidar_m = Eigen::Vector3d(0.0, 0.0, 0.2);
@@ -143,6 +147,7 @@ class SequenceSimulator {
 
  private:
   void SetUpFromRoute(const Rng& root);
+  Rng WorldRoot(const Rng& root) const;
   void SetUpFromPosesFile(const Rng& root);
   void DrawErrors(const Rng& root);
 

@@ -1,0 +1,48 @@
+// `pgff merge DIR... --out MERGED` (issue 24): parses and prints; the merge module does the work.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <memory>
+
+#include "commands.h"
+#include "pgff/merge/merge.h"
+
+namespace pgff::cli {
+
+namespace {
+
+struct MergeArgs {
+  std::vector<std::string> dirs;
+  std::string out;
+  merge::MergeParams params;
+};
+
+void RunMergeCommand(const MergeArgs& a, Context& ctx) {
+  std::vector<std::filesystem::path> dirs(a.dirs.begin(), a.dirs.end());
+  const merge::MergeResult r = merge::MergeFolders(dirs, a.out, a.params);
+  int accepted = 0;
+  for (const merge::InterSessionLoop& l : r.loops) accepted += l.accepted;
+  fmt::print("pgff merge: {} sessions, {} inter-session loops verified, {} accepted, {} component(s), {:.1f} s; "
+             "written to {}\n",
+             dirs.size(), r.loops.size(), accepted, r.components.size(), r.total_s, a.out);
+  for (std::size_t s = 0; s < r.sessions.size(); ++s) {
+    if (!r.sessions[s].T_first_session) fmt::print("pgff merge: session {} ({}) is disconnected\n", s, a.dirs[s]);
+  }
+  ctx.exit_code = 0;
+}
+
+}  // namespace
+
+void AddMergeCommand(CLI::App& app, Context& ctx) {
+  auto a = std::make_shared<MergeArgs>();
+  CLI::App* sub = app.add_subcommand("merge", "one multi-session map from several results folders");
+  sub->add_option("dirs", a->dirs, "results folders of `pgff run` (the first one's frame is the map's)")
+      ->required();
+  sub->add_option("--out", a->out, "output folder")->required();
+  sub->add_option("--min-loops", a->params.min_consistent_loops,
+                  "verified loops that must agree on an alignment to connect two sessions")
+      ->capture_default_str();
+  sub->callback([a, &ctx] { RunMergeCommand(*a, ctx); });
+}
+
+}  // namespace pgff::cli
