@@ -118,8 +118,8 @@ target_compile_definitions(pgff_experiments PRIVATE PGFF_SHARED_DATA_DIR_DEFAULT
 # --- batch: `pgff batch` over many logs, locally or as a Slurm job array, and its summary (issue 24) ---
 pgff_add_module(NAME batch
   SOURCES batch/batch_plan.cc batch/batch_runner.cc batch/batch_summary.cc batch/batch_html.cc
-          batch/slurm.cc
-  DEPS pgff::common pgff::results pgff::experiments nlohmann_json::nlohmann_json fmt::fmt
+          batch/slurm.cc batch/batch_merge.cc
+  DEPS pgff::common pgff::results pgff::experiments pgff::merge nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE_DEPS pgff::app pgff::render Open3D::Open3D)
 
 # --- merge: `pgff merge`, multi-session maps from results folders (issue 24) ---

@@ -2,12 +2,14 @@
 // folder per log, resumable, locally through child processes or as a Slurm job array, then batch.json and
 // batch.html. The batch module decides everything; this file parses and prints.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <memory>
 
 #include "commands.h"
 #include "pgff/batch/batch_plan.h"
 #include "pgff/batch/batch_runner.h"
+#include "pgff/batch/batch_merge.h"
 #include "pgff/batch/batch_summary.h"
 #include "pgff/batch/slurm.h"
 #include "pgff/common/error.h"
@@ -23,7 +25,7 @@ struct BatchArgs {
   std::vector<std::string> logs;
   std::string list, out, summarize;
   int jobs = 1;
-  bool slurm = false, no_thumbnails = false;
+  bool slurm = false, no_thumbnails = false, merge = false;
   batch::SlurmOptions slurm_options;
   std::map<std::string, std::string> run_options;  ///< flag -> value, as given
 };
@@ -61,6 +63,14 @@ void PrintSummary(const nlohmann::json& summary, const fs::path& dir) {
   }
 }
 
+void PrintMerge(const batch::BatchMergeOutcome& m) {
+  int accepted = 0;
+  for (const merge::InterSessionLoop& l : m.result.loops) accepted += l.accepted;
+  fmt::print("pgff batch: merged {} folders into {} ({} inter-session loops, {} component(s)){}{}\n",
+             m.merged.size(), m.out.string(), accepted, m.result.components.size(),
+             m.left_out.empty() ? "" : "; left out: ", fmt::join(m.left_out, ", "));
+}
+
 void RunBatchCommand(const BatchArgs& a, Context& ctx) {
   batch::SummaryOptions summary_options;
   summary_options.thumbnails = !a.no_thumbnails;
@@ -87,9 +97,11 @@ void RunBatchCommand(const BatchArgs& a, Context& ctx) {
     std::fflush(stdout);
   };
   const batch::BatchOutcome outcome = batch::RunBatchLocally(plan, options);
-  PrintSummary(batch::SummarizeBatch(plan.out, summary_options), plan.out);
+  const nlohmann::json summary = batch::SummarizeBatch(plan.out, summary_options);
+  PrintSummary(summary, plan.out);
   fmt::print("pgff batch: {} run, {} skipped (complete), {} failed in {:.1f} s\n", outcome.ran,
              outcome.skipped, outcome.failed, outcome.wall_time_s);
+  if (a.merge) PrintMerge(batch::MergeBatch(plan.out, summary));
   ctx.exit_code = outcome.failed > 0 ? 1 : 0;
 }
 
@@ -107,6 +119,7 @@ void AddBatchCommand(CLI::App& app, Context& ctx) {
       ->check(CLI::PositiveNumber);
   sub->add_flag("--no-thumbnails", a->no_thumbnails, "no trajectory thumbnails in batch.html");
   sub->add_option("--summarize", a->summarize, "only write batch.json and batch.html of this batch folder");
+  sub->add_flag("--merge", a->merge, "then merge the complete folders into one multi-session map, OUT/merged");
   sub->add_flag("--slurm", a->slurm, "submit as a Slurm job array (one task per log) and a summary job");
   sub->add_option("--partition", a->slurm_options.partition, "Slurm partition");
   sub->add_option("--time", a->slurm_options.time, "Slurm time limit per log, e.g. 01:00:00");
