@@ -21,7 +21,9 @@ struct MergeParams {
   int min_consistent_loops = 3;    ///< verified loops agreeing on one alignment needed to connect a pair
   double consistency_m = 1.0;      ///< two loops agree when their alignments differ by less than this ...
   double consistency_deg = 2.0;    ///< ... and this
-  double ambiguity_ratio = 2.0;    ///< the best alignment needs this many times the support of any other
+  /// The best alignment needs this many times the support of any other. Measured: a lidar-only session
+  /// starting 12 s into a campus route had 65 loops on the true alignment and 35 on a 180-degree alias.
+  double ambiguity_ratio = 1.5;
 };
 
 struct InterSessionLoop {
