@@ -124,7 +124,8 @@ pgff_add_module(NAME batch
 
 # --- merge: `pgff merge`, multi-session maps from results folders (issue 24) ---
 pgff_add_module(NAME merge
-  SOURCES merge/session.cc merge/cross_session.cc merge/merge_graph.cc merge/merge_outputs.cc
+  SOURCES merge/session.cc merge/session_index.cc merge/cross_session.cc merge/loop_consistency.cc
+          merge/merge_graph.cc merge/merge_outputs.cc
   DEPS pgff::common pgff::lie pgff::loop pgff::graph pgff::mapping pgff::pipeline pgff::results
        nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE_DEPS pgff::app pgff::loaders pgff::imu pgff::odometry)

@@ -42,6 +42,15 @@ void AddMergeCommand(CLI::App& app, Context& ctx) {
   sub->add_option("--min-loops", a->params.min_consistent_loops,
                   "verified loops that must agree on an alignment to connect two sessions")
       ->capture_default_str();
+  sub->add_option("--max-verifications-per-pair", a->params.max_verifications_per_pair,
+                  "registrations per session pair, the most similar candidates first (0: no cap)")
+      ->capture_default_str();
+  sub->add_option("--max-verifications-per-query", a->params.max_verifications_per_query,
+                  "registrations per query keyframe, best first")
+      ->capture_default_str();
+  sub->add_option("--descriptor-margin", a->params.descriptor_margin,
+                  "register only candidates within this of their query's best Scan Context similarity")
+      ->capture_default_str();
   sub->callback([a, &ctx] { RunMergeCommand(*a, ctx); });
 }
 

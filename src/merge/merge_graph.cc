@@ -1,8 +1,11 @@
 // Steps 2 and 3 of merge.h: inter-session loops, components, one pose graph per component.
+#include <fmt/format.h>
+
 #include <chrono>
 #include <map>
 #include <numeric>
 
+#include "pgff/common/error.h"
 #include "pgff/graph/frame_correction.h"
 #include "pgff/graph/pose_graph.h"
 #include "pgff/merge/merge.h"
@@ -114,17 +117,26 @@ void OptimiseComponent(const std::vector<int>& component, const std::vector<Merg
 }  // namespace
 
 MergeResult MergeLoadedSessions(const std::vector<MergeSession>& sessions, const MergeParams& params) {
+  const ValidationErrors errors = params.Validate();
+  if (!errors.empty()) throw InputError(fmt::format("invalid merge parameters: {}", errors.front()));
   MergeResult result;
   const int n = static_cast<int>(sessions.size());
   result.sessions.resize(n);
   const Clock::time_point t_match = Clock::now();
+  const LoopCloserParams& loop = sessions[0].params.loop;
+  std::vector<SessionIndex> indices;
+  indices.reserve(sessions.size());
+  for (const MergeSession& s : sessions) indices.emplace_back(s, loop);
   for (int a = 0; a < n; ++a) {
     for (int b = a + 1; b < n; ++b) {
-      std::vector<InterSessionLoop> pair = FindInterSessionLoops(sessions[a], a, sessions[b], b, sessions[0].params.loop);
-      SelectConsistentLoops(pair, params);
+      PairMatchStats stats;
+      std::vector<InterSessionLoop> pair = FindInterSessionLoops(indices[a], a, indices[b], b, loop, params, stats);
+      stats.accepted = SelectConsistentLoops(pair, params);
+      result.pairs.push_back(stats);
       result.loops.insert(result.loops.end(), pair.begin(), pair.end());
     }
   }
+  for (const SessionIndex& index : indices) result.clouds_prepared += index.CloudsPrepared();
   result.match_s = SecondsSince(t_match);
   const Clock::time_point t_graph = Clock::now();
   result.components = Components(result.loops, n, result.sessions);

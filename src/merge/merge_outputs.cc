@@ -43,6 +43,19 @@ nlohmann::json LoopJson(const InterSessionLoop& l, const std::vector<MergeSessio
           {"T_worldA_worldB", PoseJson(l.T_worldA_worldB)}};
 }
 
+nlohmann::json PairJson(const PairMatchStats& p) {
+  return {{"session_a", p.session_a},
+          {"session_b", p.session_b},
+          {"queries", p.queries},
+          {"candidates", p.candidates},
+          {"skipped_margin", p.skipped_margin},
+          {"skipped_query_cap", p.skipped_query_cap},
+          {"skipped_pair_cap", p.skipped_pair_cap},
+          {"verifications", p.verifications},
+          {"verified", p.verified},
+          {"accepted", p.accepted}};
+}
+
 // Each session's keyframes at their merged poses, voxelised per session (one GlobalMap each, so that no
 // voxel mixes sessions), concatenated with the attributes all sessions have plus `session`.
 AttributedCloud MergedMap(const std::vector<MergeSession>& sessions, const MergeResult& result) {
@@ -88,20 +101,14 @@ std::string ReportText(const std::vector<MergeSession>& sessions, const MergeRes
                           p["yaw_deg"].get<double>());
     }
   }
-  text += "\npairs (verified / accepted inter-session loops):\n";
-  for (std::size_t a = 0; a < sessions.size(); ++a) {
-    for (std::size_t b = a + 1; b < sessions.size(); ++b) {
-      int verified = 0, accepted = 0;
-      std::string reason;
-      for (const InterSessionLoop& l : result.loops) {
-        if (l.session_a != static_cast<int>(a) || l.session_b != static_cast<int>(b)) continue;
-        ++verified;
-        accepted += l.accepted;
-        if (!l.accepted && reason.empty()) reason = l.reason;
-      }
-      text += fmt::format("  {} - {}: {} / {}{}\n", a, b, verified, accepted,
-                          accepted == 0 && !reason.empty() ? " (" + reason + ")" : "");
+  text += "\npairs (registered / verified / accepted inter-session loops):\n";
+  for (const PairMatchStats& p : result.pairs) {
+    std::string reason;
+    for (const InterSessionLoop& l : result.loops) {
+      if (l.session_a == p.session_a && l.session_b == p.session_b && !l.accepted && reason.empty()) reason = l.reason;
     }
+    text += fmt::format("  {} - {}: {} / {} / {}{}\n", p.session_a, p.session_b, p.verifications, p.verified,
+                        p.accepted, p.accepted == 0 && !reason.empty() ? " (" + reason + ")" : "");
   }
   return text;
 }
@@ -134,6 +141,9 @@ nlohmann::json MergeJson(const std::vector<MergeSession>& sessions, const MergeR
   j["components"] = result.components;
   j["inter_session_loops"] = nlohmann::json::array();
   for (const InterSessionLoop& l : result.loops) j["inter_session_loops"].push_back(LoopJson(l, sessions));
+  j["pairs"] = nlohmann::json::array();
+  for (const PairMatchStats& p : result.pairs) j["pairs"].push_back(PairJson(p));
+  j["registration_clouds_prepared"] = result.clouds_prepared;
   j["timing_s"] = {{"load", result.load_s}, {"place_recognition", result.match_s}, {"pose_graph", result.graph_s},
                    {"total", result.total_s}};
   return j;

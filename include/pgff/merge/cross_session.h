@@ -1,19 +1,25 @@
-// Place recognition between two sessions (issue 24): every keyframe of session B against the keyframes of
-// session A with the run's Scan Context descriptors and GICP verification (loop_closer.h), then the
+// Place recognition between two sessions (issue 24): the keyframes of session B queried against session
+// A's Scan Context database (the run's descriptor and GICP verification, loop_closer.h), then the
 // evidence that replaces the odometry gate. Across sessions there is no shared odometry, so a verified
 // match can only be judged by the other matches: each implies an alignment T_worldA_worldB, and the loops
 // of a pair are kept only when enough of them agree on one alignment and no other alignment has
 // comparable support (the campus world is aliased: identical blocks give verified but wrong matches,
 // scattered over many alignments).
+//
+// Cost: verification (GICP) is nearly all of a merge's time, so candidates are chosen before any is
+// verified: per query keyframe at most max_verifications_per_query, only those within descriptor_margin
+// of its best similarity; per pair the max_verifications_per_pair most similar of those. The registration
+// inputs come from SessionIndex (prepared once per merge, not once per pair or candidate).
 #pragma once
 
 #include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
+#include "pgff/common/params.h"
 #include "pgff/lie/se3.h"
 #include "pgff/loop/loop_closer.h"
-#include "pgff/merge/session.h"
+#include "pgff/merge/session_index.h"
 
 namespace pgff::merge {
 
@@ -24,6 +30,15 @@ struct MergeParams {
   /// The best alignment needs this many times the support of any other. Measured: a lidar-only session
   /// starting 12 s into a campus route had 65 loops on the true alignment and 35 on a 180-degree alias.
   double ambiguity_ratio = 1.5;
+  /// Candidates (Scan Context similarity >= tau_init) registered per query keyframe, best first.
+  int max_verifications_per_query = 2;
+  /// A candidate is registered only when its similarity is within this of its query's best one: on an
+  /// aliased site the runner-up of a clear best is most often a look-alike place.
+  double descriptor_margin = 0.05;
+  /// Registrations per session pair: the most similar candidates of the whole pair. 0: no cap.
+  int max_verifications_per_pair = 60;
+
+  ValidationErrors Validate() const;
 };
 
 struct InterSessionLoop {
@@ -40,13 +55,32 @@ struct InterSessionLoop {
 };
 
 struct PairMatchStats {
-  int queries = 0, candidates = 0, verifications = 0, verified = 0, accepted = 0;
+  int session_a = -1, session_b = -1;
+  int queries = 0;           ///< keyframes of b queried
+  int candidates = 0;        ///< candidates with similarity >= tau_init
+  int skipped_margin = 0;    ///< below their query's best similarity - descriptor_margin
+  int skipped_query_cap = 0; ///< beyond max_verifications_per_query
+  int skipped_pair_cap = 0;  ///< beyond max_verifications_per_pair
+  int verifications = 0, verified = 0, accepted = 0;
 };
 
-/// Candidates and verified loops of session b against session a (indices ia, ib into the session list).
-/// Only verified loops are returned; stats (when given) counts what was tried.
-std::vector<InterSessionLoop> FindInterSessionLoops(const MergeSession& a, int ia, const MergeSession& b, int ib,
-                                                    const LoopCloserParams& params, PairMatchStats* stats = nullptr);
+/// A candidate match chosen for verification: keyframe b of the query session, keyframe a of the database.
+struct PairCandidate {
+  int keyframe_a = -1, keyframe_b = -1;
+  double similarity = 0.0, yaw_rad = 0.0;
+};
+
+/// The candidates of session b against session a that are worth a registration (MergeParams; header
+/// comment), most similar first (ties by keyframe b then a: deterministic).
+std::vector<PairCandidate> ChoosePairCandidates(const SessionIndex& a, const SessionIndex& b,
+                                                const LoopCloserParams& loop, const MergeParams& params,
+                                                PairMatchStats& stats);
+
+/// Verifies the chosen candidates of session b against session a (indices ia, ib into the session list).
+/// Only verified loops are returned; stats counts what was tried.
+std::vector<InterSessionLoop> FindInterSessionLoops(SessionIndex& a, int ia, SessionIndex& b, int ib,
+                                                    const LoopCloserParams& loop, const MergeParams& params,
+                                                    PairMatchStats& stats);
 
 /// Marks the loops of one pair accepted or not (MergeParams, header comment); returns how many were.
 int SelectConsistentLoops(std::vector<InterSessionLoop>& loops, const MergeParams& params);

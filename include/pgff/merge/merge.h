@@ -35,11 +35,14 @@ struct SessionResult {
 struct MergeResult {
   std::vector<SessionResult> sessions;
   std::vector<InterSessionLoop> loops;         ///< every verified inter-session loop, accepted or not
+  std::vector<PairMatchStats> pairs;           ///< one per session pair (a < b), in loop order
+  int clouds_prepared = 0;                     ///< registration clouds made (SessionIndex)
   std::vector<std::vector<int>> components;    ///< session indices, first session's component first
   double load_s = 0.0, match_s = 0.0, graph_s = 0.0, total_s = 0.0;
 };
 
 /// Steps 2-3 on loaded sessions (no I/O). The first session's parameters drive place recognition.
+/// Throws InputError when params are invalid (MergeParams::Validate).
 MergeResult MergeLoadedSessions(const std::vector<MergeSession>& sessions, const MergeParams& params);
 
 /// Loads, merges and writes MERGED/. Throws InputError (a folder or its input is broken) or RuntimeError
