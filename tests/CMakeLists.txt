@@ -232,8 +232,10 @@ pgff_add_test(NAME test_loopedge
   DEPS pgff::graph pgff::loop pgff::mapping Ceres::ceres)
 # --- merge (issue 24): multi-session maps of simulated campus sessions through the binary ---
 if(TARGET pgff)
-  pgff_add_test(NAME test_merge_e2e SOURCES merge/merge_e2e_test.cc batch/batch_test_util.cc
+  pgff_add_test(NAME test_merge_e2e SOURCES merge/merge_e2e_test.cc merge/alignment_error.cc batch/batch_test_util.cc
                 DEPS pgff::common pgff::results nlohmann_json::nlohmann_json fmt::fmt LABELS e2e)
   target_compile_definitions(test_merge_e2e PRIVATE PGFF_BINARY="$<TARGET_FILE:pgff>")
   add_dependencies(test_merge_e2e pgff)
 endif()
+# --- merge (issue 24): the cross-session consistency evidence and the merge parameters ---
+pgff_add_test(NAME test_merge SOURCES merge/loop_consistency_test.cc DEPS pgff::merge)

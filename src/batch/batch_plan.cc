@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 const std::vector<std::string>& RunOptionFlags() {
   static const std::vector<std::string> flags = {
       "--format", "--config", "--preset",  "--method",          "--loop",         "--mode",
-      "--frames", "--seed",   "--threads", "--point-time-unit", "--kitti-raw-imu"};
+      "--frames", "--seed",   "--threads", "--point-time-unit", "--kitti-raw-imu", "--loop-descriptor"};
   return flags;
 }
 

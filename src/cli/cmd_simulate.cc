@@ -127,6 +127,10 @@ void AddSimulateCommand(CLI::App& app, Context& ctx) {
   sub->add_option("--world-seed", p.world_seed,
                   "seed of the world and its route (0: --seed); other seeds then give other sessions of it")
       ->capture_default_str();
+  sub->add_option("--route-start", p.route_start_m,
+                  "start this far along the world's route, at rest, m (sessions with other start points)")
+      ->capture_default_str();
+  sub->add_flag("--route-reverse", p.route_reverse, "walk the world's route backwards (another route of one world)");
   sub->add_option("--imu-rate", p.imu_rate_hz, "IMU rate, Hz")->capture_default_str();
   sub->add_option("--route-length", p.world_params.route_length_m,
                   "minimum route length, m (0: the world's default)");

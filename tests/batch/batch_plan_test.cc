@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <random>
 
@@ -63,6 +64,13 @@ TEST(BatchPlan, ListFileErrorsNameTheLineAndTheOption) {
   std::ofstream(dir / "logs.txt") << "# nothing\n";
   EXPECT_THROW(ReadListFile(dir / "logs.txt"), InputError);
   fs::remove_all(dir);
+}
+
+TEST(BatchPlan, TheLoopDescriptorIsPassedOnToTheRuns) {
+  EXPECT_EQ(CheckRunOptions({"--loop-descriptor", "std"}, "test", "/base"),
+            (std::vector<std::string>{"--loop-descriptor", "std"}));
+  const std::vector<std::string>& flags = RunOptionFlags();
+  EXPECT_NE(std::find(flags.begin(), flags.end(), "--loop-descriptor"), flags.end());
 }
 
 BatchPlan TwoLogPlan(const fs::path& out) {

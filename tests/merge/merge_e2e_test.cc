@@ -1,16 +1,18 @@
-// `pgff merge` end to end (issue 24): simulated sessions of one campus (one --world-seed: one world frame
-// for every session's ground truth; --seed gives each its own motion profile, IMU and LiDAR noise; --frames
-// gives one a later start point) and one session of another world. Checks the inter-session alignment
-// against ground truth at the sessions' common places and that the other world stays disconnected.
+// `pgff batch --merge` and `pgff merge` end to end (issue 24): three simulated LIO sessions of one campus
+// (one --world-seed: one world frame for every session's ground truth) with their own seeds (motion, IMU,
+// LiDAR and rig errors), routes and start points (forward from the start; forward from 12 m in; backwards
+// towards the start), and one session of another world. They are mapped and merged by one `pgff batch
+// --merge`; the test checks the inter-session alignment against ground truth at the sessions' common
+// places, that the other world stays disconnected, that the batch passes its run options on, and that the
+// verification caps hold.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include <chrono>
-#include <cmath>
 #include <filesystem>
-#include <numbers>
+#include <fstream>
 
 #include "../batch/batch_test_util.h"
+#include "alignment_error.h"
 #include "pgff/common/trajectory_io.h"
 #include "pgff/results/ply.h"
 
@@ -19,62 +21,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct SessionSpec {
-  std::string world;
-  int world_seed, seed;
-  double duration_s;
-  std::string run_flags;
-};
-
-// Simulates and maps one session; returns its results folder.
-fs::path MakeSession(const fs::path& root, int k, const SessionSpec& s) {
-  const fs::path sim = root / fmt::format("sim{}", k), run = root / fmt::format("run{}", k);
-  std::string log;
-  EXPECT_EQ(RunPgff(fmt::format("--quiet simulate --world {} --world-seed {} --seed {} --duration {} --out {}",
-                                s.world, s.world_seed, s.seed, s.duration_s, sim.string()),
-                    &log),
-            0)
-      << log;
-  EXPECT_EQ(RunPgff(fmt::format("--quiet run {} {} --out {}", sim.string(), s.run_flags, run.string()), &log), 0)
-      << log;
-  return run;
-}
-
-std::size_t IndexOfStamp(const Trajectory& t, TimeNs stamp) {
-  for (std::size_t i = 0; i < t.Size(); ++i)
-    if (t.stamps_ns[i] == stamp) return i;
-  ADD_FAILURE() << "no pose at stamp " << stamp;
-  return 0;
-}
-
-struct AlignmentError {
-  double max_m = 0.0, max_deg = 0.0, rms_m = 0.0;
-  int places = 0;
-};
-
-// Relative pose of b's frames to a's in the merged map against the truth, at every pair of frames
-// (one per 1 s of each session) the truth puts within radius_m of each other.
-AlignmentError CommonPlaceError(const Trajectory& est_a, const Trajectory& gt_a, const Trajectory& est_b,
-                                const Trajectory& gt_b, double radius_m) {
-  AlignmentError e;
-  double sum_sq = 0.0;
-  for (std::size_t i = 0; i < est_a.Size(); i += 10) {
-    const Eigen::Isometry3d Ga = gt_a.poses[IndexOfStamp(gt_a, est_a.stamps_ns[i])];
-    for (std::size_t j = 0; j < est_b.Size(); j += 10) {
-      const Eigen::Isometry3d Gb = gt_b.poses[IndexOfStamp(gt_b, est_b.stamps_ns[j])];
-      if ((Ga.translation() - Gb.translation()).norm() > radius_m) continue;
-      const Eigen::Isometry3d err = (Ga.inverse() * Gb).inverse() * (est_a.poses[i].inverse() * est_b.poses[j]);
-      const double m = err.translation().norm();
-      const double deg = Eigen::AngleAxisd(err.linear()).angle() * 180.0 / std::numbers::pi;
-      e.max_m = std::max(e.max_m, m);
-      e.max_deg = std::max(e.max_deg, deg);
-      sum_sq += m * m;
-      ++e.places;
-    }
-  }
-  if (e.places > 0) e.rms_m = std::sqrt(sum_sq / e.places);
-  return e;
-}
+constexpr int kCampusSessions = 3;
+constexpr double kCommonPlaceRadiusM = 5.0;
 
 class MergeE2E : public ::testing::Test {
  protected:
@@ -82,78 +30,110 @@ class MergeE2E : public ::testing::Test {
     root_ = fs::temp_directory_path() / fmt::format("pgff_merge_e2e_{}", ::getpid());
     fs::remove_all(root_);
     fs::create_directories(root_);
-    const std::vector<SessionSpec> specs = {
-        {"campus", 7, 1, 30.0, ""},                                 // from the route's start
-        {"campus", 7, 2, 40.0, "--frames 120: --mode lidar-only"},  // starts 12 s in, while walking
-        {"campus", 7, 3, 25.0, ""},
-        // Another world. Measured: a 12 s session of another campus (world seed 8) was merged with
-        // session 0 (16 consistent loops 0.9 m off): the generated campuses look alike near the start.
-        {"mixed", 8, 4, 15.0, ""},
+    const std::vector<std::string> sims = {
+        "--world campus --world-seed 7 --seed 1 --duration 30",
+        "--world campus --world-seed 7 --seed 2 --duration 30 --route-start 12",
+        // The 537 m route walked backwards from 38 m: the first session's streets at the other heading.
+        "--world campus --world-seed 7 --seed 3 --duration 30 --route-reverse --route-start 499",
+        // Another world kind. Measured: a second campus (world seed 8) looked alike near its start and merged.
+        "--world mixed --world-seed 8 --seed 4 --duration 15",
     };
-    for (std::size_t k = 0; k < specs.size(); ++k) folders_.push_back(MakeSession(root_, static_cast<int>(k), specs[k]));
+    std::ofstream list(root_ / "logs.txt");
+    for (std::size_t k = 0; k < sims.size(); ++k) {
+      const fs::path sim = root_ / fmt::format("sim{}", k);
+      std::string log;
+      ASSERT_EQ(RunPgff(fmt::format("--quiet simulate {} --out {}", sims[k], sim.string()), &log), 0) << log;
+      list << sim.string() << (k == 3 ? " --loop-descriptor std" : "") << "\n";  // a per-log run option
+    }
+    list.close();
+    ASSERT_EQ(RunPgff(fmt::format("--quiet batch --list {} --out {} --jobs 2 --merge", (root_ / "logs.txt").string(),
+                                  (root_ / "batch").string()),
+                      &batch_log_),
+              0)
+        << batch_log_;
+    for (const nlohmann::json& row : ReadJsonText(root_ / "batch" / "batch.json")["logs"])
+      folders_.push_back(root_ / "batch" / row["folder"].get<std::string>());
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
 
-  static double Merge(int sessions, const fs::path& out, std::string* log) {
-    std::string dirs;
-    for (int k = 0; k < sessions; ++k) dirs += " " + folders_[k].string();
-    const auto t0 = std::chrono::steady_clock::now();
-    EXPECT_EQ(RunPgff(fmt::format("merge{} --out {}", dirs, out.string()), log), 0) << *log;
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-
   static inline fs::path root_;
   static inline std::vector<fs::path> folders_;
+  static inline std::string batch_log_;
 };
 
-TEST_F(MergeE2E, SameCampusSessionsAlignWithinFiveCentimetresAndOtherWorldIsDisconnected) {
-  const fs::path out = root_ / "merged4";
-  std::string log;
-  const double seconds = Merge(4, out, &log);
-  fmt::print("merge of 4 sessions: {:.1f} s\n{}\n{}", seconds, log, ReadText(out / "report.txt"));
-  const nlohmann::json merge = ReadJsonText(out / "merge.json");
+TEST_F(MergeE2E, BatchMergeJoinsTheCampusSessionsAndLeavesTheOtherWorldDisconnected) {
+  const fs::path merged = root_ / "batch" / "merged";
+  fmt::print("{}\n{}", batch_log_, ReadText(merged / "report.txt"));
+  const nlohmann::json merge = ReadJsonText(merged / "merge.json");
   ASSERT_EQ(merge["sessions"].size(), 4u);
-  for (int k = 0; k < 3; ++k) EXPECT_TRUE(merge["sessions"][k]["connected_to_first"].get<bool>()) << k;
+  for (int k = 0; k < kCampusSessions; ++k) EXPECT_TRUE(merge["sessions"][k]["connected_to_first"].get<bool>()) << k;
   EXPECT_FALSE(merge["sessions"][3]["connected_to_first"].get<bool>());
   EXPECT_NE(merge["sessions"][3]["component"].get<int>(), 0);
   EXPECT_EQ(merge["components"].size(), 2u);
   for (const nlohmann::json& l : merge["inter_session_loops"]) {
     if (l["accepted"].get<bool>()) EXPECT_NE(l["session_b"].get<int>(), 3) << "a loop into the other world";
   }
-  const AttributedCloud map = results::ReadPly(out / "map.ply");
+  for (const nlohmann::json& p : merge["pairs"]) {
+    EXPECT_LE(p["verifications"].get<int>(), 60) << p.dump();  // MergeParams::max_verifications_per_pair
+  }
+  const AttributedCloud map = results::ReadPly(merged / "map.ply");
   const std::vector<float>* session = map.Find("session");
   ASSERT_NE(session, nullptr);
   std::vector<int> points_of(4, 0);
   for (float s : *session) ++points_of.at(static_cast<std::size_t>(s));
   for (int k = 0; k < 4; ++k) EXPECT_GT(points_of[k], 1000) << "session " << k;
+  // The list file's per-log option reached that log's run (and only it).
+  ASSERT_EQ(folders_.size(), 4u);
+  EXPECT_NE(ReadText(folders_[3] / "config_resolved.yaml").find("descriptor: std"), std::string::npos);
+  EXPECT_EQ(ReadText(folders_[0] / "config_resolved.yaml").find("descriptor: std"), std::string::npos);
+}
 
-  std::vector<Trajectory> est, gt;
-  for (int k = 0; k < 3; ++k) {
-    est.push_back(ReadTum(out / merge["sessions"][k]["trajectory"].get<std::string>()));
-    gt.push_back(ReadTum(root_ / fmt::format("sim{}", k) / "gt_scan_end_tum.txt"));
+TEST_F(MergeE2E, SameCampusSessionsAlignAtCommonPlacesUpToTheirOwnOdometryError) {
+  const fs::path merged = root_ / "batch" / "merged";
+  const nlohmann::json merge = ReadJsonText(merged / "merge.json");
+  std::vector<SessionPoses> est, own;
+  for (int k = 0; k < kCampusSessions; ++k) {
+    const fs::path sim = root_ / fmt::format("sim{}", k);
+    const Trajectory gt = ReadTum(sim / "gt_scan_end_tum.txt");
+    est.push_back(LidarFramePoses(ReadTum(merged / merge["sessions"][k]["trajectory"].get<std::string>()), gt, sim));
+    own.push_back(LidarFramePoses(ReadTum(folders_[k] / "trajectory_tum.txt"), gt, sim));
   }
-  for (int a = 0; a < 3; ++a) {
-    for (int b = a + 1; b < 3; ++b) {
-      const AlignmentError e = CommonPlaceError(est[a], gt[a], est[b], gt[b], 5.0);
-      fmt::print("sessions {}-{}: {} common places, rms {:.3f} m, max {:.3f} m, max {:.3f} deg\n", a, b, e.places,
-                 e.rms_m, e.max_m, e.max_deg);
-      EXPECT_GT(e.places, 3);
-      EXPECT_LE(e.rms_m, 0.05);
-      EXPECT_LE(e.max_deg, 0.2);
+  for (int a = 0; a < kCampusSessions; ++a) {
+    for (int b = a + 1; b < kCampusSessions; ++b) {
+      const AlignmentError e = CommonPlaceError(est[a], est[b], kCommonPlaceRadiusM);
+      const double own_a = RotationErrorSpreadDeg(own[a], own[b], kCommonPlaceRadiusM);
+      const double own_b = RotationErrorSpreadDeg(own[b], own[a], kCommonPlaceRadiusM);
+      fmt::print("sessions {}-{}: {} common places, rms {:.3f} m, max {:.3f} m, max {:.3f} deg; rigid part {:.3f} "
+                 "deg; rotation error spread of a / b: {:.3f} / {:.3f} deg merged, {:.3f} / {:.3f} deg odometry\n",
+                 a, b, e.places, e.rms_m, e.max_m, e.max_deg, e.rigid_deg, e.spread_a_deg, e.spread_b_deg, own_a,
+                 own_b);
+      ASSERT_GT(e.places, 3) << a << "-" << b;
+      EXPECT_LE(e.rms_m, 0.05) << a << "-" << b;
+      EXPECT_LE(e.rigid_deg, 0.2) << a << "-" << b;
+      // Beyond the rigid part, the rotation error is the sessions' own (0.1 deg of slack for the places'
+      // sampling): the merge does not bend a session away from its truth.
+      EXPECT_LE(e.max_deg, e.rigid_deg + own_a + own_b + 0.1) << a << "-" << b;
     }
   }
 }
 
-TEST_F(MergeE2E, MergeTimeAgainstSessionCount) {
-  for (int n = 2; n <= 4; ++n) {
-    std::string log;
-    const fs::path out = root_ / fmt::format("time{}", n);
-    const double seconds = Merge(n, out, &log);
-    const nlohmann::json t = ReadJsonText(out / "merge.json")["timing_s"];
-    fmt::print("merge time, {} sessions: {:.2f} s wall (load {:.2f}, place recognition {:.2f}, graph {:.3f})\n", n,
-               seconds, t["load"].get<double>(), t["place_recognition"].get<double>(), t["pose_graph"].get<double>());
-    EXPECT_EQ(ReadJsonText(out / "merge.json")["sessions"].size(), static_cast<std::size_t>(n));
-  }
+TEST_F(MergeE2E, ThePairCapBoundsTheRegistrationsAndTheSessionsStillConnect) {
+  const fs::path out = root_ / "capped";
+  std::string log;
+  ASSERT_EQ(RunPgff(fmt::format("merge {} {} --out {} --max-verifications-per-pair 8", folders_[0].string(),
+                                folders_[1].string(), out.string()),
+                    &log),
+            0)
+      << log;
+  const nlohmann::json merge = ReadJsonText(out / "merge.json");
+  ASSERT_EQ(merge["pairs"].size(), 1u);
+  const nlohmann::json& pair = merge["pairs"][0];
+  EXPECT_EQ(pair["verifications"].get<int>(), 8) << pair.dump();
+  EXPECT_GT(pair["skipped_pair_cap"].get<int>(), 0) << pair.dump();
+  EXPECT_TRUE(merge["sessions"][1]["connected_to_first"].get<bool>()) << log;
+  // Each session's clouds are prepared once: at most one query cloud per query keyframe and one submap per
+  // match keyframe, however many candidates share them.
+  EXPECT_LE(merge["registration_clouds_prepared"].get<int>(), 2 * pair["verifications"].get<int>());
 }
 
 }  // namespace

@@ -40,6 +40,8 @@ nlohmann::json MakeManifest(const sim::SequenceSimulator& simulator, const SimWr
               {"gravity_mps2", 9.81}};
   m["seed"] = p.seed;
   m["world_seed"] = p.world_seed;
+  m["route_start_m"] = p.route_start_m;
+  m["route_reverse"] = p.route_reverse;
   m["noise"] = p.noise;
   m["motion"] = std::string(Spelling(p.motion));
   if (!p.trajectory_file.empty()) m["trajectory_file"] = p.trajectory_file;

@@ -79,6 +79,12 @@ struct SimulationParams {
   /// one world with their own motion, IMU and LiDAR noise (`pgff merge` tests); ground truth is then in
   /// one world frame for all of them.
   std::uint64_t world_seed = 0;
+  /// Procedural routes only: the session walks the world's route backwards (route_reverse) and starts
+  /// route_start_m along it, at rest: sessions of one world with their own routes and start points
+  /// (`pgff merge`); the world itself is unchanged. A LIO session must start at rest (IMU initialisation),
+  /// so a later start point cannot be had by skipping frames.
+  double route_start_m = 0.0;
+  bool route_reverse = false;
   TimeNs start_stamp_ns = 1'600'000'000'000'000'000;  ///< 2020-09-13T12:26:40Z, fixed for determinism
   /// T_imu_lidar: the LiDAR 0.2 m above the IMU by default, axes aligned (x forward, z up).
   Eigen::Vector3d t_imu_lidar_m = Eigen::Vector3d(0.0, 0.0, 0.2);
@@ -100,6 +106,10 @@ struct SimulationParams {
   /// The nominal extrinsic.
   Eigen::Isometry3d T_imu_lidar() const;
 };
+
+/// SimulationParams::route_start_m and route_reverse applied to a built world's route and its segments
+/// (along-route distances of the new route). Throws InputError when start_m is not within the route.
+void SessionRoute(World& world, double start_m, bool reverse);
 
 class SequenceSimulator {
  public:
