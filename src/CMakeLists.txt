@@ -84,7 +84,7 @@ target_sources(pgff_eval PRIVATE eval/scan_stats.cc eval/scan_stats_ground.cc ev
                eval/scan_stats_edges.cc eval/scan_rings.cc)
 # --- sim: LiDAR models, Embree ray casting, scan simulation ---
 pgff_add_module(NAME sim
-  SOURCES sim/lidar_model.cc sim/raycaster.cc sim/lidar_sim.cc sim/revisits.cc sim/sequence.cc
+  SOURCES sim/lidar_model.cc sim/raycaster.cc sim/lidar_sim.cc sim/revisits.cc sim/sequence.cc sim/session_route.cc
           sim/sensor_errors.cc sim/lidar_measure.cc
   DEPS pgff::common pgff::lie pgff_sim_worlds pgff_sim_motion
   PRIVATE_DEPS embree TBB::tbb)

@@ -238,4 +238,5 @@ if(TARGET pgff)
   add_dependencies(test_merge_e2e pgff)
 endif()
 # --- merge (issue 24): the cross-session consistency evidence and the merge parameters ---
-pgff_add_test(NAME test_merge SOURCES merge/loop_consistency_test.cc DEPS pgff::merge)
+pgff_add_test(NAME test_merge SOURCES merge/loop_consistency_test.cc merge/session_route_test.cc
+  DEPS pgff::merge pgff::sim)

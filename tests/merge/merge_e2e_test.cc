@@ -32,7 +32,7 @@ class MergeE2E : public ::testing::Test {
     fs::create_directories(root_);
     const std::vector<std::string> sims = {
         "--world campus --world-seed 7 --seed 1 --duration 30",
-        "--world campus --world-seed 7 --seed 2 --duration 30 --route-start 12",
+        "--world campus --world-seed 7 --seed 2 --duration 35 --route-start 12",
         // The 537 m route walked backwards from 38 m: the first session's streets at the other heading.
         "--world campus --world-seed 7 --seed 3 --duration 30 --route-reverse --route-start 499",
         // Another world kind. Measured: a second campus (world seed 8) looked alike near its start and merged.

@@ -107,10 +107,6 @@ struct SimulationParams {
   Eigen::Isometry3d T_imu_lidar() const;
 };
 
-/// SimulationParams::route_start_m and route_reverse applied to a built world's route and its segments
-/// (along-route distances of the new route). Throws InputError when start_m is not within the route.
-void SessionRoute(World& world, double start_m, bool reverse);
-
 class SequenceSimulator {
  public:
   /// Builds the world, the trajectory and the IMU stream. Throws InputError for invalid parameters.
