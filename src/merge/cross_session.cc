@@ -32,8 +32,8 @@ void ChooseForQuery(const std::vector<ScanContextCandidate>& found, int keyframe
     } else if (taken >= p.max_verifications_per_query) {
       ++stats.skipped_query_cap;
     } else {
+      out.push_back({c.match_keyframe, keyframe_b, taken, c.similarity, c.yaw_rad});
       ++taken;
-      out.push_back({c.match_keyframe, keyframe_b, c.similarity, c.yaw_rad});
     }
   }
 }
@@ -64,7 +64,8 @@ std::vector<PairCandidate> ChoosePairCandidates(const SessionIndex& a, const Ses
                    loop.scan_context.tau_init, params, chosen, stats);
   }
   std::stable_sort(chosen.begin(), chosen.end(), [](const PairCandidate& x, const PairCandidate& y) {
-    return std::tie(y.similarity, x.keyframe_b, x.keyframe_a) < std::tie(x.similarity, y.keyframe_b, y.keyframe_a);
+    return std::tie(x.rank, y.similarity, x.keyframe_b, x.keyframe_a) <
+           std::tie(y.rank, x.similarity, y.keyframe_b, y.keyframe_a);
   });
   const std::size_t cap = static_cast<std::size_t>(params.max_verifications_per_pair);
   if (cap > 0 && chosen.size() > cap) {

@@ -51,7 +51,8 @@ class MergeE2E : public ::testing::Test {
                       &batch_log_),
               0)
         << batch_log_;
-    for (const nlohmann::json& row : ReadJsonText(root_ / "batch" / "batch.json")["logs"])
+    const nlohmann::json summary = ReadJsonText(root_ / "batch" / "batch.json");
+    for (const nlohmann::json& row : summary["logs"])
       folders_.push_back(root_ / "batch" / row["folder"].get<std::string>());
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
@@ -71,7 +72,9 @@ TEST_F(MergeE2E, BatchMergeJoinsTheCampusSessionsAndLeavesTheOtherWorldDisconnec
   EXPECT_NE(merge["sessions"][3]["component"].get<int>(), 0);
   EXPECT_EQ(merge["components"].size(), 2u);
   for (const nlohmann::json& l : merge["inter_session_loops"]) {
-    if (l["accepted"].get<bool>()) EXPECT_NE(l["session_b"].get<int>(), 3) << "a loop into the other world";
+    if (l["accepted"].get<bool>()) {
+      EXPECT_NE(l["session_b"].get<int>(), 3) << "a loop into the other world";
+    }
   }
   for (const nlohmann::json& p : merge["pairs"]) {
     EXPECT_LE(p["verifications"].get<int>(), 60) << p.dump();  // MergeParams::max_verifications_per_pair
@@ -89,6 +92,7 @@ TEST_F(MergeE2E, BatchMergeJoinsTheCampusSessionsAndLeavesTheOtherWorldDisconnec
 }
 
 TEST_F(MergeE2E, SameCampusSessionsAlignAtCommonPlacesUpToTheirOwnOdometryError) {
+  ASSERT_EQ(folders_.size(), 4u);
   const fs::path merged = root_ / "batch" / "merged";
   const nlohmann::json merge = ReadJsonText(merged / "merge.json");
   std::vector<SessionPoses> est, own;
@@ -118,6 +122,7 @@ TEST_F(MergeE2E, SameCampusSessionsAlignAtCommonPlacesUpToTheirOwnOdometryError)
 }
 
 TEST_F(MergeE2E, ThePairCapBoundsTheRegistrationsAndTheSessionsStillConnect) {
+  ASSERT_EQ(folders_.size(), 4u);
   const fs::path out = root_ / "capped";
   std::string log;
   ASSERT_EQ(RunPgff(fmt::format("merge {} {} --out {} --max-verifications-per-pair 8", folders_[0].string(),

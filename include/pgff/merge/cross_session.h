@@ -8,8 +8,12 @@
 //
 // Cost: verification (GICP) is nearly all of a merge's time, so candidates are chosen before any is
 // verified: per query keyframe at most max_verifications_per_query, only those within descriptor_margin
-// of its best similarity; per pair the max_verifications_per_pair most similar of those. The registration
-// inputs come from SessionIndex (prepared once per merge, not once per pair or candidate).
+// of its best similarity; per pair at most max_verifications_per_pair of those, taken rank by rank (every
+// query's best, then every query's second, ...; most similar first within a rank). Taking the pair's most
+// similar candidates instead let one stretch of look-alike places fill the cap: on the campus, a session
+// starting 12 m into another's route had its true alignment and a one-block alias tie at 30 loops each
+// (60 registrations), where by rank the true one wins. The registration inputs come from SessionIndex
+// (prepared once per merge, not once per pair or candidate).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -35,7 +39,7 @@ struct MergeParams {
   /// A candidate is registered only when its similarity is within this of its query's best one: on an
   /// aliased site the runner-up of a clear best is most often a look-alike place.
   double descriptor_margin = 0.05;
-  /// Registrations per session pair: the most similar candidates of the whole pair. 0: no cap.
+  /// Registrations per session pair, taken rank by rank over the queries (header comment). 0: no cap.
   int max_verifications_per_pair = 60;
 
   ValidationErrors Validate() const;
@@ -67,11 +71,13 @@ struct PairMatchStats {
 /// A candidate match chosen for verification: keyframe b of the query session, keyframe a of the database.
 struct PairCandidate {
   int keyframe_a = -1, keyframe_b = -1;
+  int rank = 0;  ///< 0: its query's best candidate, 1: the second, ...
   double similarity = 0.0, yaw_rad = 0.0;
 };
 
 /// The candidates of session b against session a that are worth a registration (MergeParams; header
-/// comment), most similar first (ties by keyframe b then a: deterministic).
+/// comment), in the order taken: by rank, then most similar first, then by keyframe b and a
+/// (deterministic).
 std::vector<PairCandidate> ChoosePairCandidates(const SessionIndex& a, const SessionIndex& b,
                                                 const LoopCloserParams& loop, const MergeParams& params,
                                                 PairMatchStats& stats);
