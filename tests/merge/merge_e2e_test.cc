@@ -87,8 +87,8 @@ TEST_F(MergeE2E, BatchMergeJoinsTheCampusSessionsAndLeavesTheOtherWorldDisconnec
   for (int k = 0; k < 4; ++k) EXPECT_GT(points_of[k], 1000) << "session " << k;
   // The list file's per-log option reached that log's run (and only it).
   ASSERT_EQ(folders_.size(), 4u);
-  EXPECT_NE(ReadText(folders_[3] / "config_resolved.yaml").find("descriptor: std"), std::string::npos);
-  EXPECT_EQ(ReadText(folders_[0] / "config_resolved.yaml").find("descriptor: std"), std::string::npos);
+  EXPECT_NE(ReadText(folders_[3] / "config_resolved.yaml").find("descriptor: \"std\""), std::string::npos);
+  EXPECT_NE(ReadText(folders_[0] / "config_resolved.yaml").find("descriptor: \"scan-context\""), std::string::npos);
 }
 
 TEST_F(MergeE2E, SameCampusSessionsAlignAtCommonPlacesUpToTheirOwnOdometryError) {
