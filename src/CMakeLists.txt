@@ -84,7 +84,7 @@ target_sources(pgff_eval PRIVATE eval/scan_stats.cc eval/scan_stats_ground.cc ev
                eval/scan_stats_edges.cc eval/scan_rings.cc)
 # --- sim: LiDAR models, Embree ray casting, scan simulation ---
 pgff_add_module(NAME sim
-  SOURCES sim/lidar_model.cc sim/raycaster.cc sim/lidar_sim.cc sim/revisits.cc sim/sequence.cc
+  SOURCES sim/lidar_model.cc sim/raycaster.cc sim/lidar_sim.cc sim/revisits.cc sim/sequence.cc sim/session_route.cc
           sim/sensor_errors.cc sim/lidar_measure.cc
   DEPS pgff::common pgff::lie pgff_sim_worlds pgff_sim_motion
   PRIVATE_DEPS embree TBB::tbb)
@@ -118,6 +118,14 @@ target_compile_definitions(pgff_experiments PRIVATE PGFF_SHARED_DATA_DIR_DEFAULT
 # --- batch: `pgff batch` over many logs, locally or as a Slurm job array, and its summary (issue 24) ---
 pgff_add_module(NAME batch
   SOURCES batch/batch_plan.cc batch/batch_runner.cc batch/batch_summary.cc batch/batch_html.cc
-          batch/slurm.cc
-  DEPS pgff::common pgff::results pgff::experiments nlohmann_json::nlohmann_json fmt::fmt
+          batch/slurm.cc batch/batch_merge.cc
+  DEPS pgff::common pgff::results pgff::experiments pgff::merge nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE_DEPS pgff::app pgff::render Open3D::Open3D)
+
+# --- merge: `pgff merge`, multi-session maps from results folders (issue 24) ---
+pgff_add_module(NAME merge
+  SOURCES merge/session.cc merge/session_index.cc merge/cross_session.cc merge/loop_consistency.cc
+          merge/merge_graph.cc merge/merge_outputs.cc
+  DEPS pgff::common pgff::lie pgff::loop pgff::graph pgff::mapping pgff::pipeline pgff::results
+       nlohmann_json::nlohmann_json fmt::fmt
+  PRIVATE_DEPS pgff::app pgff::loaders pgff::imu pgff::odometry)

@@ -233,3 +233,13 @@ pgff_add_test(NAME test_loopedge
 # --- issue 20 (wip/harder): clutter_level 2 (dense verges, small leaves), varying LiDAR timing ---
 pgff_add_test(NAME test_sim_harder SOURCES sim/worlds_dense_test.cc DEPS pgff::sim pgff::loaders)
 target_include_directories(test_sim_harder PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)
+# --- merge (issue 24): multi-session maps of simulated campus sessions through the binary ---
+if(TARGET pgff)
+  pgff_add_test(NAME test_merge_e2e SOURCES merge/merge_e2e_test.cc merge/alignment_error.cc batch/batch_test_util.cc
+                DEPS pgff::common pgff::results nlohmann_json::nlohmann_json fmt::fmt LABELS e2e)
+  target_compile_definitions(test_merge_e2e PRIVATE PGFF_BINARY="$<TARGET_FILE:pgff>")
+  add_dependencies(test_merge_e2e pgff)
+endif()
+# --- merge (issue 24): the cross-session consistency evidence and the merge parameters ---
+pgff_add_test(NAME test_merge SOURCES merge/loop_consistency_test.cc merge/session_route_test.cc
+  DEPS pgff::merge pgff::sim)
