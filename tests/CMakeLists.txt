@@ -230,3 +230,6 @@ pgff_add_test(NAME test_loopedge
   SOURCES graph/loop_edge_test.cc loop/registration_cloud_test.cc loop/synthetic_scene.cc
           mapping/map_quality_test.cc
   DEPS pgff::graph pgff::loop pgff::mapping Ceres::ceres)
+
+# --- issue 22 (wip/pgffacc): the degeneracy-aware information on scenes with known free directions ---
+pgff_add_test(NAME test_degeneracy SOURCES features/degeneracy_test.cc DEPS pgff::features pgff::odometry)

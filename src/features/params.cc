@@ -37,4 +37,12 @@ ValidationErrors ConsensusParams::Validate() const {
   return e;
 }
 
+ValidationErrors DegeneracyParams::Validate() const {
+  ValidationErrors e;
+  RequireSpelled(e, mode, "mode");
+  RequireInRange(e, weak_ratio, 1e-6, 1.0, "weak_ratio");
+  RequireInRange(e, min_planarity, 0.0, 1.0, "min_planarity");
+  return e;
+}
+
 }  // namespace pgff

@@ -6,8 +6,12 @@
 
 namespace pgff {
 
-PgffWeighting::PgffWeighting(const SurpriseParams& surprise, const ConsensusParams& consensus, std::uint64_t seed)
-    : surprise_params_(surprise), consensus_params_(consensus), consensus_(consensus, seed) {}
+PgffWeighting::PgffWeighting(const SurpriseParams& surprise, const ConsensusParams& consensus, std::uint64_t seed,
+                             const DegeneracyParams& degeneracy)
+    : surprise_params_(surprise),
+      consensus_params_(consensus),
+      degeneracy_params_(degeneracy),
+      consensus_(consensus, seed) {}
 
 std::vector<bool> PgffWeighting::LazyMask(const std::vector<double>& surprise) const {
   const std::size_t n = surprise.size();
@@ -33,10 +37,13 @@ std::vector<double> PgffWeighting::Compute(const std::vector<Eigen::Vector3d>& p
   const std::size_t n = points_imu.size();
   const ConsensusAblation ablation = consensus_params_.ablation;
   std::vector<double> S(n, 0.0), w_S(n, 1.0);
+  const bool degeneracy = degeneracy_params_.mode == DegeneracyMode::kProject;
+  SurpriseResult surprise;
+  if (ablation != ConsensusAblation::kNoSurprise || degeneracy)
+    surprise = ComputeSurprise(points_imu, surprise_params_, degeneracy);
   if (ablation != ConsensusAblation::kNoSurprise) {
-    SurpriseResult surprise = ComputeSurprise(points_imu, surprise_params_);
-    S = std::move(surprise.surprise);
-    w_S = std::move(surprise.weight);
+    S = surprise.surprise;
+    w_S = surprise.weight;
   }
   std::vector<double> C(n, 1.0);
   std::vector<bool> evaluated(n, false);
@@ -70,6 +77,12 @@ std::vector<double> PgffWeighting::Compute(const std::vector<Eigen::Vector3d>& p
     last_.weight.push_back(static_cast<float>(w[i]));
     last_.evaluated.push_back(evaluated[i]);
     sum_s += S[i], sum_c += C[i], sum_w += w[i];
+  }
+  if (degeneracy) {
+    last_map_ = MakeDegeneracyMap(
+        ScanGeometricInformation(points_imu, surprise, w, prior.R_world_imu, degeneracy_params_),
+        degeneracy_params_.weak_ratio);
+    if (*diag.note == '\0' && last_map_.min_scale < 0.5) diag.note = "degenerate direction";
   }
   if (n > 0) {
     diag.mean_surprise = sum_s / n;

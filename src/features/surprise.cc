@@ -146,9 +146,10 @@ LocalMap ScanIndex(const std::vector<Eigen::Vector3d>& points, const SurprisePar
 // Eqs 3-6 for every point, neighbours from the scan itself. Points are independent: the loop runs in
 // parallel and gives the same result whatever the threads.
 std::vector<Descriptor> Descriptors(const std::vector<Eigen::Vector3d>& points, const SurpriseParams& p,
-                                    std::vector<std::uint8_t>& isolated) {
+                                    std::vector<std::uint8_t>& isolated, std::vector<Eigen::Vector3d>* normals) {
   const LocalMap index = ScanIndex(points, p);
   std::vector<Descriptor> out(points.size());
+  if (normals != nullptr) normals->assign(points.size(), Eigen::Vector3d::Zero());
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, points.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
         std::vector<Eigen::Vector3d> neighbours;
@@ -165,7 +166,7 @@ std::vector<Descriptor> Descriptors(const std::vector<Eigen::Vector3d>& points, 
           Eigen::Matrix3d C = Eigen::Matrix3d::Zero();  // eq 3
           for (int j = 0; j < n; ++j)
             C.noalias() += (neighbours[j] - mean) * (neighbours[j] - mean).transpose();
-          out[i] = DescriptorOfCovariance(C / n, p.epsilon);
+          out[i] = DescriptorOfCovariance(C / n, p.epsilon, normals != nullptr ? &(*normals)[i] : nullptr);
         }
       });
   return out;
@@ -173,11 +174,13 @@ std::vector<Descriptor> Descriptors(const std::vector<Eigen::Vector3d>& points, 
 
 }  // namespace
 
-SurpriseResult ComputeSurprise(const std::vector<Eigen::Vector3d>& points, const SurpriseParams& p) {
+SurpriseResult ComputeSurprise(const std::vector<Eigen::Vector3d>& points, const SurpriseParams& p,
+                               bool with_normals) {
   SurpriseResult r;
   std::vector<std::uint8_t> isolated(points.size(), 0);
-  r.descriptors = p.neighbourhood == SurpriseNeighbourhood::kCells ? CellDescriptors(points, p, isolated)
-                                                                   : Descriptors(points, p, isolated);
+  std::vector<Eigen::Vector3d>* normals = with_normals ? &r.normals : nullptr;
+  r.descriptors = p.neighbourhood == SurpriseNeighbourhood::kCells ? CellDescriptors(points, p, isolated, normals)
+                                                                   : Descriptors(points, p, isolated, normals);
   r.points_without_neighbours = static_cast<std::size_t>(std::count(isolated.begin(), isolated.end(), 1));
   VoxelDescriptorTable table;
   std::vector<std::uint32_t> slot_of(points.size(), VoxelBlockIndex::kNotFound);

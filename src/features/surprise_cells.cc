@@ -5,9 +5,10 @@
 namespace pgff::surprise_internal {
 
 // The eigenvalue descriptor (eqs 4-6) of a covariance.
-Descriptor DescriptorOfCovariance(const Eigen::Matrix3d& C, double epsilon) {
+Descriptor DescriptorOfCovariance(const Eigen::Matrix3d& C, double epsilon, Eigen::Vector3d* normal) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-  eig.computeDirect(C, Eigen::EigenvaluesOnly);
+  eig.computeDirect(C, normal != nullptr ? Eigen::ComputeEigenvectors : Eigen::EigenvaluesOnly);
+  if (normal != nullptr) *normal = eig.eigenvectors().col(0);
   const Eigen::Vector3d l = eig.eigenvalues().cwiseMax(0.0);  // ascending
   return DescriptorFromEigenvalues(l[2], l[1], l[0], epsilon);
 }
@@ -16,7 +17,7 @@ Descriptor DescriptorOfCovariance(const Eigen::Matrix3d& C, double epsilon) {
 // the cell centre; a point's neighbourhood is the 27 cells around its own, combined about its own cell's
 // centre (offsets stay small: no cancellation far from the origin). Points of one cell share it.
 std::vector<Descriptor> CellDescriptors(const std::vector<Eigen::Vector3d>& points, const SurpriseParams& p,
-                                        std::vector<std::uint8_t>& isolated) {
+                                        std::vector<std::uint8_t>& isolated, std::vector<Eigen::Vector3d>* normals) {
   struct Moments {
     int n = 0;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -42,6 +43,7 @@ std::vector<Descriptor> CellDescriptors(const std::vector<Eigen::Vector3d>& poin
     slot_of[i] = slot;
   }
   std::vector<Descriptor> descriptor_of_slot(cells.voxels.size());
+  std::vector<Eigen::Vector3d> normal_of_slot(normals != nullptr ? cells.voxels.size() : 0, Eigen::Vector3d::Zero());
   std::vector<std::uint8_t> isolated_slot(cells.voxels.size(), 0);
   ForEachSlotByBlock(cells, [&](std::uint32_t slot, const NeighbourBlocks& near) {
     int n = 0;
@@ -67,16 +69,18 @@ std::vector<Descriptor> CellDescriptors(const std::vector<Eigen::Vector3d>& poin
       return;
     }
     const Eigen::Vector3d mean = sum / n;
-    descriptor_of_slot[slot] =
-        DescriptorOfCovariance(outer / n - mean * mean.transpose(), p.epsilon);  // eq 3
+    descriptor_of_slot[slot] = DescriptorOfCovariance(outer / n - mean * mean.transpose(), p.epsilon,
+                                                      normals != nullptr ? &normal_of_slot[slot] : nullptr);  // eq 3
   });
   std::vector<Descriptor> out(points.size(), Descriptor(0.0, 0.0, 1.0));
+  if (normals != nullptr) normals->assign(points.size(), Eigen::Vector3d::Zero());
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (slot_of[i] == VoxelBlockIndex::kNotFound || isolated_slot[slot_of[i]]) {
       isolated[i] = 1;
       continue;
     }
     out[i] = descriptor_of_slot[slot_of[i]];
+    if (normals != nullptr) (*normals)[i] = normal_of_slot[slot_of[i]];
   }
   return out;
 }

@@ -37,8 +37,8 @@ inline Eigen::Vector3i VoxelOf(const Eigen::Vector3d& p, double voxel_m) {
   return (p / voxel_m).array().floor().cast<int>();
 }
 
-/// The eigenvalue descriptor (eqs 4-6) of a covariance.
-Descriptor DescriptorOfCovariance(const Eigen::Matrix3d& C, double epsilon);
+/// The eigenvalue descriptor (eqs 4-6) of a covariance; with `normal`, also its smallest eigenvector.
+Descriptor DescriptorOfCovariance(const Eigen::Matrix3d& C, double epsilon, Eigen::Vector3d* normal = nullptr);
 
 /// The voxels of a VoxelSlots table around one block, for a voxel of that block looking at most one block
 /// away (a reach below VoxelBlockIndex::kBlockSide): the 3^3 blocks' cells, looked up once.
@@ -91,8 +91,8 @@ void ForEachSlotByBlock(const VoxelSlots& slots, F&& f) {
 }
 
 /// neighbourhood = cells: the descriptors of eq 3-6 (see surprise_cells.cc); isolated[i] = 1 marks points
-/// with fewer than 3 points around them.
+/// with fewer than 3 points around them; normals (if not null) receives each point's covariance normal.
 std::vector<Descriptor> CellDescriptors(const std::vector<Eigen::Vector3d>& points, const SurpriseParams& p,
-                                        std::vector<std::uint8_t>& isolated);
+                                        std::vector<std::uint8_t>& isolated, std::vector<Eigen::Vector3d>* normals);
 
 }  // namespace pgff::surprise_internal

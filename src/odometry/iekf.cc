@@ -81,7 +81,8 @@ std::vector<PlaneResidual> IteratedEkf::Correspondences(const NavState& x,
 
 IekfResult IteratedEkf::Update(const NavState& prior, const state::Cov& P_prior,
                                const std::vector<Eigen::Vector3d>& points_imu,
-                               const std::vector<double>& weights, const LocalMap& map) const {
+                               const std::vector<double>& weights, const LocalMap& map,
+                               const InformationMap* information_map) const {
   PGFF_CHECK(weights.empty() || weights.size() == points_imu.size(), "{} weights for {} points",
              weights.size(), points_imu.size());
   const double information = 1.0 / (params_.point_noise_std_m * params_.point_noise_std_m);
@@ -114,7 +115,11 @@ IekfResult IteratedEkf::Update(const NavState& prior, const state::Cov& P_prior,
       const std::vector<double> g = gnc.WeightsAndStep(r);
       for (std::size_t k = 0; k < w.size(); ++k) w[k] *= g[k];
     }
-    const NormalEquations ne = Accumulate(residuals, w, information);
+    NormalEquations ne = Accumulate(residuals, w, information);
+    if (information_map != nullptr) {  // degeneracy.h: the rows h T (T is symmetric)
+      ne.HtOmegaH = *information_map * ne.HtOmegaH * *information_map;
+      ne.HtOmegaz = *information_map * ne.HtOmegaz;
+    }
     last_HtOmegaH = ne.HtOmegaH;
     // Prior in the tangent at x: dx = x [-] x_hat, P_k = J^-1 P J^-T (FAST-LIO2's A-matrix correction).
     const state::Vec dx = Boxminus(x, prior);

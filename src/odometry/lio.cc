@@ -146,7 +146,8 @@ LioFrameOutput LioOdometry::ProcessFrame(const Scan& scan, const ImuSamples& imu
       out.weights = weighting_->LastWeights();
     }
     d.ms.weights = watch.LapMs();
-    const IekfResult result = iekf_.Update(prop.state, prop.P, points_imu, weights, map_);
+    const InformationMap* information_map = weighting_ ? weighting_->LastInformationMap() : nullptr;
+    const IekfResult result = iekf_.Update(prop.state, prop.P, points_imu, weights, map_, information_map);
     d.ms.update = watch.LapMs();
     state_ = result.state;
     P_ = result.covariance;

@@ -30,7 +30,7 @@ std::unique_ptr<PointWeighting> MakeWeighting(const PgffConfig& config) {
   if (config.run.method != OdometryMethod::kPgff && config.run.method != OdometryMethod::kPgffGnc)
     return nullptr;
   const std::uint64_t seed = Rng(static_cast<std::uint64_t>(config.run.seed)).Split(0x9FF).NextU64();
-  return std::make_unique<PgffWeighting>(config.surprise, config.consensus, seed);
+  return std::make_unique<PgffWeighting>(config.surprise, config.consensus, seed, config.degeneracy);
 }
 
 }  // namespace pgff

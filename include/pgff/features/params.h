@@ -41,6 +41,16 @@ constexpr auto Spellings(ConsensusAblation) {
   return std::span(kConsensusAblationSpellings);
 }
 
+/// How the weighting treats directions the scan's geometry does not constrain (DegeneracyParams::mode).
+enum class DegeneracyMode { kOff, kProject };
+inline constexpr EnumSpelling<DegeneracyMode> kDegeneracyModeSpellings[] = {
+    {DegeneracyMode::kOff, "off"},
+    {DegeneracyMode::kProject, "project"},
+};
+constexpr auto Spellings(DegeneracyMode) {
+  return std::span(kDegeneracyModeSpellings);
+}
+
 /// Geometric surprise prior, section 3.2 (eqs 3-10).
 struct SurpriseParams {
   int k = 20;                       ///< Table 1: neighbourhood size for the covariance (eq 3)
@@ -129,6 +139,33 @@ struct ConsensusParams {
     v("fixed_jitter_pos_m", fixed_jitter_pos_m, "m", "jitter std of the no-coupling ablation (position)");
     v("reuse_prior_planes", reuse_prior_planes, "",
       "particles reuse the planes met at the prior pose (same distances; false: a search per particle)");
+  }
+};
+
+/// Degeneracy-aware information (issue 22; not in the paper, whose literal design is mode = off): the
+/// scan's own planar normals (the k-NN covariances of eq 3) say which pose directions the geometry
+/// constrains; in the directions it does not (a tunnel's axis, a field's x, y and yaw), the update's
+/// point-to-plane information comes from map planes fitted to sparse, line-like neighbourhoods (grazing
+/// floors and ceilings), whose tilted normals anchor the scan to the map (measured in the tunnel: those
+/// planes gave the axis a third of the strongest direction's information where the walls give none).
+/// `project` removes that share of the information, so the IMU prior (or the motion model) carries those
+/// directions. See include/pgff/features/degeneracy.h.
+struct DegeneracyParams {
+  DegeneracyMode mode = DegeneracyMode::kProject;  ///< off (the paper) | project
+  /// rho: a direction whose geometric information is below rho times the strongest direction's of its
+  /// block (rotation or translation) keeps lambda / (lambda + rho lambda_max) of the update's information
+  /// (a soft gate: 1/2 at rho, ~0 far below).
+  double weak_ratio = 0.02;
+  /// Points whose scan neighbourhood has planarity a_2D (eq 5) below this give no normal to the count.
+  double min_planarity = 0.5;
+
+  ValidationErrors Validate() const;
+
+  template <class V>
+  void VisitFields(V&& v) {
+    v("mode", mode, "", "off (the paper) | project: drop update information the scan geometry lacks");
+    v("weak_ratio", weak_ratio, "", "rho: directions below rho x the strongest of their block are weak");
+    v("min_planarity", min_planarity, "", "a_2D a point needs for its normal to count as geometry");
   }
 };
 

@@ -7,6 +7,9 @@
 // than the frame's typical point) or C = 1 (skipped_consensus = one).
 // Ablations (Table 7): no-surprise: S = 0 for every point, the particles evaluate an evenly strided subset of
 // the same size; no-particles: C = 1; no-coupling: fixed M and a fixed jitter covariance.
+// Degeneracy (issue 22, DegeneracyParams): with mode = project, the weighting also gives the update the
+// map T of degeneracy.h, built from the scan's eq-3 normals weighted by the final w; mode = off is the
+// paper's literal weighting.
 #pragma once
 
 #include <memory>
@@ -20,12 +23,17 @@ namespace pgff {
 
 class PgffWeighting : public PointWeighting {
  public:
-  PgffWeighting(const SurpriseParams& surprise, const ConsensusParams& consensus, std::uint64_t seed);
+  PgffWeighting(const SurpriseParams& surprise, const ConsensusParams& consensus, std::uint64_t seed,
+                const DegeneracyParams& degeneracy = DegeneracyParams{});
 
   std::vector<double> Compute(const std::vector<Eigen::Vector3d>& points_imu, const NavState& prior,
                               const state::Cov& P_prior, const LocalMap& map,
                               WeightingDiagnostics& diag) override;
   const PointWeights& LastWeights() const override { return last_; }
+  const InformationMap* LastInformationMap() const override {
+    return degeneracy_params_.mode == DegeneracyMode::kProject ? &last_map_.T : nullptr;
+  }
+  const DegeneracyMap& LastDegeneracyMap() const { return last_map_; }
 
   /// The lazy-evaluation mask for surprise values S (see the header comment).
   std::vector<bool> LazyMask(const std::vector<double>& surprise) const;
@@ -33,6 +41,8 @@ class PgffWeighting : public PointWeighting {
  private:
   SurpriseParams surprise_params_;
   ConsensusParams consensus_params_;
+  DegeneracyParams degeneracy_params_;
+  DegeneracyMap last_map_;
   ParticleConsensus consensus_;
   PointWeights last_;
 };

@@ -7,6 +7,7 @@
 
 #include "pgff/common/nav_state.h"
 #include "pgff/common/scan.h"
+#include "pgff/features/degeneracy.h"
 #include "pgff/features/weighting_diagnostics.h"
 #include "pgff/imu/state_layout.h"
 #include "pgff/map/local_map.h"
@@ -22,6 +23,9 @@ class PointWeighting {
                                       WeightingDiagnostics& diag) = 0;
   /// S, C, w of the last Compute (for figures and the map).
   virtual const PointWeights& LastWeights() const = 0;
+  /// The map T the update applies to its information (degeneracy.h) after the last Compute, or null for
+  /// none (the paper's update).
+  virtual const InformationMap* LastInformationMap() const { return nullptr; }
 };
 
 }  // namespace pgff

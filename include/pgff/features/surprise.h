@@ -25,11 +25,16 @@ struct SurpriseResult {
   std::vector<Descriptor> regional;     ///< abar_R(i) (eq 9)
   std::vector<double> surprise;         ///< S_i >= 0 (eq 7)
   std::vector<double> weight;           ///< w_S = 1 + alpha_S S_i (eq 10)
+  /// Unit normal (smallest eigenvector) of each point's eq-3 covariance, zero for isolated points; filled
+  /// only when asked for (the degeneracy-aware information, degeneracy.h).
+  std::vector<Eigen::Vector3d> normals;
   std::size_t points_without_neighbours = 0;  ///< fewer than 3 neighbours: a = (0, 0, 1)/..., S = 0
 };
 
 /// Computes eqs 3-10 for every point of one scan (any frame: descriptors are rigid-motion invariant).
-/// Neighbours are the scan's own points (k nearest within neighbour_radius_m).
-SurpriseResult ComputeSurprise(const std::vector<Eigen::Vector3d>& points, const SurpriseParams& params);
+/// Neighbours are the scan's own points (k nearest within neighbour_radius_m). with_normals also fills
+/// SurpriseResult::normals (an eigenvector solve instead of eigenvalues only).
+SurpriseResult ComputeSurprise(const std::vector<Eigen::Vector3d>& points, const SurpriseParams& params,
+                               bool with_normals = false);
 
 }  // namespace pgff

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "pgff/common/nav_state.h"
+#include "pgff/features/degeneracy.h"
 #include "pgff/imu/state_layout.h"
 #include "pgff/map/local_map.h"
 #include "pgff/odometry/gnc.h"
@@ -40,9 +41,11 @@ class IteratedEkf {
   IteratedEkf(const IekfParams& params, const GncParams& gnc_params, bool use_gnc);
 
   /// Updates the prior with the points (IMU frame at the scan end, deskewed). `weights` is empty (all 1)
-  /// or index-aligned with points_imu; each w_i >= 0 scales that point's information.
+  /// or index-aligned with points_imu; each w_i >= 0 scales that point's information. information_map
+  /// (degeneracy.h), if given, maps every point's Jacobian row h -> h T: H^T Omega H -> T H^T Omega H T.
   IekfResult Update(const NavState& prior, const state::Cov& P_prior, const std::vector<Eigen::Vector3d>& points_imu,
-                    const std::vector<double>& weights, const LocalMap& map) const;
+                    const std::vector<double>& weights, const LocalMap& map,
+                    const InformationMap* information_map = nullptr) const;
 
   /// Point-to-plane correspondences at state x (FAST-LIO2's h_share_model): plane from the map's knn
   /// neighbours, gated by |r| < sqrt(range) / max_residual_range_factor.

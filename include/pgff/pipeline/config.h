@@ -74,6 +74,7 @@ struct PgffConfig {
   MotionModelParams motion_model;
   SurpriseParams surprise;
   ConsensusParams consensus;
+  DegeneracyParams degeneracy;  ///< issue 22: degeneracy-aware information of the pgff methods
   ScanContextParams scan_context;
   LoopVerificationParams loop_verification;
   HypothesisParams hypotheses;
@@ -98,6 +99,7 @@ struct PgffConfig {
     v("motion_model", motion_model);
     v("surprise", surprise);
     v("consensus", consensus);
+    v("degeneracy", degeneracy);
     v("scan_context", scan_context);
     v("loop_verification", loop_verification);
     v("hypotheses", hypotheses);
