@@ -31,7 +31,7 @@ Eigen::Matrix3d WeakDirectionMap(const Eigen::Matrix3d& information, double weak
   if (l_max > 0.0) {
     for (int j = 0; j < 3; ++j) {
       const double l = std::max(0.0, eig.eigenvalues()[j]);
-      s[j] = std::min(1.0, (1.0 + weak_ratio) * l / (l + weak_ratio * l_max));
+      s[j] = std::min(1.0, l / (weak_ratio * l_max));
     }
   }
   if (scales != nullptr) *scales = s;

@@ -29,7 +29,9 @@ std::vector<Eigen::Vector3d> FacePoints(Rng& rng, const Eigen::Vector3d& half,
   return points;
 }
 
-const Eigen::Vector3d kCorridorHalf(12.0, 2.0, 1.5);
+// Long enough that the walls' own rotation information is anisotropic (roll/yaw = z^2/x^2 ~ 0.1) yet above
+// rho = 0.02: only the truly free directions may be removed.
+const Eigen::Vector3d kCorridorHalf(8.0, 2.0, 2.5);
 const std::vector<std::pair<int, double>> kTwoWalls = {{1, -1.0}, {1, 1.0}};
 const std::vector<std::pair<int, double>> kWallsAndFloor = {{1, -1.0}, {1, 1.0}, {2, -1.0}};
 const std::vector<std::pair<int, double>> kRoom = {{0, -1.0}, {0, 1.0}, {1, -1.0}, {1, 1.0}, {2, -1.0}, {2, 1.0}};
@@ -82,7 +84,9 @@ TEST(DegeneracyTest, AFloorRestoresTheVerticalButNotTheAxis) {
   const Eigen::Matrix3d Q = Translation(MapOf(MakeScan(kCorridorHalf, kWallsAndFloor, 3)));
   EXPECT_NEAR((Q * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm(), 0.0, 1e-3);
   EXPECT_NEAR((Q * Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitY()).norm(), 0.0, 1e-3);
-  EXPECT_LT((Q * Eigen::Vector3d::UnitX()).norm(), 1e-3);
+  // Neighbourhoods across the wall-floor edges tilt a few normals towards x: at most 1 % of the update's
+  // information along the axis is left.
+  EXPECT_LT((Q * Eigen::Vector3d::UnitX()).squaredNorm(), 0.01);
 }
 
 TEST(DegeneracyTest, AClosedRoomKeepsEveryDirection) {
@@ -91,16 +95,18 @@ TEST(DegeneracyTest, AClosedRoomKeepsEveryDirection) {
   EXPECT_LT((m.T - InformationMap::Identity()).cwiseAbs().maxCoeff(), 0.01);
 }
 
-TEST(DegeneracyTest, TheGateIsSoftAroundRhoTimesTheStrongestDirection) {
-  // Eigenvalues 0, 1 and 100 with rho = 0.01: s = (1 + rho) l / (l + rho l_max) = 0, 1.01 / 2, 1.
+TEST(DegeneracyTest, TheGateRampsBelowRhoTimesTheStrongestDirection) {
+  // Eigenvalues 0, 0.5, 3 and 100 (two blocks) with rho = 0.02: s = min(1, l / (rho l_max)) = 0, 0.25, 1.
   Eigen::Vector3d scales;
-  const Eigen::Matrix3d Q = WeakDirectionMap(Eigen::Vector3d(100.0, 1.0, 0.0).asDiagonal(), 0.01, &scales);
+  const Eigen::Matrix3d Q = WeakDirectionMap(Eigen::Vector3d(100.0, 0.5, 0.0).asDiagonal(), 0.02, &scales);
   EXPECT_NEAR(scales[0], 0.0, 1e-12);
-  EXPECT_NEAR(scales[1], 0.505, 1e-12);
+  EXPECT_NEAR(scales[1], 0.25, 1e-12);
   EXPECT_NEAR(scales[2], 1.0, 1e-12);
   EXPECT_NEAR(Q(0, 0), 1.0, 1e-12);
-  EXPECT_NEAR(Q(1, 1), 0.505, 1e-12);
+  EXPECT_NEAR(Q(1, 1), 0.25, 1e-12);
   EXPECT_NEAR(Q(2, 2), 0.0, 1e-12);
+  const Eigen::Matrix3d kept = WeakDirectionMap(Eigen::Vector3d(100.0, 3.0, 2.0).asDiagonal(), 0.02);
+  EXPECT_NEAR((kept - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
 }
 
 state::Cov PriorCovariance() {
@@ -148,7 +154,7 @@ TEST(DegeneracyTest, PgffWeightingGivesTheMapOnlyInProjectModeAndLeavesTheWeight
   EXPECT_EQ(literal.LastInformationMap(), nullptr);
   ASSERT_NE(aware.LastInformationMap(), nullptr);
   const Eigen::Matrix3d Q = aware.LastInformationMap()->bottomRightCorner<3, 3>();
-  EXPECT_LT((Q * Eigen::Vector3d::UnitX()).norm(), 1e-3);
+  EXPECT_LT((Q * Eigen::Vector3d::UnitX()).squaredNorm(), 0.01);
   EXPECT_NEAR(Q(1, 1), 1.0, 1e-3);
   EXPECT_STREQ(d_aware.note, "degenerate direction");
 }

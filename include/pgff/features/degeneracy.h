@@ -5,8 +5,9 @@
 // attitude R, weighted by its PGFF weight w, in the IEKF's error-state blocks (iekf.h):
 //   rotation (body dtheta):  I_rr = sum w (p x n)(p x n)^T,   translation (world dp):  I_tt = sum w (R n)(R n)^T.
 // Each block is split by its eigenvectors u_j (eigenvalues l_j, largest l_max); T is block-diagonal, per
-// block Q = sum_j s_j u_j u_j^T with s_j = min(1, (1 + rho) l_j / (l_j + rho l_max)) (1 in constrained
-// directions, ~l_j / (rho l_max) in weak ones). The update uses T H^T Omega H T and T H^T Omega z: each
+// block Q = sum_j s_j u_j u_j^T with s_j = min(1, l_j / (rho l_max)): 1 where the geometry constrains the
+// direction, falling linearly to 0 below rho l_max (a ramp, not a switch: the update changes
+// continuously with the scene). The update uses T H^T Omega H T and T H^T Omega z: each
 // point's Jacobian row h becomes h T, so its information in a weak direction shrinks (by s^2) and is not
 // redistributed to the other directions, which the prior then carries (Zhang, Kaess and Singh, ICRA 2016,
 // "On degeneracy of optimization-based state estimation problems", remap the solution the same way).

@@ -152,9 +152,10 @@ struct ConsensusParams {
 /// directions. See include/pgff/features/degeneracy.h.
 struct DegeneracyParams {
   DegeneracyMode mode = DegeneracyMode::kProject;  ///< off (the paper) | project
-  /// rho: a direction whose geometric information is below rho times the strongest direction's of its
-  /// block (rotation or translation) keeps lambda / (lambda + rho lambda_max) of the update's information
-  /// (a soft gate: 1/2 at rho, ~0 far below).
+  /// rho: a direction whose geometric information lambda is below rho times the strongest direction's of
+  /// its block (rotation or translation) scales the update's rows by s = lambda / (rho lambda_max), its
+  /// information by s^2 (above rho: untouched). 0.02: what map planes tilted by 8 deg would give a
+  /// direction the geometry leaves free.
   double weak_ratio = 0.02;
   /// Points whose scan neighbourhood has planarity a_2D (eq 5) below this give no normal to the count.
   double min_planarity = 0.5;
