@@ -85,7 +85,8 @@ double ProcessCpuMs() {
 
 // The configuration `pgff run --method METHOD` builds for the sensor (pgff-lightweight: pgff with
 // examples/config/lightweight.yaml, as `--config` would apply it; pgff-literal: pgff with the consensus's
-// search per particle and point, consensus.reuse_prior_planes = false).
+// search per particle and point, consensus.reuse_prior_planes = false; pgff-nodeg: pgff with
+// degeneracy.mode = off, the paper's update, to price the degeneracy-aware information of issue 22).
 PgffConfig ConfigFor(const std::string& sensor, const std::string& method) {
   PgffConfig config;
   ApplyPreset(sensor, config);
@@ -95,6 +96,9 @@ PgffConfig ConfigFor(const std::string& sensor, const std::string& method) {
   } else if (method == "pgff-literal") {
     config.run.method = OdometryMethod::kPgff;
     config.consensus.reuse_prior_planes = false;
+  } else if (method == "pgff-nodeg") {
+    config.run.method = OdometryMethod::kPgff;
+    config.degeneracy.mode = DegeneracyMode::kOff;
   } else {
     config.run.method = ParseSpellingOrThrow<OdometryMethod>(method, "method");
   }
@@ -113,13 +117,13 @@ std::vector<double> FrameCpuMs(const Recording& recording, const PgffConfig& con
   return cpu_ms;
 }
 
-// uniform, pgff, pgff-lightweight and pgff-literal in turn within each iteration, so that they see the same
+// uniform, pgff, pgff-lightweight, pgff-literal and pgff-nodeg in turn within each iteration, so that they see the same
 // load on a shared machine: counters are each method's median process CPU ms per frame and the ratios to
 // uniform (the issue 22 target: pgff <= 1.10x). Time is uniform's wall time per frame.
 void BM_MethodsPaired(benchmark::State& state, const std::string& sensor) {
   const Recording& recording = SimulatedWalk(sensor);
   const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
-  const std::vector<std::string> methods = {"uniform", "pgff", "pgff-lightweight", "pgff-literal"};
+  const std::vector<std::string> methods = {"uniform", "pgff", "pgff-lightweight", "pgff-literal", "pgff-nodeg"};
   std::map<std::string, std::vector<double>> cpu_ms;
   for (auto _ : state) {
     for (const std::string& method : methods) {
@@ -137,6 +141,7 @@ void BM_MethodsPaired(benchmark::State& state, const std::string& sensor) {
   state.counters["lightweight_ratio"] =
       state.counters["pgff-lightweight_cpu_ms"] / state.counters["uniform_cpu_ms"];
   state.counters["literal_ratio"] = state.counters["pgff-literal_cpu_ms"] / state.counters["uniform_cpu_ms"];
+  state.counters["nodeg_ratio"] = state.counters["pgff-nodeg_cpu_ms"] / state.counters["uniform_cpu_ms"];
 }
 
 void BM_OdometryFrame(benchmark::State& state, const std::string& sensor, const std::string& method) {

@@ -113,6 +113,11 @@ consensus:
   fixed_jitter_pos_m: 0.02  # jitter std of the no-coupling ablation (position) [m]
   reuse_prior_planes: true  # particles reuse the planes met at the prior pose (same distances; false: a search per particle)
 
+degeneracy:
+  mode: "project"  # off (the paper) | project: drop update information the scan geometry lacks
+  weak_ratio: 0.02  # rho: directions below rho x the strongest of their block are weak
+  min_planarity: 0.5  # a_2D a point needs for its normal to count as geometry
+
 scan_context:
   num_rings: 20  # Scan Context radial bins
   num_sectors: 60  # Scan Context azimuthal bins
