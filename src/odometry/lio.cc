@@ -146,7 +146,10 @@ LioFrameOutput LioOdometry::ProcessFrame(const Scan& scan, const ImuSamples& imu
       out.weights = weighting_->LastWeights();
     }
     d.ms.weights = watch.LapMs();
-    const InformationMap* information_map = weighting_ ? weighting_->LastInformationMap() : nullptr;
+    // Not in LiDAR-only mode: the constant-velocity model cannot carry a direction for long (stops,
+    // speed changes); measured on the tunnel (seed 1), the along-axis drift grew from 147 m to 431 m.
+    const InformationMap* information_map =
+        weighting_ && !params_.lidar_only ? weighting_->LastInformationMap() : nullptr;
     const IekfResult result = iekf_.Update(prop.state, prop.P, points_imu, weights, map_, information_map);
     d.ms.update = watch.LapMs();
     state_ = result.state;

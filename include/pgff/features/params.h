@@ -148,8 +148,9 @@ struct ConsensusParams {
 /// point-to-plane information comes from map planes fitted to sparse, line-like neighbourhoods (grazing
 /// floors and ceilings), whose tilted normals anchor the scan to the map (measured in the tunnel: those
 /// planes gave the axis a third of the strongest direction's information where the walls give none).
-/// `project` removes that share of the information, so the IMU prior (or the motion model) carries those
-/// directions. See include/pgff/features/degeneracy.h.
+/// `project` removes that share of the information, so that the IMU prior carries those
+/// directions. Applied with an IMU only: in LiDAR-only mode LioOdometry ignores it (the motion model
+/// cannot carry a direction through a stop). See include/pgff/features/degeneracy.h.
 struct DegeneracyParams {
   DegeneracyMode mode = DegeneracyMode::kProject;  ///< off (the paper) | project
   /// rho: a direction whose geometric information lambda is below rho times the strongest direction's of
