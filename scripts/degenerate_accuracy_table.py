@@ -124,12 +124,14 @@ def collect(root, label):
 def table(rows, baseline, variants):
     by = {(r["world"], r["seed"], r["variant"]): r for r in rows}
     worlds = sorted({r["world"] for r in rows})
-    print("| world | variant | seeds | ATE m (mean) | ATE / " + baseline + " (mean of ratios) | Wilcoxon p "
+    print("| world | variant | seeds | ATE m: mean (per seed) | ATE / " + baseline + " (mean of ratios) | Wilcoxon p "
           "| |along-axis drift| m (mean) | IEKF iterations (mean) |")
     print("|---|---|---|---|---|---|---|---|")
     for world in worlds:
+        # Only the seeds every listed variant and the baseline ran: the rows are paired.
+        seeds = sorted(s for (w, s, vv) in by if w == world and vv == baseline and
+                       all((world, s, v) in by for v in variants))
         for v in variants:
-            seeds = sorted(s for (w, s, vv) in by if w == world and vv == v and (w, s, baseline) in by)
             if not seeds:
                 continue
             x = [by[(world, s, v)]["ate_m"] for s in seeds]
@@ -140,7 +142,8 @@ def table(rows, baseline, variants):
             along = [abs(g["along_m"]) for g in seg if g]
             along_txt = f"{sum(along) / len(along):.3f}" if along else "-"
             its = sum(by[(world, s, v)]["iterations"] for s in seeds) / len(seeds)
-            print(f"| {world} | {v} | {','.join(map(str, seeds))} | {sum(x) / len(x):.4f} | {ratio:.3f} "
+            per_seed = " ".join(f"{a:.3f}" for a in x)
+            print(f"| {world} | {v} | {','.join(map(str, seeds))} | {sum(x) / len(x):.4f} ({per_seed}) | {ratio:.3f} "
                   f"| {p:.3f} | {along_txt} | {its:.2f} |")
 
 

@@ -6,6 +6,34 @@
 
 namespace pgff {
 
+namespace {
+
+// Eq 19, w = w_S C^beta, and the frame's S, C, w for figures (last) and frames.csv (diag).
+std::vector<double> CombineWeights(const std::vector<double>& S, const std::vector<double>& w_S,
+                                   const std::vector<double>& C, const std::vector<bool>& evaluated, double beta,
+                                   PointWeights& last, WeightingDiagnostics& diag) {
+  const std::size_t n = S.size();
+  std::vector<double> w(n);
+  last = PointWeights{};
+  double sum_s = 0, sum_c = 0, sum_w = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    w[i] = w_S[i] * std::pow(C[i], beta);  // eq 19
+    last.surprise.push_back(static_cast<float>(S[i]));
+    last.consensus.push_back(static_cast<float>(C[i]));
+    last.weight.push_back(static_cast<float>(w[i]));
+    last.evaluated.push_back(evaluated[i]);
+    sum_s += S[i], sum_c += C[i], sum_w += w[i];
+  }
+  if (n > 0) {
+    diag.mean_surprise = sum_s / n;
+    diag.mean_consensus = sum_c / n;
+    diag.mean_weight = sum_w / n;
+  }
+  return w;
+}
+
+}  // namespace
+
 PgffWeighting::PgffWeighting(const SurpriseParams& surprise, const ConsensusParams& consensus, std::uint64_t seed,
                              const DegeneracyParams& degeneracy)
     : surprise_params_(surprise),
@@ -67,27 +95,12 @@ std::vector<double> PgffWeighting::Compute(const std::vector<Eigen::Vector3d>& p
     diag.num_particles = cr.num_particles;
     diag.share_evaluated = n > 0 ? static_cast<double>(cr.evaluated) / n : 0.0;
   }
-  std::vector<double> w(n);
-  last_ = PointWeights{};
-  double sum_s = 0, sum_c = 0, sum_w = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    w[i] = w_S[i] * std::pow(C[i], consensus_params_.beta);  // eq 19
-    last_.surprise.push_back(static_cast<float>(S[i]));
-    last_.consensus.push_back(static_cast<float>(C[i]));
-    last_.weight.push_back(static_cast<float>(w[i]));
-    last_.evaluated.push_back(evaluated[i]);
-    sum_s += S[i], sum_c += C[i], sum_w += w[i];
-  }
+  const std::vector<double> w = CombineWeights(S, w_S, C, evaluated, consensus_params_.beta, last_, diag);
   if (degeneracy) {
     last_map_ = MakeDegeneracyMap(
         ScanGeometricInformation(points_imu, surprise, w, prior.R_world_imu, degeneracy_params_),
         degeneracy_params_.weak_ratio);
     if (*diag.note == '\0' && last_map_.min_scale < 0.5) diag.note = "degenerate direction";
-  }
-  if (n > 0) {
-    diag.mean_surprise = sum_s / n;
-    diag.mean_consensus = sum_c / n;
-    diag.mean_weight = sum_w / n;
   }
   return w;
 }
