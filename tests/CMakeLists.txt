@@ -243,3 +243,6 @@ endif()
 # --- merge (issue 24): the cross-session consistency evidence and the merge parameters ---
 pgff_add_test(NAME test_merge SOURCES merge/loop_consistency_test.cc merge/session_route_test.cc
   DEPS pgff::merge pgff::sim)
+
+# --- issue 22 (wip/pgffacc): the degeneracy-aware information on scenes with known free directions ---
+pgff_add_test(NAME test_degeneracy SOURCES features/degeneracy_test.cc DEPS pgff::features pgff::odometry)
