@@ -230,3 +230,8 @@ pgff_add_test(NAME test_loopedge
   SOURCES graph/loop_edge_test.cc loop/registration_cloud_test.cc loop/synthetic_scene.cc
           mapping/map_quality_test.cc
   DEPS pgff::graph pgff::loop pgff::mapping Ceres::ceres)
+
+# --- issue 21 (wip/evidence): evidence that discriminates (eq 21), the odometry prior on T_rel ---
+pgff_add_test(NAME test_loop_evidence
+  SOURCES loop/evidence_alias_test.cc loop/synthetic_scene.cc
+  DEPS pgff::loop)

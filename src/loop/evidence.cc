@@ -63,11 +63,14 @@ RegionMap::Nearest RegionMap::Query(const Eigen::Vector3d& p_match, double max_d
 }
 
 double PointLogLikelihoodRatio(double residual_m, const HypothesisParams& params) {
-  // L(r; w) = w HalfNormal(r; sigma) + (1 - w) / R: eq 21's Gaussian (Omega = 1 / sigma^2) made robust.
+  // Both models compare a half-normal on the residual (eq 21, Omega = 1 / sigma^2) with a uniform on
+  // [0, R]; the mixture keeps an outlier share under h_j and a chance-inlier share under h_0.
   const double sigma = params.evidence_sigma_m;
-  const double z = residual_m / sigma;
-  const double half_normal = std::sqrt(2.0 / std::numbers::pi) / sigma * std::exp(-0.5 * z * z);
-  const double uniform = 1.0 / params.evidence_outlier_range_m;
+  const double z = std::min(residual_m, params.evidence_outlier_range_m) / sigma;
+  const double log_half_normal = 0.5 * std::log(2.0 / std::numbers::pi) - std::log(sigma) - 0.5 * z * z;
+  const double log_uniform = -std::log(params.evidence_outlier_range_m);
+  if (params.evidence_model == EvidenceModel::kPaper) return log_half_normal - log_uniform;
+  const double half_normal = std::exp(log_half_normal), uniform = std::exp(log_uniform);
   const double w_true = params.evidence_inlier_fraction;
   const double w_chance = params.evidence_chance_fraction;
   return std::log(w_true * half_normal + (1.0 - w_true) * uniform) -

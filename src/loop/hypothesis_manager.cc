@@ -31,6 +31,13 @@ double HypothesisPrior(double descriptor_similarity, double verification_fitness
   return std::clamp(params.prior_scale * descriptor_similarity * verification_fitness, params.prior_min, 0.9);
 }
 
+double OdometryPriorFactor(double correction_m, double path_m, const HypothesisParams& params) {
+  if (params.mode != LoopMode::kDeferred || params.prior_odometry_drift_fraction <= 0.0) return 1.0;
+  const double sigma_m = std::max(params.prior_odometry_min_m, params.prior_odometry_drift_fraction * path_m);
+  const double z = correction_m / sigma_m;
+  return std::max(std::exp(-0.5 * z * z), std::numeric_limits<double>::min());  // stays a valid prior
+}
+
 HypothesisManager::HypothesisManager(HypothesisParams params) : params_(std::move(params)) {
   const ValidationErrors errors = params_.Validate();
   PGFF_CHECK(errors.empty(), "invalid HypothesisParams: {}", errors.front());
@@ -91,6 +98,9 @@ const Hypothesis& HypothesisManager::Add(int id, int frame_index, int query_keyf
     Resolve(id, HypothesisStatus::kCommitted, frame_index, "immediate mode: committed once verified");
   } else if (params_.mode == LoopMode::kOff) {
     Resolve(id, HypothesisStatus::kRejected, frame_index, "loop closure off");
+  } else if (prior < params_.tau_reject) {
+    Resolve(id, HypothesisStatus::kRejected, frame_index,
+            fmt::format("prior {:.3g} < tau_reject {} at creation", prior, params_.tau_reject));
   } else {
     // The new mass comes from h_0 and the active hypotheses in proportion: P_k <- (1 - prior) P_k.
     const double log_rest = std::log1p(-prior);

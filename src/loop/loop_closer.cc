@@ -264,7 +264,12 @@ void LoopCloser::CreateHypothesis(const StoredKeyframe& query, LoopCandidateReco
   record.has_hypothesis = true;
   ++counts_.hypotheses;
   information_[record.id] = information;
-  const double prior = HypothesisPrior(record.descriptor_score, record.fitness, params_.hypotheses);
+  // Odometry prior (params.h): how far the closure moves the query from its odometry pose.
+  const StoredKeyframe& match = Stored(record.match_keyframe);
+  const Eigen::Isometry3d T_odom = match.keyframe.T_world_body.inverse() * query.keyframe.T_world_body;
+  const double correction_m = (T_odom.inverse() * T_match_query).translation().norm();
+  const double prior = HypothesisPrior(record.descriptor_score, record.fitness, params_.hypotheses) *
+                       OdometryPriorFactor(correction_m, query.path_m - match.path_m, params_.hypotheses);
   const Hypothesis& h = manager_.Add(record.id, query.keyframe.frame_index, record.query_keyframe,
                                      record.match_keyframe, T_match_query, prior);
   if (h.status == HypothesisStatus::kCommitted) {

@@ -48,6 +48,9 @@ ValidationErrors HypothesisParams::Validate() const {
   RequireInRange(e, prior_min, 0.0, 0.9, "prior_min");
   Require(e, prior_min > tau_reject, "prior_min",
           fmt::format("must be > tau_reject {} (got {})", tau_reject, prior_min));
+  RequireInRange(e, prior_odometry_drift_fraction, 0.0, 10.0, "prior_odometry_drift_fraction");
+  RequirePositive(e, prior_odometry_min_m, "prior_odometry_min_m");
+  RequireSpelled(e, evidence_model, "evidence_model");
   RequirePositive(e, duplicate_distance_m, "duplicate_distance_m");
   RequirePositive(e, duplicate_angle_deg, "duplicate_angle_deg");
   RequireInRange(e, skip_verification_distance_m, 0.0, 1000.0, "skip_verification_distance_m");

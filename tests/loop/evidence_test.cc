@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
 
 #include "synthetic_scene.h"
@@ -22,8 +23,8 @@ Scene BoxScene(std::uint64_t seed) {
 
 TEST(EvidenceTest, PointRatioRewardsFitsAndPenalisesOutliers) {
   const HypothesisParams params;
-  EXPECT_GT(PointLogLikelihoodRatio(0.0, params), 0.4);
-  EXPECT_LT(PointLogLikelihoodRatio(1.0, params), -1.0);
+  EXPECT_GT(PointLogLikelihoodRatio(0.0, params), 0.15);
+  EXPECT_LT(PointLogLikelihoodRatio(1.0, params), -0.7);
   // Crossover between one and three sigma.
   EXPECT_GT(PointLogLikelihoodRatio(params.evidence_sigma_m, params), 0.0);
   EXPECT_LT(PointLogLikelihoodRatio(3.0 * params.evidence_sigma_m, params), 0.0);
@@ -90,11 +91,22 @@ TEST_F(EvidenceRegionTest, StructureWhereTheOldMapIsEmptyCountsAgainst) {
   const EvidenceResult inside = ComputeEvidence(*region_, wall, T_match_cur, params);
   ASSERT_TRUE(inside.applied);
   EXPECT_EQ(inside.num_inliers, 0);
-  EXPECT_NEAR(inside.log_likelihood_ratio, PointLogLikelihoodRatio(params.evidence_outlier_range_m, params),
-              1e-9);
+  EXPECT_NEAR(inside.log_likelihood_ratio,
+              params.evidence_weight * PointLogLikelihoodRatio(params.evidence_outlier_range_m, params), 1e-9);
   params.evidence_footprint_m = 0.0;
   const Eigen::Isometry3d T_aside = Eigen::Isometry3d(Eigen::Translation3d(30.0, 30.0, 60.0));
   EXPECT_FALSE(ComputeEvidence(*region_, wall, T_aside, params).applied);
+}
+
+TEST(EvidenceTest, PaperModelIsTheLiteralGaussianAgainstAUniformNull) {
+  HypothesisParams params;
+  params.evidence_model = EvidenceModel::kPaper;
+  const double sigma = params.evidence_sigma_m, range = params.evidence_outlier_range_m;
+  const double at_zero = std::log(std::sqrt(2.0 / std::numbers::pi) / sigma * range);
+  EXPECT_NEAR(PointLogLikelihoodRatio(0.0, params), at_zero, 1e-12);
+  EXPECT_NEAR(PointLogLikelihoodRatio(range, params), at_zero - 0.5 * (range / sigma) * (range / sigma), 1e-9);
+  // Residuals beyond the outlier range count as the range.
+  EXPECT_EQ(PointLogLikelihoodRatio(3.0 * range, params), PointLogLikelihoodRatio(range, params));
 }
 
 TEST_F(EvidenceRegionTest, FarFromTheRegionGivesNoEvidence) {

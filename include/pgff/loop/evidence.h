@@ -12,18 +12,37 @@
 //    evidence_footprint_m (horizontally) of an old keyframe origin: the old scans would have seen that
 //    surface, so "nothing there" contradicts the hypothesis (without this, an alias whose differing
 //    structures land in the old map's empty space would only ever gain). Farther out it says nothing.
-//  * Per-point likelihood: a robust mixture, the inlier term being eq 21 with Omega = 1 / sigma_r^2:
-//      L(r; w) = w * HalfNormal(r; sigma_r) + (1 - w) / R,   R = evidence_outlier_range_m.
-//    Under h_j the inlier share is w = evidence_inlier_fraction; under the null the same residuals come
-//    from a wrong placement and fit only by chance (ground, generic walls): w = evidence_chance_fraction.
-//    With chance share 0 this is the plain "uniform outlier level for every point" null.
-//    This is the exact likelihood ratio of a joint model in which each hypothesis' residuals are "true
-//    fit" under that hypothesis and "chance" under every other one, so P(z|h_k) / P(z|h_0) depends only
-//    on h_k's own residuals and the null's log-likelihood can be fixed at 0.
+//  * Per-point likelihood (evidence_model). Both compare eq 21's Gaussian (Omega = 1 / sigma_r^2, as a
+//    half-normal density on the residual's magnitude) with the null's uniform density 1 / R on [0, R],
+//    R = evidence_outlier_range_m:
+//      paper:   log HalfNormal(r; sigma_r) - log(1 / R), the literal eq 21 against a uniform h_0. One point
+//               at the outlier range costs (R / sigma_r)^2 / 2 nats (312 at the defaults), so a true
+//               hypothesis with a few per cent of points on changed or unseen surfaces loses to h_0.
+//      mixture: L(r; w) = w * HalfNormal(r; sigma_r) + (1 - w) / R, with w = evidence_inlier_fraction under
+//               h_j and w = evidence_chance_fraction under h_0 (a wrong placement fits ground and generic
+//               walls by chance). This departs from the paper: the robust mixture, and a null that fits
+//               by chance instead of a flat uniform, are what let the ratio depend on how well the scan
+//               fits rather than on its worst points. It is the exact likelihood ratio of a joint model in
+//               which each hypothesis' residuals are "true fit" under that hypothesis and "chance" under
+//               every other one, so P(z|h_k) / P(z|h_0) depends only on h_k's own residuals and the
+//               null's log-likelihood can be fixed at 0.
+//    Calibration (params.h): sigma_r and both shares are maximum-likelihood fits to the residuals of true
+//    and false hypotheses on training runs, labelled against ground truth.
+//  * What the residuals cannot tell apart (measured, campus seeds 1-3, gate off): hypotheses that place
+//    the robot one block of the identical-block grid away (0 deg, 43.5 m) have the residual distribution of
+//    the true loop (86-87 % inliers for both, the same share of seen-empty footprint points), frame after
+//    frame, because the scenery past the block repeats too: +0.044 nats per point on average against
+//    +0.062 for true hypotheses, with a frame-to-frame spread of 0.07-0.08. Hypotheses rotated by 90 or
+//    180 deg fit worse and lose (-0.23 and -0.07). Only the odometry separates the one-block aliases:
+//    HypothesisParams::prior_odometry_drift_fraction.
 //  * Tempering: the points of one scan share one pose error and are far from independent, so the sum of
 //    per-point log ratios is divided by the number of points used and multiplied by evidence_weight (the
-//    effective number of independent observations per frame). A point that fits gains about +0.55 nats,
-//    an outlier about -1.1 (defaults), so a hypothesis gains only when most covered points fit.
+//    effective number of independent observations per frame, measured: params.h). At the defaults a
+//    point that fits gains about +0.20 nats and an outlier loses about -0.84, so a hypothesis gains only
+//    when more than about 80 % of its covered points fit.
+//  * Neutral frames: points farther than R from the old map and outside the footprint add 0, and a frame
+//    with fewer than evidence_min_covered_points covered points gives exactly 0: a frame that sees nothing
+//    of the old region neither confirms nor penalises.
 //  * Locality: no evidence (log ratio 0) when the hypothesised pose is farther than
 //    evidence_region_radius_m from the match keyframe, or fewer than evidence_min_covered_points points
 //    are covered.

@@ -50,11 +50,17 @@ struct Hypothesis {
 double HypothesisPrior(double descriptor_similarity, double verification_fitness,
                        const HypothesisParams& params);
 
+/// The odometry prior's factor on it (params.h, prior_odometry_drift_fraction): exp(-d^2 / 2 sigma^2) for a
+/// hypothesis that moves the query keyframe correction_m from its odometry pose relative to the match,
+/// path_m of odometry apart. 1 when the prior is off (fraction 0) or the mode is not deferred.
+double OdometryPriorFactor(double correction_m, double path_m, const HypothesisParams& params);
+
 class HypothesisManager {
  public:
   explicit HypothesisManager(HypothesisParams params);
 
-  /// Adds h_id (ids unique, chosen by the caller) with prior probability prior in (0, 1).
+  /// Adds h_id (ids unique, chosen by the caller) with prior probability prior in (0, 1). In deferred mode
+  /// a prior below tau_reject is rejected at once (eq 24 at creation: it never takes mass).
   const Hypothesis& Add(int id, int frame_index, int query_keyframe, int match_keyframe,
                         const Eigen::Isometry3d& T_match_query, double prior);
 

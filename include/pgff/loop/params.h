@@ -29,6 +29,17 @@ constexpr auto Spellings(LoopMode) {
   return std::span(kLoopModeSpellings);
 }
 
+/// Per-point likelihood of eq 21's residuals (evidence.h): the literal Gaussian against a uniform null,
+/// or the robust inlier/chance mixture calibrated on training sequences.
+enum class EvidenceModel { kPaper, kMixture };
+inline constexpr EnumSpelling<EvidenceModel> kEvidenceModelSpellings[] = {
+    {EvidenceModel::kPaper, "paper"},
+    {EvidenceModel::kMixture, "mixture"},
+};
+constexpr auto Spellings(EvidenceModel) {
+  return std::span(kEvidenceModelSpellings);
+}
+
 struct ScanContextParams {
   int num_rings = 20;                 ///< radial bins (Kim and Kim 2018)
   int num_sectors = 60;               ///< azimuthal bins
@@ -131,6 +142,15 @@ struct HypothesisParams {
   // prior_min, 0.9); the existing hypotheses and the null h_0 give up that mass in proportion.
   double prior_scale = 0.5;
   double prior_min = 0.05;
+  /// Odometry prior on T_rel (deferred mode only; 0 turns it off): the prior above is multiplied by
+  /// exp(-d^2 / 2 sigma^2), d = how far the hypothesis moves the query keyframe from where odometry puts it
+  /// relative to the match, sigma = max(prior_odometry_min_m, prior_odometry_drift_fraction * path between
+  /// the two keyframes). A hypothesis whose prior falls below tau_reject is rejected at creation. Why: on
+  /// the campus an alias one block away fits the residuals exactly as well as the true loop (evidence.h);
+  /// only the odometry tells them apart. 0.03 is about 5x the campus odometry's drift (0.63 % on the
+  /// training seed 1), the soft form of loop_verification's odometry gate.
+  double prior_odometry_drift_fraction = 0.03;
+  double prior_odometry_min_m = 3.0;
   // A new hypothesis that places the query keyframe within these of an active one is a duplicate (the same
   // loop event seen again); it is logged as rejected instead of competing with its twin under eq 23.
   double duplicate_distance_m = 2.0;
@@ -139,15 +159,22 @@ struct HypothesisParams {
   // this of the candidate's match keyframe (it would be a duplicate; saves the registration).
   double skip_verification_distance_m = 5.0;
 
-  // Evidence of eq 21 (evidence.h explains the model): a robust inlier/outlier mixture per point.
-  int evidence_points = 500;              ///< points of the current scan used per frame (strided subsample)
-  double evidence_sigma_m = 0.15;         ///< sigma_r of the inlier Gaussian on the residual
+  // Evidence of eq 21 (evidence.h explains both models).
+  EvidenceModel evidence_model = EvidenceModel::kMixture;  ///< paper | mixture
+  int evidence_points = 500;  ///< points of the current scan used per frame (strided subsample)
+  // sigma_r, the two shares and the weight are fitted on the training campus runs (seeds 1-3, 70 s,
+  // vehicle, gate off; 4 true and 434 false hypotheses labelled against ground truth, 2.7 M residuals):
+  // maximum likelihood of the mixture on the true hypotheses' residuals (sigma 0.060 m, share 0.87) and on
+  // the false ones' at that sigma (share 0.70); the weight is the per-point variance of the log ratio over
+  // the variance of its per-frame mean (16-21 on true and one-block-alias hypotheses, 31-61 on rotated
+  // aliases; the lower end taken). Before (uncalibrated): 0.15 m, 0.8, 0.4, 1.
+  double evidence_sigma_m = 0.06;         ///< sigma_r of the inlier Gaussian on the residual
   double evidence_outlier_range_m = 1.5;  ///< uniform outlier range; points farther from the map say nothing
   double evidence_plane_max_distance_m =
-      0.5;                                ///< nearest map point closer than this: point-to-plane residual
-  double evidence_inlier_fraction = 0.8;  ///< share of inliers expected under a true hypothesis
-  double evidence_chance_fraction = 0.4;  ///< share of chance inliers under the null (ground, generic walls)
-  double evidence_weight = 1.0;           ///< effective independent observations per frame (tempering)
+      0.5;                                 ///< nearest map point closer than this: point-to-plane residual
+  double evidence_inlier_fraction = 0.87;  ///< share of inliers expected under a true hypothesis
+  double evidence_chance_fraction = 0.70;  ///< share of chance inliers under the null (ground, generic walls)
+  double evidence_weight = 20.0;           ///< effective independent observations per frame (tempering)
   double evidence_footprint_m = 12.0;     ///< empty old map this near an old keyframe counts as an outlier
   double evidence_region_radius_m =
       30.0;                              ///< evidence only when the hypothesised pose is this near the match
@@ -164,10 +191,14 @@ struct HypothesisParams {
     v("t_max_frames", t_max_frames, "frames", "T_max: hypothesis age limit");
     v("prior_scale", prior_scale, "", "prior of a new hypothesis = prior_scale * similarity * fitness");
     v("prior_min", prior_min, "", "smallest prior of a new hypothesis");
+    v("prior_odometry_drift_fraction", prior_odometry_drift_fraction, "",
+      "odometry prior sigma per metre between the keyframes (deferred only; 0: no odometry prior)");
+    v("prior_odometry_min_m", prior_odometry_min_m, "m", "smallest sigma of the odometry prior");
     v("duplicate_distance_m", duplicate_distance_m, "m", "placement distance of a duplicate hypothesis");
     v("duplicate_angle_deg", duplicate_angle_deg, "deg", "placement angle of a duplicate hypothesis");
     v("skip_verification_distance_m", skip_verification_distance_m, "m",
       "no registration when an active hypothesis places the query this near the match");
+    v("evidence_model", evidence_model, "", "paper|mixture: per-point likelihood of eq 21");
     v("evidence_points", evidence_points, "", "scan points used for evidence per frame");
     v("evidence_sigma_m", evidence_sigma_m, "m", "sigma_r of the inlier residual Gaussian (eq 21)");
     v("evidence_outlier_range_m", evidence_outlier_range_m, "m", "uniform outlier range and coverage radius");
