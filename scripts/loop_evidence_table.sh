@@ -6,7 +6,8 @@
 #   mean time to commitment, mean hypothesis evaluation (LoopCloser::OnFrame) per frame.
 # Variants ("deferred-geom": the odometry prior on T_rel off, so only the residuals' evidence decides).
 # Usage: scripts/loop_evidence_table.sh OUT_DIR [DURATION_S]
-#   SEQS="campus:101 campus:102 bays:101" (default; world:seed, never the training seeds 1-3),
+#   SEQS="campus:101 campus:102 bays:101:150" (default; world:seed[:duration_s], never the training seeds
+#   1-3; bays walks slowly, and its first aliased candidates come after about 90 s),
 #   DESCRIPTORS="scan-context" (or "scan-context std"), GATES="off on",
 #   MODES="deferred deferred-geom immediate", PGFF=path of the binary.
 # The calibration (params.h, evidence block) came from campus seeds 1-2; keep those out of SEQS.
@@ -21,19 +22,19 @@ printf 'hypotheses:\n  prior_odometry_drift_fraction: 0\n' > "$out/no_prior.yaml
 echo "| seq | descriptor | gate | mode | TP | FP | events found/all | FN | precision | recall | F1 |" \
   "ATE loops m | ATE odom m | mean active | commit s | eval ms/frame |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-for entry in ${SEQS:-campus:101 campus:102 bays:101}; do
-  world=${entry%%:*}
-  seed=${entry##*:}
-  seq="$out/seq_${world}_${seed}"
+for entry in ${SEQS:-campus:101 campus:102 bays:101:150}; do
+  IFS=: read -r world seed seconds <<< "$entry"
+  seconds=${seconds:-$duration}
+  seq="$out/seq_${world}_${seed}_${seconds}s"
   vehicle=""
   [ "$world" = campus ] && vehicle="--vehicle"
   # shellcheck disable=SC2086
   [ -f "$seq/manifest.json" ] || nice "$pgff" -q simulate --world "$world" $vehicle --seed "$seed" \
-    --duration "$duration" --out "$seq" >/dev/null
+    --duration "$seconds" --out "$seq" >/dev/null
   for descriptor in ${DESCRIPTORS:-scan-context}; do
     for gate in ${GATES:-off on}; do
       for mode in ${MODES:-deferred deferred-geom immediate}; do
-        res="$out/run_${world}_${seed}_${descriptor}_gate${gate}_${mode}"
+        res="$out/run_${world}_${seed}_${seconds}s_${descriptor}_gate${gate}_${mode}"
         extra=()
         [ "$mode" = deferred-geom ] && extra=(--config "$out/no_prior.yaml")
         if [ ! -f "$res/eval.json" ]; then

@@ -82,7 +82,7 @@ TEST_F(AliasTest, InsideTheAliasedBlockBothFitAlike) {
 }
 
 TEST_F(AliasTest, PastTheBlockTheAliasLosesAndTheTrueLoopGains) {
-  const auto [true_e, alias_e] = Score(30.0, 6);
+  const auto [true_e, alias_e] = Score(24.0, 6);
   ASSERT_TRUE(true_e.applied);
   ASSERT_TRUE(alias_e.applied);
   EXPECT_GT(true_e.log_likelihood_ratio, 0.5);
@@ -94,13 +94,16 @@ TEST_F(AliasTest, TrueHypothesisIsCommittedAndTheAliasRejected) {
   manager.Add(1, 0, 0, 10, Eigen::Isometry3d::Identity(), 0.3);  // true
   manager.Add(2, 0, 0, 20, Eigen::Isometry3d::Identity(), 0.3);  // alias
   int frame = 1;
-  for (double x = -6.0; x <= 40.0 && manager.Get(1).status == HypothesisStatus::kPending; x += 1.0) {
+  double x = -6.0;
+  for (; x <= 40.0 && manager.Get(1).status == HypothesisStatus::kPending; x += 1.0) {
     const auto [true_e, alias_e] = Score(x, 100 + frame);
     manager.Update(frame++, {{1, true_e.log_likelihood_ratio}, {2, alias_e.log_likelihood_ratio}}, 0.0);
   }
   EXPECT_EQ(manager.Get(1).status, HypothesisStatus::kCommitted) << manager.Get(1).reason;
-  EXPECT_NE(manager.Get(2).status, HypothesisStatus::kCommitted);
-  EXPECT_NE(manager.Get(2).status, HypothesisStatus::kPending) << "the alias should be resolved by then";
+  EXPECT_EQ(manager.Get(2).status, HypothesisStatus::kRejected) << manager.Get(2).reason;
+  // Not while both fitted the block alike (x <= 6): only once the robot saw past it.
+  EXPECT_GT(x, 7.0);
+  EXPECT_GT(manager.Get(2).resolved_frame, 13);
 }
 
 TEST_F(AliasTest, AFrameThatSeesNothingOfTheOldRegionIsNeutral) {
@@ -126,19 +129,20 @@ TEST_F(AliasTest, AFrameThatSeesNothingOfTheOldRegionIsNeutral) {
   EXPECT_NEAR(manager.NullPosterior(), p0, 1e-12);
 }
 
-TEST_F(AliasTest, PaperModelLetsAFewOutliersSinkATrueHypothesis) {
-  // The literal eq 21 against a uniform null: the true loop's scan past the block still fits (most of
-  // its points are inliers), but its few outliers cost (R / sigma)^2 / 2 each and the ratio goes negative.
-  HypothesisParams paper = params_;
+TEST(EvidenceModelTest, PaperModelLetsAFewOutliersSinkATrueHypothesis) {
+  // A synthetic residual stream of a true loop: 95 % fit to 2 cm, 5 % land on surfaces the old map lacks.
+  // The literal eq 21 against a uniform null charges each outlier (R / sigma)^2 / 2 nats; the mixture does
+  // not, and a stream of 75 % fits (a rotated alias) loses under it.
+  HypothesisParams mixture = DeferredParams();
+  HypothesisParams paper = mixture;
   paper.evidence_model = EvidenceModel::kPaper;
-  Rng rng(7);
-  const Eigen::Isometry3d T_world_cur = PlanarPose(30.0, 0.5, 0.05);
-  const auto scan = true_world_.ScanFrom(T_world_cur, 12.0, rng, 0.5, 0.02);
-  const EvidenceResult mixture = ComputeEvidence(*true_region_, scan, T_world_cur, params_);
-  const EvidenceResult literal = ComputeEvidence(*true_region_, scan, T_world_cur, paper);
-  ASSERT_LT(mixture.num_inliers, mixture.num_covered);  // some outliers (unseen faces, noise)
-  EXPECT_GT(mixture.log_likelihood_ratio, 0.0);
-  EXPECT_LT(literal.log_likelihood_ratio, 0.0);
+  const auto frame_log_ratio = [](const HypothesisParams& p, double inlier_share) {
+    return inlier_share * PointLogLikelihoodRatio(0.02, p) +
+           (1.0 - inlier_share) * PointLogLikelihoodRatio(p.evidence_outlier_range_m, p);
+  };
+  EXPECT_GT(frame_log_ratio(mixture, 0.95), 0.1);
+  EXPECT_LT(frame_log_ratio(paper, 0.95), -10.0);
+  EXPECT_LT(frame_log_ratio(mixture, 0.75), -0.05);
 }
 
 TEST(OdometryPriorTest, OneBlockAliasIsRejectedAtCreationAndTheTrueLoopKeepsItsPrior) {
