@@ -149,16 +149,19 @@ hypotheses:
   t_max_frames: 100  # T_max: hypothesis age limit [frames]
   prior_scale: 0.5  # prior of a new hypothesis = prior_scale * similarity * fitness
   prior_min: 0.05  # smallest prior of a new hypothesis
+  prior_odometry_drift_fraction: 0.03  # odometry prior sigma per metre between the keyframes (deferred only; 0: no odometry prior)
+  prior_odometry_min_m: 3.0  # smallest sigma of the odometry prior [m]
   duplicate_distance_m: 2.0  # placement distance of a duplicate hypothesis [m]
   duplicate_angle_deg: 10.0  # placement angle of a duplicate hypothesis [deg]
   skip_verification_distance_m: 5.0  # no registration when an active hypothesis places the query this near the match [m]
+  evidence_model: "mixture"  # paper|mixture: per-point likelihood of eq 21
   evidence_points: 500  # scan points used for evidence per frame
-  evidence_sigma_m: 0.15  # sigma_r of the inlier residual Gaussian (eq 21) [m]
+  evidence_sigma_m: 0.06  # sigma_r of the inlier residual Gaussian (eq 21) [m]
   evidence_outlier_range_m: 1.5  # uniform outlier range and coverage radius [m]
   evidence_plane_max_distance_m: 0.5  # point-to-plane residual when the nearest map point is this close [m]
-  evidence_inlier_fraction: 0.8  # inlier share under a true hypothesis
-  evidence_chance_fraction: 0.4  # chance inlier share under the null h_0
-  evidence_weight: 1.0  # effective independent observations per frame
+  evidence_inlier_fraction: 0.87  # inlier share under a true hypothesis
+  evidence_chance_fraction: 0.7  # chance inlier share under the null h_0
+  evidence_weight: 20.0  # effective independent observations per frame
   evidence_footprint_m: 12.0  # empty old map this near an old keyframe is an outlier [m]
   evidence_region_radius_m: 30.0  # evidence only this near the match keyframe [m]
   evidence_min_covered_points: 30  # points near the old map needed
