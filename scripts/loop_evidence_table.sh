@@ -16,9 +16,14 @@ out=${1:?output folder}
 duration=${2:-70}
 pgff=${PGFF:-$(dirname "$0")/../build/pgff}
 mkdir -p "$out"
-printf 'loop_verification:\n  odometry_gate_fraction: 0\n' > "$out/gate_off.yaml"
-printf 'loop_verification:\n  odometry_gate_fraction: 0.05\n' > "$out/gate_on.yaml"
-printf 'hypotheses:\n  prior_odometry_drift_fraction: 0\n' > "$out/no_prior.yaml"
+# One config file per (gate, odometry prior): `pgff run` takes a single --config.
+for gate in off on; do
+  fraction=0
+  [ "$gate" = on ] && fraction=0.05
+  printf 'loop_verification:\n  odometry_gate_fraction: %s\n' "$fraction" > "$out/gate_$gate.yaml"
+  cp "$out/gate_$gate.yaml" "$out/gate_${gate}_geom.yaml"
+  printf 'hypotheses:\n  prior_odometry_drift_fraction: 0\n' >> "$out/gate_${gate}_geom.yaml"
+done
 echo "| seq | descriptor | gate | mode | TP | FP | events found/all | FN | precision | recall | F1 |" \
   "ATE loops m | ATE odom m | mean active | commit s | eval ms/frame |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
@@ -35,11 +40,11 @@ for entry in ${SEQS:-campus:101 campus:102 bays:101:150}; do
     for gate in ${GATES:-off on}; do
       for mode in ${MODES:-deferred deferred-geom immediate}; do
         res="$out/run_${world}_${seed}_${seconds}s_${descriptor}_gate${gate}_${mode}"
-        extra=()
-        [ "$mode" = deferred-geom ] && extra=(--config "$out/no_prior.yaml")
+        config="$out/gate_$gate.yaml"
+        [ "$mode" = deferred-geom ] && config="$out/gate_${gate}_geom.yaml"
         if [ ! -f "$res/eval.json" ]; then
           nice "$pgff" -q run "$seq" --loop "${mode%-geom}" --loop-descriptor "$descriptor" \
-            --config "$out/gate_$gate.yaml" "${extra[@]}" --out "$res" >/dev/null
+            --config "$config" --out "$res" >/dev/null
           nice "$pgff" -q eval run "$res" --gt "$seq" >/dev/null
         fi
         python3 - "$res" "$world:$seed" "$descriptor" "$gate" "$mode" <<'PY'
