@@ -246,3 +246,8 @@ pgff_add_test(NAME test_merge SOURCES merge/loop_consistency_test.cc merge/sessi
 
 # --- issue 22 (wip/pgffacc): the degeneracy-aware information on scenes with known free directions ---
 pgff_add_test(NAME test_degeneracy SOURCES features/degeneracy_test.cc DEPS pgff::features pgff::odometry)
+
+# --- issue 21 (wip/evidence): evidence that discriminates (eq 21), the odometry prior on T_rel ---
+pgff_add_test(NAME test_loop_evidence
+  SOURCES loop/evidence_alias_test.cc loop/synthetic_scene.cc
+  DEPS pgff::loop)
