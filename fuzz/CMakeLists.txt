@@ -8,6 +8,13 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
                       "-DCMAKE_C_COMPILER=clang, as scripts/fuzz.sh does")
 endif()
 
+# Unity batches: the readers share their headers (Eigen, fmt, the message types) and the inline code those
+# instantiate, which each translation unit otherwise parses, instruments and compiles again; batching cuts
+# the cold build's compile CPU about 2.5x. Same sanitizers and coverage; scripts/fuzz.sh --smoke turns it on.
+option(PGFF_FUZZ_UNITY_BUILD "Compile the fuzz libraries and fuzz_all in unity batches (the smoke build)" OFF)
+set(PGFF_FUZZ_UNITY_BATCH 8 CACHE STRING
+    "Sources per unity batch with PGFF_FUZZ_UNITY_BUILD (smaller: more batches to build in parallel)")
+
 set(PGFF_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
                     -gline-tables-only)
 
@@ -61,6 +68,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 
+function(pgff_fuzz_unity target)
+  if(PGFF_FUZZ_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${PGFF_FUZZ_UNITY_BATCH})
+  endif()
+endfunction()
+
 # Every module's include root (build-dir symlinks made by pgff_add_module) and the loaders' private headers.
 file(GLOB module_roots LIST_DIRECTORIES true ${CMAKE_BINARY_DIR}/module_include/*)
 function(pgff_fuzz_library name)
@@ -69,6 +82,7 @@ function(pgff_fuzz_library name)
   target_include_directories(${name} PUBLIC ${module_roots} ${ld} ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json yaml-cpp
     Open3D::Open3D SQLite::SQLite3 BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4)
+  pgff_fuzz_unity(${name})
 endfunction()
 pgff_fuzz_library(pgff_fuzz_readers ${PGFF_FUZZ_READER_SOURCES} ${ld}/sim/sim_source.cc fuzz_input.cc
                   decode_message.cc)
@@ -87,6 +101,7 @@ function(pgff_add_fuzzer)
   endif()
   pgff_set_warnings(${target})
   set_property(GLOBAL APPEND PROPERTY PGFF_FUZZERS ${target})
+  set_property(GLOBAL APPEND PROPERTY PGFF_FUZZ_NAMES ${ARG_NAME})
 endfunction()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/harnesses.cmake)
@@ -95,8 +110,44 @@ get_property(pgff_fuzzers GLOBAL PROPERTY PGFF_FUZZERS)
 add_custom_target(fuzzers DEPENDS ${pgff_fuzzers})
 
 # The generated seeds (scripts/fuzz.sh runs it into build-fuzz/corpus/).
-add_executable(fuzz_make_seeds make_seeds.cc)
+add_executable(fuzz_make_seeds make_seeds_main.cc make_seeds.cc)
 target_compile_options(fuzz_make_seeds PRIVATE ${PGFF_FUZZ_FLAGS})
 target_link_options(fuzz_make_seeds PRIVATE ${PGFF_FUZZ_FLAGS})
 target_link_libraries(fuzz_make_seeds PRIVATE pgff_fuzz_readers)
 add_dependencies(fuzzers fuzz_make_seeds)
+
+# fuzz_all: every harness and the seed generator in one binary, linked once (scripts/fuzz.sh --smoke, CI's
+# run). Each harness source is compiled through a generated wrapper that renames its LLVMFuzzerTestOneInput;
+# all_fuzzer.cc picks the one named by the symlink it is called through, fuzz/all/fuzz_<name>.
+get_property(pgff_fuzz_names GLOBAL PROPERTY PGFF_FUZZ_NAMES)
+set(all_dir ${CMAKE_CURRENT_BINARY_DIR}/all)
+set(all_sources all_fuzzer.cc make_seeds.cc ${all_dir}/harness_table.cc)
+set(all_declarations "")
+set(all_rows "")
+foreach(name ${pgff_fuzz_names})
+  file(CONFIGURE OUTPUT ${all_dir}/${name}_entry.cc CONTENT
+       "#define LLVMFuzzerTestOneInput PgffFuzz_${name}\n#include \"${CMAKE_CURRENT_SOURCE_DIR}/${name}_fuzzer.cc\"\n"
+       "#undef LLVMFuzzerTestOneInput\n")
+  list(APPEND all_sources ${all_dir}/${name}_entry.cc)
+  string(APPEND all_declarations "extern \"C\" int PgffFuzz_${name}(const std::uint8_t*, std::size_t);\n")
+  string(APPEND all_rows "      {\"${name}\", &PgffFuzz_${name}},\n")
+endforeach()
+file(CONFIGURE OUTPUT ${all_dir}/harness_table.cc CONTENT "#include \"all_harnesses.h\"
+${all_declarations}
+std::span<const pgff::fuzz::Harness> pgff::fuzz::AllHarnesses() {
+  static constexpr Harness kHarnesses[] = {
+${all_rows}  };
+  return kHarnesses;
+}
+")
+add_executable(fuzz_all ${all_sources})
+set_target_properties(fuzz_all PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${all_dir})
+target_compile_options(fuzz_all PRIVATE -fsanitize=fuzzer ${PGFF_FUZZ_FLAGS})
+target_link_options(fuzz_all PRIVATE -fsanitize=fuzzer ${PGFF_FUZZ_FLAGS})
+target_link_libraries(fuzz_all PRIVATE pgff_fuzz_config pgff_fuzz_readers)
+pgff_set_warnings(fuzz_all)
+pgff_fuzz_unity(fuzz_all)
+foreach(name ${pgff_fuzz_names} make_seeds)
+  add_custom_command(TARGET fuzz_all POST_BUILD
+                     COMMAND ${CMAKE_COMMAND} -E create_symlink fuzz_all ${all_dir}/fuzz_${name} VERBATIM)
+endforeach()

@@ -1,12 +1,15 @@
 // fuzz_make_seeds SHARED_DATA CORPUS: small valid inputs for the harnesses, written into CORPUS/<harness>/
 // (a build folder, never the repository). Logs and messages come from pgff's own writers and encoders;
 // packet seeds are the first datagrams of the real pcaps in SHARED_DATA (skipped when it is absent).
+// MakeSeedsMain is shared by the standalone fuzz_make_seeds (make_seeds_main.cc) and fuzz_all.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
 #include <vector>
+
+#include "make_seeds.h"
 
 #include "bag/mcap_writer.h"
 #include "bag/rosbag1_writer.h"
@@ -158,7 +161,7 @@ void WritePacketSeeds(const fs::path& data, const fs::path& corpus) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int pgff::fuzz::MakeSeedsMain(int argc, char** argv) {
   if (argc != 3) {
     std::fprintf(stderr, "usage: %s SHARED_DATA CORPUS\n", argv[0]);
     return 2;

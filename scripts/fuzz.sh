@@ -1,16 +1,20 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer harnesses of fuzz/ (clang, ASan + UBSan) in build-fuzz/ and runs each for a given
-# time, niced. Not part of scripts/test.sh. Corpora live in build-fuzz/corpus/<harness>/ (seeded from
-# ../shared/data and pgff's own writers, grown by the runs), crashes in build-fuzz/crashes/<harness>/,
-# logs in build-fuzz/logs/; the table of executions and coverage goes to stdout and build-fuzz/fuzz_report.txt.
+# Builds the libFuzzer harnesses of fuzz/ (clang, ASan + UBSan) and runs each for a given time, niced, a
+# few at once. Not part of scripts/test.sh's default run (PGFF_FUZZ_SMOKE=1 adds the smoke run; CI sets it).
+# Corpora live in <dir>/corpus/<harness>/ (seeded from ../shared/data and pgff's own writers, grown by the
+# full runs), crashes in <dir>/crashes/<harness>/, logs in <dir>/logs/; the table of executions and
+# coverage goes to stdout and <dir>/fuzz_report.txt. See fuzz/README.md.
 #
-#   scripts/fuzz.sh [--time S] [--harness NAME]... [--smoke] [--no-build]
-#     --time S       seconds per harness (default 60)
+#   scripts/fuzz.sh [--time S] [--harness NAME]... [--smoke] [--no-build] [--clean]
+#     --time S       seconds per harness (default 60); one binary per harness (fuzz/fuzz_<name>)
 #     --harness NAME only this harness (repeatable; default: all of fuzz/harnesses.cmake)
-#     --smoke        3 s per harness, corpus from seeds only; exits 1 if any harness found something
+#     --smoke        3 s per harness on the seeds alone (new inputs are dropped), every harness from one
+#                    binary (fuzz/all/fuzz_all: one link), in its own folder; exits 1 if any harness found
+#                    something, after printing the end of its log
 #     --no-build     use the harnesses already built
-# Environment: PGFF_SHARED_DATA_DIR (default ../shared/data), PGFF_JOBS (build jobs, default 2),
-# PGFF_FUZZ_DIR (default ./build-fuzz).
+#     --clean        remove the folder at the end when nothing was found (kept, with the findings, otherwise)
+# Environment: PGFF_SHARED_DATA_DIR (default ../shared/data), PGFF_JOBS (build jobs and harnesses run at
+# once, default 2), PGFF_FUZZ_DIR (default ./build-fuzz, ./build-fuzz-smoke with --smoke).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -19,21 +23,26 @@ TIME=60
 HARNESSES=()
 SMOKE=0
 BUILD=1
+CLEAN=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --time) TIME="$2"; shift 2 ;;
     --harness) HARNESSES+=("$2"); shift 2 ;;
     --smoke) SMOKE=1; TIME=3; shift ;;
     --no-build) BUILD=0; shift ;;
+    --clean) CLEAN=1; shift ;;
     *) echo "fuzz.sh: unknown argument '$1' (see the comment at the top of scripts/fuzz.sh)" >&2; exit 2 ;;
   esac
 done
 
-OUT=${PGFF_FUZZ_DIR:-$ROOT/build-fuzz}
+if [ "$SMOKE" -eq 1 ]; then OUT=${PGFF_FUZZ_DIR:-$ROOT/build-fuzz-smoke}; else OUT=${PGFF_FUZZ_DIR:-$ROOT/build-fuzz}; fi
 DATA=${PGFF_SHARED_DATA_DIR:-$ROOT/../shared/data}
-if [ ${#HARNESSES[@]} -eq 0 ]; then
-  mapfile -t HARNESSES < <(sed -n 's/^pgff_add_fuzzer(NAME \([a-z0-9_]*\).*/\1/p' fuzz/harnesses.cmake)
-fi
+JOBS=${PGFF_JOBS:-2}
+ALL_HARNESSES=()
+mapfile -t ALL_HARNESSES < <(sed -n 's/^pgff_add_fuzzer(NAME \([a-z0-9_]*\).*/\1/p' fuzz/harnesses.cmake)
+if [ ${#HARNESSES[@]} -eq 0 ]; then HARNESSES=("${ALL_HARNESSES[@]}"); fi
+# The smoke run's harnesses are symlinks to fuzz_all (all_fuzzer.cc runs the one it is called as).
+if [ "$SMOKE" -eq 1 ]; then BIN="$OUT/fuzz/all"; else BIN="$OUT/fuzz"; fi
 
 # -max_len per format: room for a few records or packets, small enough to stay fast.
 max_len() {
@@ -46,60 +55,101 @@ max_len() {
   esac
 }
 
-if [ "$BUILD" -eq 1 ]; then
+build() {
   command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found (scripts/install_deps.sh)" >&2; exit 1; }
-  launcher=()
+  local launcher=()
   if command -v ccache >/dev/null; then
     launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
   fi
   # Debug without -g: assertions stay on (NDEBUG unset), -O1 as libFuzzer recommends; line tables come
-  # from fuzz/CMakeLists.txt.
-  cmake -S . -B "$OUT" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DCMAKE_C_FLAGS_DEBUG=-O1 \
-    -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DPGFF_BUILD_FUZZERS=ON -DPGFF_BUILD_TESTS=OFF \
-    -DPGFF_BUILD_BENCHMARKS=OFF "${launcher[@]}" >"$OUT.configure.log" 2>&1 \
-    || { tail -n 20 "$OUT.configure.log" >&2; exit 1; }
-  targets=(fuzz_make_seeds)
-  for h in "${HARNESSES[@]}"; do targets+=("fuzz_$h"); done
-  nice cmake --build "$OUT" -j"${PGFF_JOBS:-2}" --target "${targets[@]}"
-fi
-
-mkdir -p "$OUT/corpus" "$OUT/crashes" "$OUT/logs"
-"$OUT/fuzz/fuzz_make_seeds" "$DATA" "$OUT/corpus"
-python3 fuzz/seeds.py "$DATA" "$OUT/corpus" "$ROOT"
-
-report="$OUT/fuzz_report.txt"
-printf '%-22s %9s %12s %8s %8s %8s  %s\n' harness max_len executions exec/s cov ft found | tee "$report"
-found_any=0
-total=0
-for h in "${HARNESSES[@]}"; do
-  corpus="$OUT/corpus/$h"
-  mkdir -p "$corpus" "$OUT/crashes/$h"
+  # from fuzz/CMakeLists.txt. The smoke build trades speed of execution for a cold build CI can afford:
+  # -O0 and unity batches (about 4x less compile CPU), the same sanitizers and coverage.
+  local mode=(-DCMAKE_CXX_FLAGS_DEBUG=-O1 -DCMAKE_C_FLAGS_DEBUG=-O1 -DPGFF_FUZZ_UNITY_BUILD=OFF)
   if [ "$SMOKE" -eq 1 ]; then
-    corpus_args=("$(mktemp -d)" "$corpus")  # new units go to a scratch folder; the seeds stay as they are
-  else
-    corpus_args=("$corpus")
+    mode=(-DCMAKE_CXX_FLAGS_DEBUG=-O0 -DCMAKE_C_FLAGS_DEBUG=-O0 -DPGFF_FUZZ_UNITY_BUILD=ON)
   fi
-  log="$OUT/logs/$h.log"
-  set +e
-  nice "$OUT/fuzz/fuzz_$h" "${corpus_args[@]}" -max_total_time="$TIME" -max_len="$(max_len "$h")" \
-    -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$OUT/crashes/$h/" >"$log" 2>&1
-  rc=$?
-  set -e
+  cmake -S . -B "$OUT" -DCMAKE_BUILD_TYPE=Debug "${mode[@]}" -DCMAKE_CXX_COMPILER=clang++ \
+    -DCMAKE_C_COMPILER=clang -DPGFF_BUILD_FUZZERS=ON -DPGFF_BUILD_TESTS=OFF -DPGFF_BUILD_BENCHMARKS=OFF \
+    -DPGFF_BUILD_VIEWER=OFF "${launcher[@]}" >"$OUT.configure.log" 2>&1 \
+    || { tail -n 20 "$OUT.configure.log" >&2; exit 1; }
+  # One target per build: the Makefile generator builds several --target goals one after the other.
+  local targets=()
+  if [ "$SMOKE" -eq 1 ]; then
+    targets=(fuzz_all)
+  elif [ ${#HARNESSES[@]} -eq ${#ALL_HARNESSES[@]} ]; then
+    targets=(fuzzers)
+  else
+    targets=(fuzz_make_seeds)
+    for h in "${HARNESSES[@]}"; do targets+=("fuzz_$h"); done
+  fi
+  nice cmake --build "$OUT" -j"$JOBS" --target "${targets[@]}"
+}
+
+# One harness into logs/<h>.log and its exit status into logs/<h>.rc.
+run_one() {
+  local h=$1 corpus_args=("$OUT/corpus/$1") rc=0
+  mkdir -p "$OUT/corpus/$h" "$OUT/crashes/$h"
+  if [ "$SMOKE" -eq 1 ]; then
+    mkdir -p "$OUT/scratch/$h"
+    corpus_args=("$OUT/scratch/$h" "$OUT/corpus/$h")  # new units go to scratch; the seeds stay as they are
+  fi
+  nice "$BIN/fuzz_$h" "${corpus_args[@]}" -max_total_time="$TIME" -max_len="$(max_len "$h")" \
+    -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$OUT/crashes/$h/" \
+    >"$OUT/logs/$h.log" 2>&1 || rc=$?
+  echo "$rc" >"$OUT/logs/$h.rc"
+}
+
+# One row of the table; returns 1 when the harness found something.
+report_row() {
+  local h=$1 log="$OUT/logs/$1.log" rc execs speed cov ft found="-"
+  rc=$(cat "$OUT/logs/$h.rc")
   # A harness that fails on its seed corpus prints no cov/ft line: grep's status must not end the script.
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1 || true)
   speed=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1 || true)
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -n 1 | cut -d' ' -f2 || true)
   ft=$(grep -o 'ft: [0-9]*' "$log" | tail -n 1 | cut -d' ' -f2 || true)
-  found="-"
   if [ "$rc" -ne 0 ]; then
     found=$(grep -o -m1 -E 'ERROR: (AddressSanitizer|UndefinedBehaviorSanitizer|libFuzzer): [a-z-]*|runtime error|terminate called|SUMMARY: [A-Za-z]*: [a-z-]*' "$log" | head -n 1 || true)
     found="${found:-exit $rc} (see $log)"
-    found_any=1
   fi
   total=$((total + ${execs:-0}))
   printf '%-22s %9s %12s %8s %8s %8s  %s\n' "$h" "$(max_len "$h")" "${execs:-0}" "${speed:-0}" "${cov:-?}" \
-    "${ft:-?}" "$found" | tee -a "$report"
+    "${ft:-?}" "$found"
+  [ "$rc" -eq 0 ]
+}
+
+if [ "$BUILD" -eq 1 ]; then build; fi
+rm -rf "$OUT/logs" "$OUT/scratch"
+mkdir -p "$OUT/corpus" "$OUT/crashes" "$OUT/logs"
+"$BIN/fuzz_make_seeds" "$DATA" "$OUT/corpus"
+python3 fuzz/seeds.py "$DATA" "$OUT/corpus" "$ROOT"
+
+running=0
+for h in "${HARNESSES[@]}"; do
+  if [ "$running" -ge "$JOBS" ]; then wait -n; running=$((running - 1)); fi
+  run_one "$h" &
+  running=$((running + 1))
 done
-printf '%-22s %9s %12s\n' total "" "$total" | tee -a "$report"
-if [ "$SMOKE" -eq 1 ] && [ "$found_any" -eq 1 ]; then exit 1; fi
+wait
+rm -rf "$OUT/scratch"
+
+report="$OUT/fuzz_report.txt"
+failed=()
+total=0
+{
+  printf '%-22s %9s %12s %8s %8s %8s  %s\n' harness max_len executions exec/s cov ft found
+  for h in "${HARNESSES[@]}"; do report_row "$h" || failed+=("$h"); done
+  printf '%-22s %9s %12s\n' total "" "$total"
+} >"$report"
+cat "$report"
+for h in "${failed[@]}"; do
+  echo "--- fuzz_$h found something; the end of $OUT/logs/$h.log (input in $OUT/crashes/$h/):"
+  tail -n 60 "$OUT/logs/$h.log"
+done
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "fuzz.sh: ${#failed[@]} of ${#HARNESSES[@]} harnesses found something: ${failed[*]}"
+  if [ "$SMOKE" -eq 1 ]; then exit 1; fi
+elif [ "$CLEAN" -eq 1 ]; then
+  rm -rf "$OUT" "$OUT.configure.log"
+fi
 exit 0
