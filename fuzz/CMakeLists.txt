@@ -68,6 +68,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 
+# Sources whose file-local names (anonymous namespace) repeat another reader's, compiled alone in a unity
+# build. A "redefinition of" error in the smoke build after a reader gains a helper means one more belongs
+# here (the reader's own build never sees it).
+set(PGFF_FUZZ_UNITY_ALONE ${ld}/bag/rosbag1_writer.cc ${ld}/packets/velodyne_calibration_io.cc
+    ${ld}/packets/velodyne_packet.cc ${ld}/packets/velodyne_nebula_vlp32.cc)
+set_source_files_properties(${PGFF_FUZZ_UNITY_ALONE} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 function(pgff_fuzz_unity target)
   if(PGFF_FUZZ_UNITY_BUILD)
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${PGFF_FUZZ_UNITY_BATCH})
@@ -125,9 +131,10 @@ set(all_sources all_fuzzer.cc make_seeds.cc ${all_dir}/harness_table.cc)
 set(all_declarations "")
 set(all_rows "")
 foreach(name ${pgff_fuzz_names})
-  file(CONFIGURE OUTPUT ${all_dir}/${name}_entry.cc CONTENT
-       "#define LLVMFuzzerTestOneInput PgffFuzz_${name}\n#include \"${CMAKE_CURRENT_SOURCE_DIR}/${name}_fuzzer.cc\"\n"
-       "#undef LLVMFuzzerTestOneInput\n")
+  set(entry "#define LLVMFuzzerTestOneInput PgffFuzz_${name}\n"
+            "#include \"${CMAKE_CURRENT_SOURCE_DIR}/${name}_fuzzer.cc\"\n#undef LLVMFuzzerTestOneInput\n")
+  string(CONCAT entry ${entry})
+  file(CONFIGURE OUTPUT ${all_dir}/${name}_entry.cc CONTENT "${entry}" @ONLY)
   list(APPEND all_sources ${all_dir}/${name}_entry.cc)
   string(APPEND all_declarations "extern \"C\" int PgffFuzz_${name}(const std::uint8_t*, std::size_t);\n")
   string(APPEND all_rows "      {\"${name}\", &PgffFuzz_${name}},\n")
@@ -139,7 +146,7 @@ std::span<const pgff::fuzz::Harness> pgff::fuzz::AllHarnesses() {
 ${all_rows}  };
   return kHarnesses;
 }
-")
+" @ONLY)
 add_executable(fuzz_all ${all_sources})
 set_target_properties(fuzz_all PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${all_dir})
 target_compile_options(fuzz_all PRIVATE -fsanitize=fuzzer ${PGFF_FUZZ_FLAGS})

@@ -19,14 +19,16 @@ void RemoveScratch() {
 
 }  // namespace
 
+// Never destroyed: a function-local static path would be destroyed before the atexit handler registered
+// while it was being built runs, and RemoveScratch would then remove nothing.
 const fs::path& ScratchDir() {
-  static const fs::path dir = [] {
-    const fs::path path = fs::temp_directory_path() / ("pgff-fuzz-" + std::to_string(::getpid()));
-    fs::create_directories(path);
+  static const fs::path* const dir = [] {
+    auto* path = new fs::path(fs::temp_directory_path() / ("pgff-fuzz-" + std::to_string(::getpid())));
+    fs::create_directories(*path);
     std::atexit(RemoveScratch);
     return path;
   }();
-  return dir;
+  return *dir;
 }
 
 fs::path WriteInput(Bytes bytes, const fs::path& relative_path) {

@@ -93,7 +93,10 @@ run_one() {
     mkdir -p "$OUT/scratch/$h"
     corpus_args=("$OUT/scratch/$h" "$OUT/corpus/$h")  # new units go to scratch; the seeds stay as they are
   fi
-  nice "$BIN/fuzz_$h" "${corpus_args[@]}" -max_total_time="$TIME" -max_len="$(max_len "$h")" \
+  # The harnesses' scratch files (fuzz_input.h) go under the folder: a crash ends the process before its
+  # exit handler removes them.
+  mkdir -p "$OUT/scratch/tmp"
+  TMPDIR="$OUT/scratch/tmp" nice "$BIN/fuzz_$h" "${corpus_args[@]}" -max_total_time="$TIME" -max_len="$(max_len "$h")" \
     -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$OUT/crashes/$h/" \
     >"$OUT/logs/$h.log" 2>&1 || rc=$?
   echo "$rc" >"$OUT/logs/$h.rc"
@@ -118,7 +121,9 @@ report_row() {
   [ "$rc" -eq 0 ]
 }
 
+started=$SECONDS
 if [ "$BUILD" -eq 1 ]; then build; fi
+built=$SECONDS
 rm -rf "$OUT/logs" "$OUT/scratch"
 mkdir -p "$OUT/corpus" "$OUT/crashes" "$OUT/logs"
 "$BIN/fuzz_make_seeds" "$DATA" "$OUT/corpus"
@@ -142,6 +147,7 @@ total=0
   printf '%-22s %9s %12s\n' total "" "$total"
 } >"$report"
 cat "$report"
+echo "fuzz.sh: build $((built - started)) s, seeds and runs $((SECONDS - built)) s (wall)"
 for h in "${failed[@]}"; do
   echo "--- fuzz_$h found something; the end of $OUT/logs/$h.log (input in $OUT/crashes/$h/):"
   tail -n 60 "$OUT/logs/$h.log"
