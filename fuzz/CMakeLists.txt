@@ -10,7 +10,7 @@ endif()
 
 # Unity batches: the readers share their headers (Eigen, fmt, the message types) and the inline code those
 # instantiate, which each translation unit otherwise parses, instruments and compiles again; batching cuts
-# the cold build's compile CPU about 2.5x. Same sanitizers and coverage; scripts/fuzz.sh --smoke turns it on.
+# that repeated work (fuzz/README.md has the times). Same sanitizers and coverage; fuzz.sh --smoke turns it on.
 option(PGFF_FUZZ_UNITY_BUILD "Compile the fuzz libraries and fuzz_all in unity batches (the smoke build)" OFF)
 set(PGFF_FUZZ_UNITY_BATCH 8 CACHE STRING
     "Sources per unity batch with PGFF_FUZZ_UNITY_BUILD (smaller: more batches to build in parallel)")

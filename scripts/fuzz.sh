@@ -62,13 +62,12 @@ build() {
     launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
   fi
   # Debug without -g: assertions stay on (NDEBUG unset), -O1 as libFuzzer recommends; line tables come
-  # from fuzz/CMakeLists.txt. The smoke build trades speed of execution for a cold build CI can afford:
-  # -O0 and unity batches (about 4x less compile CPU), the same sanitizers and coverage.
-  local mode=(-DCMAKE_CXX_FLAGS_DEBUG=-O1 -DCMAKE_C_FLAGS_DEBUG=-O1 -DPGFF_FUZZ_UNITY_BUILD=OFF)
-  if [ "$SMOKE" -eq 1 ]; then
-    mode=(-DCMAKE_CXX_FLAGS_DEBUG=-O0 -DCMAKE_C_FLAGS_DEBUG=-O0 -DPGFF_FUZZ_UNITY_BUILD=ON)
-  fi
-  cmake -S . -B "$OUT" -DCMAKE_BUILD_TYPE=Debug "${mode[@]}" -DCMAKE_CXX_COMPILER=clang++ \
+  # from fuzz/CMakeLists.txt. The smoke build compiles in unity batches, for a cold build CI can afford
+  # (-O0 would save another third of the compile time but runs the readers several times slower).
+  local unity=OFF
+  if [ "$SMOKE" -eq 1 ]; then unity=ON; fi
+  cmake -S . -B "$OUT" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DCMAKE_C_FLAGS_DEBUG=-O1 \
+    -DPGFF_FUZZ_UNITY_BUILD=$unity -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_C_COMPILER=clang -DPGFF_BUILD_FUZZERS=ON -DPGFF_BUILD_TESTS=OFF -DPGFF_BUILD_BENCHMARKS=OFF \
     -DPGFF_BUILD_VIEWER=OFF "${launcher[@]}" >"$OUT.configure.log" 2>&1 \
     || { tail -n 20 "$OUT.configure.log" >&2; exit 1; }
