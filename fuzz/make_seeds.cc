@@ -2,14 +2,14 @@
 // (a build folder, never the repository). Logs and messages come from pgff's own writers and encoders;
 // packet seeds are the first datagrams of the real pcaps in SHARED_DATA (skipped when it is absent).
 // MakeSeedsMain is shared by the standalone fuzz_make_seeds (make_seeds_main.cc) and fuzz_all.
+#include "make_seeds.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
 #include <vector>
-
-#include "make_seeds.h"
 
 #include "bag/mcap_writer.h"
 #include "bag/rosbag1_writer.h"
@@ -27,8 +27,8 @@ namespace {
 
 void Save(const fs::path& path, const Blob& bytes) {
   fs::create_directories(path.parent_path());
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
-                                              static_cast<std::streamsize>(bytes.size()));
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
 }
 
 Blob Load(const fs::path& path) {
@@ -87,8 +87,9 @@ void WriteBagSeeds(const fs::path& corpus) {
     const fs::path path = corpus / "rosbag1" / (std::string(name) + ".bag");
     fs::create_directories(path.parent_path());
     Rosbag1Writer bag(path, compression, 512);  // small chunks: several per bag
-    const auto cloud = bag.AddTopic("/points", "sensor_msgs/PointCloud2", msgs::ros1::KnownMd5("sensor_msgs/PointCloud2"),
-                                    msgs::ros1::Definition("sensor_msgs/PointCloud2"));
+    const auto cloud =
+        bag.AddTopic("/points", "sensor_msgs/PointCloud2", msgs::ros1::KnownMd5("sensor_msgs/PointCloud2"),
+                     msgs::ros1::Definition("sensor_msgs/PointCloud2"));
     const auto imu = bag.AddTopic("/imu", "sensor_msgs/Imu", msgs::ros1::KnownMd5("sensor_msgs/Imu"),
                                   msgs::ros1::Definition("sensor_msgs/Imu"));
     for (int i = 0; i < 3; ++i) {
@@ -146,7 +147,8 @@ void WritePacketSeeds(const fs::path& data, const fs::path& corpus) {
     }
   }
   const fs::path ouster = data / "pcap/ouster";
-  const char* recordings[] = {"OS-1-32-G_v2.1.1_1024x10", "OS-0-128-U1_v2.3.0_1024x10", "OS-2-32-U0_v2.0.0_1024x10"};
+  const char* recordings[] = {"OS-1-32-G_v2.1.1_1024x10", "OS-0-128-U1_v2.3.0_1024x10",
+                              "OS-2-32-U0_v2.0.0_1024x10"};
   for (const char* name : recordings) {
     const fs::path pcap = ouster / (std::string(name) + ".pcap");
     if (!fs::exists(pcap)) continue;
