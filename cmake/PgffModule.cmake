@@ -139,9 +139,9 @@ endfunction()
 
 cmake_language(DEFER CALL _pgff_check_module_links)
 
-# pgff_add_test(NAME <name> SOURCES <files...> DEPS <targets...> [LABELS <labels...>])
+# pgff_add_test(NAME <name> SOURCES <files...> DEPS <targets...> [LABELS <labels...>] [ONE_PROCESS])
 function(pgff_add_test)
-  cmake_parse_arguments(ARG "" "NAME" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "ONE_PROCESS" "NAME" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} pgff_test_support GTest::gtest_main GTest::gmock)
   pgff_set_warnings(${ARG_NAME})
@@ -149,6 +149,14 @@ function(pgff_add_test)
   set(labels unit)
   if(ARG_LABELS)
     set(labels ${ARG_LABELS})
+  endif()
+  if(ARG_ONE_PROCESS)
+    # One CTest test running the whole binary: for suites whose expensive SetUpTestSuite (simulations, a
+    # batch) every test shares; gtest_discover_tests would run it once per test, in its own process.
+    add_test(NAME ${ARG_NAME} COMMAND ${ARG_NAME})
+    set_tests_properties(${ARG_NAME} PROPERTIES LABELS "${labels}"
+                         ENVIRONMENT "PGFF_SHARED_DATA_DIR=${PGFF_SHARED_DATA_DIR}")
+    return()
   endif()
   gtest_discover_tests(${ARG_NAME}
     PROPERTIES LABELS "${labels}"

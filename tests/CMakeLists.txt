@@ -219,7 +219,7 @@ pgff_add_test(NAME test_loop_std_e2e SOURCES loop/synthetic_scene.cc loop/std_lo
   DEPS pgff::loop LABELS e2e)
 if(TARGET pgff)
   pgff_add_test(NAME test_loop_std_cli_e2e SOURCES loop/std_cli_e2e_test.cc DEPS nlohmann_json::nlohmann_json
-    LABELS e2e)
+    LABELS e2e ONE_PROCESS)
   # Loops the 70 s campus drive commits with STD (measured; 0 would only check that it runs).
   target_compile_definitions(test_loop_std_cli_e2e PRIVATE PGFF_BINARY="$<TARGET_FILE:pgff>" PGFF_STD_E2E_MIN_LOOPS=1)
   add_dependencies(test_loop_std_cli_e2e pgff)
@@ -236,7 +236,7 @@ target_include_directories(test_sim_harder PRIVATE ${PROJECT_SOURCE_DIR}/src/sim
 # --- merge (issue 24): multi-session maps of simulated campus sessions through the binary ---
 if(TARGET pgff)
   pgff_add_test(NAME test_merge_e2e SOURCES merge/merge_e2e_test.cc merge/alignment_error.cc batch/batch_test_util.cc
-                DEPS pgff::common pgff::results nlohmann_json::nlohmann_json fmt::fmt LABELS e2e)
+                DEPS pgff::common pgff::results nlohmann_json::nlohmann_json fmt::fmt LABELS e2e ONE_PROCESS)
   target_compile_definitions(test_merge_e2e PRIVATE PGFF_BINARY="$<TARGET_FILE:pgff>")
   add_dependencies(test_merge_e2e pgff)
 endif()

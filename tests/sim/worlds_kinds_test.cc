@@ -333,7 +333,7 @@ TEST(WorldParamsTest, DefaultsAreValidAndBadValuesAreNamed) {
   EXPECT_TRUE(params.Validate().empty());
   int fields = 0;
   params.VisitFields([&](const char*, auto&, const char*, const char*) { ++fields; });
-  EXPECT_EQ(fields, 33);  // 20, 8 of the realism block and 5 of the degenerate worlds (issue 20)
+  EXPECT_EQ(fields, 34);  // 20, 9 of the realism block (leaf_scale the last) and 5 of the degenerate worlds (issue 20)
   params.corridor_width_min_m = 4.5;  // above the maximum
   params.num_dynamic = -1;
   const ValidationErrors errors = params.Validate();
