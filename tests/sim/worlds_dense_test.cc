@@ -6,36 +6,18 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 
 #include "pgff/sim/mesh_builder.h"
 #include "pgff/sim/platform_errors.h"
 #include "pgff/sim/sequence.h"
 #include "pgff/sim/worlds.h"
+#include "mesh_bytes.h"
 #include "worlds_clutter_internal.h"
 
 namespace pgff::sim {
 namespace {
 
-namespace fs = std::filesystem;
-
-std::uint64_t Fnv1a(const std::string& bytes) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ULL;
-  return h;
-}
-
-std::uint64_t PlyHash(const TriangleMesh& mesh) {
-  const std::string path = (fs::temp_directory_path() / "pgff_dense_world_test.ply").string();
-  WriteMeshPly(path, mesh);
-  std::ifstream in(path, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::remove(path.c_str());
-  return Fnv1a(bytes);
-}
+std::uint64_t PlyHash(const TriangleMesh& mesh) { return test::Fnv1a(test::MeshPlyBytes(mesh)); }
 
 double LeafArea(const TriangleMesh& mesh, std::size_t t) {
   const Eigen::Vector3i& tri = mesh.triangles[t];

@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 
+#include "mesh_bytes.h"
 #include "pgff/loaders/sim_writer.h"
 #include "pgff/sim/mesh_builder.h"
 #include "pgff/sim/sequence.h"
@@ -21,20 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::uint64_t Fnv1a(const std::string& bytes) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ULL;
-  return h;
-}
-
-std::string PlyBytes(const TriangleMesh& mesh) {
-  const std::string path = (fs::temp_directory_path() / "pgff_realism_world_test.ply").string();
-  WriteMeshPly(path, mesh);
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::remove(path.c_str());
-  return bytes;
-}
+using test::Fnv1a;
+std::string PlyBytes(const TriangleMesh& mesh) { return test::MeshPlyBytes(mesh); }
 
 SimulationParams Params(const std::string& world, int clutter_level) {
   SimulationParams p;
