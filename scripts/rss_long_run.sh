@@ -8,7 +8,8 @@
 # Usage: scripts/rss_long_run.sh [PGFF_BINARY] [WORK_DIR] [FRAMES...]   (default 1000 5000 10000; the
 #        10k-frame sequence takes ~5 GB)
 # Env: PGFF_RSS_WORLD (campus; corridor walks a new straight corridor, so its map grows with the route),
-#      PGFF_RSS_LOOP (off; deferred adds loop closure), PGFF_RSS_SEED (1).
+#      PGFF_RSS_LOOP (off; deferred adds loop closure), PGFF_RSS_SEED (1), PGFF_RSS_CONFIG (a YAML file passed
+#      as --config, e.g. a smaller global_map.max_points or keyframes.store_memory_mb; its name tags the runs).
 set -euo pipefail
 pgff=${1:-build/pgff}
 work=${2:-$(mktemp -d /tmp/pgff_rss.XXXX)}
@@ -18,6 +19,13 @@ read -r -a counts <<< "${counts[*]}"
 world=${PGFF_RSS_WORLD:-campus}
 loop=${PGFF_RSS_LOOP:-off}
 seed=${PGFF_RSS_SEED:-1}
+config=${PGFF_RSS_CONFIG:-}
+config_args=()
+tag="${world}_${loop}"
+if [[ -n "$config" ]]; then
+  config_args=(--config "$config")
+  tag="${tag}_$(basename "$config" .yaml)"
+fi
 max=0
 for n in "${counts[@]}"; do (( n > max )) && max=$n; done
 seq_dir="$work/seq_${world}_$seed"
@@ -26,14 +34,14 @@ if [[ ! -f "$seq_dir/manifest.json" ]]; then
   nice "$pgff" -q simulate --world "$world" --sensor vlp16 --seed "$seed" --duration $(( max / 10 + 1 )) \
     --route-length $(( max * 15 / 100 )) --threads 2 --out "$seq_dir"
 fi
-echo "world $world, loop $loop, seed $seed"
+echo "world $world, loop $loop, seed $seed, config ${config:-defaults}"
 echo "frames  peak_rss_MB  wall    map_points  accumulator_MB  store_MB  spilled  spilled_MB  poses  status"
 for n in "${counts[@]}"; do
-  out="$work/run_${world}_${loop}_$n"
-  /usr/bin/time -v -o "$work/time_${world}_${loop}_$n.txt" nice "$pgff" -q run "$seq_dir" --frames "0:$n" \
-    --loop "$loop" --overwrite --out "$out" > "$work/run_${world}_${loop}_$n.log" 2>&1 || true
-  rss_kb=$(awk -F': ' '/Maximum resident set size/ {print $2}' "$work/time_${world}_${loop}_$n.txt")
-  wall=$(awk -F': ' '/Elapsed \(wall clock\)/ {print $2}' "$work/time_${world}_${loop}_$n.txt")
+  out="$work/run_${tag}_$n"
+  /usr/bin/time -v -o "$work/time_${tag}_$n.txt" nice "$pgff" -q run "$seq_dir" --frames "0:$n" \
+    --loop "$loop" "${config_args[@]}" --overwrite --out "$out" > "$work/run_${tag}_$n.log" 2>&1 || true
+  rss_kb=$(awk -F': ' '/Maximum resident set size/ {print $2}' "$work/time_${tag}_$n.txt")
+  wall=$(awk -F': ' '/Elapsed \(wall clock\)/ {print $2}' "$work/time_${tag}_$n.txt")
   python3 - "$out/run.json" "$n" "$rss_kb" "$wall" <<'PY'
 import json, sys
 run = json.load(open(sys.argv[1]))
