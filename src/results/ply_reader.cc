@@ -165,6 +165,10 @@ PlyHeader ReadHeader(const fs::path& path, std::istream& in) {
       if (!words || count < 0)
         Fail(path, fmt::format("PLY header line {}: bad element line '{}'", line_no, line));
       element.count = static_cast<std::size_t>(count);
+      for (const PlyElement& other : header.elements) {
+        if (other.name == element.name)  // which one would be the points? (found by fuzz_ply, fourth round)
+          Fail(path, fmt::format("PLY header line {}: a second element '{}'", line_no, element.name));
+      }
       header.elements.push_back(element);
     } else if (keyword == "property") {
       ParseProperty(path, line_no, words, header);
@@ -301,8 +305,12 @@ void SkipElement(const fs::path& path, const PlyHeader& header, const PlyElement
 /// Checked before anything is allocated, so that a corrupt count cannot ask for terabytes.
 void CheckBinarySize(const fs::path& path, const PlyElement& vertex, std::istream& in) {
   const std::size_t row = RowBytes(path, vertex);
-  // A vertex element without properties has rows of 0 bytes (found by fuzz_ply: division by zero below).
-  if (row == 0 && vertex.count > 0) Fail(path, "the vertex element has no properties (expected x, y, z)");
+  // A vertex element without properties has rows of 0 bytes (found by fuzz_ply: division by zero below,
+  // also with 0 vertices, fourth round); DecodeBinaryVertices then names the missing x, y and z.
+  if (row == 0) {
+    if (vertex.count > 0) Fail(path, "the vertex element has no properties (expected x, y, z)");
+    return;
+  }
   const std::streamoff here = in.tellg();
   in.seekg(0, std::ios::end);
   const std::streamoff available = in.tellg() - here;

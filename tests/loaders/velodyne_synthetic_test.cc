@@ -1,5 +1,6 @@
 // Velodyne paths the recordings do not cover, on packets built here with a known geometry: dual returns
 // (VLP-16), the HDL-64E upper/lower blocks, calibration parsing errors and bad packets.
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -191,6 +192,31 @@ TEST(VelodyneCalibrationTest, MalformedFilesNameTheElement) {
               ::testing::ThrowsMessage<InputError>(AllOf(HasSubstr("c.yaml"), HasSubstr("vert_correction"))));
   EXPECT_THAT([] { DefaultVelodyneCalibration(VelodyneModel::kHdl64e); },
               ::testing::ThrowsMessage<InputError>(HasSubstr("HDL-64E")));
+}
+
+// Found by fuzz_velodyne_calibration (2026-12-24): an intensity bound of 3.3e58 was cast to int (undefined
+// behaviour); the 8-bit bounds are now checked.
+TEST(VelodyneCalibrationTest, IntensityBoundsOutside0To255AreInputErrors) {
+  std::string px = "<px><id_>0</id_>";
+  for (const char* tag : {"rotCorrection_", "vertCorrection_", "distCorrection_", "distCorrectionX_",
+                          "distCorrectionY_", "vertOffsetCorrection_", "horizOffsetCorrection_", "focalDistance_",
+                          "focalSlope_"})
+    px += fmt::format("<{0}>0</{0}>", tag);
+  px += "</px>";
+  const auto xml = [&](const std::string& min_intensity) {
+    return "<DB><enabled_><item>1</item></enabled_><points_><item>" + px + "</item></points_><minIntensity_><item>" +
+           min_intensity + "</item></minIntensity_><maxIntensity_><item>255</item></maxIntensity_></DB>";
+  };
+  EXPECT_EQ(ParseVelodyneXml(xml("7"), "ok.xml").lasers.at(0).min_intensity, 7);
+  EXPECT_THAT([&] { ParseVelodyneXml(xml("3.3e58"), "d.xml"); },
+              ::testing::ThrowsMessage<InputError>(
+                  AllOf(HasSubstr("d.xml"), HasSubstr("minIntensity_"), HasSubstr("outside 0-255"))));
+  EXPECT_THAT(
+      [] {
+        ParseVelodyneYaml("lasers:\n - {laser_id: 0, rot_correction: 0, vert_correction: 0, max_intensity: 1e300}\n",
+                          "e.yaml");
+      },
+      ::testing::ThrowsMessage<InputError>(AllOf(HasSubstr("e.yaml"), HasSubstr("max_intensity"))));
 }
 
 }  // namespace

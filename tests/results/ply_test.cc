@@ -128,6 +128,29 @@ TEST(Ply, ABinaryVertexElementWithoutPropertiesIsAnInputError) {
   std::filesystem::remove_all(dir);
 }
 
+// Found by fuzz_ply (fourth round, 2026-12-24): two vertex elements, the first with 0 vertices and no
+// properties; the 0-byte row divided the file size although the count was 0.
+TEST(Ply, ASecondElementOfTheSameNameAndAnEmptyVertexElementWithoutPropertiesAreInputErrors) {
+  const auto dir = test::MakeTempDir("ply_two_vertex_elements");
+  std::ofstream(dir / "two.ply", std::ios::binary)
+      << "ply\nformat binary_little_endian 1.0\nelement vertex 0\nelement vertex 1\nproperty float x\n"
+         "property float y\nproperty float z\nend_header\n"
+      << std::string(12, '\0');
+  std::ofstream(dir / "empty.ply", std::ios::binary)
+      << "ply\nformat binary_little_endian 1.0\nelement vertex 0\nend_header\n";
+  const auto message = [](const std::filesystem::path& path) {
+    try {
+      ReadPly(path);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no InputError");
+  };
+  EXPECT_NE(message(dir / "two.ply").find("a second element 'vertex'"), std::string::npos) << message(dir / "two.ply");
+  EXPECT_NE(message(dir / "empty.ply").find("x, y and z"), std::string::npos) << message(dir / "empty.ply");
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Ply, ReadsOtherScalarTypesAndSkipsLeadingElements) {
   const auto dir = test::MakeTempDir("ply_types");
   const std::string path = (dir / "typed.ply").string();

@@ -76,6 +76,14 @@ std::vector<double> Items(std::string_view body, const std::string& what, std::s
   return values;
 }
 
+// An intensity bound of a laser: the unit reports 8-bit intensities, so 0-255 (a double outside int's range
+// was undefined behaviour in the cast; found by fuzz_velodyne_calibration, 2026-12-24).
+int IntensityBound(double value, const std::string& what, std::size_t laser, std::string_view field) {
+  if (!(value >= 0.0 && value <= 255.0))
+    throw InputError(fmt::format("{}: laser {}: {} {} is outside 0-255", what, laser, field, value));
+  return static_cast<int>(value);
+}
+
 VelodyneLaserCalibration ParseXmlLaser(std::string_view px, const std::string& what, std::size_t& id) {
   const auto number = [&](std::string_view tag) {
     const std::string element = fmt::format("points_/px {}/{}", id, tag);
@@ -149,8 +157,8 @@ VelodyneCalibration ParseVelodyneXml(const std::string& text, const std::string&
   const std::vector<double> max_i = Items(RequiredElement(db, "maxIntensity_", what), what, "maxIntensity_");
   for (std::size_t id = 0; id < num_lasers; ++id) {
     if (!seen[id]) throw InputError(fmt::format("{}: points_: no px with id_ {} ({} lasers enabled)", what, id, num_lasers));
-    if (id < min_i.size()) by_id[id].min_intensity = static_cast<int>(min_i[id]);
-    if (id < max_i.size()) by_id[id].max_intensity = static_cast<int>(max_i[id]);
+    if (id < min_i.size()) by_id[id].min_intensity = IntensityBound(min_i[id], what, id, "minIntensity_");
+    if (id < max_i.size()) by_id[id].max_intensity = IntensityBound(max_i[id], what, id, "maxIntensity_");
     calibration.lasers.push_back(by_id[id]);
   }
   calibration.model = ModelFromLaserCount(num_lasers);
@@ -202,8 +210,11 @@ VelodyneCalibration ParseVelodyneYaml(const std::string& text, const std::string
     laser.horiz_offset_correction_m = get("horiz_offset_correction", false);
     laser.focal_distance_m = get("focal_distance", false);
     laser.focal_slope = get("focal_slope", false);
-    laser.min_intensity = static_cast<int>(fields.count("min_intensity") ? fields["min_intensity"] : 0);
-    laser.max_intensity = static_cast<int>(fields.count("max_intensity") ? fields["max_intensity"] : 255);
+    const std::size_t laser_id = static_cast<std::size_t>(id);
+    laser.min_intensity =
+        IntensityBound(fields.count("min_intensity") ? fields["min_intensity"] : 0, what, laser_id, "min_intensity");
+    laser.max_intensity =
+        IntensityBound(fields.count("max_intensity") ? fields["max_intensity"] : 255, what, laser_id, "max_intensity");
     open = close;
   }
   for (std::size_t id = 0; id < by_id.size(); ++id) {
