@@ -166,8 +166,8 @@ PlyHeader ReadHeader(const fs::path& path, std::istream& in) {
         Fail(path, fmt::format("PLY header line {}: bad element line '{}'", line_no, line));
       element.count = static_cast<std::size_t>(count);
       for (const PlyElement& other : header.elements) {
-        if (other.name == element.name)  // which one would be the points? (found by fuzz_ply, fourth round)
-          Fail(path, fmt::format("PLY header line {}: a second element '{}'", line_no, element.name));
+        if (element.name == "vertex" && other.name == "vertex")  // which are the points? (fuzz_ply, fourth round)
+          Fail(path, fmt::format("PLY header line {}: a second element 'vertex'", line_no));
       }
       header.elements.push_back(element);
     } else if (keyword == "property") {

@@ -130,7 +130,7 @@ TEST(Ply, ABinaryVertexElementWithoutPropertiesIsAnInputError) {
 
 // Found by fuzz_ply (fourth round, 2026-12-24): two vertex elements, the first with 0 vertices and no
 // properties; the 0-byte row divided the file size although the count was 0.
-TEST(Ply, ASecondElementOfTheSameNameAndAnEmptyVertexElementWithoutPropertiesAreInputErrors) {
+TEST(Ply, ASecondVertexElementAndAnEmptyVertexElementWithoutPropertiesAreInputErrors) {
   const auto dir = test::MakeTempDir("ply_two_vertex_elements");
   std::ofstream(dir / "two.ply", std::ios::binary)
       << "ply\nformat binary_little_endian 1.0\nelement vertex 0\nelement vertex 1\nproperty float x\n"
