@@ -101,6 +101,30 @@ TEST(HeaderCounts, PcdClaimingTwoToTheFortyPointsIsAnInputErrorNamingTheFile) {
   EXPECT_NE(error.find("1099511627776"), std::string::npos) << error;
 }
 
+// Found by the CI fuzz smoke run (2026-12-24): a 225-byte PCD without POINTS or DATA whose COUNT line
+// ends in bytes that are not a number made Open3D allocate 13.7 GB; COUNT items are now whole numbers
+// and points x values per point must fit the file.
+TEST(HeaderCounts, PcdCountItemsMustBeWholeNumbersAndTheirValuesFitTheFile) {
+  const fs::path dir = Dir("pcd_count");
+  WriteText(dir / "c.pcd", std::string("# .PCD v0.7\nVERSION 0.7\nFIELDS x y z intensity t\nSIZE 4 4 4 4 4\n"
+                                       "TYPE F F F F F\nCOUNT 0 1 1 \xff\xff\xff\xfd\nWIDTH 3\nHEIGHT 1\n"
+                                       "VIEWPOINT 0 0 0 1 0 0 0\n"));
+  std::string error = ErrorOf([&] { loaders::ReadCloudFile(dir / "c.pcd"); });
+  EXPECT_NE(error.find("c.pcd"), std::string::npos) << error;
+  EXPECT_NE(error.find("COUNT"), std::string::npos) << error;
+  WriteText(dir / "d.pcd",
+            "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 100000000\nWIDTH 3\nHEIGHT 1\n"
+            "DATA binary\n0123456789ab");
+  error = ErrorOf([&] { loaders::ReadCloudFile(dir / "d.pcd"); });
+  EXPECT_NE(error.find("d.pcd"), std::string::npos) << error;
+  EXPECT_NE(error.find("100000002 values per point"), std::string::npos) << error;
+  WriteText(dir / "e.pcd",  // 4 values per point fit, 40 points of them do not
+            "VERSION 0.7\nFIELDS x y z i\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 40\nHEIGHT 1\n"
+            "DATA ascii\n1 2 3 4\n");
+  error = ErrorOf([&] { loaders::ReadCloudFile(dir / "e.pcd"); });
+  EXPECT_NE(error.find("40 points of 4 values"), std::string::npos) << error;
+}
+
 TEST(HeaderCounts, PcdWithAWrongTypeIsAnInputErrorNotAnOpen3dException) {
   const fs::path dir = Dir("pcd_type");
   WriteText(dir / "b.pcd",

@@ -54,16 +54,24 @@ std::string StripAnsi(std::string_view text) {
   return out;
 }
 
-// The point count of a PLY ("element vertex N") or PCD ("POINTS N") header, checked against the file's
-// size before Open3D allocates from it: every point takes at least one byte in every encoding but PCD's
-// binary_compressed, whose compressed size does not bound the count (Open3D checks that one itself).
+// The point count of a PLY ("element vertex N") or PCD ("POINTS N", else WIDTH x HEIGHT) header, times a
+// PCD's values per point (the sum of its COUNT line), checked against the file's size before Open3D
+// allocates from them: every value takes at least one byte in every encoding but PCD's binary_compressed,
+// whose compressed size does not bound the count (Open3D checks that one itself). A COUNT item that is not
+// a whole number made Open3D allocate 13.7 GB for a 225-byte file (found by the CI fuzz smoke run).
 void CheckHeaderCount(const std::filesystem::path& path, std::uintmax_t file_size) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
-  unsigned long long count = 0;
-  bool ply = false, vertex_element = false;
+  unsigned long long count = 0, width = 0, height = 1, values_per_point = 1;
+  bool ply = false, vertex_element = false, points_line = false;
+  const auto whole_number = [&](const std::string& word, const char* key) {
+    if (word.empty() || word.size() > 18 || word.find_first_not_of("0123456789") != std::string::npos)
+      throw InputError(fmt::format("{}: PCD {} item '{}' is not a whole number", path.string(), key, word));
+    return std::stoull(word);
+  };
   for (int lines = 0; lines < 64 && std::getline(in, line); ++lines) {
     if (lines == 0) ply = line == "ply" || line == "ply\r";
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream fields(line);
     std::string key, value;
     fields >> key >> value;
@@ -72,6 +80,20 @@ void CheckHeaderCount(const std::filesystem::path& path, std::uintmax_t file_siz
       fields >> count;
     } else if (key == "POINTS") {
       count = std::strtoull(value.c_str(), nullptr, 10);
+      points_line = true;
+    } else if (key == "WIDTH") {
+      width = whole_number(value, "WIDTH");
+    } else if (key == "HEIGHT") {
+      height = whole_number(value, "HEIGHT");
+    } else if (key == "COUNT") {
+      values_per_point = 0;
+      for (std::string word = value; !word.empty(); word.clear(), fields >> word) {
+        values_per_point += whole_number(word, "COUNT");
+        if (values_per_point > file_size)
+          throw InputError(fmt::format("{}: the PCD COUNT line asks for {} values per point, more than the "
+                                       "file's {} bytes can hold",
+                                       path.string(), values_per_point, file_size));
+      }
     } else if (key == "DATA") {
       if (value == "binary_compressed") return;
       break;
@@ -85,9 +107,17 @@ void CheckHeaderCount(const std::filesystem::path& path, std::uintmax_t file_siz
     throw InputError(fmt::format("{}: a PLY header without an 'element vertex' line (in its first 64 lines)",
                                  path.string()));
   }
-  if (count > file_size) {
-    throw InputError(fmt::format("{}: the header claims {} points, more than the file's {} bytes can hold",
-                                 path.string(), count, file_size));
+  if (!ply && !points_line && width > 0) {
+    if (height > 0 && width > file_size / height)
+      throw InputError(fmt::format("{}: the PCD header claims {} x {} points, more than the file's {} bytes can hold",
+                                   path.string(), width, height, file_size));
+    count = width * height;
+  }
+  if (count > file_size || (!ply && values_per_point > 0 && count > file_size / values_per_point)) {
+    throw InputError(fmt::format("{}: the header claims {} points{}, more than the file's {} bytes can hold",
+                                 path.string(), count,
+                                 ply || values_per_point == 1 ? "" : fmt::format(" of {} values", values_per_point),
+                                 file_size));
   }
 }
 
