@@ -88,14 +88,18 @@ build() {
 run_one() {
   local h=$1 corpus_args=("$OUT/corpus/$1") rc=0
   mkdir -p "$OUT/corpus/$h" "$OUT/crashes/$h"
+  local seed_args=()
   if [ "$SMOKE" -eq 1 ]; then
     mkdir -p "$OUT/scratch/$h"
     corpus_args=("$OUT/scratch/$h" "$OUT/corpus/$h")  # new units go to scratch; the seeds stay as they are
+    # A fixed mutation seed: CI runs the same inputs each time (a prefix of them on a slower machine), so a
+    # smoke failure is reproducible and not luck. Finding new bugs is the job of the long runs.
+    seed_args=(-seed=1)
   fi
   # The harnesses' scratch files (fuzz_input.h) go under the folder: a crash ends the process before its
   # exit handler removes them.
   mkdir -p "$OUT/scratch/tmp"
-  TMPDIR="$OUT/scratch/tmp" nice "$BIN/fuzz_$h" "${corpus_args[@]}" -max_total_time="$TIME" -max_len="$(max_len "$h")" \
+  TMPDIR="$OUT/scratch/tmp" nice "$BIN/fuzz_$h" "${corpus_args[@]}" "${seed_args[@]}" -max_total_time="$TIME" -max_len="$(max_len "$h")" \
     -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$OUT/crashes/$h/" \
     >"$OUT/logs/$h.log" 2>&1 || rc=$?
   echo "$rc" >"$OUT/logs/$h.rc"
