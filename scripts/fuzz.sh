@@ -8,7 +8,10 @@
 #   scripts/fuzz.sh [--time S] [--harness NAME]... [--smoke] [--no-build] [--clean]
 #     --time S       seconds per harness (default 60); one binary per harness (fuzz/fuzz_<name>)
 #     --harness NAME only this harness (repeatable; default: all of fuzz/harnesses.cmake)
-#     --smoke        3 s per harness on the seeds alone (new inputs are dropped), every harness from one
+#     --smoke        a fixed number of inputs per harness (smoke_runs below: about 3 s each here) with a
+#                    fixed mutation seed, from the seeds alone (new inputs are dropped): the same inputs on
+#                    every machine, so CI fails only where this run fails here (a time limit made CI run
+#                    further than a local check and find what the check had not). Every harness from one
 #                    binary (fuzz/all/fuzz_all: one link), in its own folder; exits 1 if any harness found
 #                    something, after printing the end of its log
 #     --no-build     use the harnesses already built
@@ -28,7 +31,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --time) TIME="$2"; shift 2 ;;
     --harness) HARNESSES+=("$2"); shift 2 ;;
-    --smoke) SMOKE=1; TIME=3; shift ;;
+    --smoke) SMOKE=1; TIME=60; shift ;;  # the smoke's time is only a guard; smoke_runs sets its length
     --no-build) BUILD=0; shift ;;
     --clean) CLEAN=1; shift ;;
     *) echo "fuzz.sh: unknown argument '$1' (see the comment at the top of scripts/fuzz.sh)" >&2; exit 2 ;;
@@ -52,6 +55,19 @@ max_len() {
     rosbag1|mcap|pcap|velodyne_calibration|ouster_metadata|cloud_file|config) echo 65536 ;;
     velodyne) echo 16384 ;;
     *) echo 8192 ;;
+  esac
+}
+
+# Inputs per harness in the smoke run (seed replays included): about 3 s each on this machine kind,
+# measured with -max_total_time=3 (docs/RESULTS.md, issue 25).
+smoke_runs() {
+  case "$1" in
+    ros2_sqlite|ouster_packets) echo 200 ;;
+    cloud_file) echo 800 ;;
+    rosbag1|velodyne) echo 3000 ;;
+    ros1_msgs|cdr_msgs) echo 100000 ;;
+    config) echo 15000 ;;
+    *) echo 6000 ;;
   esac
 }
 
@@ -94,7 +110,7 @@ run_one() {
     corpus_args=("$OUT/scratch/$h" "$OUT/corpus/$h")  # new units go to scratch; the seeds stay as they are
     # A fixed mutation seed: CI runs the same inputs each time (a prefix of them on a slower machine), so a
     # smoke failure is reproducible and not luck. Finding new bugs is the job of the long runs.
-    seed_args=(-seed=1)
+    seed_args=(-seed=1 -runs="$(smoke_runs "$h")")
   fi
   # The harnesses' scratch files (fuzz_input.h) go under the folder: a crash ends the process before its
   # exit handler removes them.

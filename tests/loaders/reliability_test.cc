@@ -125,6 +125,43 @@ TEST(HeaderCounts, PcdCountItemsMustBeWholeNumbersAndTheirValuesFitTheFile) {
   EXPECT_NE(error.find("40 points of 4 values"), std::string::npos) << error;
 }
 
+// Found by the fuzz smoke run (2026-12-24, after the one above): a 734-byte PCD with HEIGHT but no WIDTH
+// line made Open3D compute its point count from an uninitialised int (12.9 GB). Headers are now checked
+// strictly against the PCD specification before Open3D parses them.
+TEST(HeaderCounts, PcdHeadersMustFollowTheSpecificationBeforeOpen3dParsesThem) {
+  const fs::path dir = Dir("pcd_strict");
+  const std::string fields = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
+  const auto error_of = [&](const std::string& name, const std::string& text) {
+    WriteText(dir / name, text);
+    return ErrorOf([&] { loaders::ReadCloudFile(dir / name); });
+  };
+  std::string error = error_of("h.pcd", fields + "HEIGHT 1\nDATA ascii\n1 2 3\n");
+  EXPECT_NE(error.find("h.pcd:6: PCD HEIGHT without a WIDTH line"), std::string::npos) << error;
+  error = error_of("k.pcd", fields + "WIDTHS 1\nHEIGHT 1\nDATA ascii\n1 2 3\n");
+  EXPECT_NE(error.find("k.pcd:6: 'WIDTHS' is not a PCD header key"), std::string::npos) << error;
+  error = error_of("o.pcd", fields + "HEIGHT 1\nWIDTH 1\nDATA ascii\n1 2 3\n");
+  EXPECT_NE(error.find("o.pcd:7: PCD header key WIDTH repeated or out of order"), std::string::npos) << error;
+  error = error_of("n.pcd", fields + "WIDTH 1" + '\0' + "\nHEIGHT 1\nDATA ascii\n1 2 3\n");
+  EXPECT_NE(error.find("n.pcd:6: a NUL byte"), std::string::npos) << error;
+  error = error_of("d.pcd", fields + "WIDTH 1\nHEIGHT 1\n1 2 3\n");
+  EXPECT_NE(error.find("d.pcd: a PCD header without a DATA line"), std::string::npos) << error;
+  error = error_of("c.pcd", fields + "DATA ascii\n1 2 3\n");
+  EXPECT_NE(error.find("c.pcd: a PCD header with neither POINTS nor WIDTH and HEIGHT"), std::string::npos) << error;
+  error = error_of("p.pcd", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n");
+  EXPECT_NE(error.find("p.pcd:1: 'ply' is not a PCD header key"), std::string::npos) << error;  // by extension
+  error = error_of("x.xyz", "1 2 3\n");
+  EXPECT_NE(error.find("x.xyz: not a point-cloud file pgff reads"), std::string::npos) << error;
+  // The same points in a header as PCL writes it (comment, every key, in order) and a minimal one read.
+  WriteText(dir / "ok.pcd", "# .PCD v0.7 - Point Cloud Data file format\n" + fields +
+                                "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n");
+  WriteText(dir / "min.pcd", "FIELDS x y z\r\nPOINTS 2\r\nDATA ascii\r\n1 2 3\r\n4 5 6\r\n");
+  for (const char* name : {"ok.pcd", "min.pcd"}) {
+    const loaders::CloudFile cloud = loaders::ReadCloudFile(dir / name);
+    ASSERT_EQ(cloud.scan.points_lidar.size(), 2u) << name;
+    EXPECT_EQ(cloud.scan.points_lidar[1], Eigen::Vector3f(4, 5, 6)) << name;
+  }
+}
+
 TEST(HeaderCounts, PcdWithAWrongTypeIsAnInputErrorNotAnOpen3dException) {
   const fs::path dir = Dir("pcd_type");
   WriteText(dir / "b.pcd",

@@ -4,6 +4,8 @@
 #include <open3d/t/geometry/PointCloud.h>
 #include <open3d/t/io/PointCloudIO.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -54,77 +56,141 @@ std::string StripAnsi(std::string_view text) {
   return out;
 }
 
-// The point count of a PLY ("element vertex N") or PCD ("POINTS N", else WIDTH x HEIGHT) header, times a
-// PCD's values per point (the sum of its COUNT line), checked against the file's size before Open3D
-// allocates from them: every value takes at least one byte in every encoding but PCD's binary_compressed,
-// whose compressed size does not bound the count (Open3D checks that one itself). A COUNT item that is not
-// a whole number made Open3D allocate 13.7 GB for a 225-byte file (found by the CI fuzz smoke run).
-void CheckHeaderCount(const std::filesystem::path& path, std::uintmax_t file_size) {
+// Open3D reads these files with its own header parsers, which allocate from what they parsed: a header that
+// claims more than the file holds, or one Open3D parses into an uninitialised count, costs gigabytes
+// before any error (found by fuzz_cloud_file and the CI fuzz smoke run). So the header is checked here
+// first, by the file's extension as Open3D dispatches on it, and only a header whose counts pgff and
+// Open3D read alike and the file's bytes can hold reaches Open3D.
+
+std::string LowerExtension(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+// PLY: "element vertex N", every vertex at least one byte. Open3D's PLY reader leaks its header when the
+// vertex element is missing (found by fuzz_cloud_file): such a file is refused too.
+void CheckPlyHeader(const std::filesystem::path& path, std::uintmax_t file_size) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
-  unsigned long long count = 0, width = 0, height = 1, values_per_point = 1;
-  bool ply = false, vertex_element = false, points_line = false;
-  const auto whole_number = [&](const std::string& word, const char* key) {
-    if (word.empty() || word.size() > 18 || word.find_first_not_of("0123456789") != std::string::npos)
-      throw InputError(fmt::format("{}: PCD {} item '{}' is not a whole number", path.string(), key, word));
-    return std::stoull(word);
-  };
+  bool vertex_element = false;
+  unsigned long long count = 0;
   for (int lines = 0; lines < 64 && std::getline(in, line); ++lines) {
-    if (lines == 0) ply = line == "ply" || line == "ply\r";
-    if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream fields(line);
     std::string key, value;
     fields >> key >> value;
     if (key == "element" && value == "vertex") {
       vertex_element = true;
       fields >> count;
-    } else if (key == "POINTS") {
-      count = std::strtoull(value.c_str(), nullptr, 10);
-      points_line = true;
-    } else if (key == "WIDTH") {
-      width = whole_number(value, "WIDTH");
-    } else if (key == "HEIGHT") {
-      height = whole_number(value, "HEIGHT");
-    } else if (key == "COUNT") {
+    } else if (key == "end_header") {
+      break;
+    }
+  }
+  if (!vertex_element) {
+    throw InputError(fmt::format("{}: a PLY header without an 'element vertex' line (in its first 64 lines)",
+                                 path.string()));
+  }
+  if (count > file_size) {
+    throw InputError(fmt::format("{}: the header claims {} points, more than the file's {} bytes can hold",
+                                 path.string(), count, file_size));
+  }
+}
+
+// PCD, strictly as its specification (pointclouds.org, "The PCD (Point Cloud Data) file format") writes
+// it: header lines of at most 1000 bytes without NUL bytes (Open3D reads lines with a 1024-byte fgets
+// and C strings), each key exact, once and in the specified order (Open3D matches key prefixes, and
+// computes the point count when it meets HEIGHT: a HEIGHT before WIDTH, or no count line at all, left
+// it an uninitialised int, 12.9 GB for a 734-byte file), whole-number counts, and a DATA line.
+// Points x values per point (the sum of COUNT) must fit the file: every value takes at least one byte
+// in ascii and binary; binary_compressed's size does not bound its count (Open3D checks that one).
+void CheckPcdHeader(const std::filesystem::path& path, std::uintmax_t file_size) {
+  static const std::vector<std::string> kKeys = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
+                                                 "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  unsigned long long points = 0, width = 0, height = 0, values_per_point = 1;
+  bool has_points = false, has_width = false, has_height = false, has_data = false, compressed = false;
+  std::size_t next_key = 0;  // keys before this index in kKeys have been seen or skipped
+  const auto whole_number = [&](const std::string& word, const std::string& key, int line_number) {
+    if (word.empty() || word.size() > 18 || word.find_first_not_of("0123456789") != std::string::npos)
+      throw InputError(fmt::format("{}:{}: PCD {} item '{}' is not a whole number", path.string(), line_number,
+                                   key, word));
+    return std::stoull(word);
+  };
+  for (int number = 1; number <= 64 && !has_data && std::getline(in, line); ++number) {
+    if (line.size() > 1000)
+      throw InputError(fmt::format("{}:{}: a PCD header line of more than 1000 bytes", path.string(), number));
+    if (line.find('\0') != std::string::npos)
+      throw InputError(fmt::format("{}:{}: a NUL byte in the PCD header", path.string(), number));
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream fields(line);
+    std::string key, value;
+    fields >> key;
+    if (key.empty() || key[0] == '#') continue;
+    const std::string name = key == "COLUMNS" ? "FIELDS" : key;  // the old name of FIELDS
+    const auto at = std::find(kKeys.begin(), kKeys.end(), name);
+    if (at == kKeys.end())
+      throw InputError(fmt::format("{}:{}: '{}' is not a PCD header key", path.string(), number, key));
+    const auto index = static_cast<std::size_t>(at - kKeys.begin());
+    if (index < next_key)
+      throw InputError(fmt::format("{}:{}: PCD header key {} repeated or out of order (the order is VERSION "
+                                   "FIELDS SIZE TYPE COUNT WIDTH HEIGHT VIEWPOINT POINTS DATA)",
+                                   path.string(), number, key));
+    next_key = index + 1;
+    fields >> value;
+    if (name == "WIDTH") {
+      width = whole_number(value, name, number);
+      has_width = true;
+    } else if (name == "HEIGHT") {
+      if (!has_width)
+        throw InputError(fmt::format("{}:{}: PCD HEIGHT without a WIDTH line before it", path.string(), number));
+      height = whole_number(value, name, number);
+      has_height = true;
+      if (height > 0 && width > file_size / height)
+        throw InputError(fmt::format("{}: the PCD header claims {} x {} points, more than the file's {} bytes "
+                                     "can hold",
+                                     path.string(), width, height, file_size));
+      points = width * height;
+    } else if (name == "POINTS") {
+      points = whole_number(value, name, number);
+      has_points = true;
+    } else if (name == "COUNT") {
       values_per_point = 0;
       for (std::string word = value; !word.empty(); word.clear(), fields >> word) {
-        values_per_point += whole_number(word, "COUNT");
+        values_per_point += whole_number(word, name, number);
         if (values_per_point > file_size)
           throw InputError(fmt::format("{}: the PCD COUNT line asks for {} values per point, more than the "
                                        "file's {} bytes can hold",
                                        path.string(), values_per_point, file_size));
       }
-    } else if (key == "DATA") {
-      if (value == "binary_compressed") return;
-      break;
-    } else if (key == "end_header") {
-      break;
+    } else if (name == "DATA") {
+      has_data = true;
+      compressed = value == "binary_compressed";
     }
   }
-  // Open3D's PLY reader leaks its header when the vertex element is missing (found by fuzz_cloud_file):
-  // such a file is refused here, before Open3D sees it.
-  if (ply && !vertex_element) {
-    throw InputError(fmt::format("{}: a PLY header without an 'element vertex' line (in its first 64 lines)",
-                                 path.string()));
-  }
-  if (!ply && !points_line && width > 0) {
-    if (height > 0 && width > file_size / height)
-      throw InputError(fmt::format("{}: the PCD header claims {} x {} points, more than the file's {} bytes can hold",
-                                   path.string(), width, height, file_size));
-    count = width * height;
-  }
-  if (count > file_size || (!ply && values_per_point > 0 && count > file_size / values_per_point)) {
+  if (!has_data) throw InputError(fmt::format("{}: a PCD header without a DATA line (in its first 64 lines)", path.string()));
+  if (!has_points && !has_height)
+    throw InputError(fmt::format("{}: a PCD header with neither POINTS nor WIDTH and HEIGHT", path.string()));
+  if (compressed) return;
+  if (points > file_size || (values_per_point > 0 && points > file_size / values_per_point)) {
     throw InputError(fmt::format("{}: the header claims {} points{}, more than the file's {} bytes can hold",
-                                 path.string(), count,
-                                 ply || values_per_point == 1 ? "" : fmt::format(" of {} values", values_per_point),
+                                 path.string(), points,
+                                 values_per_point == 1 ? "" : fmt::format(" of {} values", values_per_point),
                                  file_size));
   }
+}
+
+void CheckHeader(const std::filesystem::path& path, std::uintmax_t file_size) {
+  const std::string ext = LowerExtension(path);
+  if (ext == ".ply") return CheckPlyHeader(path, file_size);
+  if (ext == ".pcd") return CheckPcdHeader(path, file_size);
+  throw InputError(fmt::format("{}: not a point-cloud file pgff reads (.ply or .pcd)", path.string()));
 }
 
 }  // namespace
 
 CloudFile ReadCloudFile(const std::filesystem::path& path) {
-  CheckHeaderCount(path, RegularFileSize(path));
+  CheckHeader(path, RegularFileSize(path));
   open3d::t::geometry::PointCloud cloud;
   open3d::io::ReadPointCloudOption option;  // keeps NaN and inf points: `pgff inspect` counts them
   bool read = false;
