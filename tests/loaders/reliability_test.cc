@@ -139,11 +139,11 @@ TEST(HeaderCounts, PcdHeadersMustFollowTheSpecificationBeforeOpen3dParsesThem) {
   EXPECT_NE(error.find("h.pcd:6: PCD HEIGHT without a WIDTH line"), std::string::npos) << error;
   error = error_of("k.pcd", fields + "WIDTHS 1\nHEIGHT 1\nDATA ascii\n1 2 3\n");
   EXPECT_NE(error.find("k.pcd:6: 'WIDTHS' is not a PCD header key"), std::string::npos) << error;
-  error = error_of("o.pcd", fields + "HEIGHT 1\nWIDTH 1\nDATA ascii\n1 2 3\n");
+  error = error_of("o.pcd", fields + "POINTS 1\nWIDTH 1\nDATA ascii\n1 2 3\n");
   EXPECT_NE(error.find("o.pcd:7: PCD header key WIDTH repeated or out of order"), std::string::npos) << error;
   error = error_of("n.pcd", fields + "WIDTH 1" + '\0' + "\nHEIGHT 1\nDATA ascii\n1 2 3\n");
   EXPECT_NE(error.find("n.pcd:6: a NUL byte"), std::string::npos) << error;
-  error = error_of("d.pcd", fields + "WIDTH 1\nHEIGHT 1\n1 2 3\n");
+  error = error_of("d.pcd", fields + "WIDTH 1\nHEIGHT 1\n");
   EXPECT_NE(error.find("d.pcd: a PCD header without a DATA line"), std::string::npos) << error;
   error = error_of("c.pcd", fields + "DATA ascii\n1 2 3\n");
   EXPECT_NE(error.find("c.pcd: a PCD header with neither POINTS nor WIDTH and HEIGHT"), std::string::npos) << error;
