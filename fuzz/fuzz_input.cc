@@ -20,10 +20,16 @@ void RemoveScratch() {
 }  // namespace
 
 // Never destroyed: a function-local static path would be destroyed before the atexit handler registered
-// while it was being built runs, and RemoveScratch would then remove nothing.
+// while it was being built runs, and RemoveScratch would then remove nothing. PGFF_FUZZ_SCRATCH names the
+// folder outright: the smoke run gives each harness a path of the same length on every machine (the
+// path's length reaches the coverage through the readers' error messages, and the smoke run must
+// follow the same inputs everywhere).
 const fs::path& ScratchDir() {
   static const fs::path* const dir = [] {
-    auto* path = new fs::path(fs::temp_directory_path() / ("pgff-fuzz-" + std::to_string(::getpid())));
+    const char* fixed = std::getenv("PGFF_FUZZ_SCRATCH");
+    auto* path = fixed != nullptr && *fixed != '\0'
+                     ? new fs::path(fixed)
+                     : new fs::path(fs::temp_directory_path() / ("pgff-fuzz-" + std::to_string(::getpid())));
     fs::create_directories(*path);
     std::atexit(RemoveScratch);
     return path;

@@ -115,7 +115,15 @@ run_one() {
   # The harnesses' scratch files (fuzz_input.h) go under the folder: a crash ends the process before its
   # exit handler removes them.
   mkdir -p "$OUT/scratch/tmp"
-  TMPDIR="$OUT/scratch/tmp" nice "$BIN/fuzz_$h" "${corpus_args[@]}" "${seed_args[@]}" -max_total_time="$TIME" -max_len="$(max_len "$h")" \
+  local scratch_env=() launch=()
+  if [ "$SMOKE" -eq 1 ]; then
+    # The same inputs on every machine: libFuzzer's mutations follow the coverage, which also depends on
+    # addresses (ASLR) and on the length of the scratch path; so no ASLR, and a scratch path whose length
+    # does not depend on the clone's location or the process id.
+    scratch_env=(PGFF_FUZZ_SCRATCH="$SMOKE_SCRATCH/$h")
+    launch=("${NO_ASLR[@]}")
+  fi
+  env TMPDIR="$OUT/scratch/tmp" "${scratch_env[@]}" nice "${launch[@]}" "$BIN/fuzz_$h" "${corpus_args[@]}" "${seed_args[@]}" -max_total_time="$TIME" -max_len="$(max_len "$h")" \
     -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$OUT/crashes/$h/" \
     >"$OUT/logs/$h.log" 2>&1 || rc=$?
   echo "$rc" >"$OUT/logs/$h.rc"
@@ -148,6 +156,16 @@ mkdir -p "$OUT/corpus" "$OUT/crashes" "$OUT/logs"
 "$BIN/fuzz_make_seeds" "$DATA" "$OUT/corpus"
 python3 fuzz/seeds.py "$DATA" "$OUT/corpus" "$ROOT"
 
+NO_ASLR=()
+SMOKE_SCRATCH=""
+if [ "$SMOKE" -eq 1 ]; then
+  if setarch -R true 2>/dev/null; then
+    NO_ASLR=(setarch -R)
+  else
+    echo "fuzz.sh: setarch -R is refused here; the smoke run's inputs may differ from another machine's" >&2
+  fi
+  SMOKE_SCRATCH=$(mktemp -d /tmp/pgff-smoke-XXXXXXXX)
+fi
 running=0
 for h in "${HARNESSES[@]}"; do
   if [ "$running" -ge "$JOBS" ]; then wait -n; running=$((running - 1)); fi
@@ -156,6 +174,7 @@ for h in "${HARNESSES[@]}"; do
 done
 wait
 rm -rf "$OUT/scratch"
+if [ -n "$SMOKE_SCRATCH" ]; then rm -rf "$SMOKE_SCRATCH"; fi
 
 report="$OUT/fuzz_report.txt"
 failed=()
