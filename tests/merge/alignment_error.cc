@@ -78,13 +78,15 @@ SessionPoses LidarFramePoses(const Trajectory& est, const Trajectory& gt, const 
 
 AlignmentError CommonPlaceError(const SessionPoses& a, const SessionPoses& b, double radius_m) {
   AlignmentError e;
-  double sum_sq = 0.0;
-  std::vector<Eigen::Matrix3d> Da, Db, relative;
+  double sum_sq = 0.0, sum_sq_deg = 0.0;
+  std::vector<Eigen::Matrix3d> Da, Db;
   ForCommonPlaces(a, b, radius_m, [&](std::size_t i, std::size_t j) {
     const Eigen::Isometry3d err = (a.gt.poses[i].inverse() * b.gt.poses[j]).inverse() *
                                   (a.est.poses[i].inverse() * b.est.poses[j]);
     e.max_m = std::max(e.max_m, err.translation().norm());
-    e.max_deg = std::max(e.max_deg, AngleDeg(err.linear()));
+    const double angle_deg = AngleDeg(err.linear());
+    e.max_deg = std::max(e.max_deg, angle_deg);
+    sum_sq_deg += angle_deg * angle_deg;
     sum_sq += err.translation().squaredNorm();
     ++e.places;
     Da.push_back(a.est.poses[i].linear() * a.gt.poses[i].linear().transpose());
@@ -92,6 +94,7 @@ AlignmentError CommonPlaceError(const SessionPoses& a, const SessionPoses& b, do
   });
   if (e.places == 0) return e;
   e.rms_m = std::sqrt(sum_sq / e.places);
+  e.rms_deg = std::sqrt(sum_sq_deg / e.places);
   Eigen::Matrix3d mean_a, mean_b;
   e.spread_a_deg = SpreadDeg(Da, &mean_a);
   e.spread_b_deg = SpreadDeg(Db, &mean_b);

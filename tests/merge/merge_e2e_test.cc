@@ -5,9 +5,13 @@
 // --merge`; the test checks the inter-session alignment against ground truth at the sessions' common
 // places, that the other world stays disconnected, that the batch passes its run options on, and that the
 // verification caps hold.
+// PGFF_MERGE_E2E_DIR=DIR keeps the sessions, the batch and the merge in DIR and, when DIR/batch/batch.json
+// exists, reuses them (no simulation, no batch): for looking at a merge, or re-checking one made by hand
+// into DIR/batch/merged (scripts/merge_loop_errors.py measures its loops).
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -27,7 +31,15 @@ constexpr double kCommonPlaceRadiusM = 5.0;
 class MergeE2E : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root_ = fs::temp_directory_path() / fmt::format("pgff_merge_e2e_{}", ::getpid());
+    const char* keep = std::getenv("PGFF_MERGE_E2E_DIR");
+    keep_ = keep != nullptr;
+    root_ = keep_ ? fs::path(keep) : fs::temp_directory_path() / fmt::format("pgff_merge_e2e_{}", ::getpid());
+    if (keep_ && fs::exists(root_ / "batch" / "batch.json")) {
+      const nlohmann::json summary = ReadJsonText(root_ / "batch" / "batch.json");
+      for (const nlohmann::json& row : summary["logs"])
+        folders_.push_back(root_ / "batch" / row["folder"].get<std::string>());
+      return;
+    }
     fs::remove_all(root_);
     fs::create_directories(root_);
     const std::vector<std::string> sims = {
@@ -55,7 +67,10 @@ class MergeE2E : public ::testing::Test {
     for (const nlohmann::json& row : summary["logs"])
       folders_.push_back(root_ / "batch" / row["folder"].get<std::string>());
   }
-  static void TearDownTestSuite() { fs::remove_all(root_); }
+  static void TearDownTestSuite() {
+    if (!keep_) fs::remove_all(root_);
+  }
+  static inline bool keep_ = false;
 
   static inline fs::path root_;
   static inline std::vector<fs::path> folders_;
@@ -107,10 +122,11 @@ TEST_F(MergeE2E, SameCampusSessionsAlignAtCommonPlacesUpToTheirOwnOdometryError)
       const AlignmentError e = CommonPlaceError(est[a], est[b], kCommonPlaceRadiusM);
       const double own_a = RotationErrorSpreadDeg(own[a], own[b], kCommonPlaceRadiusM);
       const double own_b = RotationErrorSpreadDeg(own[b], own[a], kCommonPlaceRadiusM);
-      fmt::print("sessions {}-{}: {} common places, rms {:.3f} m, max {:.3f} m, max {:.3f} deg; rigid part {:.3f} "
-                 "deg; rotation error spread of a / b: {:.3f} / {:.3f} deg merged, {:.3f} / {:.3f} deg odometry\n",
-                 a, b, e.places, e.rms_m, e.max_m, e.max_deg, e.rigid_deg, e.spread_a_deg, e.spread_b_deg, own_a,
-                 own_b);
+      fmt::print("sessions {}-{}: {} common places, rms {:.3f} m, max {:.3f} m, rms {:.3f} deg, max {:.3f} deg; rigid "
+                 "part {:.3f} deg; rotation error spread of a / b: {:.3f} / {:.3f} deg merged, {:.3f} / {:.3f} deg "
+                 "odometry\n",
+                 a, b, e.places, e.rms_m, e.max_m, e.rms_deg, e.max_deg, e.rigid_deg, e.spread_a_deg, e.spread_b_deg,
+                 own_a, own_b);
       ASSERT_GT(e.places, 3) << a << "-" << b;
       EXPECT_LE(e.rms_m, 0.05) << a << "-" << b;
       EXPECT_LE(e.rigid_deg, 0.2) << a << "-" << b;
