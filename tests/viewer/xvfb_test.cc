@@ -275,8 +275,8 @@ TEST_F(ViewerXvfb, TheWindowRunsUntilItIsClosed) {
   EXPECT_EQ(r.output.find("failed"), std::string::npos) << r.output;
 }
 
-// The window driven through real X events (xdotool): a click gives the 3D view the focus, three right
-// arrows step three frames, P writes what the view shows, a drag orbits the camera, P again.
+// The window driven through real X events (xdotool): a click gives the 3D view the focus (and P writes what
+// the view shows, until it does), three right arrows step three frames, P, a drag orbits the camera, P again.
 class WindowDriver {
  public:
   WindowDriver(std::string display, fs::path cwd) : display_(std::move(display)), cwd_(std::move(cwd)) {}
@@ -299,6 +299,27 @@ class WindowDriver {
   }
   const std::string& window() const { return window_; }
   std::string Log() const { return Output(fmt::format("cat '{}'", (cwd_ / "view.log").string())); }
+  // Clicks the view's corner (the focus) and presses P until a capture appears: while the window draws its
+  // first frames on a loaded machine the first events can be lost (measured: 2 of 6 runs wrote nothing
+  // after one click and one P). Returns the newest capture's number, 0 when none came.
+  int FocusAndCapture() {
+    for (int attempt = 0; attempt < 6; ++attempt) {
+      const int before = Captures();
+      Do(fmt::format("mousemove --window {} 5 5 click 1", window_));
+      Do(fmt::format("key --window {} p", window_));
+      for (int i = 0; i < 80 && Captures() == before; ++i) ::usleep(250'000);
+      if (Captures() > before) {
+        ::usleep(1'000'000);  // a P of an earlier attempt may still be on its way
+        return Captures();
+      }
+    }
+    return 0;
+  }
+  int Captures() const {
+    int n = 0;
+    while (fs::exists(cwd_ / fmt::format("pgff_view_{}.png.json", n + 1))) ++n;
+    return n;
+  }
   // The capture's JSON once the window has written it (Filament renders it on a later frame).
   std::optional<nlohmann::json> WaitForCapture(int n) const {
     const fs::path json = cwd_ / fmt::format("pgff_view_{}.png.json", n);
@@ -334,13 +355,14 @@ TEST_F(ViewerXvfb, KeysStepFramesADragOrbitsAndPWritesWhatTheWindowShows) {
   WindowDriver window(server_->Display(), cwd);
   ASSERT_TRUE(window.Start(root_ / "synthetic", "--frame 10 --camera top")) << window.Log();
   const std::string w = "--window " + window.window();
-  window.Do(fmt::format("mousemove {} 300 300 click 1", w));
+  const int n = window.FocusAndCapture();
+  ASSERT_GT(n, 0) << window.Log();
   for (int i = 0; i < 3; ++i) window.Do(fmt::format("key {} Right", w));
   window.Do(fmt::format("key {} p", w));
-  const std::optional<nlohmann::json> first = window.WaitForCapture(1);
+  const std::optional<nlohmann::json> first = window.WaitForCapture(n + 1);
   ASSERT_TRUE(first) << window.Log();
   EXPECT_EQ(first->at("frame").get<long>(), 13) << "three right arrows from frame 10";
-  const render::Image image = render::ReadPng(cwd / "pgff_view_1.png");
+  const render::Image image = render::ReadPng(cwd / fmt::format("pgff_view_{}.png", n + 1));
   EXPECT_EQ(image.width, first->at("camera").at("width_px").get<int>());
   EXPECT_GT(render::CountPixelsUnlike(image, {255, 255, 255, 255}, 10),
             static_cast<std::size_t>(image.width) * image.height / 50)
@@ -349,7 +371,7 @@ TEST_F(ViewerXvfb, KeysStepFramesADragOrbitsAndPWritesWhatTheWindowShows) {
   for (int x = 320; x <= 500; x += 30) window.Do(fmt::format("mousemove {} {} 330", w, x));
   window.Do("mouseup 1");
   window.Do(fmt::format("key {} p", w));
-  const std::optional<nlohmann::json> second = window.WaitForCapture(2);
+  const std::optional<nlohmann::json> second = window.WaitForCapture(n + 2);
   ASSERT_TRUE(second) << window.Log();
   const auto eye = [](const nlohmann::json& j) { return Vec3(j.at("camera").at("eye_world")); };
   const auto center = [](const nlohmann::json& j) { return Vec3(j.at("camera").at("center_world")); };
@@ -358,7 +380,73 @@ TEST_F(ViewerXvfb, KeysStepFramesADragOrbitsAndPWritesWhatTheWindowShows) {
               0.05 * (eye(*first) - center(*first)).norm())
       << "an orbit keeps the distance to the centre";
   EXPECT_EQ(second->at("frame").get<long>(), 13);
-  EXPECT_NE(window.Log().find("pgff_view_2.png"), std::string::npos) << window.Log();
+  EXPECT_NE(window.Log().find(fmt::format("pgff_view_{}.png", n + 2)), std::string::npos) << window.Log();
+}
+
+// Picking through real X events: ctrl+click on the projection of an estimated pose jumps to its frame, and
+// a plain click on a drawn point shows that point, whose position projects back within 5 px of the click.
+// The window's capture JSON carries the pick ("picked": the panel's text).
+TEST_F(ViewerXvfb, CtrlClickOnAPoseJumpsToItsFrameAndAClickPicksThePointUnderIt) {
+  if (std::system("command -v xdotool > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "xdotool is not installed (apt-get install xdotool; scripts/install_deps.sh has it)";
+  const fs::path dir = root_ / "synthetic";
+  const fs::path cwd = root_ / "window_pick";
+  fs::create_directories(cwd);
+  WindowDriver window(server_->Display(), cwd);
+  ASSERT_TRUE(window.Start(dir, "--frame 10 --camera top --hide odometry,ground-truth")) << window.Log();
+  const std::string w = "--window " + window.window();
+  const int n = window.FocusAndCapture();  // a click in a corner: the focus, and no pose near it
+  ASSERT_GT(n, 0) << window.Log();
+  const Shot shot1 = ReadShot(cwd / fmt::format("pgff_view_{}.png", n));
+  const ViewerScene scene = LoadScene(dir);
+  // A pose two thirds along the trajectory, inside the view: its frame is far from frame 10.
+  std::optional<Eigen::Vector2d> pose_px;
+  long pose_frame = -1;
+  for (std::size_t i = scene.estimated.Size() * 2 / 3; i < scene.estimated.Size() && !pose_px; ++i) {
+    const auto px = shot1.camera.Project(scene.estimated.Position(i));
+    if (px && px->x() > 20 && px->y() > 20 && px->x() < shot1.camera.width_px - 80 &&
+        px->y() < shot1.camera.height_px - 20) {
+      pose_px = px;
+      pose_frame = scene.pose_frames[i];
+    }
+  }
+  ASSERT_TRUE(pose_px) << "no pose in view";
+  ASSERT_GT(pose_frame, 30);
+  // XTEST events (no --window) for the modifier: the pointer is already over the window.
+  window.Do(fmt::format("mousemove {} {} {}", w, static_cast<int>(pose_px->x()), static_cast<int>(pose_px->y())));
+  window.Do("keydown ctrl click 1 keyup ctrl");
+  window.Do(fmt::format("key {} p", w));
+  const std::optional<nlohmann::json> second = window.WaitForCapture(n + 1);
+  ASSERT_TRUE(second) << window.Log();
+  const long jumped = second->at("frame").get<long>();
+  EXPECT_LE(std::abs(jumped - pose_frame), 3) << "ctrl+click at the pose of frame " << pose_frame;
+  EXPECT_EQ(second->at("picked").get<std::string>(), fmt::format("pose of frame {}", jumped));
+  // A drawn map point: a pixel of the map's colours, away from the trajectory and the colour bar.
+  const Shot shot2 = ReadShot(cwd / fmt::format("pgff_view_{}.png", n + 1));
+  std::optional<Eigen::Vector2i> point_px;
+  for (int y = 100; y < shot2.image.height - 100 && !point_px; y += 7) {
+    for (int x = 100; x < shot2.image.width - 150 && !point_px; x += 7) {
+      const Rgba8 c = shot2.image.At(x, y);
+      if (MaxChannelDifference(c, {255, 255, 255}) > 60 && MaxChannelDifference(c, kEstimatedColor) > 60 &&
+          (Eigen::Vector2d(x, y) - *pose_px).norm() > 40)
+        point_px = Eigen::Vector2i(x, y);
+    }
+  }
+  ASSERT_TRUE(point_px) << "no map pixel found";
+  window.Do(fmt::format("mousemove {} {} {} click 1", w, point_px->x(), point_px->y()));
+  window.Do(fmt::format("key {} p", w));
+  const std::optional<nlohmann::json> third = window.WaitForCapture(n + 2);
+  ASSERT_TRUE(third) << window.Log();
+  const std::string picked = third->at("picked").get<std::string>();
+  EXPECT_TRUE(picked.starts_with("map point ") || picked.starts_with(fmt::format("frame {} scan point ", jumped)))
+      << picked;
+  double x = 0, y = 0, z = 0;
+  const std::size_t line = picked.find("\nx ");
+  ASSERT_NE(line, std::string::npos) << picked;
+  ASSERT_EQ(std::sscanf(picked.c_str() + line, "\nx %lf y %lf z %lf", &x, &y, &z), 3) << picked;
+  const auto back = shot2.camera.Project({x, y, z});
+  ASSERT_TRUE(back) << picked;
+  EXPECT_LE((*back - point_px->cast<double>()).norm(), 5.5) << picked;
 }
 
 TEST(ViewerNoDisplay, FailsWithExitOneAndSaysWhatToDo) {

@@ -140,15 +140,18 @@ class ViewerWindow : public gui::Window {
     const ViewCamera camera = CurrentCamera(*widget_->GetScene()->GetCamera(), widget_->GetFrame());
     const ViewState state = state_;
     const Coloring coloring = coloring_;
+    const std::string picked = last_pick_;
     widget_->GetScene()->GetScene()->RenderToImage(
-        [this, camera, state, coloring](std::shared_ptr<open3d::geometry::Image> o3d_image) {
-          panel_->ShowStatus(WriteCapture(*o3d_image, camera, coloring, state));
+        [this, camera, state, coloring, picked](std::shared_ptr<open3d::geometry::Image> o3d_image) {
+          panel_->ShowStatus(WriteCapture(*o3d_image, camera, coloring, state, picked));
         });
     PostRedraw();
   }
 
+  // The JSON also holds what the last click picked ("picked": the panel's text), so that a test or a
+  // script driving the window sees the pick.
   std::string WriteCapture(const open3d::geometry::Image& o3d_image, const ViewCamera& camera,
-                           const Coloring& coloring, const ViewState& state) {
+                           const Coloring& coloring, const ViewState& state, const std::string& picked) {
     render::Image image(o3d_image.width_, o3d_image.height_);
     for (int y = 0; y < image.height; ++y) {
       for (int x = 0; x < image.width; ++x) {
@@ -164,8 +167,9 @@ class ViewerWindow : public gui::Window {
     }
     try {
       render::WritePng(png, image);
-      results::WriteFileAtomic(png.string() + ".json",
-                               ScreenshotJson(camera, coloring, bar, scene_, state).dump(2) + "\n");
+      nlohmann::json info = ScreenshotJson(camera, coloring, bar, scene_, state);
+      info["picked"] = picked;
+      results::WriteFileAtomic(png.string() + ".json", info.dump(2) + "\n");
     } catch (const std::runtime_error& e) {
       return fmt::format("screenshot not written: {}", e.what());
     }
@@ -187,12 +191,14 @@ class ViewerWindow : public gui::Window {
   void Pick(const Eigen::Vector2d& pixel, const ViewCamera& camera, bool pose_first) {
     if (const auto pose = PickPose(scene_, camera, pixel, 10.0); pose_first && pose && pose->frame >= 0) {
       state_.frame = pose->frame;
+      last_pick_ = fmt::format("pose of frame {}", pose->frame);
       panel_->SyncSlider();
       RebuildFrame();
       return;
     }
     const auto point = PickDrawnPoint(scene_, state_, frame_scan_, camera, pixel);
-    panel_->ShowPick(point ? *point : "no point within 5 px of the click");
+    last_pick_ = point ? *point : "no point within 5 px of the click";
+    panel_->ShowPick(last_pick_);
     PostRedraw();
   }
 
@@ -224,6 +230,7 @@ class ViewerWindow : public gui::Window {
   std::unique_ptr<Panel> panel_;
   std::chrono::steady_clock::time_point last_step_;
   bool map_grey_ = false;
+  std::string last_pick_;  ///< what the last click picked (the panel's text), for the capture's JSON
   Coloring coloring_;  ///< what the map (or the frame's scan) is coloured by now: the capture's colour bar
   AttributedCloud frame_scan_;  ///< the current frame's scan as drawn (for picking)
 };
