@@ -108,7 +108,7 @@ run_one() {
   if [ "$SMOKE" -eq 1 ]; then
     mkdir -p "$OUT/scratch/$h"
     corpus_args=("$OUT/scratch/$h" "$OUT/corpus/$h")  # new units go to scratch; the seeds stay as they are
-    # A fixed mutation seed: CI runs the same inputs each time (a prefix of them on a slower machine), so a
+    # A fixed mutation seed and a fixed number of inputs: CI runs the inputs a local smoke run ran, so a
     # smoke failure is reproducible and not luck. Finding new bugs is the job of the long runs.
     seed_args=(-seed=1 -runs="$(smoke_runs "$h")")
   fi
