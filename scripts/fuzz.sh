@@ -82,7 +82,10 @@ build() {
   # (-O0 would save another third of the compile time but runs the readers several times slower).
   local unity=OFF
   if [ "$SMOKE" -eq 1 ]; then unity=ON; fi
-  cmake -S . -B "$OUT" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-O1 -DCMAKE_C_FLAGS_DEBUG=-O1 \
+  # The source and build folders mapped to fixed names (-ffile-prefix-map): the binary, and so the smoke
+  # run's inputs, do not depend on where the clone is (its paths are strings in the binary).
+  local flags="-O1 -ffile-prefix-map=$ROOT=src -ffile-prefix-map=$OUT=build"
+  cmake -S . -B "$OUT" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="$flags" -DCMAKE_C_FLAGS_DEBUG="$flags" \
     -DPGFF_FUZZ_UNITY_BUILD=$unity -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_C_COMPILER=clang -DPGFF_BUILD_FUZZERS=ON -DPGFF_BUILD_TESTS=OFF -DPGFF_BUILD_BENCHMARKS=OFF \
     -DPGFF_BUILD_VIEWER=OFF "${launcher[@]}" >"$OUT.configure.log" 2>&1 \
