@@ -9,11 +9,11 @@
 #     --time S       seconds per harness (default 60); one binary per harness (fuzz/fuzz_<name>)
 #     --harness NAME only this harness (repeatable; default: all of fuzz/harnesses.cmake)
 #     --smoke        a fixed number of inputs per harness (smoke_runs below: about 3 s each here) with a
-#                    fixed mutation seed, from the seeds alone (new inputs are dropped): the same inputs on
-#                    every machine, so CI fails only where this run fails here (a time limit made CI run
-#                    further than a local check and find what the check had not). Every harness from one
-#                    binary (fuzz/all/fuzz_all: one link), in its own folder; exits 1 if any harness found
-#                    something, after printing the end of its log
+#                    fixed mutation seed, from the seeds alone (new inputs are dropped): a machine's speed
+#                    no longer decides how far the run goes (a time limit made CI run further than a local
+#                    check and find what the check had not). Every harness from one binary
+#                    (fuzz/all/fuzz_all: one link), in its own folder; exits 1 if any harness found
+#                    something, after printing the end of its log and the input (base64, up to 16 KB)
 #     --no-build     use the harnesses already built
 #     --clean        remove the folder at the end when nothing was found (kept, with the findings, otherwise)
 # Environment: PGFF_SHARED_DATA_DIR (default ../shared/data), PGFF_JOBS (build jobs and harnesses run at
@@ -82,8 +82,8 @@ build() {
   # (-O0 would save another third of the compile time but runs the readers several times slower).
   local unity=OFF
   if [ "$SMOKE" -eq 1 ]; then unity=ON; fi
-  # The source and build folders mapped to fixed names (-ffile-prefix-map): the binary, and so the smoke
-  # run's inputs, do not depend on where the clone is (its paths are strings in the binary).
+  # The source and build folders mapped to fixed names (-ffile-prefix-map) in __FILE__ and the line
+  # tables. (The binary still depends on the clone's folder: ASan's global metadata names the sources.)
   local flags="-O1 -ffile-prefix-map=$ROOT=src -ffile-prefix-map=$OUT=build"
   cmake -S . -B "$OUT" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="$flags" -DCMAKE_C_FLAGS_DEBUG="$flags" \
     -DPGFF_FUZZ_UNITY_BUILD=$unity -DCMAKE_CXX_COMPILER=clang++ \
@@ -111,8 +111,10 @@ run_one() {
   if [ "$SMOKE" -eq 1 ]; then
     mkdir -p "$OUT/scratch/$h"
     corpus_args=("$OUT/scratch/$h" "$OUT/corpus/$h")  # new units go to scratch; the seeds stay as they are
-    # A fixed mutation seed and a fixed number of inputs: CI runs the inputs a local smoke run ran, so a
-    # smoke failure is reproducible and not luck. Finding new bugs is the job of the long runs.
+    # A fixed mutation seed and a fixed number of inputs: the same binary runs the same inputs (measured:
+    # identical tables in 17 of 18 harnesses over two runs). A build in another folder is a different
+    # binary (ASan's metadata holds the source paths) and mutates differently; so a CI finding prints its
+    # input. Finding new bugs is the job of the long runs.
     seed_args=(-seed=1 -runs="$(smoke_runs "$h")")
   fi
   # The harnesses' scratch files (fuzz_input.h) go under the folder: a crash ends the process before its
@@ -120,9 +122,9 @@ run_one() {
   mkdir -p "$OUT/scratch/tmp"
   local scratch_env=() launch=()
   if [ "$SMOKE" -eq 1 ]; then
-    # The same inputs on every machine: libFuzzer's mutations follow the coverage, which also depends on
-    # addresses (ASLR) and on the length of the scratch path; so no ASLR, and a scratch path whose length
-    # does not depend on the clone's location or the process id.
+    # The same inputs for the same binary: libFuzzer's mutations follow the coverage, which also depends
+    # on addresses (ASLR) and on the length of the scratch path; so no ASLR, and a scratch path whose
+    # length does not depend on the clone's location or the process id.
     scratch_env=(PGFF_FUZZ_SCRATCH="$SMOKE_SCRATCH/$h")
     launch=("${NO_ASLR[@]}")
   fi
@@ -192,6 +194,15 @@ echo "fuzz.sh: build $((built - started)) s, seeds and runs $((SECONDS - built))
 for h in "${failed[@]}"; do
   echo "--- fuzz_$h found something; the end of $OUT/logs/$h.log (input in $OUT/crashes/$h/):"
   tail -n 60 "$OUT/logs/$h.log"
+  # The inputs themselves, when small: a CI machine's folder is gone after the run, its output is not.
+  for input in "$OUT/crashes/$h"/*; do
+    [ -f "$input" ] || continue
+    if [ "$(stat -c %s "$input")" -le 16384 ]; then
+      echo "--- $(basename "$input") as base64 (base64 -d > input; $BIN/fuzz_$h input):"
+      base64 -w 0 "$input"
+      echo
+    fi
+  done
 done
 if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzz.sh: ${#failed[@]} of ${#HARNESSES[@]} harnesses found something: ${failed[*]}"
