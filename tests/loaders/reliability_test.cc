@@ -1,9 +1,13 @@
 // Issue 25's defects as regression tests of the library calls: each failed on lead/logs (fc05e5d).
 #include <gtest/gtest.h>
+#include <open3d/t/geometry/PointCloud.h>
+#include <open3d/t/io/PointCloudIO.h>
 #include <sys/stat.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "cloud_folder/cloud_file.h"
@@ -149,13 +153,37 @@ TEST(HeaderCounts, PcdHeadersMustFollowTheSpecificationBeforeOpen3dParsesThem) {
   EXPECT_NE(error.find("c.pcd: a PCD header with neither POINTS nor WIDTH and HEIGHT"), std::string::npos) << error;
   error = error_of("p.pcd", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n");
   EXPECT_NE(error.find("p.pcd:1: 'ply' is not a PCD header key"), std::string::npos) << error;  // by extension
+  // Found by a 600 s run of fuzz_cloud_file (2026-12-24): COUNT 0 made Open3D's ascii reader read past a
+  // line's values (SEGV in strtof).
+  error = error_of("z.pcd", "FIELDS x y z\nCOUNT 1 1 0\nPOINTS 3\nDATA ascii\n1 2\n3 4\n5 6\n");
+  EXPECT_NE(error.find("z.pcd:2: PCD COUNT item 0"), std::string::npos) << error;
+  error = error_of("s.pcd", "FIELDS x y z\nSIZE 4 4 3\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  EXPECT_NE(error.find("s.pcd:2: PCD SIZE item 3 is not 1, 2, 4 or 8"), std::string::npos) << error;
+  // binary_compressed: Open3D reads points x point size from the uncompressed size it was told.
+  std::string sizes(8, '\0');
+  const std::uint32_t compressed_bytes = 4, uncompressed_bytes = 8;  // 2 points of 12 bytes need 24
+  std::memcpy(sizes.data(), &compressed_bytes, 4);
+  std::memcpy(sizes.data() + 4, &uncompressed_bytes, 4);
+  error = error_of("lzf.pcd", "FIELDS x y z\nPOINTS 2\nDATA binary_compressed\n" + sizes + "abcd");
+  EXPECT_NE(error.find("lzf.pcd: binary_compressed PCD of 2 points of 12 bytes says 8 bytes uncompressed"),
+            std::string::npos)
+      << error;
   error = error_of("x.xyz", "1 2 3\n");
   EXPECT_NE(error.find("x.xyz: not a point-cloud file pgff reads"), std::string::npos) << error;
   // The same points in a header as PCL writes it (comment, every key, in order) and a minimal one read.
   WriteText(dir / "ok.pcd", "# .PCD v0.7 - Point Cloud Data file format\n" + fields +
                                 "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n");
   WriteText(dir / "min.pcd", "FIELDS x y z\r\nPOINTS 2\r\nDATA ascii\r\n1 2 3\r\n4 5 6\r\n");
-  for (const char* name : {"ok.pcd", "min.pcd"}) {
+  // A valid binary_compressed file, as Open3D (and PCL) write one, passes the size check and reads back.
+  open3d::t::geometry::PointCloud written(open3d::core::Tensor::Init<float>({{1, 2, 3}, {4, 5, 6}}));
+  open3d::io::WritePointCloudOption compressed_option;
+  compressed_option.write_ascii = open3d::io::WritePointCloudOption::IsAscii::Binary;
+  compressed_option.compressed = open3d::io::WritePointCloudOption::Compressed::Compressed;
+  ASSERT_TRUE(open3d::t::io::WritePointCloud((dir / "lzf_ok.pcd").string(), written, compressed_option));
+  std::ifstream lzf_in(dir / "lzf_ok.pcd", std::ios::binary);
+  const std::string lzf_text((std::istreambuf_iterator<char>(lzf_in)), std::istreambuf_iterator<char>());
+  ASSERT_NE(lzf_text.find("DATA binary_compressed"), std::string::npos);
+  for (const char* name : {"ok.pcd", "min.pcd", "lzf_ok.pcd"}) {
     const loaders::CloudFile cloud = loaders::ReadCloudFile(dir / name);
     ASSERT_EQ(cloud.scan.points_lidar.size(), 2u) << name;
     EXPECT_EQ(cloud.scan.points_lidar[1], Eigen::Vector3f(4, 5, 6)) << name;

@@ -8,6 +8,7 @@
 #include <cctype>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string_view>
 
@@ -101,14 +102,19 @@ void CheckPlyHeader(const std::filesystem::path& path, std::uintmax_t file_size)
 // and C strings), each key exact, once and in the specified order (Open3D matches key prefixes, and
 // computes the point count when it meets HEIGHT: a HEIGHT before WIDTH, or no count line at all, left
 // it an uninitialised int, 12.9 GB for a 734-byte file), whole-number counts, and a DATA line.
-// Points x values per point (the sum of COUNT) must fit the file: every value takes at least one byte
-// in ascii and binary; binary_compressed's size does not bound its count (Open3D checks that one).
+// SIZE items are 1, 2, 4 or 8 and COUNT items at least 1 (a COUNT of 0 made Open3D's ascii reader index
+// past a line's values: a SEGV, found by fuzz_cloud_file). Points x values per point (the sum of COUNT)
+// must fit the file: every value takes at least one byte in ascii and binary. binary_compressed's two
+// sizes are read too: Open3D allocates the uncompressed size it reads and then reads points x point
+// size from it unchecked, so it must be exactly that, and at most 128 times the file.
 void CheckPcdHeader(const std::filesystem::path& path, std::uintmax_t file_size) {
   static const std::vector<std::string> kKeys = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
                                                  "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
   std::ifstream in(path, std::ios::binary);
   std::string line;
   unsigned long long points = 0, width = 0, height = 0, values_per_point = 1;
+  std::size_t fields_count = 0;
+  std::vector<unsigned long long> sizes, counts;  // per field; empty: Open3D's defaults (4 bytes, 1 value)
   bool has_points = false, has_width = false, has_height = false, has_data = false, compressed = false;
   std::size_t next_key = 0;  // keys before this index in kKeys have been seen or skipped
   const auto whole_number = [&](const std::string& word, const std::string& key, int line_number) {
@@ -138,7 +144,16 @@ void CheckPcdHeader(const std::filesystem::path& path, std::uintmax_t file_size)
                                    path.string(), number, key));
     next_key = index + 1;
     fields >> value;
-    if (name == "WIDTH") {
+    if (name == "FIELDS") {
+      for (std::string word = value; !word.empty(); word.clear(), fields >> word) ++fields_count;
+    } else if (name == "SIZE") {
+      for (std::string word = value; !word.empty(); word.clear(), fields >> word) {
+        sizes.push_back(whole_number(word, name, number));
+        if (sizes.back() != 1 && sizes.back() != 2 && sizes.back() != 4 && sizes.back() != 8)
+          throw InputError(fmt::format("{}:{}: PCD SIZE item {} is not 1, 2, 4 or 8", path.string(), number,
+                                       sizes.back()));
+      }
+    } else if (name == "WIDTH") {
       width = whole_number(value, name, number);
       has_width = true;
     } else if (name == "HEIGHT") {
@@ -157,7 +172,11 @@ void CheckPcdHeader(const std::filesystem::path& path, std::uintmax_t file_size)
     } else if (name == "COUNT") {
       values_per_point = 0;
       for (std::string word = value; !word.empty(); word.clear(), fields >> word) {
-        values_per_point += whole_number(word, name, number);
+        counts.push_back(whole_number(word, name, number));
+        if (counts.back() == 0)
+          throw InputError(fmt::format("{}:{}: PCD COUNT item 0 (every field has at least one value)",
+                                       path.string(), number));
+        values_per_point += counts.back();
         if (values_per_point > file_size)
           throw InputError(fmt::format("{}: the PCD COUNT line asks for {} values per point, more than the "
                                        "file's {} bytes can hold",
@@ -171,7 +190,27 @@ void CheckPcdHeader(const std::filesystem::path& path, std::uintmax_t file_size)
   if (!has_data) throw InputError(fmt::format("{}: a PCD header without a DATA line (in its first 64 lines)", path.string()));
   if (!has_points && !has_height)
     throw InputError(fmt::format("{}: a PCD header with neither POINTS nor WIDTH and HEIGHT", path.string()));
-  if (compressed) return;
+  if (points > static_cast<unsigned long long>(std::numeric_limits<std::int32_t>::max()))
+    throw InputError(fmt::format("{}: the PCD header claims {} points, more than Open3D's int counts", path.string(),
+                                 points));
+  if (compressed) {
+    // Point size in bytes; a SIZE or COUNT line that does not match FIELDS is Open3D's error ("Bad PCD").
+    unsigned long long point_bytes = 0;
+    for (std::size_t f = 0; f < fields_count; ++f)
+      point_bytes += (f < sizes.size() ? sizes[f] : 4) * (f < counts.size() ? counts[f] : 1);
+    std::uint32_t compressed_bytes = 0, uncompressed_bytes = 0;
+    in.read(reinterpret_cast<char*>(&compressed_bytes), sizeof compressed_bytes);
+    in.read(reinterpret_cast<char*>(&uncompressed_bytes), sizeof uncompressed_bytes);
+    if (!in) throw InputError(fmt::format("{}: binary_compressed PCD without its two sizes", path.string()));
+    const unsigned long long limit = file_size * 128;
+    if (point_bytes == 0 || point_bytes > file_size || points > limit / point_bytes ||
+        uncompressed_bytes != points * point_bytes) {
+      throw InputError(fmt::format("{}: binary_compressed PCD of {} points of {} bytes says {} bytes uncompressed "
+                                   "(expected exactly points x bytes, at most 128 x the file's {} bytes)",
+                                   path.string(), points, point_bytes, uncompressed_bytes, file_size));
+    }
+    return;
+  }
   if (points > file_size || (values_per_point > 0 && points > file_size / values_per_point)) {
     throw InputError(fmt::format("{}: the header claims {} points{}, more than the file's {} bytes can hold",
                                  path.string(), points,
