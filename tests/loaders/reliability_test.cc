@@ -168,6 +168,15 @@ TEST(HeaderCounts, PcdHeadersMustFollowTheSpecificationBeforeOpen3dParsesThem) {
   EXPECT_NE(error.find("lzf.pcd: binary_compressed PCD of 2 points of 12 bytes says 8 bytes uncompressed"),
             std::string::npos)
       << error;
+  // Found by a 420 s run of fuzz_cloud_file after the fixes above: a PLY vertex element without x, y and z
+  // (and a malformed property line) made Open3D's PLY reader SEGV.
+  const std::string ply = "ply\nformat binary_little_endian 1.0\nelement vertex 3\n";
+  error = error_of("noxyz.ply", ply + "property float xy\nproperty float z\nend_header\n" + std::string(24, '\0'));
+  EXPECT_NE(error.find("noxyz.ply: the PLY vertex element has no x, y and z properties"), std::string::npos) << error;
+  error = error_of("prop.ply", ply + "property \r\nend_header\n" + std::string(24, '\0'));
+  EXPECT_NE(error.find("prop.ply:4: expected 'property TYPE NAME'"), std::string::npos) << error;
+  error = error_of("key.ply", ply + "propertyx float x\nend_header\n");
+  EXPECT_NE(error.find("key.ply:4: 'propertyx' is not a PLY header line"), std::string::npos) << error;
   error = error_of("x.xyz", "1 2 3\n");
   EXPECT_NE(error.find("x.xyz: not a point-cloud file pgff reads"), std::string::npos) << error;
   // The same points in a header as PCL writes it (comment, every key, in order) and a minimal one read.

@@ -69,28 +69,80 @@ std::string LowerExtension(const std::filesystem::path& path) {
   return ext;
 }
 
-// PLY: "element vertex N", every vertex at least one byte. Open3D's PLY reader leaks its header when the
-// vertex element is missing (found by fuzz_cloud_file): such a file is refused too.
+// PLY, strictly (the format of Greg Turk's PLY documentation, as rply reads it): "ply", a format line,
+// then only comment / obj_info / element / property lines up to end_header, each property "property TYPE
+// NAME" or "property list TYPE TYPE NAME" with known types, no NUL byte, lines of at most 1000 bytes; the
+// vertex element once, with x, y and z among its properties, every vertex at least one byte. Open3D's
+// PLY reader leaks its header when the vertex element is missing, and read through a null pointer when
+// x, y or z was (a SEGV, found by fuzz_cloud_file).
 void CheckPlyHeader(const std::filesystem::path& path, std::uintmax_t file_size) {
+  static const std::vector<std::string> kTypes = {"char",  "uchar", "short",  "ushort",  "int",     "uint",
+                                                  "float", "double", "int8",  "uint8",   "int16",   "uint16",
+                                                  "int32", "uint32", "float32", "float64"};
+  const auto known_type = [&](const std::string& t) { return std::find(kTypes.begin(), kTypes.end(), t) != kTypes.end(); };
   std::ifstream in(path, std::ios::binary);
   std::string line;
-  bool vertex_element = false;
+  bool vertex_element = false, in_vertex = false, end_header = false;
+  bool has_x = false, has_y = false, has_z = false;
   unsigned long long count = 0;
-  for (int lines = 0; lines < 64 && std::getline(in, line); ++lines) {
+  for (int number = 1; number <= 1000 && !end_header && std::getline(in, line); ++number) {
+    if (line.size() > 1000)
+      throw InputError(fmt::format("{}:{}: a PLY header line of more than 1000 bytes", path.string(), number));
+    if (line.find('\0') != std::string::npos)
+      throw InputError(fmt::format("{}:{}: a NUL byte in the PLY header", path.string(), number));
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream fields(line);
-    std::string key, value;
-    fields >> key >> value;
-    if (key == "element" && value == "vertex") {
-      vertex_element = true;
-      fields >> count;
-    } else if (key == "end_header") {
-      break;
+    std::string key;
+    fields >> key;
+    if (number == 1) {
+      if (line != "ply") throw InputError(fmt::format("{}:1: a PLY file starts with 'ply'", path.string()));
+      continue;
+    }
+    if (key == "format" || key == "comment" || key == "obj_info") continue;
+    if (key == "end_header") {
+      end_header = true;
+    } else if (key == "element") {
+      std::string name, n;
+      fields >> name >> n;
+      if (name.empty() || n.empty() || n.size() > 18 || n.find_first_not_of("0123456789") != std::string::npos)
+        throw InputError(fmt::format("{}:{}: expected 'element NAME COUNT'", path.string(), number));
+      in_vertex = name == "vertex";
+      if (in_vertex) {
+        if (vertex_element)
+          throw InputError(fmt::format("{}:{}: a second 'element vertex'", path.string(), number));
+        vertex_element = true;
+        count = std::stoull(n);
+      }
+    } else if (key == "property") {
+      std::string type, name, extra;
+      fields >> type;
+      if (type == "list") {
+        std::string count_type, item_type;
+        fields >> count_type >> item_type >> name;
+        if (!known_type(count_type) || !known_type(item_type) || name.empty())
+          throw InputError(fmt::format("{}:{}: expected 'property list TYPE TYPE NAME'", path.string(), number));
+      } else {
+        fields >> name;
+        if (!known_type(type) || name.empty())
+          throw InputError(fmt::format("{}:{}: expected 'property TYPE NAME' with a PLY type", path.string(), number));
+      }
+      if (fields >> extra)
+        throw InputError(fmt::format("{}:{}: more words than a property line has", path.string(), number));
+      if (in_vertex) {
+        has_x = has_x || name == "x";
+        has_y = has_y || name == "y";
+        has_z = has_z || name == "z";
+      }
+    } else {
+      throw InputError(fmt::format("{}:{}: '{}' is not a PLY header line", path.string(), number, key));
     }
   }
-  if (!vertex_element) {
-    throw InputError(fmt::format("{}: a PLY header without an 'element vertex' line (in its first 64 lines)",
-                                 path.string()));
-  }
+  if (!end_header)
+    throw InputError(fmt::format("{}: a PLY header without end_header (in its first 1000 lines)", path.string()));
+  if (!vertex_element)
+    throw InputError(fmt::format("{}: a PLY header without an 'element vertex' line", path.string()));
+  if (!has_x || !has_y || !has_z)
+    throw InputError(fmt::format("{}: the PLY vertex element has no x, y and z properties", path.string()));
   if (count > file_size) {
     throw InputError(fmt::format("{}: the header claims {} points, more than the file's {} bytes can hold",
                                  path.string(), count, file_size));
