@@ -150,9 +150,11 @@ TEST(HeaderCounts, PcdHeadersMustFollowTheSpecificationBeforeOpen3dParsesThem) {
   error = error_of("d.pcd", fields + "WIDTH 1\nHEIGHT 1\n");
   EXPECT_NE(error.find("d.pcd: a PCD header without a DATA line"), std::string::npos) << error;
   error = error_of("c.pcd", fields + "DATA ascii\n1 2 3\n");
-  EXPECT_NE(error.find("c.pcd: a PCD header with neither POINTS nor WIDTH and HEIGHT"), std::string::npos) << error;
+  EXPECT_NE(error.find("c.pcd: a PCD header with neither POINTS nor WIDTH and HEIGHT"), std::string::npos)
+      << error;
   error = error_of("p.pcd", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n");
-  EXPECT_NE(error.find("p.pcd:1: 'ply' is not a PCD header key"), std::string::npos) << error;  // by extension
+  EXPECT_NE(error.find("p.pcd:1: 'ply' is not a PCD header key"), std::string::npos)
+      << error;  // by extension
   // Found by a 600 s run of fuzz_cloud_file (2026-12-24): COUNT 0 made Open3D's ascii reader read past a
   // line's values (SEGV in strtof).
   error = error_of("z.pcd", "FIELDS x y z\nCOUNT 1 1 0\nPOINTS 3\nDATA ascii\n1 2\n3 4\n5 6\n");
@@ -171,8 +173,10 @@ TEST(HeaderCounts, PcdHeadersMustFollowTheSpecificationBeforeOpen3dParsesThem) {
   // Found by a 420 s run of fuzz_cloud_file after the fixes above: a PLY vertex element without x, y and z
   // (and a malformed property line) made Open3D's PLY reader SEGV.
   const std::string ply = "ply\nformat binary_little_endian 1.0\nelement vertex 3\n";
-  error = error_of("noxyz.ply", ply + "property float xy\nproperty float z\nend_header\n" + std::string(24, '\0'));
-  EXPECT_NE(error.find("noxyz.ply: the PLY vertex element has no x, y and z properties"), std::string::npos) << error;
+  error = error_of("noxyz.ply",
+                   ply + "property float xy\nproperty float z\nend_header\n" + std::string(24, '\0'));
+  EXPECT_NE(error.find("noxyz.ply: the PLY vertex element has no x, y and z properties"), std::string::npos)
+      << error;
   error = error_of("prop.ply", ply + "property \r\nend_header\n" + std::string(24, '\0'));
   EXPECT_NE(error.find("prop.ply:4: expected 'property TYPE NAME'"), std::string::npos) << error;
   error = error_of("key.ply", ply + "propertyx float x\nend_header\n");
@@ -180,8 +184,9 @@ TEST(HeaderCounts, PcdHeadersMustFollowTheSpecificationBeforeOpen3dParsesThem) {
   error = error_of("x.xyz", "1 2 3\n");
   EXPECT_NE(error.find("x.xyz: not a point-cloud file pgff reads"), std::string::npos) << error;
   // The same points in a header as PCL writes it (comment, every key, in order) and a minimal one read.
-  WriteText(dir / "ok.pcd", "# .PCD v0.7 - Point Cloud Data file format\n" + fields +
-                                "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n");
+  WriteText(dir / "ok.pcd",
+            "# .PCD v0.7 - Point Cloud Data file format\n" + fields +
+                "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n");
   WriteText(dir / "min.pcd", "FIELDS x y z\r\nPOINTS 2\r\nDATA ascii\r\n1 2 3\r\n4 5 6\r\n");
   // A valid binary_compressed file, as Open3D (and PCL) write one, passes the size check and reads back.
   open3d::t::geometry::PointCloud written(open3d::core::Tensor::Init<float>({{1, 2, 3}, {4, 5, 6}}));

@@ -23,7 +23,7 @@ namespace pgff::test {
 struct AlignmentError {
   int places = 0;
   double rms_m = 0.0, max_m = 0.0, max_deg = 0.0;
-  double rms_deg = 0.0;  ///< RMS of the rotation errors' angles
+  double rms_deg = 0.0;    ///< RMS of the rotation errors' angles
   double rigid_deg = 0.0;  ///< angle of the mean D_a^T D_b: the merge's rotation offset
   double spread_a_deg = 0.0, spread_b_deg = 0.0;  ///< max angle of D_s from its mean at the places
 };

@@ -122,11 +122,13 @@ TEST_F(MergeE2E, SameCampusSessionsAlignAtCommonPlacesUpToTheirOwnOdometryError)
       const AlignmentError e = CommonPlaceError(est[a], est[b], kCommonPlaceRadiusM);
       const double own_a = RotationErrorSpreadDeg(own[a], own[b], kCommonPlaceRadiusM);
       const double own_b = RotationErrorSpreadDeg(own[b], own[a], kCommonPlaceRadiusM);
-      fmt::print("sessions {}-{}: {} common places, rms {:.3f} m, max {:.3f} m, rms {:.3f} deg, max {:.3f} deg; rigid "
-                 "part {:.3f} deg; rotation error spread of a / b: {:.3f} / {:.3f} deg merged, {:.3f} / {:.3f} deg "
-                 "odometry\n",
-                 a, b, e.places, e.rms_m, e.max_m, e.rms_deg, e.max_deg, e.rigid_deg, e.spread_a_deg, e.spread_b_deg,
-                 own_a, own_b);
+      fmt::print(
+          "sessions {}-{}: {} common places, rms {:.3f} m, max {:.3f} m, rms {:.3f} deg, max {:.3f} deg; "
+          "rigid "
+          "part {:.3f} deg; rotation error spread of a / b: {:.3f} / {:.3f} deg merged, {:.3f} / {:.3f} deg "
+          "odometry\n",
+          a, b, e.places, e.rms_m, e.max_m, e.rms_deg, e.max_deg, e.rigid_deg, e.spread_a_deg, e.spread_b_deg,
+          own_a, own_b);
       ASSERT_GT(e.places, 3) << a << "-" << b;
       EXPECT_LE(e.rms_m, 0.05) << a << "-" << b;
       EXPECT_LE(e.rigid_deg, 0.2) << a << "-" << b;

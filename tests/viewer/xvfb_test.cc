@@ -413,7 +413,8 @@ TEST_F(ViewerXvfb, CtrlClickOnAPoseJumpsToItsFrameAndAClickPicksThePointUnderIt)
   ASSERT_TRUE(pose_px) << "no pose in view";
   ASSERT_GT(pose_frame, 30);
   // XTEST events (no --window) for the modifier: the pointer is already over the window.
-  window.Do(fmt::format("mousemove {} {} {}", w, static_cast<int>(pose_px->x()), static_cast<int>(pose_px->y())));
+  window.Do(
+      fmt::format("mousemove {} {} {}", w, static_cast<int>(pose_px->x()), static_cast<int>(pose_px->y())));
   window.Do("keydown ctrl click 1 keyup ctrl");
   window.Do(fmt::format("key {} p", w));
   const std::optional<nlohmann::json> second = window.WaitForCapture(n + 1);
@@ -438,7 +439,8 @@ TEST_F(ViewerXvfb, CtrlClickOnAPoseJumpsToItsFrameAndAClickPicksThePointUnderIt)
   const std::optional<nlohmann::json> third = window.WaitForCapture(n + 2);
   ASSERT_TRUE(third) << window.Log();
   const std::string picked = third->at("picked").get<std::string>();
-  EXPECT_TRUE(picked.starts_with("map point ") || picked.starts_with(fmt::format("frame {} scan point ", jumped)))
+  EXPECT_TRUE(picked.starts_with("map point ") ||
+              picked.starts_with(fmt::format("frame {} scan point ", jumped)))
       << picked;
   double x = 0, y = 0, z = 0;
   const std::size_t line = picked.find("\nx ");

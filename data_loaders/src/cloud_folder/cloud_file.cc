@@ -76,10 +76,12 @@ std::string LowerExtension(const std::filesystem::path& path) {
 // PLY reader leaks its header when the vertex element is missing, and read through a null pointer when
 // x, y or z was (a SEGV, found by fuzz_cloud_file).
 void CheckPlyHeader(const std::filesystem::path& path, std::uintmax_t file_size) {
-  static const std::vector<std::string> kTypes = {"char",  "uchar", "short",  "ushort",  "int",     "uint",
-                                                  "float", "double", "int8",  "uint8",   "int16",   "uint16",
+  static const std::vector<std::string> kTypes = {"char",  "uchar",  "short",   "ushort", "int",   "uint",
+                                                  "float", "double", "int8",    "uint8",  "int16", "uint16",
                                                   "int32", "uint32", "float32", "float64"};
-  const auto known_type = [&](const std::string& t) { return std::find(kTypes.begin(), kTypes.end(), t) != kTypes.end(); };
+  const auto known_type = [&](const std::string& t) {
+    return std::find(kTypes.begin(), kTypes.end(), t) != kTypes.end();
+  };
   std::ifstream in(path, std::ios::binary);
   std::string line;
   bool vertex_element = false, in_vertex = false, end_header = false;
@@ -87,7 +89,8 @@ void CheckPlyHeader(const std::filesystem::path& path, std::uintmax_t file_size)
   unsigned long long count = 0;
   for (int number = 1; number <= 1000 && !end_header && std::getline(in, line); ++number) {
     if (line.size() > 1000)
-      throw InputError(fmt::format("{}:{}: a PLY header line of more than 1000 bytes", path.string(), number));
+      throw InputError(
+          fmt::format("{}:{}: a PLY header line of more than 1000 bytes", path.string(), number));
     if (line.find('\0') != std::string::npos)
       throw InputError(fmt::format("{}:{}: a NUL byte in the PLY header", path.string(), number));
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -104,7 +107,8 @@ void CheckPlyHeader(const std::filesystem::path& path, std::uintmax_t file_size)
     } else if (key == "element") {
       std::string name, n;
       fields >> name >> n;
-      if (name.empty() || n.empty() || n.size() > 18 || n.find_first_not_of("0123456789") != std::string::npos)
+      if (name.empty() || n.empty() || n.size() > 18 ||
+          n.find_first_not_of("0123456789") != std::string::npos)
         throw InputError(fmt::format("{}:{}: expected 'element NAME COUNT'", path.string(), number));
       in_vertex = name == "vertex";
       if (in_vertex) {
@@ -120,11 +124,13 @@ void CheckPlyHeader(const std::filesystem::path& path, std::uintmax_t file_size)
         std::string count_type, item_type;
         fields >> count_type >> item_type >> name;
         if (!known_type(count_type) || !known_type(item_type) || name.empty())
-          throw InputError(fmt::format("{}:{}: expected 'property list TYPE TYPE NAME'", path.string(), number));
+          throw InputError(
+              fmt::format("{}:{}: expected 'property list TYPE TYPE NAME'", path.string(), number));
       } else {
         fields >> name;
         if (!known_type(type) || name.empty())
-          throw InputError(fmt::format("{}:{}: expected 'property TYPE NAME' with a PLY type", path.string(), number));
+          throw InputError(
+              fmt::format("{}:{}: expected 'property TYPE NAME' with a PLY type", path.string(), number));
       }
       if (fields >> extra)
         throw InputError(fmt::format("{}:{}: more words than a property line has", path.string(), number));
@@ -138,7 +144,8 @@ void CheckPlyHeader(const std::filesystem::path& path, std::uintmax_t file_size)
     }
   }
   if (!end_header)
-    throw InputError(fmt::format("{}: a PLY header without end_header (in its first 1000 lines)", path.string()));
+    throw InputError(
+        fmt::format("{}: a PLY header without end_header (in its first 1000 lines)", path.string()));
   if (!vertex_element)
     throw InputError(fmt::format("{}: a PLY header without an 'element vertex' line", path.string()));
   if (!has_x || !has_y || !has_z)
@@ -171,13 +178,14 @@ void CheckPcdHeader(const std::filesystem::path& path, std::uintmax_t file_size)
   std::size_t next_key = 0;  // keys before this index in kKeys have been seen or skipped
   const auto whole_number = [&](const std::string& word, const std::string& key, int line_number) {
     if (word.empty() || word.size() > 18 || word.find_first_not_of("0123456789") != std::string::npos)
-      throw InputError(fmt::format("{}:{}: PCD {} item '{}' is not a whole number", path.string(), line_number,
-                                   key, word));
+      throw InputError(fmt::format("{}:{}: PCD {} item '{}' is not a whole number", path.string(),
+                                   line_number, key, word));
     return std::stoull(word);
   };
   for (int number = 1; number <= 64 && !has_data && std::getline(in, line); ++number) {
     if (line.size() > 1000)
-      throw InputError(fmt::format("{}:{}: a PCD header line of more than 1000 bytes", path.string(), number));
+      throw InputError(
+          fmt::format("{}:{}: a PCD header line of more than 1000 bytes", path.string(), number));
     if (line.find('\0') != std::string::npos)
       throw InputError(fmt::format("{}:{}: a NUL byte in the PCD header", path.string(), number));
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -191,9 +199,10 @@ void CheckPcdHeader(const std::filesystem::path& path, std::uintmax_t file_size)
       throw InputError(fmt::format("{}:{}: '{}' is not a PCD header key", path.string(), number, key));
     const auto index = static_cast<std::size_t>(at - kKeys.begin());
     if (index < next_key)
-      throw InputError(fmt::format("{}:{}: PCD header key {} repeated or out of order (the order is VERSION "
-                                   "FIELDS SIZE TYPE COUNT WIDTH HEIGHT VIEWPOINT POINTS DATA)",
-                                   path.string(), number, key));
+      throw InputError(
+          fmt::format("{}:{}: PCD header key {} repeated or out of order (the order is VERSION "
+                      "FIELDS SIZE TYPE COUNT WIDTH HEIGHT VIEWPOINT POINTS DATA)",
+                      path.string(), number, key));
     next_key = index + 1;
     fields >> value;
     if (name == "FIELDS") {
@@ -210,13 +219,15 @@ void CheckPcdHeader(const std::filesystem::path& path, std::uintmax_t file_size)
       has_width = true;
     } else if (name == "HEIGHT") {
       if (!has_width)
-        throw InputError(fmt::format("{}:{}: PCD HEIGHT without a WIDTH line before it", path.string(), number));
+        throw InputError(
+            fmt::format("{}:{}: PCD HEIGHT without a WIDTH line before it", path.string(), number));
       height = whole_number(value, name, number);
       has_height = true;
       if (height > 0 && width > file_size / height)
-        throw InputError(fmt::format("{}: the PCD header claims {} x {} points, more than the file's {} bytes "
-                                     "can hold",
-                                     path.string(), width, height, file_size));
+        throw InputError(
+            fmt::format("{}: the PCD header claims {} x {} points, more than the file's {} bytes "
+                        "can hold",
+                        path.string(), width, height, file_size));
       points = width * height;
     } else if (name == "POINTS") {
       points = whole_number(value, name, number);
@@ -239,12 +250,14 @@ void CheckPcdHeader(const std::filesystem::path& path, std::uintmax_t file_size)
       compressed = value == "binary_compressed";
     }
   }
-  if (!has_data) throw InputError(fmt::format("{}: a PCD header without a DATA line (in its first 64 lines)", path.string()));
+  if (!has_data)
+    throw InputError(
+        fmt::format("{}: a PCD header without a DATA line (in its first 64 lines)", path.string()));
   if (!has_points && !has_height)
     throw InputError(fmt::format("{}: a PCD header with neither POINTS nor WIDTH and HEIGHT", path.string()));
   if (points > static_cast<unsigned long long>(std::numeric_limits<std::int32_t>::max()))
-    throw InputError(fmt::format("{}: the PCD header claims {} points, more than Open3D's int counts", path.string(),
-                                 points));
+    throw InputError(fmt::format("{}: the PCD header claims {} points, more than Open3D's int counts",
+                                 path.string(), points));
   if (compressed) {
     // Point size in bytes; a SIZE or COUNT line that does not match FIELDS is Open3D's error ("Bad PCD").
     unsigned long long point_bytes = 0;
@@ -257,17 +270,17 @@ void CheckPcdHeader(const std::filesystem::path& path, std::uintmax_t file_size)
     const unsigned long long limit = file_size * 128;
     if (point_bytes == 0 || point_bytes > file_size || points > limit / point_bytes ||
         uncompressed_bytes != points * point_bytes) {
-      throw InputError(fmt::format("{}: binary_compressed PCD of {} points of {} bytes says {} bytes uncompressed "
-                                   "(expected exactly points x bytes, at most 128 x the file's {} bytes)",
-                                   path.string(), points, point_bytes, uncompressed_bytes, file_size));
+      throw InputError(
+          fmt::format("{}: binary_compressed PCD of {} points of {} bytes says {} bytes uncompressed "
+                      "(expected exactly points x bytes, at most 128 x the file's {} bytes)",
+                      path.string(), points, point_bytes, uncompressed_bytes, file_size));
     }
     return;
   }
   if (points > file_size || (values_per_point > 0 && points > file_size / values_per_point)) {
-    throw InputError(fmt::format("{}: the header claims {} points{}, more than the file's {} bytes can hold",
-                                 path.string(), points,
-                                 values_per_point == 1 ? "" : fmt::format(" of {} values", values_per_point),
-                                 file_size));
+    throw InputError(fmt::format(
+        "{}: the header claims {} points{}, more than the file's {} bytes can hold", path.string(), points,
+        values_per_point == 1 ? "" : fmt::format(" of {} values", values_per_point), file_size));
   }
 }
 
