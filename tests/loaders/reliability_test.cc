@@ -181,6 +181,14 @@ TEST(HeaderCounts, PcdHeadersMustFollowTheSpecificationBeforeOpen3dParsesThem) {
   EXPECT_NE(error.find("prop.ply:4: expected 'property TYPE NAME'"), std::string::npos) << error;
   error = error_of("key.ply", ply + "propertyx float x\nend_header\n");
   EXPECT_NE(error.find("key.ply:4: 'propertyx' is not a PLY header line"), std::string::npos) << error;
+  // Found by a 540 s run of fuzz_cloud_file after the fixes above: normal_x without normal_y and normal_z
+  // made Open3D's PCD reader write through a null pointer; a repeated field name would make it write
+  // through a freed attribute.
+  error = error_of("nx.pcd", "FIELDS x y z normal_x\nPOINTS 1\nDATA ascii\n1 2 3 4\n");
+  EXPECT_NE(error.find("nx.pcd: PCD fields normal_x, normal_y and normal_z come together"), std::string::npos)
+      << error;
+  error = error_of("dup.pcd", "FIELDS x y z _ _\nPOINTS 1\nDATA ascii\n1 2 3 4 5\n");
+  EXPECT_NE(error.find("dup.pcd:1: PCD field '_' twice"), std::string::npos) << error;
   error = error_of("x.xyz", "1 2 3\n");
   EXPECT_NE(error.find("x.xyz: not a point-cloud file pgff reads"), std::string::npos) << error;
   // The same points in a header as PCL writes it (comment, every key, in order) and a minimal one read.

@@ -173,6 +173,7 @@ void CheckPcdHeader(const std::filesystem::path& path, std::uintmax_t file_size)
   std::string line;
   unsigned long long points = 0, width = 0, height = 0, values_per_point = 1;
   std::size_t fields_count = 0;
+  std::vector<std::string> field_names;
   std::vector<unsigned long long> sizes, counts;  // per field; empty: Open3D's defaults (4 bytes, 1 value)
   bool has_points = false, has_width = false, has_height = false, has_data = false, compressed = false;
   std::size_t next_key = 0;  // keys before this index in kKeys have been seen or skipped
@@ -206,7 +207,18 @@ void CheckPcdHeader(const std::filesystem::path& path, std::uintmax_t file_size)
     next_key = index + 1;
     fields >> value;
     if (name == "FIELDS") {
-      for (std::string word = value; !word.empty(); word.clear(), fields >> word) ++fields_count;
+      for (std::string word = value; !word.empty(); word.clear(), fields >> word) {
+        ++fields_count;
+        if (std::find(field_names.begin(), field_names.end(), word) != field_names.end())
+          throw InputError(
+              fmt::format("{}:{}: PCD field '{}' twice (Open3D would write through a freed "
+                          "attribute)",
+                          path.string(), number, word));
+        if (word == "positions" || word == "normals" || word == "colors")
+          throw InputError(fmt::format("{}:{}: PCD field name '{}' is one of Open3D's own attributes",
+                                       path.string(), number, word));
+        field_names.push_back(word);
+      }
     } else if (name == "SIZE") {
       for (std::string word = value; !word.empty(); word.clear(), fields >> word) {
         sizes.push_back(whole_number(word, name, number));
@@ -253,6 +265,13 @@ void CheckPcdHeader(const std::filesystem::path& path, std::uintmax_t file_size)
   if (!has_data)
     throw InputError(
         fmt::format("{}: a PCD header without a DATA line (in its first 64 lines)", path.string()));
+  const auto has_field = [&](const char* f) {
+    return std::find(field_names.begin(), field_names.end(), f) != field_names.end();
+  };
+  const int normals = has_field("normal_x") + has_field("normal_y") + has_field("normal_z");
+  if (normals != 0 && normals != 3)  // Open3D then reads a normal_* field through a null pointer
+    throw InputError(fmt::format("{}: PCD fields normal_x, normal_y and normal_z come together or not at all",
+                                 path.string()));
   if (!has_points && !has_height)
     throw InputError(fmt::format("{}: a PCD header with neither POINTS nor WIDTH and HEIGHT", path.string()));
   if (points > static_cast<unsigned long long>(std::numeric_limits<std::int32_t>::max()))
