@@ -69,6 +69,17 @@ std::string LowerExtension(const std::filesystem::path& path) {
   return ext;
 }
 
+// One header line as Open3D's readers see it (1024-byte fgets chunks, C strings): at most 1000 bytes and no
+// NUL byte, else an InputError naming the file and line. Drops a trailing '\r'.
+void CheckHeaderLine(const std::filesystem::path& path, int number, const char* format, std::string& line) {
+  if (line.size() > 1000)
+    throw InputError(
+        fmt::format("{}:{}: a {} header line of more than 1000 bytes", path.string(), number, format));
+  if (line.find('\0') != std::string::npos)
+    throw InputError(fmt::format("{}:{}: a NUL byte in the {} header", path.string(), number, format));
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+}
+
 // PLY, strictly (the format of Greg Turk's PLY documentation, as rply reads it): "ply", a format line,
 // then only comment / obj_info / element / property lines up to end_header, each property "property TYPE
 // NAME" or "property list TYPE TYPE NAME" with known types, no NUL byte, lines of at most 1000 bytes; the
@@ -88,12 +99,7 @@ void CheckPlyHeader(const std::filesystem::path& path, std::uintmax_t file_size)
   bool has_x = false, has_y = false, has_z = false;
   unsigned long long count = 0;
   for (int number = 1; number <= 1000 && !end_header && std::getline(in, line); ++number) {
-    if (line.size() > 1000)
-      throw InputError(
-          fmt::format("{}:{}: a PLY header line of more than 1000 bytes", path.string(), number));
-    if (line.find('\0') != std::string::npos)
-      throw InputError(fmt::format("{}:{}: a NUL byte in the PLY header", path.string(), number));
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+    CheckHeaderLine(path, number, "PLY", line);
     std::istringstream fields(line);
     std::string key;
     fields >> key;
@@ -184,12 +190,7 @@ void CheckPcdHeader(const std::filesystem::path& path, std::uintmax_t file_size)
     return std::stoull(word);
   };
   for (int number = 1; number <= 64 && !has_data && std::getline(in, line); ++number) {
-    if (line.size() > 1000)
-      throw InputError(
-          fmt::format("{}:{}: a PCD header line of more than 1000 bytes", path.string(), number));
-    if (line.find('\0') != std::string::npos)
-      throw InputError(fmt::format("{}:{}: a NUL byte in the PCD header", path.string(), number));
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+    CheckHeaderLine(path, number, "PCD", line);
     std::istringstream fields(line);
     std::string key, value;
     fields >> key;
