@@ -1,5 +1,4 @@
 # Sequence readers (and writers of the formats pgff exports) behind one SequenceSource interface.
-find_package(Open3D REQUIRED)
 # Logs: ROS 2 sqlite3 bags, chunk compression of ROS 1 bags (bz2, lz4) and MCAP (lz4, zstd).
 find_package(SQLite3 REQUIRED)
 find_package(BZip2 REQUIRED)
@@ -15,7 +14,7 @@ pgff_add_module(NAME loaders
           src/kitti/kitti_odometry_source.cc src/kitti/kitti_raw.cc src/kitti/kitti_raw_source.cc
           src/nclt/nclt_decode.cc src/nclt/nclt_export.cc src/nclt/nclt_source.cc src/nclt/nclt_streams.cc
           src/sim/sim_format.cc src/sim/sim_source.cc src/sim/sim_writer.cc
-          src/cloud_folder/cloud_file.cc src/cloud_folder/point_cloud_folder_source.cc
+          src/cloud_folder/cloud_file.cc src/cloud_folder/pcd_file.cc src/cloud_folder/point_cloud_folder_source.cc
           src/bag/decompress.cc src/packets/pcap_reader.cc
           src/bag/log_reader.cc src/msgs/decode.cc src/msgs/tf_encode.cc src/packets/pcap_sensor.cc
           src/frames/frame_assembler.cc src/logs/log_streams.cc src/logs/log_topics_report.cc src/logs/log_source.cc
@@ -30,8 +29,8 @@ pgff_add_module(NAME loaders
           src/bag/rosbag1_records.cc src/bag/rosbag1_file.cc src/bag/rosbag1_reader.cc src/bag/rosbag1_index.cc
           src/bag/rosbag1_writer.cc src/msgs/ros1_serialization.cc src/msgs/ros1_encode.cc
           src/sim/sim_truth_json.cc  # issue 19: the manifest's platform_errors block
-  DEPS pgff::common pgff::eval pgff::lie pgff::sim pgff::pipeline nlohmann_json::nlohmann_json
-  PRIVATE_DEPS Open3D::Open3D SQLite::SQLite3 yaml-cpp BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4)
+  DEPS pgff::common pgff::eval pgff::lie pgff::sim pgff::pipeline pgff::results nlohmann_json::nlohmann_json
+  PRIVATE_DEPS SQLite::SQLite3 yaml-cpp BZip2::BZip2 PkgConfig::ZSTD PkgConfig::LZ4)
 # Private headers are named from src/, by format folder: "common/streams.h", "nclt/nclt_streams.h".
 target_include_directories(pgff_loaders PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # --- issue 19: `pgff inspect --stats` (scan statistics over a sequence; appended by its author) ---

@@ -30,7 +30,7 @@ set(PGFF_FUZZ_READER_SOURCES
   ${core}/results/ply_reader.cc
   ${ld}/common/binary_io.cc ${ld}/common/point_time.cc
   ${ld}/kitti/kitti_bin.cc ${ld}/kitti/kitti_calib.cc ${ld}/nclt/nclt_decode.cc ${ld}/sim/sim_format.cc
-  ${ld}/cloud_folder/cloud_file.cc
+  ${ld}/cloud_folder/cloud_file.cc ${ld}/cloud_folder/pcd_file.cc
   ${ld}/bag/crc32.cc ${ld}/bag/decompress.cc ${ld}/bag/log_reader.cc
   ${ld}/bag/mcap_records.cc ${ld}/bag/mcap_scan.cc ${ld}/bag/mcap_summary.cc ${ld}/bag/mcap_reader.cc
   ${ld}/bag/mcap_writer.cc ${ld}/bag/sqlite_db.cc ${ld}/bag/ros2_sqlite_reader.cc
@@ -72,7 +72,7 @@ pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 # build. A "redefinition of" error in the smoke build after a reader gains a helper means one more belongs
 # here (the reader's own build never sees it).
 set(PGFF_FUZZ_UNITY_ALONE ${ld}/bag/rosbag1_writer.cc ${ld}/packets/velodyne_calibration_io.cc
-    ${ld}/packets/velodyne_packet.cc ${ld}/packets/velodyne_nebula_vlp32.cc)
+    ${ld}/packets/velodyne_packet.cc ${ld}/packets/velodyne_nebula_vlp32.cc ${ld}/cloud_folder/pcd_file.cc)
 set_source_files_properties(${PGFF_FUZZ_UNITY_ALONE} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 function(pgff_fuzz_unity target)
   if(PGFF_FUZZ_UNITY_BUILD)

@@ -38,8 +38,10 @@ pgff_add_test(NAME test_loaders
   SOURCES loaders/sim_format_test.cc loaders/sim_roundtrip_test.cc loaders/loader_fixtures.cc
           loaders/export_roundtrip_test.cc loaders/inspect_test.cc loaders/kitti_raw_test.cc loaders/kitti_test.cc
           loaders/nclt_test.cc loaders/point_cloud_folder_test.cc loaders/real_data_test.cc
-          loaders/lidar_only_real_test.cc
-  DEPS pgff::loaders pgff::lie pgff::odometry)
+          loaders/lidar_only_real_test.cc loaders/pcd_file_test.cc
+  DEPS pgff::loaders pgff::lie pgff::odometry Open3D::Open3D)
+# pcd_file_test.cc: the PCD reader is a private header of the loaders (cloud_folder/pcd_file.h).
+target_include_directories(test_loaders PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
 
 pgff_add_test(NAME test_sim_motion
   SOURCES sim/motion_test.cc sim/imu_synth_test.cc sim/kitti_motion_test.cc
@@ -177,7 +179,7 @@ if(TARGET pgff::viewer AND TARGET pgff)
 endif()
 # --- issue 25: the defects of the hostile-user round as regression tests (library calls) ---
 pgff_add_test(NAME test_reliability SOURCES loaders/reliability_test.cc
-  DEPS pgff::app pgff::loaders pgff::results)
+  DEPS pgff::app pgff::loaders pgff::results Open3D::Open3D)
 target_include_directories(test_reliability PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
 if(TARGET pgff)
   pgff_add_test(NAME test_reliability_e2e SOURCES loaders/reliability_e2e_test.cc

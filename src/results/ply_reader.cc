@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cerrno>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <optional>
@@ -21,7 +23,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-static_assert(std::endian::native == std::endian::little, "the PLY reader decodes little-endian in place");
+static_assert(std::endian::native == std::endian::little,
+              "the PLY reader decodes little-endian in place (and swaps big-endian)");
 
 enum class PlyType { kInt8, kUInt8, kInt16, kUInt16, kInt32, kUInt32, kFloat32, kFloat64 };
 
@@ -39,6 +42,7 @@ struct PlyElement {
 
 struct PlyHeader {
   bool binary = true;
+  bool big_endian = false;  ///< binary_big_endian (decoded by swapping bytes)
   std::vector<PlyElement> elements;
 };
 
@@ -78,37 +82,48 @@ std::size_t TypeSize(PlyType type) {
   return 0;
 }
 
-/// dst[i * dst_stride] = row i's value at offset, for count rows of `row` bytes: one tight loop per
-/// property and type.
-template <typename T>
-void DecodeColumn(const char* rows, std::size_t row, std::size_t offset, std::size_t count, float* dst,
-                  std::size_t dst_stride) {
+/// Where one property's values go: dst[i * stride] for row i (nullptr: not kept).
+template <typename Dst>
+struct ColumnTarget {
+  Dst* dst = nullptr;
+  std::size_t stride = 1;
+};
+
+/// target.dst[i * stride] = row i's value at offset, for count rows of `row` bytes, byte-swapped from a
+/// big-endian file: one tight loop per property and type.
+template <typename T, typename Dst>
+void DecodeColumn(const char* rows, std::size_t row, std::size_t offset, std::size_t count, bool swap,
+                  ColumnTarget<Dst> target) {
   for (std::size_t i = 0; i < count; ++i) {
+    char bytes[sizeof(T)];
+    std::memcpy(bytes, rows + i * row + offset, sizeof(T));
+    if (swap) std::reverse(bytes, bytes + sizeof(T));
     T v;
-    std::memcpy(&v, rows + i * row + offset, sizeof(T));
-    dst[i * dst_stride] = static_cast<float>(v);
+    std::memcpy(&v, bytes, sizeof(T));
+    target.dst[i * target.stride] = static_cast<Dst>(v);
   }
 }
 
+template <typename Dst>
 void DecodeColumn(PlyType type, const char* rows, std::size_t row, std::size_t offset, std::size_t count,
-                  float* dst, std::size_t dst_stride) {
+                  bool swap, ColumnTarget<Dst> target) {
   switch (type) {
     case PlyType::kInt8:
-      return DecodeColumn<std::int8_t>(rows, row, offset, count, dst, dst_stride);
+      return DecodeColumn<std::int8_t>(rows, row, offset, count, swap, target);
     case PlyType::kUInt8:
-      return DecodeColumn<std::uint8_t>(rows, row, offset, count, dst, dst_stride);
+      return DecodeColumn<std::uint8_t>(rows, row, offset, count, swap, target);
     case PlyType::kInt16:
-      return DecodeColumn<std::int16_t>(rows, row, offset, count, dst, dst_stride);
+      return DecodeColumn<std::int16_t>(rows, row, offset, count, swap, target);
     case PlyType::kUInt16:
-      return DecodeColumn<std::uint16_t>(rows, row, offset, count, dst, dst_stride);
+      return DecodeColumn<std::uint16_t>(rows, row, offset, count, swap, target);
     case PlyType::kInt32:
-      return DecodeColumn<std::int32_t>(rows, row, offset, count, dst, dst_stride);
+      return DecodeColumn<std::int32_t>(rows, row, offset, count, swap, target);
     case PlyType::kUInt32:
-      return DecodeColumn<std::uint32_t>(rows, row, offset, count, dst, dst_stride);
+      return DecodeColumn<std::uint32_t>(rows, row, offset, count, swap, target);
     case PlyType::kFloat32:
-      return DecodeColumn<float>(rows, row, offset, count, dst, dst_stride);
+      return DecodeColumn<float>(rows, row, offset, count, swap, target);
     case PlyType::kFloat64:
-      return DecodeColumn<double>(rows, row, offset, count, dst, dst_stride);
+      return DecodeColumn<double>(rows, row, offset, count, swap, target);
   }
 }
 
@@ -119,11 +134,20 @@ void ParseProperty(const fs::path& path, int line_no, std::istringstream& words,
   words >> property.type_word;
   if (property.type_word == "list") {
     std::string count_type, item_type;
-    words >> count_type >> item_type;
+    words >> count_type >> item_type >> property.name;
+    if (!ParseType(count_type) || !ParseType(item_type) || property.name.empty())
+      Fail(path, fmt::format("PLY header line {}: expected 'property list TYPE TYPE NAME'", line_no));
   } else {
     property.type = ParseType(property.type_word);
+    words >> property.name;
+    if (!property.type || property.name.empty())
+      Fail(path,
+           fmt::format("PLY header line {}: expected 'property TYPE NAME' with a PLY type (char..double)",
+                       line_no));
   }
-  words >> property.name;
+  std::string extra;
+  if (words >> extra)
+    Fail(path, fmt::format("PLY header line {}: more words than a property line has", line_no));
   header.elements.back().properties.push_back(property);
 }
 
@@ -151,11 +175,13 @@ PlyHeader ReadHeader(const fs::path& path, std::istream& in) {
       words >> format;
       if (format == "ascii") {
         header.binary = false;
+      } else if (format == "binary_big_endian") {
+        header.big_endian = true;
       } else if (format != "binary_little_endian") {
-        Fail(path,
-             fmt::format("PLY header line {}: format '{}' is not supported (expected binary_little_endian "
-                         "or ascii)",
-                         line_no, format));
+        Fail(path, fmt::format(
+                       "PLY header line {}: format '{}' is not a PLY format (expected binary_little_endian, "
+                       "binary_big_endian or ascii)",
+                       line_no, format));
       }
       format_seen = true;
     } else if (keyword == "element") {
@@ -191,36 +217,13 @@ std::size_t RowBytes(const fs::path& path, const PlyElement& element) {
   return bytes;
 }
 
-/// The cloud's layout for the vertex element: which property is x/y/z and which attribute the others fill.
-struct VertexLayout {
-  int xyz_property[3] = {-1, -1, -1};
-  std::vector<int> attribute_of;  ///< per property: index into cloud.attributes, or -1 for x/y/z
-};
-
-VertexLayout LayoutCloud(const fs::path& path, const PlyElement& vertex, AttributedCloud& cloud) {
-  VertexLayout layout;
-  for (const PlyProperty& p : vertex.properties) {
-    const int axis = p.name == "x" ? 0 : p.name == "y" ? 1 : p.name == "z" ? 2 : -1;
-    if (axis >= 0) {
-      layout.xyz_property[axis] = static_cast<int>(layout.attribute_of.size());
-      layout.attribute_of.push_back(-1);
-    } else {
-      layout.attribute_of.push_back(static_cast<int>(cloud.attributes.size()));
-      cloud.attributes.push_back(PointAttribute{p.name, std::vector<float>(vertex.count)});
-    }
-  }
-  if (layout.xyz_property[0] < 0 || layout.xyz_property[1] < 0 || layout.xyz_property[2] < 0)
-    Fail(path, "PLY vertex element without x, y and z");
-  cloud.points.resize(vertex.count);
-  return layout;
-}
-
-/// Decodes the vertex rows from the stream (positioned at the first row), one block of rows at a time: no
-/// copy of the whole file in memory, and the block stays in cache while each property column is decoded.
-AttributedCloud DecodeBinaryVertices(const fs::path& path, const PlyElement& vertex, std::istream& in) {
+/// Decodes the vertex rows from the stream (positioned at the first row) into one target per property,
+/// one block of rows at a time: no copy of the whole file in memory, and the block stays in cache while
+/// each property column is decoded.
+template <typename Dst>
+void DecodeBinaryVertices(const fs::path& path, const PlyHeader& header, const PlyElement& vertex,
+                          std::istream& in, const std::vector<ColumnTarget<Dst>>& targets) {
   const std::size_t row = RowBytes(path, vertex);
-  AttributedCloud cloud;
-  const VertexLayout layout = LayoutCloud(path, vertex, cloud);
   std::vector<std::size_t> offsets;
   std::size_t offset = 0;
   for (const PlyProperty& p : vertex.properties) {
@@ -233,59 +236,57 @@ AttributedCloud DecodeBinaryVertices(const fs::path& path, const PlyElement& ver
     const std::size_t n = std::min(kBlock, vertex.count - begin);
     in.read(block.data(), static_cast<std::streamsize>(n * row));
     if (static_cast<std::size_t>(in.gcount()) != n * row) Fail(path, "read error in the vertex data");
-    const char* rows = block.data();
-    for (int a = 0; a < 3; ++a) {
-      const auto k = static_cast<std::size_t>(layout.xyz_property[a]);
-      DecodeColumn(*vertex.properties[k].type, rows, row, offsets[k], n, cloud.points[begin].data() + a, 3);
-    }
     for (std::size_t k = 0; k < vertex.properties.size(); ++k) {
-      if (layout.attribute_of[k] < 0) continue;
-      float* dst = cloud.attributes[static_cast<std::size_t>(layout.attribute_of[k])].values.data() + begin;
-      DecodeColumn(*vertex.properties[k].type, rows, row, offsets[k], n, dst, 1);
+      ColumnTarget<Dst> t = targets[k];
+      if (t.dst == nullptr) continue;
+      t.dst += begin * t.stride;
+      DecodeColumn(*vertex.properties[k].type, block.data(), row, offsets[k], n, header.big_endian, t);
     }
   }
-  return cloud;
 }
 
-/// An ASCII vertex row takes at least one byte: the count is checked against the bytes left before
-/// anything is allocated from it (a row short of numbers is reported by the parser, naming the vertex).
+/// An ASCII vertex row of P values takes at least P bytes (one digit, then a space or line end, for each
+/// but the last): the count is checked against the bytes left before anything is allocated from it (a row
+/// short of numbers is reported by the parser, naming the vertex).
 void CheckAsciiSize(const fs::path& path, const PlyElement& vertex, std::istream& in) {
   const std::streamoff here = in.tellg();
   in.seekg(0, std::ios::end);
   const std::streamoff available = in.tellg() - here;
   in.seekg(here);
-  constexpr std::size_t min_row = 1;
-  if (here < 0 || available < 0 || vertex.count > static_cast<std::size_t>(available) / min_row) {
-    Fail(path, fmt::format("truncated PLY: the header claims {} ASCII vertices, the {} bytes after it hold "
-                           "at most {}",
-                           vertex.count, std::max<std::streamoff>(available, 0),
-                           std::max<std::streamoff>(available, 0) / static_cast<std::streamoff>(min_row)));
+  const std::size_t min_row = std::max<std::size_t>(1, vertex.properties.size());
+  if (here < 0 || available < 0 || vertex.count > static_cast<std::size_t>(available) / min_row + 1) {
+    Fail(path,
+         fmt::format("truncated PLY: the header claims {} ASCII vertices of {} values, the {} bytes "
+                     "after it hold at most {}",
+                     vertex.count, vertex.properties.size(), std::max<std::streamoff>(available, 0),
+                     std::max<std::streamoff>(available, 0) / static_cast<std::streamoff>(min_row) + 1));
   }
 }
 
-AttributedCloud ParseAsciiVertices(const fs::path& path, const PlyElement& vertex, std::istream& in) {
-  RowBytes(path, vertex);  // the same scalar-only rule as for binary files
-  CheckAsciiSize(path, vertex, in);
-  AttributedCloud cloud;
-  const VertexLayout layout = LayoutCloud(path, vertex, cloud);
+/// The next whitespace-separated word as a number (strtod: also nan and inf, which NaN points are
+/// written as), or nothing.
+std::optional<double> NextNumber(std::istream& in, std::string& word) {
+  if (!(in >> word)) return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(word.c_str(), &end);
+  if (end == word.c_str() || *end != '\0') return std::nullopt;
+  return v;
+}
+
+template <typename Dst>
+void ParseAsciiVertices(const fs::path& path, const PlyElement& vertex, std::istream& in,
+                        const std::vector<ColumnTarget<Dst>>& targets) {
+  std::string word;
   for (std::size_t i = 0; i < vertex.count; ++i) {
     for (std::size_t k = 0; k < vertex.properties.size(); ++k) {
-      double v = 0.0;
-      if (!(in >> v)) {
+      const std::optional<double> v = NextNumber(in, word);
+      if (!v) {
         Fail(path, fmt::format("vertex {}: expected {} numbers (truncated file or not a number)", i,
                                vertex.properties.size()));
       }
-      const int a = layout.attribute_of[k];
-      if (a >= 0) {
-        cloud.attributes[static_cast<std::size_t>(a)].values[i] = static_cast<float>(v);
-      } else {
-        for (int axis = 0; axis < 3; ++axis) {
-          if (layout.xyz_property[axis] == static_cast<int>(k)) cloud.points[i][axis] = static_cast<float>(v);
-        }
-      }
+      if (targets[k].dst != nullptr) targets[k].dst[i * targets[k].stride] = static_cast<Dst>(*v);
     }
   }
-  return cloud;
 }
 
 /// Skips the rows of an element that precedes the vertices.
@@ -306,7 +307,7 @@ void SkipElement(const fs::path& path, const PlyHeader& header, const PlyElement
 void CheckBinarySize(const fs::path& path, const PlyElement& vertex, std::istream& in) {
   const std::size_t row = RowBytes(path, vertex);
   // A vertex element without properties has rows of 0 bytes (found by fuzz_ply: division by zero below,
-  // also with 0 vertices, fourth round); DecodeBinaryVertices then names the missing x, y and z.
+  // also with 0 vertices, fourth round); the caller then names the missing x, y and z.
   if (row == 0) {
     if (vertex.count > 0) Fail(path, "the vertex element has no properties (expected x, y, z)");
     return;
@@ -321,9 +322,24 @@ void CheckBinarySize(const fs::path& path, const PlyElement& vertex, std::istrea
   }
 }
 
-}  // namespace
+/// The property index of each of x, y and z.
+std::array<std::size_t, 3> FindXyz(const fs::path& path, const PlyElement& vertex) {
+  std::array<std::size_t, 3> xyz{};
+  const char* axes[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; ++a) {
+    const auto at = std::find_if(vertex.properties.begin(), vertex.properties.end(),
+                                 [&](const PlyProperty& p) { return p.name == axes[a]; });
+    if (at == vertex.properties.end()) Fail(path, "PLY vertex element without x, y and z");
+    xyz[static_cast<std::size_t>(a)] = static_cast<std::size_t>(at - vertex.properties.begin());
+  }
+  return xyz;
+}
 
-AttributedCloud ReadPly(const fs::path& path) {
+/// Opens the file, reads its header, skips the elements before the vertices and checks their size against
+/// the file: the stream is left at the first vertex row. `make_targets(vertex)` allocates (the count is
+/// safe by then) and says where each property goes; the rows are then decoded into them.
+template <typename Dst, typename MakeTargets>
+void ReadVertices(const fs::path& path, MakeTargets make_targets) {
   RequireRegularFile(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) Fail(path, fmt::format("cannot open ({})", std::strerror(errno)));
@@ -333,11 +349,64 @@ AttributedCloud ReadPly(const fs::path& path) {
       SkipElement(path, header, element, in);
       continue;
     }
-    if (!header.binary) return ParseAsciiVertices(path, element, in);
-    CheckBinarySize(path, element, in);
-    return DecodeBinaryVertices(path, element, in);
+    RowBytes(path, element);  // scalar properties only, in ascii files too
+    if (header.binary) {
+      CheckBinarySize(path, element, in);
+    } else {
+      CheckAsciiSize(path, element, in);
+    }
+    FindXyz(path, element);
+    const std::vector<ColumnTarget<Dst>> targets = make_targets(element);
+    if (header.binary) return DecodeBinaryVertices(path, header, element, in, targets);
+    return ParseAsciiVertices(path, element, in, targets);
   }
-  Fail(path, "PLY without a 'vertex' element");
+  Fail(path, "a PLY header without an 'element vertex' line");
+}
+
+}  // namespace
+
+AttributedCloud ReadPly(const fs::path& path) {
+  AttributedCloud cloud;
+  ReadVertices<float>(path, [&](const PlyElement& vertex) {
+    const std::array<std::size_t, 3> xyz = FindXyz(path, vertex);
+    cloud.points.resize(vertex.count);
+    std::vector<ColumnTarget<float>> targets(vertex.properties.size());
+    for (std::size_t k = 0; k < vertex.properties.size(); ++k) {
+      if (k != xyz[0] && k != xyz[1] && k != xyz[2])
+        cloud.attributes.push_back(
+            PointAttribute{vertex.properties[k].name, std::vector<float>(vertex.count)});
+    }
+    std::size_t attribute = 0;
+    for (std::size_t k = 0; k < vertex.properties.size(); ++k) {
+      const auto axis = static_cast<std::size_t>(std::find(xyz.begin(), xyz.end(), k) - xyz.begin());
+      if (axis < 3) {
+        targets[k] = {cloud.points.empty() ? nullptr : cloud.points[0].data() + axis, 3};
+      } else {
+        std::vector<float>& values = cloud.attributes[attribute++].values;
+        targets[k] = {values.empty() ? nullptr : values.data(), 1};
+      }
+    }
+    return targets;
+  });
+  return cloud;
+}
+
+PlyColumns ReadPlyColumns(const fs::path& path) {
+  PlyColumns columns;
+  ReadVertices<double>(path, [&](const PlyElement& vertex) {
+    std::vector<ColumnTarget<double>> targets;
+    columns.rows = vertex.count;
+    columns.names.reserve(vertex.properties.size());
+    columns.values.reserve(vertex.properties.size());
+    for (const PlyProperty& p : vertex.properties) {
+      columns.names.push_back(p.name);
+      columns.values.emplace_back(vertex.count);
+    }
+    for (std::vector<double>& values : columns.values)
+      targets.push_back({values.empty() ? nullptr : values.data(), 1});
+    return targets;
+  });
+  return columns;
 }
 
 }  // namespace pgff::results

@@ -121,7 +121,7 @@ TEST(HeaderCounts, PcdCountItemsMustBeWholeNumbersAndTheirValuesFitTheFile) {
             "DATA binary\n0123456789ab");
   error = ErrorOf([&] { loaders::ReadCloudFile(dir / "d.pcd"); });
   EXPECT_NE(error.find("d.pcd"), std::string::npos) << error;
-  EXPECT_NE(error.find("100000002 values per point"), std::string::npos) << error;
+  EXPECT_NE(error.find("PCD COUNT item 100000000 is not 1 to 1048576"), std::string::npos) << error;
   WriteText(dir / "e.pcd",  // 4 values per point fit, 40 points of them do not
             "VERSION 0.7\nFIELDS x y z i\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 40\nHEIGHT 1\n"
             "DATA ascii\n1 2 3 4\n");
@@ -130,9 +130,10 @@ TEST(HeaderCounts, PcdCountItemsMustBeWholeNumbersAndTheirValuesFitTheFile) {
 }
 
 // Found by the fuzz smoke run (2026-12-24, after the one above): a 734-byte PCD with HEIGHT but no WIDTH
-// line made Open3D compute its point count from an uninitialised int (12.9 GB). Headers are now checked
-// strictly against the PCD specification before Open3D parses them.
-TEST(HeaderCounts, PcdHeadersMustFollowTheSpecificationBeforeOpen3dParsesThem) {
+// line made Open3D compute its point count from an uninitialised int (12.9 GB). Headers were then checked
+// strictly against the PCD specification before Open3D parsed them; since 2026-12-25 pgff reads PCD and PLY
+// scans with its own readers (pcd_file.h, results/ply.h), which keep those rules.
+TEST(HeaderCounts, PcdHeadersMustFollowTheSpecification) {
   const fs::path dir = Dir("pcd_strict");
   const std::string fields = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
   const auto error_of = [&](const std::string& name, const std::string& text) {
@@ -150,8 +151,9 @@ TEST(HeaderCounts, PcdHeadersMustFollowTheSpecificationBeforeOpen3dParsesThem) {
   error = error_of("d.pcd", fields + "WIDTH 1\nHEIGHT 1\n");
   EXPECT_NE(error.find("d.pcd: a PCD header without a DATA line"), std::string::npos) << error;
   error = error_of("c.pcd", fields + "DATA ascii\n1 2 3\n");
-  EXPECT_NE(error.find("c.pcd: a PCD header with neither POINTS nor WIDTH and HEIGHT"), std::string::npos)
-      << error;
+  EXPECT_NE(error.find("c.pcd: a PCD header with neither WIDTH nor POINTS"), std::string::npos) << error;
+  error = error_of("wp.pcd", fields + "WIDTH 2\nHEIGHT 1\nPOINTS 3\nDATA ascii\n1 2 3\n4 5 6\n7 8 9\n");
+  EXPECT_NE(error.find("wp.pcd: PCD POINTS 3 but WIDTH x HEIGHT = 2 x 1"), std::string::npos) << error;
   error = error_of("p.pcd", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n");
   EXPECT_NE(error.find("p.pcd:1: 'ply' is not a PCD header key"), std::string::npos)
       << error;  // by extension
@@ -161,7 +163,8 @@ TEST(HeaderCounts, PcdHeadersMustFollowTheSpecificationBeforeOpen3dParsesThem) {
   EXPECT_NE(error.find("z.pcd:2: PCD COUNT item 0"), std::string::npos) << error;
   error = error_of("s.pcd", "FIELDS x y z\nSIZE 4 4 3\nPOINTS 1\nDATA ascii\n1 2 3\n");
   EXPECT_NE(error.find("s.pcd:2: PCD SIZE item 3 is not 1, 2, 4 or 8"), std::string::npos) << error;
-  // binary_compressed: Open3D reads points x point size from the uncompressed size it was told.
+  // binary_compressed: the uncompressed size must be exactly points x point size (Open3D read that many
+  // bytes from what it decompressed, unchecked).
   std::string sizes(8, '\0');
   const std::uint32_t compressed_bytes = 4, uncompressed_bytes = 8;  // 2 points of 12 bytes need 24
   std::memcpy(sizes.data(), &compressed_bytes, 4);
@@ -175,18 +178,19 @@ TEST(HeaderCounts, PcdHeadersMustFollowTheSpecificationBeforeOpen3dParsesThem) {
   const std::string ply = "ply\nformat binary_little_endian 1.0\nelement vertex 3\n";
   error = error_of("noxyz.ply",
                    ply + "property float xy\nproperty float z\nend_header\n" + std::string(24, '\0'));
-  EXPECT_NE(error.find("noxyz.ply: the PLY vertex element has no x, y and z properties"), std::string::npos)
-      << error;
+  EXPECT_NE(error.find("noxyz.ply: PLY vertex element without x, y and z"), std::string::npos) << error;
   error = error_of("prop.ply", ply + "property \r\nend_header\n" + std::string(24, '\0'));
-  EXPECT_NE(error.find("prop.ply:4: expected 'property TYPE NAME'"), std::string::npos) << error;
-  error = error_of("key.ply", ply + "propertyx float x\nend_header\n");
-  EXPECT_NE(error.find("key.ply:4: 'propertyx' is not a PLY header line"), std::string::npos) << error;
-  // Found by a 540 s run of fuzz_cloud_file after the fixes above: normal_x without normal_y and normal_z
-  // made Open3D's PCD reader write through a null pointer; a repeated field name would make it write
-  // through a freed attribute.
-  error = error_of("nx.pcd", "FIELDS x y z normal_x\nPOINTS 1\nDATA ascii\n1 2 3 4\n");
-  EXPECT_NE(error.find("nx.pcd: PCD fields normal_x, normal_y and normal_z come together"), std::string::npos)
+  EXPECT_NE(error.find("prop.ply: PLY header line 4: expected 'property TYPE NAME'"), std::string::npos)
       << error;
+  error = error_of("key.ply", ply + "propertyx float x\nend_header\n");  // an unknown line, ignored
+  EXPECT_NE(error.find("key.ply: the vertex element has no properties (expected x, y, z)"), std::string::npos)
+      << error;
+  // Found by a 540 s run of fuzz_cloud_file after the fixes above: normal_x without normal_y and normal_z
+  // made Open3D's PCD reader write through a null pointer. pgff's reader keeps it as a column like any other.
+  const loaders::CloudFile normal = loaders::ReadCloudFile(
+      (WriteText(dir / "nx.pcd", "FIELDS x y z normal_x\nPOINTS 1\nDATA ascii\n1 2 3 4\n"), dir / "nx.pcd"));
+  EXPECT_EQ(normal.scan.points_lidar.at(0), Eigen::Vector3f(1, 2, 3));
+  // A repeated field name: which one would be x?
   error = error_of("dup.pcd", "FIELDS x y z _ _\nPOINTS 1\nDATA ascii\n1 2 3 4 5\n");
   EXPECT_NE(error.find("dup.pcd:1: PCD field '_' twice"), std::string::npos) << error;
   error = error_of("x.xyz", "1 2 3\n");
@@ -212,7 +216,7 @@ TEST(HeaderCounts, PcdHeadersMustFollowTheSpecificationBeforeOpen3dParsesThem) {
   }
 }
 
-TEST(HeaderCounts, PcdWithAWrongTypeIsAnInputErrorNotAnOpen3dException) {
+TEST(HeaderCounts, PcdWithAWrongTypeIsAnInputErrorWithoutColourCodes) {
   const fs::path dir = Dir("pcd_type");
   WriteText(dir / "b.pcd",
             "VERSION 0.7\nFIELDS x y z\nSIZE 3 4 4\nTYPE Q F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"

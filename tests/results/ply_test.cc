@@ -4,6 +4,8 @@
 #include <open3d/t/geometry/PointCloud.h>
 #include <open3d/t/io/PointCloudIO.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -199,8 +201,9 @@ TEST(Ply, BadFilesGiveInputErrorsNamingFileAndExpectation) {
   ExpectInputError((dir / "missing.ply").string(), "cannot open");
   ExpectInputError(write("text.ply", "hello\n"), "expected the first line 'ply'");
   ExpectInputError(
-      write("big.ply", "ply\nformat binary_big_endian 1.0\nelement vertex 0\nproperty float x\nend_header\n"),
-      "expected binary_little_endian or ascii");
+      write("mid.ply",
+            "ply\nformat binary_middle_endian 1.0\nelement vertex 0\nproperty float x\nend_header\n"),
+      "expected binary_little_endian, binary_big_endian or ascii");
   ExpectInputError(write("list.ply",
                          "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
                          "property float y\nproperty float z\nproperty list uchar int idx\nend_header\n"),
@@ -219,6 +222,45 @@ TEST(Ply, BadFilesGiveInputErrorsNamingFileAndExpectation) {
                    "truncated PLY: expected 3 vertices");
   ExpectInputError(write("noend.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"),
                    "end_header");
+  std::filesystem::remove_all(dir);
+}
+
+// ReadPlyColumns (the point-cloud folder's scans): doubles kept exactly, and big-endian files decoded as
+// the same values as little-endian ones.
+TEST(Ply, ColumnsKeepDoublesAndBigEndianFilesReadLikeLittleEndianOnes) {
+  const auto dir = test::MakeTempDir("ply_columns");
+  const std::vector<double> stamps = {1700000000.123456789, 1700000000.223456789};
+  const auto write = [&](const std::string& name, bool big_endian) {
+    std::ofstream out(dir / name, std::ios::binary);
+    out << "ply\nformat " << (big_endian ? "binary_big_endian" : "binary_little_endian")
+        << " 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+           "property double timestamp\nproperty ushort ring\nend_header\n";
+    const auto put = [&](auto value) {
+      char bytes[sizeof value];
+      std::memcpy(bytes, &value, sizeof value);
+      if (big_endian) std::reverse(bytes, bytes + sizeof value);
+      out.write(bytes, sizeof value);
+    };
+    for (int i = 0; i < 2; ++i) {
+      put(1.5f + i), put(-2.25f), put(1e3f), put(stamps[static_cast<std::size_t>(i)]);
+      put(static_cast<std::uint16_t>(300 + i));
+    }
+  };
+  write("le.ply", false);
+  write("be.ply", true);
+  for (const char* name : {"le.ply", "be.ply"}) {
+    const PlyColumns c = ReadPlyColumns(dir / name);
+    ASSERT_EQ(c.rows, 2u) << name;
+    ASSERT_EQ(c.names, (std::vector<std::string>{"x", "y", "z", "timestamp", "ring"})) << name;
+    EXPECT_EQ(c.values[0], (std::vector<double>{1.5, 2.5})) << name;
+    EXPECT_EQ(c.values[1], (std::vector<double>{-2.25, -2.25})) << name;
+    EXPECT_EQ(c.values[3], stamps) << name;  // exactly: a float would be 128 s off
+    EXPECT_EQ(c.values[4], (std::vector<double>{300, 301})) << name;
+    const AttributedCloud cloud = ReadPly(dir / name);
+    ASSERT_EQ(cloud.Size(), 2u);
+    EXPECT_EQ(cloud.points[1], Eigen::Vector3f(2.5f, -2.25f, 1e3f)) << name;
+    EXPECT_EQ(*cloud.Find("ring"), (std::vector<float>{300, 301})) << name;
+  }
   std::filesystem::remove_all(dir);
 }
 

@@ -1,5 +1,5 @@
-// One PLY or PCD file through Open3D's tensor reader (custom attributes kept), kept out of the other
-// translation units so that Open3D's headers are compiled once.
+// One PLY or PCD scan file (pgff's own readers: results/ply.h and pcd_file.h) as a scan with its raw
+// per-point times.
 #pragma once
 
 #include <filesystem>
@@ -16,8 +16,9 @@ struct CloudFile {
   std::string time_field;     ///< the attribute they came from
 };
 
-/// Reads `path` (.ply or .pcd, NaN points kept); throws InputError naming the file when Open3D cannot
-/// read it or it has no x y z.
+/// Reads `path` (.ply or .pcd by its extension, NaN points kept; intensity, ring and time from the first of
+/// their usual names). Throws InputError naming the file (and the line or point) when it is not a file of
+/// that format, has no x y z, or a ring value is not a whole number 0..65535.
 CloudFile ReadCloudFile(const std::filesystem::path& path);
 
 }  // namespace pgff::loaders
