@@ -1,4 +1,4 @@
-// A point-cloud folder's files through Open3D's tensor readers: PCD (byte 0 even) and PLY (odd).
+// A point-cloud folder's files through pgff's PCD and PLY readers: PCD (byte 0 even) and PLY (odd).
 #include "cloud_folder/cloud_file.h"
 #include "fuzz_input.h"
 

@@ -86,6 +86,16 @@ def ply_seeds(corpus):
         f"{x} {y} {z} {i} {0.01 * r}\n" for x, y, z, i, r in rows)).encode())
     save(corpus, "cloud_file", "binary.pcd", b"\x00" + pcd.format("binary").encode() + b"".join(
         struct.pack("<fffff", x, y, z, i, 0.01 * r) for x, y, z, i, r in rows))
+    # binary_compressed: the fields one after the other (60 bytes), LZF-coded as two literal runs of 32 and
+    # 28 bytes (the fuzzer mutates control bytes into back references).
+    columns = b"".join(struct.pack("<3f", *(row[k] for row in rows)) for k in range(4)) + struct.pack(
+        "<3f", *(0.01 * r for *_, r in rows))
+    lzf = bytes([len(columns[:32]) - 1]) + columns[:32] + bytes([len(columns[32:]) - 1]) + columns[32:]
+    save(corpus, "cloud_file", "compressed.pcd", b"\x00" + pcd.format("binary_compressed").encode()
+         + struct.pack("<II", len(lzf), len(columns)) + lzf)
+    save(corpus, "cloud_file", "big_endian.ply", b"\x01" + header.format("binary_big_endian 1.0").encode()
+         + b"".join(struct.pack(">ffffB", *row) for row in rows))
+    save(corpus, "cloud_file", "ascii.ply", b"\x01" + (header.format("ascii 1.0") + ascii_body).encode())
 
 
 def nclt_hits_seed(corpus):

@@ -230,10 +230,12 @@ void DecodeBinaryVertices(const fs::path& path, const PlyHeader& header, const P
     offsets.push_back(offset);
     offset += TypeSize(*p.type);
   }
-  constexpr std::size_t kBlock = 4096;
-  std::vector<char> block(kBlock * row);
-  for (std::size_t begin = 0; begin < vertex.count; begin += kBlock) {
-    const std::size_t n = std::min(kBlock, vertex.count - begin);
+  // Rows a block: at most what the file holds (a row of many properties may be large; CheckBinarySize has
+  // checked that count x row fit the file).
+  const std::size_t block_rows = std::min<std::size_t>(4096, vertex.count);
+  std::vector<char> block(block_rows * row);
+  for (std::size_t begin = 0; begin < vertex.count; begin += block_rows) {
+    const std::size_t n = std::min(block_rows, vertex.count - begin);
     in.read(block.data(), static_cast<std::streamsize>(n * row));
     if (static_cast<std::size_t>(in.gcount()) != n * row) Fail(path, "read error in the vertex data");
     for (std::size_t k = 0; k < vertex.properties.size(); ++k) {

@@ -322,10 +322,11 @@ void ReadBinary(const fs::path& path, const Header& header, std::istream& in, st
     offsets.push_back(offset);
     offset += header.fields[f].size * header.fields[f].count;
   }
-  constexpr std::size_t kBlock = 4096;
-  std::vector<char> block(kBlock * row);
-  for (std::size_t begin = 0; begin < header.points; begin += kBlock) {
-    const std::size_t n = std::min(kBlock, header.points - begin);
+  // Rows a block: at most what the file holds (a row may be large, points x row fit the file).
+  const std::size_t block_rows = std::min<std::size_t>(4096, header.points);
+  std::vector<char> block(block_rows * row);
+  for (std::size_t begin = 0; begin < header.points; begin += block_rows) {
+    const std::size_t n = std::min(block_rows, header.points - begin);
     in.read(block.data(), static_cast<std::streamsize>(n * row));
     if (static_cast<std::size_t>(in.gcount()) != n * row) Fail(path, "read error in the PCD binary data");
     for (std::size_t f = 0; f < header.fields.size(); ++f) {
