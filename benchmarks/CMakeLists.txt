@@ -23,7 +23,9 @@ pgff_set_warnings(bench_imu)
 
 # --- loaders ---
 add_executable(bench_loaders bench_loaders.cc)
-target_link_libraries(bench_loaders PRIVATE pgff::loaders benchmark::benchmark fmt::fmt)
+# CloudFile/*: pgff's PCD/PLY readers (a private header of the loaders) against Open3D's, the baseline.
+target_link_libraries(bench_loaders PRIVATE pgff::loaders benchmark::benchmark fmt::fmt Open3D::Open3D)
+target_include_directories(bench_loaders PRIVATE ${PROJECT_SOURCE_DIR}/data_loaders/src)
 target_compile_definitions(bench_loaders PRIVATE PGFF_SHARED_DATA_DIR="${PGFF_SHARED_DATA_DIR}")
 pgff_set_warnings(bench_loaders)
 

@@ -2,13 +2,21 @@
 // (HDL-64E, ~122k points) and NCLT velodyne_sync (HDL-32E, 23.5k points), each through OpenSequence on a
 // temporary folder that repeats the real file, so that the whole streaming path is timed (listing, file
 // read, decode, stamps). Without the shared data nothing is registered and the binary says so.
+// CloudFile/*: the KITTI scan (with its intensity) as PCD (ascii, binary, binary_compressed) and binary
+// PLY, written by Open3D, read by pgff's readers (ReadCloudFile) and, as the baseline they replaced, by
+// Open3D's tensor reader.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
+#include <open3d/t/geometry/PointCloud.h>
+#include <open3d/t/io/PointCloudIO.h>
 
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <vector>
 
+#include "cloud_folder/cloud_file.h"
 #include "pgff/loaders/kitti.h"
 #include "pgff/loaders/nclt.h"
 #include "pgff/loaders/open_sequence.h"
@@ -64,6 +72,33 @@ void BM_DecodeNcltSync(benchmark::State& state, const fs::path* scan) {
   state.SetItemsProcessed(state.iterations());
 }
 
+// The scan as `name` (its extension and option choose the format) in `dir`, written by Open3D.
+fs::path WriteCloud(const fs::path& dir, const std::string& name, const pgff::Scan& scan,
+                    const open3d::io::WritePointCloudOption& option) {
+  const auto n = static_cast<std::int64_t>(scan.Size());
+  std::vector<float> xyz;
+  for (const auto& p : scan.points_lidar) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
+  open3d::t::geometry::PointCloud cloud(open3d::core::Tensor(xyz, {n, 3}, open3d::core::Float32));
+  cloud.SetPointAttr("intensity", open3d::core::Tensor(scan.intensity, {n, 1}, open3d::core::Float32));
+  const fs::path path = dir / name;
+  if (!open3d::t::io::WritePointCloud(path.string(), cloud, option)) std::abort();
+  return path;
+}
+
+void BM_ReadCloudFile(benchmark::State& state, const fs::path* path) {
+  for (auto _ : state) benchmark::DoNotOptimize(pgff::loaders::ReadCloudFile(*path).scan.Size());
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_Open3dReadPointCloud(benchmark::State& state, const fs::path* path) {
+  for (auto _ : state) {
+    open3d::t::geometry::PointCloud cloud;
+    if (!open3d::t::io::ReadPointCloud(path->string(), cloud)) std::abort();
+    benchmark::DoNotOptimize(cloud.GetPointPositions().GetShape(0));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -88,8 +123,29 @@ int main(int argc, char** argv) {
       ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("Decode/nclt_sync_hdl32", BM_DecodeNcltSync, &nclt_scan)
       ->Unit(benchmark::kMicrosecond);
+  static const fs::path cloud_dir = fs::temp_directory_path() / "pgff_bench_loaders_clouds";
+  fs::create_directories(cloud_dir);
+  using Option = open3d::io::WritePointCloudOption;
+  const pgff::Scan kitti = pgff::loaders::ReadKittiBin(kitti_scan);
+  static const fs::path clouds[] = {
+      WriteCloud(cloud_dir, "ascii.pcd", kitti,
+                 Option(Option::IsAscii::Ascii, Option::Compressed::Uncompressed)),
+      WriteCloud(cloud_dir, "binary.pcd", kitti,
+                 Option(Option::IsAscii::Binary, Option::Compressed::Uncompressed)),
+      WriteCloud(cloud_dir, "binary_compressed.pcd", kitti,
+                 Option(Option::IsAscii::Binary, Option::Compressed::Compressed)),
+      WriteCloud(cloud_dir, "binary.ply", kitti,
+                 Option(Option::IsAscii::Binary, Option::Compressed::Uncompressed))};
+  for (const fs::path& path : clouds) {
+    const std::string label = path.stem().string() + path.extension().string();
+    benchmark::RegisterBenchmark(("CloudFile/pgff/" + label).c_str(), BM_ReadCloudFile, &path)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("CloudFile/open3d/" + label).c_str(), BM_Open3dReadPointCloud, &path)
+        ->Unit(benchmark::kMillisecond);
+  }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+  fs::remove_all(cloud_dir);
   fs::remove_all(kitti_dir);
   fs::remove_all(nclt_dir);
   return 0;
