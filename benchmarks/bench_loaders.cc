@@ -86,17 +86,25 @@ fs::path WriteCloud(const fs::path& dir, const std::string& name, const pgff::Sc
 }
 
 void BM_ReadCloudFile(benchmark::State& state, const fs::path* path) {
-  for (auto _ : state) benchmark::DoNotOptimize(pgff::loaders::ReadCloudFile(*path).scan.Size());
+  std::size_t points = 0;
+  for (auto _ : state) {
+    points = pgff::loaders::ReadCloudFile(*path).scan.Size();
+    benchmark::DoNotOptimize(points);
+  }
   state.SetItemsProcessed(state.iterations());
+  state.counters["points"] = static_cast<double>(points);
 }
 
 void BM_Open3dReadPointCloud(benchmark::State& state, const fs::path* path) {
+  std::int64_t points = 0;
   for (auto _ : state) {
     open3d::t::geometry::PointCloud cloud;
     if (!open3d::t::io::ReadPointCloud(path->string(), cloud)) std::abort();
-    benchmark::DoNotOptimize(cloud.GetPointPositions().GetShape(0));
+    points = cloud.GetPointPositions().GetShape(0);
+    benchmark::DoNotOptimize(points);
   }
   state.SetItemsProcessed(state.iterations());
+  state.counters["points"] = static_cast<double>(points);
 }
 
 }  // namespace
