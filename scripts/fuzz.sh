@@ -17,7 +17,9 @@
 #     --no-build     use the harnesses already built
 #     --clean        remove the folder at the end when nothing was found (kept, with the findings, otherwise)
 # Environment: PGFF_SHARED_DATA_DIR (default ../shared/data), PGFF_JOBS (build jobs and harnesses run at
-# once, default 2), PGFF_FUZZ_DIR (default ./build-fuzz, ./build-fuzz-smoke with --smoke).
+# once, default 2), PGFF_FUZZ_DIR (default ./build-fuzz, ./build-fuzz-smoke with --smoke), PGFF_FUZZ_TMPDIR
+# (where the harnesses write each input as a file; default <dir>/scratch/tmp; a tmpfs such as /dev/shm makes
+# the file-reading harnesses faster on a slow disk).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$(pwd)
@@ -63,7 +65,6 @@ max_len() {
 smoke_runs() {
   case "$1" in
     ros2_sqlite|ouster_packets) echo 200 ;;
-    cloud_file) echo 800 ;;
     rosbag1|velodyne) echo 3000 ;;
     ros1_msgs|cdr_msgs) echo 100000 ;;
     config) echo 15000 ;;
@@ -119,7 +120,7 @@ run_one() {
   fi
   # The harnesses' scratch files (fuzz_input.h) go under the folder: a crash ends the process before its
   # exit handler removes them.
-  mkdir -p "$OUT/scratch/tmp"
+  mkdir -p "${PGFF_FUZZ_TMPDIR:-$OUT/scratch/tmp}"
   local scratch_env=() launch=()
   if [ "$SMOKE" -eq 1 ]; then
     # The same inputs for the same binary: libFuzzer's mutations follow the coverage, which also depends
@@ -128,7 +129,7 @@ run_one() {
     scratch_env=(PGFF_FUZZ_SCRATCH="$SMOKE_SCRATCH/$h")
     launch=("${NO_ASLR[@]}")
   fi
-  env TMPDIR="$OUT/scratch/tmp" "${scratch_env[@]}" nice "${launch[@]}" "$BIN/fuzz_$h" "${corpus_args[@]}" "${seed_args[@]}" -max_total_time="$TIME" -max_len="$(max_len "$h")" \
+  env TMPDIR="${PGFF_FUZZ_TMPDIR:-$OUT/scratch/tmp}" "${scratch_env[@]}" nice "${launch[@]}" "$BIN/fuzz_$h" "${corpus_args[@]}" "${seed_args[@]}" -max_total_time="$TIME" -max_len="$(max_len "$h")" \
     -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$OUT/crashes/$h/" \
     >"$OUT/logs/$h.log" 2>&1 || rc=$?
   echo "$rc" >"$OUT/logs/$h.rc"
