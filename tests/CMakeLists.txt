@@ -242,6 +242,7 @@ if(TARGET pgff)
 endif()
 # --- merge (issue 24): the cross-session consistency evidence and the merge parameters ---
 pgff_add_test(NAME test_merge SOURCES merge/loop_consistency_test.cc merge/session_route_test.cc
+          merge/loop_refinement_test.cc loop/synthetic_scene.cc
   DEPS pgff::merge pgff::sim)
 
 # --- issue 22 (wip/pgffacc): the degeneracy-aware information on scenes with known free directions ---

@@ -51,6 +51,18 @@ void AddMergeCommand(CLI::App& app, Context& ctx) {
   sub->add_option("--descriptor-margin", a->params.descriptor_margin,
                   "register only candidates within this of their query's best Scan Context similarity")
       ->capture_default_str();
+  sub->add_option("--refine-voxel", a->params.refine_voxel_m,
+                  "voxel size of the accepted loops' submap-to-submap refinement (m; 0: no refinement)")
+      ->capture_default_str();
+  sub->add_option("--refine-radius", a->params.refine_submap_radius_keyframes,
+                  "keyframes either side of each end of a loop in its refinement submap")
+      ->capture_default_str();
+  sub->add_option("--refine-correspondence", a->params.refine_correspondence_m,
+                  "ICP correspondence distance of the loop refinement (m)")
+      ->capture_default_str();
+  sub->add_option("--refine-normal-radius", a->params.refine_normal_radius_m,
+                  "normal radius of the loop refinement clouds (m)")
+      ->capture_default_str();
   sub->callback([a, &ctx] { RunMergeCommand(*a, ctx); });
 }
 

@@ -100,26 +100,23 @@ lie::Matrix6d GicpInformation(const std::vector<Eigen::Vector3d>& source_query,
   return 0.5 * (info + info.transpose());
 }
 
-VerificationResult VerifyPrepared(const RegistrationCloud& query_query, const RegistrationCloud& submap_match,
-                                  const Eigen::Isometry3d& T_match_query_guess,
-                                  const LoopVerificationParams& params) {
-  const loop_internal::SingleOpenMpThread one_thread;
+namespace {
+
+bool TooFewPoints(const RegistrationCloud& query, const RegistrationCloud& submap, VerificationResult& out) {
+  if (query.fine.Size() >= 10 && submap.fine.Size() >= 10) return false;
+  out.reason = fmt::format("too few points (query {} / submap {})", query.fine.Size(), submap.fine.Size());
+  return true;
+}
+
+// The fine stage (fine levels, max_correspondence_m) from T_match_query_init, judged and with its
+// information.
+VerificationResult FineStage(const RegistrationCloud& query_query, const RegistrationCloud& submap_match,
+                             const Eigen::Matrix4d& T_match_query_init,
+                             const LoopVerificationParams& params) {
   VerificationResult out;
-  out.T_match_query = T_match_query_guess;
-  if (query_query.fine.Size() < 10 || submap_match.fine.Size() < 10) {
-    out.reason = fmt::format("too few points (query {} / submap {})", query_query.fine.Size(),
-                             submap_match.fine.Size());
-    return out;
-  }
   const PointCloud source = ToCloud(query_query.fine, params), target = ToCloud(submap_match.fine, params);
-  const PointCloud coarse_source = ToCloud(query_query.coarse, params);
-  const PointCloud coarse_target = ToCloud(submap_match.coarse, params);
-  // A third of the iterations suffices to bring the coarse stage within the fine stage's reach.
-  const reg::RegistrationResult coarse =
-      Register(coarse_source, coarse_target, params.coarse_correspondence_m, T_match_query_guess.matrix(),
-               std::max(5, params.max_iterations / 3), params);
   const reg::RegistrationResult fine = Register(source, target, params.max_correspondence_m,
-                                                coarse.transformation_, params.max_iterations, params);
+                                                T_match_query_init, params.max_iterations, params);
   out.T_match_query.matrix() = fine.transformation_;
   out.T_match_query.linear() =
       Eigen::Quaterniond(out.T_match_query.rotation()).normalized().toRotationMatrix();
@@ -133,6 +130,34 @@ VerificationResult VerifyPrepared(const RegistrationCloud& query_query, const Re
                                       &out.reduced_chi2, params.rotation_information_scale);
   }
   return out;
+}
+
+}  // namespace
+
+VerificationResult VerifyPrepared(const RegistrationCloud& query_query, const RegistrationCloud& submap_match,
+                                  const Eigen::Isometry3d& T_match_query_guess,
+                                  const LoopVerificationParams& params) {
+  const loop_internal::SingleOpenMpThread one_thread;
+  VerificationResult out;
+  out.T_match_query = T_match_query_guess;
+  if (TooFewPoints(query_query, submap_match, out)) return out;
+  const PointCloud coarse_source = ToCloud(query_query.coarse, params);
+  const PointCloud coarse_target = ToCloud(submap_match.coarse, params);
+  // A third of the iterations suffices to bring the coarse stage within the fine stage's reach.
+  const reg::RegistrationResult coarse =
+      Register(coarse_source, coarse_target, params.coarse_correspondence_m, T_match_query_guess.matrix(),
+               std::max(5, params.max_iterations / 3), params);
+  return FineStage(query_query, submap_match, coarse.transformation_, params);
+}
+
+VerificationResult RefinePrepared(const RegistrationCloud& query_query, const RegistrationCloud& submap_match,
+                                  const Eigen::Isometry3d& T_match_query_init,
+                                  const LoopVerificationParams& params) {
+  const loop_internal::SingleOpenMpThread one_thread;
+  VerificationResult out;
+  out.T_match_query = T_match_query_init;
+  if (TooFewPoints(query_query, submap_match, out)) return out;
+  return FineStage(query_query, submap_match, T_match_query_init.matrix(), params);
 }
 
 VerificationResult VerifyCandidate(const std::vector<Eigen::Vector3f>& query_points_query,

@@ -49,6 +49,10 @@ ValidationErrors MergeParams::Validate() const {
   RequireInRange(e, max_verifications_per_query, 1, 1000, "max_verifications_per_query");
   RequireInRange(e, descriptor_margin, 0.0, 1.0, "descriptor_margin");
   RequireInRange(e, max_verifications_per_pair, 0, 1000000, "max_verifications_per_pair");
+  RequireInRange(e, refine_voxel_m, 0.0, 10.0, "refine_voxel_m");
+  RequireInRange(e, refine_submap_radius_keyframes, 0, 1000, "refine_submap_radius_keyframes");
+  RequirePositive(e, refine_correspondence_m, "refine_correspondence_m");
+  RequirePositive(e, refine_normal_radius_m, "refine_normal_radius_m");
   return e;
 }
 
@@ -103,6 +107,36 @@ std::vector<InterSessionLoop> FindInterSessionLoops(SessionIndex& a, int ia, Ses
     loops.push_back(l);
   }
   return loops;
+}
+
+LoopVerificationParams RefinementRegistration(const LoopVerificationParams& verification,
+                                              const MergeParams& p) {
+  LoopVerificationParams r = verification;
+  r.method = RegistrationMethod::kIcp;
+  r.voxel_size_m = p.refine_voxel_m > 0.0 ? p.refine_voxel_m : verification.voxel_size_m;
+  r.normal_radius_m = p.refine_normal_radius_m;
+  r.submap_radius_keyframes = p.refine_submap_radius_keyframes;
+  r.max_correspondence_m = p.refine_correspondence_m;
+  return r;
+}
+
+int RefineAcceptedLoops(SessionIndex& a, SessionIndex& b, std::vector<InterSessionLoop>& loops,
+                        const LoopVerificationParams& verification, const MergeParams& params) {
+  if (params.refine_voxel_m <= 0.0) return 0;
+  const LoopVerificationParams refinement = RefinementRegistration(verification, params);
+  int refined = 0;
+  for (InterSessionLoop& l : loops) {
+    if (!l.accepted) continue;
+    const std::size_t m = static_cast<std::size_t>(l.keyframe_a), q = static_cast<std::size_t>(l.keyframe_b);
+    // The verified transform is within centimetres: no coarse stage.
+    const VerificationResult v =
+        RefinePrepared(b.RefinementCloud(q), a.RefinementCloud(m), l.T_a_b, refinement);
+    if (!v.passed) continue;
+    l.T_a_b = v.T_match_query;
+    l.T_worldA_worldB = a.T_world_body(m) * l.T_a_b * b.T_world_body(q).inverse();
+    ++refined;
+  }
+  return refined;
 }
 
 }  // namespace pgff::merge

@@ -126,17 +126,24 @@ MergeResult MergeLoadedSessions(const std::vector<MergeSession>& sessions, const
   const LoopCloserParams& loop = sessions[0].params.loop;
   std::vector<SessionIndex> indices;
   indices.reserve(sessions.size());
-  for (const MergeSession& s : sessions) indices.emplace_back(s, loop);
+  const LoopVerificationParams refinement = RefinementRegistration(loop.verification, params);
+  for (const MergeSession& s : sessions) indices.emplace_back(s, loop, refinement);
   for (int a = 0; a < n; ++a) {
     for (int b = a + 1; b < n; ++b) {
       PairMatchStats stats;
       std::vector<InterSessionLoop> pair = FindInterSessionLoops(indices[a], a, indices[b], b, loop, params, stats);
       stats.accepted = SelectConsistentLoops(pair, params);
+      const Clock::time_point t_refine = Clock::now();
+      stats.refined = RefineAcceptedLoops(indices[a], indices[b], pair, loop.verification, params);
+      result.refine_s += SecondsSince(t_refine);
       result.pairs.push_back(stats);
       result.loops.insert(result.loops.end(), pair.begin(), pair.end());
     }
   }
-  for (const SessionIndex& index : indices) result.clouds_prepared += index.CloudsPrepared();
+  for (const SessionIndex& index : indices) {
+    result.clouds_prepared += index.CloudsPrepared();
+    result.refinement_clouds_prepared += index.RefinementCloudsPrepared();
+  }
   result.match_s = SecondsSince(t_match);
   const Clock::time_point t_graph = Clock::now();
   result.components = Components(result.loops, n, result.sessions);

@@ -53,7 +53,8 @@ nlohmann::json PairJson(const PairMatchStats& p) {
           {"skipped_pair_cap", p.skipped_pair_cap},
           {"verifications", p.verifications},
           {"verified", p.verified},
-          {"accepted", p.accepted}};
+          {"accepted", p.accepted},
+          {"refined", p.refined}};
 }
 
 // Each session's keyframes at their merged poses, voxelised per session (one GlobalMap each, so that no
@@ -85,10 +86,11 @@ AttributedCloud MergedMap(const std::vector<MergeSession>& sessions, const Merge
 }
 
 std::string ReportText(const std::vector<MergeSession>& sessions, const MergeResult& result) {
-  std::string text = fmt::format("pgff merge: {} sessions, {} components, {:.1f} s (load {:.1f} s, place "
-                                 "recognition {:.1f} s, pose graph {:.2f} s)\n\n",
-                                 sessions.size(), result.components.size(), result.total_s, result.load_s,
-                                 result.match_s, result.graph_s);
+  std::string text = fmt::format(
+      "pgff merge: {} sessions, {} components, {:.1f} s (load {:.1f} s, place "
+      "recognition {:.1f} s of which loop refinement {:.1f} s, pose graph {:.2f} s)\n\n",
+      sessions.size(), result.components.size(), result.total_s, result.load_s, result.match_s,
+      result.refine_s, result.graph_s);
   for (std::size_t s = 0; s < sessions.size(); ++s) {
     const SessionResult& r = result.sessions[s];
     text += fmt::format("session {} {}: {} keyframes, component {}, {}\n", s, sessions[s].name,
@@ -101,14 +103,15 @@ std::string ReportText(const std::vector<MergeSession>& sessions, const MergeRes
                           p["yaw_deg"].get<double>());
     }
   }
-  text += "\npairs (registered / verified / accepted inter-session loops):\n";
+  text += "\npairs (registered / verified / accepted / refined inter-session loops):\n";
   for (const PairMatchStats& p : result.pairs) {
     std::string reason;
     for (const InterSessionLoop& l : result.loops) {
       if (l.session_a == p.session_a && l.session_b == p.session_b && !l.accepted && reason.empty()) reason = l.reason;
     }
-    text += fmt::format("  {} - {}: {} / {} / {}{}\n", p.session_a, p.session_b, p.verifications, p.verified,
-                        p.accepted, p.accepted == 0 && !reason.empty() ? " (" + reason + ")" : "");
+    text +=
+        fmt::format("  {} - {}: {} / {} / {} / {}{}\n", p.session_a, p.session_b, p.verifications, p.verified,
+                    p.accepted, p.refined, p.accepted == 0 && !reason.empty() ? " (" + reason + ")" : "");
   }
   return text;
 }
@@ -144,7 +147,11 @@ nlohmann::json MergeJson(const std::vector<MergeSession>& sessions, const MergeR
   j["pairs"] = nlohmann::json::array();
   for (const PairMatchStats& p : result.pairs) j["pairs"].push_back(PairJson(p));
   j["registration_clouds_prepared"] = result.clouds_prepared;
-  j["timing_s"] = {{"load", result.load_s}, {"place_recognition", result.match_s}, {"pose_graph", result.graph_s},
+  j["refinement_clouds_prepared"] = result.refinement_clouds_prepared;
+  j["timing_s"] = {{"load", result.load_s},
+                   {"place_recognition", result.match_s},
+                   {"loop_refinement", result.refine_s},
+                   {"pose_graph", result.graph_s},
                    {"total", result.total_s}};
   return j;
 }

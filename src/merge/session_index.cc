@@ -19,8 +19,9 @@ ScanContextDescriptor DescribeInGravityFrame(const KeyframeScan& scan, const Eig
 
 }  // namespace
 
-SessionIndex::SessionIndex(const MergeSession& session, const LoopCloserParams& params)
-    : verification_(params.verification), database_(params.scan_context) {
+SessionIndex::SessionIndex(const MergeSession& session, const LoopCloserParams& params,
+                           const LoopVerificationParams& refinement)
+    : verification_(params.verification), refinement_(refinement), database_(params.scan_context) {
   const std::size_t n = session.scans.size();
   for (std::size_t k = 0; k < n; ++k) {
     T_world_body_.push_back(session.KeyframePose(k));
@@ -31,9 +32,11 @@ SessionIndex::SessionIndex(const MergeSession& session, const LoopCloserParams& 
     points_body.reserve(session.scans[k].Size());
     for (std::size_t i = 0; i < session.scans[k].Size(); ++i) points_body.push_back(session.scans[k].Point(i));
     points_voxel_.push_back(VoxelDownsampleForRegistration(points_body, verification_));
+    points_scan_.push_back(std::move(points_body));
   }
   query_clouds_.resize(n);
   submap_clouds_.resize(n);
+  refinement_clouds_.resize(n);
 }
 
 const RegistrationCloud& SessionIndex::QueryCloud(std::size_t k) {
@@ -45,19 +48,36 @@ const RegistrationCloud& SessionIndex::QueryCloud(std::size_t k) {
   return *query_clouds_[k];
 }
 
+std::vector<Eigen::Vector3f> SessionIndex::SubmapPoints(
+    std::size_t k, int radius_keyframes, const std::vector<std::vector<Eigen::Vector3f>>& points) const {
+  const std::size_t radius = static_cast<std::size_t>(radius_keyframes);
+  const std::size_t first = k >= radius ? k - radius : 0, last = std::min(Size() - 1, k + radius);
+  std::vector<Eigen::Vector3f> points_k;
+  for (std::size_t i = first; i <= last; ++i) {
+    const Eigen::Isometry3f T_k_i = (T_world_body_[k].inverse() * T_world_body_[i]).cast<float>();
+    for (const Eigen::Vector3f& p : points[i]) points_k.push_back(T_k_i * p);
+  }
+  return points_k;
+}
+
 const RegistrationCloud& SessionIndex::SubmapCloud(std::size_t k) {
   PGFF_CHECK(k < Size(), "keyframe {} of {}", k, Size());
-  if (submap_clouds_[k]) return *submap_clouds_[k];
-  const std::size_t radius = static_cast<std::size_t>(verification_.submap_radius_keyframes);
-  const std::size_t first = k >= radius ? k - radius : 0, last = std::min(Size() - 1, k + radius);
-  std::vector<Eigen::Vector3f> points_match;
-  for (std::size_t i = first; i <= last; ++i) {
-    const Eigen::Isometry3f T_match_i = (T_world_body_[k].inverse() * T_world_body_[i]).cast<float>();
-    for (const Eigen::Vector3f& p : points_voxel_[i]) points_match.push_back(T_match_i * p);
+  if (!submap_clouds_[k]) {
+    submap_clouds_[k] = std::make_unique<RegistrationCloud>(PrepareRegistrationCloud(
+        SubmapPoints(k, verification_.submap_radius_keyframes, points_voxel_), verification_));
+    ++clouds_prepared_;
   }
-  submap_clouds_[k] = std::make_unique<RegistrationCloud>(PrepareRegistrationCloud(points_match, verification_));
-  ++clouds_prepared_;
   return *submap_clouds_[k];
+}
+
+const RegistrationCloud& SessionIndex::RefinementCloud(std::size_t k) {
+  PGFF_CHECK(k < Size(), "keyframe {} of {}", k, Size());
+  if (!refinement_clouds_[k]) {
+    refinement_clouds_[k] = std::make_unique<RegistrationCloud>(PrepareRegistrationCloud(
+        SubmapPoints(k, refinement_.submap_radius_keyframes, points_scan_), refinement_));
+    ++refinement_clouds_prepared_;
+  }
+  return *refinement_clouds_[k];
 }
 
 }  // namespace pgff::merge

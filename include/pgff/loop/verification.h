@@ -35,6 +35,12 @@ VerificationResult VerifyPrepared(const RegistrationCloud& query_query, const Re
                                   const Eigen::Isometry3d& T_match_query_guess,
                                   const LoopVerificationParams& params);
 
+/// VerifyPrepared's fine stage alone, from T_match_query_init: for a transform already within the fine
+/// stage's reach (the merge's loop refinement, cross_session.h).
+VerificationResult RefinePrepared(const RegistrationCloud& query_query, const RegistrationCloud& submap_match,
+                                  const Eigen::Isometry3d& T_match_query_init,
+                                  const LoopVerificationParams& params);
+
 /// VerifyPrepared on clouds prepared here (PrepareRegistrationCloud of each point set).
 VerificationResult VerifyCandidate(const std::vector<Eigen::Vector3f>& query_points_query,
                                    const std::vector<Eigen::Vector3f>& submap_points_match,

@@ -14,6 +14,16 @@
 // starting 12 m into another's route had its true alignment and a one-block alias tie at 30 loops each
 // (60 registrations), where by rank the true one wins. The registration inputs come from SessionIndex
 // (prepared once per merge, not once per pair or candidate).
+//
+// Refinement (refine_voxel_m > 0): a verified loop registers one keyframe scan against an 11-keyframe
+// submap, and on the campus its rotation was 0.12-0.16 deg off (median, against ground truth; 0.05-0.08
+// deg with ideal sensors), nearly all roll and pitch. Each accepted loop is therefore registered again,
+// point-to-plane ICP from the verified transform, between two submaps of the stored keyframe scans
+// (SessionIndex::RefinementCloud): the query keyframe's neighbours placed by the query session's own poses
+// against the match keyframe's neighbours. The query side's many scans average out the per-scan errors
+// that tilt a single scan's fit (the loops' median error fell to 0.11-0.12 deg; RESULTS.md). What stays
+// is mostly the sessions' own per-keyframe attitude error: a submap placed by a keyframe's pose is tilted
+// with it.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -41,6 +51,16 @@ struct MergeParams {
   double descriptor_margin = 0.05;
   /// Registrations per session pair, taken rank by rank over the queries (header comment). 0: no cap.
   int max_verifications_per_pair = 60;
+  /// Voxel size of the loop refinement's submaps (header comment); 0: no refinement (each loop is its
+  /// verification's transform). Measured on the three campus sessions of test_merge_e2e: 0.2, 0.3 and 0.4 m
+  /// (the stored scans' resolution and between) gave loops no better than the verification's 0.5 m, at up
+  /// to 2.5 times the merge's time.
+  double refine_voxel_m = 0.5;
+  /// Keyframes either side of each end of a loop in its refinement submap. Same sessions: 2 was worse
+  /// than 5 (pair 0-2 loops 0.122 against 0.111 deg median, at 0.2 m), 5, 8 and 11 alike.
+  int refine_submap_radius_keyframes = 8;
+  double refine_correspondence_m = 0.5;  ///< ICP correspondence distance of the refinement
+  double refine_normal_radius_m = 1.0;   ///< normals of the refinement clouds (k <= 20)
 
   ValidationErrors Validate() const;
 };
@@ -66,6 +86,7 @@ struct PairMatchStats {
   int skipped_query_cap = 0; ///< beyond max_verifications_per_query
   int skipped_pair_cap = 0;  ///< beyond max_verifications_per_pair
   int verifications = 0, verified = 0, accepted = 0;
+  int refined = 0;  ///< accepted loops whose refinement passed (the others keep their verified transform)
 };
 
 /// A candidate match chosen for verification: keyframe b of the query session, keyframe a of the database.
@@ -90,5 +111,17 @@ std::vector<InterSessionLoop> FindInterSessionLoops(SessionIndex& a, int ia, Ses
 
 /// Marks the loops of one pair accepted or not (MergeParams, header comment); returns how many were.
 int SelectConsistentLoops(std::vector<InterSessionLoop>& loops, const MergeParams& params);
+
+/// The refinement's registration parameters (RefinePrepared): the verification's, with point-to-plane ICP
+/// and the refine_* fields of params.
+LoopVerificationParams RefinementRegistration(const LoopVerificationParams& verification,
+                                              const MergeParams& params);
+
+/// Replaces T_a_b (and T_worldA_worldB) of each accepted loop of sessions a and b by the registration of
+/// b's refinement cloud at keyframe_b to a's at keyframe_a (header comment), when that passes the
+/// verification's fitness and RMSE thresholds; the loop's information stays the verification's. Returns
+/// how many were refined; does nothing when params.refine_voxel_m is 0.
+int RefineAcceptedLoops(SessionIndex& a, SessionIndex& b, std::vector<InterSessionLoop>& loops,
+                        const LoopVerificationParams& verification, const MergeParams& params);
 
 }  // namespace pgff::merge

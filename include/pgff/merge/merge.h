@@ -37,8 +37,10 @@ struct MergeResult {
   std::vector<InterSessionLoop> loops;         ///< every verified inter-session loop, accepted or not
   std::vector<PairMatchStats> pairs;           ///< one per session pair (a < b), in loop order
   int clouds_prepared = 0;                     ///< registration clouds made (SessionIndex)
+  int refinement_clouds_prepared = 0;          ///< refinement clouds made (SessionIndex)
   std::vector<std::vector<int>> components;    ///< session indices, first session's component first
   double load_s = 0.0, match_s = 0.0, graph_s = 0.0, total_s = 0.0;
+  double refine_s = 0.0;  ///< the loop refinement's part of match_s
 };
 
 /// Steps 2-3 on loaded sessions (no I/O). The first session's parameters drive place recognition.
