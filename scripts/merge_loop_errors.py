@@ -37,28 +37,28 @@ def tum(path):
         v=[float(x) for x in line.split()]
         d[round(v[0]*1e9/1e6)]=T((v[4],v[5],v[6],v[7]),v[1:4])  # key: ms
     return d
-root=sys.argv[1]; merged=sys.argv[2] if len(sys.argv)>2 else root+'/batch/merged'
-m=json.load(open(merged+'/merge.json'))
-cache={}
-def session(k):  # (ground truth by ms, (nominal, true) extrinsic) of DIR/sim<k>
-    if k not in cache:
+def session_truth(root,k,cache={}):  # (ground truth by ms, (nominal, true) extrinsic) of ROOT/sim<k>
+    if (root,k) not in cache:
         s=root+'/sim%d'%k
         man=json.load(open(s+'/manifest.json')); nom=from_rowmajor(man['T_imu_lidar'])
         errors=man.get('platform_errors',{})
         tr=from_rowmajor(errors['T_imu_lidar_true']) if 'T_imu_lidar_true' in errors else nom
-        cache[k]=(tum(s+'/gt_scan_end_tum.txt'),(nom,tr))
-    return cache[k]
-rows=[]
-for l in m['inter_session_loops']:
-    if not l['accepted']: continue
-    a,b=l['session_a'],l['session_b']
-    ta,tb=round(l['stamp_a_ns']/1e6),round(l['stamp_b_ns']/1e6)
-    (gta,exta),(gtb,extb)=session(a),session(b)
-    Ga=gta[ta]*exta[1]; Gb=gtb[tb]*extb[1]
-    q=l['T_a_b']['q_xyzw']; Tab=T(tuple(q),l['T_a_b']['t_m'])
-    Tl=exta[0].inv()*Tab*extb[0]
-    E=(Ga.inv()*Gb).inv()*Tl
-    rows.append((a,b,E.angle_deg(),E.norm(),l['fitness'],l['rmse_m']))
-for pair in sorted(set((r[0],r[1]) for r in rows)):
-    rs=[r for r in rows if (r[0],r[1])==pair]; ang=sorted(r[2] for r in rs); tr=sorted(r[3] for r in rs)
-    print(f"{pair}: {len(rs)} loops, rotation error median {ang[len(ang)//2]:.3f} max {ang[-1]:.3f} deg; translation median {tr[len(tr)//2]*100:.1f} max {tr[-1]*100:.1f} cm")
+        cache[(root,k)]=(tum(s+'/gt_scan_end_tum.txt'),(nom,tr))
+    return cache[(root,k)]
+if __name__=='__main__':
+    root=sys.argv[1]; merged=sys.argv[2] if len(sys.argv)>2 else root+'/batch/merged'
+    m=json.load(open(merged+'/merge.json'))
+    rows=[]
+    for l in m['inter_session_loops']:
+        if not l['accepted']: continue
+        a,b=l['session_a'],l['session_b']
+        ta,tb=round(l['stamp_a_ns']/1e6),round(l['stamp_b_ns']/1e6)
+        (gta,exta),(gtb,extb)=session_truth(root,a),session_truth(root,b)
+        Ga=gta[ta]*exta[1]; Gb=gtb[tb]*extb[1]
+        q=l['T_a_b']['q_xyzw']; Tab=T(tuple(q),l['T_a_b']['t_m'])
+        Tl=exta[0].inv()*Tab*extb[0]
+        E=(Ga.inv()*Gb).inv()*Tl
+        rows.append((a,b,E.angle_deg(),E.norm(),l['fitness'],l['rmse_m']))
+    for pair in sorted(set((r[0],r[1]) for r in rows)):
+        rs=[r for r in rows if (r[0],r[1])==pair]; ang=sorted(r[2] for r in rs); tr=sorted(r[3] for r in rs)
+        print(f"{pair}: {len(rs)} loops, rotation error median {ang[len(ang)//2]:.3f} max {ang[-1]:.3f} deg; translation median {tr[len(tr)//2]*100:.1f} max {tr[-1]*100:.1f} cm")
