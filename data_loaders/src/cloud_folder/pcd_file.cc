@@ -119,6 +119,18 @@ std::uint64_t OneNumber(const fs::path& path, int number, const std::string& key
 Header ReadHeader(const fs::path& path, std::istream& in) {
   static const std::vector<std::string> kKeys = {"VERSION", "FIELDS", "SIZE",      "TYPE",   "COUNT",
                                                  "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+  enum Key : std::size_t {
+    kVersion,
+    kFields,
+    kSize,
+    kType,
+    kCount,
+    kWidth,
+    kHeight,
+    kViewpoint,
+    kPoints,
+    kData
+  };
   Header header;
   std::vector<bool> seen(kKeys.size(), false);
   std::size_t next_key = 0;  // keys before this index in kKeys have been seen or left out
@@ -156,7 +168,7 @@ Header ReadHeader(const fs::path& path, std::istream& in) {
         header.fields.push_back(Field{name});
       }
     } else if (key == "SIZE") {
-      RequirePerField(path, number, key, items, header, seen[1]);
+      RequirePerField(path, number, key, items, header, seen[kFields]);
       for (std::size_t f = 0; f < items.size(); ++f) {
         const std::uint64_t size = WholeNumber(path, number, key, items[f]);
         if (size != 1 && size != 2 && size != 4 && size != 8)
@@ -164,14 +176,14 @@ Header ReadHeader(const fs::path& path, std::istream& in) {
         header.fields[f].size = static_cast<std::size_t>(size);
       }
     } else if (key == "TYPE") {
-      RequirePerField(path, number, key, items, header, seen[1]);
+      RequirePerField(path, number, key, items, header, seen[kFields]);
       for (std::size_t f = 0; f < items.size(); ++f) {
         if (items[f] != "I" && items[f] != "U" && items[f] != "F")
           FailLine(path, number, fmt::format("PCD TYPE item '{}' is not I, U or F", items[f]));
         header.fields[f].type = items[f][0];
       }
     } else if (key == "COUNT") {
-      RequirePerField(path, number, key, items, header, seen[1]);
+      RequirePerField(path, number, key, items, header, seen[kFields]);
       for (std::size_t f = 0; f < items.size(); ++f) {
         const std::uint64_t count = WholeNumber(path, number, key, items[f]);
         if (count == 0 || count > kMaxCount)
@@ -181,7 +193,7 @@ Header ReadHeader(const fs::path& path, std::istream& in) {
     } else if (key == "WIDTH") {
       width = OneNumber(path, number, key, items);
     } else if (key == "HEIGHT") {
-      if (!seen[5]) FailLine(path, number, "PCD HEIGHT without a WIDTH line before it");
+      if (!seen[kWidth]) FailLine(path, number, "PCD HEIGHT without a WIDTH line before it");
       height = OneNumber(path, number, key, items);
     } else if (key == "VIEWPOINT") {
       if (items.size() != 7) FailLine(path, number, "PCD VIEWPOINT takes 7 numbers (tx ty tz qw qx qy qz)");
@@ -204,21 +216,21 @@ Header ReadHeader(const fs::path& path, std::istream& in) {
     }
   }
   header.lines = number;
-  if (!seen[1]) Fail(path, "a PCD header without a FIELDS line");
+  if (!seen[kFields]) Fail(path, "a PCD header without a FIELDS line");
   for (Field& f : header.fields) {  // without SIZE or TYPE, 4-byte floats (as Open3D reads such a header)
-    if (!seen[2]) f.size = 4;
-    if (!seen[3]) f.type = 'F';
+    if (!seen[kSize]) f.size = 4;
+    if (!seen[kType]) f.type = 'F';
   }
   for (const Field& f : header.fields) {
     if (f.type == 'F' && f.size != 4 && f.size != 8)
       Fail(path, fmt::format("PCD field '{}' of TYPE F has SIZE {} (expected 4 or 8)", f.name, f.size));
   }
-  if (!seen[5] && !seen[8]) Fail(path, "a PCD header with neither WIDTH nor POINTS");
+  if (!seen[kWidth] && !seen[kPoints]) Fail(path, "a PCD header with neither WIDTH nor POINTS");
   constexpr std::uint64_t kMax = std::numeric_limits<std::uint32_t>::max();  // PCL's counts are 32-bit
-  if (seen[5]) {
+  if (seen[kWidth]) {
     if (width > kMax || height > kMax || width * height > kMax)
       Fail(path, fmt::format("the PCD header claims {} x {} points (at most {})", width, height, kMax));
-    if (seen[8] && points != width * height)
+    if (seen[kPoints] && points != width * height)
       Fail(path, fmt::format("PCD POINTS {} but WIDTH x HEIGHT = {} x {}", points, width, height));
     points = width * height;
   }
