@@ -16,7 +16,7 @@ namespace {
 
 // pgff reads these files with its own readers (results/ply.h, pcd_file.h), not Open3D's: Open3D's PCD and
 // PLY readers allocated from unchecked header counts and read through null pointers on headers they did
-// not expect (seven defects found by fuzz_cloud_file and the CI fuzz smoke run, 2026-12-23/24; RESULTS.md).
+// not expect (six defects found by fuzz_cloud_file and the CI fuzz smoke run, 2026-12-23/24; RESULTS.md).
 
 // The usual names of each attribute, in order of preference (ecosystem.md 4.5, the per-point time zoo).
 const std::vector<std::string> kTimeNames = {"time", "t", "timestamp", "time_stamp"};
