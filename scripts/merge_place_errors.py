@@ -46,35 +46,40 @@ def tum_rows(path):
     return rows
 
 
-args = [a for a in sys.argv[1:] if a != '--own']
-own = '--own' in sys.argv
-root = args[0]
-merged = args[1] if len(args) > 1 else root + '/batch/merged'
-m = json.load(open(merged + '/merge.json'))
-sessions = {}
-for k in range(3):
-    gt, ext = session_truth(root, k)
-    path = root + '/batch/sim%d/trajectory_tum.txt' % k if own else merged + '/' + m['sessions'][k]['trajectory']
-    # (estimate, truth) in the LiDAR frame; D = world-frame rotation error
-    sessions[k] = [(P * ext[0], gt[t] * ext[1]) for t, P in tum_rows(path) if t in gt]
-summary = {}
-for offset in range(10):
-    line = []
-    for a, b in ((0, 1), (0, 2), (1, 2)):
-        Es = []
-        for Pa, Ga in sessions[a][offset::10]:
-            for Pb, Gb in sessions[b][offset::10]:
-                if math.dist(Ga.t, Gb.t) <= 5.0:
-                    Es.append((Pa * Ga.inv()).inv() * (Pb * Gb.inv()))  # D_a^T D_b
-        n = len(Es)
-        M = mean_rotation(Es)
-        if own:
-            Es = [M.inv() * E for E in Es]
-        angles = [E.angle_deg() for E in Es]
-        rms, worst = math.sqrt(sum(x * x for x in angles) / n), max(angles)
-        summary.setdefault((a, b), []).append((rms, worst))
-        line.append(f"{a}-{b}: {n} places, rms {rms:.3f} max {worst:.3f} mean {M.angle_deg():.3f}")
-    print(f"offset {offset}: " + "; ".join(line))
-for (a, b), v in summary.items():
-    print(f"{a}-{b} over the 10 offsets: mean rms {sum(x[0] for x in v) / 10:.3f}, mean max "
-          f"{sum(x[1] for x in v) / 10:.3f}, largest max {max(x[1] for x in v):.3f} deg")
+def main():
+    args = [a for a in sys.argv[1:] if a != '--own']
+    own = '--own' in sys.argv
+    root = args[0]
+    merged = args[1] if len(args) > 1 else root + '/batch/merged'
+    m = json.load(open(merged + '/merge.json'))
+    sessions = {}
+    for k in range(3):
+        gt, ext = session_truth(root, k)
+        path = root + '/batch/sim%d/trajectory_tum.txt' % k if own else merged + '/' + m['sessions'][k]['trajectory']
+        # (estimate, truth) in the LiDAR frame; D = world-frame rotation error
+        sessions[k] = [(P * ext[0], gt[t] * ext[1]) for t, P in tum_rows(path) if t in gt]
+    summary = {}
+    for offset in range(10):
+        line = []
+        for a, b in ((0, 1), (0, 2), (1, 2)):
+            Es = []
+            for Pa, Ga in sessions[a][offset::10]:
+                for Pb, Gb in sessions[b][offset::10]:
+                    if math.dist(Ga.t, Gb.t) <= 5.0:
+                        Es.append((Pa * Ga.inv()).inv() * (Pb * Gb.inv()))  # D_a^T D_b
+            n = len(Es)
+            M = mean_rotation(Es)
+            if own:
+                Es = [M.inv() * E for E in Es]
+            angles = [E.angle_deg() for E in Es]
+            rms, worst = math.sqrt(sum(x * x for x in angles) / n), max(angles)
+            summary.setdefault((a, b), []).append((rms, worst))
+            line.append(f"{a}-{b}: {n} places, rms {rms:.3f} max {worst:.3f} mean {M.angle_deg():.3f}")
+        print(f"offset {offset}: " + "; ".join(line))
+    for (a, b), v in summary.items():
+        print(f"{a}-{b} over the 10 offsets: mean rms {sum(x[0] for x in v) / 10:.3f}, mean max "
+              f"{sum(x[1] for x in v) / 10:.3f}, largest max {max(x[1] for x in v):.3f} deg")
+
+
+if __name__ == '__main__':
+    main()
