@@ -174,6 +174,15 @@ TEST(PcdFile, LzfDataThatReachesOutsideItsBuffersIsAnInputError) {
             std::string::npos);
   EXPECT_NE(ErrorOf(file("run.pcd", std::string("\x0b\x01\x02\x03", 4), 12)).find("does not decompress"),
             std::string::npos);
+  // Points x point size beyond the 32-bit size field (a 64-bit product of 2^32 - 1 points of 8 MB rows
+  // would wrap): refused before anything is decompressed.
+  std::string sizes(8, '\0');
+  WriteBytes(dir / "wrap.pcd",
+             "FIELDS x y z d\nSIZE 4 4 4 8\nTYPE F F F F\nCOUNT 1 1 1 1048576\nPOINTS 4294967295\n"
+             "DATA binary_compressed\n" +
+                 sizes + "abcd");
+  EXPECT_NE(ErrorOf(dir / "wrap.pcd").find("more than its 32-bit size field can describe"), std::string::npos)
+      << ErrorOf(dir / "wrap.pcd");
   // Fewer bytes than the points need.
   EXPECT_NE(ErrorOf(file("less.pcd", std::string("\x02\x01\x02\x03", 4), 12)).find("does not decompress"),
             std::string::npos);

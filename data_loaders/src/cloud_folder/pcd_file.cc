@@ -393,8 +393,13 @@ void ReadCompressed(const fs::path& path, const Header& header, std::istream& in
     Fail(path, fmt::format("truncated PCD: {} compressed bytes announced, {} in the file", compressed,
                            available - 8));
   const std::uint64_t row = header.PointBytes();
-  const std::uint64_t expected =
-      static_cast<std::uint64_t>(header.points) * row;  // points < 2^32, row < 2^34
+  // The points' bytes must fit the 32-bit size field: points (< 2^32) x row (< 2^34) could wrap a 64-bit
+  // product to a small number, and the fields would then be read past the decompressed data.
+  if (header.points > std::numeric_limits<std::uint32_t>::max() / row)
+    Fail(path, fmt::format("binary_compressed PCD of {} points of {} bytes: more than its 32-bit size field "
+                           "can describe",
+                           header.points, row));
+  const std::uint64_t expected = static_cast<std::uint64_t>(header.points) * row;
   if (uncompressed != expected)
     Fail(path, fmt::format(
                    "binary_compressed PCD of {} points of {} bytes says {} bytes uncompressed (expected {})",
