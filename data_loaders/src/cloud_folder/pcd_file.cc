@@ -13,6 +13,7 @@
 #include <limits>
 #include <optional>
 
+#include "common/binary_io.h"
 #include "pgff/common/error.h"
 #include "pgff/common/input_file.h"
 
@@ -35,7 +36,7 @@ enum class DataFormat { kAscii, kBinary, kBinaryCompressed };
 struct Field {
   std::string name;
   std::size_t size = 0;   ///< bytes per value: 1, 2, 4 or 8
-  char type = 0;          ///< 'I' signed, 'U' unsigned, 'F' floating point
+  ScalarKind kind = ScalarKind::kFloat;  ///< TYPE I, U or F (F when the header has no TYPE line)
   std::size_t count = 1;  ///< values per point
 };
 
@@ -180,7 +181,9 @@ Header ReadHeader(const fs::path& path, std::istream& in) {
       for (std::size_t f = 0; f < items.size(); ++f) {
         if (items[f] != "I" && items[f] != "U" && items[f] != "F")
           FailLine(path, number, fmt::format("PCD TYPE item '{}' is not I, U or F", items[f]));
-        header.fields[f].type = items[f][0];
+        header.fields[f].kind = items[f] == "I"   ? ScalarKind::kSigned
+                                : items[f] == "U" ? ScalarKind::kUnsigned
+                                                  : ScalarKind::kFloat;
       }
     } else if (key == "COUNT") {
       RequirePerField(path, number, key, items, header, seen[kFields]);
@@ -219,10 +222,9 @@ Header ReadHeader(const fs::path& path, std::istream& in) {
   if (!seen[kFields]) Fail(path, "a PCD header without a FIELDS line");
   for (Field& f : header.fields) {  // without SIZE or TYPE, 4-byte floats (as Open3D reads such a header)
     if (!seen[kSize]) f.size = 4;
-    if (!seen[kType]) f.type = 'F';
   }
   for (const Field& f : header.fields) {
-    if (f.type == 'F' && f.size != 4 && f.size != 8)
+    if (f.kind == ScalarKind::kFloat && f.size != 4 && f.size != 8)
       Fail(path, fmt::format("PCD field '{}' of TYPE F has SIZE {} (expected 4 or 8)", f.name, f.size));
   }
   if (!seen[kWidth] && !seen[kPoints]) Fail(path, "a PCD header with neither WIDTH nor POINTS");
@@ -237,36 +239,6 @@ Header ReadHeader(const fs::path& path, std::istream& in) {
   if (points > kMax) Fail(path, fmt::format("the PCD header claims {} points (at most {})", points, kMax));
   header.points = static_cast<std::size_t>(points);
   return header;
-}
-
-double DecodeValue(const char* bytes, char type, std::size_t size) {
-  const auto read = [bytes](auto v) {
-    std::memcpy(&v, bytes, sizeof v);
-    return static_cast<double>(v);
-  };
-  if (type == 'F') return size == 4 ? read(float{}) : read(double{});
-  if (type == 'U') {
-    switch (size) {
-      case 1:
-        return read(std::uint8_t{});
-      case 2:
-        return read(std::uint16_t{});
-      case 4:
-        return read(std::uint32_t{});
-      default:
-        return read(std::uint64_t{});
-    }
-  }
-  switch (size) {
-    case 1:
-      return read(std::int8_t{});
-    case 2:
-      return read(std::int16_t{});
-    case 4:
-      return read(std::int32_t{});
-    default:
-      return read(std::int64_t{});
-  }
 }
 
 /// Columns for the fields of COUNT 1 (allocated: the point count has been checked against the file by now),
@@ -345,8 +317,8 @@ void ReadBinary(const fs::path& path, const Header& header, std::istream& in, st
       if (column_of[f] < 0) continue;
       double* dst = out.values[static_cast<std::size_t>(column_of[f])].data() + begin;
       for (std::size_t i = 0; i < n; ++i)
-        dst[i] =
-            DecodeValue(block.data() + i * row + offsets[f], header.fields[f].type, header.fields[f].size);
+        dst[i] = LoadScalar(block.data() + i * row + offsets[f], header.fields[f].kind, header.fields[f].size,
+                            false);
     }
   }
 }
@@ -427,7 +399,7 @@ void ReadCompressed(const fs::path& path, const Header& header, std::istream& in
       double* dst = out.values[static_cast<std::size_t>(column_of[f])].data();
       const char* src = reinterpret_cast<const char*>(unpacked.data()) + offset;
       for (std::size_t i = 0; i < header.points; ++i)
-        dst[i] = DecodeValue(src + i * field.size, field.type, field.size);
+        dst[i] = LoadScalar(src + i * field.size, field.kind, field.size, false);
     }
     offset += header.points * field.size * field.count;
   }

@@ -25,6 +25,14 @@ void CheckWholeRecords(const std::filesystem::path& path, std::size_t size, std:
 /// Writes `size` bytes to `path` (replacing it); throws RuntimeError naming the file on failure.
 void WriteFileBytes(const std::filesystem::path& path, const char* data, std::size_t size);
 
+/// How a binary scalar is stored (PointCloud2's PointField datatypes, PCD's TYPE): a signed or unsigned
+/// integer or an IEEE floating-point number.
+enum class ScalarKind { kSigned, kUnsigned, kFloat };
+
+/// The scalar of `size` bytes at `p` as a double (exact but for 64-bit integers beyond 2^53), its bytes
+/// swapped when `big_endian`. size is 1, 2, 4 or 8, and 4 or 8 for kFloat: the caller's format check.
+double LoadScalar(const char* p, ScalarKind kind, std::size_t size, bool big_endian);
+
 /// A little-endian value at `p` (unaligned access is fine with memcpy).
 template <typename T>
 T LoadLittleEndian(const char* p) {

@@ -3,9 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <array>
-#include <cstring>
 
+#include "common/binary_io.h"
 #include "pgff/common/error.h"
 
 namespace pgff::loaders {
@@ -14,11 +13,21 @@ namespace {
 
 using msgs::PointFieldType;
 
-template <typename T>
-double As(const std::array<std::uint8_t, 8>& bytes) {
-  T value;
-  std::memcpy(&value, bytes.data(), sizeof(T));
-  return static_cast<double>(value);
+ScalarKind KindOf(PointFieldType type) {
+  switch (type) {
+    case PointFieldType::kInt8:
+    case PointFieldType::kInt16:
+    case PointFieldType::kInt32:
+      return ScalarKind::kSigned;
+    case PointFieldType::kUint8:
+    case PointFieldType::kUint16:
+    case PointFieldType::kUint32:
+      return ScalarKind::kUnsigned;
+    case PointFieldType::kFloat32:
+    case PointFieldType::kFloat64:
+      return ScalarKind::kFloat;
+  }
+  return ScalarKind::kFloat;
 }
 
 void CheckField(const msgs::PointField& field, std::uint32_t point_step, const std::string& what) {
@@ -104,28 +113,8 @@ std::optional<FieldAccess> FindField(const msgs::PointCloud2& cloud, const std::
 }
 
 double ReadFieldValue(const std::uint8_t* point, const FieldAccess& field, bool big_endian) {
-  std::array<std::uint8_t, 8> bytes{};
-  std::memcpy(bytes.data(), point + field.offset, field.size);
-  if (big_endian) std::reverse(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(field.size));
-  switch (field.type) {
-    case PointFieldType::kInt8:
-      return As<std::int8_t>(bytes);
-    case PointFieldType::kUint8:
-      return As<std::uint8_t>(bytes);
-    case PointFieldType::kInt16:
-      return As<std::int16_t>(bytes);
-    case PointFieldType::kUint16:
-      return As<std::uint16_t>(bytes);
-    case PointFieldType::kInt32:
-      return As<std::int32_t>(bytes);
-    case PointFieldType::kUint32:
-      return As<std::uint32_t>(bytes);
-    case PointFieldType::kFloat32:
-      return As<float>(bytes);
-    case PointFieldType::kFloat64:
-      return As<double>(bytes);
-  }
-  return 0.0;
+  return LoadScalar(reinterpret_cast<const char*>(point) + field.offset, KindOf(field.type), field.size,
+                    big_endian);
 }
 
 }  // namespace pgff::loaders
