@@ -2,44 +2,12 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
-#include <array>
-#include <cstdint>
 #include <fstream>
 
 #include "pgff/common/error.h"
 #include "pgff/common/input_file.h"
 
 namespace pgff::loaders {
-
-namespace {
-
-template <typename T>
-double As(const std::array<char, 8>& bytes) {
-  T value;
-  std::memcpy(&value, bytes.data(), sizeof(T));
-  return static_cast<double>(value);
-}
-
-}  // namespace
-
-double LoadScalar(const char* p, ScalarKind kind, std::size_t size, bool big_endian) {
-  std::array<char, 8> bytes{};
-  std::memcpy(bytes.data(), p, size);
-  if (big_endian) std::reverse(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(size));
-  if (kind == ScalarKind::kFloat) return size == 4 ? As<float>(bytes) : As<double>(bytes);
-  const bool is_signed = kind == ScalarKind::kSigned;
-  switch (size) {
-    case 1:
-      return is_signed ? As<std::int8_t>(bytes) : As<std::uint8_t>(bytes);
-    case 2:
-      return is_signed ? As<std::int16_t>(bytes) : As<std::uint16_t>(bytes);
-    case 4:
-      return is_signed ? As<std::int32_t>(bytes) : As<std::uint32_t>(bytes);
-    default:
-      return is_signed ? As<std::int64_t>(bytes) : As<std::uint64_t>(bytes);
-  }
-}
 
 std::vector<char> ReadFileBytes(const std::filesystem::path& path) {
   RequireRegularFile(path);
