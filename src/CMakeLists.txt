@@ -46,7 +46,7 @@ pgff_add_module(NAME results
 # A whole run as a library call (MapSequence) into a ResultsSink; the config struct and SequenceSource.
 pgff_add_module(NAME pipeline
   SOURCES pipeline/mapping_session.cc pipeline/odometry_setup.cc pipeline/run_plan.cc pipeline/map_sequence.cc
-          pipeline/input_guards.cc
+          pipeline/input_guards.cc pipeline/mapping_worker.cc
   DEPS pgff::common pgff::features pgff::odometry pgff::loop pgff::graph pgff::mapping pgff::eval
        nlohmann_json::nlohmann_json
   PRIVATE_DEPS TBB::tbb)

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <optional>
 
+#include "mapping_worker.h"
 #include "pgff/common/error.h"
 #include "pgff/common/version.h"
 #include "pgff/eval/run_metrics.h"
@@ -30,7 +31,9 @@ class SequenceRun {
         sink_(sink),
         options_(options),
         odometry_(LioParamsFor(config, plan), plan.T_imu_lidar, MakeWeighting(config)),
-        session_(MakeSessionParams(config), plan.T_imu_lidar) {}
+        session_(MakeSessionParams(config), plan.T_imu_lidar),
+        // run.threads 1 keeps the whole run on the calling thread.
+        mapping_([this](const LioFrameOutput& out) { return ConsumeFrame(out); }, config.run.threads != 1) {}
 
   /// Every frame of the source; an InputError stops the loop and is kept as the stop reason.
   void ProcessFrames(loaders::SequenceSource& source);
@@ -44,6 +47,9 @@ class SequenceRun {
     return p;
   }
   void ProcessFrame(const loaders::Frame& frame);
+  /// The back end's part of a frame with a pose (MappingWorker's consumer: on its thread when threaded).
+  std::vector<LoopEvent> ConsumeFrame(const LioFrameOutput& out);
+  void ReportLoops();
   nlohmann::json Manifest(const RunOutputs& outputs, const nlohmann::json& map_stats,
                           double wall_time_s) const;
 
@@ -59,21 +65,31 @@ class SequenceRun {
   std::size_t frames_ = 0, without_pose_ = 0, imu_dropped_ = 0;
   std::string stopped_;
   bool failed_ = false, interrupted_ = false;
+  MappingWorker mapping_;  // last: its thread uses session_ and covariances_
 };
+
+std::vector<LoopEvent> SequenceRun::ConsumeFrame(const LioFrameOutput& out) {
+  covariances_.push_back(out.covariance.topLeftCorner<6, 6>());
+  return session_.AddFrame(out);
+}
+
+void SequenceRun::ReportLoops() {
+  for (const LoopEvent& e : mapping_.TakeCommitted()) {
+    if (options_.on_loop_committed) options_.on_loop_committed(e);
+  }
+}
 
 void SequenceRun::ProcessFrame(const loaders::Frame& frame) {
   ImuSamples imu = frame.imu;
   imu_dropped_ += DropImplausibleImuSamples(imu);
-  const LioFrameOutput out = odometry_.ProcessFrame(frame.scan, imu, frame.index);
+  LioFrameOutput out = odometry_.ProcessFrame(frame.scan, imu, frame.index);
   sink_.OnFrame(out.diagnostics);
   if (out.has_pose) {
-    covariances_.push_back(out.covariance.topLeftCorner<6, 6>());
-    for (const LoopEvent& e : session_.AddFrame(out)) {
-      if (options_.on_loop_committed) options_.on_loop_committed(e);
-    }
     if (IsSnapshotFrame(frame.index, info_.num_frames) && !out.weights.weight.empty()) {
       sink_.OnSnapshot(out.diagnostics.index, SnapshotCloud(out, plan_.T_imu_lidar));
     }
+    mapping_.Push(std::move(out));
+    ReportLoops();
   } else {
     ++without_pose_;
   }
@@ -97,6 +113,16 @@ void SequenceRun::ProcessFrames(loaders::SequenceSource& source) {
     stopped_ = fmt::format("{}: failed after {} frames: {}", info_.path, frames_, e.what());
     failed_ = true;
   }
+  // The frames the back end has not reached yet are kept too (after a bad record as after the last).
+  try {
+    mapping_.Drain();
+  } catch (const std::exception& e) {
+    if (stopped_.empty()) {
+      stopped_ = fmt::format("{}: failed after {} frames: {}", info_.path, frames_, e.what());
+      failed_ = true;
+    }
+  }
+  ReportLoops();
   if (options_.on_input_end) options_.on_input_end();
 }
 
