@@ -110,6 +110,10 @@ pgff_add_test(NAME test_mapping_session
 # --- pipeline: MapSequence on a simulated walk held in memory (bad input mid-way, determinism) ---
 pgff_add_test(NAME test_pipeline SOURCES pipeline/map_sequence_test.cc DEPS pgff::pipeline pgff::results pgff::sim)
 
+# --- pipeline: MappingWorker, the back end's thread (src/pipeline/mapping_worker.h) ---
+pgff_add_test(NAME test_mapping_worker SOURCES pipeline/mapping_worker_test.cc DEPS pgff::pipeline)
+target_include_directories(test_mapping_worker PRIVATE ${PROJECT_SOURCE_DIR}/src/pipeline)
+
 # --- pipeline: RunToFolder on a simulated sequence on disk, clean and truncated mid-way (results folder) ---
 pgff_add_test(NAME test_pipeline_folder SOURCES pipeline/interrupted_folder_test.cc
   DEPS pgff::app pgff::results pgff::loaders pgff::sim)

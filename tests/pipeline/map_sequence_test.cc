@@ -142,6 +142,34 @@ TEST(MapSequenceTest, SameSeedGivesIdenticalTrajectories) {
   EXPECT_LT(a.manifest["metrics"]["ate_se3_m"]["rmse"].get<double>(), 0.2);
 }
 
+// run.threads 1 keeps the back end on the calling thread, any other count gives it a thread of its own
+// (MappingWorker): the outputs must not depend on it.
+TEST(MapSequenceTest, TheBackEndsThreadChangesNothing) {
+  PgffConfig one_thread = TestConfig(), threaded = TestConfig();
+  one_thread.run.threads = 1;
+  threaded.run.threads = 2;
+  MemorySource source_a, source_b;
+  MemorySink sink_a, sink_b;
+  std::size_t loops_a = 0, loops_b = 0;
+  RunOptions options_a, options_b;
+  options_a.on_loop_committed = [&](const LoopEvent&) { ++loops_a; };
+  options_b.on_loop_committed = [&](const LoopEvent&) { ++loops_b; };
+  const RunSummary a = MapSequence(source_a, one_thread, sink_a, options_a);
+  const RunSummary b = MapSequence(source_b, threaded, sink_b, options_b);
+  ASSERT_GT(sink_a.outputs.odometry.Size(), kFrames / 2);
+  ASSERT_EQ(sink_a.outputs.odometry.Size(), sink_b.outputs.odometry.Size());
+  ExpectSamePoses(sink_a.outputs.odometry, sink_b.outputs.odometry, sink_a.outputs.odometry.Size());
+  ExpectSamePoses(sink_a.outputs.corrected, sink_b.outputs.corrected, sink_a.outputs.corrected.Size());
+  EXPECT_EQ(sink_a.outputs.odometry_covariances.size(), sink_b.outputs.odometry_covariances.size());
+  EXPECT_EQ(a.keyframes, b.keyframes);
+  EXPECT_GT(a.keyframes, 0u);
+  EXPECT_EQ(sink_a.outputs.map.Size(), sink_b.outputs.map.Size());
+  EXPECT_EQ(sink_a.loops_csv, sink_b.loops_csv);
+  EXPECT_EQ(loops_a, a.loops_committed);
+  EXPECT_EQ(loops_b, b.loops_committed);
+  EXPECT_EQ(a.manifest["metrics"], b.manifest["metrics"]);
+}
+
 TEST(MapSequenceTest, BadInputMidWayHandsOverTheFramesBefore) {
   constexpr std::size_t kFailAt = 20;
   MemorySource full_source, failing_source(kFailAt);
