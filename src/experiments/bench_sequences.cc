@@ -54,6 +54,7 @@ sim::SimulationParams SimulationParamsOf(const SequenceSpec& s, const fs::path& 
   p.world_params.vehicle_mode = s.vehicle_scale;
   // Issue 20 (wip/routes): route length and realism.
   p.world_params.route_length_m = s.route_length_m;
+  p.lidar_elevation_bias_deg = s.lidar_elevation_bias_deg;
   // Realism (issues 19 and 20): "ideal" is the simulator before them (today's sequences, for regression);
   // "realistic" adds the cluttered worlds and every sensor and platform error, drawn per seed.
   if (s.realism == "realistic") {

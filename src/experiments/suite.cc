@@ -162,6 +162,7 @@ nlohmann::json ToJson(const SequenceSpec& s) {
   // Issue 20: written only when set, so the `ideal` suite's sequences keep today's parameters (and files).
   if (s.route_length_m != 0.0) j["route_length_m"] = s.route_length_m;
   if (s.realism != "ideal") j["realism"] = s.realism;
+  if (s.lidar_elevation_bias_deg != 0.0) j["lidar_elevation_bias_deg"] = s.lidar_elevation_bias_deg;
   return j;
 }
 
@@ -221,6 +222,7 @@ SuiteSpec SuiteFromJson(const nlohmann::json& j) {
       x.imu = q.at("imu").get<std::string>();
       x.route_length_m = q.value("route_length_m", 0.0);
       x.realism = q.value("realism", std::string("ideal"));
+      x.lidar_elevation_bias_deg = q.value("lidar_elevation_bias_deg", 0.0);
       s.sequences.push_back(x);
     }
     for (const auto& q : j.at("methods")) {

@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include "pgff/common/error.h"
+#include "pgff/common/rng.h"
 #include "pgff/experiments/suite.h"
 
 namespace pgff::experiments {
@@ -65,6 +66,7 @@ SequenceSpec Route(const std::string& world, const std::string& trajectory, std:
   s.vehicle_scale = trajectory == "vehicle";
   s.route_length_m = kPaperRouteM;
   s.realism = kRealism;
+  s.lidar_elevation_bias_deg = UnitElevationBiasDeg(seed);
   return s;
 }
 
@@ -75,6 +77,7 @@ SequenceSpec Degenerate(const std::string& world, bool vehicle, std::uint64_t se
   s.trajectory = vehicle ? "vehicle" : "walking";
   s.vehicle_scale = vehicle;
   s.realism = kRealism;
+  s.lidar_elevation_bias_deg = UnitElevationBiasDeg(seed);
   return s;
 }
 
@@ -133,6 +136,7 @@ SuiteSpec PaperSim(const fs::path& kitti_gt_dir, const std::vector<std::uint64_t
     SequenceSpec campus = Campus(seed, 0.0, true, fmt::format("campus-2km-v-s{}", seed));
     campus.route_length_m = kCampusRouteM;
     campus.realism = kRealism;
+    campus.lidar_elevation_bias_deg = UnitElevationBiasDeg(seed);
     s.sequences.push_back(campus);
   }
   s.loop_odometry_method = "pgff";
@@ -161,6 +165,17 @@ SuiteSpec Quick() {
 }
 
 }  // namespace
+
+double UnitElevationBiasDeg(std::uint64_t seed) {
+  // KITTI's HDL-64E reads every beam 0.205 deg off (IMLS-SLAM, ICRA 2018; CT-ICP and KISS-ICP correct
+  // it), the only unit whose common elevation error is published. Each simulated unit draws a magnitude
+  // of 0.5-1.5x that and a sign; with it uniform LIO's vehicle routes drift 0.027-0.041 % of the path
+  // (docs/RESULTS.md, issue 20), within 2x of VBR's FAST-LIO2, and without it 4-6x below.
+  constexpr std::uint64_t kStream = 0x656c65766269ULL;  // "elevbi"
+  Rng rng = Rng(seed).Split(kStream);
+  const double magnitude_deg = rng.Uniform(0.5, 1.5) * 0.205;
+  return rng.Uniform() < 0.5 ? -magnitude_deg : magnitude_deg;
+}
 
 std::vector<std::string> SuiteNames() {
   return {"paper-sim", std::string("paper-sim") + kHeldOutSuffix, "ideal", "quick"};

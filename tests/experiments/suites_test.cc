@@ -1,10 +1,11 @@
 // The suites of issue 20: `ideal` is issue 9's paper-sim unchanged (names and generator parameters),
 // paper-sim lists kilometre routes and degenerate stretches on the training seeds, its held-out variant
 // only the held-out seeds, quick stays small; the new fields survive suite.json.
-#include <gtest/gtest.h>
 #include <fmt/format.h>
+#include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 #include <string>
 #include <vector>
@@ -115,6 +116,36 @@ TEST(SuiteJsonTest, NewFieldsRoundTripAndStayOutWhenUnset) {
   EXPECT_FALSE(ideal.contains("route_length_m"));
   EXPECT_FALSE(ideal.contains("realism"));
   EXPECT_EQ(SequenceParams(s.sequences.front())["route_length_m"], 1000.0);
+}
+
+// Issue 20: every realistic paper-sim sequence carries its seed's unit elevation error (0.5-1.5x KITTI's
+// 0.205 deg, either sign), the same for every sequence of a seed, different between seeds; ideal has none.
+TEST(PaperSimSuiteTest, EachSeedsUnitHasACommonElevationErrorAroundKittis) {
+  std::set<double> magnitudes;
+  int negative = 0;
+  for (const char* name : {"paper-sim", "paper-sim:held-out"}) {
+    for (const SequenceSpec& q : MakeSuite(name, "").sequences) {
+      if (q.realism != "realistic") continue;
+      EXPECT_EQ(q.lidar_elevation_bias_deg, UnitElevationBiasDeg(q.seed)) << q.name;
+      const double magnitude = std::abs(q.lidar_elevation_bias_deg);
+      EXPECT_GE(magnitude, 0.5 * 0.205) << q.name;
+      EXPECT_LE(magnitude, 1.5 * 0.205) << q.name;
+      magnitudes.insert(magnitude);
+      if (q.lidar_elevation_bias_deg < 0) ++negative;
+      EXPECT_EQ(SequenceParams(q)["lidar_elevation_bias_deg"], q.lidar_elevation_bias_deg) << q.name;
+    }
+  }
+  EXPECT_EQ(magnitudes.size(), TrainingSeeds().size() + HeldOutSeeds().size());  // one unit per seed
+  EXPECT_GT(negative, 0);
+  const SuiteSpec paper = MakeSuite("paper-sim", "");
+  const SuiteSpec back = SuiteFromJson(ToJson(paper));
+  for (std::size_t i = 0; i < paper.sequences.size(); ++i) {
+    EXPECT_EQ(back.sequences[i].lidar_elevation_bias_deg, paper.sequences[i].lidar_elevation_bias_deg);
+  }
+  for (const SequenceSpec& q : MakeSuite("ideal", "").sequences) {
+    EXPECT_EQ(q.lidar_elevation_bias_deg, 0.0) << q.name;
+    EXPECT_FALSE(SequenceParams(q).contains("lidar_elevation_bias_deg")) << q.name;
+  }
 }
 
 TEST(SuiteFramesTest, WholeRouteEstimateFollowsLengthAndScale) {

@@ -14,8 +14,8 @@
 //    revisited many times, each after odometry has drifted further), training seeds, immediate vs deferred;
 //  - methods and runs as in ideal (5 runs).
 //  Realism: the sequences ask for SequenceSpec::realism "realistic", the sensor and platform errors of
-//  issue 19. Until those models are merged (wip/lidarerr, wip/imuerr), the simulator ignores it and the
-//  suite carries a note saying so (bench_sequences.cc marks the place).
+//  issue 19 (bench_sequences.cc), and a common elevation error of the LiDAR's beams drawn per seed
+//  (UnitElevationBiasDeg, issue 20).
 //  Budget, an estimate from figures measured on this machine (2 shared cores, niced, loaded): simulation
 //  0.12 s and 1.45 MB per frame (tunnel drive, 62 k points a sweep), uniform odometry 0.11 s per frame,
 //  pgff not measured (slower). About 63 k frames of sequences: ~60-90 GB of disk if every sequence is kept,
@@ -74,6 +74,9 @@ struct SequenceSpec {
   // Issue 20 (wip/routes).
   double route_length_m = 0.0;    ///< `--route-length`: minimum route length, m (0: the world's default)
   std::string realism = "ideal";  ///< ideal | realistic: the sensor and platform errors of issue 19
+  /// `--lidar-elevation-bias`: one elevation error of every beam, deg (issue 20; realistic sequences of
+  /// paper-sim draw it per unit, UnitElevationBiasDeg).
+  double lidar_elevation_bias_deg = 0.0;
 };
 
 /// One way of running `pgff run`.
@@ -109,6 +112,9 @@ struct RunSpec {
 
 /// "paper-sim", "paper-sim:held-out", "ideal", "quick".
 std::vector<std::string> SuiteNames();
+/// The common elevation error (deg) of the simulated LiDAR unit of a seed: sign and magnitude (0.10-0.31
+/// deg, around KITTI's 0.205) drawn from the seed alone, so every sequence of a seed shares its unit.
+double UnitElevationBiasDeg(std::uint64_t seed);
 /// Seeds of paper-sim's procedural sequences that tuning may use: 1, 2, 3.
 std::vector<std::uint64_t> TrainingSeeds();
 /// Seeds held out from all tuning, for reporting only (`--suite paper-sim:held-out`): 101-105.
