@@ -63,7 +63,9 @@ TEST(PaperSimSuiteTest, ListsKilometreRoutesAndDegenerateStretchesOnTrainingSeed
     EXPECT_NE(std::find(training.begin(), training.end(), q.seed), training.end()) << q.name;
     EXPECT_EQ(q.realism, "realistic") << q.name;
     EXPECT_EQ(q.duration_s, 0.0) << q.name << ": whole routes";
-    if (q.type == "corridor" || q.type == "open" || q.type == "mixed") EXPECT_EQ(q.route_length_m, 1000.0);
+    if (q.type == "corridor" || q.type == "open" || q.type == "mixed") {
+      EXPECT_EQ(q.route_length_m, 1000.0);
+    }
   }
   EXPECT_EQ(FindSequence(s, "mixed-1km-hh-s2")->trajectory, "handheld");
   EXPECT_TRUE(FindSequence(s, "open-1km-v-s1")->vehicle_scale);
