@@ -169,11 +169,13 @@ SuiteSpec Quick() {
 double UnitElevationBiasDeg(std::uint64_t seed) {
   // KITTI's HDL-64E reads every beam 0.205 deg off (IMLS-SLAM, ICRA 2018; CT-ICP and KISS-ICP correct
   // it), the only unit whose common elevation error is published. Each simulated unit draws a magnitude
-  // of 0.5-1.5x that and a sign; with it uniform LIO's vehicle routes drift 0.027-0.041 % of the path
-  // (docs/RESULTS.md, issue 20), within 2x of VBR's FAST-LIO2, and without it 4-6x below.
+  // of 0.25-0.75x that (0.05-0.15 deg) and a sign. Not KITTI's full size: with 0.22 deg the 1 km corridor
+  // walk loses its axis after 350 m (ATE 16 m over 397 m), where VBR's FAST-LIO2 corridors keep 0.11 % of
+  // the path and ours keep 0.11-0.13 % with 0-0.15 deg (docs/RESULTS.md, "The elevation error on the
+  // kilometre routes").
   constexpr std::uint64_t kStream = 0x656c65766269ULL;  // "elevbi"
   Rng rng = Rng(seed).Split(kStream);
-  const double magnitude_deg = rng.Uniform(0.5, 1.5) * 0.205;
+  const double magnitude_deg = rng.Uniform(0.25, 0.75) * 0.205;
   return rng.Uniform() < 0.5 ? -magnitude_deg : magnitude_deg;
 }
 

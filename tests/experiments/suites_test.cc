@@ -120,7 +120,7 @@ TEST(SuiteJsonTest, NewFieldsRoundTripAndStayOutWhenUnset) {
   EXPECT_EQ(SequenceParams(s.sequences.front())["route_length_m"], 1000.0);
 }
 
-// Issue 20: every realistic paper-sim sequence carries its seed's unit elevation error (0.5-1.5x KITTI's
+// Issue 20: every realistic paper-sim sequence carries its seed's unit elevation error (0.25-0.75x KITTI's
 // 0.205 deg, either sign), the same for every sequence of a seed, different between seeds; ideal has none.
 TEST(PaperSimSuiteTest, EachSeedsUnitHasACommonElevationErrorAroundKittis) {
   std::set<double> magnitudes;
@@ -130,8 +130,8 @@ TEST(PaperSimSuiteTest, EachSeedsUnitHasACommonElevationErrorAroundKittis) {
       if (q.realism != "realistic") continue;
       EXPECT_EQ(q.lidar_elevation_bias_deg, UnitElevationBiasDeg(q.seed)) << q.name;
       const double magnitude = std::abs(q.lidar_elevation_bias_deg);
-      EXPECT_GE(magnitude, 0.5 * 0.205) << q.name;
-      EXPECT_LE(magnitude, 1.5 * 0.205) << q.name;
+      EXPECT_GE(magnitude, 0.25 * 0.205) << q.name;
+      EXPECT_LE(magnitude, 0.75 * 0.205) << q.name;
       magnitudes.insert(magnitude);
       if (q.lidar_elevation_bias_deg < 0) ++negative;
       EXPECT_EQ(SequenceParams(q)["lidar_elevation_bias_deg"], q.lidar_elevation_bias_deg) << q.name;

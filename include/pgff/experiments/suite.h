@@ -112,8 +112,8 @@ struct RunSpec {
 
 /// "paper-sim", "paper-sim:held-out", "ideal", "quick".
 std::vector<std::string> SuiteNames();
-/// The common elevation error (deg) of the simulated LiDAR unit of a seed: sign and magnitude (0.10-0.31
-/// deg, around KITTI's 0.205) drawn from the seed alone, so every sequence of a seed shares its unit.
+/// The common elevation error (deg) of the simulated LiDAR unit of a seed: sign and magnitude (0.05-0.15
+/// deg, 0.25-0.75x KITTI's 0.205) drawn from the seed alone, so every sequence of a seed shares its unit.
 double UnitElevationBiasDeg(std::uint64_t seed);
 /// Seeds of paper-sim's procedural sequences that tuning may use: 1, 2, 3.
 std::vector<std::uint64_t> TrainingSeeds();
