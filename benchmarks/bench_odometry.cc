@@ -25,6 +25,7 @@
 #include "pgff/features/consensus.h"
 #include "pgff/features/pgff_weighting.h"
 #include "pgff/features/surprise.h"
+#include "pgff/features/surprise_map.h"
 #include "pgff/odometry/lio.h"
 #include "pgff/pipeline/odometry_setup.h"
 #include "pgff/sim/sequence.h"
@@ -86,7 +87,8 @@ double ProcessCpuMs() {
 // The configuration `pgff run --method METHOD` builds for the sensor (pgff-lightweight: pgff with
 // examples/config/lightweight.yaml, as `--config` would apply it; pgff-literal: pgff with the consensus's
 // search per particle and point, consensus.reuse_prior_planes = false; pgff-nodeg: pgff with
-// degeneracy.mode = off, the paper's update, to price the degeneracy-aware information of issue 22).
+// degeneracy.mode = off, the paper's update, to price the degeneracy-aware information of issue 22;
+// pgff-map: pgff with surprise.neighbourhood = map, the descriptors cached in the map of sec 3.6.2).
 PgffConfig ConfigFor(const std::string& sensor, const std::string& method) {
   PgffConfig config;
   ApplyPreset(sensor, config);
@@ -96,6 +98,9 @@ PgffConfig ConfigFor(const std::string& sensor, const std::string& method) {
   } else if (method == "pgff-literal") {
     config.run.method = OdometryMethod::kPgff;
     config.consensus.reuse_prior_planes = false;
+  } else if (method == "pgff-map") {
+    config.run.method = OdometryMethod::kPgff;
+    config.surprise.neighbourhood = SurpriseNeighbourhood::kMap;
   } else if (method == "pgff-nodeg") {
     config.run.method = OdometryMethod::kPgff;
     config.degeneracy.mode = DegeneracyMode::kOff;
@@ -117,13 +122,14 @@ std::vector<double> FrameCpuMs(const Recording& recording, const PgffConfig& con
   return cpu_ms;
 }
 
-// uniform, pgff, pgff-lightweight, pgff-literal and pgff-nodeg in turn within each iteration, so that they see the same
-// load on a shared machine: counters are each method's median process CPU ms per frame and the ratios to
-// uniform (the issue 22 target: pgff <= 1.10x). Time is uniform's wall time per frame.
+// uniform, pgff, pgff-map, pgff-lightweight, pgff-literal and pgff-nodeg in turn within each iteration, so
+// that they see the same load on a shared machine: counters are each method's median process CPU ms per frame
+// and the ratios to uniform (the issue 22 target: pgff <= 1.10x). Time is uniform's wall time per frame.
 void BM_MethodsPaired(benchmark::State& state, const std::string& sensor) {
   const Recording& recording = SimulatedWalk(sensor);
   const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
-  const std::vector<std::string> methods = {"uniform", "pgff", "pgff-lightweight", "pgff-literal", "pgff-nodeg"};
+  const std::vector<std::string> methods = {"uniform",          "pgff",         "pgff-map",
+                                            "pgff-lightweight", "pgff-literal", "pgff-nodeg"};
   std::map<std::string, std::vector<double>> cpu_ms;
   for (auto _ : state) {
     for (const std::string& method : methods) {
@@ -141,6 +147,7 @@ void BM_MethodsPaired(benchmark::State& state, const std::string& sensor) {
   state.counters["lightweight_ratio"] =
       state.counters["pgff-lightweight_cpu_ms"] / state.counters["uniform_cpu_ms"];
   state.counters["literal_ratio"] = state.counters["pgff-literal_cpu_ms"] / state.counters["uniform_cpu_ms"];
+  state.counters["map_ratio"] = state.counters["pgff-map_cpu_ms"] / state.counters["uniform_cpu_ms"];
   state.counters["nodeg_ratio"] = state.counters["pgff-nodeg_cpu_ms"] / state.counters["uniform_cpu_ms"];
 }
 
@@ -286,6 +293,34 @@ BENCHMARK(BM_SurpriseOneFrame)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// neighbourhood = map on frame 30 at its prior: warm 0 starts each iteration from an empty cache (every
+// descriptor computed: the first frame, or a map that changed everywhere), warm 1 reuses the cache of the
+// previous iteration on the same map (per point lookups only: the floor).
+void BM_MapSurpriseOneFrame(benchmark::State& state) {
+  const WeightingFrame& f = Frame30();
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
+  SurpriseParams params;
+  params.neighbourhood = SurpriseNeighbourhood::kMap;
+  MapSurprise cache(params);
+  const LocalMap& map = f.lio->map();
+  SurpriseResult r = cache.Compute(f.points_imu, f.prior.R_world_imu, f.prior.p_world_imu, map, true);
+  for (auto _ : state) {
+    if (state.range(1) == 0) cache.Clear();
+    r = cache.Compute(f.points_imu, f.prior.R_world_imu, f.prior.p_world_imu, map, true);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["points"] = static_cast<double>(f.points_imu.size());
+  state.counters["without_neighbours"] = static_cast<double>(r.points_without_neighbours);
+  state.counters["outside_map_voxels"] = static_cast<double>(r.points_outside_map_voxels);
+  state.counters["descriptors"] = static_cast<double>(cache.LastStats().computed_descriptors);
+  state.counters["queried_voxels"] = static_cast<double>(cache.LastStats().queried_voxels);
+}
+BENCHMARK(BM_MapSurpriseOneFrame)
+    ->ArgNames({"threads", "warm"})
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 void BM_ConsensusOneFrame(benchmark::State& state) {
   const WeightingFrame& f = Frame30();
   const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
@@ -321,7 +356,7 @@ void Register() {
         ->Iterations(1);
   }
   for (const std::string sensor : {"hdl64", "hdl32"}) {
-    for (const std::string method : {"uniform", "pgff", "pgff-lightweight", "gnc", "pgff-gnc"}) {
+    for (const std::string method : {"uniform", "pgff", "pgff-map", "pgff-lightweight", "gnc", "pgff-gnc"}) {
       benchmark::RegisterBenchmark(("BM_OdometryFrame/" + sensor + "/" + method).c_str(), BM_OdometryFrame,
                                    sensor, method)
           ->ArgName("threads")

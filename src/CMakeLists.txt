@@ -16,7 +16,7 @@ pgff_add_module(NAME map SOURCES map/params.cc map/voxel_hash_index.cc map/voxel
   DEPS pgff::common PRIVATE_DEPS TBB::tbb)
 pgff_add_module(NAME features
   SOURCES features/params.cc features/surprise.cc features/consensus.cc features/pgff_weighting.cc
-          features/surprise_cells.cc features/scan_knn.cc features/degeneracy.cc
+          features/surprise_cells.cc features/surprise_map.cc features/scan_knn.cc features/degeneracy.cc
   DEPS pgff::common pgff::lie pgff::imu pgff::map PRIVATE_DEPS TBB::tbb)
 pgff_add_module(NAME odometry
   SOURCES odometry/params.cc odometry/gnc.cc odometry/iekf.cc odometry/lio.cc odometry/motion_model.cc

@@ -217,6 +217,7 @@ pgff_add_test(NAME test_sim_lidar_calibration SOURCES sim/lidar_calibration_test
 # --- issue 22 (wip/pgffspeed): the PGFF weighting fast paths against the literal computations ---
 pgff_add_test(NAME test_features_speed SOURCES features/pgff_speed_test.cc DEPS pgff::features TBB::tbb)
 target_include_directories(test_features_speed PRIVATE ${PROJECT_SOURCE_DIR}/src/features)
+pgff_add_test(NAME test_features_map_surprise SOURCES features/map_surprise_test.cc DEPS pgff::features TBB::tbb)
 # --- issue 21: the STD place-recognition front end ---
 pgff_add_test(NAME test_loop_std SOURCES loop/synthetic_scene.cc loop/std_test.cc DEPS pgff::loop)
 pgff_add_test(NAME test_loop_std_e2e SOURCES loop/synthetic_scene.cc loop/std_loop_closer_test.cc

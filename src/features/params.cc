@@ -13,6 +13,9 @@ ValidationErrors SurpriseParams::Validate() const {
   RequirePositive(e, neighbour_radius_m, "neighbour_radius_m");
   RequireSpelled(e, neighbourhood, "neighbourhood");
   RequireInRange(e, cell_size_m, 0.01, 10.0, "cell_size_m");
+  RequireInRange(e, map_refresh_ratio, 0.0, 1.0, "map_refresh_ratio");
+  Require(e, neighbourhood != SurpriseNeighbourhood::kMap || region_radius_voxels < 4, "region_radius_voxels",
+          fmt::format("must be < 4 with neighbourhood: map (got {})", region_radius_voxels));
   return e;
 }
 

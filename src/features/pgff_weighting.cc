@@ -34,12 +34,13 @@ std::vector<double> CombineWeights(const std::vector<double>& S, const std::vect
 
 }  // namespace
 
-PgffWeighting::PgffWeighting(const SurpriseParams& surprise, const ConsensusParams& consensus, std::uint64_t seed,
-                             const DegeneracyParams& degeneracy)
+PgffWeighting::PgffWeighting(const SurpriseParams& surprise, const ConsensusParams& consensus,
+                             std::uint64_t seed, const DegeneracyParams& degeneracy)
     : surprise_params_(surprise),
       consensus_params_(consensus),
       degeneracy_params_(degeneracy),
-      consensus_(consensus, seed) {}
+      consensus_(consensus, seed),
+      map_surprise_(surprise) {}
 
 std::vector<bool> PgffWeighting::LazyMask(const std::vector<double>& surprise) const {
   const std::size_t n = surprise.size();
@@ -72,9 +73,13 @@ std::vector<double> PgffWeighting::Compute(const std::vector<Eigen::Vector3d>& p
   const ConsensusAblation ablation = consensus_params_.ablation;
   std::vector<double> S(n, 0.0), w_S(n, 1.0);
   const bool degeneracy = degeneracy_params_.mode == DegeneracyMode::kProject;
-  SurpriseResult surprise;
-  if (ablation != ConsensusAblation::kNoSurprise || degeneracy)
-    surprise = ComputeSurprise(points_imu, surprise_params_, degeneracy);
+  SurpriseResult& surprise = last_surprise_;
+  surprise = SurpriseResult{};
+  if (ablation != ConsensusAblation::kNoSurprise || degeneracy) {
+    surprise = surprise_params_.neighbourhood == SurpriseNeighbourhood::kMap
+                   ? map_surprise_.Compute(points_imu, prior.R_world_imu, prior.p_world_imu, map, degeneracy)
+                   : ComputeSurprise(points_imu, surprise_params_, degeneracy);
+  }
   if (ablation != ConsensusAblation::kNoSurprise) {
     S = surprise.surprise;
     w_S = surprise.weight;

@@ -10,6 +10,7 @@
 #include <memory>
 #include <mutex>
 
+#include "pgff/common/error.h"
 #include "scan_knn.h"
 #include "surprise_internal.h"
 
@@ -218,6 +219,8 @@ std::vector<Descriptor> Descriptors(const std::vector<Eigen::Vector3d>& points, 
 
 SurpriseResult ComputeSurprise(const std::vector<Eigen::Vector3d>& points, const SurpriseParams& p,
                                bool with_normals) {
+  PGFF_CHECK(p.neighbourhood != SurpriseNeighbourhood::kMap,
+             "ComputeSurprise has no map: neighbourhood = map is MapSurprise's (surprise_map.h)");
   SurpriseResult r;
   std::vector<std::uint8_t> isolated(points.size(), 0);
   std::vector<Eigen::Vector3d>* normals = with_normals ? &r.normals : nullptr;

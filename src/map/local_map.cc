@@ -6,6 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "pgff/common/error.h"
@@ -16,6 +17,9 @@ namespace {
 
 // Below this many touched voxels the plane refresh runs inline (TBB overhead would dominate).
 constexpr std::size_t kParallelPlaneUpdateMin = 512;
+
+// Generations of every map in the process (LocalMap::Generation): distinct across maps and copies.
+std::atomic<std::uint64_t> next_generation{1};
 
 // Sign convention for eigenvector normals, so a plane does not flip with the eigen solver's whim.
 Eigen::Vector3d CanonicalSign(const Eigen::Vector3d& n) {
@@ -31,6 +35,21 @@ LocalMap::LocalMap(const LocalMapParams& params) : params_(params) {
   PGFF_CHECK(errors.empty(), "invalid LocalMapParams: {}", fmt::join(errors, "; "));
   inv_voxel_size_ = 1.0 / params_.voxel_size_m;
   block_floats_ = 3 * static_cast<std::size_t>(params_.max_points_per_voxel);
+  RecordChange({});
+}
+
+void LocalMap::RecordChange(std::vector<Eigen::Vector3i> removed_blocks) {
+  history_.push_back(Change{next_generation.fetch_add(1), std::move(removed_blocks)});
+  if (history_.size() > kHistoryLength) history_.pop_front();
+}
+
+bool LocalMap::RemovedBlocksSince(std::uint64_t generation, std::vector<Eigen::Vector3i>& out) const {
+  auto it = std::find_if(history_.begin(), history_.end(),
+                         [&](const Change& c) { return c.generation == generation; });
+  if (it == history_.end()) return false;
+  for (++it; it != history_.end(); ++it)
+    out.insert(out.end(), it->removed_blocks.begin(), it->removed_blocks.end());
+  return true;
 }
 
 void LocalMap::Clear() {
@@ -41,6 +60,9 @@ void LocalMap::Clear() {
   offsets_.clear();
   free_slots_.clear();
   num_points_ = 0;
+  block_points_.clear();
+  history_.clear();  // generations from before are no longer in the history
+  RecordChange({});
 }
 
 Eigen::Vector3i LocalMap::VoxelIndexOf(const Eigen::Vector3d& p_world) const {
@@ -114,6 +136,10 @@ bool LocalMap::TryInsertPoint(const Eigen::Vector3d& p_world, std::vector<std::u
   stored_at[1] = offset.y();
   stored_at[2] = offset.z();
   counts_[slot] = static_cast<std::uint16_t>(count + 1);
+  // A block number is fresh (resized in) or was freed with its count back at 0 (RemoveFar).
+  const std::uint32_t b = index_.BlockNumber(VoxelBlockIndex::BlockOf(voxel_index));
+  if (block_points_.size() < index_.BlockCapacity()) block_points_.resize(index_.BlockCapacity(), 0);
+  ++block_points_[b];
   Voxel& voxel = voxels_[slot];
   // Statistics of the stored (float) offsets, so they equal a recomputation from Points().
   const Eigen::Vector3d stored = offset.cast<double>();
@@ -131,6 +157,7 @@ std::size_t LocalMap::Insert(const std::vector<Eigen::Vector3d>& points_world) {
   std::size_t inserted = 0;
   for (const Eigen::Vector3d& p : points_world) inserted += TryInsertPoint(p, touched) ? 1 : 0;
   num_points_ += inserted;
+  if (inserted > 0) RecordChange({});
 
   // Each touched voxel's plane is refreshed once per call; voxels are independent, so the parallel loop
   // gives the same result for any thread count.
@@ -169,10 +196,14 @@ void LocalMap::UpdatePlane(std::uint32_t slot) {
 std::size_t LocalMap::RemoveFar(const Eigen::Vector3d& sensor_world) {
   const double extent2 = params_.extent_m * params_.extent_m;
   std::size_t removed = 0;
+  std::vector<Eigen::Vector3i> removed_blocks;
   for (std::size_t slot = 0; slot < voxels_.size(); ++slot) {
     if (counts_[slot] == 0) continue;
     const Eigen::Vector3i& voxel = voxel_of_slot_[slot];
     if ((VoxelCentre(voxel) - sensor_world).squaredNorm() <= extent2) continue;
+    const Eigen::Vector3i block = VoxelBlockIndex::BlockOf(voxel);
+    block_points_[index_.BlockNumber(block)] -= counts_[slot];
+    removed_blocks.push_back(block);
     const bool erased = index_.Erase(voxel);
     PGFF_CHECK(erased, "voxel ({}, {}, {}) missing from the hash", voxel.x(), voxel.y(), voxel.z());
     removed += counts_[slot];
@@ -180,6 +211,14 @@ std::size_t LocalMap::RemoveFar(const Eigen::Vector3d& sensor_world) {
     free_slots_.push_back(static_cast<std::uint32_t>(slot));
   }
   num_points_ -= removed;
+  if (removed > 0) {
+    const auto key_less = [](const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+      return VoxelHashIndex::Key(a) < VoxelHashIndex::Key(b);
+    };
+    std::sort(removed_blocks.begin(), removed_blocks.end(), key_less);
+    removed_blocks.erase(std::unique(removed_blocks.begin(), removed_blocks.end()), removed_blocks.end());
+    RecordChange(std::move(removed_blocks));
+  }
   return removed;
 }
 

@@ -7,7 +7,9 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
+#include <tuple>
 
 #include "map_test_util.h"
 
@@ -160,6 +162,97 @@ TEST(LocalMapStatistics, EqualRecomputationAfterInsertsAndRemovals) {
     map.RemoveFar(sensor);
     ExpectStatisticsMatchRecomputation(map);
   }
+}
+
+// The moments and block counts the map-mode surprise reads (LocalMap::MomentsAt, BlockPointCount) equal
+// sums over the map's points, after inserts and after removals.
+void ExpectMomentsMatchRecomputation(const LocalMap& map) {
+  const std::vector<Eigen::Vector3d> points = map.Points();
+  std::map<std::tuple<int, int, int>, std::uint32_t> block_points;
+  for (const auto& [voxel, members] : GroupByVoxel(map, points)) {
+    const Eigen::Vector3i v(std::get<0>(voxel), std::get<1>(voxel), std::get<2>(voxel));
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+    for (const Eigen::Vector3d& p : members) {
+      const Eigen::Vector3d d = p - map.VoxelCentre(v);
+      sum += d;
+      outer += d * d.transpose();
+    }
+    const VoxelMoments m = map.MomentsAt(v);
+    ASSERT_EQ(m.count, static_cast<int>(members.size()));
+    EXPECT_LT((m.sum - sum).norm(), 1e-12);
+    EXPECT_LT((m.sum_outer - outer).norm(), 1e-12);
+    const Eigen::Vector3i b = VoxelBlockIndex::BlockOf(v);
+    block_points[{b.x(), b.y(), b.z()}] += static_cast<std::uint32_t>(members.size());
+  }
+  for (const auto& [b, count] : block_points)
+    EXPECT_EQ(map.BlockPointCount(Eigen::Vector3i(std::get<0>(b), std::get<1>(b), std::get<2>(b))), count);
+  EXPECT_EQ(map.MomentsAt(Eigen::Vector3i(100000, 0, 0)).count, 0);
+  EXPECT_EQ(map.BlockPointCount(Eigen::Vector3i(100000, 0, 0)), 0u);
+}
+
+TEST(LocalMapMoments, EqualRecomputationAfterInsertsAndRemovals) {
+  Rng rng(31);
+  LocalMapParams params;
+  params.extent_m = 12.0;
+  LocalMap map(params);
+  Eigen::Vector3d sensor(0, 0, 0);
+  for (int frame = 0; frame < 6; ++frame) {
+    std::vector<Eigen::Vector3d> cloud =
+        PlaneCloud(rng, 3000, Eigen::Vector3d::UnitZ(), 1.8, sensor, 14.0, 0.02);
+    const std::vector<Eigen::Vector3d> clutter = ClusterCloud(
+        rng, 10, 150, 0.3, sensor - Eigen::Vector3d(10, 10, 1), sensor + Eigen::Vector3d(10, 10, 2));
+    cloud.insert(cloud.end(), clutter.begin(), clutter.end());
+    map.Insert(cloud);
+    ExpectMomentsMatchRecomputation(map);
+    sensor += Eigen::Vector3d(4.0, 1.5, 0.1);
+    map.RemoveFar(sensor);
+    ExpectMomentsMatchRecomputation(map);
+  }
+}
+
+// RemovedBlocksSince lists exactly the blocks RemoveFar emptied voxels of, and refuses generations it no
+// longer knows (another map's, from before Clear, beyond the history).
+TEST(LocalMapHistory, RemovedBlocksSinceListsRemovalsAndRefusesUnknownGenerations) {
+  Rng rng(32);
+  LocalMapParams params;
+  params.extent_m = 6.0;
+  LocalMap map(params), other(params);
+  const std::uint64_t g0 = map.Generation();
+  EXPECT_NE(g0, other.Generation());
+  map.Insert(UniformCloud(rng, 3000, {-8, -8, -1}, {8, 8, 1}));
+  const std::uint64_t g1 = map.Generation();
+  EXPECT_NE(g1, g0);
+  std::set<std::tuple<int, int, int>> far_blocks;
+  const Eigen::Vector3d sensor(3.0, 0.0, 0.0);
+  for (const Eigen::Vector3d& p : map.Points()) {
+    const Eigen::Vector3i v = map.VoxelIndexOf(p);
+    if ((map.VoxelCentre(v) - sensor).norm() > params.extent_m) {
+      const Eigen::Vector3i b = VoxelBlockIndex::BlockOf(v);
+      far_blocks.insert({b.x(), b.y(), b.z()});
+    }
+  }
+  ASSERT_FALSE(far_blocks.empty());
+  EXPECT_GT(map.RemoveFar(sensor), 0u);
+  std::vector<Eigen::Vector3i> removed;
+  ASSERT_TRUE(map.RemovedBlocksSince(g1, removed));
+  std::set<std::tuple<int, int, int>> listed;
+  for (const Eigen::Vector3i& b : removed) listed.insert({b.x(), b.y(), b.z()});
+  EXPECT_EQ(listed, far_blocks);
+  EXPECT_EQ(listed.size(), removed.size());  // deduplicated
+  removed.clear();
+  ASSERT_TRUE(map.RemovedBlocksSince(map.Generation(), removed));
+  EXPECT_TRUE(removed.empty());
+  EXPECT_EQ(map.Insert({}), 0u);  // nothing stored: the same generation
+  EXPECT_TRUE(map.RemovedBlocksSince(g1, removed));
+  EXPECT_FALSE(map.RemovedBlocksSince(other.Generation(), removed));
+  const std::uint64_t before_clear = map.Generation();
+  map.Clear();
+  EXPECT_FALSE(map.RemovedBlocksSince(before_clear, removed));
+  const std::uint64_t g2 = map.Generation();
+  for (std::size_t k = 0; k <= LocalMap::kHistoryLength; ++k)
+    map.Insert({Eigen::Vector3d(0.3 * static_cast<double>(k), 0.05, 0.05)});
+  EXPECT_FALSE(map.RemovedBlocksSince(g2, removed));
 }
 
 std::vector<std::vector<Eigen::Vector3d>> SyntheticFrames(std::uint64_t seed) {

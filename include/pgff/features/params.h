@@ -10,10 +10,11 @@
 namespace pgff {
 
 /// Where the local covariance of eq 3 comes from (SurpriseParams::neighbourhood).
-enum class SurpriseNeighbourhood { kKnn, kCells };
+enum class SurpriseNeighbourhood { kKnn, kCells, kMap };
 inline constexpr EnumSpelling<SurpriseNeighbourhood> kSurpriseNeighbourhoodSpellings[] = {
     {SurpriseNeighbourhood::kKnn, "knn"},
     {SurpriseNeighbourhood::kCells, "cells"},
+    {SurpriseNeighbourhood::kMap, "map"},
 };
 constexpr auto Spellings(SurpriseNeighbourhood) {
   return std::span(kSurpriseNeighbourhoodSpellings);
@@ -60,13 +61,20 @@ struct SurpriseParams {
   double sigma_r_voxels = 1.5;      ///< eq 9 smoothing (open in the paper; provisional: r_v / 2)
   double epsilon = 1e-6;            ///< stability constant of eqs 4-7
   double neighbour_radius_m = 2.0;  ///< k-NN search radius (fewer than 3 neighbours: S = 0)
-  /// knn | cells. knn is eq 3: the exact k nearest scan points (about 0.7 us per point on HDL-64E scans,
-  /// still the bulk of the weighting's cost; docs/RESULTS.md, issue 22). cells (a pgff speed option, not the paper) takes the covariance of the scan
-  /// points in the 3 x 3 x 3 cells of cell_size_m around the point's cell from per-cell moments: O(27)
-  /// per occupied cell instead of a k-NN search per point, with a neighbourhood of comparable size
-  /// (a 1.5 m cube at 0.5 m holds ~10-30 points of a 0.5 m-downsampled scan, k = 20 reaches ~1.2 m).
+  /// knn | cells | map. knn is eq 3: the exact k nearest scan points (about 0.7 us per point on HDL-64E
+  /// scans, still the bulk of the weighting's cost; docs/RESULTS.md, issue 22). cells (a pgff speed option,
+  /// not the paper) takes the covariance of the scan points in the 3 x 3 x 3 cells of cell_size_m around the
+  /// point's cell from per-cell moments: O(27) per occupied cell instead of a k-NN search per point, with a
+  /// neighbourhood of comparable size (a 1.5 m cube at 0.5 m holds ~10-30 points of a 0.5 m-downsampled scan,
+  /// k = 20 reaches ~1.2 m). map (sec 3.6.2's cached descriptors, include/pgff/features/surprise_map.h): the
+  /// covariance of the odometry map's points in the 3 x 3 x 3 map voxels around the point's voxel at the
+  /// prior pose, from the voxels' moments, with descriptors, eq-9 means and S cached per map block across
+  /// frames. Needs region_radius_voxels < 4; delta_v is the map's voxel size.
   SurpriseNeighbourhood neighbourhood = SurpriseNeighbourhood::kKnn;
   double cell_size_m = 0.5;  ///< cells mode: the cell edge (m)
+  /// map mode: a block's cached values are recomputed when the point count of the 27 map blocks around it
+  /// moved by more than this share since they were computed (0: on any change, exact; surprise_map.h).
+  double map_refresh_ratio = 0.1;
 
   ValidationErrors Validate() const;
 
@@ -79,8 +87,11 @@ struct SurpriseParams {
     v("sigma_r_voxels", sigma_r_voxels, "voxels", "sigma_r: Gaussian smoothing of eq 9");
     v("epsilon", epsilon, "", "stability constant of eqs 4-7");
     v("neighbour_radius_m", neighbour_radius_m, "m", "k-NN search radius of the covariance");
-    v("neighbourhood", neighbourhood, "", "knn (eq 3) | cells (3x3x3 cells around the point: faster)");
+    v("neighbourhood", neighbourhood, "",
+      "knn (eq 3) | cells (3x3x3 scan cells: faster) | map (3x3x3 map voxels, cached: fastest)");
     v("cell_size_m", cell_size_m, "m", "cells neighbourhood: cell edge");
+    v("map_refresh_ratio", map_refresh_ratio, "",
+      "map neighbourhood: recompute a block's cache when its map surroundings grew by this share (0: exact)");
   }
 };
 

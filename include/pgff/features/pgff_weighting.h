@@ -18,6 +18,7 @@
 #include "pgff/features/params.h"
 #include "pgff/features/point_weighting.h"
 #include "pgff/features/surprise.h"
+#include "pgff/features/surprise_map.h"
 
 namespace pgff {
 
@@ -34,6 +35,10 @@ class PgffWeighting : public PointWeighting {
     return degeneracy_params_.mode == DegeneracyMode::kProject ? &last_map_.T : nullptr;
   }
   const DegeneracyMap& LastDegeneracyMap() const { return last_map_; }
+  /// The last frame's surprise (S, descriptors, normals and the point counts of SurpriseResult).
+  const SurpriseResult& LastSurprise() const { return last_surprise_; }
+  /// neighbourhood = map: what the cache did in the last frame.
+  const MapSurpriseStats& LastMapSurpriseStats() const { return map_surprise_.LastStats(); }
 
   /// The lazy-evaluation mask for surprise values S (see the header comment).
   std::vector<bool> LazyMask(const std::vector<double>& surprise) const;
@@ -44,6 +49,8 @@ class PgffWeighting : public PointWeighting {
   DegeneracyParams degeneracy_params_;
   DegeneracyMap last_map_;
   ParticleConsensus consensus_;
+  MapSurprise map_surprise_;  // neighbourhood = map: the descriptor cache, kept across frames
+  SurpriseResult last_surprise_;
   PointWeights last_;
 };
 

@@ -29,11 +29,15 @@ struct SurpriseResult {
   /// only when asked for (the degeneracy-aware information, degeneracy.h).
   std::vector<Eigen::Vector3d> normals;
   std::size_t points_without_neighbours = 0;  ///< fewer than 3 neighbours: a = (0, 0, 1)/..., S = 0
+  /// neighbourhood = map only: points whose own map voxel is empty (their descriptor comes from the
+  /// adjacent voxels' map points; surprise_map.h).
+  std::size_t points_outside_map_voxels = 0;
 };
 
 /// Computes eqs 3-10 for every point of one scan (any frame: descriptors are rigid-motion invariant).
 /// Neighbours are the scan's own points (k nearest within neighbour_radius_m). with_normals also fills
-/// SurpriseResult::normals (an eigenvector solve instead of eigenvalues only).
+/// SurpriseResult::normals (an eigenvector solve instead of eigenvalues only). neighbourhood = map needs the
+/// odometry's map: use MapSurprise (surprise_map.h); here it is a bug (checked).
 SurpriseResult ComputeSurprise(const std::vector<Eigen::Vector3d>& points, const SurpriseParams& params,
                                bool with_normals = false);
 

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <vector>
 
@@ -51,6 +52,14 @@ struct VoxelStatistics {
   int num_points = 0;
   Eigen::Vector3d mean_world = Eigen::Vector3d::Zero();
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  ///< m^2
+};
+
+/// A voxel's raw moments: count, sum and sum of outer products of its stored points' offsets from the
+/// voxel centre (m, m^2), the quantities Insert keeps up to date (covariances combine from them exactly).
+struct VoxelMoments {
+  int count = 0;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sum_outer = Eigen::Matrix3d::Zero();
 };
 
 class LocalMap {
@@ -109,7 +118,43 @@ class LocalMap {
 
   void Clear();
 
+  /// Change tracking for caches of derived per-voxel quantities (the map-mode surprise, sec 3.6.2).
+  /// Generation(): a number that changes with every Insert that stored a point, every RemoveFar that
+  /// removed one, and Clear(). Numbers come from one process-wide counter, so two maps (or a map and its
+  /// copy after either changed) never share a later generation.
+  std::uint64_t Generation() const { return history_.back().generation; }
+  /// Appends to out the blocks (VoxelBlockIndex::BlockOf) whose voxels RemoveFar removed after
+  /// `generation`, a value Generation() returned. False when `generation` is not in the map's recent
+  /// history (kHistoryLength changes; another map's; from before Clear()): then assume everything changed.
+  /// Insertions are not listed: a voxel's points only grow until it is removed, so BlockPointCount shows
+  /// them.
+  bool RemovedBlocksSince(std::uint64_t generation, std::vector<Eigen::Vector3i>& out) const;
+  static constexpr std::size_t kHistoryLength = 64;
+
+  /// Points held by the voxels of a block of VoxelBlockIndex::kBlockSide^3 voxels (0 when it has none).
+  std::uint32_t BlockPointCount(const Eigen::Vector3i& block) const {
+    const std::uint32_t b = index_.BlockNumber(block);
+    return b == VoxelBlockIndex::kNotFound ? 0 : block_points_[b];
+  }
+  /// The voxel -> slot index, for block-wise traversals; slots are those of MomentsOfSlot.
+  const VoxelBlockIndex& VoxelIndex() const { return index_; }
+  /// The moments of a slot the index holds (not of a free slot).
+  VoxelMoments MomentsOfSlot(std::uint32_t slot) const {
+    return {counts_[slot], voxels_[slot].sum, voxels_[slot].sum_outer};
+  }
+  /// The moments of a voxel, count 0 when it is empty.
+  VoxelMoments MomentsAt(const Eigen::Vector3i& voxel) const {
+    const std::uint32_t slot = FindSlot(voxel);
+    return slot == VoxelBlockIndex::kNotFound ? VoxelMoments{} : MomentsOfSlot(slot);
+  }
+
  private:
+  struct Change {
+    std::uint64_t generation = 0;
+    std::vector<Eigen::Vector3i> removed_blocks;  // RemoveFar's, deduplicated; empty for Insert
+  };
+  void RecordChange(std::vector<Eigen::Vector3i> removed_blocks);
+
   // Per slot, statistics only: the search touches voxel_of_slot_, counts_ and the point block.
   struct Voxel {
     bool plane_dirty = false;
@@ -157,6 +202,8 @@ class LocalMap {
   std::vector<float> offsets_;
   std::vector<std::uint32_t> free_slots_;
   std::size_t num_points_ = 0;
+  std::vector<std::uint32_t> block_points_;  // by VoxelBlockIndex::BlockNumber
+  std::deque<Change> history_;               // oldest first, never empty
 };
 
 }  // namespace pgff

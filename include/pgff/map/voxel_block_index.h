@@ -48,6 +48,13 @@ class VoxelBlockIndex {
     const std::uint32_t* cells = Block(BlockOf(voxel));
     return cells == nullptr ? kNotFound : cells[CellOf(voxel)];
   }
+  /// The block's number (dense, < BlockCapacity(); reused after the block empties), or kNotFound when
+  /// the block holds no voxel: an index for per-block tables kept next to this one (LocalMap's counts).
+  std::uint32_t BlockNumber(const Eigen::Vector3i& block) const {
+    return blocks_.Find(VoxelHashIndex::Key(block));
+  }
+  /// One more than the largest block number handed out so far.
+  std::size_t BlockCapacity() const { return occupied_.size(); }
   /// Stores voxel -> slot; the voxel must be in range and absent.
   void Insert(const Eigen::Vector3i& voxel, std::uint32_t slot);
   /// Removes the voxel; returns whether it was present.
