@@ -88,7 +88,8 @@ double ProcessCpuMs() {
 // examples/config/lightweight.yaml, as `--config` would apply it; pgff-literal: pgff with the consensus's
 // search per particle and point, consensus.reuse_prior_planes = false; pgff-nodeg: pgff with
 // degeneracy.mode = off, the paper's update, to price the degeneracy-aware information of issue 22;
-// pgff-map: pgff with surprise.neighbourhood = map, the descriptors cached in the map of sec 3.6.2).
+// pgff-map: pgff with surprise.neighbourhood = map, the descriptors cached in the map of sec 3.6.2;
+// pgff-map-fixed: pgff-map with consensus.correspondence_at_prior).
 PgffConfig ConfigFor(const std::string& sensor, const std::string& method) {
   PgffConfig config;
   ApplyPreset(sensor, config);
@@ -98,9 +99,10 @@ PgffConfig ConfigFor(const std::string& sensor, const std::string& method) {
   } else if (method == "pgff-literal") {
     config.run.method = OdometryMethod::kPgff;
     config.consensus.reuse_prior_planes = false;
-  } else if (method == "pgff-map") {
+  } else if (method == "pgff-map" || method == "pgff-map-fixed") {
     config.run.method = OdometryMethod::kPgff;
     config.surprise.neighbourhood = SurpriseNeighbourhood::kMap;
+    config.consensus.correspondence_at_prior = method == "pgff-map-fixed";
   } else if (method == "pgff-nodeg") {
     config.run.method = OdometryMethod::kPgff;
     config.degeneracy.mode = DegeneracyMode::kOff;
@@ -122,7 +124,7 @@ std::vector<double> FrameCpuMs(const Recording& recording, const PgffConfig& con
   return cpu_ms;
 }
 
-// uniform, pgff, pgff-map, pgff-lightweight, pgff-literal and pgff-nodeg in turn within each iteration, so
+// uniform, pgff, pgff-map, pgff-map-fixed, pgff-lightweight, pgff-literal and pgff-nodeg in turn within each iteration, so
 // that they see the same load on a shared machine: counters are each method's median process CPU ms per frame
 // and the ratios to uniform (the issue 22 target: pgff <= 1.10x). Time is uniform's wall time per frame.
 void BM_MethodsPaired(benchmark::State& state, const std::string& sensor) {
@@ -148,6 +150,8 @@ void BM_MethodsPaired(benchmark::State& state, const std::string& sensor) {
       state.counters["pgff-lightweight_cpu_ms"] / state.counters["uniform_cpu_ms"];
   state.counters["literal_ratio"] = state.counters["pgff-literal_cpu_ms"] / state.counters["uniform_cpu_ms"];
   state.counters["map_ratio"] = state.counters["pgff-map_cpu_ms"] / state.counters["uniform_cpu_ms"];
+  state.counters["map_fixed_ratio"] =
+      state.counters["pgff-map-fixed_cpu_ms"] / state.counters["uniform_cpu_ms"];
   state.counters["nodeg_ratio"] = state.counters["pgff-nodeg_cpu_ms"] / state.counters["uniform_cpu_ms"];
 }
 
@@ -158,7 +162,9 @@ void BM_OdometryFrame(benchmark::State& state, const std::string& sensor, const 
   std::map<std::string, std::vector<double>> module_ms;
   std::vector<double> raw_points, iterations, cpu_ms;
   for (auto _ : state) {
-    LioOdometry lio(MakeLioParams(config), recording.T_imu_lidar, MakeWeighting(config));
+    std::unique_ptr<PointWeighting> weighting = MakeWeighting(config);
+    const auto* pgff = dynamic_cast<const PgffWeighting*>(weighting.get());
+    LioOdometry lio(MakeLioParams(config), recording.T_imu_lidar, std::move(weighting));
     double timed_s = 0.0;
     std::size_t timed_frames = 0;
     for (std::size_t i = 0; i < recording.frames.size(); ++i) {
@@ -180,6 +186,14 @@ void BM_OdometryFrame(benchmark::State& state, const std::string& sensor, const 
       raw_points.push_back(static_cast<double>(out.diagnostics.points_in));
       cpu_ms.push_back(frame_cpu_ms);
       iterations.push_back(out.diagnostics.iterations);
+      if (pgff != nullptr && config.surprise.neighbourhood == SurpriseNeighbourhood::kMap) {
+        const MapSurpriseStats& m = pgff->LastMapSurpriseStats();
+        module_ms["map_descriptors"].push_back(static_cast<double>(m.computed_descriptors));
+        module_ms["map_surprise_computed"].push_back(static_cast<double>(m.computed_surprise));
+        module_ms["map_queried_voxels"].push_back(static_cast<double>(m.queried_voxels));
+        module_ms["map_outside_voxels"].push_back(static_cast<double>(pgff->LastSurprise().points_outside_map_voxels));
+        module_ms["map_unknown_points"].push_back(static_cast<double>(pgff->LastSurprise().points_without_neighbours));
+      }
     }
     state.SetIterationTime(timed_s / std::max<std::size_t>(1, timed_frames));  // per frame
   }
@@ -356,7 +370,7 @@ void Register() {
         ->Iterations(1);
   }
   for (const std::string sensor : {"hdl64", "hdl32"}) {
-    for (const std::string method : {"uniform", "pgff", "pgff-map", "pgff-lightweight", "gnc", "pgff-gnc"}) {
+    for (const std::string method : {"uniform", "pgff", "pgff-map", "pgff-map-fixed", "pgff-lightweight", "gnc", "pgff-gnc"}) {
       benchmark::RegisterBenchmark(("BM_OdometryFrame/" + sensor + "/" + method).c_str(), BM_OdometryFrame,
                                    sensor, method)
           ->ArgName("threads")

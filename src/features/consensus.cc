@@ -26,10 +26,15 @@ Particle MakeParticle(const NavState& prior, const Eigen::Matrix<double, 6, 1>& 
 
 // DistanceToMap's search with the plane lookup given: plane_of(face, q) is the plane of the voxel holding
 // q, face -1 for p_world's own voxel, else 2 * axis + side for the face neighbour q lies in (nullptr: none).
+// found (if not null) receives the plane the distance is to (nullptr: none).
 template <class PlaneOf>
 double SearchFaces(const Eigen::Vector3d& p_world, const Eigen::Vector3d& floor_of_p, double voxel_m,
-                   double max_m, PlaneOf&& plane_of) {
-  if (const VoxelPlane* plane = plane_of(-1, p_world)) return std::abs(plane->SignedDistance(p_world));
+                   double max_m, PlaneOf&& plane_of, const VoxelPlane** found = nullptr) {
+  if (found != nullptr) *found = nullptr;
+  if (const VoxelPlane* plane = plane_of(-1, p_world)) {
+    if (found != nullptr) *found = plane;
+    return std::abs(plane->SignedDistance(p_world));
+  }
   // A point on a surface can fall just across a voxel face: try the face neighbours, nearest face first,
   // as long as the face is nearer than max_m (farther, the point cannot be within max_m of a plane there).
   const Eigen::Vector3d f = p_world / voxel_m - floor_of_p;  // in [0, 1)^3
@@ -43,7 +48,10 @@ double SearchFaces(const Eigen::Vector3d& p_world, const Eigen::Vector3d& floor_
     if (distance_m >= max_m) break;
     Eigen::Vector3d neighbour = p_world;
     neighbour[face / 2] += (face % 2 == 0 ? -1.0 : 1.0) * (distance_m + 0.5 * voxel_m);
-    if (const VoxelPlane* plane = plane_of(face, neighbour)) return std::abs(plane->SignedDistance(p_world));
+    if (const VoxelPlane* plane = plane_of(face, neighbour)) {
+      if (found != nullptr) *found = plane;
+      return std::abs(plane->SignedDistance(p_world));
+    }
   }
   return std::numeric_limits<double>::infinity();
 }
@@ -60,10 +68,20 @@ struct PriorPlanes {
   };
   std::vector<Point> points;  ///< by evaluated point
   std::vector<VoxelPlane> planes;
+  /// ConsensusParams::correspondence_at_prior: the plane each point's search meets at the prior pose
+  /// (into planes, -1: none within tau_c), filled by FixCorrespondences.
+  std::vector<std::int32_t> prior_plane;
 
   void Build(const Particle& prior, const std::vector<Eigen::Vector3d>& points_imu,
              const std::vector<std::size_t>& idx, const LocalMap& map);
+  void FixCorrespondences(const Particle& prior, const std::vector<Eigen::Vector3d>& points_imu,
+                          const std::vector<std::size_t>& idx, const LocalMap& map, double max_m);
   double Distance(std::size_t k, const Eigen::Vector3d& p_world, const LocalMap& map, double max_m) const;
+  /// The distance to the plane met at the prior (+inf when none was).
+  double DistanceToPriorPlane(std::size_t k, const Eigen::Vector3d& p_world) const {
+    const std::int32_t j = prior_plane[k];
+    return j < 0 ? std::numeric_limits<double>::infinity() : std::abs(planes[j].SignedDistance(p_world));
+  }
 };
 
 std::int32_t AddPlane(const std::optional<VoxelPlane>& plane, std::vector<VoxelPlane>& planes) {
@@ -146,6 +164,30 @@ void PriorPlanes::Build(const Particle& prior, const std::vector<Eigen::Vector3d
   }
 }
 
+// Eq 12 with the correspondence fixed at the prior: DistanceToMap's search run once, at the prior pose
+// (through the planes Build looked up), so that every particle measures the same point-plane pair. The
+// particles then agree or disagree on one correspondence, as a point-to-plane update would use it, and
+// each vote is one plane distance; with particles inside the point's prior voxel this equals the search
+// per particle whenever the faces are taken in the same order (tests/features/pgff_speed_test.cc).
+void PriorPlanes::FixCorrespondences(const Particle& prior, const std::vector<Eigen::Vector3d>& points_imu,
+                                     const std::vector<std::size_t>& idx, const LocalMap& map, double max_m) {
+  const double v = map.Params().voxel_size_m;
+  prior_plane.assign(idx.size(), -1);
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const Eigen::Vector3d p_world = prior.R_world_imu * points_imu[idx[k]] + prior.p_world_imu;
+    if (!points[k].usable) continue;
+    const VoxelPlane* found = nullptr;
+    SearchFaces(
+        p_world, (p_world / v).array().floor().matrix(), v, max_m,
+        [&](int face, const Eigen::Vector3d&) {
+          const std::int32_t j = points[k].plane[1 + face];
+          return j < 0 ? nullptr : &planes[j];
+        },
+        &found);
+    if (found != nullptr) prior_plane[k] = static_cast<std::int32_t>(found - planes.data());
+  }
+}
+
 double PriorPlanes::Distance(std::size_t k, const Eigen::Vector3d& p_world, const LocalMap& map,
                              double max_m) const {
   const Point& point = points[k];
@@ -179,12 +221,18 @@ SetEvaluation EvaluateSet(const std::vector<Particle>& particles, const std::vec
   const auto cached = [&](std::size_t k, const Eigen::Vector3d& q) {
     return prior_planes->Distance(k, q, map, p.tau_c_m);
   };
+  const auto fixed = [&](std::size_t k, const Eigen::Vector3d& q) { return prior_planes->DistanceToPriorPlane(k, q); };
   // Particles are independent (each writes its own ll and votes): parallel, thread-count independent.
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, particles.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t m = r.begin(); m != r.end(); ++m) {
-          ll[m] = prior_planes != nullptr ? Vote(particles[m], points, idx, p.tau_c_m, cached, e.votes[m])
-                                          : Vote(particles[m], points, idx, p.tau_c_m, literal, e.votes[m]);
+          if (prior_planes == nullptr) {
+            ll[m] = Vote(particles[m], points, idx, p.tau_c_m, literal, e.votes[m]);
+          } else if (p.correspondence_at_prior) {
+            ll[m] = Vote(particles[m], points, idx, p.tau_c_m, fixed, e.votes[m]);
+          } else {
+            ll[m] = Vote(particles[m], points, idx, p.tau_c_m, cached, e.votes[m]);
+          }
         }
       });
   e.weights = NormalisedWeights(ll, p.sigma_d_m);
@@ -229,9 +277,12 @@ ConsensusResult ParticleConsensus::Evaluate(const std::vector<Eigen::Vector3d>& 
     particles.push_back(MakeParticle(prior, rng_.MultivariateGaussian(Sigma_pose)));
   }
   PriorPlanes prior_planes;
-  if (params_.reuse_prior_planes)
-    prior_planes.Build(MakeParticle(prior, Eigen::Matrix<double, 6, 1>::Zero()), points_imu, idx, map);
-  const PriorPlanes* planes = params_.reuse_prior_planes ? &prior_planes : nullptr;
+  const bool use_planes = params_.reuse_prior_planes || params_.correspondence_at_prior;
+  const Particle prior_particle = MakeParticle(prior, Eigen::Matrix<double, 6, 1>::Zero());
+  if (use_planes) prior_planes.Build(prior_particle, points_imu, idx, map);
+  if (params_.correspondence_at_prior)
+    prior_planes.FixCorrespondences(prior_particle, points_imu, idx, map, params_.tau_c_m);
+  const PriorPlanes* planes = use_planes ? &prior_planes : nullptr;
   SetEvaluation set = EvaluateSet(particles, points_imu, idx, map, params_, planes);
   r.n_eff = r.n_eff_after = EffectiveSampleSize(set.weights);
   if (r.n_eff < params_.gamma * r.num_particles) {  // eqs 16-17

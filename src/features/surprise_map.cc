@@ -211,13 +211,20 @@ SurpriseResult MapSurprise::Compute(const std::vector<Eigen::Vector3d>& points_i
     need_desc.resize(entries_.size(), 0);
   };
   const Eigen::Vector3i margin = Eigen::Vector3i::Constant(2 * B::kBlockSide);
+  Eigen::Vector3i last_block(0, 0, 0);
+  std::uint32_t last_entry = kNone;  // consecutive scan points mostly share a block: one probe for them
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d p_world = R_world_imu * points_imu[i] + p_world_imu;
     if (!p_world.allFinite()) continue;
     const Eigen::Vector3i v = map.VoxelIndexOf(p_world);
     if (!B::InRange(v - margin) || !B::InRange(v + margin)) continue;  // no neighbourhood: S = 0
-    const std::uint32_t j = FindOrAdd(B::BlockOf(v));
-    grow();
+    const Eigen::Vector3i block = B::BlockOf(v);
+    if (last_entry == kNone || block != last_block) {
+      last_entry = FindOrAdd(block);
+      last_block = block;
+      grow();
+    }
+    const std::uint32_t j = last_entry;
     if (queried_cells[j] == 0) queried.push_back(j);
     cell_of_point[i] = static_cast<std::uint8_t>(B::CellOf(v));
     queried_cells[j] |= std::uint64_t{1} << cell_of_point[i];

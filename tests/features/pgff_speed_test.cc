@@ -80,9 +80,10 @@ struct ConsensusScene {
     Sigma.diagonal() << Eigen::Vector3d::Constant(std::pow(0.2 * sigma_pos_m, 2)),
         Eigen::Vector3d::Constant(sigma_pos_m * sigma_pos_m);
   }
-  ConsensusResult Run(bool reuse_prior_planes, std::uint64_t seed = 11) const {
+  ConsensusResult Run(bool reuse_prior_planes, std::uint64_t seed = 11, bool at_prior = false) const {
     ConsensusParams params;
     params.reuse_prior_planes = reuse_prior_planes;
+    params.correspondence_at_prior = at_prior;
     ParticleConsensus consensus(params, seed);
     return consensus.Evaluate(points_imu, evaluate, prior, Sigma, map);
   }
@@ -115,6 +116,27 @@ TEST(ConsensusFastPathTest, ReusedPriorPlanesGiveTheLiteralSearchsConsensus) {
       EXPECT_GT(split, 20);
     }
   }
+}
+
+// correspondence_at_prior: with the particles within a tiny spread of the prior (inside every point's
+// voxel, the faces in the same order) the fixed correspondence gives the search's consensus exactly; at
+// a 5 cm spread, particles that move points across faces make it differ (it is not the same estimator).
+TEST(ConsensusFastPathTest, CorrespondenceAtPriorEqualsTheSearchForATinySpread) {
+  const ConsensusScene tiny(1e-7);
+  ExpectSameConsensus(tiny.Run(true, 11, true), tiny.Run(false));
+  // At 10 um a few points lie closer than that to a face: their planes differ for a few particles, which
+  // moves the weights of eq 14 by rounding-level amounts.
+  const ConsensusScene small(1e-5);
+  const ConsensusResult a = small.Run(true, 11, true), b = small.Run(false);
+  for (std::size_t i = 0; i < a.consensus.size(); ++i) {
+    if (std::isfinite(b.consensus[i])) EXPECT_NEAR(a.consensus[i], b.consensus[i], 1e-9) << i;
+  }
+  const ConsensusScene wide(0.05);
+  const ConsensusResult fixed = wide.Run(true, 11, true), literal = wide.Run(false);
+  int differ = 0;
+  for (std::size_t i = 0; i < fixed.consensus.size(); ++i)
+    differ += std::isfinite(fixed.consensus[i]) && fixed.consensus[i] != literal.consensus[i] ? 1 : 0;
+  EXPECT_GT(differ, 0);
 }
 
 TEST(ConsensusFastPathTest, ConsensusDoesNotDependOnTheThreadCount) {

@@ -124,6 +124,12 @@ struct ConsensusParams {
   /// search per particle and point (false, the literal path), with M times fewer hash probes: the
   /// particles lie millimetres from the prior, inside the point's voxel (issue 22).
   bool reuse_prior_planes = true;
+  /// Consensus as agreement on one correspondence (issue 22 speed option, not the paper's search per
+  /// particle): each evaluated point's plane is searched once, at the prior pose, and every particle's
+  /// d(T_m p, M) of eq 12 is its distance to that plane. The same as the search while particles keep the
+  /// point in its prior voxel; a particle that moves it across a face measures the prior's plane instead
+  /// of its new voxel's. One plane distance per particle and point.
+  bool correspondence_at_prior = false;
 
   ValidationErrors Validate() const;
 
@@ -150,6 +156,8 @@ struct ConsensusParams {
     v("fixed_jitter_pos_m", fixed_jitter_pos_m, "m", "jitter std of the no-coupling ablation (position)");
     v("reuse_prior_planes", reuse_prior_planes, "",
       "particles reuse the planes met at the prior pose (same distances; false: a search per particle)");
+    v("correspondence_at_prior", correspondence_at_prior, "",
+      "every particle measures the plane met at the prior pose (one correspondence per point: faster)");
   }
 };
 
