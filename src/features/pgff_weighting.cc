@@ -16,8 +16,11 @@ std::vector<double> CombineWeights(const std::vector<double>& S, const std::vect
   std::vector<double> w(n);
   last = PointWeights{};
   double sum_s = 0, sum_c = 0, sum_w = 0;
+  // Most points share a C (the skipped points' mean, 0 or 1): pow once per run of equal C, the same bytes.
+  double last_c = 1.0, last_pow = std::pow(1.0, beta);
   for (std::size_t i = 0; i < n; ++i) {
-    w[i] = w_S[i] * std::pow(C[i], beta);  // eq 19
+    if (C[i] != last_c) last_c = C[i], last_pow = std::pow(C[i], beta);
+    w[i] = w_S[i] * last_pow;  // eq 19
     last.surprise.push_back(static_cast<float>(S[i]));
     last.consensus.push_back(static_cast<float>(C[i]));
     last.weight.push_back(static_cast<float>(w[i]));

@@ -235,6 +235,8 @@ SurpriseResult MapSurprise::Compute(const std::vector<Eigen::Vector3d>& points_i
   struct SurpriseWork {
     std::uint32_t entry;
     std::uint64_t cells;
+    std::array<std::uint32_t, 27> near;      // entries of the neighbour blocks with voxels in the balls
+    std::array<std::uint64_t, 27> occupancy;  // the map's occupied cells of those blocks
   };
   std::vector<SurpriseWork> s_work;
   std::size_t queried_voxels = 0;
@@ -243,7 +245,8 @@ SurpriseResult MapSurprise::Compute(const std::vector<Eigen::Vector3d>& points_i
     Check(entries_[j], map);
     const std::uint64_t need_s = queried_cells[j] & ~entries_[j].s_valid;
     if (need_s == 0) continue;
-    s_work.push_back({j, need_s});
+    SurpriseWork work{j, need_s, {}, {}};
+    work.near.fill(kNone);
     need_desc[j] |= need_s;
     const Eigen::Vector3i block = entries_[j].block;
     for (int nb = 0; nb < 27; ++nb) {
@@ -252,13 +255,16 @@ SurpriseResult MapSurprise::Compute(const std::vector<Eigen::Vector3d>& points_i
       std::uint64_t mask = 0;
       for (std::uint64_t bits = need_s; bits != 0; bits &= bits - 1)
         mask |= ball_mask_[static_cast<std::size_t>(__builtin_ctzll(bits) * 27 + nb)];
-      mask &= map.VoxelIndex().Occupancy(cells);
-      if (mask == 0) continue;
+      work.occupancy[nb] = map.VoxelIndex().Occupancy(cells);
+      mask &= work.occupancy[nb];
+      if (mask == 0) continue;  // no occupied voxel of this block in the balls: it adds nothing to eq 9
       const std::uint32_t k = FindOrAdd(block + NeighbourOffset(nb));
       grow();
       Check(entries_[k], map);
       need_desc[k] |= mask;
+      work.near[nb] = k;
     }
+    s_work.push_back(work);
   }
   // Descriptors, then S: each task writes its own entry only; the sums run in a fixed order.
   std::vector<std::uint32_t> desc_work;
@@ -280,17 +286,10 @@ SurpriseResult MapSurprise::Compute(const std::vector<Eigen::Vector3d>& points_i
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s_work.size(), 4),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t k = r.begin(); k != r.end(); ++k) {
-                        Entry& e = entries_[s_work[k].entry];
+                        const SurpriseWork& w = s_work[k];
                         std::array<const Entry*, 27> near{};
-                        std::array<std::uint64_t, 27> occupancy{};
-                        for (int nb = 0; nb < 27; ++nb) {
-                          const Eigen::Vector3i block = e.block + NeighbourOffset(nb);
-                          const std::uint32_t j = entry_of_block_.Find(VoxelHashIndex::Key(block));
-                          near[nb] = j == kNone ? nullptr : &entries_[j];
-                          const std::uint32_t* cells = map.VoxelIndex().Block(block);
-                          occupancy[nb] = cells == nullptr ? 0 : map.VoxelIndex().Occupancy(cells);
-                        }
-                        ComputeSurpriseOf(e, s_work[k].cells, near, occupancy);
+                        for (int nb = 0; nb < 27; ++nb) near[nb] = w.near[nb] == kNone ? nullptr : &entries_[w.near[nb]];
+                        ComputeSurpriseOf(entries_[w.entry], w.cells, near, w.occupancy);
                       }
                     });
   // The points' values (eq 10), and the map's view of them.

@@ -129,7 +129,9 @@ TEST(ConsensusFastPathTest, CorrespondenceAtPriorEqualsTheSearchForATinySpread) 
   const ConsensusScene small(1e-5);
   const ConsensusResult a = small.Run(true, 11, true), b = small.Run(false);
   for (std::size_t i = 0; i < a.consensus.size(); ++i) {
-    if (std::isfinite(b.consensus[i])) EXPECT_NEAR(a.consensus[i], b.consensus[i], 1e-9) << i;
+    if (std::isfinite(b.consensus[i])) {
+      EXPECT_NEAR(a.consensus[i], b.consensus[i], 1e-9) << i;
+    }
   }
   const ConsensusScene wide(0.05);
   const ConsensusResult fixed = wide.Run(true, 11, true), literal = wide.Run(false);

@@ -74,7 +74,7 @@ struct SurpriseParams {
   double cell_size_m = 0.5;  ///< cells mode: the cell edge (m)
   /// map mode: a block's cached values are recomputed when the point count of the 27 map blocks around it
   /// moved by more than this share since they were computed (0: on any change, exact; surprise_map.h).
-  double map_refresh_ratio = 0.1;
+  double map_refresh_ratio = 0.25;
 
   ValidationErrors Validate() const;
 
