@@ -130,7 +130,7 @@ std::vector<double> FrameCpuMs(const Recording& recording, const PgffConfig& con
 void BM_MethodsPaired(benchmark::State& state, const std::string& sensor) {
   const Recording& recording = SimulatedWalk(sensor);
   const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
-  const std::vector<std::string> methods = {"uniform",          "pgff",         "pgff-map",
+  const std::vector<std::string> methods = {"uniform",          "pgff",         "pgff-map",  "pgff-map-fixed",
                                             "pgff-lightweight", "pgff-literal", "pgff-nodeg"};
   std::map<std::string, std::vector<double>> cpu_ms;
   for (auto _ : state) {
