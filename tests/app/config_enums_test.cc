@@ -53,7 +53,7 @@ TEST(ConfigEnumsTest, SpellingsAreTheStringsConfigsAlreadyUse) {
   EXPECT_EQ(JoinedSpellings<DeskewMode>(), "auto|imu|none");
   EXPECT_EQ(JoinedSpellings<MissingTimePolicy>(), "azimuth|none");
   EXPECT_EQ(JoinedSpellings<GncLoss>(), "tls|geman-mcclure");
-  EXPECT_EQ(JoinedSpellings<SurpriseNeighbourhood>(), "knn|cells");
+  EXPECT_EQ(JoinedSpellings<SurpriseNeighbourhood>(), "knn|cells|map");
   EXPECT_EQ(JoinedSpellings<SkippedConsensus>(), "mean|one");
   EXPECT_EQ(JoinedSpellings<ConsensusAblation>(), "none|no-surprise|no-particles|no-coupling");
   EXPECT_EQ(JoinedSpellings<RegistrationMethod>(), "gicp|icp");

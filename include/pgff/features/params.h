@@ -74,6 +74,9 @@ struct SurpriseParams {
   double cell_size_m = 0.5;  ///< cells mode: the cell edge (m)
   /// map mode: a block's cached values are recomputed when the point count of the 27 map blocks around it
   /// moved by more than this share since they were computed (0: on any change, exact; surprise_map.h).
+  /// 0.25: on the HDL-64E walk ~950 descriptors recomputed per frame against ~1950 at 0.1 (weights
+  /// 3.5 against 4.5 ms with correspondence_at_prior, single runs); ATE on the seed-2 sequences 11.78 /
+  /// 11.40 mm against 11.88 / 11.37 at 0.1 and 12.25 / 11.48 exact (docs/RESULTS.md, third round).
   double map_refresh_ratio = 0.25;
 
   ValidationErrors Validate() const;
