@@ -23,7 +23,7 @@
 // were computed, and no voxel of them was removed (LocalMap::RemovedBlocksSince). map_refresh_ratio = 0 is
 // exact: the result equals a fresh computation on the same map, bit for bit. Above 0 it is the paper's
 // "update incrementally" traded against freshness: the map grows near the sensor every frame, so an exact
-// cache recomputes nearly everything (docs/RESULTS.md, issue 22, map mode).
+// cache recomputes nearly everything (docs/RESULTS.md, issue 22, third round).
 //
 // Points the map does not know: a point whose 27 voxels hold fewer than 3 map points (the first frame, new
 // geometry entering the view, a moving object away from the mapped surfaces) gets a = (0, 0, 1) and S = 0,
