@@ -192,62 +192,65 @@ void MapSurprise::ComputeSurpriseOf(Entry& e, std::uint64_t cells, const std::ar
   }
 }
 
-SurpriseResult MapSurprise::Compute(const std::vector<Eigen::Vector3d>& points_imu,
-                                    const Eigen::Matrix3d& R_world_imu, const Eigen::Vector3d& p_world_imu,
-                                    const LocalMap& map, bool with_normals) {
-  PGFF_CHECK(params_.region_radius_voxels < B::kBlockSide, "map surprise needs r_v < {} (got {})",
-             B::kBlockSide, params_.region_radius_voxels);
-  ++frame_;
-  SyncWithMap(map);
-  const std::size_t n = points_imu.size();
-  // Each point's block entry and cell at the prior pose (serial: entries are added here only).
-  constexpr std::uint32_t kNone = VoxelHashIndex::kNotFound;
-  std::vector<std::uint32_t> entry_of_point(n, kNone);
-  std::vector<std::uint8_t> cell_of_point(n, 0);
-  std::vector<std::uint32_t> queried;                   // entries scan points fell in, first-seen order
-  std::vector<std::uint64_t> queried_cells, need_desc;  // by entry index (frame-local)
-  const auto grow = [&] {
-    queried_cells.resize(entries_.size(), 0);
-    need_desc.resize(entries_.size(), 0);
+// One Compute's work: each point's entry and cell, the queried entries and cells, and what to compute.
+struct MapSurprise::Frame {
+  struct SurpriseWork {
+    std::uint32_t entry;
+    std::uint64_t cells;
+    std::array<std::uint32_t, 27> near;       // entries of the neighbour blocks with voxels in the balls
+    std::array<std::uint64_t, 27> occupancy;  // the map's occupied cells of those blocks
   };
+  std::vector<std::uint32_t> entry_of_point;  // kNotFound: no neighbourhood (S = 0)
+  std::vector<std::uint8_t> cell_of_point;
+  std::vector<std::uint32_t> queried;                   // entries scan points fell in, first-seen order
+  std::vector<std::uint64_t> queried_cells, need_desc;  // by entry index
+  std::vector<SurpriseWork> s_work;
+  std::size_t queried_voxels = 0, computed_descriptors = 0, computed_surprise = 0;
+
+  void Grow(std::size_t entries) {
+    queried_cells.resize(entries, 0);
+    need_desc.resize(entries, 0);
+  }
+};
+
+// Each point's block entry and cell at the prior pose (serial: entries are added here and in PlanWork only).
+void MapSurprise::LocatePoints(const std::vector<Eigen::Vector3d>& points_imu, const Eigen::Matrix3d& R_world_imu,
+                               const Eigen::Vector3d& p_world_imu, const LocalMap& map, Frame& f) {
+  constexpr std::uint32_t kNone = VoxelHashIndex::kNotFound;
+  f.entry_of_point.assign(points_imu.size(), kNone);
+  f.cell_of_point.assign(points_imu.size(), 0);
   const Eigen::Vector3i margin = Eigen::Vector3i::Constant(2 * B::kBlockSide);
   Eigen::Vector3i last_block(0, 0, 0);
-  std::uint32_t last_entry = kNone;  // consecutive scan points mostly share a block: one probe for them
-  for (std::size_t i = 0; i < n; ++i) {
+  std::uint32_t j = kNone;  // consecutive scan points mostly share a block: one probe for them
+  for (std::size_t i = 0; i < points_imu.size(); ++i) {
     const Eigen::Vector3d p_world = R_world_imu * points_imu[i] + p_world_imu;
     if (!p_world.allFinite()) continue;
     const Eigen::Vector3i v = map.VoxelIndexOf(p_world);
     if (!B::InRange(v - margin) || !B::InRange(v + margin)) continue;  // no neighbourhood: S = 0
     const Eigen::Vector3i block = B::BlockOf(v);
-    if (last_entry == kNone || block != last_block) {
-      last_entry = FindOrAdd(block);
+    if (j == kNone || block != last_block) {
+      j = FindOrAdd(block);
       last_block = block;
-      grow();
+      f.Grow(entries_.size());
     }
-    const std::uint32_t j = last_entry;
-    if (queried_cells[j] == 0) queried.push_back(j);
-    cell_of_point[i] = static_cast<std::uint8_t>(B::CellOf(v));
-    queried_cells[j] |= std::uint64_t{1} << cell_of_point[i];
-    entry_of_point[i] = j;
+    if (f.queried_cells[j] == 0) f.queried.push_back(j);
+    f.cell_of_point[i] = static_cast<std::uint8_t>(B::CellOf(v));
+    f.queried_cells[j] |= std::uint64_t{1} << f.cell_of_point[i];
+    f.entry_of_point[i] = j;
   }
-  // Which S to compute, and which descriptors they need: the queried cells' own, and every occupied map
-  // voxel within r_v of them (eq 9), block by block through the ball masks.
-  struct SurpriseWork {
-    std::uint32_t entry;
-    std::uint64_t cells;
-    std::array<std::uint32_t, 27> near;      // entries of the neighbour blocks with voxels in the balls
-    std::array<std::uint64_t, 27> occupancy;  // the map's occupied cells of those blocks
-  };
-  std::vector<SurpriseWork> s_work;
-  std::size_t queried_voxels = 0;
-  for (const std::uint32_t j : queried) {
-    queried_voxels += static_cast<std::size_t>(__builtin_popcountll(queried_cells[j]));
+}
+
+// Which S to compute, and which descriptors they need: the queried cells' own, and every occupied map
+// voxel within r_v of them (eq 9), block by block through the ball masks. Checks every entry it touches.
+void MapSurprise::PlanWork(const LocalMap& map, Frame& f) {
+  for (const std::uint32_t j : f.queried) {
+    f.queried_voxels += static_cast<std::size_t>(__builtin_popcountll(f.queried_cells[j]));
     Check(entries_[j], map);
-    const std::uint64_t need_s = queried_cells[j] & ~entries_[j].s_valid;
+    const std::uint64_t need_s = f.queried_cells[j] & ~entries_[j].s_valid;
     if (need_s == 0) continue;
-    SurpriseWork work{j, need_s, {}, {}};
-    work.near.fill(kNone);
-    need_desc[j] |= need_s;
+    Frame::SurpriseWork work{j, need_s, {}, {}};
+    work.near.fill(VoxelHashIndex::kNotFound);
+    f.need_desc[j] |= need_s;
     const Eigen::Vector3i block = entries_[j].block;
     for (int nb = 0; nb < 27; ++nb) {
       const std::uint32_t* cells = map.VoxelIndex().Block(block + NeighbourOffset(nb));
@@ -259,40 +262,46 @@ SurpriseResult MapSurprise::Compute(const std::vector<Eigen::Vector3d>& points_i
       mask &= work.occupancy[nb];
       if (mask == 0) continue;  // no occupied voxel of this block in the balls: it adds nothing to eq 9
       const std::uint32_t k = FindOrAdd(block + NeighbourOffset(nb));
-      grow();
+      f.Grow(entries_.size());
       Check(entries_[k], map);
-      need_desc[k] |= mask;
+      f.need_desc[k] |= mask;
       work.near[nb] = k;
     }
-    s_work.push_back(work);
+    f.computed_surprise += static_cast<std::size_t>(__builtin_popcountll(need_s));
+    f.s_work.push_back(work);
   }
-  // Descriptors, then S: each task writes its own entry only; the sums run in a fixed order.
+}
+
+// Descriptors, then S, in parallel: each task writes its own entry only; the sums run in a fixed order.
+void MapSurprise::RunWork(const LocalMap& map, Frame& f) {
   std::vector<std::uint32_t> desc_work;
-  std::size_t computed_descriptors = 0;
-  for (std::uint32_t j = 0; j < need_desc.size(); ++j) {
-    need_desc[j] &= ~entries_[j].desc_valid;
-    if (need_desc[j] == 0) continue;
+  for (std::uint32_t j = 0; j < f.need_desc.size(); ++j) {
+    f.need_desc[j] &= ~entries_[j].desc_valid;
+    if (f.need_desc[j] == 0) continue;
     desc_work.push_back(j);
-    computed_descriptors += static_cast<std::size_t>(__builtin_popcountll(need_desc[j]));
+    f.computed_descriptors += static_cast<std::size_t>(__builtin_popcountll(f.need_desc[j]));
   }
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, desc_work.size(), 4),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t k = r.begin(); k != r.end(); ++k)
-                        ComputeDescriptors(entries_[desc_work[k]], need_desc[desc_work[k]], map);
+                        ComputeDescriptors(entries_[desc_work[k]], f.need_desc[desc_work[k]], map);
                     });
-  std::size_t computed_surprise = 0;
-  for (const SurpriseWork& w : s_work)
-    computed_surprise += static_cast<std::size_t>(__builtin_popcountll(w.cells));
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s_work.size(), 4),
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, f.s_work.size(), 4),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t k = r.begin(); k != r.end(); ++k) {
-                        const SurpriseWork& w = s_work[k];
+                        const Frame::SurpriseWork& w = f.s_work[k];
                         std::array<const Entry*, 27> near{};
-                        for (int nb = 0; nb < 27; ++nb) near[nb] = w.near[nb] == kNone ? nullptr : &entries_[w.near[nb]];
+                        for (int nb = 0; nb < 27; ++nb)
+                          near[nb] = w.near[nb] == VoxelHashIndex::kNotFound ? nullptr : &entries_[w.near[nb]];
                         ComputeSurpriseOf(entries_[w.entry], w.cells, near, w.occupancy);
                       }
                     });
-  // The points' values (eq 10), and the map's view of them.
+}
+
+// The points' values (eq 10), and the map's view of them.
+SurpriseResult MapSurprise::Results(const Frame& f, const Eigen::Matrix3d& R_world_imu, const LocalMap& map,
+                                    bool with_normals) const {
+  const std::size_t n = f.entry_of_point.size();
   SurpriseResult out;
   out.descriptors.assign(n, Descriptor(0.0, 0.0, 1.0));
   out.regional.assign(n, Descriptor(0.0, 0.0, 1.0));
@@ -300,12 +309,12 @@ SurpriseResult MapSurprise::Compute(const std::vector<Eigen::Vector3d>& points_i
   out.weight.assign(n, 1.0);
   if (with_normals) out.normals.assign(n, Eigen::Vector3d::Zero());
   for (std::size_t i = 0; i < n; ++i) {
-    if (entry_of_point[i] == kNone) {
+    if (f.entry_of_point[i] == VoxelHashIndex::kNotFound) {
       ++out.points_without_neighbours;
       continue;
     }
-    const Entry& e = entries_[entry_of_point[i]];
-    const int c = cell_of_point[i];
+    const Entry& e = entries_[f.entry_of_point[i]];
+    const int c = f.cell_of_point[i];
     if ((e.isolated >> c) & 1) ++out.points_without_neighbours;
     if (map.VoxelIndex().Find(CellVoxel(e.block, c)) == B::kNotFound) ++out.points_outside_map_voxels;
     out.descriptors[i] = e.desc[c];
@@ -314,11 +323,25 @@ SurpriseResult MapSurprise::Compute(const std::vector<Eigen::Vector3d>& points_i
     out.weight[i] = 1.0 + params_.alpha_s * e.surprise[c];  // eq 10
     if (with_normals) out.normals[i] = R_world_imu.transpose() * e.normal_world[c];
   }
-  stats_.queried_voxels = queried_voxels;
-  stats_.computed_descriptors = computed_descriptors;
-  stats_.computed_surprise = computed_surprise;
-  stats_.cached_blocks = entries_.size();
   return out;
+}
+
+SurpriseResult MapSurprise::Compute(const std::vector<Eigen::Vector3d>& points_imu,
+                                    const Eigen::Matrix3d& R_world_imu, const Eigen::Vector3d& p_world_imu,
+                                    const LocalMap& map, bool with_normals) {
+  PGFF_CHECK(params_.region_radius_voxels < B::kBlockSide, "map surprise needs r_v < {} (got {})",
+             B::kBlockSide, params_.region_radius_voxels);
+  ++frame_;
+  SyncWithMap(map);
+  Frame f;
+  LocatePoints(points_imu, R_world_imu, p_world_imu, map, f);
+  PlanWork(map, f);
+  RunWork(map, f);
+  stats_.queried_voxels = f.queried_voxels;
+  stats_.computed_descriptors = f.computed_descriptors;
+  stats_.computed_surprise = f.computed_surprise;
+  stats_.cached_blocks = entries_.size();
+  return Results(f, R_world_imu, map, with_normals);
 }
 
 }  // namespace pgff

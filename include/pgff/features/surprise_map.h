@@ -84,6 +84,13 @@ class MapSurprise {
     std::array<double, kCells> surprise;
   };
 
+  struct Frame;  // one Compute's work lists (surprise_map.cc)
+  void LocatePoints(const std::vector<Eigen::Vector3d>& points_imu, const Eigen::Matrix3d& R_world_imu,
+                    const Eigen::Vector3d& p_world_imu, const LocalMap& map, Frame& f);
+  void PlanWork(const LocalMap& map, Frame& f);
+  void RunWork(const LocalMap& map, Frame& f);
+  SurpriseResult Results(const Frame& f, const Eigen::Matrix3d& R_world_imu, const LocalMap& map,
+                         bool with_normals) const;
   std::uint32_t FindOrAdd(const Eigen::Vector3i& block);
   void Check(Entry& e, const LocalMap& map);
   void SyncWithMap(const LocalMap& map);
