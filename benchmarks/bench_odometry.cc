@@ -124,9 +124,10 @@ std::vector<double> FrameCpuMs(const Recording& recording, const PgffConfig& con
   return cpu_ms;
 }
 
-// uniform, pgff, pgff-map, pgff-map-fixed, pgff-lightweight, pgff-literal and pgff-nodeg in turn within each iteration, so
-// that they see the same load on a shared machine: counters are each method's median process CPU ms per frame
-// and the ratios to uniform (the issue 22 target: pgff <= 1.10x). Time is uniform's wall time per frame.
+// uniform, pgff, pgff-map, pgff-map-fixed, pgff-lightweight, pgff-literal and pgff-nodeg in turn within each
+// iteration, so that they see the same load on a shared machine: counters are each method's median process
+// CPU ms per frame and the ratios to uniform (the issue 22 target: pgff <= 1.10x). Time is uniform's wall
+// time per frame.
 void BM_MethodsPaired(benchmark::State& state, const std::string& sensor) {
   const Recording& recording = SimulatedWalk(sensor);
   const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
@@ -191,8 +192,10 @@ void BM_OdometryFrame(benchmark::State& state, const std::string& sensor, const 
         module_ms["map_descriptors"].push_back(static_cast<double>(m.computed_descriptors));
         module_ms["map_surprise_computed"].push_back(static_cast<double>(m.computed_surprise));
         module_ms["map_queried_voxels"].push_back(static_cast<double>(m.queried_voxels));
-        module_ms["map_outside_voxels"].push_back(static_cast<double>(pgff->LastSurprise().points_outside_map_voxels));
-        module_ms["map_unknown_points"].push_back(static_cast<double>(pgff->LastSurprise().points_without_neighbours));
+        module_ms["map_outside_voxels"].push_back(
+            static_cast<double>(pgff->LastSurprise().points_outside_map_voxels));
+        module_ms["map_unknown_points"].push_back(
+            static_cast<double>(pgff->LastSurprise().points_without_neighbours));
       }
     }
     state.SetIterationTime(timed_s / std::max<std::size_t>(1, timed_frames));  // per frame
@@ -370,7 +373,8 @@ void Register() {
         ->Iterations(1);
   }
   for (const std::string sensor : {"hdl64", "hdl32"}) {
-    for (const std::string method : {"uniform", "pgff", "pgff-map", "pgff-map-fixed", "pgff-lightweight", "gnc", "pgff-gnc"}) {
+    for (const std::string method :
+         {"uniform", "pgff", "pgff-map", "pgff-map-fixed", "pgff-lightweight", "gnc", "pgff-gnc"}) {
       benchmark::RegisterBenchmark(("BM_OdometryFrame/" + sensor + "/" + method).c_str(), BM_OdometryFrame,
                                    sensor, method)
           ->ArgName("threads")

@@ -221,7 +221,9 @@ SetEvaluation EvaluateSet(const std::vector<Particle>& particles, const std::vec
   const auto cached = [&](std::size_t k, const Eigen::Vector3d& q) {
     return prior_planes->Distance(k, q, map, p.tau_c_m);
   };
-  const auto fixed = [&](std::size_t k, const Eigen::Vector3d& q) { return prior_planes->DistanceToPriorPlane(k, q); };
+  const auto fixed = [&](std::size_t k, const Eigen::Vector3d& q) {
+    return prior_planes->DistanceToPriorPlane(k, q);
+  };
   // Particles are independent (each writes its own ll and votes): parallel, thread-count independent.
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, particles.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {

@@ -214,8 +214,9 @@ struct MapSurprise::Frame {
 };
 
 // Each point's block entry and cell at the prior pose (serial: entries are added here and in PlanWork only).
-void MapSurprise::LocatePoints(const std::vector<Eigen::Vector3d>& points_imu, const Eigen::Matrix3d& R_world_imu,
-                               const Eigen::Vector3d& p_world_imu, const LocalMap& map, Frame& f) {
+void MapSurprise::LocatePoints(const std::vector<Eigen::Vector3d>& points_imu,
+                               const Eigen::Matrix3d& R_world_imu, const Eigen::Vector3d& p_world_imu,
+                               const LocalMap& map, Frame& f) {
   constexpr std::uint32_t kNone = VoxelHashIndex::kNotFound;
   f.entry_of_point.assign(points_imu.size(), kNone);
   f.cell_of_point.assign(points_imu.size(), 0);
@@ -286,16 +287,16 @@ void MapSurprise::RunWork(const LocalMap& map, Frame& f) {
                       for (std::size_t k = r.begin(); k != r.end(); ++k)
                         ComputeDescriptors(entries_[desc_work[k]], f.need_desc[desc_work[k]], map);
                     });
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, f.s_work.size(), 4),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t k = r.begin(); k != r.end(); ++k) {
-                        const Frame::SurpriseWork& w = f.s_work[k];
-                        std::array<const Entry*, 27> near{};
-                        for (int nb = 0; nb < 27; ++nb)
-                          near[nb] = w.near[nb] == VoxelHashIndex::kNotFound ? nullptr : &entries_[w.near[nb]];
-                        ComputeSurpriseOf(entries_[w.entry], w.cells, near, w.occupancy);
-                      }
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, f.s_work.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t k = r.begin(); k != r.end(); ++k) {
+          const Frame::SurpriseWork& w = f.s_work[k];
+          std::array<const Entry*, 27> near{};
+          for (int nb = 0; nb < 27; ++nb)
+            near[nb] = w.near[nb] == VoxelHashIndex::kNotFound ? nullptr : &entries_[w.near[nb]];
+          ComputeSurpriseOf(entries_[w.entry], w.cells, near, w.occupancy);
+        }
+      });
 }
 
 // The points' values (eq 10), and the map's view of them.
