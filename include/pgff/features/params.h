@@ -10,10 +10,11 @@
 namespace pgff {
 
 /// Where the local covariance of eq 3 comes from (SurpriseParams::neighbourhood).
-enum class SurpriseNeighbourhood { kKnn, kCells };
+enum class SurpriseNeighbourhood { kKnn, kCells, kMap };
 inline constexpr EnumSpelling<SurpriseNeighbourhood> kSurpriseNeighbourhoodSpellings[] = {
     {SurpriseNeighbourhood::kKnn, "knn"},
     {SurpriseNeighbourhood::kCells, "cells"},
+    {SurpriseNeighbourhood::kMap, "map"},
 };
 constexpr auto Spellings(SurpriseNeighbourhood) {
   return std::span(kSurpriseNeighbourhoodSpellings);
@@ -60,13 +61,23 @@ struct SurpriseParams {
   double sigma_r_voxels = 1.5;      ///< eq 9 smoothing (open in the paper; provisional: r_v / 2)
   double epsilon = 1e-6;            ///< stability constant of eqs 4-7
   double neighbour_radius_m = 2.0;  ///< k-NN search radius (fewer than 3 neighbours: S = 0)
-  /// knn | cells. knn is eq 3: the exact k nearest scan points (about 0.7 us per point on HDL-64E scans,
-  /// still the bulk of the weighting's cost; docs/RESULTS.md, issue 22). cells (a pgff speed option, not the paper) takes the covariance of the scan
-  /// points in the 3 x 3 x 3 cells of cell_size_m around the point's cell from per-cell moments: O(27)
-  /// per occupied cell instead of a k-NN search per point, with a neighbourhood of comparable size
-  /// (a 1.5 m cube at 0.5 m holds ~10-30 points of a 0.5 m-downsampled scan, k = 20 reaches ~1.2 m).
+  /// knn | cells | map. knn is eq 3: the exact k nearest scan points (about 0.7 us per point on HDL-64E
+  /// scans, still the bulk of the weighting's cost; docs/RESULTS.md, issue 22). cells (a pgff speed option,
+  /// not the paper) takes the covariance of the scan points in the 3 x 3 x 3 cells of cell_size_m around the
+  /// point's cell from per-cell moments: O(27) per occupied cell instead of a k-NN search per point, with a
+  /// neighbourhood of comparable size (a 1.5 m cube at 0.5 m holds ~10-30 points of a 0.5 m-downsampled scan,
+  /// k = 20 reaches ~1.2 m). map (sec 3.6.2's cached descriptors, include/pgff/features/surprise_map.h): the
+  /// covariance of the odometry map's points in the 3 x 3 x 3 map voxels around the point's voxel at the
+  /// prior pose, from the voxels' moments, with descriptors, eq-9 means and S cached per map block across
+  /// frames. Needs region_radius_voxels < 4; delta_v is the map's voxel size.
   SurpriseNeighbourhood neighbourhood = SurpriseNeighbourhood::kKnn;
   double cell_size_m = 0.5;  ///< cells mode: the cell edge (m)
+  /// map mode: a block's cached values are recomputed when the point count of the 27 map blocks around it
+  /// moved by more than this share since they were computed (0: on any change, exact; surprise_map.h).
+  /// 0.25: on the HDL-64E walk ~950 descriptors recomputed per frame against ~1950 at 0.1 (weights
+  /// 3.5 against 4.5 ms with correspondence_at_prior, single runs); ATE on the seed-2 sequences 11.78 /
+  /// 11.40 mm against 11.88 / 11.37 at 0.1 and 12.25 / 11.48 exact (docs/RESULTS.md, third round).
+  double map_refresh_ratio = 0.25;
 
   ValidationErrors Validate() const;
 
@@ -79,8 +90,11 @@ struct SurpriseParams {
     v("sigma_r_voxels", sigma_r_voxels, "voxels", "sigma_r: Gaussian smoothing of eq 9");
     v("epsilon", epsilon, "", "stability constant of eqs 4-7");
     v("neighbour_radius_m", neighbour_radius_m, "m", "k-NN search radius of the covariance");
-    v("neighbourhood", neighbourhood, "", "knn (eq 3) | cells (3x3x3 cells around the point: faster)");
+    v("neighbourhood", neighbourhood, "",
+      "knn (eq 3) | cells (3x3x3 scan cells: faster) | map (3x3x3 map voxels, cached: fastest)");
     v("cell_size_m", cell_size_m, "m", "cells neighbourhood: cell edge");
+    v("map_refresh_ratio", map_refresh_ratio, "",
+      "map neighbourhood: recompute a block's cache when its map surroundings grew by this share (0: exact)");
   }
 };
 
@@ -113,6 +127,12 @@ struct ConsensusParams {
   /// search per particle and point (false, the literal path), with M times fewer hash probes: the
   /// particles lie millimetres from the prior, inside the point's voxel (issue 22).
   bool reuse_prior_planes = true;
+  /// Consensus as agreement on one correspondence (issue 22 speed option, not the paper's search per
+  /// particle): each evaluated point's plane is searched once, at the prior pose, and every particle's
+  /// d(T_m p, M) of eq 12 is its distance to that plane. The same as the search while particles keep the
+  /// point in its prior voxel; a particle that moves it across a face measures the prior's plane instead
+  /// of its new voxel's. One plane distance per particle and point.
+  bool correspondence_at_prior = false;
 
   ValidationErrors Validate() const;
 
@@ -139,6 +159,8 @@ struct ConsensusParams {
     v("fixed_jitter_pos_m", fixed_jitter_pos_m, "m", "jitter std of the no-coupling ablation (position)");
     v("reuse_prior_planes", reuse_prior_planes, "",
       "particles reuse the planes met at the prior pose (same distances; false: a search per particle)");
+    v("correspondence_at_prior", correspondence_at_prior, "",
+      "every particle measures the plane met at the prior pose (one correspondence per point: faster)");
   }
 };
 
