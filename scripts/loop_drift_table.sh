@@ -17,15 +17,10 @@ set -euo pipefail
 out=${1:?output folder}
 pgff=${PGFF:-$(dirname "$0")/../build/pgff}
 mkdir -p "$out"
-for gate in off on; do
-  fraction=0
-  [ "$gate" = on ] && fraction=0.05
-  printf 'loop_verification:\n  odometry_gate_fraction: %s\n' "$fraction" > "$out/gate_$gate.yaml"
-  [ -n "${CONFIG:-}" ] && cat "$CONFIG" >> "$out/gate_$gate.yaml"
-  # Mode deferred-4dof: deferred with 4-DoF loop edges (pose_graph.loop_tilt_information_scale).
-  cp "$out/gate_$gate.yaml" "$out/gate_${gate}_4dof.yaml"
-  printf 'pose_graph:\n  loop_tilt_information_scale: 0.0001\n' >> "$out/gate_${gate}_4dof.yaml"
-done
+# shellcheck source=loop_gate_configs.sh
+. "$(dirname "$0")/loop_gate_configs.sh"
+# Mode deferred-4dof: deferred with 4-DoF loop edges (pose_graph.loop_tilt_information_scale).
+write_loop_configs "$out" 4dof $'pose_graph:\n  loop_tilt_information_scale: 0.0001\n' "${CONFIG:-}"
 rows="$out/rows.jsonl"
 : > "$rows"
 echo "| seq | descriptor | gate | mode | path m | ATE odom m | odom % path | ATE loops m | loops / odom |" \

@@ -17,13 +17,9 @@ duration=${2:-70}
 pgff=${PGFF:-$(dirname "$0")/../build/pgff}
 mkdir -p "$out"
 # One config file per (gate, odometry prior): `pgff run` takes a single --config.
-for gate in off on; do
-  fraction=0
-  [ "$gate" = on ] && fraction=0.05
-  printf 'loop_verification:\n  odometry_gate_fraction: %s\n' "$fraction" > "$out/gate_$gate.yaml"
-  cp "$out/gate_$gate.yaml" "$out/gate_${gate}_geom.yaml"
-  printf 'hypotheses:\n  prior_odometry_drift_fraction: 0\n' >> "$out/gate_${gate}_geom.yaml"
-done
+# shellcheck source=loop_gate_configs.sh
+. "$(dirname "$0")/loop_gate_configs.sh"
+write_loop_configs "$out" geom $'hypotheses:\n  prior_odometry_drift_fraction: 0\n'
 echo "| seq | descriptor | gate | mode | TP | FP | events found/all | FN | precision | recall | F1 |" \
   "ATE loops m | ATE odom m | mean active | commit s | eval ms/frame |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"

@@ -58,12 +58,10 @@ bool BruteForceDescriptor(const LocalMap& map, const std::vector<Eigen::Vector3d
   return true;
 }
 
-// Eq 9 and 7 by brute force over every voxel of the ball (the descriptors of occupied voxels, weighted
-// by g and the count).
-double BruteForceSurprise(const LocalMap& map, const Eigen::Vector3i& v, const SurpriseParams& params,
-                          Descriptor* regional = nullptr) {
-  Descriptor a;
-  if (!MapVoxelDescriptor(map, v, params.epsilon, a)) return 0.0;
+// Eq 9 by brute force over every voxel of the ball (the descriptors of occupied voxels, weighted by g and
+// the count); false when no voxel of the ball is occupied.
+bool BruteForceRegional(const LocalMap& map, const Eigen::Vector3i& v, const SurpriseParams& params,
+                        Descriptor& regional) {
   const int rv = params.region_radius_voxels;
   Eigen::Vector3d num = Eigen::Vector3d::Zero();
   double den = 0.0;
@@ -82,9 +80,16 @@ double BruteForceSurprise(const LocalMap& map, const Eigen::Vector3i& v, const S
       }
     }
   }
-  if (den <= 0.0) return 0.0;
-  if (regional != nullptr) *regional = num / den;
-  return KlSurprise(a, num / den, params.epsilon);
+  if (den <= 0.0) return false;
+  regional = num / den;
+  return true;
+}
+
+// Eq 7 against BruteForceRegional's mean; 0 where the voxel has no descriptor or no region.
+double BruteForceSurprise(const LocalMap& map, const Eigen::Vector3i& v, const SurpriseParams& params) {
+  Descriptor a, abar;
+  if (!MapVoxelDescriptor(map, v, params.epsilon, a) || !BruteForceRegional(map, v, params, abar)) return 0.0;
+  return KlSurprise(a, abar, params.epsilon);
 }
 
 // Query points: the scene's own distribution plus points off the mapped surfaces.
@@ -135,31 +140,12 @@ TEST(MapSurprise, RegionalMeanEqualsBruteForceBallSum) {
   MapSurprise surprise(params);
   const SurpriseResult r =
       surprise.Compute(queries, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), map, false);
-  const int rv = params.region_radius_voxels;
   int compared = 0;
   for (std::size_t i = 0; i < queries.size(); ++i) {
     const Eigen::Vector3i v = map.VoxelIndexOf(queries[i]);
-    Descriptor a;
+    Descriptor a, abar;
     if (!MapVoxelDescriptor(map, v, params.epsilon, a)) continue;
-    Eigen::Vector3d num = Eigen::Vector3d::Zero();
-    double den = 0.0;
-    for (int dx = -rv; dx <= rv; ++dx) {
-      for (int dy = -rv; dy <= rv; ++dy) {
-        for (int dz = -rv; dz <= rv; ++dz) {
-          const int d2 = dx * dx + dy * dy + dz * dz;
-          const Eigen::Vector3i u = v + Eigen::Vector3i(dx, dy, dz);
-          const int count = map.MomentsAt(u).count;
-          if (d2 > rv * rv || count == 0) continue;
-          Descriptor au(0.0, 0.0, 1.0);
-          MapVoxelDescriptor(map, u, params.epsilon, au);
-          const double g = std::exp(-d2 / (2.0 * params.sigma_r_voxels * params.sigma_r_voxels)) * count;
-          num += g * au;
-          den += g;
-        }
-      }
-    }
-    ASSERT_GT(den, 0.0);
-    const Descriptor abar = num / den;
+    ASSERT_TRUE(BruteForceRegional(map, v, params, abar));  // the voxel itself is in its ball
     EXPECT_LT((r.regional[i] - abar).norm(), 1e-12);
     EXPECT_NEAR(r.surprise[i], KlSurprise(a, abar, params.epsilon), 1e-12);
     EXPECT_EQ(r.weight[i], 1.0 + params.alpha_s * r.surprise[i]);

@@ -144,24 +144,31 @@ void ExpectStatisticsMatchRecomputation(const LocalMap& map) {
   }
 }
 
-TEST(LocalMapStatistics, EqualRecomputationAfterInsertsAndRemovals) {
-  Rng rng(23);
+// Six frames of a ground plane (plane_points a frame) with clutter, the sensor moving 4 m a frame and the
+// map removing what falls out of its 12 m extent; check(map) after every insert and every removal.
+template <class Check>
+void InsertAndRemoveFrames(std::uint64_t seed, int plane_points, Check check) {
+  Rng rng(seed);
   LocalMapParams params;
   params.extent_m = 12.0;
   LocalMap map(params);
   Eigen::Vector3d sensor(0, 0, 0);
   for (int frame = 0; frame < 6; ++frame) {
     std::vector<Eigen::Vector3d> cloud =
-        PlaneCloud(rng, 4000, Eigen::Vector3d::UnitZ(), 1.8, sensor, 14.0, 0.02);
+        PlaneCloud(rng, plane_points, Eigen::Vector3d::UnitZ(), 1.8, sensor, 14.0, 0.02);
     const std::vector<Eigen::Vector3d> clutter = ClusterCloud(
         rng, 10, 150, 0.3, sensor - Eigen::Vector3d(10, 10, 1), sensor + Eigen::Vector3d(10, 10, 2));
     cloud.insert(cloud.end(), clutter.begin(), clutter.end());
     map.Insert(cloud);
-    ExpectStatisticsMatchRecomputation(map);
+    check(map);
     sensor += Eigen::Vector3d(4.0, 1.5, 0.1);
     map.RemoveFar(sensor);
-    ExpectStatisticsMatchRecomputation(map);
+    check(map);
   }
+}
+
+TEST(LocalMapStatistics, EqualRecomputationAfterInsertsAndRemovals) {
+  InsertAndRemoveFrames(23, 4000, [](const LocalMap& map) { ExpectStatisticsMatchRecomputation(map); });
 }
 
 // The moments and block counts the map-mode surprise reads (LocalMap::MomentsAt, BlockPointCount) equal
@@ -192,23 +199,7 @@ void ExpectMomentsMatchRecomputation(const LocalMap& map) {
 }
 
 TEST(LocalMapMoments, EqualRecomputationAfterInsertsAndRemovals) {
-  Rng rng(31);
-  LocalMapParams params;
-  params.extent_m = 12.0;
-  LocalMap map(params);
-  Eigen::Vector3d sensor(0, 0, 0);
-  for (int frame = 0; frame < 6; ++frame) {
-    std::vector<Eigen::Vector3d> cloud =
-        PlaneCloud(rng, 3000, Eigen::Vector3d::UnitZ(), 1.8, sensor, 14.0, 0.02);
-    const std::vector<Eigen::Vector3d> clutter = ClusterCloud(
-        rng, 10, 150, 0.3, sensor - Eigen::Vector3d(10, 10, 1), sensor + Eigen::Vector3d(10, 10, 2));
-    cloud.insert(cloud.end(), clutter.begin(), clutter.end());
-    map.Insert(cloud);
-    ExpectMomentsMatchRecomputation(map);
-    sensor += Eigen::Vector3d(4.0, 1.5, 0.1);
-    map.RemoveFar(sensor);
-    ExpectMomentsMatchRecomputation(map);
-  }
+  InsertAndRemoveFrames(31, 3000, [](const LocalMap& map) { ExpectMomentsMatchRecomputation(map); });
 }
 
 // RemovedBlocksSince lists exactly the blocks RemoveFar emptied voxels of, and refuses generations it no
