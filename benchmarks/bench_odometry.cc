@@ -70,6 +70,12 @@ const Recording& SimulatedWalk(const std::string& sensor) {
   return cache.emplace(sensor, std::move(r)).first->second;
 }
 
+double Mean(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+}
+
 double Median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -203,6 +209,9 @@ void BM_OdometryFrame(benchmark::State& state, const std::string& sensor, const 
   for (const auto& [name, values] : module_ms) state.counters[name] = Median(values);
   state.counters["raw_points"] = Median(raw_points);
   state.counters["cpu_ms"] = Median(cpu_ms);
+  // Means too: a run's throughput is its mean frame time, which the medians hide the spikes of.
+  state.counters["weights_mean_ms"] = Mean(module_ms["weights_ms"]);
+  state.counters["cpu_mean_ms"] = Mean(cpu_ms);
   double sum_iterations = 0.0;
   for (double x : iterations) sum_iterations += x;
   state.counters["mean_iterations"] = sum_iterations / std::max<std::size_t>(1, iterations.size());

@@ -66,22 +66,28 @@ struct PriorPlanes {
     bool usable = false;
     std::array<std::int32_t, 7> plane{};  ///< into planes: own voxel, then face 2 * axis + side; -1 none
   };
-  std::vector<Point> points;  ///< by evaluated point
+  std::vector<Point> points;  ///< by evaluated point (Build)
   std::vector<VoxelPlane> planes;
   /// ConsensusParams::correspondence_at_prior: the plane each point's search meets at the prior pose
-  /// (into planes, -1: none within tau_c), filled by FixCorrespondences.
+  /// (into planes, -1: none within tau_c), filled by FixCorrespondences instead of Build.
   std::vector<std::int32_t> prior_plane;
+  /// The distances to those planes as one affine function of the particle's pose per point: for point k
+  /// on the plane (n, mean), n . (R p_k + t - mean) = <n p_k^T, R>_F + n . (t - t_ref) + n . (t_ref - mean),
+  /// with t_ref the prior's position (small terms far from the world origin). Columns 0-8 hold n p_k^T
+  /// (row-major), 9-11 n, 12 the constant, by row of the points with a plane (fixed_row, -1 for none):
+  /// a particle's distances are 13 passes over contiguous columns instead of a transform and a plane
+  /// lookup per point (issue 22: the consensus's share of the frame). Filled by FixCorrespondences.
+  Eigen::Matrix<double, Eigen::Dynamic, 13> fixed_terms;
+  std::vector<std::int32_t> fixed_row;
+  Eigen::Vector3d t_ref = Eigen::Vector3d::Zero();
 
   void Build(const Particle& prior, const std::vector<Eigen::Vector3d>& points_imu,
              const std::vector<std::size_t>& idx, const LocalMap& map);
   void FixCorrespondences(const Particle& prior, const std::vector<Eigen::Vector3d>& points_imu,
                           const std::vector<std::size_t>& idx, const LocalMap& map, double max_m);
   double Distance(std::size_t k, const Eigen::Vector3d& p_world, const LocalMap& map, double max_m) const;
-  /// The distance to the plane met at the prior (+inf when none was).
-  double DistanceToPriorPlane(std::size_t k, const Eigen::Vector3d& p_world) const {
-    const std::int32_t j = prior_plane[k];
-    return j < 0 ? std::numeric_limits<double>::infinity() : std::abs(planes[j].SignedDistance(p_world));
-  }
+  /// Eq 12's |d| of every evaluated point with a fixed plane to that plane, for one particle, by fixed_row.
+  void FixedDistances(const Particle& particle, std::vector<double>& out) const;
 };
 
 std::int32_t AddPlane(const std::optional<VoxelPlane>& plane, std::vector<VoxelPlane>& planes) {
@@ -90,21 +96,32 @@ std::int32_t AddPlane(const std::optional<VoxelPlane>& plane, std::vector<VoxelP
   return static_cast<std::int32_t>(planes.size() - 1);
 }
 
-// Indicators (eq 12) and the tempered truncated log-likelihood (eq 14, see the header) of one particle;
-// distance(k, p_world) is d(T p, M) of evaluated point k.
-template <class Distance>
-double Vote(const Particle& particle, const std::vector<Eigen::Vector3d>& points,
-            const std::vector<std::size_t>& idx, double tau_c, Distance&& distance,
-            std::vector<std::uint8_t>& votes) {
+// Indicators (eq 12) and the tempered truncated log-likelihood (eq 14, see the header) of one particle
+// from its distances: distance_of(k) is d(T p, M) of evaluated point k.
+template <class DistanceOf>
+double VoteOnDistances(std::size_t count, double tau_c, DistanceOf&& distance_of,
+                       std::vector<std::uint8_t>& votes) {
   double cost = 0.0;
-  for (std::size_t k = 0; k < idx.size(); ++k) {
-    const Eigen::Vector3d p_world = particle.R_world_imu * points[idx[k]] + particle.p_world_imu;
-    const double d = distance(k, p_world);
+  for (std::size_t k = 0; k < count; ++k) {
+    const double d = distance_of(k);
     votes[k] = d < tau_c ? 1 : 0;
     const double truncated = std::min(d, tau_c);
     cost += truncated * truncated;
   }
-  return -cost / std::max<std::size_t>(1, idx.size());
+  return -cost / std::max<std::size_t>(1, count);
+}
+
+// The same with distance(k, p_world) measured at the particle's T p of evaluated point k.
+template <class Distance>
+double Vote(const Particle& particle, const std::vector<Eigen::Vector3d>& points,
+            const std::vector<std::size_t>& idx, double tau_c, Distance&& distance,
+            std::vector<std::uint8_t>& votes) {
+  return VoteOnDistances(
+      idx.size(), tau_c,
+      [&](std::size_t k) {
+        return distance(k, Eigen::Vector3d(particle.R_world_imu * points[idx[k]] + particle.p_world_imu));
+      },
+      votes);
 }
 
 std::vector<double> NormalisedWeights(const std::vector<double>& log_likelihood, double sigma_d) {
@@ -164,28 +181,69 @@ void PriorPlanes::Build(const Particle& prior, const std::vector<Eigen::Vector3d
   }
 }
 
-// Eq 12 with the correspondence fixed at the prior: DistanceToMap's search run once, at the prior pose
-// (through the planes Build looked up), so that every particle measures the same point-plane pair. The
-// particles then agree or disagree on one correspondence, as a point-to-plane update would use it, and
-// each vote is one plane distance; with particles inside the point's prior voxel this equals the search
-// per particle whenever the faces are taken in the same order (tests/features/pgff_speed_test.cc).
+// Eq 12 with the correspondence fixed at the prior: DistanceToMap's search run once, at the prior pose,
+// so that every particle measures the same point-plane pair. The particles then agree or disagree on one
+// correspondence, as a point-to-plane update would use it, and each vote is one plane distance; with
+// particles inside the point's prior voxel this equals the search per particle whenever the faces are
+// taken in the same order (tests/features/pgff_speed_test.cc). The planes are those Build would look up
+// (the voxel's own, then the face neighbours' by their centres), fetched only as far as the search goes.
 void PriorPlanes::FixCorrespondences(const Particle& prior, const std::vector<Eigen::Vector3d>& points_imu,
                                      const std::vector<std::size_t>& idx, const LocalMap& map, double max_m) {
   const double v = map.Params().voxel_size_m;
+  planes.clear();
   prior_plane.assign(idx.size(), -1);
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const Eigen::Vector3d p_world = prior.R_world_imu * points_imu[idx[k]] + prior.p_world_imu;
-    if (!points[k].usable) continue;
+    if (!p_world.allFinite()) continue;
+    const Eigen::Vector3i voxel = map.VoxelIndexOf(p_world);
+    if (!VoxelBlockIndex::InRange(voxel) || (p_world / v).array().floor().matrix() != voxel.cast<double>())
+      continue;  // Build's unusable points: no plane
+    std::optional<VoxelPlane> plane;
     const VoxelPlane* found = nullptr;
     SearchFaces(
-        p_world, (p_world / v).array().floor().matrix(), v, max_m,
+        p_world, voxel.cast<double>(), v, max_m,
         [&](int face, const Eigen::Vector3d&) {
-          const std::int32_t j = points[k].plane[1 + face];
-          return j < 0 ? nullptr : &planes[j];
+          Eigen::Vector3i at = voxel;
+          if (face >= 0) at[face / 2] += face % 2 == 0 ? -1 : 1;
+          plane = map.PlaneAt(map.VoxelCentre(at));
+          return plane ? &*plane : nullptr;
         },
         &found);
-    if (found != nullptr) prior_plane[k] = static_cast<std::int32_t>(found - planes.data());
+    if (found != nullptr) prior_plane[k] = AddPlane(plane, planes);
   }
+  t_ref = prior.p_world_imu;
+  fixed_row.assign(idx.size(), -1);
+  std::int32_t rows = 0;
+  for (std::size_t k = 0; k < idx.size(); ++k) fixed_row[k] = prior_plane[k] < 0 ? -1 : rows++;
+  fixed_terms.resize(rows, 13);
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    if (fixed_row[k] < 0) continue;
+    const VoxelPlane& plane = planes[static_cast<std::size_t>(prior_plane[k])];
+    const Eigen::Vector3d& n = plane.normal_world;
+    const Eigen::Vector3d& p = points_imu[idx[k]];
+    auto row = fixed_terms.row(fixed_row[k]);
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) row(3 * i + j) = n[i] * p[j];
+      row(9 + i) = n[i];
+    }
+    row(12) = n.dot(t_ref - plane.mean_world);
+  }
+}
+
+void PriorPlanes::FixedDistances(const Particle& particle, std::vector<double>& out) const {
+  std::array<double, 12> g;  // the pose's coefficients of columns 0-11
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) g[3 * i + j] = particle.R_world_imu(i, j);
+    g[9 + i] = particle.p_world_imu[i] - t_ref[i];
+  }
+  const Eigen::Index rows = fixed_terms.rows();
+  out.assign(fixed_terms.col(12).data(), fixed_terms.col(12).data() + rows);
+  for (int c = 0; c < 12; ++c) {  // a fixed order of terms per point: the same bytes at any vector width
+    const double* f = fixed_terms.col(c).data();
+    const double gc = g[static_cast<std::size_t>(c)];
+    for (Eigen::Index r = 0; r < rows; ++r) out[static_cast<std::size_t>(r)] += f[r] * gc;
+  }
+  for (double& d : out) d = std::abs(d);
 }
 
 double PriorPlanes::Distance(std::size_t k, const Eigen::Vector3d& p_world, const LocalMap& map,
@@ -221,17 +279,20 @@ SetEvaluation EvaluateSet(const std::vector<Particle>& particles, const std::vec
   const auto cached = [&](std::size_t k, const Eigen::Vector3d& q) {
     return prior_planes->Distance(k, q, map, p.tau_c_m);
   };
-  const auto fixed = [&](std::size_t k, const Eigen::Vector3d& q) {
-    return prior_planes->DistanceToPriorPlane(k, q);
-  };
   // Particles are independent (each writes its own ll and votes): parallel, thread-count independent.
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, particles.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
+        std::vector<double> fixed_d;
+        const auto fixed = [&](std::size_t k) {
+          const std::int32_t row = prior_planes->fixed_row[k];
+          return row < 0 ? std::numeric_limits<double>::infinity() : fixed_d[static_cast<std::size_t>(row)];
+        };
         for (std::size_t m = r.begin(); m != r.end(); ++m) {
           if (prior_planes == nullptr) {
             ll[m] = Vote(particles[m], points, idx, p.tau_c_m, literal, e.votes[m]);
           } else if (p.correspondence_at_prior) {
-            ll[m] = Vote(particles[m], points, idx, p.tau_c_m, fixed, e.votes[m]);
+            prior_planes->FixedDistances(particles[m], fixed_d);
+            ll[m] = VoteOnDistances(idx.size(), p.tau_c_m, fixed, e.votes[m]);
           } else {
             ll[m] = Vote(particles[m], points, idx, p.tau_c_m, cached, e.votes[m]);
           }
@@ -281,9 +342,11 @@ ConsensusResult ParticleConsensus::Evaluate(const std::vector<Eigen::Vector3d>& 
   PriorPlanes prior_planes;
   const bool use_planes = params_.reuse_prior_planes || params_.correspondence_at_prior;
   const Particle prior_particle = MakeParticle(prior, Eigen::Matrix<double, 6, 1>::Zero());
-  if (use_planes) prior_planes.Build(prior_particle, points_imu, idx, map);
-  if (params_.correspondence_at_prior)
+  if (params_.correspondence_at_prior) {
     prior_planes.FixCorrespondences(prior_particle, points_imu, idx, map, params_.tau_c_m);
+  } else if (use_planes) {
+    prior_planes.Build(prior_particle, points_imu, idx, map);
+  }
   const PriorPlanes* planes = use_planes ? &prior_planes : nullptr;
   SetEvaluation set = EvaluateSet(particles, points_imu, idx, map, params_, planes);
   r.n_eff = r.n_eff_after = EffectiveSampleSize(set.weights);

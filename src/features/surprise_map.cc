@@ -202,15 +202,10 @@ struct MapSurprise::Frame {
   };
   std::vector<std::uint32_t> entry_of_point;  // kNotFound: no neighbourhood (S = 0)
   std::vector<std::uint8_t> cell_of_point;
-  std::vector<std::uint32_t> queried;                   // entries scan points fell in, first-seen order
-  std::vector<std::uint64_t> queried_cells, need_desc;  // by entry index
+  std::vector<std::uint32_t> queried;  // entries scan points fell in, first-seen order
+  std::vector<std::uint32_t> touched;  // entries given work (need_desc), first-touch order
   std::vector<SurpriseWork> s_work;
   std::size_t queried_voxels = 0, computed_descriptors = 0, computed_surprise = 0;
-
-  void Grow(std::size_t entries) {
-    queried_cells.resize(entries, 0);
-    need_desc.resize(entries, 0);
-  }
 };
 
 // Each point's block entry and cell at the prior pose (serial: entries are added here and in PlanWork only).
@@ -232,11 +227,11 @@ void MapSurprise::LocatePoints(const std::vector<Eigen::Vector3d>& points_imu,
     if (j == kNone || block != last_block) {
       j = FindOrAdd(block);
       last_block = block;
-      f.Grow(entries_.size());
     }
-    if (f.queried_cells[j] == 0) f.queried.push_back(j);
+    Entry::FrameWork& work = Work(entries_[j]);
+    if (work.queried_cells == 0) f.queried.push_back(j);
     f.cell_of_point[i] = static_cast<std::uint8_t>(B::CellOf(v));
-    f.queried_cells[j] |= std::uint64_t{1} << f.cell_of_point[i];
+    work.queried_cells |= std::uint64_t{1} << f.cell_of_point[i];
     f.entry_of_point[i] = j;
   }
 }
@@ -244,14 +239,22 @@ void MapSurprise::LocatePoints(const std::vector<Eigen::Vector3d>& points_imu,
 // Which S to compute, and which descriptors they need: the queried cells' own, and every occupied map
 // voxel within r_v of them (eq 9), block by block through the ball masks. Checks every entry it touches.
 void MapSurprise::PlanWork(const LocalMap& map, Frame& f) {
+  const auto need_desc = [&](std::uint32_t j, std::uint64_t cells) {
+    Entry::FrameWork& work = Work(entries_[j]);
+    if (work.need_desc == 0) f.touched.push_back(j);
+    work.need_desc |= cells;
+  };
   for (const std::uint32_t j : f.queried) {
-    f.queried_voxels += static_cast<std::size_t>(__builtin_popcountll(f.queried_cells[j]));
+    Entry::FrameWork& queried = Work(entries_[j]);
+    f.queried_voxels += static_cast<std::size_t>(__builtin_popcountll(queried.queried_cells));
+    const std::uint32_t* own = map.VoxelIndex().Block(entries_[j].block);
+    queried.map_occupancy = own == nullptr ? 0 : map.VoxelIndex().Occupancy(own);
     Check(entries_[j], map);
-    const std::uint64_t need_s = f.queried_cells[j] & ~entries_[j].s_valid;
+    const std::uint64_t need_s = queried.queried_cells & ~entries_[j].s_valid;
     if (need_s == 0) continue;
     Frame::SurpriseWork work{j, need_s, {}, {}};
     work.near.fill(VoxelHashIndex::kNotFound);
-    f.need_desc[j] |= need_s;
+    need_desc(j, need_s);
     const Eigen::Vector3i block = entries_[j].block;
     for (int nb = 0; nb < 27; ++nb) {
       const std::uint32_t* cells = map.VoxelIndex().Block(block + NeighbourOffset(nb));
@@ -263,9 +266,8 @@ void MapSurprise::PlanWork(const LocalMap& map, Frame& f) {
       mask &= work.occupancy[nb];
       if (mask == 0) continue;  // no occupied voxel of this block in the balls: it adds nothing to eq 9
       const std::uint32_t k = FindOrAdd(block + NeighbourOffset(nb));
-      f.Grow(entries_.size());
       Check(entries_[k], map);
-      f.need_desc[k] |= mask;
+      need_desc(k, mask);
       work.near[nb] = k;
     }
     f.computed_surprise += static_cast<std::size_t>(__builtin_popcountll(need_s));
@@ -276,16 +278,19 @@ void MapSurprise::PlanWork(const LocalMap& map, Frame& f) {
 // Descriptors, then S, in parallel: each task writes its own entry only; the sums run in a fixed order.
 void MapSurprise::RunWork(const LocalMap& map, Frame& f) {
   std::vector<std::uint32_t> desc_work;
-  for (std::uint32_t j = 0; j < f.need_desc.size(); ++j) {
-    f.need_desc[j] &= ~entries_[j].desc_valid;
-    if (f.need_desc[j] == 0) continue;
+  for (const std::uint32_t j : f.touched) {
+    std::uint64_t& cells = Work(entries_[j]).need_desc;
+    cells &= ~entries_[j].desc_valid;
+    if (cells == 0) continue;
     desc_work.push_back(j);
-    f.computed_descriptors += static_cast<std::size_t>(__builtin_popcountll(f.need_desc[j]));
+    f.computed_descriptors += static_cast<std::size_t>(__builtin_popcountll(cells));
   }
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, desc_work.size(), 4),
                     [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t k = r.begin(); k != r.end(); ++k)
-                        ComputeDescriptors(entries_[desc_work[k]], f.need_desc[desc_work[k]], map);
+                      for (std::size_t k = r.begin(); k != r.end(); ++k) {
+                        Entry& e = entries_[desc_work[k]];
+                        ComputeDescriptors(e, e.work.need_desc, map);
+                      }
                     });
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, f.s_work.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -300,7 +305,7 @@ void MapSurprise::RunWork(const LocalMap& map, Frame& f) {
 }
 
 // The points' values (eq 10), and the map's view of them.
-SurpriseResult MapSurprise::Results(const Frame& f, const Eigen::Matrix3d& R_world_imu, const LocalMap& map,
+SurpriseResult MapSurprise::Results(const Frame& f, const Eigen::Matrix3d& R_world_imu,
                                     bool with_normals) const {
   const std::size_t n = f.entry_of_point.size();
   SurpriseResult out;
@@ -317,7 +322,7 @@ SurpriseResult MapSurprise::Results(const Frame& f, const Eigen::Matrix3d& R_wor
     const Entry& e = entries_[f.entry_of_point[i]];
     const int c = f.cell_of_point[i];
     if ((e.isolated >> c) & 1) ++out.points_without_neighbours;
-    if (map.VoxelIndex().Find(CellVoxel(e.block, c)) == B::kNotFound) ++out.points_outside_map_voxels;
+    if (((e.work.map_occupancy >> c) & 1) == 0) ++out.points_outside_map_voxels;
     out.descriptors[i] = e.desc[c];
     out.regional[i] = e.regional[c];
     out.surprise[i] = e.surprise[c];
@@ -342,7 +347,7 @@ SurpriseResult MapSurprise::Compute(const std::vector<Eigen::Vector3d>& points_i
   stats_.computed_descriptors = f.computed_descriptors;
   stats_.computed_surprise = f.computed_surprise;
   stats_.cached_blocks = entries_.size();
-  return Results(f, R_world_imu, map, with_normals);
+  return Results(f, R_world_imu, with_normals);
 }
 
 }  // namespace pgff

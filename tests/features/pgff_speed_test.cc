@@ -119,11 +119,27 @@ TEST(ConsensusFastPathTest, ReusedPriorPlanesGiveTheLiteralSearchsConsensus) {
 }
 
 // correspondence_at_prior: with the particles within a tiny spread of the prior (inside every point's
-// voxel, the faces in the same order) the fixed correspondence gives the search's consensus exactly; at
-// a 5 cm spread, particles that move points across faces make it differ (it is not the same estimator).
+// voxel, the faces in the same order) the fixed correspondence gives the search's votes, and its
+// consensus to rounding (its distances are an affine function of the pose, PriorPlanes::fixed_terms,
+// which rounds differently from transforming each point: a flipped vote would move C by ~1/M); at a 5 cm
+// spread, particles that move points across faces make it differ (it is not the same estimator).
 TEST(ConsensusFastPathTest, CorrespondenceAtPriorEqualsTheSearchForATinySpread) {
   const ConsensusScene tiny(1e-7);
-  ExpectSameConsensus(tiny.Run(true, 11, true), tiny.Run(false));
+  {
+    const ConsensusResult a = tiny.Run(true, 11, true), b = tiny.Run(false);
+    ASSERT_EQ(a.consensus.size(), b.consensus.size());
+    int compared = 0;
+    for (std::size_t i = 0; i < a.consensus.size(); ++i) {
+      EXPECT_EQ(std::isfinite(a.consensus[i]), std::isfinite(b.consensus[i])) << i;
+      if (!std::isfinite(b.consensus[i])) continue;
+      EXPECT_NEAR(a.consensus[i], b.consensus[i], 1e-12) << i;
+      ++compared;
+    }
+    EXPECT_GT(compared, 300);
+    EXPECT_NEAR(a.n_eff, b.n_eff, 1e-9);
+    EXPECT_EQ(a.resampled, b.resampled);
+    EXPECT_EQ(a.num_particles, b.num_particles);
+  }
   // At 10 um a few points lie closer than that to a face: their planes differ for a few particles, which
   // moves the weights of eq 14 by rounding-level amounts.
   const ConsensusScene small(1e-5);

@@ -37,6 +37,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <vector>
 
 #include "pgff/features/params.h"
@@ -82,15 +83,24 @@ class MapSurprise {
     std::array<std::uint16_t, kCells> count;  // the voxel's map points when desc was computed (eq 9 weight)
     std::array<Descriptor, kCells> regional;
     std::array<double, kCells> surprise;
+    struct FrameWork {  // this Compute's lists for the block (Work() clears them once per frame)
+      std::uint64_t frame = 0;
+      std::uint64_t queried_cells = 0;  // cells scan points fell in
+      std::uint64_t need_desc = 0;      // descriptors to compute
+      std::uint64_t map_occupancy = 0;  // the map's occupied cells (queried blocks)
+    } work;
   };
+  Entry::FrameWork& Work(Entry& e) const {
+    if (e.work.frame != frame_) e.work = Entry::FrameWork{frame_};
+    return e.work;
+  }
 
   struct Frame;  // one Compute's work lists (surprise_map.cc)
   void LocatePoints(const std::vector<Eigen::Vector3d>& points_imu, const Eigen::Matrix3d& R_world_imu,
                     const Eigen::Vector3d& p_world_imu, const LocalMap& map, Frame& f);
   void PlanWork(const LocalMap& map, Frame& f);
   void RunWork(const LocalMap& map, Frame& f);
-  SurpriseResult Results(const Frame& f, const Eigen::Matrix3d& R_world_imu, const LocalMap& map,
-                         bool with_normals) const;
+  SurpriseResult Results(const Frame& f, const Eigen::Matrix3d& R_world_imu, bool with_normals) const;
   std::uint32_t FindOrAdd(const Eigen::Vector3i& block);
   void Check(Entry& e, const LocalMap& map);
   void SyncWithMap(const LocalMap& map);
@@ -102,7 +112,7 @@ class MapSurprise {
   std::vector<double> gaussian_of_d2_;    // eq 9's g by squared voxel distance
   std::vector<std::uint64_t> ball_mask_;  // [p * 27 + n]: cells of neighbour block n within r_v of cell p
   VoxelHashIndex entry_of_block_;
-  std::vector<Entry> entries_;
+  std::deque<Entry> entries_;  // not a vector: growing it would copy every ~5.5 kB entry (a cost spike)
   bool synced_ = false;
   std::uint64_t generation_ = 0;  // LocalMap::Generation() at the last sync
   std::uint64_t frame_ = 0;
