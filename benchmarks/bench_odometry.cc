@@ -90,27 +90,26 @@ double ProcessCpuMs() {
   return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
 
-// The configuration `pgff run --method METHOD` builds for the sensor (pgff-lightweight: pgff with
-// examples/config/lightweight.yaml, as `--config` would apply it; pgff-literal: pgff with the consensus's
-// search per particle and point, consensus.reuse_prior_planes = false; pgff-nodeg: pgff with
-// degeneracy.mode = off, the paper's update, to price the degeneracy-aware information of issue 22;
-// pgff-map: pgff with surprise.neighbourhood = map, the descriptors cached in the map of sec 3.6.2;
-// pgff-map-fixed: pgff-map with consensus.correspondence_at_prior).
+// The configuration `pgff run --method METHOD` builds for the sensor. pgff is the default weighting
+// (surprise from descriptors cached in the map, consensus on the plane met at the prior); pgff-knn: pgff
+// with examples/config/paper-literal.yaml (eq 3 from the k nearest scan points, eq 12 searched per particle
+// through the planes reused from the prior); pgff-literal: pgff-knn with a plane search per particle and
+// point, consensus.reuse_prior_planes = false; pgff-map-search: the default surprise with the searched
+// consensus (consensus.correspondence_at_prior = false); pgff-lightweight: pgff with
+// examples/config/lightweight.yaml, as `--config` would apply it; pgff-nodeg: pgff with degeneracy.mode =
+// off, the paper's update, to price the degeneracy-aware information of issue 22.
 PgffConfig ConfigFor(const std::string& sensor, const std::string& method) {
   PgffConfig config;
   ApplyPreset(sensor, config);
+  config.run.method = OdometryMethod::kPgff;
   if (method == "pgff-lightweight") {
     ApplyConfigFile(PGFF_SOURCE_DIR "/examples/config/lightweight.yaml", config);
-    config.run.method = OdometryMethod::kPgff;
-  } else if (method == "pgff-literal") {
-    config.run.method = OdometryMethod::kPgff;
-    config.consensus.reuse_prior_planes = false;
-  } else if (method == "pgff-map" || method == "pgff-map-fixed") {
-    config.run.method = OdometryMethod::kPgff;
-    config.surprise.neighbourhood = SurpriseNeighbourhood::kMap;
-    config.consensus.correspondence_at_prior = method == "pgff-map-fixed";
+  } else if (method == "pgff-knn" || method == "pgff-literal") {
+    ApplyConfigFile(PGFF_SOURCE_DIR "/examples/config/paper-literal.yaml", config);
+    config.consensus.reuse_prior_planes = method == "pgff-knn";
+  } else if (method == "pgff-map-search") {
+    config.consensus.correspondence_at_prior = false;
   } else if (method == "pgff-nodeg") {
-    config.run.method = OdometryMethod::kPgff;
     config.degeneracy.mode = DegeneracyMode::kOff;
   } else {
     config.run.method = ParseSpellingOrThrow<OdometryMethod>(method, "method");
@@ -130,15 +129,15 @@ std::vector<double> FrameCpuMs(const Recording& recording, const PgffConfig& con
   return cpu_ms;
 }
 
-// uniform, pgff, pgff-map, pgff-map-fixed, pgff-lightweight, pgff-literal and pgff-nodeg in turn within each
+// uniform, pgff, pgff-knn, pgff-literal, pgff-map-search, pgff-lightweight and pgff-nodeg in turn within each
 // iteration, so that they see the same load on a shared machine: counters are each method's median process
 // CPU ms per frame and the ratios to uniform (the issue 22 target: pgff <= 1.10x). Time is uniform's wall
 // time per frame.
 void BM_MethodsPaired(benchmark::State& state, const std::string& sensor) {
   const Recording& recording = SimulatedWalk(sensor);
   const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
-  const std::vector<std::string> methods = {"uniform",          "pgff",         "pgff-map",  "pgff-map-fixed",
-                                            "pgff-lightweight", "pgff-literal", "pgff-nodeg"};
+  const std::vector<std::string> methods = {
+      "uniform", "pgff", "pgff-knn", "pgff-literal", "pgff-map-search", "pgff-lightweight", "pgff-nodeg"};
   std::map<std::string, std::vector<double>> cpu_ms;
   for (auto _ : state) {
     for (const std::string& method : methods) {
@@ -156,9 +155,9 @@ void BM_MethodsPaired(benchmark::State& state, const std::string& sensor) {
   state.counters["lightweight_ratio"] =
       state.counters["pgff-lightweight_cpu_ms"] / state.counters["uniform_cpu_ms"];
   state.counters["literal_ratio"] = state.counters["pgff-literal_cpu_ms"] / state.counters["uniform_cpu_ms"];
-  state.counters["map_ratio"] = state.counters["pgff-map_cpu_ms"] / state.counters["uniform_cpu_ms"];
-  state.counters["map_fixed_ratio"] =
-      state.counters["pgff-map-fixed_cpu_ms"] / state.counters["uniform_cpu_ms"];
+  state.counters["knn_ratio"] = state.counters["pgff-knn_cpu_ms"] / state.counters["uniform_cpu_ms"];
+  state.counters["map_search_ratio"] =
+      state.counters["pgff-map-search_cpu_ms"] / state.counters["uniform_cpu_ms"];
   state.counters["nodeg_ratio"] = state.counters["pgff-nodeg_cpu_ms"] / state.counters["uniform_cpu_ms"];
 }
 
@@ -303,7 +302,7 @@ void BM_SurpriseOneFrame(benchmark::State& state) {
   const WeightingFrame& f = Frame30();
   const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
   SurpriseParams params;
-  params.neighbourhood = static_cast<SurpriseNeighbourhood>(state.range(1));
+  params.neighbourhood = state.range(1) == 0 ? SurpriseNeighbourhood::kKnn : SurpriseNeighbourhood::kCells;
   std::size_t isolated = 0;
   for (auto _ : state) {
     const SurpriseResult r = ComputeSurprise(f.points_imu, params);
@@ -347,12 +346,17 @@ BENCHMARK(BM_MapSurpriseOneFrame)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// correspondence: 0 searched per particle (through the reused prior planes), 1 fixed at the prior (the
+// default). The lazy mask comes from the k-NN surprise of the scan.
 void BM_ConsensusOneFrame(benchmark::State& state) {
   const WeightingFrame& f = Frame30();
   const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, state.range(0));
-  const ConsensusParams params;
-  const SurpriseResult surprise = ComputeSurprise(f.points_imu, SurpriseParams{});
-  PgffWeighting weighting(SurpriseParams{}, params, 1);
+  ConsensusParams params;
+  params.correspondence_at_prior = state.range(1) == 1;
+  SurpriseParams surprise_params;
+  surprise_params.neighbourhood = SurpriseNeighbourhood::kKnn;
+  const SurpriseResult surprise = ComputeSurprise(f.points_imu, surprise_params);
+  PgffWeighting weighting(surprise_params, params, 1);
   const std::vector<bool> evaluate = weighting.LazyMask(surprise.surprise);
   ParticleConsensus consensus(params, 1);
   const PoseCovariance Sigma = f.P_prior.topLeftCorner<6, 6>();
@@ -365,9 +369,8 @@ void BM_ConsensusOneFrame(benchmark::State& state) {
   state.counters["evaluated"] = static_cast<double>(std::count(evaluate.begin(), evaluate.end(), true));
 }
 BENCHMARK(BM_ConsensusOneFrame)
-    ->ArgName("threads")
-    ->Arg(1)
-    ->Arg(2)
+    ->ArgNames({"threads", "correspondence"})
+    ->ArgsProduct({{1, 2}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -382,8 +385,7 @@ void Register() {
         ->Iterations(1);
   }
   for (const std::string sensor : {"hdl64", "hdl32"}) {
-    for (const std::string method :
-         {"uniform", "pgff", "pgff-map", "pgff-map-fixed", "pgff-lightweight", "gnc", "pgff-gnc"}) {
+    for (const std::string method : {"uniform", "pgff", "pgff-knn", "pgff-lightweight", "gnc", "pgff-gnc"}) {
       benchmark::RegisterBenchmark(("BM_OdometryFrame/" + sensor + "/" + method).c_str(), BM_OdometryFrame,
                                    sensor, method)
           ->ArgName("threads")

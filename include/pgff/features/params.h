@@ -61,16 +61,17 @@ struct SurpriseParams {
   double sigma_r_voxels = 1.5;      ///< eq 9 smoothing (open in the paper; provisional: r_v / 2)
   double epsilon = 1e-6;            ///< stability constant of eqs 4-7
   double neighbour_radius_m = 2.0;  ///< k-NN search radius (fewer than 3 neighbours: S = 0)
-  /// knn | cells | map. knn is eq 3: the exact k nearest scan points (about 0.7 us per point on HDL-64E
-  /// scans, still the bulk of the weighting's cost; docs/RESULTS.md, issue 22). cells (a pgff speed option,
-  /// not the paper) takes the covariance of the scan points in the 3 x 3 x 3 cells of cell_size_m around the
-  /// point's cell from per-cell moments: O(27) per occupied cell instead of a k-NN search per point, with a
-  /// neighbourhood of comparable size (a 1.5 m cube at 0.5 m holds ~10-30 points of a 0.5 m-downsampled scan,
-  /// k = 20 reaches ~1.2 m). map (sec 3.6.2's cached descriptors, include/pgff/features/surprise_map.h): the
-  /// covariance of the odometry map's points in the 3 x 3 x 3 map voxels around the point's voxel at the
-  /// prior pose, from the voxels' moments, with descriptors, eq-9 means and S cached per map block across
-  /// frames. Needs region_radius_voxels < 4; delta_v is the map's voxel size.
-  SurpriseNeighbourhood neighbourhood = SurpriseNeighbourhood::kKnn;
+  /// map | knn | cells. map (the default; sec 3.6.2's cached descriptors, include/pgff/features/
+  /// surprise_map.h): the covariance of the odometry map's points in the 3 x 3 x 3 map voxels around the
+  /// point's voxel at the prior pose, from the voxels' moments, with descriptors, eq-9 means and S cached per
+  /// map block across frames. Needs region_radius_voxels < 4; delta_v is the map's voxel size. knn is eq 3
+  /// read literally: the exact k nearest scan points of every scan point (about 0.7 us per point on HDL-64E
+  /// scans; examples/config/paper-literal.yaml). cells (a pgff speed option) takes the covariance of the scan
+  /// points in the 3 x 3 x 3 cells of cell_size_m around the point's cell from per-cell moments.
+  /// Why map is the default (docs/RESULTS.md, "Issue 22: the cached descriptors become the default"): the
+  /// paper computes its descriptors this way too (cached in the map, updated as points are added), the
+  /// weighting costs 1.5-2.8 instead of 5-13 ms per frame, and the training sequences' ATE is no worse.
+  SurpriseNeighbourhood neighbourhood = SurpriseNeighbourhood::kMap;
   double cell_size_m = 0.5;  ///< cells mode: the cell edge (m)
   /// map mode: a block's cached values are recomputed when the point count of the 27 map blocks around it
   /// moved by more than this share since they were computed (0: on any change, exact; surprise_map.h).
@@ -91,7 +92,7 @@ struct SurpriseParams {
     v("epsilon", epsilon, "", "stability constant of eqs 4-7");
     v("neighbour_radius_m", neighbour_radius_m, "m", "k-NN search radius of the covariance");
     v("neighbourhood", neighbourhood, "",
-      "knn (eq 3) | cells (3x3x3 scan cells: faster) | map (3x3x3 map voxels, cached: fastest)");
+      "map (3x3x3 map voxels, cached: fastest) | knn (eq 3 literally) | cells (3x3x3 scan cells)");
     v("cell_size_m", cell_size_m, "m", "cells neighbourhood: cell edge");
     v("map_refresh_ratio", map_refresh_ratio, "",
       "map neighbourhood: recompute a block's cache when its map surroundings grew by this share (0: exact)");
@@ -127,12 +128,13 @@ struct ConsensusParams {
   /// search per particle and point (false, the literal path), with M times fewer hash probes: the
   /// particles lie millimetres from the prior, inside the point's voxel (issue 22).
   bool reuse_prior_planes = true;
-  /// Consensus as agreement on one correspondence (issue 22 speed option, not the paper's search per
-  /// particle): each evaluated point's plane is searched once, at the prior pose, and every particle's
-  /// d(T_m p, M) of eq 12 is its distance to that plane. The same as the search while particles keep the
-  /// point in its prior voxel; a particle that moves it across a face measures the prior's plane instead
-  /// of its new voxel's. One plane distance per particle and point.
-  bool correspondence_at_prior = false;
+  /// Consensus as agreement on one correspondence (the default; false is the paper's search per particle,
+  /// examples/config/paper-literal.yaml): each evaluated point's plane is searched once, at the prior pose,
+  /// and every particle's d(T_m p, M) of eq 12 is its distance to that plane, as a point-to-plane update
+  /// would use it. The same as the search while particles keep the point in its prior voxel; a particle
+  /// that moves it across a face measures the prior's plane instead of its new voxel's. One plane distance
+  /// per particle and point (issue 22).
+  bool correspondence_at_prior = true;
 
   ValidationErrors Validate() const;
 
