@@ -51,7 +51,9 @@ Scan MakeScan(const Eigen::Vector3d& half, const std::vector<std::pair<int, doub
 }
 
 DegeneracyMap MapOf(const Scan& s, double weak_ratio = 0.02) {
-  const SurpriseResult surprise = ComputeSurprise(s.points_imu, SurpriseParams{}, true);
+  SurpriseParams knn;  // the scan's own normals (eq 3 on the scan)
+  knn.neighbourhood = SurpriseNeighbourhood::kKnn;
+  const SurpriseResult surprise = ComputeSurprise(s.points_imu, knn, true);
   return MakeDegeneracyMap(ScanGeometricInformation(s.points_imu, surprise, {}, s.R_world_imu, DegeneracyParams{}),
                            weak_ratio);
 }

@@ -314,7 +314,8 @@ TEST(ScanKnnTest, NeighboursAreTheBruteForceKNearestWhateverTheCellSize) {
 // The descriptors of eq 3-6 from the brute-force neighbours, summed in the same order (nearest first).
 TEST(ScanKnnTest, KnnDescriptorsEqualTheBruteForceCovariances) {
   const std::vector<Eigen::Vector3d> points = KnnTestPoints();
-  const SurpriseParams params;
+  SurpriseParams params;
+  params.neighbourhood = SurpriseNeighbourhood::kKnn;
   const SurpriseResult r = ComputeSurprise(points, params, true);
   std::size_t isolated = 0;
   for (std::size_t i = 0; i < points.size(); ++i) {

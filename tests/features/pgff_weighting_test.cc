@@ -40,7 +40,9 @@ std::vector<Eigen::Vector3d> FloorWithPole(std::vector<std::size_t>& pole,
 TEST(SurpriseTest, APoleInAPlanarRegionIsMoreSurprisingThanTheFloor) {
   std::vector<std::size_t> pole, far_floor;
   const auto pts = FloorWithPole(pole, far_floor);
-  const SurpriseResult r = ComputeSurprise(pts, SurpriseParams{});
+  SurpriseParams knn;  // eq 3 on the scan (the default, map, needs a LocalMap: surprise_map.h)
+  knn.neighbourhood = SurpriseNeighbourhood::kKnn;
+  const SurpriseResult r = ComputeSurprise(pts, knn);
   const double pole_s = Mean(r.surprise, pole), floor_s = Mean(r.surprise, far_floor);
   std::cout << "S: pole " << pole_s << ", floor " << floor_s << "\n";
   // The floor's points all look alike (S ~ 0); the pole is linear amid planar voxels.
