@@ -80,6 +80,18 @@ struct PriorPlanes {
   Eigen::Matrix<double, Eigen::Dynamic, 13> fixed_terms;
   std::vector<std::int32_t> fixed_row;
   Eigen::Vector3d t_ref = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R_ref = Eigen::Matrix3d::Identity();  ///< the prior's rotation
+  /// A particle keeps point k's prior correspondence only while it provably keeps the point inside its
+  /// prior voxel: the particle moves the point by |(R - R_ref) p + (t - t_ref)| <= |R - R_ref|_F |p| +
+  /// |t - t_ref|, which must stay below the point's distance to its voxel's faces at the prior
+  /// (fixed_margin_m; -1: no usable prior voxel) for |p| = fixed_range_m. Beyond, the particle measures
+  /// DistanceToMap's search, as without correspondence_at_prior: a particle that slides a point along a
+  /// row of identical pillars into the next one still votes on what it meets there.
+  std::vector<double> fixed_margin_m, fixed_range_m;
+  /// Whether a particle with the bounds |R - R_ref|_F and |t - t_ref| keeps point k's prior correspondence.
+  bool KeepsFixed(std::size_t k, double rotation_bound, double translation_bound) const {
+    return rotation_bound * fixed_range_m[k] + translation_bound < fixed_margin_m[k];
+  }
 
   void Build(const Particle& prior, const std::vector<Eigen::Vector3d>& points_imu,
              const std::vector<std::size_t>& idx, const LocalMap& map);
@@ -182,22 +194,28 @@ void PriorPlanes::Build(const Particle& prior, const std::vector<Eigen::Vector3d
 }
 
 // Eq 12 with the correspondence fixed at the prior: DistanceToMap's search run once, at the prior pose,
-// so that every particle measures the same point-plane pair. The particles then agree or disagree on one
-// correspondence, as a point-to-plane update would use it, and each vote is one plane distance; with
-// particles inside the point's prior voxel this equals the search per particle whenever the faces are
-// taken in the same order (tests/features/pgff_speed_test.cc). The planes are those Build would look up
-// (the voxel's own, then the face neighbours' by their centres), fetched only as far as the search goes.
+// so that every particle that keeps the point in its prior voxel (fixed_margin_m) measures the same
+// point-plane pair. The particles then agree or disagree on one correspondence, as a point-to-plane update
+// would use it, and each vote is one plane distance; inside the voxel this equals the search per particle
+// whenever the faces are taken in the same order (tests/features/pgff_speed_test.cc). The planes are those
+// Build would look up (the voxel's own, then the face neighbours' by their centres), fetched only as far as
+// the search goes.
 void PriorPlanes::FixCorrespondences(const Particle& prior, const std::vector<Eigen::Vector3d>& points_imu,
                                      const std::vector<std::size_t>& idx, const LocalMap& map, double max_m) {
   const double v = map.Params().voxel_size_m;
   planes.clear();
   prior_plane.assign(idx.size(), -1);
+  fixed_margin_m.assign(idx.size(), -1.0);
+  fixed_range_m.assign(idx.size(), 0.0);
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const Eigen::Vector3d p_world = prior.R_world_imu * points_imu[idx[k]] + prior.p_world_imu;
     if (!p_world.allFinite()) continue;
     const Eigen::Vector3i voxel = map.VoxelIndexOf(p_world);
     if (!VoxelBlockIndex::InRange(voxel) || (p_world / v).array().floor().matrix() != voxel.cast<double>())
       continue;  // Build's unusable points: no plane
+    const Eigen::Vector3d f = p_world / v - voxel.cast<double>();  // in [0, 1)^3
+    fixed_margin_m[k] = v * std::min(f.minCoeff(), (Eigen::Vector3d::Ones() - f).minCoeff());
+    fixed_range_m[k] = points_imu[idx[k]].norm();
     std::optional<VoxelPlane> plane;
     const VoxelPlane* found = nullptr;
     SearchFaces(
@@ -212,6 +230,7 @@ void PriorPlanes::FixCorrespondences(const Particle& prior, const std::vector<Ei
     if (found != nullptr) prior_plane[k] = AddPlane(plane, planes);
   }
   t_ref = prior.p_world_imu;
+  R_ref = prior.R_world_imu;
   fixed_row.assign(idx.size(), -1);
   std::int32_t rows = 0;
   for (std::size_t k = 0; k < idx.size(); ++k) fixed_row[k] = prior_plane[k] < 0 ? -1 : rows++;
@@ -283,15 +302,23 @@ SetEvaluation EvaluateSet(const std::vector<Particle>& particles, const std::vec
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, particles.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
         std::vector<double> fixed_d;
-        const auto fixed = [&](std::size_t k) {
-          const std::int32_t row = prior_planes->fixed_row[k];
-          return row < 0 ? std::numeric_limits<double>::infinity() : fixed_d[static_cast<std::size_t>(row)];
-        };
         for (std::size_t m = r.begin(); m != r.end(); ++m) {
           if (prior_planes == nullptr) {
             ll[m] = Vote(particles[m], points, idx, p.tau_c_m, literal, e.votes[m]);
           } else if (p.correspondence_at_prior) {
-            prior_planes->FixedDistances(particles[m], fixed_d);
+            const Particle& particle = particles[m];
+            prior_planes->FixedDistances(particle, fixed_d);
+            const double rotation_bound = (particle.R_world_imu - prior_planes->R_ref).norm();
+            const double translation_bound = (particle.p_world_imu - prior_planes->t_ref).norm();
+            const auto fixed = [&](std::size_t k) {
+              if (!prior_planes->KeepsFixed(k, rotation_bound, translation_bound)) {
+                return literal(k,
+                               Eigen::Vector3d(particle.R_world_imu * points[idx[k]] + particle.p_world_imu));
+              }
+              const std::int32_t row = prior_planes->fixed_row[k];
+              return row < 0 ? std::numeric_limits<double>::infinity()
+                             : fixed_d[static_cast<std::size_t>(row)];
+            };
             ll[m] = VoteOnDistances(idx.size(), p.tau_c_m, fixed, e.votes[m]);
           } else {
             ll[m] = Vote(particles[m], points, idx, p.tau_c_m, cached, e.votes[m]);

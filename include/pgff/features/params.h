@@ -131,9 +131,11 @@ struct ConsensusParams {
   /// Consensus as agreement on one correspondence (the default; false is the paper's search per particle,
   /// examples/config/paper-literal.yaml): each evaluated point's plane is searched once, at the prior pose,
   /// and every particle's d(T_m p, M) of eq 12 is its distance to that plane, as a point-to-plane update
-  /// would use it. The same as the search while particles keep the point in its prior voxel; a particle
-  /// that moves it across a face measures the prior's plane instead of its new voxel's. One plane distance
-  /// per particle and point (issue 22).
+  /// would use it: one plane distance per particle and point (issue 22). A particle keeps the prior's
+  /// plane only while a bound on its displacement of the point keeps the point inside its prior voxel; past
+  /// that it searches as the literal path does, so aliasing along a row of identical structures still
+  /// shows when the prior is wide. With the point in its voxel it equals the search whenever the voxel has
+  /// its own plane (the faces otherwise are taken in the prior's order).
   bool correspondence_at_prior = true;
 
   ValidationErrors Validate() const;
