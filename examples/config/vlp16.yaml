@@ -90,7 +90,7 @@ surprise:
   sigma_r_voxels: 1.5  # sigma_r: Gaussian smoothing of eq 9 [voxels]
   epsilon: 1e-06  # stability constant of eqs 4-7
   neighbour_radius_m: 2.0  # k-NN search radius of the covariance [m]
-  neighbourhood: "knn"  # knn (eq 3) | cells (3x3x3 scan cells: faster) | map (3x3x3 map voxels, cached: fastest)
+  neighbourhood: "map"  # map (3x3x3 map voxels, cached: fastest) | knn (eq 3 literally) | cells (3x3x3 scan cells)
   cell_size_m: 0.5  # cells neighbourhood: cell edge [m]
   map_refresh_ratio: 0.25  # map neighbourhood: recompute a block's cache when its map surroundings grew by this share (0: exact)
 
@@ -113,7 +113,7 @@ consensus:
   fixed_jitter_rot_rad: 0.005  # jitter std of the no-coupling ablation (rotation) [rad]
   fixed_jitter_pos_m: 0.02  # jitter std of the no-coupling ablation (position) [m]
   reuse_prior_planes: true  # particles reuse the planes met at the prior pose (same distances; false: a search per particle)
-  correspondence_at_prior: false  # every particle measures the plane met at the prior pose (one correspondence per point: faster)
+  correspondence_at_prior: true  # every particle measures the plane met at the prior pose (one correspondence per point: faster)
 
 degeneracy:
   mode: "project"  # off (the paper) | project: drop update information the scan geometry lacks

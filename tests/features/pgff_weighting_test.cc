@@ -163,21 +163,28 @@ PoseCovariance AlongRowUncertainty() {
   return S;
 }
 
+// Both correspondence rules: the search per particle, and the plane met at the prior, which a particle that
+// slides a point along the row (0.8 m) out of its voxel gives up for the search.
 TEST(ConsensusTest, UniquePlanesAgreeAliasedPillarsAndMovingObjectsDoNot) {
   const ConsensusScene s = MakeConsensusScene();
-  ParticleConsensus consensus(ConsensusParams{}, 9);
-  const std::vector<bool> all(s.points.size(), true);
-  const ConsensusResult r = consensus.Evaluate(s.points, all, NavState{}, AlongRowUncertainty(), s.map);
-  const double wall = Mean(r.consensus, s.wall), pillars = Mean(r.consensus, s.pillars),
-               ghost = Mean(r.consensus, s.ghost);
-  std::cout << "C: wall " << wall << ", pillars " << pillars << ", moving object " << ghost << ", N_eff "
-            << r.n_eff << " -> " << r.n_eff_after << "\n";
-  EXPECT_GT(wall, 0.95);
-  EXPECT_LT(pillars, wall - 0.3);
-  EXPECT_LT(ghost, 0.05);
-  for (double c : r.consensus) {
-    EXPECT_GE(c, 0.0);
-    EXPECT_LE(c, 1.0 + 1e-12);
+  for (const bool at_prior : {false, true}) {
+    SCOPED_TRACE(at_prior);
+    ConsensusParams params;
+    params.correspondence_at_prior = at_prior;
+    ParticleConsensus consensus(params, 9);
+    const std::vector<bool> all(s.points.size(), true);
+    const ConsensusResult r = consensus.Evaluate(s.points, all, NavState{}, AlongRowUncertainty(), s.map);
+    const double wall = Mean(r.consensus, s.wall), pillars = Mean(r.consensus, s.pillars),
+                 ghost = Mean(r.consensus, s.ghost);
+    std::cout << "correspondence at prior " << at_prior << ": C wall " << wall << ", pillars " << pillars
+              << ", moving object " << ghost << ", N_eff " << r.n_eff << " -> " << r.n_eff_after << "\n";
+    EXPECT_GT(wall, 0.95);
+    EXPECT_LT(pillars, wall - 0.3);
+    EXPECT_LT(ghost, 0.05);
+    for (double c : r.consensus) {
+      EXPECT_GE(c, 0.0);
+      EXPECT_LE(c, 1.0 + 1e-12);
+    }
   }
 }
 
@@ -221,9 +228,17 @@ TEST(PgffWeightingTest, SameSeedSameWeightsAndLazyShare) {
   const std::vector<double> wb = b.Compute(s.points, NavState{}, P, s.map, db);
   EXPECT_EQ(wa, wb);
   EXPECT_NEAR(da.share_evaluated, 0.3, 0.01);
-  WeightingDiagnostics dc;
-  PgffWeighting(SurpriseParams{}, ConsensusParams{}, 5).Compute(s.points, NavState{}, P, s.map, dc);
-  EXPECT_LT(dc.share_evaluated, da.share_evaluated);  // S_min = 0.05 leaves out the unsurprising wall
+  // S_min = 0.05 leaves out the unsurprising wall, by the scan's own surprise (eq 3 on the scan). The map's
+  // (the default) does not: its eq-9 means over 1.5 m reach the wall's top and bottom edges, whose map
+  // neighbourhoods are line-like (regional a_1D 0.10-0.17 against 0.03-0.06 at the points), which puts half
+  // the wall's points above 0.05 (0.024-0.084).
+  SurpriseParams knn;
+  knn.neighbourhood = SurpriseNeighbourhood::kKnn;
+  WeightingDiagnostics dc, dk;
+  PgffWeighting(knn, ConsensusParams{}, 5).Compute(s.points, NavState{}, P, s.map, dc);
+  PgffWeighting(knn, no_floor, 5).Compute(s.points, NavState{}, P, s.map, dk);
+  EXPECT_NEAR(dk.share_evaluated, 0.3, 0.01);
+  EXPECT_LT(dc.share_evaluated, dk.share_evaluated);
   for (double w : wa) EXPECT_GE(w, 0.0);
   const std::vector<double> w_only_surprise = [&] {
     ConsensusParams p;
