@@ -80,18 +80,15 @@ struct PriorPlanes {
   Eigen::Matrix<double, Eigen::Dynamic, 13> fixed_terms;
   std::vector<std::int32_t> fixed_row;
   Eigen::Vector3d t_ref = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d R_ref = Eigen::Matrix3d::Identity();  ///< the prior's rotation
-  /// A particle keeps point k's prior correspondence only while it provably keeps the point inside its
-  /// prior voxel: the particle moves the point by |(R - R_ref) p + (t - t_ref)| <= |R - R_ref|_F |p| +
-  /// |t - t_ref|, which must stay below the point's distance to its voxel's faces at the prior
-  /// (fixed_margin_m; -1: no usable prior voxel) for |p| = fixed_range_m. Beyond, the particle measures
-  /// DistanceToMap's search, as without correspondence_at_prior: a particle that slides a point along a
+  /// A particle keeps point k's prior correspondence only while it keeps the point inside its prior voxel
+  /// (fixed_voxel: floor(T_prior p / voxel), NaN when unusable). Most particles provably do: a particle
+  /// R = R_prior Exp(dtheta), t = t_prior + dt moves the point by at most |dtheta| |p| + |dt|, below the
+  /// point's distance to its voxel's faces at the prior (fixed_margin_m; -1 when unusable) for |p| =
+  /// fixed_range_m; the others are checked by transforming the point. A particle that moves the point out
+  /// measures DistanceToMap's search, as without correspondence_at_prior: one that slides a point along a
   /// row of identical pillars into the next one still votes on what it meets there.
   std::vector<double> fixed_margin_m, fixed_range_m;
-  /// Whether a particle with the bounds |R - R_ref|_F and |t - t_ref| keeps point k's prior correspondence.
-  bool KeepsFixed(std::size_t k, double rotation_bound, double translation_bound) const {
-    return rotation_bound * fixed_range_m[k] + translation_bound < fixed_margin_m[k];
-  }
+  std::vector<Eigen::Vector3d> fixed_voxel;
 
   void Build(const Particle& prior, const std::vector<Eigen::Vector3d>& points_imu,
              const std::vector<std::size_t>& idx, const LocalMap& map);
@@ -207,6 +204,7 @@ void PriorPlanes::FixCorrespondences(const Particle& prior, const std::vector<Ei
   prior_plane.assign(idx.size(), -1);
   fixed_margin_m.assign(idx.size(), -1.0);
   fixed_range_m.assign(idx.size(), 0.0);
+  fixed_voxel.assign(idx.size(), Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const Eigen::Vector3d p_world = prior.R_world_imu * points_imu[idx[k]] + prior.p_world_imu;
     if (!p_world.allFinite()) continue;
@@ -216,6 +214,7 @@ void PriorPlanes::FixCorrespondences(const Particle& prior, const std::vector<Ei
     const Eigen::Vector3d f = p_world / v - voxel.cast<double>();  // in [0, 1)^3
     fixed_margin_m[k] = v * std::min(f.minCoeff(), (Eigen::Vector3d::Ones() - f).minCoeff());
     fixed_range_m[k] = points_imu[idx[k]].norm();
+    fixed_voxel[k] = voxel.cast<double>();
     std::optional<VoxelPlane> plane;
     const VoxelPlane* found = nullptr;
     SearchFaces(
@@ -230,7 +229,6 @@ void PriorPlanes::FixCorrespondences(const Particle& prior, const std::vector<Ei
     if (found != nullptr) prior_plane[k] = AddPlane(plane, planes);
   }
   t_ref = prior.p_world_imu;
-  R_ref = prior.R_world_imu;
   fixed_row.assign(idx.size(), -1);
   std::int32_t rows = 0;
   for (std::size_t k = 0; k < idx.size(); ++k) fixed_row[k] = prior_plane[k] < 0 ? -1 : rows++;
@@ -307,15 +305,16 @@ SetEvaluation EvaluateSet(const std::vector<Particle>& particles, const std::vec
             ll[m] = Vote(particles[m], points, idx, p.tau_c_m, literal, e.votes[m]);
           } else if (p.correspondence_at_prior) {
             const Particle& particle = particles[m];
-            prior_planes->FixedDistances(particle, fixed_d);
-            const double rotation_bound = (particle.R_world_imu - prior_planes->R_ref).norm();
-            const double translation_bound = (particle.p_world_imu - prior_planes->t_ref).norm();
+            const PriorPlanes& pp = *prior_planes;
+            pp.FixedDistances(particle, fixed_d);
+            const double dtheta = particle.delta.head<3>().norm(), dt = particle.delta.tail<3>().norm();
+            const double v = map.Params().voxel_size_m;
             const auto fixed = [&](std::size_t k) {
-              if (!prior_planes->KeepsFixed(k, rotation_bound, translation_bound)) {
-                return literal(k,
-                               Eigen::Vector3d(particle.R_world_imu * points[idx[k]] + particle.p_world_imu));
+              if (dtheta * pp.fixed_range_m[k] + dt >= pp.fixed_margin_m[k]) {  // it may leave the voxel
+                const Eigen::Vector3d q = particle.R_world_imu * points[idx[k]] + particle.p_world_imu;
+                if ((q / v).array().floor().matrix() != pp.fixed_voxel[k]) return literal(k, q);
               }
-              const std::int32_t row = prior_planes->fixed_row[k];
+              const std::int32_t row = pp.fixed_row[k];
               return row < 0 ? std::numeric_limits<double>::infinity()
                              : fixed_d[static_cast<std::size_t>(row)];
             };
