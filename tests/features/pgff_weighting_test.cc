@@ -240,14 +240,19 @@ TEST(PgffWeightingTest, SameSeedSameWeightsAndLazyShare) {
   EXPECT_NEAR(dk.share_evaluated, 0.3, 0.01);
   EXPECT_LT(dc.share_evaluated, dk.share_evaluated);
   for (double w : wa) EXPECT_GE(w, 0.0);
-  const std::vector<double> w_only_surprise = [&] {
-    ConsensusParams p;
-    p.ablation = ConsensusAblation::kNoParticles;
+  // The particles change the weights where they evaluate the aliased pillars: with the scan's surprise,
+  // which finds them surprising. The map's finds the row of pillars unsurprising (every pillar's 1.5 m
+  // region is that pillar: S < 0.05), so its evaluated 30 % is wall, on which every particle agrees.
+  const auto weights = [&](const SurpriseParams& surprise, ConsensusAblation ablation) {
+    ConsensusParams p = no_floor;
+    p.ablation = ablation;
     WeightingDiagnostics d;
-    return PgffWeighting(SurpriseParams{}, p, 5).Compute(s.points, NavState{}, P, s.map, d);
-  }();
-  EXPECT_NE(wa, w_only_surprise);
+    return PgffWeighting(surprise, p, 5).Compute(s.points, NavState{}, P, s.map, d);
+  };
+  const std::vector<double> w_only_surprise = weights(knn, ConsensusAblation::kNoParticles);
+  EXPECT_NE(weights(knn, ConsensusAblation::kNone), w_only_surprise);
   for (double w : w_only_surprise) EXPECT_GE(w, 1.0);  // w = w_S >= 1 without particles
+  EXPECT_EQ(wa, weights(SurpriseParams{}, ConsensusAblation::kNoParticles));
 }
 
 }  // namespace
