@@ -80,15 +80,15 @@ struct PriorPlanes {
   Eigen::Matrix<double, Eigen::Dynamic, 13> fixed_terms;
   std::vector<std::int32_t> fixed_row;
   Eigen::Vector3d t_ref = Eigen::Vector3d::Zero();
-  /// A particle keeps point k's prior correspondence only while it keeps the point inside its prior voxel
-  /// (fixed_voxel: floor(T_prior p / voxel), NaN when unusable). Most particles provably do: a particle
-  /// R = R_prior Exp(dtheta), t = t_prior + dt moves the point by at most |dtheta| |p| + |dt|, below the
-  /// point's distance to its voxel's faces at the prior (fixed_margin_m; -1 when unusable) for |p| =
-  /// fixed_range_m; the others are checked by transforming the point. A particle that moves the point out
-  /// measures DistanceToMap's search, as without correspondence_at_prior: one that slides a point along a
-  /// row of identical pillars into the next one still votes on what it meets there.
-  std::vector<double> fixed_margin_m, fixed_range_m;
-  std::vector<Eigen::Vector3d> fixed_voxel;
+  /// A particle keeps point k's prior correspondence only while it moves the point by less than a voxel
+  /// (a particle R = R_prior Exp(dtheta), t = t_prior + dt moves it by at most |dtheta| |p| + |dt|, with
+  /// |p| = fixed_range_m): within a voxel the plane met at the prior is still the local surface. Beyond,
+  /// it measures DistanceToMap's search, as without correspondence_at_prior: a particle that slides a
+  /// point along a row of identical pillars into the next one votes on what it meets there. Points
+  /// without a usable prior voxel always search (fixed_range_m = +inf). An IMU prior (millimetres,
+  /// hundredths of a degree) never reaches a voxel, so this costs one comparison per particle and point.
+  std::vector<double> fixed_range_m;
+  double voxel_m = 0.0;
 
   void Build(const Particle& prior, const std::vector<Eigen::Vector3d>& points_imu,
              const std::vector<std::size_t>& idx, const LocalMap& map);
@@ -191,30 +191,26 @@ void PriorPlanes::Build(const Particle& prior, const std::vector<Eigen::Vector3d
 }
 
 // Eq 12 with the correspondence fixed at the prior: DistanceToMap's search run once, at the prior pose,
-// so that every particle that keeps the point in its prior voxel (fixed_margin_m) measures the same
+// so that every particle that moves the point by less than a voxel (fixed_range_m) measures the same
 // point-plane pair. The particles then agree or disagree on one correspondence, as a point-to-plane update
-// would use it, and each vote is one plane distance; inside the voxel this equals the search per particle
-// whenever the faces are taken in the same order (tests/features/pgff_speed_test.cc). The planes are those
-// Build would look up (the voxel's own, then the face neighbours' by their centres), fetched only as far as
-// the search goes.
+// would use it, and each vote is one plane distance; with the point inside its prior voxel this equals
+// the search per particle whenever the faces are taken in the same order (tests/features/pgff_speed_test.cc).
+// The planes are those Build would look up (the voxel's own, then the face neighbours' by their centres),
+// fetched only as far as the search goes.
 void PriorPlanes::FixCorrespondences(const Particle& prior, const std::vector<Eigen::Vector3d>& points_imu,
                                      const std::vector<std::size_t>& idx, const LocalMap& map, double max_m) {
   const double v = map.Params().voxel_size_m;
   planes.clear();
   prior_plane.assign(idx.size(), -1);
-  fixed_margin_m.assign(idx.size(), -1.0);
-  fixed_range_m.assign(idx.size(), 0.0);
-  fixed_voxel.assign(idx.size(), Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  voxel_m = v;
+  fixed_range_m.assign(idx.size(), std::numeric_limits<double>::infinity());
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const Eigen::Vector3d p_world = prior.R_world_imu * points_imu[idx[k]] + prior.p_world_imu;
     if (!p_world.allFinite()) continue;
     const Eigen::Vector3i voxel = map.VoxelIndexOf(p_world);
     if (!VoxelBlockIndex::InRange(voxel) || (p_world / v).array().floor().matrix() != voxel.cast<double>())
       continue;  // Build's unusable points: no plane
-    const Eigen::Vector3d f = p_world / v - voxel.cast<double>();  // in [0, 1)^3
-    fixed_margin_m[k] = v * std::min(f.minCoeff(), (Eigen::Vector3d::Ones() - f).minCoeff());
     fixed_range_m[k] = points_imu[idx[k]].norm();
-    fixed_voxel[k] = voxel.cast<double>();
     std::optional<VoxelPlane> plane;
     const VoxelPlane* found = nullptr;
     SearchFaces(
@@ -308,11 +304,10 @@ SetEvaluation EvaluateSet(const std::vector<Particle>& particles, const std::vec
             const PriorPlanes& pp = *prior_planes;
             pp.FixedDistances(particle, fixed_d);
             const double dtheta = particle.delta.head<3>().norm(), dt = particle.delta.tail<3>().norm();
-            const double v = map.Params().voxel_size_m;
             const auto fixed = [&](std::size_t k) {
-              if (dtheta * pp.fixed_range_m[k] + dt >= pp.fixed_margin_m[k]) {  // it may leave the voxel
-                const Eigen::Vector3d q = particle.R_world_imu * points[idx[k]] + particle.p_world_imu;
-                if ((q / v).array().floor().matrix() != pp.fixed_voxel[k]) return literal(k, q);
+              if (dtheta * pp.fixed_range_m[k] + dt >= pp.voxel_m) {  // it may move the point a voxel
+                return literal(k,
+                               Eigen::Vector3d(particle.R_world_imu * points[idx[k]] + particle.p_world_imu));
               }
               const std::int32_t row = pp.fixed_row[k];
               return row < 0 ? std::numeric_limits<double>::infinity()

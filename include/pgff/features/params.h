@@ -132,10 +132,10 @@ struct ConsensusParams {
   /// examples/config/paper-literal.yaml): each evaluated point's plane is searched once, at the prior pose,
   /// and every particle's d(T_m p, M) of eq 12 is its distance to that plane, as a point-to-plane update
   /// would use it: one plane distance per particle and point (issue 22). A particle keeps the prior's
-  /// plane only while a bound on its displacement of the point keeps the point inside its prior voxel; past
-  /// that it searches as the literal path does, so aliasing along a row of identical structures still
-  /// shows when the prior is wide. With the point in its voxel it equals the search whenever the voxel has
-  /// its own plane (the faces otherwise are taken in the prior's order).
+  /// plane only while a bound on its displacement of the point stays below one map voxel; past that it
+  /// searches as the literal path does, so aliasing along a row of identical structures still shows when
+  /// the prior is wide (an IMU prior never gets there). With the point in its prior voxel it equals the
+  /// search whenever the voxel has its own plane (the faces otherwise are taken in the prior's order).
   bool correspondence_at_prior = true;
 
   ValidationErrors Validate() const;
