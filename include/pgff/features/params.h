@@ -69,8 +69,9 @@ struct SurpriseParams {
   /// scans; examples/config/paper-literal.yaml). cells (a pgff speed option) takes the covariance of the scan
   /// points in the 3 x 3 x 3 cells of cell_size_m around the point's cell from per-cell moments.
   /// Why map is the default (docs/RESULTS.md, "Issue 22: the cached descriptors become the default"): the
-  /// paper computes its descriptors this way too (cached in the map, updated as points are added), the
-  /// weighting costs 1.5-2.8 instead of 5-13 ms per frame, and the training sequences' ATE is no worse.
+  /// paper computes its descriptors this way too (cached in the map, updated as points are added), and the
+  /// weighting costs 1.4 / 2.6 ms instead of 5.5 / 12 ms per HDL-32E / HDL-64E frame; the ATE is even on
+  /// the training sequences and 2 % higher on average on five held-out ones.
   SurpriseNeighbourhood neighbourhood = SurpriseNeighbourhood::kMap;
   double cell_size_m = 0.5;  ///< cells mode: the cell edge (m)
   /// map mode: a block's cached values are recomputed when the point count of the 27 map blocks around it
