@@ -164,7 +164,7 @@ PoseCovariance AlongRowUncertainty() {
 }
 
 // Both correspondence rules: the search per particle, and the plane met at the prior, which a particle that
-// slides a point along the row (0.8 m) out of its voxel gives up for the search.
+// may move a point by a voxel or more (the prior spreads 0.8 m along the row) gives up for the search.
 TEST(ConsensusTest, UniquePlanesAgreeAliasedPillarsAndMovingObjectsDoNot) {
   const ConsensusScene s = MakeConsensusScene();
   for (const bool at_prior : {false, true}) {
