@@ -62,23 +62,23 @@ double SearchFaces(const Eigen::Vector3d& p_world, const Eigen::Vector3d& floor_
 // particle that moves the point to another voxel takes DistanceToMap's own path: the result is the same.
 struct PriorPlanes {
   struct Point {
-    Eigen::Vector3i voxel;  ///< VoxelIndexOf at the prior = floor(p / voxel), else unusable
+    Eigen::Vector3i voxel;  ///< UsablePriorVoxel at the prior (set when usable)
     bool usable = false;
     std::array<std::int32_t, 7> plane{};  ///< into planes: own voxel, then face 2 * axis + side; -1 none
   };
   std::vector<Point> points;  ///< by evaluated point (Build)
   std::vector<VoxelPlane> planes;
   /// ConsensusParams::correspondence_at_prior: the plane each point's search meets at the prior pose
-  /// (into planes, -1: none within tau_c), filled by FixCorrespondences instead of Build.
+  /// (into planes, -1: none within tau_c), filled by FixCorrespondences instead of Build. planes holds
+  /// only those, in point order, so this is also the point's row of fixed_terms.
   std::vector<std::int32_t> prior_plane;
   /// The distances to those planes as one affine function of the particle's pose per point: for point k
   /// on the plane (n, mean), n . (R p_k + t - mean) = <n p_k^T, R>_F + n . (t - t_ref) + n . (t_ref - mean),
   /// with t_ref the prior's position (small terms far from the world origin). Columns 0-8 hold n p_k^T
-  /// (row-major), 9-11 n, 12 the constant, by row of the points with a plane (fixed_row, -1 for none):
+  /// (row-major), 9-11 n, 12 the constant, by row of the points with a plane (prior_plane, -1 for none):
   /// a particle's distances are 13 passes over contiguous columns instead of a transform and a plane
   /// lookup per point (issue 22: the consensus's share of the frame). Filled by FixCorrespondences.
   Eigen::Matrix<double, Eigen::Dynamic, 13> fixed_terms;
-  std::vector<std::int32_t> fixed_row;
   Eigen::Vector3d t_ref = Eigen::Vector3d::Zero();
   /// A particle keeps point k's prior correspondence only while it moves the point by less than a voxel
   /// (a particle R = R_prior Exp(dtheta), t = t_prior + dt moves it by at most |dtheta| |p| + |dt|, with
@@ -95,9 +95,25 @@ struct PriorPlanes {
   void FixCorrespondences(const Particle& prior, const std::vector<Eigen::Vector3d>& points_imu,
                           const std::vector<std::size_t>& idx, const LocalMap& map, double max_m);
   double Distance(std::size_t k, const Eigen::Vector3d& p_world, const LocalMap& map, double max_m) const;
-  /// Eq 12's |d| of every evaluated point with a fixed plane to that plane, for one particle, by fixed_row.
+  /// Eq 12's |d| of every evaluated point with a fixed plane to that plane, for one particle, by prior_plane.
   void FixedDistances(const Particle& particle, std::vector<double>& out) const;
 };
+
+// The voxel of a point at the prior pose when its planes can be looked up there: VoxelIndexOf is in range
+// and unclamped (it equals floor(p / voxel)); otherwise nullopt, and the point's search is the literal one.
+std::optional<Eigen::Vector3i> UsablePriorVoxel(const Eigen::Vector3d& p_world, const LocalMap& map) {
+  if (!p_world.allFinite()) return std::nullopt;
+  const Eigen::Vector3i voxel = map.VoxelIndexOf(p_world);  // clamped: compared in double, never cast
+  const bool usable = VoxelBlockIndex::InRange(voxel) &&
+                      (p_world / map.Params().voxel_size_m).array().floor().matrix() == voxel.cast<double>();
+  return usable ? std::optional(voxel) : std::nullopt;
+}
+
+// The plane of a voxel's face neighbour (face 2 * axis + side, as SearchFaces numbers them), if any.
+std::optional<VoxelPlane> FacePlane(const LocalMap& map, Eigen::Vector3i voxel, int face) {
+  voxel[face / 2] += face % 2 == 0 ? -1 : 1;
+  return map.PlaneAt(map.VoxelCentre(voxel));
+}
 
 std::int32_t AddPlane(const std::optional<VoxelPlane>& plane, std::vector<VoxelPlane>& planes) {
   if (!plane) return -1;
@@ -168,25 +184,20 @@ std::vector<std::size_t> SystematicResample(const std::vector<double>& w, Rng& r
 
 void PriorPlanes::Build(const Particle& prior, const std::vector<Eigen::Vector3d>& points_imu,
                         const std::vector<std::size_t>& idx, const LocalMap& map) {
-  const double v = map.Params().voxel_size_m;
   points.assign(idx.size(), Point{});
   planes.clear();
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const Eigen::Vector3d p_world = prior.R_world_imu * points_imu[idx[k]] + prior.p_world_imu;
-    if (!p_world.allFinite()) continue;
     Point& point = points[k];
-    point.voxel = map.VoxelIndexOf(p_world);  // clamped: compared in double below, never cast
-    point.usable = VoxelBlockIndex::InRange(point.voxel) &&
-                   (p_world / v).array().floor().matrix() == point.voxel.cast<double>();
     point.plane.fill(-1);
-    if (!point.usable) continue;
+    const std::optional<Eigen::Vector3i> voxel = UsablePriorVoxel(p_world, map);
+    if (!voxel) continue;
+    point.usable = true;
+    point.voxel = *voxel;
     point.plane[0] = AddPlane(map.PlaneAt(map.VoxelCentre(point.voxel)), planes);
     if (point.plane[0] >= 0) continue;  // the faces are searched only when the own voxel has no plane
-    for (int face = 0; face < 6; ++face) {
-      Eigen::Vector3i neighbour = point.voxel;
-      neighbour[face / 2] += face % 2 == 0 ? -1 : 1;
-      point.plane[1 + face] = AddPlane(map.PlaneAt(map.VoxelCentre(neighbour)), planes);
-    }
+    for (int face = 0; face < 6; ++face)
+      point.plane[1 + face] = AddPlane(FacePlane(map, point.voxel, face), planes);
   }
 }
 
@@ -206,35 +217,29 @@ void PriorPlanes::FixCorrespondences(const Particle& prior, const std::vector<Ei
   fixed_range_m.assign(idx.size(), std::numeric_limits<double>::infinity());
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const Eigen::Vector3d p_world = prior.R_world_imu * points_imu[idx[k]] + prior.p_world_imu;
-    if (!p_world.allFinite()) continue;
-    const Eigen::Vector3i voxel = map.VoxelIndexOf(p_world);
-    if (!VoxelBlockIndex::InRange(voxel) || (p_world / v).array().floor().matrix() != voxel.cast<double>())
-      continue;  // Build's unusable points: no plane
+    const std::optional<Eigen::Vector3i> usable = UsablePriorVoxel(p_world, map);
+    if (!usable) continue;  // Build's unusable points: no plane
+    const Eigen::Vector3i& voxel = *usable;
     fixed_range_m[k] = points_imu[idx[k]].norm();
     std::optional<VoxelPlane> plane;
     const VoxelPlane* found = nullptr;
     SearchFaces(
         p_world, voxel.cast<double>(), v, max_m,
         [&](int face, const Eigen::Vector3d&) {
-          Eigen::Vector3i at = voxel;
-          if (face >= 0) at[face / 2] += face % 2 == 0 ? -1 : 1;
-          plane = map.PlaneAt(map.VoxelCentre(at));
+          plane = face < 0 ? map.PlaneAt(map.VoxelCentre(voxel)) : FacePlane(map, voxel, face);
           return plane ? &*plane : nullptr;
         },
         &found);
     if (found != nullptr) prior_plane[k] = AddPlane(plane, planes);
   }
   t_ref = prior.p_world_imu;
-  fixed_row.assign(idx.size(), -1);
-  std::int32_t rows = 0;
-  for (std::size_t k = 0; k < idx.size(); ++k) fixed_row[k] = prior_plane[k] < 0 ? -1 : rows++;
-  fixed_terms.resize(rows, 13);
+  fixed_terms.resize(static_cast<Eigen::Index>(planes.size()), 13);
   for (std::size_t k = 0; k < idx.size(); ++k) {
-    if (fixed_row[k] < 0) continue;
+    if (prior_plane[k] < 0) continue;
     const VoxelPlane& plane = planes[static_cast<std::size_t>(prior_plane[k])];
     const Eigen::Vector3d& n = plane.normal_world;
     const Eigen::Vector3d& p = points_imu[idx[k]];
-    auto row = fixed_terms.row(fixed_row[k]);
+    auto row = fixed_terms.row(prior_plane[k]);
     for (int i = 0; i < 3; ++i) {
       for (int j = 0; j < 3; ++j) row(3 * i + j) = n[i] * p[j];
       row(9 + i) = n[i];
@@ -309,7 +314,7 @@ SetEvaluation EvaluateSet(const std::vector<Particle>& particles, const std::vec
                 return literal(k,
                                Eigen::Vector3d(particle.R_world_imu * points[idx[k]] + particle.p_world_imu));
               }
-              const std::int32_t row = pp.fixed_row[k];
+              const std::int32_t row = pp.prior_plane[k];
               return row < 0 ? std::numeric_limits<double>::infinity()
                              : fixed_d[static_cast<std::size_t>(row)];
             };
