@@ -18,6 +18,12 @@ constexpr double kPaperRouteM = 1000.0;    // VBR's routes: ~0.9 km corridors, ~
 constexpr double kCampusRouteM = 2000.0;   // long enough for many revisits of the aliased streets
 constexpr const char* kRealism = "realistic";  // the error levels of issue 19 (see suite.h)
 
+// paper-sim's realistic sequences: issue 19's error levels, and the seed's LiDAR unit's elevation error.
+void MakeRealistic(SequenceSpec& s, std::uint64_t seed) {
+  s.realism = kRealism;
+  s.lidar_elevation_bias_deg = UnitElevationBiasDeg(seed);
+}
+
 SequenceSpec Walk(const std::string& world, std::uint64_t seed, double duration_s,
                   const std::string& suffix) {
   SequenceSpec s;
@@ -65,8 +71,7 @@ SequenceSpec Route(const std::string& world, const std::string& trajectory, std:
   s.trajectory = trajectory;
   s.vehicle_scale = trajectory == "vehicle";
   s.route_length_m = kPaperRouteM;
-  s.realism = kRealism;
-  s.lidar_elevation_bias_deg = UnitElevationBiasDeg(seed);
+  MakeRealistic(s, seed);
   return s;
 }
 
@@ -76,8 +81,7 @@ SequenceSpec Degenerate(const std::string& world, bool vehicle, std::uint64_t se
   s.type = "degenerate";
   s.trajectory = vehicle ? "vehicle" : "walking";
   s.vehicle_scale = vehicle;
-  s.realism = kRealism;
-  s.lidar_elevation_bias_deg = UnitElevationBiasDeg(seed);
+  MakeRealistic(s, seed);
   return s;
 }
 
@@ -135,8 +139,7 @@ SuiteSpec PaperSim(const fs::path& kitti_gt_dir, const std::vector<std::uint64_t
   for (std::uint64_t seed : seeds) {
     SequenceSpec campus = Campus(seed, 0.0, true, fmt::format("campus-2km-v-s{}", seed));
     campus.route_length_m = kCampusRouteM;
-    campus.realism = kRealism;
-    campus.lidar_elevation_bias_deg = UnitElevationBiasDeg(seed);
+    MakeRealistic(campus, seed);
     s.sequences.push_back(campus);
   }
   s.loop_odometry_method = "pgff";

@@ -47,6 +47,11 @@ class SequenceRun {
     return p;
   }
   void ProcessFrame(const loaders::Frame& frame);
+  /// A failure that is not bad input: the run stops with it as the reason, keeping the frames so far.
+  void Fail(const std::exception& e) {
+    stopped_ = fmt::format("{}: failed after {} frames: {}", info_.path, frames_, e.what());
+    failed_ = true;
+  }
   /// The back end's part of a frame with a pose (MappingWorker's consumer: on its thread when threaded).
   std::vector<LoopEvent> ConsumeFrame(const LioFrameOutput& out);
   void ReportLoops();
@@ -110,17 +115,13 @@ void SequenceRun::ProcessFrames(loaders::SequenceSource& source) {
     stopped_ = e.what();  // keep what was computed (DESIGN.md 1.6)
   } catch (const std::exception& e) {
     // Whatever library threw (Open3D, bad_alloc), the frames so far are kept and the reason is said.
-    stopped_ = fmt::format("{}: failed after {} frames: {}", info_.path, frames_, e.what());
-    failed_ = true;
+    Fail(e);
   }
   // The frames the back end has not reached yet are kept too (after a bad record as after the last).
   try {
     mapping_.Drain();
   } catch (const std::exception& e) {
-    if (stopped_.empty()) {
-      stopped_ = fmt::format("{}: failed after {} frames: {}", info_.path, frames_, e.what());
-      failed_ = true;
-    }
+    if (stopped_.empty()) Fail(e);
   }
   ReportLoops();
   if (options_.on_input_end) options_.on_input_end();
