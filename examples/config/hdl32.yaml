@@ -114,6 +114,7 @@ consensus:
   fixed_jitter_pos_m: 0.02  # jitter std of the no-coupling ablation (position) [m]
   reuse_prior_planes: true  # particles reuse the planes met at the prior pose (same distances; false: a search per particle)
   correspondence_at_prior: true  # every particle measures the plane met at the prior pose (one correspondence per point: faster)
+  settle_votes: true  # correspondence_at_prior: points no particle can move across tau_c vote once (false: per particle)
 
 degeneracy:
   mode: "project"  # off (the paper) | project: drop update information the scan geometry lacks

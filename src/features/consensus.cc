@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <numeric>
+#include <optional>
 
 #include "pgff/lie/so3.h"
 
@@ -76,9 +78,9 @@ struct PriorPlanes {
   /// on the plane (n, mean), n . (R p_k + t - mean) = <n p_k^T, R>_F + n . (t - t_ref) + n . (t_ref - mean),
   /// with t_ref the prior's position (small terms far from the world origin). Columns 0-8 hold n p_k^T
   /// (row-major), 9-11 n, 12 the constant, by row of the points with a plane (prior_plane, -1 for none):
-  /// a particle's distances are 13 passes over contiguous columns instead of a transform and a plane
-  /// lookup per point (issue 22: the consensus's share of the frame). Filled by FixCorrespondences.
-  Eigen::Matrix<double, Eigen::Dynamic, 13> fixed_terms;
+  /// a distance without a transform or a plane lookup, and the settled points' cost as one quadratic
+  /// form (SettledPoints; issue 22: the consensus's share of the frame). Filled by FixCorrespondences.
+  Eigen::Matrix<double, Eigen::Dynamic, 13, Eigen::RowMajor> fixed_terms;
   Eigen::Vector3d t_ref = Eigen::Vector3d::Zero();
   /// A particle keeps point k's prior correspondence only while it moves the point by less than a voxel
   /// (a particle R = R_prior Exp(dtheta), t = t_prior + dt moves it by at most |dtheta| |p| + |dt|, with
@@ -95,8 +97,10 @@ struct PriorPlanes {
   void FixCorrespondences(const Particle& prior, const std::vector<Eigen::Vector3d>& points_imu,
                           const std::vector<std::size_t>& idx, const LocalMap& map, double max_m);
   double Distance(std::size_t k, const Eigen::Vector3d& p_world, const LocalMap& map, double max_m) const;
-  /// Eq 12's |d| of every evaluated point with a fixed plane to that plane, for one particle, by prior_plane.
-  void FixedDistances(const Particle& particle, std::vector<double>& out) const;
+  /// The signed distance of each row's point to its plane at the prior pose (FixCorrespondences).
+  std::vector<double> prior_distance;
+  /// Eq 12's |d| of the point of one row of fixed_terms to its plane, for one particle.
+  double FixedDistance(std::int32_t row, const Particle& particle) const;
 };
 
 // The voxel of a point at the prior pose when its planes can be looked up there: VoxelIndexOf is in range
@@ -121,8 +125,8 @@ std::int32_t AddPlane(const std::optional<VoxelPlane>& plane, std::vector<VoxelP
   return static_cast<std::int32_t>(planes.size() - 1);
 }
 
-// Indicators (eq 12) and the tempered truncated log-likelihood (eq 14, see the header) of one particle
-// from its distances: distance_of(k) is d(T p, M) of evaluated point k.
+// Indicators (eq 12) of one particle from its distances, and the sum of its truncated squared distances
+// (eq 14's cost, see the header): distance_of(k) is d(T p, M) of evaluated point k.
 template <class DistanceOf>
 double VoteOnDistances(std::size_t count, double tau_c, DistanceOf&& distance_of,
                        std::vector<std::uint8_t>& votes) {
@@ -133,10 +137,15 @@ double VoteOnDistances(std::size_t count, double tau_c, DistanceOf&& distance_of
     const double truncated = std::min(d, tau_c);
     cost += truncated * truncated;
   }
-  return -cost / std::max<std::size_t>(1, count);
+  return cost;
 }
 
-// The same with distance(k, p_world) measured at the particle's T p of evaluated point k.
+// Eq 14's tempered truncated log-likelihood of a particle from its cost over `count` points.
+double LogLikelihood(double cost, std::size_t count) {
+  return -cost / static_cast<double>(std::max<std::size_t>(1, count));
+}
+
+// The votes and cost with distance(k, p_world) measured at the particle's T p of evaluated point k.
 template <class Distance>
 double Vote(const Particle& particle, const std::vector<Eigen::Vector3d>& points,
             const std::vector<std::size_t>& idx, double tau_c, Distance&& distance,
@@ -234,6 +243,7 @@ void PriorPlanes::FixCorrespondences(const Particle& prior, const std::vector<Ei
   }
   t_ref = prior.p_world_imu;
   fixed_terms.resize(static_cast<Eigen::Index>(planes.size()), 13);
+  prior_distance.assign(planes.size(), 0.0);
   for (std::size_t k = 0; k < idx.size(); ++k) {
     if (prior_plane[k] < 0) continue;
     const VoxelPlane& plane = planes[static_cast<std::size_t>(prior_plane[k])];
@@ -245,23 +255,19 @@ void PriorPlanes::FixCorrespondences(const Particle& prior, const std::vector<Ei
       row(9 + i) = n[i];
     }
     row(12) = n.dot(t_ref - plane.mean_world);
+    prior_distance[static_cast<std::size_t>(prior_plane[k])] =
+        n.dot(prior.R_world_imu * p) + row(12);  // n . (R p + t_ref - mean), t_ref = the prior's t
   }
 }
 
-void PriorPlanes::FixedDistances(const Particle& particle, std::vector<double>& out) const {
-  std::array<double, 12> g;  // the pose's coefficients of columns 0-11
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) g[3 * i + j] = particle.R_world_imu(i, j);
-    g[9 + i] = particle.p_world_imu[i] - t_ref[i];
+double PriorPlanes::FixedDistance(std::int32_t row, const Particle& particle) const {
+  const auto f = fixed_terms.row(row);
+  double d = f(12);
+  for (int i = 0; i < 3; ++i) {  // a fixed order of terms: the same bytes at any vector width
+    for (int j = 0; j < 3; ++j) d += f(3 * i + j) * particle.R_world_imu(i, j);
   }
-  const Eigen::Index rows = fixed_terms.rows();
-  out.assign(fixed_terms.col(12).data(), fixed_terms.col(12).data() + rows);
-  for (int c = 0; c < 12; ++c) {  // a fixed order of terms per point: the same bytes at any vector width
-    const double* f = fixed_terms.col(c).data();
-    const double gc = g[static_cast<std::size_t>(c)];
-    for (Eigen::Index r = 0; r < rows; ++r) out[static_cast<std::size_t>(r)] += f[r] * gc;
-  }
-  for (double& d : out) d = std::abs(d);
+  for (int i = 0; i < 3; ++i) d += f(9 + i) * (particle.p_world_imu[i] - t_ref[i]);
+  return std::abs(d);
 }
 
 double PriorPlanes::Distance(std::size_t k, const Eigen::Vector3d& p_world, const LocalMap& map,
@@ -281,46 +287,134 @@ double PriorPlanes::Distance(std::size_t k, const Eigen::Vector3d& p_world, cons
 
 struct SetEvaluation {
   std::vector<double> weights;
-  std::vector<std::vector<std::uint8_t>> votes;  ///< [particle][evaluated point]
+  /// [particle][j]: the vote on evaluated point voted[j] (every evaluated point unless `settled` is set).
+  std::vector<std::vector<std::uint8_t>> votes;
+  std::vector<std::size_t> voted;
+  /// Per evaluated point, with correspondence_at_prior: kVoted, or the vote every particle gives.
+  std::vector<std::uint8_t> settled;
+};
+constexpr std::uint8_t kVoted = 0, kAllOne = 1, kAllZero = 2;
+
+// correspondence_at_prior: the votes and the eq 14 cost of the points no particle can move across tau_c.
+// A particle R = R_prior Exp(dtheta), t = t_prior + dt moves point k by at most |dtheta| |p_k| + |dt| <=
+// B_k = max|dtheta| |p_k| + max|dt| (PriorPlanes::fixed_range_m). Where B_k < one voxel every particle keeps
+// the prior's plane, and the distance stays within B_k of the prior's d0_k; where also |d0_k| + B_k < tau_c
+// (or |d0_k| - B_k > tau_c, or no plane) every particle votes 1 (0). An IMU prior (millimetres) settles
+// nearly every point, and the settled points' cost needs no per-particle pass: on them d is affine in the
+// pose, d_k = d0_k + f_k . dg (f_k: row k of fixed_terms' columns 0-11, dg: the particle's columns minus
+// the prior's), so sum_k d_k^2 = [dg; 1]^T X^T X [dg; 1] with X = [f_k, d0_k] over the points voting 1 --
+// one 13 x 13 matrix per frame instead of a distance per particle and point (issue 22). The other points
+// vote per particle as before. Votes match the per-particle pass exactly (the margin covers the affine
+// form's rounding); the cost matches it to rounding.
+struct SettledPoints {
+  std::vector<std::uint8_t> state;  ///< per evaluated point: kVoted, kAllOne or kAllZero
+  std::vector<std::size_t> voted;   ///< the kVoted points
+  Eigen::Matrix<double, 13, 13> moments =
+      Eigen::Matrix<double, 13, 13>::Zero();  ///< X^T X (upper) of kAllOne
+  std::size_t all_zero = 0;
+
+  /// settle = false leaves every point kVoted (ConsensusParams::settle_votes).
+  SettledPoints(const std::vector<Particle>& particles, const PriorPlanes& pp, double tau_c, bool settle) {
+    constexpr double kMarginM = 1e-9;  // >> the affine form's rounding (~1e-13 m at 50 m range)
+    double max_dtheta = 0.0, max_dt = 0.0;
+    for (const Particle& particle : particles) {
+      max_dtheta = std::max(max_dtheta, particle.delta.head<3>().norm());
+      max_dt = std::max(max_dt, particle.delta.tail<3>().norm());
+    }
+    const std::size_t count = pp.prior_plane.size();
+    state.assign(count, kVoted);
+    Eigen::Matrix<double, 13, 1> x;
+    for (std::size_t k = 0; k < count; ++k) {
+      const double range_m = pp.fixed_range_m[k];
+      if (!settle || !std::isfinite(range_m)) {
+        voted.push_back(k);
+        continue;
+      }
+      const double bound_m = max_dtheta * range_m + max_dt;
+      if (!(bound_m < pp.voxel_m)) {
+        voted.push_back(k);
+        continue;
+      }
+      const std::int32_t row = pp.prior_plane[k];
+      if (row < 0) {
+        state[k] = kAllZero;
+        ++all_zero;
+        continue;
+      }
+      x.head<12>() = pp.fixed_terms.row(row).head<12>().transpose();
+      x[12] = pp.prior_distance[static_cast<std::size_t>(row)];
+      if (std::abs(x[12]) + bound_m + kMarginM < tau_c) {
+        state[k] = kAllOne;
+        moments.selfadjointView<Eigen::Upper>().rankUpdate(x);
+      } else if (std::abs(x[12]) - bound_m - kMarginM > tau_c) {
+        state[k] = kAllZero;
+        ++all_zero;
+      } else {
+        voted.push_back(k);
+      }
+    }
+  }
+  /// Sum over the kAllOne points of the particle's squared distances (the quadratic form above).
+  double AllOneCost(const Particle& particle, const Particle& prior) const {
+    Eigen::Matrix<double, 13, 1> dg;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) dg[3 * i + j] = particle.R_world_imu(i, j) - prior.R_world_imu(i, j);
+      dg[9 + i] = particle.p_world_imu[i] - prior.p_world_imu[i];
+    }
+    dg[12] = 1.0;
+    return dg.dot(moments.selfadjointView<Eigen::Upper>() * dg);
+  }
 };
 
-// prior_planes: null for the literal search per particle and point.
-SetEvaluation EvaluateSet(const std::vector<Particle>& particles, const std::vector<Eigen::Vector3d>& points,
-                          const std::vector<std::size_t>& idx, const LocalMap& map, const ConsensusParams& p,
-                          const PriorPlanes* prior_planes) {
+// prior_planes: null for the literal search per particle and point. prior: the particle at the prior pose.
+SetEvaluation EvaluateSet(const std::vector<Particle>& particles, const Particle& prior,
+                          const std::vector<Eigen::Vector3d>& points, const std::vector<std::size_t>& idx,
+                          const LocalMap& map, const ConsensusParams& p, const PriorPlanes* prior_planes) {
   SetEvaluation e;
   std::vector<double> ll(particles.size());
-  e.votes.assign(particles.size(), std::vector<std::uint8_t>(idx.size()));
   const auto literal = [&](std::size_t, const Eigen::Vector3d& q) {
     return ParticleConsensus::DistanceToMap(q, map, p.tau_c_m);
   };
   const auto cached = [&](std::size_t k, const Eigen::Vector3d& q) {
     return prior_planes->Distance(k, q, map, p.tau_c_m);
   };
+  const bool fixed_path = prior_planes != nullptr && p.correspondence_at_prior;
+  std::optional<SettledPoints> settled;
+  if (fixed_path) {
+    settled.emplace(particles, *prior_planes, p.tau_c_m, p.settle_votes);
+    e.voted = settled->voted;
+    e.settled = settled->state;
+  } else {
+    e.voted.resize(idx.size());
+    std::iota(e.voted.begin(), e.voted.end(), std::size_t{0});
+  }
+  e.votes.assign(particles.size(), std::vector<std::uint8_t>(e.voted.size()));
   // Particles are independent (each writes its own ll and votes): parallel, thread-count independent.
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, particles.size(), 4), [&](const tbb::blocked_range<std::size_t>& r) {
-        std::vector<double> fixed_d;
         for (std::size_t m = r.begin(); m != r.end(); ++m) {
           if (prior_planes == nullptr) {
-            ll[m] = Vote(particles[m], points, idx, p.tau_c_m, literal, e.votes[m]);
-          } else if (p.correspondence_at_prior) {
+            ll[m] =
+                LogLikelihood(Vote(particles[m], points, idx, p.tau_c_m, literal, e.votes[m]), idx.size());
+          } else if (fixed_path) {
             const Particle& particle = particles[m];
             const PriorPlanes& pp = *prior_planes;
-            pp.FixedDistances(particle, fixed_d);
             const double dtheta = particle.delta.head<3>().norm(), dt = particle.delta.tail<3>().norm();
-            const auto fixed = [&](std::size_t k) {
+            const auto fixed = [&](std::size_t j) {
+              const std::size_t k = e.voted[j];
               if (dtheta * pp.fixed_range_m[k] + dt >= pp.voxel_m) {  // it may move the point a voxel
                 return literal(k,
                                Eigen::Vector3d(particle.R_world_imu * points[idx[k]] + particle.p_world_imu));
               }
               const std::int32_t row = pp.prior_plane[k];
-              return row < 0 ? std::numeric_limits<double>::infinity()
-                             : fixed_d[static_cast<std::size_t>(row)];
+              return row < 0 ? std::numeric_limits<double>::infinity() : pp.FixedDistance(row, particle);
             };
-            ll[m] = VoteOnDistances(idx.size(), p.tau_c_m, fixed, e.votes[m]);
+            const double cost = VoteOnDistances(e.voted.size(), p.tau_c_m, fixed, e.votes[m]) +
+                                settled->AllOneCost(particle, prior) +
+                                static_cast<double>(settled->all_zero) * p.tau_c_m * p.tau_c_m;
+            ll[m] = LogLikelihood(cost, idx.size());
           } else {
-            ll[m] = Vote(particles[m], points, idx, p.tau_c_m, cached, e.votes[m]);
+            ll[m] = LogLikelihood(Vote(particles[m], points, idx, p.tau_c_m, cached, e.votes[m]), idx.size());
           }
         }
       });
@@ -374,7 +468,7 @@ ConsensusResult ParticleConsensus::Evaluate(const std::vector<Eigen::Vector3d>& 
     prior_planes.Build(prior_particle, points_imu, idx, map);
   }
   const PriorPlanes* planes = use_planes ? &prior_planes : nullptr;
-  SetEvaluation set = EvaluateSet(particles, points_imu, idx, map, params_, planes);
+  SetEvaluation set = EvaluateSet(particles, prior_particle, points_imu, idx, map, params_, planes);
   r.n_eff = r.n_eff_after = EffectiveSampleSize(set.weights);
   if (r.n_eff < params_.gamma * r.num_particles) {  // eqs 16-17
     PoseCovariance jitter = params_.eta * Sigma_pose;
@@ -389,15 +483,22 @@ ConsensusResult ParticleConsensus::Evaluate(const std::vector<Eigen::Vector3d>& 
       resampled.push_back(MakeParticle(prior, particles[j].delta + rng_.MultivariateGaussian(jitter)));
     }
     particles = std::move(resampled);
-    set = EvaluateSet(particles, points_imu, idx, map, params_, planes);
+    set = EvaluateSet(particles, prior_particle, points_imu, idx, map, params_, planes);
     r.n_eff_after = EffectiveSampleSize(set.weights);
     r.resampled = true;
   }
   r.max_weight = *std::max_element(set.weights.begin(), set.weights.end());
-  for (std::size_t k = 0; k < idx.size(); ++k) {  // Algorithm 1 line 19
+  r.settled = set.settled.size() - set.voted.size();
+  // Algorithm 1 line 19. A point every particle votes 1 on gets the sum of the weights, as the loop gives it.
+  double all_one = 0.0;
+  for (std::size_t m = 0; m < particles.size(); ++m) all_one += set.weights[m];  // = weights[m] * vote 1
+  for (std::size_t k = 0; k < set.settled.size(); ++k) {
+    if (set.settled[k] != kVoted) r.consensus[idx[k]] = set.settled[k] == kAllOne ? all_one : 0.0;
+  }
+  for (std::size_t j = 0; j < set.voted.size(); ++j) {
     double c = 0.0;
-    for (std::size_t m = 0; m < particles.size(); ++m) c += set.weights[m] * set.votes[m][k];
-    r.consensus[idx[k]] = c;
+    for (std::size_t m = 0; m < particles.size(); ++m) c += set.weights[m] * set.votes[m][j];
+    r.consensus[idx[set.voted[j]]] = c;
   }
   return r;
 }

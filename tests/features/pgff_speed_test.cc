@@ -80,10 +80,12 @@ struct ConsensusScene {
     Sigma.diagonal() << Eigen::Vector3d::Constant(std::pow(0.2 * sigma_pos_m, 2)),
         Eigen::Vector3d::Constant(sigma_pos_m * sigma_pos_m);
   }
-  ConsensusResult Run(bool reuse_prior_planes, std::uint64_t seed = 11, bool at_prior = false) const {
+  ConsensusResult Run(bool reuse_prior_planes, std::uint64_t seed = 11, bool at_prior = false,
+                      bool settle = true) const {
     ConsensusParams params;
     params.reuse_prior_planes = reuse_prior_planes;
     params.correspondence_at_prior = at_prior;
+    params.settle_votes = settle;
     ParticleConsensus consensus(params, seed);
     return consensus.Evaluate(points_imu, evaluate, prior, Sigma, map);
   }
@@ -157,15 +159,48 @@ TEST(ConsensusFastPathTest, CorrespondenceAtPriorEqualsTheSearchForATinySpread) 
   EXPECT_GT(differ, 0);
 }
 
+// settle_votes: the points no particle can move across tau_c (or out of their voxel) vote once. Their
+// votes are those of the pass per particle, so C moves only by the rounding of the particle weights (their
+// cost is a quadratic form, summed in another order); a vote flipped by a wrong bound would move C by ~1/M.
+TEST(ConsensusFastPathTest, SettledVotesAreThoseOfThePassPerParticle) {
+  for (const double sigma_pos_m : {0.001, 0.01, 0.05}) {
+    SCOPED_TRACE(sigma_pos_m);
+    const ConsensusScene scene(sigma_pos_m);
+    const ConsensusResult settled = scene.Run(true, 11, true, true), each = scene.Run(true, 11, true, false);
+    ASSERT_EQ(settled.consensus.size(), each.consensus.size());
+    for (std::size_t i = 0; i < settled.consensus.size(); ++i) {
+      EXPECT_EQ(std::isfinite(settled.consensus[i]), std::isfinite(each.consensus[i])) << i;
+      if (std::isfinite(each.consensus[i])) {
+        EXPECT_NEAR(settled.consensus[i], each.consensus[i], 1e-12) << i;
+      }
+    }
+    EXPECT_NEAR(settled.n_eff, each.n_eff, 1e-9);
+    EXPECT_EQ(settled.resampled, each.resampled);
+    EXPECT_EQ(each.settled, 0u);
+    std::cout << "sigma " << sigma_pos_m << " m: " << settled.settled << " of " << settled.evaluated
+              << " points settled\n";
+    // A millimetre prior settles nearly every point; at 5 cm particles move points across voxel faces.
+    if (sigma_pos_m == 0.001) {
+      EXPECT_GT(settled.settled, settled.evaluated * 9 / 10);
+    }
+    if (sigma_pos_m == 0.05) {
+      EXPECT_LT(settled.settled, settled.evaluated / 2);
+    }
+  }
+}
+
 TEST(ConsensusFastPathTest, ConsensusDoesNotDependOnTheThreadCount) {
   const ConsensusScene scene(0.01);
-  ConsensusResult one_thread;
-  {
-    const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
-    one_thread = scene.Run(true);
+  for (const bool at_prior : {false, true}) {
+    SCOPED_TRACE(at_prior);
+    ConsensusResult one_thread;
+    {
+      const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+      one_thread = scene.Run(true, 11, at_prior);
+    }
+    const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
+    ExpectSameConsensus(one_thread, scene.Run(true, 11, at_prior));
   }
-  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
-  ExpectSameConsensus(one_thread, scene.Run(true));
 }
 
 // Eq 9 by brute force: every voxel of the point set within r_v of the point's voxel, in a fixed order.

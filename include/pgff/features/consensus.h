@@ -39,6 +39,7 @@ struct ConsensusResult {
   double max_weight = 0.0;         ///< largest normalised particle weight (of the final set)
   bool resampled = false;
   std::size_t evaluated = 0;
+  std::size_t settled = 0;  ///< evaluated points voted on once, for every particle (settle_votes)
 };
 
 class ParticleConsensus {

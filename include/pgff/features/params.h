@@ -138,6 +138,12 @@ struct ConsensusParams {
   /// the prior is wide (an IMU prior never gets there). With the point in its prior voxel it equals the
   /// search whenever the voxel has its own plane (the faces otherwise are taken in the prior's order).
   bool correspondence_at_prior = true;
+  /// With correspondence_at_prior: a point no particle can move out of its voxel nor across tau_c takes
+  /// the vote all particles give it without a pass per particle, and those points' eq 14 cost is one
+  /// quadratic form in the pose (consensus.cc, SettledPoints): the same votes, the cost to rounding. An
+  /// IMU prior settles nearly every point (issue 22: 0.70 -> 0.25 ms on an HDL-64E frame). false votes
+  /// every point per particle; it is there to check the shortcut.
+  bool settle_votes = true;
 
   ValidationErrors Validate() const;
 
@@ -166,6 +172,8 @@ struct ConsensusParams {
       "particles reuse the planes met at the prior pose (same distances; false: a search per particle)");
     v("correspondence_at_prior", correspondence_at_prior, "",
       "every particle measures the plane met at the prior pose (one correspondence per point: faster)");
+    v("settle_votes", settle_votes, "",
+      "correspondence_at_prior: points no particle can move across tau_c vote once (false: per particle)");
   }
 };
 
