@@ -15,6 +15,7 @@ std::vector<double> CombineWeights(const std::vector<double>& S, const std::vect
   const std::size_t n = S.size();
   std::vector<double> w(n);
   last = PointWeights{};
+  last.surprise.reserve(n), last.consensus.reserve(n), last.weight.reserve(n), last.evaluated.reserve(n);
   double sum_s = 0, sum_c = 0, sum_w = 0;
   // Most points share a C (the skipped points' mean, 0 or 1): pow once per run of equal C, the same bytes.
   double last_c = 1.0, last_pow = std::pow(1.0, beta);

@@ -86,6 +86,7 @@ MapSurprise::MapSurprise(const SurpriseParams& params) : params_(params) {
 void MapSurprise::Clear() {
   entry_of_block_.Clear();
   entries_.clear();
+  work_.clear();
   synced_ = false;
 }
 
@@ -96,6 +97,7 @@ std::uint32_t MapSurprise::FindOrAdd(const Eigen::Vector3i& block) {
     j = static_cast<std::uint32_t>(entries_.size());
     entries_.emplace_back();
     entries_.back().block = block;
+    work_.emplace_back();
     entry_of_block_.Insert(key, j);
   }
   return j;
@@ -218,6 +220,7 @@ void MapSurprise::LocatePoints(const std::vector<Eigen::Vector3d>& points_imu,
   const Eigen::Vector3i margin = Eigen::Vector3i::Constant(2 * B::kBlockSide);
   Eigen::Vector3i last_block(0, 0, 0);
   std::uint32_t j = kNone;  // consecutive scan points mostly share a block: one probe for them
+  BlockWork* work = nullptr;
   for (std::size_t i = 0; i < points_imu.size(); ++i) {
     const Eigen::Vector3d p_world = R_world_imu * points_imu[i] + p_world_imu;
     if (!p_world.allFinite()) continue;
@@ -227,11 +230,11 @@ void MapSurprise::LocatePoints(const std::vector<Eigen::Vector3d>& points_imu,
     if (j == kNone || block != last_block) {
       j = FindOrAdd(block);
       last_block = block;
+      work = &Work(j);
+      if (work->queried_cells == 0) f.queried.push_back(j);
     }
-    Entry::FrameWork& work = Work(entries_[j]);
-    if (work.queried_cells == 0) f.queried.push_back(j);
     f.cell_of_point[i] = static_cast<std::uint8_t>(B::CellOf(v));
-    work.queried_cells |= std::uint64_t{1} << f.cell_of_point[i];
+    work->queried_cells |= std::uint64_t{1} << f.cell_of_point[i];
     f.entry_of_point[i] = j;
   }
 }
@@ -240,17 +243,21 @@ void MapSurprise::LocatePoints(const std::vector<Eigen::Vector3d>& points_imu,
 // voxel within r_v of them (eq 9), block by block through the ball masks. Checks every entry it touches.
 void MapSurprise::PlanWork(const LocalMap& map, Frame& f) {
   const auto need_desc = [&](std::uint32_t j, std::uint64_t cells) {
-    Entry::FrameWork& work = Work(entries_[j]);
+    BlockWork& work = Work(j);
     if (work.need_desc == 0) f.touched.push_back(j);
     work.need_desc |= cells;
   };
   for (const std::uint32_t j : f.queried) {
-    Entry::FrameWork& queried = Work(entries_[j]);
-    f.queried_voxels += static_cast<std::size_t>(__builtin_popcountll(queried.queried_cells));
-    const std::uint32_t* own = map.VoxelIndex().Block(entries_[j].block);
-    queried.map_occupancy = own == nullptr ? 0 : map.VoxelIndex().Occupancy(own);
+    std::uint64_t queried_cells = 0;
+    {
+      BlockWork& queried = Work(j);  // not held past FindOrAdd below, which may move work_
+      queried_cells = queried.queried_cells;
+      const std::uint32_t* own = map.VoxelIndex().Block(entries_[j].block);
+      queried.map_occupancy = own == nullptr ? 0 : map.VoxelIndex().Occupancy(own);
+    }
+    f.queried_voxels += static_cast<std::size_t>(__builtin_popcountll(queried_cells));
     Check(entries_[j], map);
-    const std::uint64_t need_s = queried.queried_cells & ~entries_[j].s_valid;
+    const std::uint64_t need_s = queried_cells & ~entries_[j].s_valid;
     if (need_s == 0) continue;
     Frame::SurpriseWork work{j, need_s, {}, {}};
     work.near.fill(VoxelHashIndex::kNotFound);
@@ -279,7 +286,7 @@ void MapSurprise::PlanWork(const LocalMap& map, Frame& f) {
 void MapSurprise::RunWork(const LocalMap& map, Frame& f) {
   std::vector<std::uint32_t> desc_work;
   for (const std::uint32_t j : f.touched) {
-    std::uint64_t& cells = Work(entries_[j]).need_desc;
+    std::uint64_t& cells = Work(j).need_desc;
     cells &= ~entries_[j].desc_valid;
     if (cells == 0) continue;
     desc_work.push_back(j);
@@ -288,8 +295,8 @@ void MapSurprise::RunWork(const LocalMap& map, Frame& f) {
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, desc_work.size(), 4),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t k = r.begin(); k != r.end(); ++k) {
-                        Entry& e = entries_[desc_work[k]];
-                        ComputeDescriptors(e, e.work.need_desc, map);
+                        const std::uint32_t j = desc_work[k];
+                        ComputeDescriptors(entries_[j], work_[j].need_desc, map);
                       }
                     });
   tbb::parallel_for(
@@ -322,7 +329,7 @@ SurpriseResult MapSurprise::Results(const Frame& f, const Eigen::Matrix3d& R_wor
     const Entry& e = entries_[f.entry_of_point[i]];
     const int c = f.cell_of_point[i];
     if ((e.isolated >> c) & 1) ++out.points_without_neighbours;
-    if (((e.work.map_occupancy >> c) & 1) == 0) ++out.points_outside_map_voxels;
+    if (((work_[f.entry_of_point[i]].map_occupancy >> c) & 1) == 0) ++out.points_outside_map_voxels;
     out.descriptors[i] = e.desc[c];
     out.regional[i] = e.regional[c];
     out.surprise[i] = e.surprise[c];

@@ -83,16 +83,20 @@ class MapSurprise {
     std::array<std::uint16_t, kCells> count;  // the voxel's map points when desc was computed (eq 9 weight)
     std::array<Descriptor, kCells> regional;
     std::array<double, kCells> surprise;
-    struct FrameWork {  // this Compute's lists for the block (Work() clears them once per frame)
-      std::uint64_t frame = 0;
-      std::uint64_t queried_cells = 0;  // cells scan points fell in
-      std::uint64_t need_desc = 0;      // descriptors to compute
-      std::uint64_t map_occupancy = 0;  // the map's occupied cells (queried blocks)
-    } work;
   };
-  Entry::FrameWork& Work(Entry& e) const {
-    if (e.work.frame != frame_) e.work = Entry::FrameWork{frame_};
-    return e.work;
+  // One Compute's lists for a block (Work() clears them once per frame). Beside the entries, not in them:
+  // LocatePoints and PlanWork touch these for every block in view, and a ~5.5 kB entry each would be a
+  // cache miss apiece (issue 22).
+  struct BlockWork {
+    std::uint64_t frame = 0;
+    std::uint64_t queried_cells = 0;  // cells scan points fell in
+    std::uint64_t need_desc = 0;      // descriptors to compute
+    std::uint64_t map_occupancy = 0;  // the map's occupied cells (queried blocks)
+  };
+  BlockWork& Work(std::uint32_t j) {
+    BlockWork& w = work_[j];
+    if (w.frame != frame_) w = BlockWork{frame_};
+    return w;
   }
 
   struct Frame;  // one Compute's work lists (surprise_map.cc)
@@ -113,6 +117,7 @@ class MapSurprise {
   std::vector<std::uint64_t> ball_mask_;  // [p * 27 + n]: cells of neighbour block n within r_v of cell p
   VoxelHashIndex entry_of_block_;
   std::deque<Entry> entries_;  // not a vector: growing it would copy every ~5.5 kB entry (a cost spike)
+  std::vector<BlockWork> work_;  // by entry
   bool synced_ = false;
   std::uint64_t generation_ = 0;  // LocalMap::Generation() at the last sync
   std::uint64_t frame_ = 0;
