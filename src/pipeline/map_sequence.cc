@@ -176,9 +176,8 @@ RunSummary SequenceRun::Finish(Clock::time_point t0) {
   outputs.loop_audit = session_.loop_closer();
   outputs.loop_events = session_.loop_events();
   nlohmann::json map_stats;
-  // The map without loops first and freed, then the corrected one: never both in memory.
-  const std::optional<nlohmann::json> before_loops = session_.OdometryMapResidual();
-  outputs.map = session_.BuildGlobalMap(&map_stats);
+  std::optional<nlohmann::json> before_loops;
+  outputs.map = session_.BuildFinalMaps(&map_stats, &before_loops);
   RunSummary summary;
   summary.plan = plan_;
   summary.frames = frames_;

@@ -4,10 +4,12 @@
 #include "pgff/pipeline/mapping_session.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "pgff/eval/metrics.h"
@@ -125,6 +127,26 @@ TEST(MappingSessionLoops, CommittedRevisitCorrectsTheDriftedTrajectory) {
   EXPECT_GT(last_odometry, 2.0);
   EXPECT_LT(ate_corrected, 0.5 * ate_odometry);
   EXPECT_LT(last_corrected, 0.25 * last_odometry);
+}
+
+// The end of a run builds the map without loops and the corrected map at once (the circuit's store spills
+// nothing): the same bytes as the two built alone, and the loops make the map sharper.
+TEST(MappingSessionLoops, FinalMapsEqualTheSeparateBuildsAndLoopsSharpenTheMap) {
+  const CircuitRun& run = DeferredCircuit();
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
+  nlohmann::json stats, alone_stats;
+  std::optional<nlohmann::json> before_loops;
+  const AttributedCloud map = run.session->BuildFinalMaps(&stats, &before_loops);
+  const AttributedCloud alone = run.session->BuildGlobalMap(&alone_stats);
+  ASSERT_TRUE(before_loops.has_value());
+  EXPECT_EQ(*before_loops, *run.session->OdometryMapResidual());
+  EXPECT_EQ(stats, alone_stats);
+  ASSERT_EQ(map.points.size(), alone.points.size());
+  for (std::size_t i = 0; i < map.points.size(); ++i) ASSERT_EQ(map.points[i], alone.points[i]) << i;
+  const nlohmann::json quality = run.session->MapQuality(map, before_loops);
+  std::printf("map residual before loops %s, after %s\n", quality["before_loops"].dump().c_str(),
+              quality["after_loops"].dump().c_str());
+  EXPECT_LT(quality["after_loops"]["mean_m"].get<double>(), quality["before_loops"]["mean_m"].get<double>());
 }
 
 // Why MappingSession never hands corrected poses back to the loop closer (LoopCloser keeps no

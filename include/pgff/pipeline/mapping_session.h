@@ -73,8 +73,13 @@ class MappingSession {
   AttributedCloud BuildGlobalMap(nlohmann::json* stats = nullptr) const;
   /// The map residual (mapping/map_quality.h) of the keyframes at their odometry poses, the map the run
   /// would have made without loops; nullopt when no loop was committed (it is then BuildGlobalMap's).
-  /// Called before BuildGlobalMap, so that the two maps are never in memory together.
   std::optional<nlohmann::json> OdometryMapResidual() const;
+  /// The end of a run: BuildGlobalMap's map and stats, and OdometryMapResidual into before_loops. Both
+  /// are built at once on two threads (run.threads permitting) when the keyframe store spilled nothing:
+  /// its scans then fit keyframes.store_memory_mb, and the two maps together stay a few hundred MB. A
+  /// store that spilled holds a map of a GB or more (1.6 GB on a 2 km drive): one after the other then,
+  /// the map without loops freed before the corrected one is built, never both in memory.
+  AttributedCloud BuildFinalMaps(nlohmann::json* stats, std::optional<nlohmann::json>* before_loops) const;
   /// run.json's map_quality block: the ground-truth-free map residual of corrected_map (BuildGlobalMap's)
   /// and "before_loops" (OdometryMapResidual's; equal to "after_loops" when no loop was committed).
   /// Lower is a sharper map.
