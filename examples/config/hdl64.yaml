@@ -71,7 +71,7 @@ iekf:
 
 gnc:
   loss: "tls"  # tls|geman-mcclure
-  noise_bound_m: 0.1  # inlier residual bound c-bar [m]
+  noise_bound_m: 0.15  # inlier residual bound c-bar [m]
   mu_step: 1.4  # GNC continuation factor
   max_steps: 10  # maximum GNC steps
 

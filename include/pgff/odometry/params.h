@@ -78,7 +78,12 @@ struct IekfParams {
 
 struct GncParams {
   GncLoss loss = GncLoss::kTls;       ///< tls | geman-mcclure
-  double noise_bound_m = 0.1;         ///< c-bar: inlier residual bound
+  /// c-bar: inlier residual bound. 0.15 m, not 0.1 (3 sigma of point_noise_std_m): on the realistic
+  /// sensor (range noise, beam elevation error) 0.1 m cut the few points that hold a corridor's axis and
+  /// the estimate slid 6.4 m along it (held-out corridor seed 103, docs/RESULTS.md "GNC's noise bound").
+  /// Chosen on the training corridors (paper-sim seeds 1-3, 120 s: mean ATE 0.100 / 0.094 / 0.094 m at
+  /// 0.1 / 0.15 / 0.2) and ideal corridor walks (0.0068 / 0.0078 / 0.0088 m).
+  double noise_bound_m = 0.15;
   double mu_step = 1.4;               ///< factor by which mu moves towards the non-convex loss per iteration
   int max_steps = 10;                 ///< GNC steps (each one IEKF iteration)
 
