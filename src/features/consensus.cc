@@ -488,7 +488,7 @@ ConsensusResult ParticleConsensus::Evaluate(const std::vector<Eigen::Vector3d>& 
     r.resampled = true;
   }
   r.max_weight = *std::max_element(set.weights.begin(), set.weights.end());
-  r.settled = set.settled.size() - set.voted.size();
+  r.settled = set.settled.empty() ? 0 : set.settled.size() - set.voted.size();  // empty: every point voted
   // Algorithm 1 line 19. A point every particle votes 1 on gets the sum of the weights, as the loop gives it.
   double all_one = 0.0;
   for (std::size_t m = 0; m < particles.size(); ++m) all_one += set.weights[m];  // = weights[m] * vote 1

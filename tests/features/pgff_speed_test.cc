@@ -177,6 +177,7 @@ TEST(ConsensusFastPathTest, SettledVotesAreThoseOfThePassPerParticle) {
     EXPECT_NEAR(settled.n_eff, each.n_eff, 1e-9);
     EXPECT_EQ(settled.resampled, each.resampled);
     EXPECT_EQ(each.settled, 0u);
+    EXPECT_EQ(scene.Run(false).settled, 0u);  // the literal search votes every point per particle
     std::cout << "sigma " << sigma_pos_m << " m: " << settled.settled << " of " << settled.evaluated
               << " points settled\n";
     // A millimetre prior settles nearly every point; at 5 cm particles move points across voxel faces.
