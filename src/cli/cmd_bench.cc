@@ -44,6 +44,8 @@ void AddBenchCommand(CLI::App& app, Context& ctx) {
       "--shared-data", o->shared_data,
       "folder with trajectories/kitti_gt/NN.txt (default: $PGFF_SHARED_DATA_DIR, else the build's)");
   sub->add_flag("--keep-maps", o->keep_maps, "keep map.ply of every run (default: only the report run's)");
+  sub->add_flag("--drop-sequences", o->drop_sequences,
+                "delete each sequence once its runs are done (not the report sequence): bounds the disk");
   sub->callback([o, &ctx] {
     o->quiet = ctx.quiet;
     // In-process runs print what `pgff run` prints and are evaluated as `pgff eval run` does.

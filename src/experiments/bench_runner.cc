@@ -142,10 +142,21 @@ std::string BenchRunner::Summarise(const Pending& p, const nlohmann::json& manif
       m.contains("ate_se3_m") ? fmt::format("{:.3f} m", m["ate_se3_m"]["rmse"].get<double>()) : "-");
 }
 
+// BenchOptions::drop_sequences: the sequence goes once none of this pass's runs needs it.
+void BenchRunner::DropFinishedSequence(const std::string& name) {
+  if (!o_.drop_sequences || name == suite_.report_sequence || runs_left_[name] > 0) return;
+  if (!fs::exists(SequenceDir(name))) return;
+  RemoveSequence(SequenceDir(name));
+  fmt::print("bench: sequence {} removed (--drop-sequences: its runs are done)\n", name);
+  std::fflush(stdout);
+}
+
 void BenchRunner::FinishRun(const Pending& p, double t0, const std::string& failure,
                             const std::string& result, std::size_t index,
                             const std::vector<Pending>& pending) {
   WriteMarker(RunDir(p.spec), p.identity, failure, Now() - t0);
+  --runs_left_[p.sequence->name];
+  DropFinishedSequence(p.sequence->name);
   if (failure.empty()) {
     ++made_;
   } else {
@@ -259,6 +270,9 @@ void BenchRunner::Execute(const std::vector<RunSpec>& plan) {
     }
   }
   if (planned_ == 0) reused_ = reused;  // a second pass (revised methods) finds this pass's runs complete
+  runs_left_.clear();
+  for (const Pending& p : pending) ++runs_left_[p.sequence->name];
+  for (const SequenceSpec& s : suite_.sequences) DropFinishedSequence(s.name);  // all reused: not needed
   planned_ = std::max(planned_, plan.size());
   fmt::print(
       "bench: suite {}: {} sequences, {} methods, {} runs each -> {} runs planned, {} complete (reused), {} "

@@ -43,6 +43,7 @@ class BenchRunner {
   void WriteMarker(const fs::path& run_dir, const nlohmann::json& identity, const std::string& failure,
                    double seconds);
   double EtaSeconds(const std::vector<Pending>& pending, std::size_t next) const;
+  void DropFinishedSequence(const std::string& name);
   bool ReviseDeterministicMethods();
   std::string WriteReport();
   std::vector<std::string> TablesHeader(const std::string& report, bool final_write) const;
@@ -61,6 +62,7 @@ class BenchRunner {
   std::map<std::string, std::pair<double, std::size_t>>
       speed_;  ///< method -> (seconds, frames) this invocation
   std::map<std::string, std::string> sequence_failures_;
+  std::map<std::string, std::size_t> runs_left_;       ///< per sequence: this pass's runs not finished
   nlohmann::json previous_ = nlohmann::json::array();  ///< earlier invocations' entries of bench.json
 };
 

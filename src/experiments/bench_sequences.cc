@@ -121,6 +121,11 @@ void GenerateSequence(const SequenceSpec& spec, const fs::path& dir, const nlohm
   if (!out) throw RuntimeError(fmt::format("{}: cannot write", ParamsFile(dir).string()));
 }
 
+void RemoveSequence(const fs::path& dir) {
+  fs::remove(ParamsFile(dir));  // first: a half-removed sequence is never taken for a complete one
+  fs::remove_all(dir);
+}
+
 std::size_t SequenceFrames(const fs::path& dir, const SequenceSpec& spec) {
   std::ifstream in(dir / "manifest.json");
   if (in) {

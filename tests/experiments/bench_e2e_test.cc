@@ -157,6 +157,38 @@ TEST(BenchE2e, TwoRunsOfTheSameSuiteGiveIdenticalTables) {
   }
 }
 
+// --drop-sequences: a sequence whose runs are done is deleted, the report sequence kept; a resumed bench
+// reuses the runs without simulating again, and one that needs a run of a dropped sequence remakes it.
+TEST(BenchE2e, DroppedSequencesAreDeletedOnceTheirRunsAreDone) {
+  const fs::path out = test::MakeTempDir("bench_e2e_drop");
+  const std::string bench =
+      "bench --suite quick --sequences corridor,open --methods uniform --runs 1 --duration 3 "
+      "--drop-sequences --out " +
+      out.string();
+  std::string log;
+  ASSERT_EQ(Pgff(bench, &log), 0) << log;
+  EXPECT_NE(log.find("sequence open-s1-15s removed"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(out / "sequences" / "open-s1-15s"));
+  EXPECT_FALSE(fs::exists(out / "sequences" / "open-s1-15s.params.json"));
+  EXPECT_TRUE(fs::is_regular_file(out / "sequences" / "corridor-s1-15s" / "manifest.json"));  // report's
+  const nlohmann::json t5 = ReadJson(out / "tables" / "table5_per_sequence.json");
+  const double open_ate = RunAte(out / "runs" / "open-s1-15s" / "uniform" / "run0");
+  EXPECT_NEAR(RowOf(t5, "sequence", "open-s1-15s")["uniform"].get<double>(), open_ate, 5e-6 * open_ate);
+  const std::string trajectory =
+      Read(out / "runs" / "open-s1-15s" / "uniform" / "run0" / "trajectory_tum.txt");
+
+  ASSERT_EQ(Pgff(bench, &log), 0) << log;
+  EXPECT_NE(log.find("2 complete (reused), 0 to run"), std::string::npos) << log;
+  EXPECT_EQ(log.find("generating sequence"), std::string::npos) << log;
+
+  fs::remove(out / "runs" / "open-s1-15s" / "uniform" / "run0" / "bench_run.json");
+  ASSERT_EQ(Pgff(bench, &log), 0) << log;
+  EXPECT_NE(log.find("generating sequence open-s1-15s"), std::string::npos) << log;
+  EXPECT_NE(log.find("sequence open-s1-15s removed"), std::string::npos) << log;
+  EXPECT_EQ(Read(out / "runs" / "open-s1-15s" / "uniform" / "run0" / "trajectory_tum.txt"), trajectory);
+  if (!HasFailure()) fs::remove_all(out);
+}
+
 // paper-sim's KITTI drive starts at pose 544 of KITTI 00, where the car stands still.
 TEST(BenchE2e, KittiDriveFollowsTheGroundTruthFromItsStandstill) {
   PGFF_REQUIRE_SHARED_DATA(kitti00, "trajectories/kitti_gt/00.txt");

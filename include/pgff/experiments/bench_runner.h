@@ -5,7 +5,8 @@
 //   suite.json                      the suite actually run (sequences, methods, runs); the tables read it
 //   sequences/<name>/               simulated sequence (pgff-sim format)
 //   sequences/<name>.params.json    its simulation parameters, written after the sequence: the sequence is
-//                                   reused when they match, regenerated otherwise
+//                                   reused when they match, regenerated otherwise (--drop-sequences
+//                                   deletes both once the sequence's runs are done)
 //   configs/<method>.yaml           config overrides of a method (the Table-7 ablations)
 //   runs/<sequence>/<method>/run<r>/  results folder of `pgff run` (+ eval.json for loop runs; map.ply
 //                                   only with --keep-maps or for the report run) and
@@ -42,6 +43,11 @@ struct BenchOptions {
   /// Keep map.ply of every run. Without it only the report run keeps its map: the tables do not read
   /// maps, and paper-sim's would take ~5 GB next to its ~27 GB of sequences.
   bool keep_maps = false;
+  /// Delete a sequence once every planned run of it is done (the report sequence excepted: its figures
+  /// read it). The disk then holds the sequences in use, not the whole suite's: a 1 km corridor walk is
+  /// ~11 GB, paper-sim ~20 such routes. A later invocation that still needs a run regenerates the
+  /// sequence (the same bytes: it is simulated from its parameters).
+  bool drop_sequences = false;
   bool quiet = false;  ///< no progress lines (the per-run result lines are printed regardless)
   /// With jobs == 1: one run in this process, returning its run.json manifest and throwing on failure.
   /// quiet is set off a terminal (per-frame progress only there). Empty: RunToFolder + ThrowIfStopped.

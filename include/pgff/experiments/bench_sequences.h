@@ -21,6 +21,9 @@ bool SequenceReady(const std::filesystem::path& dir, const nlohmann::json& param
 void GenerateSequence(const SequenceSpec& spec, const std::filesystem::path& dir,
                       const nlohmann::json& params, int threads, bool quiet);
 
+/// Deletes the sequence and its parameters file (SequenceReady is then false; GenerateSequence remakes it).
+void RemoveSequence(const std::filesystem::path& dir);
+
 /// Frames of the sequence: its manifest's count, or an estimate (10 Hz x duration; a whole route of
 /// route_length_m at 8 m/s (vehicle) or 1.4 m/s plus 15 s of stops; the campus route's ~3600 frames for a
 /// whole default route) before it exists.
