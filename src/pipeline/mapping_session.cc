@@ -234,7 +234,8 @@ AttributedCloud MappingSession::BuildFinalMaps(nlohmann::json* stats,
   AttributedCloud map;
   if (store_.SpilledScans() == 0) {
     // Measured on a 70 s HDL-32E campus drive (227 keyframes, 1.8 M map points, --threads 2): 2.4 s and
-    // 1.9 s one after the other; the keyframe store is read-only here (pread for spilled scans).
+    // 1.9 s one after the other, 39 instead of 35 frames/s for the run, +210 MB peak. Both tasks only
+    // read the keyframe store.
     tbb::parallel_invoke([&] { *before_loops = OdometryMapResidual(); },
                          [&] { map = BuildGlobalMap(stats); });
   } else {

@@ -41,12 +41,13 @@ struct BenchOptions {
   double duration_s = 0.0;  ///< > 0: every sequence is this long (smoke tests)
   std::string shared_data;  ///< empty: $PGFF_SHARED_DATA_DIR, else the build's default
   /// Keep map.ply of every run. Without it only the report run keeps its map: the tables do not read
-  /// maps, and paper-sim's would take ~5 GB next to its ~27 GB of sequences.
+  /// maps, and they would take GBs next to the sequences.
   bool keep_maps = false;
   /// Delete a sequence once every planned run of it is done (the report sequence excepted: its figures
-  /// read it). The disk then holds the sequences in use, not the whole suite's: a 1 km corridor walk is
-  /// ~11 GB, paper-sim ~20 such routes. A later invocation that still needs a run regenerates the
-  /// sequence (the same bytes: it is simulated from its parameters).
+  /// read it). The disk then holds the sequences in use, not the whole suite's: an HDL-32E sequence is
+  /// ~16 MB per second of recording, ~11 GB for a 1 km corridor walk at that rate (docs/EXPERIMENTS.md,
+  /// "Disk"). A later invocation that still needs a run regenerates the sequence (the same bytes: it is
+  /// simulated from its parameters).
   bool drop_sequences = false;
   bool quiet = false;  ///< no progress lines (the per-run result lines are printed regardless)
   /// With jobs == 1: one run in this process, returning its run.json manifest and throwing on failure.
