@@ -307,14 +307,14 @@ constexpr std::uint8_t kVoted = 0, kAllOne = 1, kAllZero = 2;
 // vote per particle as before. Votes match the per-particle pass exactly (the margin covers the affine
 // form's rounding); the cost matches it to rounding.
 struct SettledPoints {
-  std::vector<std::uint8_t> state;  ///< per evaluated point: kVoted, kAllOne or kAllZero
-  std::vector<std::size_t> voted;   ///< the kVoted points
   Eigen::Matrix<double, 13, 13> moments =
       Eigen::Matrix<double, 13, 13>::Zero();  ///< X^T X (upper) of kAllOne
   std::size_t all_zero = 0;
 
-  /// settle = false leaves every point kVoted (ConsensusParams::settle_votes).
-  SettledPoints(const std::vector<Particle>& particles, const PriorPlanes& pp, double tau_c, bool settle) {
+  /// Fills state (per evaluated point: kVoted, kAllOne or kAllZero) and voted (the kVoted points) of the
+  /// set's SetEvaluation. settle = false leaves every point kVoted (ConsensusParams::settle_votes).
+  SettledPoints(const std::vector<Particle>& particles, const PriorPlanes& pp, double tau_c, bool settle,
+                std::vector<std::uint8_t>& state, std::vector<std::size_t>& voted) {
     constexpr double kMarginM = 1e-9;  // >> the affine form's rounding (~1e-13 m at 50 m range)
     double max_dtheta = 0.0, max_dt = 0.0;
     for (const Particle& particle : particles) {
@@ -381,9 +381,7 @@ SetEvaluation EvaluateSet(const std::vector<Particle>& particles, const Particle
   const bool fixed_path = prior_planes != nullptr && p.correspondence_at_prior;
   std::optional<SettledPoints> settled;
   if (fixed_path) {
-    settled.emplace(particles, *prior_planes, p.tau_c_m, p.settle_votes);
-    e.voted = settled->voted;
-    e.settled = settled->state;
+    settled.emplace(particles, *prior_planes, p.tau_c_m, p.settle_votes, e.settled, e.voted);
   } else {
     e.voted.resize(idx.size());
     std::iota(e.voted.begin(), e.voted.end(), std::size_t{0});
