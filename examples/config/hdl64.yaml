@@ -74,6 +74,7 @@ gnc:
   noise_bound_m: 0.15  # inlier residual bound c-bar [m]
   mu_step: 1.4  # GNC continuation factor
   max_steps: 10  # maximum GNC steps
+  guard_min_retained: 0.5  # directions keeping less of their information under GNC weights fall back to unweighted (0 = off)
 
 motion_model:
   sigma_position_m_per_sqrt_s: 0.1  # LiDAR-only: position random walk of the constant-velocity prediction [m/sqrt(s)]

@@ -1,5 +1,6 @@
 #include "pgff/odometry/gnc.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -7,6 +8,9 @@ namespace pgff {
 
 namespace {
 constexpr double kTlsMuConverged = 1e4;  // TLS surrogate is within 1e-4 of the TLS loss
+// H_0 is regularised by this share of its trace so that a direction without any information (a
+// degenerate scan) does not break the Cholesky factor of the generalised eigenproblem.
+constexpr double kGuardRegularisation = 1e-12;
 }
 
 double GncReweighting::TlsWeight(double r, double c, double mu) {
@@ -47,6 +51,33 @@ std::vector<double> GncReweighting::WeightsAndStep(const std::vector<double>& re
 
 bool GncReweighting::Converged() const {
   return params_.loss == GncLoss::kTls ? mu_ >= kTlsMuConverged : mu_ <= 1.0;
+}
+
+int GuardWeakDirections(const Eigen::Matrix<double, 6, 6>& H_0, const Eigen::Matrix<double, 6, 1>& z_0,
+                        double min_retained, Eigen::Matrix<double, 6, 6>& H_g,
+                        Eigen::Matrix<double, 6, 1>& z_g) {
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  const double trace = H_0.trace();
+  if (min_retained <= 0.0 || !(trace > 0.0)) return 0;
+  const Mat6 B = H_0 + kGuardRegularisation * trace * Mat6::Identity();
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Mat6> eig(H_g, B,
+                                                           Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
+  if (eig.info() != Eigen::Success) return 0;
+  const Mat6& U = eig.eigenvectors();  // U^T B U = I
+  Mat6 H_add = Mat6::Zero();
+  Eigen::Matrix<double, 6, 1> z_add = Eigen::Matrix<double, 6, 1>::Zero();
+  int restored = 0;
+  for (int i = 0; i < 6; ++i) {
+    const double retained = eig.eigenvalues()(i);
+    if (retained >= min_retained) continue;
+    const Eigen::Matrix<double, 6, 1> Bu = B * U.col(i);
+    H_add.noalias() += (1.0 - std::max(0.0, retained)) * Bu * Bu.transpose();
+    z_add.noalias() += Bu * U.col(i).dot(z_0 - z_g);
+    ++restored;
+  }
+  H_g += H_add;
+  z_g += z_add;
+  return restored;
 }
 
 }  // namespace pgff

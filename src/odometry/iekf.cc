@@ -2,10 +2,12 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 #include "pgff/common/error.h"
 #include "pgff/lie/so3.h"
+#include "pgff/odometry/gnc.h"
 
 namespace pgff {
 
@@ -110,12 +112,20 @@ IekfResult IteratedEkf::Update(const NavState& prior, const state::Cov& P_prior,
       sum_abs += std::abs(r[k]);
     }
     result.mean_abs_residual_m = sum_abs / residuals.size();
+    NormalEquations ne_unweighted;  // without the GNC weights, for the guard
     if (use_gnc_) {
       if (it == 0) gnc.Reset(r);
+      if (gnc_params_.guard_min_retained > 0.0) ne_unweighted = Accumulate(residuals, w, information);
       const std::vector<double> g = gnc.WeightsAndStep(r);
       for (std::size_t k = 0; k < w.size(); ++k) w[k] *= g[k];
     }
     NormalEquations ne = Accumulate(residuals, w, information);
+    if (use_gnc_) {
+      result.gnc_guarded_directions =
+          std::max(result.gnc_guarded_directions,
+                   GuardWeakDirections(ne_unweighted.HtOmegaH, ne_unweighted.HtOmegaz,
+                                       gnc_params_.guard_min_retained, ne.HtOmegaH, ne.HtOmegaz));
+    }
     if (information_map != nullptr) {  // degeneracy.h: the rows h T (T is symmetric)
       ne.HtOmegaH = *information_map * ne.HtOmegaH * *information_map;
       ne.HtOmegaz = *information_map * ne.HtOmegaz;

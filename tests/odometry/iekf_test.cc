@@ -4,6 +4,7 @@
 
 #include "pgff/common/rng.h"
 #include "pgff/lie/so3.h"
+#include "pgff/odometry/gnc.h"
 
 namespace pgff {
 namespace {
@@ -107,6 +108,62 @@ TEST(IekfTest, GncDownweightsOutliers) {
   EXPECT_LT(robust_error, 5e-3);
 }
 
+// A 40 m corridor along x (walls y = +-2, floor and ceiling z = +-1.5) closed by one end wall at x = 20:
+// the end wall's few points alone hold the position along the axis.
+std::vector<Eigen::Vector3d> CorridorPoints(Rng& rng, int per_surface, int on_end_wall) {
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < per_surface; ++i) {
+    const double x = rng.Uniform(-20.0, 20.0);
+    pts.emplace_back(x, -2.0, rng.Uniform(-1.5, 1.5));
+    pts.emplace_back(x, 2.0, rng.Uniform(-1.5, 1.5));
+    pts.emplace_back(x, rng.Uniform(-2.0, 2.0), -1.5);
+    pts.emplace_back(x, rng.Uniform(-2.0, 2.0), 1.5);
+  }
+  for (int i = 0; i < on_end_wall; ++i)
+    pts.emplace_back(20.0, rng.Uniform(-2.0, 2.0), rng.Uniform(-1.5, 1.5));
+  return pts;
+}
+
+// GNC cuts the end wall's points when the prior is off along the axis by more than the noise bound (they
+// carry the largest residuals); the information guard puts them back, and only along the axis.
+TEST(IekfTest, GncGuardKeepsTheFewPointsThatHoldACorridorsAxis) {
+  Rng rng(11);
+  LocalMapParams map_params;
+  map_params.voxel_size_m = 0.5;
+  LocalMap map(map_params);
+  map.Insert(CorridorPoints(rng, 8000, 3000));
+  NavState truth;
+  truth.p_world_imu = Eigen::Vector3d(2.0, 0.1, 0.0);
+  std::vector<Eigen::Vector3d> points_imu;
+  for (const Eigen::Vector3d& p : CorridorPoints(rng, 600, 80)) points_imu.push_back(p - truth.p_world_imu);
+  NavState prior = truth;
+  // Off along the axis by three noise bounds, far more than the prior's 0.1 m std admits: odometry that
+  // slid along a corridor is confident where it is wrong.
+  prior.p_world_imu.x() += 0.4;
+  state::Cov P = PriorCovariance();
+  P.block<3, 3>(state::kPos, state::kPos) /= 100.0;  // 1 cm std
+  GncParams literal;
+  literal.guard_min_retained = 0.0;
+  const GncParams guarded;  // the default guard
+  const IekfResult plain = IteratedEkf(IekfParams{}, literal, false).Update(prior, P, points_imu, {}, map);
+  const IekfResult cut = IteratedEkf(IekfParams{}, literal, true).Update(prior, P, points_imu, {}, map);
+  const IekfResult kept = IteratedEkf(IekfParams{}, guarded, true).Update(prior, P, points_imu, {}, map);
+  const auto axis_error = [&](const IekfResult& r) {
+    return std::abs(r.state.p_world_imu.x() - truth.p_world_imu.x());
+  };
+  // The plain update moves 90 % of the way (80 end-wall points against a 1 cm prior); literal GNC cuts
+  // those points in the first iterations and stays near the prior; with the guard it follows the plain.
+  EXPECT_LT(axis_error(plain), 0.05);
+  EXPECT_GT(axis_error(cut), 0.3);
+  EXPECT_LT(std::abs(kept.state.p_world_imu.x() - plain.state.p_world_imu.x()), 2e-3);
+  EXPECT_EQ(cut.gnc_guarded_directions, 0);
+  EXPECT_GE(kept.gnc_guarded_directions, 1);
+  EXPECT_LT(kept.gnc_guarded_directions, 6);
+  // Across the corridor both GNC variants agree with the plain update.
+  EXPECT_LT((kept.state.p_world_imu - plain.state.p_world_imu).tail<2>().norm(), 2e-3);
+  EXPECT_LT((cut.state.p_world_imu - plain.state.p_world_imu).tail<2>().norm(), 2e-3);
+}
+
 TEST(IekfTest, TooFewCorrespondencesKeepThePrior) {
   const Scene s = MakeScene();
   const std::vector<Eigen::Vector3d> few(s.points_imu.begin(), s.points_imu.begin() + 5);
@@ -122,6 +179,52 @@ TEST(GncTest, TlsAndGemanMcClureWeightsFollowYangEtAl) {
   EXPECT_NEAR(mid, std::sqrt(2.0) - 1.0, 1e-12);
   EXPECT_DOUBLE_EQ(GncReweighting::GemanMcClureWeight(0.0, 0.1, 1.0), 1.0);
   EXPECT_NEAR(GncReweighting::GemanMcClureWeight(0.1, 0.1, 1.0), 0.25, 1e-12);
+}
+
+// Rows of a Jacobian: 200 that see every direction but x (index 3), and 20 that see only x.
+struct GuardRows {
+  Eigen::Matrix<double, 6, 6> H_0, H_g;
+  Eigen::Matrix<double, 6, 1> z_0, z_g;
+};
+
+GuardRows MakeGuardRows(double x_row_weight) {
+  Rng rng(3);
+  GuardRows g{Eigen::Matrix<double, 6, 6>::Zero(), Eigen::Matrix<double, 6, 6>::Zero(),
+              Eigen::Matrix<double, 6, 1>::Zero(), Eigen::Matrix<double, 6, 1>::Zero()};
+  for (int k = 0; k < 220; ++k) {
+    Eigen::Matrix<double, 6, 1> h;
+    for (int j = 0; j < 6; ++j) h[j] = rng.Uniform(-1.0, 1.0);
+    const bool x_row = k >= 200;
+    if (x_row)
+      h = Eigen::Matrix<double, 6, 1>::Unit(3) * 0.5;
+    else
+      h[3] = 0.0;
+    const double r = rng.Uniform(-0.1, 0.1), w = x_row ? x_row_weight : 1.0;
+    g.H_0 += h * h.transpose();
+    g.z_0 += h * r;
+    g.H_g += w * h * h.transpose();
+    g.z_g += w * h * r;
+  }
+  return g;
+}
+
+TEST(GncTest, GuardRestoresOnlyTheDirectionsGncEmptied) {
+  GuardRows g = MakeGuardRows(0.0);  // GNC cut every row along x
+  const Eigen::Matrix<double, 6, 6> H_before = g.H_g;
+  EXPECT_EQ(GuardWeakDirections(g.H_0, g.z_0, 0.5, g.H_g, g.z_g), 1);
+  EXPECT_LT((g.H_g - g.H_0).norm(), 1e-9 * g.H_0.norm());  // x's rows are orthogonal to the others
+  EXPECT_LT((g.z_g - g.z_0).norm(), 1e-9 * g.z_0.norm());
+  EXPECT_GT((H_before - g.H_0).norm(), 1.0);
+
+  GuardRows kept = MakeGuardRows(0.6);  // 60 % kept along x: above the bound, nothing changes
+  const GuardRows before = kept;
+  EXPECT_EQ(GuardWeakDirections(kept.H_0, kept.z_0, 0.5, kept.H_g, kept.z_g), 0);
+  EXPECT_EQ(kept.H_g, before.H_g);
+  EXPECT_EQ(kept.z_g, before.z_g);
+  // The same rows at a guard of 0.7 restore x; off (0) restores nothing.
+  EXPECT_EQ(GuardWeakDirections(kept.H_0, kept.z_0, 0.0, kept.H_g, kept.z_g), 0);
+  EXPECT_EQ(GuardWeakDirections(kept.H_0, kept.z_0, 0.7, kept.H_g, kept.z_g), 1);
+  EXPECT_LT((kept.H_g - kept.H_0).norm(), 1e-9 * kept.H_0.norm());
 }
 
 }  // namespace

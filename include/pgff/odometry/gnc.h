@@ -4,6 +4,7 @@
 // (PGFF), so `pgff-gnc` = PGFF weights x GNC weights.
 #pragma once
 
+#include <Eigen/Core>
 #include <vector>
 
 #include "pgff/odometry/params.h"
@@ -31,5 +32,17 @@ class GncReweighting {
   GncParams params_;
   double mu_ = 1.0;
 };
+
+/// The information guard (GncParams::guard_min_retained). H_0, z_0: the pose block of one iteration's
+/// normal equations without the GNC weights; H_g, z_g: with them (H_g <= H_0, since GNC weights are at
+/// most 1). The generalised eigenvectors u_i of (H_g, H_0) (H_g u = r H_0 u, U^T H_0 U = I) diagonalise
+/// both, so r_i is the share of the information GNC keeps along u_i, whatever the units of rotation and
+/// translation. Where r_i < min_retained the unweighted equations replace the weighted ones along u_i:
+///   H_g += H_0 u_i (1 - r_i) u_i^T H_0,   z_g += H_0 u_i u_i^T (z_0 - z_g),
+/// which leaves the other directions as they were (both matrices are diagonal in the basis U). Returns
+/// how many directions were restored (0 when H_0 has no information).
+int GuardWeakDirections(const Eigen::Matrix<double, 6, 6>& H_0, const Eigen::Matrix<double, 6, 1>& z_0,
+                        double min_retained, Eigen::Matrix<double, 6, 6>& H_g,
+                        Eigen::Matrix<double, 6, 1>& z_g);
 
 }  // namespace pgff

@@ -27,6 +27,7 @@ struct IekfResult {
   double condition_number = 0.0;  ///< of the 6x6 pose block of H^T Omega H (last iteration)
   double mean_abs_residual_m = 0.0;
   bool degenerate = false;        ///< too few correspondences to update (prior kept)
+  int gnc_guarded_directions = 0;  ///< GNC's information guard: most directions restored in one iteration
 };
 
 /// Per-iteration correspondence of one point: residual and Jacobian row.

@@ -86,6 +86,12 @@ struct GncParams {
   double noise_bound_m = 0.15;
   double mu_step = 1.4;               ///< factor by which mu moves towards the non-convex loss per iteration
   int max_steps = 10;                 ///< GNC steps (each one IEKF iteration)
+  /// The information guard (pgff's addition; 0 = off, the literal GNC of Yang et al.). In every
+  /// direction of the pose where the GNC-weighted information keeps less than this share of the
+  /// information the same residuals carry unweighted, the unweighted normal equations replace the
+  /// weighted ones (GuardWeakDirections in gnc.h). Along a corridor's axis or an open road the few points
+  /// that hold the weak direction have the largest residuals; GNC cut them and the estimate slid.
+  double guard_min_retained = 0.5;
 
   ValidationErrors Validate() const;
 
@@ -95,6 +101,8 @@ struct GncParams {
     v("noise_bound_m", noise_bound_m, "m", "inlier residual bound c-bar");
     v("mu_step", mu_step, "", "GNC continuation factor");
     v("max_steps", max_steps, "", "maximum GNC steps");
+    v("guard_min_retained", guard_min_retained, "",
+      "directions keeping less of their information under GNC weights fall back to unweighted (0 = off)");
   }
 };
 
