@@ -175,9 +175,9 @@ RunSummary SequenceRun::Finish(Clock::time_point t0) {
   outputs.odometry_covariances = covariances_;
   outputs.loop_audit = session_.loop_closer();
   outputs.loop_events = session_.loop_events();
-  nlohmann::json map_stats;
-  std::optional<nlohmann::json> before_loops;
-  outputs.map = session_.BuildFinalMaps(&map_stats, &before_loops);
+  FinalMaps final_maps = session_.BuildFinalMaps();
+  outputs.map = std::move(final_maps.map);
+  const nlohmann::json& map_stats = final_maps.stats;
   RunSummary summary;
   summary.plan = plan_;
   summary.frames = frames_;
@@ -192,7 +192,7 @@ RunSummary SequenceRun::Finish(Clock::time_point t0) {
   summary.interrupted = interrupted_;
   summary.imu_samples_dropped = imu_dropped_;
   outputs.manifest = Manifest(outputs, map_stats, summary.wall_time_s);
-  outputs.manifest["map_quality"] = session_.MapQuality(outputs.map, before_loops);
+  outputs.manifest["map_quality"] = final_maps.map_quality;
   summary.manifest = outputs.manifest;
   sink_.EndRun(outputs);
   return summary;

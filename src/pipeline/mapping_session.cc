@@ -229,30 +229,28 @@ std::optional<nlohmann::json> MappingSession::OdometryMapResidual() const {
   return ResidualJson(ComputeMapResidual(map.ToCloud()));
 }
 
-AttributedCloud MappingSession::BuildFinalMaps(nlohmann::json* stats,
-                                               std::optional<nlohmann::json>* before_loops) const {
-  AttributedCloud map;
+FinalMaps MappingSession::BuildFinalMaps() const {
+  FinalMaps out;
+  std::optional<nlohmann::json> before_loops;
+  nlohmann::json after_loops;
+  const auto corrected = [&] {
+    out.map = BuildGlobalMap(&out.stats);
+    after_loops = ResidualJson(ComputeMapResidual(out.map));
+  };
   if (store_.SpilledScans() == 0) {
     // Measured on a 70 s HDL-32E campus drive (227 keyframes, 1.8 M map points, --threads 2): 2.4 s and
     // 1.9 s one after the other, 39 instead of 35 frames/s for the run, +210 MB peak. Both tasks only
     // read the keyframe store.
-    tbb::parallel_invoke([&] { *before_loops = OdometryMapResidual(); },
-                         [&] { map = BuildGlobalMap(stats); });
+    tbb::parallel_invoke([&] { before_loops = OdometryMapResidual(); }, corrected);
   } else {
-    *before_loops = OdometryMapResidual();
-    map = BuildGlobalMap(stats);
+    before_loops = OdometryMapResidual();
+    corrected();
   }
-  return map;
-}
-
-nlohmann::json MappingSession::MapQuality(const AttributedCloud& corrected_map,
-                                          const std::optional<nlohmann::json>& before_loops) const {
-  nlohmann::json j;
-  j["metric"] = "point-to-plane residual (RMS distance of k-neighbourhoods to their plane)";
-  j["after_loops"] = ResidualJson(ComputeMapResidual(corrected_map));
-  j["loop_edges"] = events_.size();
-  j["before_loops"] = before_loops ? *before_loops : j["after_loops"];  // no correction: one map
-  return j;
+  out.map_quality["metric"] = "point-to-plane residual (RMS distance of k-neighbourhoods to their plane)";
+  out.map_quality["after_loops"] = after_loops;
+  out.map_quality["loop_edges"] = events_.size();
+  out.map_quality["before_loops"] = before_loops ? *before_loops : after_loops;  // no correction: one map
+  return out;
 }
 
 nlohmann::json MappingSession::Summary() const {

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "pgff/eval/metrics.h"
+#include "pgff/mapping/map_quality.h"
 #include "revisit_fixture.h"
 
 namespace pgff {
@@ -134,16 +135,19 @@ TEST(MappingSessionLoops, CommittedRevisitCorrectsTheDriftedTrajectory) {
 TEST(MappingSessionLoops, FinalMapsEqualTheSeparateBuildsAndLoopsSharpenTheMap) {
   const CircuitRun& run = DeferredCircuit();
   const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 2);
-  nlohmann::json stats, alone_stats;
-  std::optional<nlohmann::json> before_loops;
-  const AttributedCloud map = run.session->BuildFinalMaps(&stats, &before_loops);
+  const FinalMaps final_maps = run.session->BuildFinalMaps();
+  nlohmann::json alone_stats;
   const AttributedCloud alone = run.session->BuildGlobalMap(&alone_stats);
-  ASSERT_TRUE(before_loops.has_value());
-  EXPECT_EQ(*before_loops, *run.session->OdometryMapResidual());
-  EXPECT_EQ(stats, alone_stats);
-  ASSERT_EQ(map.points.size(), alone.points.size());
-  for (std::size_t i = 0; i < map.points.size(); ++i) ASSERT_EQ(map.points[i], alone.points[i]) << i;
-  const nlohmann::json quality = run.session->MapQuality(map, before_loops);
+  const nlohmann::json& quality = final_maps.map_quality;
+  EXPECT_EQ(quality["before_loops"], *run.session->OdometryMapResidual());
+  const MapResidual alone_residual = ComputeMapResidual(alone);
+  EXPECT_EQ(quality["after_loops"]["mean_m"].get<double>(), alone_residual.mean_m);
+  EXPECT_EQ(quality["after_loops"]["median_m"].get<double>(), alone_residual.median_m);
+  EXPECT_EQ(quality["after_loops"]["samples"].get<std::size_t>(), alone_residual.samples);
+  EXPECT_EQ(final_maps.stats, alone_stats);
+  ASSERT_EQ(final_maps.map.points.size(), alone.points.size());
+  for (std::size_t i = 0; i < alone.points.size(); ++i)
+    ASSERT_EQ(final_maps.map.points[i], alone.points[i]) << i;
   std::printf("map residual before loops %s, after %s\n", quality["before_loops"].dump().c_str(),
               quality["after_loops"].dump().c_str());
   EXPECT_LT(quality["after_loops"]["mean_m"].get<double>(), quality["before_loops"]["mean_m"].get<double>());

@@ -55,6 +55,16 @@ struct LoopEvent {
   PoseGraphSummary optimisation;
 };
 
+/// What the end of a run writes (MappingSession::BuildFinalMaps).
+struct FinalMaps {
+  AttributedCloud map;   ///< BuildGlobalMap's: keyframe scans at corrected poses
+  nlohmann::json stats;  ///< BuildGlobalMap's stats
+  /// run.json's map_quality block: the ground-truth-free map residual (mapping/map_quality.h) of `map`
+  /// ("after_loops") and of the map without loops ("before_loops", OdometryMapResidual's; equal to
+  /// "after_loops" when no loop was committed). Lower is a sharper map.
+  nlohmann::json map_quality;
+};
+
 class MappingSession {
  public:
   /// T_body_lidar: where the LiDAR sits in the odometry's body frame (LioOdometry's T_imu_lidar).
@@ -74,17 +84,12 @@ class MappingSession {
   /// The map residual (mapping/map_quality.h) of the keyframes at their odometry poses, the map the run
   /// would have made without loops; nullopt when no loop was committed (it is then BuildGlobalMap's).
   std::optional<nlohmann::json> OdometryMapResidual() const;
-  /// The end of a run: BuildGlobalMap's map and stats, and OdometryMapResidual into before_loops. Both
-  /// are built at once on two threads (run.threads permitting) when the keyframe store spilled nothing:
-  /// its scans then fit keyframes.store_memory_mb, and the two maps together stay a few hundred MB. A
-  /// store that spilled holds a map of a GB or more (1.6 GB on a 2 km drive): one after the other then,
-  /// the map without loops freed before the corrected one is built, never both in memory.
-  AttributedCloud BuildFinalMaps(nlohmann::json* stats, std::optional<nlohmann::json>* before_loops) const;
-  /// run.json's map_quality block: the ground-truth-free map residual of corrected_map (BuildGlobalMap's)
-  /// and "before_loops" (OdometryMapResidual's; equal to "after_loops" when no loop was committed).
-  /// Lower is a sharper map.
-  nlohmann::json MapQuality(const AttributedCloud& corrected_map,
-                            const std::optional<nlohmann::json>& before_loops) const;
+  /// The end of a run (FinalMaps). The corrected map with its residual, and OdometryMapResidual, are
+  /// built at once on two threads (run.threads permitting) when the keyframe store spilled nothing: its
+  /// scans then fit keyframes.store_memory_mb, and the two maps together stay a few hundred MB. A store
+  /// that spilled holds a map of a GB or more (1.6 GB on a 2 km drive): one after the other then, the
+  /// map without loops freed before the corrected one is built, never both in memory.
+  FinalMaps BuildFinalMaps() const;
   /// The loop closer's audit trail (loops.csv), nullptr when loop closure is off.
   const LoopCloser* loop_closer() const { return loop_closer_.get(); }
   /// Counts and timings for run.json.
