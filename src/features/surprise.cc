@@ -53,8 +53,8 @@ struct RegionBall {
   std::vector<double> gaussian_of_d2;
   std::vector<int> half_height;
 
-  RegionBall(int radius, double sigma_r) : r(radius), gaussian_of_d2(radius * radius + 1) {
-    for (int d2 = 0; d2 <= r * r; ++d2) gaussian_of_d2[d2] = std::exp(-d2 / (2.0 * sigma_r * sigma_r));
+  RegionBall(int radius, double sigma_r)
+      : r(radius), gaussian_of_d2(GaussianOfSquaredDistance(radius, sigma_r)) {
     for (int dx = -r; dx <= r; ++dx) {
       for (int dy = -r; dy <= r; ++dy) {
         int h = -1;
@@ -73,20 +73,8 @@ struct RegionBall {
 struct RegionBallMasks {
   std::vector<std::uint64_t> mask;
 
-  explicit RegionBallMasks(int r) : mask(64 * 27, 0) {
-    constexpr int side = VoxelBlockIndex::kBlockSide;
-    for (int p = 0; p < 64; ++p) {
-      for (int n = 0; n < 27; ++n) {
-        for (int c = 0; c < 64; ++c) {
-          const int dx = (n / 9 - 1) * side + (c >> 4) - (p >> 4),
-                    dy = (n / 3 % 3 - 1) * side + ((c >> 2) & 3) - ((p >> 2) & 3),
-                    dz = (n % 3 - 1) * side + (c & 3) - (p & 3);
-          if (dx * dx + dy * dy + dz * dz <= r * r)
-            mask[static_cast<std::size_t>(p * 27 + n)] |= std::uint64_t{1} << c;
-        }
-      }
-    }
-  }
+  explicit RegionBallMasks(int r)
+      : mask(BallMasks(r, [](const Eigen::Vector3i& v) { return (v.x() << 4) | (v.y() << 2) | v.z(); })) {}
 };
 
 // The masks of r_v (below the block side), built once per process: the same for every frame.

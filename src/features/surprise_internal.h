@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -35,6 +36,38 @@ struct VoxelSlots {
 
 inline Eigen::Vector3i VoxelOf(const Eigen::Vector3d& p, double voxel_m) {
   return (p / voxel_m).array().floor().cast<int>();
+}
+
+/// Eq 9's Gaussian g of the voxel distance d, by d^2: [d2] = exp(-d2 / (2 sigma_r^2)) for d2 = 0 .. r^2.
+inline std::vector<double> GaussianOfSquaredDistance(int r, double sigma_r) {
+  std::vector<double> g(static_cast<std::size_t>(r * r + 1));
+  for (int d2 = 0; d2 <= r * r; ++d2)
+    g[static_cast<std::size_t>(d2)] = std::exp(-d2 / (2.0 * sigma_r * sigma_r));
+  return g;
+}
+
+/// The ball of eq 9, for r below the block side (it then lies in the 3^3 blocks around the voxel's own),
+/// as block masks: [p * 27 + n] has bit bit_of(x, y, z) for each voxel (x, y, z) of neighbour block n
+/// (n = (dx + 1) * 9 + (dy + 1) * 3 + dz + 1) within r of the voxel at p = bit_of(position) in the centre
+/// block. bit_of numbers the 64 voxels of a block (surprise.cc: x-major, surprise_map.cc: CellOf).
+template <class BitOf>
+std::vector<std::uint64_t> BallMasks(int r, BitOf&& bit_of) {
+  constexpr int side = VoxelBlockIndex::kBlockSide;
+  std::vector<std::uint64_t> mask(static_cast<std::size_t>(side * side * side * 27), 0);
+  for (int p = 0; p < side * side * side; ++p) {
+    const Eigen::Vector3i vp(p % side, p / side % side, p / (side * side));
+    for (int n = 0; n < 27; ++n) {
+      const Eigen::Vector3i block(n / 9 - 1, n / 3 % 3 - 1, n % 3 - 1);
+      for (int c = 0; c < side * side * side; ++c) {
+        const Eigen::Vector3i vc =
+            block * side + Eigen::Vector3i(c % side, c / side % side, c / (side * side));
+        if ((vc - vp).squaredNorm() <= r * r)
+          mask[static_cast<std::size_t>(bit_of(vp) * 27 + n)] |= std::uint64_t{1}
+                                                                 << bit_of(vc - block * side);
+      }
+    }
+  }
+  return mask;
 }
 
 /// The eigenvalue descriptor (eqs 4-6) of a covariance; with `normal`, also its smallest eigenvector.

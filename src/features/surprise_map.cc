@@ -68,19 +68,8 @@ MapSurprise::MapSurprise(const SurpriseParams& params) : params_(params) {
   PGFF_CHECK(errors.empty(), "invalid SurpriseParams: {}", fmt::join(errors, "; "));
   // r_v >= the block side is checked in Compute: PgffWeighting holds a MapSurprise in every mode.
   const int r = std::min(params_.region_radius_voxels, B::kBlockSide - 1);
-  for (int d2 = 0; d2 <= r * r; ++d2)
-    gaussian_of_d2_.push_back(std::exp(-d2 / (2.0 * params_.sigma_r_voxels * params_.sigma_r_voxels)));
-  // The ball of eq 9 as block masks in CellOf bit order (r_v < block side: it lies in the 27 blocks).
-  ball_mask_.assign(kCells * 27, 0);
-  for (int p = 0; p < kCells; ++p) {
-    const Eigen::Vector3i vp = CellVoxel(Eigen::Vector3i::Zero(), p);
-    for (int n = 0; n < 27; ++n) {
-      for (int c = 0; c < kCells; ++c) {
-        if ((CellVoxel(NeighbourOffset(n), c) - vp).squaredNorm() <= r * r)
-          ball_mask_[static_cast<std::size_t>(p * 27 + n)] |= std::uint64_t{1} << c;
-      }
-    }
-  }
+  gaussian_of_d2_ = GaussianOfSquaredDistance(r, params_.sigma_r_voxels);
+  ball_mask_ = BallMasks(r, [](const Eigen::Vector3i& v) { return B::CellOf(v); });
 }
 
 void MapSurprise::Clear() {
