@@ -60,7 +60,8 @@ pgff_add_test(NAME test_imu
           imu/covariance_monte_carlo_test.cc imu/initializer_test.cc imu/deskew_test.cc
   DEPS pgff::imu pgff::sim pgff::sim_motion)
 
-pgff_add_test(NAME test_odometry SOURCES odometry/iekf_test.cc odometry/motion_model_test.cc DEPS pgff::odometry)
+pgff_add_test(NAME test_odometry SOURCES odometry/iekf_test.cc odometry/motion_model_test.cc odometry/preprocess_test.cc
+              DEPS pgff::odometry)
 pgff_add_test(NAME test_odometry_e2e SOURCES odometry/lio_test.cc DEPS pgff::odometry pgff::sim pgff::eval
   LABELS e2e)
 

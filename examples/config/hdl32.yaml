@@ -52,6 +52,7 @@ preprocess:
   point_stride: 1  # keep every n-th raw point
   deskew: "auto"  # auto|imu|none
   missing_time: "azimuth"  # azimuth|none: what to do for scans without per-point time
+  elevation_correction_deg: 0.0  # added to every point's elevation (KITTI's HDL-64E: 0.205) [deg]
 
 local_map:
   voxel_size_m: 0.5  # map voxel size [m]

@@ -67,6 +67,7 @@ void LioOdometry::Preprocess(const Scan& scan, const std::vector<ImuPoseSample>&
   Scan& s = out.deskewed_scan;
   KeepEveryNth(s, params_.preprocess.point_stride);
   FilterRange(s, params_.blind_m, params_.max_range_m);
+  CorrectElevation(s, params_.preprocess.elevation_correction_deg);
   const bool deskew = params_.preprocess.deskew != DeskewMode::kNone && s.HasTime();
   if (deskew) out.diagnostics.deskewed = DeskewToScanEnd(s, poses, T_imu_lidar_, scan.EndStampNs()).deskewed;
   out.registration_indices = VoxelDownsampleIndices(s.points_lidar, params_.preprocess.voxel_size_m);

@@ -6,6 +6,7 @@ ValidationErrors PreprocessParams::Validate() const {
   ValidationErrors e;
   RequireInRange(e, voxel_size_m, 0.0, 10.0, "voxel_size_m");
   RequireInRange(e, point_stride, 1, 100, "point_stride");
+  RequireInRange(e, elevation_correction_deg, -5.0, 5.0, "elevation_correction_deg");
   RequireSpelled(e, deskew, "deskew");
   RequireSpelled(e, missing_time, "missing_time");
   return e;

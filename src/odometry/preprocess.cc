@@ -19,6 +19,19 @@ struct VoxelKeyEqual {
 
 }  // namespace
 
+void CorrectElevation(Scan& scan, double correction_deg) {
+  if (correction_deg == 0.0) return;
+  const double c = std::cos(correction_deg * M_PI / 180.0), s = std::sin(correction_deg * M_PI / 180.0);
+  for (Eigen::Vector3f& p : scan.points_lidar) {
+    const double x = p.x(), y = p.y(), z = p.z();
+    const double h = std::hypot(x, y);  // horizontal range
+    if (!(h > 0.0)) continue;
+    const double h_new = h * c - z * s, z_new = h * s + z * c;  // (h, z) turned by the correction
+    p = Eigen::Vector3f(static_cast<float>(x * h_new / h), static_cast<float>(y * h_new / h),
+                        static_cast<float>(z_new));
+  }
+}
+
 RangeFilterStats FilterRange(Scan& scan, double blind_m, double max_range_m) {
   RangeFilterStats stats;
   stats.input = scan.Size();

@@ -45,6 +45,11 @@ struct PreprocessParams {
   /// azimuth | none: per-point time for scans without it (KITTI, bin folders): `pgff run` asks the loader
   /// to synthesize it from the azimuth (loaders::LoaderOptions::synthesize_point_time) or leaves it out.
   MissingTimePolicy missing_time = MissingTimePolicy::kAzimuth;
+  /// Added to every point's elevation angle in the LiDAR frame before anything else reads the scan
+  /// (CorrectElevation). A unit whose beams all read the same angle off bends the ground into a cone:
+  /// KITTI's HDL-64E reads 0.205-0.22 deg low (IMLS-SLAM, ICRA 2018; KISS-ICP and CT-ICP add 0.205 deg),
+  /// so `0.205` there. 0 (the default) leaves the points untouched.
+  double elevation_correction_deg = 0.0;
 
   ValidationErrors Validate() const;
 
@@ -54,6 +59,8 @@ struct PreprocessParams {
     v("point_stride", point_stride, "", "keep every n-th raw point");
     v("deskew", deskew, "", "auto|imu|none");
     v("missing_time", missing_time, "", "azimuth|none: what to do for scans without per-point time");
+    v("elevation_correction_deg", elevation_correction_deg, "deg",
+      "added to every point's elevation (KITTI's HDL-64E: 0.205)");
   }
 };
 

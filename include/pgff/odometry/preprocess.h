@@ -25,6 +25,11 @@ RangeFilterStats FilterRange(Scan& scan, double blind_m, double max_range_m);
 /// voxel_size_m <= 0 keeps every point.
 std::vector<std::size_t> VoxelDownsampleIndices(const std::vector<Eigen::Vector3f>& points, double voxel_size_m);
 
+/// Adds correction_deg to every point's elevation in the LiDAR frame: each point turns in its own vertical
+/// plane (range and azimuth kept), as KISS-ICP's KITTI correction turns it about p x z. Points on the z
+/// axis are left. 0 leaves the scan untouched.
+void CorrectElevation(Scan& scan, double correction_deg);
+
 /// Keeps every stride-th point (stride >= 1) in place.
 void KeepEveryNth(Scan& scan, int stride);
 
