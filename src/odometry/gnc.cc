@@ -53,6 +53,16 @@ bool GncReweighting::Converged() const {
   return params_.loss == GncLoss::kTls ? mu_ >= kTlsMuConverged : mu_ <= 1.0;
 }
 
+std::vector<double> RangeScaledResiduals(const std::vector<double>& residuals_m,
+                                         const std::vector<double>& ranges_m, const GncParams& params) {
+  std::vector<double> out = residuals_m;
+  const double kappa = params.noise_bound_per_range, c = params.noise_bound_m;
+  if (kappa <= 0.0) return out;
+  for (std::size_t k = 0; k < out.size(); ++k)
+    out[k] *= c / std::sqrt(c * c + kappa * kappa * ranges_m[k] * ranges_m[k]);
+  return out;
+}
+
 int GuardWeakDirections(const Eigen::Matrix<double, 6, 6>& H_0, const Eigen::Matrix<double, 6, 1>& z_0,
                         double min_retained, Eigen::Matrix<double, 6, 6>& H_g,
                         Eigen::Matrix<double, 6, 1>& z_g) {

@@ -114,9 +114,12 @@ IekfResult IteratedEkf::Update(const NavState& prior, const state::Cov& P_prior,
     result.mean_abs_residual_m = sum_abs / residuals.size();
     NormalEquations ne_unweighted;  // without the GNC weights, for the guard
     if (use_gnc_) {
-      if (it == 0) gnc.Reset(r);
+      std::vector<double> ranges_m(r.size());
+      for (std::size_t k = 0; k < r.size(); ++k) ranges_m[k] = points_imu[residuals[k].point_index].norm();
+      const std::vector<double> r_scaled = RangeScaledResiduals(r, ranges_m, gnc_params_);
+      if (it == 0) gnc.Reset(r_scaled);
       if (gnc_params_.guard_min_retained > 0.0) ne_unweighted = Accumulate(residuals, w, information);
-      const std::vector<double> g = gnc.WeightsAndStep(r);
+      const std::vector<double> g = gnc.WeightsAndStep(r_scaled);
       for (std::size_t k = 0; k < w.size(); ++k) w[k] *= g[k];
     }
     NormalEquations ne = Accumulate(residuals, w, information);

@@ -26,6 +26,7 @@ ValidationErrors GncParams::Validate() const {
   ValidationErrors e;
   RequireSpelled(e, loss, "loss");
   RequirePositive(e, noise_bound_m, "noise_bound_m");
+  RequireInRange(e, noise_bound_per_range, 0.0, 1.0, "noise_bound_per_range");
   Require(e, mu_step > 1.0, "mu_step", fmt::format("must be > 1 (got {})", mu_step));
   RequireInRange(e, max_steps, 1, 100, "max_steps");
   RequireInRange(e, guard_min_retained, 0.0, 1.0, "guard_min_retained");

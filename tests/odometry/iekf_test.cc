@@ -208,6 +208,21 @@ GuardRows MakeGuardRows(double x_row_weight) {
   return g;
 }
 
+TEST(GncTest, RangeScaledBoundKeepsAFarPointsLargerResidual) {
+  GncParams p;
+  p.noise_bound_m = 0.15;
+  const std::vector<double> r = {0.2, 0.2, -0.05}, ranges = {5.0, 60.0, 60.0};
+  EXPECT_EQ(RangeScaledResiduals(r, ranges, p), r);  // kappa 0: one bound for all
+  p.noise_bound_per_range = 0.003;
+  const std::vector<double> s = RangeScaledResiduals(r, ranges, p);
+  EXPECT_NEAR(s[0], 0.2 * 0.15 / std::sqrt(0.0225 + 0.015 * 0.015), 1e-12);  // 5 m: c_k = 0.151 m
+  EXPECT_NEAR(s[1], 0.2 * 0.15 / std::sqrt(0.0225 + 0.18 * 0.18), 1e-12);    // 60 m: c_k = 0.234 m
+  EXPECT_NEAR(s[2], -0.05 * 0.15 / std::sqrt(0.0225 + 0.18 * 0.18), 1e-12);
+  // At the converged TLS loss the far point's 0.2 m is an inlier, the near one's an outlier.
+  EXPECT_EQ(GncReweighting::TlsWeight(s[1], p.noise_bound_m, 1e4), 1.0);
+  EXPECT_EQ(GncReweighting::TlsWeight(s[0], p.noise_bound_m, 1e4), 0.0);
+}
+
 TEST(GncTest, GuardRestoresOnlyTheDirectionsGncEmptied) {
   GuardRows g = MakeGuardRows(0.0);  // GNC cut every row along x
   const Eigen::Matrix<double, 6, 6> H_before = g.H_g;

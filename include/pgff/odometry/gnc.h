@@ -33,6 +33,11 @@ class GncReweighting {
   double mu_ = 1.0;
 };
 
+/// GNC's weights depend on r / c only, so a point's own bound c_k = sqrt(c^2 + (kappa range_k)^2)
+/// (GncParams::noise_bound_per_range = kappa) enters as the residual r_k c / c_k. kappa = 0: r unchanged.
+std::vector<double> RangeScaledResiduals(const std::vector<double>& residuals_m,
+                                         const std::vector<double>& ranges_m, const GncParams& params);
+
 /// The information guard (GncParams::guard_min_retained). H_0, z_0: the pose block of one iteration's
 /// normal equations without the GNC weights; H_g, z_g: with them (H_g <= H_0, since GNC weights are at
 /// most 1). The generalised eigenvectors u_i of (H_g, H_0) (H_g u = r H_0 u, U^T H_0 U = I) diagonalise

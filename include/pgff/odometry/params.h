@@ -91,6 +91,10 @@ struct GncParams {
   /// Chosen on the training corridors (paper-sim seeds 1-3, 120 s: mean ATE 0.100 / 0.094 / 0.094 m at
   /// 0.1 / 0.15 / 0.2) and ideal corridor walks (0.0068 / 0.0078 / 0.0088 m).
   double noise_bound_m = 0.15;
+  /// Growth of the bound with the point's range r: c_k = sqrt(c-bar^2 + (this * r)^2) (0 = one bound for
+  /// every point, Yang et al.'s). A beam's angular errors (elevation, azimuth, divergence) move a point by
+  /// a share of its range, so a far point's inlier residual is larger than a near one's.
+  double noise_bound_per_range = 0.0;
   double mu_step = 1.4;               ///< factor by which mu moves towards the non-convex loss per iteration
   int max_steps = 10;                 ///< GNC steps (each one IEKF iteration)
   /// The information guard (pgff's addition; 0 = off, the literal GNC of Yang et al.). In every
@@ -106,6 +110,8 @@ struct GncParams {
   void VisitFields(V&& v) {
     v("loss", loss, "", "tls|geman-mcclure");
     v("noise_bound_m", noise_bound_m, "m", "inlier residual bound c-bar");
+    v("noise_bound_per_range", noise_bound_per_range, "m/m",
+      "growth of the inlier bound with range: c_k = sqrt(c^2 + (this * range)^2)");
     v("mu_step", mu_step, "", "GNC continuation factor");
     v("max_steps", max_steps, "", "maximum GNC steps");
     v("guard_min_retained", guard_min_retained, "",
