@@ -73,7 +73,7 @@ iekf:
 gnc:
   loss: "tls"  # tls|geman-mcclure
   noise_bound_m: 0.15  # inlier residual bound c-bar [m]
-  noise_bound_per_range: 0.0  # growth of the inlier bound with range: c_k = sqrt(c^2 + (this * range)^2) [m/m]
+  noise_bound_per_range: 0.003  # growth of the inlier bound with range: c_k = sqrt(c^2 + (this * range)^2) [m/m]
   mu_step: 1.4  # GNC continuation factor
   max_steps: 10  # maximum GNC steps
   guard_min_retained: 0.5  # directions keeping less of their information under GNC weights fall back to unweighted (0 = off)

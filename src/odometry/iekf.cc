@@ -114,7 +114,7 @@ IekfResult IteratedEkf::Update(const NavState& prior, const state::Cov& P_prior,
     result.mean_abs_residual_m = sum_abs / residuals.size();
     NormalEquations ne_unweighted;  // without the GNC weights, for the guard
     if (use_gnc_) {
-      std::vector<double> ranges_m(r.size());
+      std::vector<double> ranges_m(r.size());  // from the IMU origin: the LiDAR's up to the extrinsic offset
       for (std::size_t k = 0; k < r.size(); ++k) ranges_m[k] = points_imu[residuals[k].point_index].norm();
       const std::vector<double> r_scaled = RangeScaledResiduals(r, ranges_m, gnc_params_);
       if (it == 0) gnc.Reset(r_scaled);

@@ -106,8 +106,9 @@ TEST(ReliabilityE2e, AbsurdImuValueIsDroppedWithACountAndTheResultsKept) {
 void ExpectInterruptedBy(int signal, const std::string& name) {
   const fs::path out = Out(name);
   const pid_t pid = Spawn({"-q", "run", Sequence().string(), "--out", out.string()});
-  // After the first frames are in frames.csv, well before the 300th.
-  for (int i = 0; i < 200 && DataLines(out / "frames.csv") < 40; ++i)
+  // After the first frames are in frames.csv, well before the 300th. The wait is long (60 s): on a loaded
+  // machine the first 40 frames took more than the 4 s this once allowed.
+  for (int i = 0; i < 3000 && DataLines(out / "frames.csv") < 40; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   ::kill(pid, signal);
   EXPECT_EQ(Wait(pid), 1);

@@ -142,9 +142,11 @@ TEST(IekfTest, GncGuardKeepsTheFewPointsThatHoldACorridorsAxis) {
   prior.p_world_imu.x() += 0.4;
   state::Cov P = PriorCovariance();
   P.block<3, 3>(state::kPos, state::kPos) /= 100.0;  // 1 cm std
-  GncParams literal;
+  GncParams literal;  // Yang et al.'s GNC: one bound, no guard
   literal.guard_min_retained = 0.0;
-  const GncParams guarded;  // the default guard
+  literal.noise_bound_per_range = 0.0;
+  GncParams guarded = literal;
+  guarded.guard_min_retained = GncParams{}.guard_min_retained;  // the default guard alone
   const IekfResult plain = IteratedEkf(IekfParams{}, literal, false).Update(prior, P, points_imu, {}, map);
   const IekfResult cut = IteratedEkf(IekfParams{}, literal, true).Update(prior, P, points_imu, {}, map);
   const IekfResult kept = IteratedEkf(IekfParams{}, guarded, true).Update(prior, P, points_imu, {}, map);
@@ -211,6 +213,7 @@ GuardRows MakeGuardRows(double x_row_weight) {
 TEST(GncTest, RangeScaledBoundKeepsAFarPointsLargerResidual) {
   GncParams p;
   p.noise_bound_m = 0.15;
+  p.noise_bound_per_range = 0.0;
   const std::vector<double> r = {0.2, 0.2, -0.05}, ranges = {5.0, 60.0, 60.0};
   EXPECT_EQ(RangeScaledResiduals(r, ranges, p), r);  // kappa 0: one bound for all
   p.noise_bound_per_range = 0.003;

@@ -93,8 +93,13 @@ struct GncParams {
   double noise_bound_m = 0.15;
   /// Growth of the bound with the point's range r: c_k = sqrt(c-bar^2 + (this * r)^2) (0 = one bound for
   /// every point, Yang et al.'s). A beam's angular errors (elevation, azimuth, divergence) move a point by
-  /// a share of its range, so a far point's inlier residual is larger than a near one's.
-  double noise_bound_per_range = 0.0;
+  /// a share of its range, so a far point's inlier residual is larger than a near one's: 0.003 (0.17 deg)
+  /// gives 0.16 m at 20 m and 0.23 m at 60 m. With one 0.15 m bound GNC diverged on a held-out open drive
+  /// whose unit reads 0.14 deg low (17.3 m ATE against uniform's 0.36 m). Chosen on the training routes
+  /// (paper-sim seeds 1-3, corridor and open, 120 s, mean ATE): 0.1635 m with one 0.15 m bound, 0.1528 m
+  /// with one 0.3 m bound, 0.1532 m with 0.15 m + 0.003 / m; the last is the best in corridors (0.0930
+  /// against 0.0953 m) and keeps near points at 0.15 m (docs/RESULTS.md, tenth session).
+  double noise_bound_per_range = 0.003;
   double mu_step = 1.4;               ///< factor by which mu moves towards the non-convex loss per iteration
   int max_steps = 10;                 ///< GNC steps (each one IEKF iteration)
   /// The information guard (pgff's addition; 0 = off, the literal GNC of Yang et al.). In every
