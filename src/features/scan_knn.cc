@@ -154,7 +154,7 @@ void ForEachScanNeighbourhood(const std::vector<Eigen::Vector3d>& points, int k,
     window1.Clear();
     window1.AddCell(t, slot);  // the own cell first
     for (int n = 0; n < 27; ++n) {
-      if (n != 13) window1.AddCell(t, near.Find(cell + Eigen::Vector3i(n / 9 - 1, n / 3 % 3 - 1, n % 3 - 1)));
+      if (n != 13) window1.AddCell(t, near.Find(cell + NeighbourOffset(n)));
     }
     int built = 1;  // windows built for this cell
     const Eigen::Vector3d lo = cell.cast<double>() * cell_m;

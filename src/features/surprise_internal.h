@@ -38,6 +38,11 @@ inline Eigen::Vector3i VoxelOf(const Eigen::Vector3d& p, double voxel_m) {
   return (p / voxel_m).array().floor().cast<int>();
 }
 
+/// The offset of neighbour n = (dx + 1) * 9 + (dy + 1) * 3 + dz + 1 (0 .. 26) of a voxel or block.
+inline Eigen::Vector3i NeighbourOffset(int n) {
+  return {n / 9 - 1, n / 3 % 3 - 1, n % 3 - 1};
+}
+
 /// Eq 9's Gaussian g of the voxel distance d, by d^2: [d2] = exp(-d2 / (2 sigma_r^2)) for d2 = 0 .. r^2.
 inline std::vector<double> GaussianOfSquaredDistance(int r, double sigma_r) {
   std::vector<double> g(static_cast<std::size_t>(r * r + 1));
@@ -57,7 +62,7 @@ std::vector<std::uint64_t> BallMasks(int r, BitOf&& bit_of) {
   for (int p = 0; p < side * side * side; ++p) {
     const Eigen::Vector3i vp(p % side, p / side % side, p / (side * side));
     for (int n = 0; n < 27; ++n) {
-      const Eigen::Vector3i block(n / 9 - 1, n / 3 % 3 - 1, n % 3 - 1);
+      const Eigen::Vector3i block = NeighbourOffset(n);
       for (int c = 0; c < side * side * side; ++c) {
         const Eigen::Vector3i vc =
             block * side + Eigen::Vector3i(c % side, c / side % side, c / (side * side));
@@ -89,7 +94,7 @@ class NeighbourBlocks {
  public:
   NeighbourBlocks(const VoxelBlockIndex& index, const Eigen::Vector3i& centre_block) : centre_(centre_block) {
     for (int n = 0; n < 27; ++n) {
-      near_[n] = BlockCellsOf(index, centre_ + Eigen::Vector3i(n / 9 - 1, n / 3 % 3 - 1, n % 3 - 1));
+      near_[n] = BlockCellsOf(index, centre_ + NeighbourOffset(n));
       for (std::uint64_t bits = near_[n].occupied; bits != 0; bits &= bits - 1) {
         const int c = __builtin_ctzll(bits);  // CellOf: x | y << 2 | z << 4
         x_major_[n] |= std::uint64_t{1} << (((c & 3) << 4) | (c & 12) | (c >> 4));

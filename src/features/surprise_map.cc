@@ -22,9 +22,6 @@ using B = VoxelBlockIndex;
 // covers a few thousand blocks, so this happens only after driving far from everything cached.
 constexpr std::size_t kMaxCachedBlocks = 16384;
 
-Eigen::Vector3i NeighbourOffset(int n) {
-  return {n / 9 - 1, n / 3 % 3 - 1, n % 3 - 1};
-}
 Eigen::Vector3i CellVoxel(const Eigen::Vector3i& block, int c) {
   return block * B::kBlockSide + Eigen::Vector3i(c & 3, (c >> 2) & 3, c >> 4);  // inverse of CellOf
 }

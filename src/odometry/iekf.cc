@@ -91,6 +91,7 @@ IekfResult IteratedEkf::Update(const NavState& prior, const state::Cov& P_prior,
   const int max_iterations =
       use_gnc_ ? std::max(params_.max_iterations, gnc_params_.max_steps) : params_.max_iterations;
   GncReweighting gnc(gnc_params_);
+  const bool range_scaled_bound = use_gnc_ && gnc_params_.noise_bound_per_range > 0.0;
   IekfResult result;
   NavState x = prior;
   state::Cov P_k = P_prior;
@@ -105,17 +106,18 @@ IekfResult IteratedEkf::Update(const NavState& prior, const state::Cov& P_prior,
     }
     std::vector<double> w(residuals.size());
     std::vector<double> r(residuals.size());
+    // GNC's range-scaled bound only: from the IMU origin, the LiDAR's up to the extrinsic offset.
+    std::vector<double> ranges_m(range_scaled_bound ? residuals.size() : 0);
     double sum_abs = 0.0;
     for (std::size_t k = 0; k < residuals.size(); ++k) {
       w[k] = weights.empty() ? 1.0 : weights[residuals[k].point_index];
       r[k] = residuals[k].residual_m;
+      if (range_scaled_bound) ranges_m[k] = points_imu[residuals[k].point_index].norm();
       sum_abs += std::abs(r[k]);
     }
     result.mean_abs_residual_m = sum_abs / residuals.size();
     NormalEquations ne_unweighted;  // without the GNC weights, for the guard
     if (use_gnc_) {
-      std::vector<double> ranges_m(r.size());  // from the IMU origin: the LiDAR's up to the extrinsic offset
-      for (std::size_t k = 0; k < r.size(); ++k) ranges_m[k] = points_imu[residuals[k].point_index].norm();
       const std::vector<double> r_scaled = RangeScaledResiduals(r, ranges_m, gnc_params_);
       if (it == 0) gnc.Reset(r_scaled);
       if (gnc_params_.guard_min_retained > 0.0) ne_unweighted = Accumulate(residuals, w, information);

@@ -34,7 +34,8 @@ class GncReweighting {
 };
 
 /// GNC's weights depend on r / c only, so a point's own bound c_k = sqrt(c^2 + (kappa range_k)^2)
-/// (GncParams::noise_bound_per_range = kappa) enters as the residual r_k c / c_k. kappa = 0: r unchanged.
+/// (GncParams::noise_bound_per_range = kappa) enters as the residual r_k c / c_k. kappa = 0: r unchanged
+/// (ranges_m is then not read and may be empty).
 std::vector<double> RangeScaledResiduals(const std::vector<double>& residuals_m,
                                          const std::vector<double>& ranges_m, const GncParams& params);
 
